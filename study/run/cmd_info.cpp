@@ -1,0 +1,39 @@
+// depthcue info FILE: a JSON summary of a volume.
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "study/run/commands.h"
+#include "volume/volume_info.h"
+#include "volume/volume_io.h"
+
+namespace dc::cli {
+
+void registerInfo(Registry& r) {
+  struct Opts {
+    std::string source;
+    std::vector<double> spacing;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = r.app.add_subcommand("info",
+                                       "print a volume's dims, spacing, type, range and "
+                                       "histogram as JSON");
+  sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
+  sub->add_option("--spacing", o->spacing, "voxel spacing X,Y,Z (for raw slice series)")
+      ->delimiter(',')
+      ->expected(3);
+  sub->callback([o, &sel = r.selected] {
+    sel = [o] {
+      LoadOptions opts;
+      if (o->spacing.size() == 3)
+        opts.spacing = glm::dvec3(o->spacing[0], o->spacing[1], o->spacing[2]);
+      auto vol = openVolume(o->source, opts);
+      if (!vol) return report(vol.error());
+      std::printf("%s\n", volumeInfo(*vol).dump(2).c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace dc::cli

@@ -1,0 +1,7 @@
+#include "study/run/commands.h"
+
+namespace dc::cli {
+
+void registerRender(Registry&) {}
+
+}  // namespace dc::cli

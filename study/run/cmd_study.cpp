@@ -1,0 +1,7 @@
+#include "study/run/commands.h"
+
+namespace dc::cli {
+
+void registerStudy(Registry&) {}
+
+}  // namespace dc::cli

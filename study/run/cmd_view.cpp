@@ -1,0 +1,7 @@
+#include "study/run/commands.h"
+
+namespace dc::cli {
+
+void registerView(Registry&) {}
+
+}  // namespace dc::cli

@@ -1,0 +1,2 @@
+dc_add_module(dc_volume
+  DEPS glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)

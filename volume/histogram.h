@@ -1,0 +1,28 @@
+// Value histograms of a volume (seed 004 §5.2.3: the basis for choosing window cut-offs).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "volume.h"
+
+namespace dc {
+
+struct Histogram {
+  double lo = 0.0;  // scaled value at the left edge of bin 0
+  double hi = 0.0;  // scaled value at the right edge of the last bin
+  std::vector<std::uint64_t> counts;
+  std::uint64_t total = 0;
+
+  [[nodiscard]] double binWidth() const { return counts.empty() ? 0.0 : (hi - lo) / counts.size(); }
+  // Value below which the fraction q ∈ [0, 1] of the voxels lie (linear within a bin).
+  [[nodiscard]] double quantile(double q) const;
+  // Mean and standard deviation estimated from bin centres.
+  [[nodiscard]] double mean() const;
+};
+
+// bins ≥ 1 equal-width bins over the volume's scaled value range (or [lo, hi] if given).
+[[nodiscard]] Histogram computeHistogram(const Volume& volume, int bins);
+[[nodiscard]] Histogram computeHistogram(const Volume& volume, int bins, double lo, double hi);
+
+}  // namespace dc

@@ -1,0 +1,114 @@
+#include "phantom.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace dc {
+namespace {
+
+// Approximate signed distance to an axis-aligned ellipsoid (negative inside), in the units
+// of p and r: k0·(k0 − 1)/k1 is exact on the surface and a good bound near it.
+double ellipsoidDistance(const glm::dvec3& p, const glm::dvec3& c, const glm::dvec3& r) {
+  glm::dvec3 q = p - c;
+  double k0 = glm::length(q / r);
+  double k1 = glm::length(q / (r * r));
+  if (k1 < 1e-12) return -std::min({r.x, r.y, r.z});
+  return k0 * (k0 - 1.0) / k1;
+}
+
+// Fraction of a voxel of width h inside a surface at signed distance d (linear ramp).
+double coverage(double d, double h) {
+  return std::clamp(0.5 - d / h, 0.0, 1.0);
+}
+
+struct Ellipsoid {
+  glm::dvec3 centre, radii;
+  double value;
+};
+
+}  // namespace
+
+Result<Phantom> makeHeadPhantom(const Dims& dims) {
+  auto vol = Volume::allocate(dims, ScalarType::kI16, "head phantom");
+  if (!vol) return std::unexpected(vol.error());
+  Phantom ph{std::move(*vol), {}, {}};
+  ph.volume.setSpacingOrigin(glm::dvec3(1.0));
+
+  // Layers painted in order, each over the previous (unit-cube coordinates).
+  const std::array<Ellipsoid, 6> layers{{
+      {{0.5, 0.5, 0.5}, {0.42, 0.46, 0.40}, kPhantomSkinHu},
+      {{0.5, 0.5, 0.5}, {0.39, 0.43, 0.37}, kPhantomBoneHu},
+      {{0.5, 0.5, 0.5}, {0.35, 0.39, 0.33}, kPhantomBrainHu},
+      {{0.44, 0.52, 0.5}, {0.04, 0.12, 0.06}, kPhantomVentricleHu},
+      {{0.56, 0.52, 0.5}, {0.04, 0.12, 0.06}, kPhantomVentricleHu},
+      {{0.5, 0.2, 0.5}, {0.05, 0.03, 0.04}, kPhantomBoneHu},  // a dense nasal ridge
+  }};
+  // Beads spread over x, y and depth so that each cue condition has something to find.
+  ph.featuresUnit = {{0.35, 0.40, 0.30}, {0.62, 0.35, 0.45}, {0.50, 0.62, 0.62},
+                     {0.30, 0.65, 0.55}, {0.68, 0.60, 0.35}, {0.45, 0.45, 0.70}};
+  ph.featureRadiiUnit.assign(ph.featuresUnit.size(), 0.025);
+
+  const glm::dvec3 n(dims[0], dims[1], dims[2]);
+  const glm::dvec3 h3 = 1.0 / n;
+  auto out = ph.volume.voxels<std::int16_t>();
+  for (std::int64_t k = 0; k < dims[2]; ++k) {
+    for (std::int64_t j = 0; j < dims[1]; ++j) {
+      for (std::int64_t i = 0; i < dims[0]; ++i) {
+        glm::dvec3 p = ph.volume.unitFromVoxel(glm::dvec3(i, j, k));
+        double value = kPhantomAirHu;
+        for (const auto& e : layers) {
+          // Distances are measured in unit coordinates; the ramp width is the voxel size
+          // along the axis that dominates the surface normal there, approximated by the max.
+          double d = ellipsoidDistance(p, e.centre, e.radii);
+          double m = coverage(d, std::max({h3.x, h3.y, h3.z}));
+          value += m * (e.value - value);
+        }
+        for (std::size_t b = 0; b < ph.featuresUnit.size(); ++b) {
+          double d = glm::length(p - ph.featuresUnit[b]) - ph.featureRadiiUnit[b];
+          double m = coverage(d, std::max({h3.x, h3.y, h3.z}));
+          value += m * (kPhantomBeadHu - value);
+        }
+        out[ph.volume.index(i, j, k)] = static_cast<std::int16_t>(std::lround(value));
+      }
+    }
+  }
+  return ph;
+}
+
+Result<Phantom> makeBeadsPhantom(const Dims& dims, const glm::dvec3& spacing,
+                                 const std::vector<Bead>& beads) {
+  if (!(spacing.x > 0 && spacing.y > 0 && spacing.z > 0)) {
+    return badInput("beads phantom", "spacing must be positive");
+  }
+  auto vol = Volume::allocate(dims, ScalarType::kI16, "beads phantom");
+  if (!vol) return std::unexpected(vol.error());
+  Phantom ph{std::move(*vol), {}, {}};
+  ph.volume.setSpacingOrigin(spacing);
+  const glm::dvec3 n(dims[0], dims[1], dims[2]);
+  const glm::dvec3 extent = n * spacing;
+  for (const auto& b : beads) {
+    if (!(b.radiusWorld > 0)) return badInput("beads phantom", "bead radius must be positive");
+    glm::dvec3 voxel = b.centreWorld / spacing;
+    ph.featuresUnit.push_back(ph.volume.unitFromVoxel(voxel));
+    ph.featureRadiiUnit.push_back(b.radiusWorld / std::max({extent.x, extent.y, extent.z}));
+  }
+  const double h = std::max({spacing.x, spacing.y, spacing.z});
+  auto out = ph.volume.voxels<std::int16_t>();
+  for (std::int64_t k = 0; k < dims[2]; ++k) {
+    for (std::int64_t j = 0; j < dims[1]; ++j) {
+      for (std::int64_t i = 0; i < dims[0]; ++i) {
+        glm::dvec3 p = glm::dvec3(i, j, k) * spacing;
+        double value = 0.0;
+        for (const auto& b : beads) {
+          double d = glm::length(p - b.centreWorld) - b.radiusWorld;
+          value = std::max(value, coverage(d, h) * b.value);
+        }
+        out[ph.volume.index(i, j, k)] = static_cast<std::int16_t>(std::lround(value));
+      }
+    }
+  }
+  return ph;
+}
+
+}  // namespace dc

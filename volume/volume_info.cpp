@@ -1,0 +1,41 @@
+#include "volume_info.h"
+
+#include <nlohmann/json.hpp>
+
+#include "histogram.h"
+
+namespace dc {
+
+nlohmann::json volumeInfo(const Volume& volume) {
+  nlohmann::json j;
+  const auto& d = volume.dims();
+  j["dims"] = {d[0], d[1], d[2]};
+  const auto sp = volume.spacing();
+  j["spacing"] = {sp.x, sp.y, sp.z};
+  j["scalar_type"] = std::string(toString(volume.type()));
+  j["scaling"] = {{"slope", volume.scaling().slope}, {"intercept", volume.scaling().intercept}};
+  auto [lo, hi] = volume.valueRange();
+  j["value_range"] = {lo, hi};
+  auto [bmin, bmax] = volume.worldBounds();
+  j["world_bounds"] = {{"min", {bmin.x, bmin.y, bmin.z}}, {"max", {bmax.x, bmax.y, bmax.z}}};
+  nlohmann::json m = nlohmann::json::array();
+  const auto& w = volume.worldFromVoxel();
+  for (int r = 0; r < 4; ++r) m.push_back({w[0][r], w[1][r], w[2][r], w[3][r]});
+  j["world_from_voxel"] = m;
+  j["bytes"] = volume.byteSize();
+  const Histogram h = computeHistogram(volume, 64);
+  nlohmann::json hj;
+  hj["bins"] = h.counts.size();
+  hj["lo"] = h.lo;
+  hj["hi"] = h.hi;
+  hj["mean"] = h.mean();
+  hj["percentiles"] = {{"p1", h.quantile(0.01)},  {"p5", h.quantile(0.05)},
+                       {"p25", h.quantile(0.25)}, {"p50", h.quantile(0.5)},
+                       {"p75", h.quantile(0.75)}, {"p95", h.quantile(0.95)},
+                       {"p99", h.quantile(0.99)}};
+  hj["counts"] = h.counts;
+  j["histogram"] = hj;
+  return j;
+}
+
+}  // namespace dc
