@@ -9,15 +9,18 @@ if(DEPTHCUE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# dc_add_module(NAME DIR DEPS...) builds library NAME from the *.cpp files of the
+# dc_add_module(NAME DEPS... [EXCLUDE files...]) builds library NAME from the *.cpp files of the
 # current folder (not *_test.cpp, *_fuzz.cpp or *_main.cpp) and, when tests are on,
 # a test binary NAME_tests from its *_test.cpp files. Globbing keeps the file lists
 # from being hand-kept; CONFIGURE_DEPENDS picks up new files on the next build.
 function(dc_add_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS;EXCLUDE" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   list(FILTER sources EXCLUDE REGEX "(_test|_fuzz|_main)\\.cpp$")
+  foreach(excluded ${ARG_EXCLUDE})
+    list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${excluded})
+  endforeach()
   if(sources)
     add_library(${name} STATIC ${sources})
     target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE depthcue_warnings)
