@@ -3,8 +3,13 @@
 #include <charconv>
 #include <filesystem>
 
+#include "byte_stream.h"
+#include "header_fields.h"
+#include "nifti_io.h"
+#include "nrrd_io.h"
 #include "phantom.h"
 #include "strings.h"
+#include "volume_geometry.h"
 
 namespace dc {
 namespace {
@@ -54,9 +59,64 @@ Result<Volume> openVolume(std::string_view source, const LoadOptions& options) {
   return readVolumeFile(std::string(source), options);
 }
 
-Result<Volume> readVolumeFile(const std::string& path, const LoadOptions&) {
-  if (!std::filesystem::exists(path)) return badInput(path, "file does not exist");
-  return badInput(path, "unrecognised volume format");
+namespace {
+
+enum class Format { kUnknown, kNrrd, kNifti };
+
+Format formatFromName(const std::string& path) {
+  const std::string name = toLower(std::filesystem::path(path).filename().string());
+  if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) return Format::kNrrd;
+  if (name.ends_with(".nii") || name.ends_with(".nii.gz") || name.ends_with(".hdr") ||
+      name.ends_with(".hdr.gz")) {
+    return Format::kNifti;
+  }
+  return Format::kUnknown;
+}
+
+// Tells the format from the first bytes when the name does not.
+Format formatFromContent(const std::string& path) {
+  auto s = ByteStream::open(path, Encoding::kRaw);
+  if (!s) return Format::kUnknown;
+  std::string head(kNiftiHeaderBytes, '\0');
+  auto n = s->readSome(std::as_writable_bytes(std::span(head)));
+  if (!n) return Format::kUnknown;
+  head.resize(*n);
+  if (head.starts_with("NRRD000")) return Format::kNrrd;
+  if (head.size() >= kNiftiHeaderBytes && (head.compare(344, 4, std::string("n+1\0", 4)) == 0 ||
+                                           head.compare(344, 4, std::string("ni1\0", 4)) == 0)) {
+    return Format::kNifti;
+  }
+  return Format::kUnknown;
+}
+
+Result<Volume> readByFormat(const std::string& path, const LoadOptions&) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return badInput(path, "file does not exist");
+  Format f = formatFromName(path);
+  if (f == Format::kUnknown) f = formatFromContent(path);
+  switch (f) {
+    case Format::kNrrd:
+      return readNrrd(path);
+    case Format::kNifti:
+      return readNifti(path);
+    case Format::kUnknown:
+      break;
+  }
+  return badInput(path, "unrecognised volume format (DepthCue reads NRRD, NIfTI-1)");
+}
+
+}  // namespace
+
+Result<Volume> readVolumeFile(const std::string& path, const LoadOptions& options) {
+  if (options.spacing) {
+    auto ok = checkSpacing(*options.spacing, path, "--spacing");
+    if (!ok) return badUsage(ok.error().message);
+  }
+  auto vol = readByFormat(path, options);
+  if (vol && options.spacing) {
+    vol->setWorldFromVoxel(withSpacing(vol->worldFromVoxel(), *options.spacing));
+  }
+  return vol;
 }
 
 }  // namespace dc
