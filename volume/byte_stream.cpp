@@ -20,7 +20,11 @@ Endian nativeEndian() {
 }
 
 void toNativeEndian(std::span<std::byte> bytes, std::size_t width, Endian from) {
-  if (from == nativeEndian() || width < 2) return;
+  if (from != nativeEndian()) reverseBytes(bytes, width);
+}
+
+void reverseBytes(std::span<std::byte> bytes, std::size_t width) {
+  if (width < 2) return;
   std::byte* p = bytes.data();
   const std::size_t n = bytes.size() / width;
   if (width == 2) {

@@ -18,6 +18,8 @@ enum class Endian : std::uint8_t { kLittle, kBig };
 enum class Encoding : std::uint8_t { kRaw, kGzip };  // kGzip inflates gzip or zlib streams
 
 [[nodiscard]] Endian nativeEndian();
+// Reverses each `width`-byte word of `bytes`.
+void reverseBytes(std::span<std::byte> bytes, std::size_t width);
 // Reverses each `width`-byte word of `bytes` when `from` is not the machine's order.
 void toNativeEndian(std::span<std::byte> bytes, std::size_t width, Endian from);
 

@@ -5,11 +5,15 @@
 
 #include "byte_stream.h"
 #include "header_fields.h"
+#include "metaimage_io.h"
 #include "nifti_io.h"
 #include "nrrd_io.h"
 #include "phantom.h"
+#include "raw_io.h"
+#include "slice_series.h"
 #include "strings.h"
 #include "volume_geometry.h"
+#include "vtkjs_io.h"
 
 namespace dc {
 namespace {
@@ -61,7 +65,7 @@ Result<Volume> openVolume(std::string_view source, const LoadOptions& options) {
 
 namespace {
 
-enum class Format { kUnknown, kNrrd, kNifti };
+enum class Format { kUnknown, kNrrd, kNifti, kMetaImage, kSidecar, kVtkJsIndex };
 
 Format formatFromName(const std::string& path) {
   const std::string name = toLower(std::filesystem::path(path).filename().string());
@@ -70,6 +74,9 @@ Format formatFromName(const std::string& path) {
       name.ends_with(".hdr.gz")) {
     return Format::kNifti;
   }
+  if (name.ends_with(".mhd") || name.ends_with(".mha")) return Format::kMetaImage;
+  if (name == "index.json") return Format::kVtkJsIndex;
+  if (name.ends_with(".json")) return Format::kSidecar;
   return Format::kUnknown;
 }
 
@@ -86,10 +93,23 @@ Format formatFromContent(const std::string& path) {
                                            head.compare(344, 4, std::string("ni1\0", 4)) == 0)) {
     return Format::kNifti;
   }
+  if (head.starts_with("ObjectType") || head.starts_with("NDims")) return Format::kMetaImage;
   return Format::kUnknown;
 }
 
-Result<Volume> readByFormat(const std::string& path, const LoadOptions&) {
+bool isDirectory(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+Result<Volume> readByFormat(const std::string& path, const LoadOptions& options) {
+  if (isDirectory(path)) {
+    if (std::filesystem::exists(std::filesystem::path(path) / "index.json")) return readVtkJs(path);
+    return readSliceFolder(path, options);
+  }
+  if (path.find('%') != std::string::npos && !std::filesystem::exists(path)) {
+    return readSlicePattern(path);
+  }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return badInput(path, "file does not exist");
   Format f = formatFromName(path);
@@ -99,10 +119,19 @@ Result<Volume> readByFormat(const std::string& path, const LoadOptions&) {
       return readNrrd(path);
     case Format::kNifti:
       return readNifti(path);
+    case Format::kMetaImage:
+      return readMetaImage(path);
+    case Format::kVtkJsIndex:
+      return readVtkJs(std::filesystem::path(path).parent_path().string());
+    case Format::kSidecar:
+      return readRawWithSidecar(path);
     case Format::kUnknown:
       break;
   }
-  return badInput(path, "unrecognised volume format (DepthCue reads NRRD, NIfTI-1)");
+  if (auto sidecar = findSidecar(path)) return readRawWithSidecar(*sidecar, path);
+  return badInput(path,
+                  "unrecognised volume format (DepthCue reads NRRD, NIfTI-1, MetaImage, vtk.js "
+                  "folders, DICOM folders, raw data with a JSON sidecar, numbered slice series)");
 }
 
 }  // namespace
