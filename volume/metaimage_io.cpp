@@ -176,6 +176,10 @@ Result<Volume> readMetaImage(const std::string& path) {
     std::filesystem::path p(h->dataFile);
     data = p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).string();
     offset = 0;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(data, ec)) {
+      return badInput(path, "ElementDataFile " + h->dataFile + " does not exist");
+    }
   }
   auto vol = Volume::allocate(h->dims, h->type, path);
   if (!vol) return vol;

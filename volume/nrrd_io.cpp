@@ -265,6 +265,10 @@ Result<Volume> readNrrd(const std::string& path) {
     dataPath =
         p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).string();
     offset = 0;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(dataPath, ec)) {
+      return badInput(path, "data file " + h->dataFile + " does not exist");
+    }
   }
   auto vol = Volume::allocate(h->dims, h->type, path);  // checks overflow before the file
   if (!vol) return vol;

@@ -59,8 +59,14 @@ std::optional<Result<Volume>> openPhantom(std::string_view source) {
 }
 
 Result<Volume> openVolume(std::string_view source, const LoadOptions& options) {
-  if (auto ph = openPhantom(source)) return std::move(*ph);
-  return readVolumeFile(std::string(source), options);
+  auto ph = openPhantom(source);
+  if (!ph) return readVolumeFile(std::string(source), options);
+  if (*ph && options.spacing) {
+    auto ok = checkSpacing(*options.spacing, source, "--spacing");
+    if (!ok) return badUsage(ok.error().message);
+    (*ph)->setWorldFromVoxel(withSpacing((*ph)->worldFromVoxel(), *options.spacing));
+  }
+  return std::move(*ph);
 }
 
 namespace {
