@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "byte_stream.h"
+#include "dicom_io.h"
 #include "header_fields.h"
 #include "metaimage_io.h"
 #include "nifti_io.h"
@@ -71,7 +72,7 @@ Result<Volume> openVolume(std::string_view source, const LoadOptions& options) {
 
 namespace {
 
-enum class Format { kUnknown, kNrrd, kNifti, kMetaImage, kSidecar, kVtkJsIndex };
+enum class Format { kUnknown, kNrrd, kNifti, kMetaImage, kSidecar, kVtkJsIndex, kDicom };
 
 Format formatFromName(const std::string& path) {
   const std::string name = toLower(std::filesystem::path(path).filename().string());
@@ -81,6 +82,7 @@ Format formatFromName(const std::string& path) {
     return Format::kNifti;
   }
   if (name.ends_with(".mhd") || name.ends_with(".mha")) return Format::kMetaImage;
+  if (name.ends_with(".dcm")) return Format::kDicom;
   if (name == "index.json") return Format::kVtkJsIndex;
   if (name.ends_with(".json")) return Format::kSidecar;
   return Format::kUnknown;
@@ -100,7 +102,16 @@ Format formatFromContent(const std::string& path) {
     return Format::kNifti;
   }
   if (head.starts_with("ObjectType") || head.starts_with("NDims")) return Format::kMetaImage;
+  if (head.size() >= 132 && head.compare(128, 4, "DICM") == 0) return Format::kDicom;
   return Format::kUnknown;
+}
+
+bool holdsDicom(const std::string& folder) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    if (e.is_regular_file(ec) && looksLikeDicom(e.path().string())) return true;
+  }
+  return false;
 }
 
 bool isDirectory(const std::string& path) {
@@ -111,6 +122,7 @@ bool isDirectory(const std::string& path) {
 Result<Volume> readByFormat(const std::string& path, const LoadOptions& options) {
   if (isDirectory(path)) {
     if (std::filesystem::exists(std::filesystem::path(path) / "index.json")) return readVtkJs(path);
+    if (holdsDicom(path)) return readDicomSeries(path);
     return readSliceFolder(path, options);
   }
   if (path.find('%') != std::string::npos && !std::filesystem::exists(path)) {
@@ -129,6 +141,8 @@ Result<Volume> readByFormat(const std::string& path, const LoadOptions& options)
       return readMetaImage(path);
     case Format::kVtkJsIndex:
       return readVtkJs(std::filesystem::path(path).parent_path().string());
+    case Format::kDicom:
+      return readDicomSeries(std::filesystem::path(path).parent_path().string(), path);
     case Format::kSidecar:
       return readRawWithSidecar(path);
     case Format::kUnknown:
