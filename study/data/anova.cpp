@@ -1,0 +1,270 @@
+#include "study/data/anova.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "study/data/descriptive.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Result<void> checkGroups(std::span<const std::vector<double>> groups) {
+  if (groups.size() < 2)
+    return makeError(ErrorCode::kBadInput,
+                     strf("ANOVA needs at least two groups, got %zu", groups.size()));
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].empty())
+      return makeError(ErrorCode::kBadInput, strf("group %zu has no values", g + 1));
+    for (std::size_t i = 0; i < groups[g].size(); ++i)
+      if (!std::isfinite(groups[g][i]))
+        return makeError(ErrorCode::kBadInput,
+                         strf("value %zu of group %zu is not finite", i + 1, g + 1));
+  }
+  return {};
+}
+
+// Grand mean over all values, two-pass.
+double grandMean(std::span<const std::vector<double>> groups, std::size_t n) {
+  double sum = 0.0;
+  for (const auto& g : groups)
+    for (double v : g) sum += v;
+  const double m = sum / static_cast<double>(n);
+  double correction = 0.0;
+  for (const auto& g : groups)
+    for (double v : g) correction += v - m;
+  return m + correction / static_cast<double>(n);
+}
+
+// Determinant of a small symmetric matrix by Gaussian elimination with partial pivoting.
+double determinant(std::vector<std::vector<double>> a) {
+  const std::size_t n = a.size();
+  double det = 1.0;
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t pivot = c;
+    for (std::size_t r = c + 1; r < n; ++r)
+      if (std::fabs(a[r][c]) > std::fabs(a[pivot][c])) pivot = r;
+    if (a[pivot][c] == 0.0) return 0.0;
+    if (pivot != c) {
+      std::swap(a[pivot], a[c]);
+      det = -det;
+    }
+    det *= a[c][c];
+    for (std::size_t r = c + 1; r < n; ++r) {
+      const double f = a[r][c] / a[c][c];
+      for (std::size_t k = c; k < n; ++k) a[r][k] -= f * a[c][k];
+    }
+  }
+  return det;
+}
+
+// T = C'SC of the orthonormal Helmert contrasts C (k × k−1) and the sample covariance S.
+std::vector<std::vector<double>> contrastCovariance(std::span<const std::vector<double>> data,
+                                                    std::span<const double> condMeans) {
+  const std::size_t n = data.size(), k = condMeans.size(), p = k - 1;
+  // Contrast scores y[i][j] = Σ_c C[c][j]·(x[i][c] − mean_c), then T = Y'Y / (n − 1).
+  std::vector<std::vector<double>> y(n, std::vector<double>(p, 0.0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < p; ++j) {
+      const double scale = 1.0 / std::sqrt(static_cast<double>((j + 1) * (j + 2)));
+      double s = 0.0;
+      for (std::size_t c = 0; c <= j; ++c) s += data[i][c] - condMeans[c];
+      s -= static_cast<double>(j + 1) * (data[i][j + 1] - condMeans[j + 1]);
+      y[i][j] = s * scale;
+    }
+  std::vector<std::vector<double>> t(p, std::vector<double>(p, 0.0));
+  for (std::size_t a = 0; a < p; ++a)
+    for (std::size_t b = 0; b < p; ++b) {
+      double s = 0.0;
+      for (std::size_t i = 0; i < n; ++i) s += y[i][a] * y[i][b];
+      t[a][b] = s / static_cast<double>(n - 1);
+    }
+  return t;
+}
+
+// Mauchly's W and its chi-square approximation (the form R's mauchly.test uses), and the
+// Greenhouse–Geisser and Huynh–Feldt epsilons, from T = C'SC.
+void sphericity(const std::vector<std::vector<double>>& t, std::size_t subjects,
+                RepeatedMeasures& rm) {
+  const double p = static_cast<double>(t.size());
+  double trace = 0.0, trace2 = 0.0;
+  for (std::size_t a = 0; a < t.size(); ++a) {
+    trace += t[a][a];
+    for (std::size_t b = 0; b < t.size(); ++b) trace2 += t[a][b] * t[b][a];
+  }
+  rm.epsilonLowerBound = 1.0 / p;
+  if (!(trace > 0.0)) {
+    rm.epsilonGG = rm.epsilonHF = kNaN;
+    rm.mauchlyW = rm.mauchlyChi2 = rm.mauchlyDf = kNaN;
+    rm.mauchlyP = {kNaN, 0.0};
+    return;
+  }
+  rm.epsilonGG = std::min(1.0, trace * trace / (p * trace2));
+  const double n = static_cast<double>(subjects);
+  // Huynh & Feldt (1976) for one group (equal to Lecoutre's 1991 correction there).
+  const double hf = (n * p * rm.epsilonGG - 2.0) / (p * (n - 1.0 - p * rm.epsilonGG));
+  rm.epsilonHF = hf > 0.0 ? std::min(1.0, hf) : rm.epsilonGG;
+  if (t.size() == 1) {
+    rm.mauchlyW = 1.0;
+    rm.mauchlyChi2 = rm.mauchlyDf = kNaN;
+    rm.mauchlyP = {kNaN, 0.0};
+    return;
+  }
+  const double det = determinant(t);
+  const double residualDf = n - 1.0;
+  rm.mauchlyDf = p * (p + 1.0) / 2.0 - 1.0;
+  if (!(det > 0.0) || residualDf < p) {
+    rm.mauchlyW = 0.0;
+    rm.mauchlyChi2 = kNaN;
+    rm.mauchlyP = {kNaN, 0.0};
+    rm.note += "Mauchly's test needs a non-singular covariance (more subjects than conditions); ";
+    return;
+  }
+  const double logW = std::log(det) - p * std::log(trace / p);
+  rm.mauchlyW = std::exp(logW);
+  const double rho = 1.0 - (2.0 * p * p + p + 2.0) / (6.0 * p * residualDf);
+  const double w2 = (p + 2.0) * (p - 1.0) * (p - 2.0) *
+                    (2.0 * p * p * p + 6.0 * p * p + 3.0 * p + 2.0) /
+                    (288.0 * std::pow(residualDf * p * rho, 2.0));
+  rm.mauchlyChi2 = -residualDf * rho * logW;
+  const PValue pr1 = chiSquaredUpper(rm.mauchlyChi2, rm.mauchlyDf);
+  const PValue pr2 = chiSquaredUpper(rm.mauchlyChi2, rm.mauchlyDf + 4.0);
+  const double pv = pr1.p + w2 * (pr2.p - pr1.p);
+  rm.mauchlyP = pr1.belowFloor() && pr2.belowFloor() ? pr1 : PValue{std::clamp(pv, 0.0, 1.0), 0.0};
+}
+
+}  // namespace
+
+Result<OneWayAnova> oneWayAnova(std::span<const std::vector<double>> groups) {
+  if (auto ok = checkGroups(groups); !ok) return std::unexpected(ok.error());
+  OneWayAnova a;
+  a.groups = groups.size();
+  for (const auto& g : groups) a.n += g.size();
+  a.dfBetween = static_cast<double>(a.groups - 1);
+  a.dfWithin = static_cast<double>(a.n - a.groups);
+  if (a.dfWithin <= 0.0)
+    return makeError(ErrorCode::kBadInput,
+                     "every group has a single value: no within-group variation to test against");
+  const double grand = grandMean(groups, a.n);
+  for (const auto& g : groups) {
+    const double m = accurateMean(g);  // seed 004: one-way ANOVA, SS_b = Σ n_i (m_i − m)²
+    a.ssBetween += static_cast<double>(g.size()) * (m - grand) * (m - grand);
+    a.ssWithin += centredSumSquares(g, m);
+  }
+  a.ssTotal = a.ssBetween + a.ssWithin;
+  a.msBetween = a.ssBetween / a.dfBetween;
+  a.msWithin = a.ssWithin / a.dfWithin;
+  if (a.ssWithin == 0.0 && a.ssBetween == 0.0) {
+    a.f = a.etaSquared = a.omegaSquared = kNaN;
+    a.p = {kNaN, 0.0};
+    a.note = "all values are equal: F is undefined (NaN)";
+    return a;
+  }
+  a.f = a.ssWithin == 0.0 ? std::numeric_limits<double>::infinity() : a.msBetween / a.msWithin;
+  if (a.ssWithin == 0.0) a.note = "no variation within groups: F is infinite";
+  a.p = fUpper(a.f, a.dfBetween, a.dfWithin);
+  a.etaSquared = a.ssBetween / a.ssTotal;
+  a.omegaSquared = (a.ssBetween - a.dfBetween * a.msWithin) / (a.ssTotal + a.msWithin);
+  return a;
+}
+
+Result<WelchAnova> welchAnova(std::span<const std::vector<double>> groups) {
+  if (auto ok = checkGroups(groups); !ok) return std::unexpected(ok.error());
+  const double k = static_cast<double>(groups.size());
+  std::vector<double> w(groups.size()), m(groups.size());
+  double sumW = 0.0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double n = static_cast<double>(groups[g].size());
+    if (groups[g].size() < 2)
+      return makeError(
+          ErrorCode::kBadInput,
+          strf("Welch's ANOVA needs at least two values per group (group %zu has 1)", g + 1));
+    m[g] = accurateMean(groups[g]);
+    const double var = centredSumSquares(groups[g], m[g]) / (n - 1.0);
+    if (var == 0.0)
+      return makeError(
+          ErrorCode::kBadInput,
+          strf("Welch's ANOVA needs spread in every group (group %zu is constant)", g + 1));
+    w[g] = n / var;
+    sumW += w[g];
+  }
+  double weightedMean = 0.0;
+  for (std::size_t g = 0; g < groups.size(); ++g) weightedMean += w[g] * m[g];
+  weightedMean /= sumW;
+  double between = 0.0, lambda = 0.0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    between += w[g] * (m[g] - weightedMean) * (m[g] - weightedMean);
+    const double r = 1.0 - w[g] / sumW;
+    lambda += r * r / static_cast<double>(groups[g].size() - 1);
+  }
+  WelchAnova out;
+  out.df1 = k - 1.0;
+  out.f = (between / out.df1) / (1.0 + 2.0 * (k - 2.0) * lambda / (k * k - 1.0));
+  out.df2 = (k * k - 1.0) / (3.0 * lambda);
+  out.p = fUpper(out.f, out.df1, out.df2);
+  return out;
+}
+
+Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<double>> data) {
+  RepeatedMeasures rm;
+  rm.subjects = data.size();
+  rm.conditions = data.empty() ? 0 : data[0].size();
+  if (rm.subjects < 2)
+    return makeError(ErrorCode::kBadInput, "repeated measures need at least two subjects");
+  if (rm.conditions < 2)
+    return makeError(ErrorCode::kBadInput, "repeated measures need at least two conditions");
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (data[i].size() != rm.conditions)
+      return makeError(ErrorCode::kBadInput, strf("subject %zu has %zu conditions, expected %zu",
+                                                  i + 1, data[i].size(), rm.conditions));
+    for (double v : data[i])
+      if (!std::isfinite(v))
+        return makeError(ErrorCode::kBadInput, strf("subject %zu has a non-finite value", i + 1));
+  }
+  const std::size_t n = rm.subjects, k = rm.conditions;
+  const double grand = grandMean(data, n * k);
+  std::vector<double> condMeans(k, 0.0), subjMeans(n);
+  for (std::size_t c = 0; c < k; ++c) {
+    std::vector<double> col(n);
+    for (std::size_t i = 0; i < n; ++i) col[i] = data[i][c];
+    condMeans[c] = accurateMean(col);
+  }
+  for (std::size_t i = 0; i < n; ++i) subjMeans[i] = accurateMean(data[i]);
+  for (std::size_t c = 0; c < k; ++c)
+    rm.ssConditions += static_cast<double>(n) * (condMeans[c] - grand) * (condMeans[c] - grand);
+  for (std::size_t i = 0; i < n; ++i)
+    rm.ssSubjects += static_cast<double>(k) * (subjMeans[i] - grand) * (subjMeans[i] - grand);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < k; ++c) {
+      const double e = data[i][c] - subjMeans[i] - condMeans[c] + grand;
+      rm.ssError += e * e;
+      rm.ssTotal += (data[i][c] - grand) * (data[i][c] - grand);
+    }
+  rm.dfConditions = static_cast<double>(k - 1);
+  rm.dfError = static_cast<double>((n - 1) * (k - 1));
+  rm.msConditions = rm.ssConditions / rm.dfConditions;
+  rm.msError = rm.ssError / rm.dfError;
+  rm.partialEtaSquared = rm.ssConditions / (rm.ssConditions + rm.ssError);
+  rm.generalizedEtaSquared = rm.ssConditions / (rm.ssConditions + rm.ssSubjects + rm.ssError);
+  sphericity(contrastCovariance(data, condMeans), n, rm);
+  if (rm.ssError == 0.0 && rm.ssConditions == 0.0) {
+    rm.f = kNaN;
+    rm.p = rm.pGG = rm.pHF = {kNaN, 0.0};
+    rm.note += "no variation between conditions or in the error term: F is undefined (NaN)";
+    return rm;
+  }
+  rm.f = rm.ssError == 0.0 ? std::numeric_limits<double>::infinity() : rm.msConditions / rm.msError;
+  if (rm.ssError == 0.0) rm.note += "the error term is zero: F is infinite";
+  rm.p = fUpper(rm.f, rm.dfConditions, rm.dfError);
+  auto corrected = [&](double eps) {
+    return std::isnan(eps) ? PValue{rm.p} : fUpper(rm.f, eps * rm.dfConditions, eps * rm.dfError);
+  };
+  rm.pGG = corrected(rm.epsilonGG);
+  rm.pHF = corrected(rm.epsilonHF);
+  return rm;
+}
+
+}  // namespace dc

@@ -1,0 +1,183 @@
+#include "study/data/csv.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+// One pass over the text: fields of one record, the record's first line, quotes handled.
+class Scanner {
+ public:
+  Scanner(std::string_view text, std::string_view file) : s_(text), file_(file) {
+    if (s_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;  // UTF-8 byte-order mark
+  }
+  [[nodiscard]] bool done() const { return pos_ >= s_.size(); }
+  [[nodiscard]] int line() const { return line_; }
+
+  // Appends the next record's fields to out (contents) and ends (offsets); returns false at
+  // a blank line (nothing appended).
+  Result<bool> record(std::string& out, std::vector<std::uint64_t>& ends) {
+    if (s_[pos_] == '\n' || s_.substr(pos_, 2) == "\r\n") {
+      pos_ += s_[pos_] == '\n' ? 1 : 2;
+      ++line_;
+      return false;
+    }
+    for (;;) {
+      auto field = this->field(out);
+      if (!field) return std::unexpected(field.error());
+      ends.push_back(out.size());
+      if (pos_ >= s_.size()) return true;
+      const char c = s_[pos_];
+      if (c == ',') {
+        ++pos_;
+        continue;
+      }
+      pos_ += (c == '\r' && pos_ + 1 < s_.size() && s_[pos_ + 1] == '\n') ? 2 : 1;
+      ++line_;
+      return true;
+    }
+  }
+
+ private:
+  Result<void> field(std::string& out) {
+    if (pos_ < s_.size() && s_[pos_] == '"') {
+      const int startLine = line_;
+      ++pos_;
+      for (;;) {
+        if (pos_ >= s_.size()) return badInput(file_, "quoted field is never closed", startLine);
+        const char c = s_[pos_++];
+        if (c == '"') {
+          if (pos_ < s_.size() && s_[pos_] == '"') {
+            out.push_back('"');
+            ++pos_;
+            continue;
+          }
+          break;
+        }
+        if (c == '\n') ++line_;
+        out.push_back(c);
+      }
+      if (pos_ < s_.size() && s_[pos_] != ',' && s_[pos_] != '\n' && s_[pos_] != '\r')
+        return badInput(file_, "text after a closing quote", line_);
+      return {};
+    }
+    while (pos_ < s_.size()) {
+      const char c = s_[pos_];
+      if (c == ',' || c == '\n' || (c == '\r' && pos_ + 1 < s_.size() && s_[pos_ + 1] == '\n'))
+        break;
+      if (c == '"') return badInput(file_, "quote inside an unquoted field", line_);
+      out.push_back(c);
+      ++pos_;
+    }
+    return {};
+  }
+
+  std::string_view s_;
+  std::string_view file_;
+  std::size_t pos_ = 0;
+  int line_ = 1;
+};
+
+std::string trimmed(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return std::string(s);
+}
+
+}  // namespace
+
+std::string_view CsvTable::cell(std::size_t row, std::size_t column) const {
+  const std::size_t k = row * header_.size() + column;
+  return std::string_view(text_).substr(start_[k], start_[k + 1] - start_[k]);
+}
+
+Result<std::size_t> CsvTable::column(std::string_view name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return i;
+  std::string have;
+  for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
+  return badInput(file_,
+                  strf("no column '%.*s' (columns: %s)", static_cast<int>(name.size()), name.data(),
+                       have.c_str()),
+                  1);
+}
+
+Result<std::vector<Decimal>> CsvTable::decimals(std::size_t column, bool allowNonFinite) const {
+  std::vector<Decimal> out;
+  out.reserve(rows());
+  for (std::size_t r = 0; r < rows(); ++r) {
+    const std::string_view text = cell(r, column);
+    auto d = parseDecimal(text);
+    const std::string shown(text.substr(0, 40));
+    if (!d)
+      return badInput(
+          file_, strf("column '%s': '%s' is not a number", header_[column].c_str(), shown.c_str()),
+          line(r));
+    if (!allowNonFinite && d->kind != Decimal::Kind::kFinite)
+      return badInput(
+          file_,
+          strf("column '%s': value '%s' is not finite", header_[column].c_str(), shown.c_str()),
+          line(r));
+    out.push_back(*d);
+  }
+  return out;
+}
+
+Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName) {
+  CsvTable t;
+  t.file_ = std::string(fileName);
+  Scanner scan(text, fileName);
+  std::string headerText;
+  std::vector<std::uint64_t> headerEnds;
+  while (!scan.done() && headerEnds.empty()) {
+    auto got = scan.record(headerText, headerEnds);
+    if (!got) return std::unexpected(got.error());
+  }
+  if (headerEnds.empty()) return badInput(fileName, "empty file: no header row");
+  std::uint64_t begin = 0;
+  for (auto end : headerEnds) {
+    t.header_.push_back(trimmed(std::string_view(headerText).substr(begin, end - begin)));
+    begin = end;
+  }
+  const std::size_t columns = t.header_.size();
+  t.start_.push_back(0);
+  while (!scan.done()) {
+    const int line = scan.line();
+    const std::size_t before = t.start_.size();
+    auto got = scan.record(t.text_, t.start_);
+    if (!got) return std::unexpected(got.error());
+    if (!*got) continue;
+    const std::size_t fields = t.start_.size() - before;
+    if (fields != columns)
+      return badInput(fileName, strf("row has %zu fields but the header has %zu", fields, columns),
+                      line);
+    t.lines_.push_back(line);
+  }
+  return t;
+}
+
+Result<CsvTable> readCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return badInput(path, "cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return ioError(path, "read failed");
+  return parseCsv(ss.str(), path);
+}
+
+std::string csvField(std::string_view value) {
+  if (value.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(value);
+  std::string out = "\"";
+  for (char c : value) {
+    if (c == '"') out.push_back('"');
+    out.push_back(c);
+  }
+  out.push_back('"');
+  return out;
+}
+
+}  // namespace dc

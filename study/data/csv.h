@@ -1,0 +1,49 @@
+// Reading tidy CSV files (RFC 4180: quoted fields, doubled quotes, CRLF or LF, a header row).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "study/data/decimal_parse.h"
+#include "volume/error.h"
+
+namespace dc {
+
+// Cells live in one buffer; a table of 10^6 rows costs a few bytes per cell beyond its text.
+class CsvTable {
+ public:
+  [[nodiscard]] const std::vector<std::string>& header() const { return header_; }
+  [[nodiscard]] std::size_t rows() const { return lines_.size(); }
+  [[nodiscard]] std::size_t columns() const { return header_.size(); }
+  [[nodiscard]] std::string_view cell(std::size_t row, std::size_t column) const;
+  // 1-based line of the file where a data row starts (for error messages).
+  [[nodiscard]] int line(std::size_t row) const { return lines_[row]; }
+  [[nodiscard]] const std::string& file() const { return file_; }
+  // The column's index, or a bad-input error naming the file and the columns it has.
+  [[nodiscard]] Result<std::size_t> column(std::string_view name) const;
+  // Every cell of a column as an exact decimal; an empty or non-numeric cell is an error
+  // naming file:line. Non-finite text (nan, inf) is rejected too unless allowNonFinite.
+  [[nodiscard]] Result<std::vector<Decimal>> decimals(std::size_t column,
+                                                      bool allowNonFinite = false) const;
+
+  friend Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName);
+
+ private:
+  std::string file_;
+  std::vector<std::string> header_;
+  std::string text_;                  // unescaped cell contents, back to back
+  std::vector<std::uint64_t> start_;  // rows * columns + 1 offsets into text_
+  std::vector<int> lines_;
+};
+
+// Parses CSV text; fileName is only used in error messages. Blank lines are skipped; every
+// row must have as many fields as the header.
+[[nodiscard]] Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName);
+[[nodiscard]] Result<CsvTable> readCsv(const std::string& path);
+
+// A field quoted for writing when it needs it (comma, quote, CR or LF inside).
+[[nodiscard]] std::string csvField(std::string_view value);
+
+}  // namespace dc

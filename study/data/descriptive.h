@@ -1,0 +1,34 @@
+// Descriptive statistics of one sample: the cells of seed 004 Table 4 (n, mean, SD) plus
+// median and quartiles.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "volume/error.h"
+
+namespace dc {
+
+struct Descriptive {
+  std::size_t n = 0;
+  double mean = 0.0;
+  double sd = 0.0;  // denominator n - 1; NaN (documented) when n == 1
+  double variance = 0.0;
+  double min = 0.0, q1 = 0.0, median = 0.0, q3 = 0.0, max = 0.0;  // quantile type 7 (R default)
+};
+
+// Two-pass mean with a correction term, then mean-centred squares. `offset` is added to the
+// location statistics (mean, quantiles, min, max) when x holds values shifted by an exact
+// decimal offset (decimal_parse.h). Empty input or a non-finite value is an error.
+[[nodiscard]] Result<Descriptive> describe(std::span<const double> x, double offset = 0.0);
+
+// Mean with a second-pass correction: sum(x)/n + sum(x - m)/n.
+[[nodiscard]] double accurateMean(std::span<const double> x);
+// Sum of squared deviations from m.
+[[nodiscard]] double centredSumSquares(std::span<const double> x, double m);
+
+// Quantile of sorted data, type 7: h = (n - 1) p, linear between neighbours.
+[[nodiscard]] double quantileSorted(std::span<const double> sorted, double p);
+
+}  // namespace dc
