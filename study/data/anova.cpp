@@ -29,14 +29,14 @@ Result<void> checkGroups(std::span<const std::vector<double>> groups) {
 
 // Grand mean over all values, two-pass.
 double grandMean(std::span<const std::vector<double>> groups, std::size_t n) {
-  double sum = 0.0;
+  CompensatedSum sum;
   for (const auto& g : groups)
-    for (double v : g) sum += v;
-  const double m = sum / static_cast<double>(n);
-  double correction = 0.0;
+    for (double v : g) sum.add(v);
+  const double m = sum.value() / static_cast<double>(n);
+  CompensatedSum correction;
   for (const auto& g : groups)
-    for (double v : g) correction += v - m;
-  return m + correction / static_cast<double>(n);
+    for (double v : g) correction.add(v - m);
+  return m + correction.value() / static_cast<double>(n);
 }
 
 // Determinant of a small symmetric matrix by Gaussian elimination with partial pivoting.
@@ -237,12 +237,15 @@ Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<doubl
     rm.ssConditions += static_cast<double>(n) * (condMeans[c] - grand) * (condMeans[c] - grand);
   for (std::size_t i = 0; i < n; ++i)
     rm.ssSubjects += static_cast<double>(k) * (subjMeans[i] - grand) * (subjMeans[i] - grand);
+  CompensatedSum ssError, ssTotal;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t c = 0; c < k; ++c) {
       const double e = data[i][c] - subjMeans[i] - condMeans[c] + grand;
-      rm.ssError += e * e;
-      rm.ssTotal += (data[i][c] - grand) * (data[i][c] - grand);
+      ssError.add(e * e);
+      ssTotal.add((data[i][c] - grand) * (data[i][c] - grand));
     }
+  rm.ssError = ssError.value();
+  rm.ssTotal = ssTotal.value();
   rm.dfConditions = static_cast<double>(k - 1);
   rm.dfError = static_cast<double>((n - 1) * (k - 1));
   rm.msConditions = rm.ssConditions / rm.dfConditions;

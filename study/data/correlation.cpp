@@ -20,22 +20,28 @@ Result<Pearson> pearson(std::span<const double> x, std::span<const double> y, do
     if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
       return makeError(ErrorCode::kBadInput, strf("pair %zu is not finite", i + 1));
   const double mx = accurateMean(x), my = accurateMean(y);
+  // Deviations scaled by their largest magnitude, so squares neither overflow nor underflow.
+  double ax = 0.0, ay = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ax = std::max(ax, std::fabs(x[i] - mx));
+    ay = std::max(ay, std::fabs(y[i] - my));
+  }
+  if (ax == 0.0 || ay == 0.0)
+    return makeError(ErrorCode::kBadInput,
+                     strf("%s is constant: the correlation is undefined", ax == 0.0 ? "x" : "y"));
   double sxx = 0.0, syy = 0.0, sxy = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    const double dx = x[i] - mx, dy = y[i] - my;
+    const double dx = (x[i] - mx) / ax, dy = (y[i] - my) / ay;
     sxx += dx * dx;
     syy += dy * dy;
     sxy += dx * dy;
   }
-  if (sxx == 0.0 || syy == 0.0)
-    return makeError(ErrorCode::kBadInput,
-                     strf("%s is constant: the correlation is undefined", sxx == 0.0 ? "x" : "y"));
   Pearson p;
   p.n = x.size();
   p.df = static_cast<double>(p.n) - 2.0;
   p.ciLevel = ciLevel;
-  // sqrt of each factor separately: sxx·syy can overflow or underflow on its own.
-  p.r = std::clamp(sxy / (std::sqrt(sxx) * std::sqrt(syy)), -1.0, 1.0);
+  // One sqrt of the product: sqrt(fl(s·s)) == s, so perfectly linear data give r = ±1.
+  p.r = std::clamp(sxy / std::sqrt(sxx * syy), -1.0, 1.0);
   const double oneMinusR2 = (1.0 - p.r) * (1.0 + p.r);  // no cancellation near |r| = 1
   p.t = oneMinusR2 > 0.0 ? p.r * std::sqrt(p.df / oneMinusR2)
                          : std::copysign(std::numeric_limits<double>::infinity(), p.r);

@@ -11,21 +11,21 @@ namespace dc {
 double accurateMean(std::span<const double> x) {
   if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
   const double n = static_cast<double>(x.size());
-  double sum = 0.0;
-  for (double v : x) sum += v;
-  const double m = sum / n;
-  double correction = 0.0;
-  for (double v : x) correction += v - m;
-  return m + correction / n;
+  CompensatedSum sum;
+  for (double v : x) sum.add(v);
+  const double m = sum.value() / n;
+  CompensatedSum correction;
+  for (double v : x) correction.add(v - m);
+  return m + correction.value() / n;
 }
 
 double centredSumSquares(std::span<const double> x, double m) {
-  double ss = 0.0;
+  CompensatedSum ss;
   for (double v : x) {
     const double d = v - m;
-    ss += d * d;
+    ss.add(d * d);
   }
-  return ss;
+  return ss.value();
 }
 
 double quantileSorted(std::span<const double> sorted, double p) {

@@ -2,6 +2,7 @@
 // median and quartiles.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -22,6 +23,22 @@ struct Descriptive {
 // location statistics (mean, quantiles, min, max) when x holds values shifted by an exact
 // decimal offset (decimal_parse.h). Empty input or a non-finite value is an error.
 [[nodiscard]] Result<Descriptive> describe(std::span<const double> x, double offset = 0.0);
+
+// Neumaier's compensated sum: the rounding error of each addition is carried along, so
+// long sums (10^6 trials, NumAcc's 1001 values of ±0.1) keep full precision.
+class CompensatedSum {
+ public:
+  void add(double v) {
+    const double t = sum_ + v;
+    compensation_ += std::fabs(sum_) >= std::fabs(v) ? (sum_ - t) + v : (v - t) + sum_;
+    sum_ = t;
+  }
+  [[nodiscard]] double value() const { return sum_ + compensation_; }
+
+ private:
+  double sum_ = 0.0;
+  double compensation_ = 0.0;
+};
 
 // Mean with a second-pass correction: sum(x)/n + sum(x - m)/n.
 [[nodiscard]] double accurateMean(std::span<const double> x);

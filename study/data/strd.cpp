@@ -127,6 +127,25 @@ Result<StrdUnivariate> readStrdUnivariate(const std::string& path) {
   return u;
 }
 
+std::vector<std::vector<double>> groupValues(const StrdAnova& a, bool exact) {
+  std::vector<Decimal> all;
+  for (const auto& g : a.groups) all.insert(all.end(), g.begin(), g.end());
+  std::vector<double> flat(all.size());
+  if (exact) {
+    flat = shiftDecimals(all).values;
+  } else {
+    for (std::size_t i = 0; i < all.size(); ++i) flat[i] = all[i].approx;
+  }
+  std::vector<std::vector<double>> out;
+  std::size_t at = 0;
+  for (const auto& g : a.groups) {
+    out.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(at),
+                     flat.begin() + static_cast<std::ptrdiff_t>(at + g.size()));
+    at += g.size();
+  }
+  return out;
+}
+
 double logRelativeError(double x, double certified, double digits) {
   if (std::isnan(x)) return 0.0;
   const double err =

@@ -25,6 +25,9 @@ struct StrdUnivariate {
 };
 
 [[nodiscard]] Result<StrdAnova> readStrdAnova(const std::string& path);
+// The groups shifted by one exact decimal offset common to all values (shiftDecimals), or,
+// with exact = false, each value rounded straight to double (the naive reading, for contrast).
+[[nodiscard]] std::vector<std::vector<double>> groupValues(const StrdAnova& a, bool exact = true);
 [[nodiscard]] Result<StrdUnivariate> readStrdUnivariate(const std::string& path);
 
 // Log relative error, −log10(|x − c| / |c|) (or −log10|x| when c = 0), capped at `digits`

@@ -1,0 +1,83 @@
+// The tidy-CSV reader: quoting, line endings, and errors that point at file and line.
+#include "study/data/csv.h"
+
+#include <gtest/gtest.h>
+
+namespace dc {
+namespace {
+
+TEST(Csv, QuotedFieldsAndCrlf) {
+  // Quoted commas, doubled quotes, embedded newlines and CRLF endings read back exactly.
+  auto t = parseCsv("a,b,c\r\n1,\"x, y\",\"say \"\"hi\"\"\"\r\n2,\"two\nlines\",z\r\n", "t.csv");
+  ASSERT_TRUE(t) << t.error().str();
+  ASSERT_EQ(t->rows(), 2u);
+  EXPECT_EQ(t->cell(0, 1), "x, y");
+  EXPECT_EQ(t->cell(0, 2), "say \"hi\"");
+  EXPECT_EQ(t->cell(1, 1), "two\nlines");
+  EXPECT_EQ(t->line(1), 3);
+  EXPECT_EQ(*t->column("c"), 2u);
+}
+
+TEST(Csv, BlankLinesNoTrailingNewlineAndBom) {
+  // A BOM, blank lines and a missing final newline are tolerated.
+  auto t = parseCsv("\xEF\xBB\xBFg,v\n\nA,1\n\nB,2", "t.csv");
+  ASSERT_TRUE(t) << t.error().str();
+  EXPECT_EQ(t->header()[0], "g");
+  ASSERT_EQ(t->rows(), 2u);
+  EXPECT_EQ(t->cell(1, 0), "B");
+  EXPECT_EQ(t->line(1), 5);
+}
+
+TEST(Csv, ErrorsNameFileAndLine) {
+  // Ragged rows, unclosed quotes, stray quotes and bad numbers are reported with file:line.
+  auto ragged = parseCsv("a,b\n1,2\n3\n", "r.csv");
+  ASSERT_FALSE(ragged);
+  EXPECT_EQ(ragged.error().str(), "r.csv:3: row has 1 fields but the header has 2");
+  auto open = parseCsv("a,b\n1,\"2\n3,4\n", "q.csv");
+  ASSERT_FALSE(open);
+  EXPECT_EQ(open.error().line, 2);
+  EXPECT_FALSE(parseCsv("a\nx\"y\n", "s.csv"));
+  EXPECT_FALSE(parseCsv("", "e.csv"));
+  auto t = parseCsv("g,v\nA,1.5\nB,abc\n", "n.csv");
+  ASSERT_TRUE(t);
+  auto d = t->decimals(1);
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().str(), "n.csv:3: column 'v': 'abc' is not a number");
+  EXPECT_EQ(d.error().exitStatus(), 2);
+  auto missing = t->column("w");
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("columns: g, v"), std::string::npos);
+}
+
+TEST(Csv, NonFiniteRejectedUnlessAllowed) {
+  // nan/inf cells are an input error by default, with their line.
+  auto t = parseCsv("v\n1\nnan\ninf\n", "f.csv");
+  ASSERT_TRUE(t);
+  auto strict = t->decimals(0);
+  ASSERT_FALSE(strict);
+  EXPECT_EQ(strict.error().line, 3);
+  auto lax = t->decimals(0, true);
+  ASSERT_TRUE(lax);
+  EXPECT_EQ((*lax)[2].kind, Decimal::Kind::kPosInf);
+}
+
+TEST(Csv, FieldQuotingRoundTrips) {
+  // csvField quotes only when needed, and its output parses back to the same text.
+  EXPECT_EQ(csvField("plain"), "plain");
+  EXPECT_EQ(csvField("a,b"), "\"a,b\"");
+  const std::string tricky = "he said \"x\",\nthen left";
+  auto t = parseCsv("h\n" + csvField(tricky) + "\n", "rt.csv");
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->cell(0, 0), tricky);
+}
+
+TEST(Csv, MissingFileIsInputError) {
+  // A file that cannot be opened exits 2 with its name.
+  auto t = readCsv("no/such/file.csv");
+  ASSERT_FALSE(t);
+  EXPECT_EQ(t.error().file, "no/such/file.csv");
+  EXPECT_EQ(t.error().exitStatus(), 2);
+}
+
+}  // namespace
+}  // namespace dc
