@@ -1,7 +1,86 @@
+// depthcue stats anova|pearson: the study's tests on any tidy CSV; bench stats lives in
+// bench_stats.cpp.
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "study/data/csv_analysis.h"
+#include "study/run/bench_stats.h"
 #include "study/run/commands.h"
 
 namespace dc::cli {
+namespace {
 
-void registerStats(Registry&) {}
+void registerAnova(CLI::App& stats, Action& selected) {
+  struct Opts {
+    std::string csv, group, value, subject;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = stats.add_subcommand(
+      "anova",
+      "one-way and Welch ANOVA with Tukey HSD; with --subject also repeated measures "
+      "(Mauchly, Greenhouse-Geisser, Huynh-Feldt) and Holm/Bonferroni paired t-tests");
+  sub->add_option("--csv", o->csv, "tidy CSV file with a header row")->required();
+  sub->add_option("--group", o->group, "column naming each row's group (condition)")->required();
+  sub->add_option("--value", o->value, "numeric column to compare")->required();
+  sub->add_option("--subject", o->subject,
+                  "column naming the subject, for the within-subject analysis (replicates "
+                  "of a subject and condition are averaged)");
+  sub->add_flag("--json", o->json, "print JSON (keys as in DESIGN.md) instead of text");
+  sub->callback([o, &selected] {
+    selected = [o] {
+      auto table = readCsv(o->csv);
+      if (!table) return report(table.error());
+      std::optional<std::string_view> subject;
+      if (!o->subject.empty()) subject = o->subject;
+      auto r = anovaFromCsv(*table, o->group, o->value, subject);
+      if (!r) return report(r.error());
+      if (o->json)
+        std::printf("%s\n", toJson(*r).dump(2).c_str());
+      else
+        std::printf("%s", toText(*r).c_str());
+      return 0;
+    };
+  });
+}
+
+void registerPearson(CLI::App& stats, Action& selected) {
+  struct Opts {
+    std::string csv, x, y;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = stats.add_subcommand(
+      "pearson", "Pearson correlation with its t test and Fisher-z 95% confidence interval");
+  sub->add_option("--csv", o->csv, "tidy CSV file with a header row")->required();
+  sub->add_option("--x", o->x, "first numeric column")->required();
+  sub->add_option("--y", o->y, "second numeric column")->required();
+  sub->add_flag("--json", o->json, "print JSON {r, n, t, df, p, ...} instead of text");
+  sub->callback([o, &selected] {
+    selected = [o] {
+      auto table = readCsv(o->csv);
+      if (!table) return report(table.error());
+      auto p = pearsonFromCsv(*table, o->x, o->y);
+      if (!p) return report(p.error());
+      if (o->json)
+        std::printf("%s\n", toJson(*p).dump(2).c_str());
+      else
+        std::printf("%s", toText(*p).c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace
+
+void registerStats(Registry& r) {
+  CLI::App* stats = r.app.add_subcommand("stats", "statistics on tidy CSV files");
+  stats->require_subcommand(1);
+  registerAnova(*stats, r.selected);
+  registerPearson(*stats, r.selected);
+  registerStatsBench(r);
+}
 
 }  // namespace dc::cli

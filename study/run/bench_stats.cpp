@@ -1,0 +1,209 @@
+#include "study/run/bench_stats.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "study/data/csv_analysis.h"
+#include "study/data/strd.h"
+#include "volume/strings.h"
+
+namespace dc::cli {
+namespace {
+
+struct Row {
+  std::string name, statistic;
+  double digits = 0, naiveDigits = NAN;  // LRE against the certified / reference value
+  double medianMs = 0, peakMiB = 0;
+};
+
+double peakMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+// Median wall time of `reps` runs of f, in ms.
+double medianMs(int reps, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int i = 0; i < reps; ++i) {
+    const auto a = std::chrono::steady_clock::now();
+    f();
+    t.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+void nistAnova(const std::string& dir, std::vector<Row>& rows) {
+  for (const char* name : {"SiRstv", "SmLs01", "SmLs02", "SmLs03", "SmLs04", "SmLs05", "SmLs06",
+                           "SmLs07", "SmLs08", "SmLs09", "AtmWtAg"}) {
+    const std::string path = dir + "/nist_anova/" + name + ".dat";
+    auto a = readStrdAnova(path);
+    if (!a) {
+      std::fprintf(stderr, "bench stats: skipping %s (%s)\n", name, a.error().str().c_str());
+      continue;
+    }
+    Row r{name, "F", 0, 0, 0, 0};
+    double f = 0;
+    r.medianMs = medianMs(5, [&] {
+      auto again = readStrdAnova(path);  // timed from text, as a user would run it
+      f = oneWayAnova(groupValues(*again))->f;
+    });
+    r.digits = logRelativeError(f, a->f);
+    r.naiveDigits = logRelativeError(oneWayAnova(groupValues(*a, false))->f, a->f);
+    r.peakMiB = peakMiB();
+    rows.push_back(r);
+  }
+}
+
+void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
+  for (const char* name : {"NumAcc1", "NumAcc2", "NumAcc3", "NumAcc4"}) {
+    const std::string path = dir + "/nist_univariate/" + name + ".dat";
+    auto u = readStrdUnivariate(path);
+    if (!u) {
+      std::fprintf(stderr, "bench stats: skipping %s (%s)\n", name, u.error().str().c_str());
+      continue;
+    }
+    Descriptive d;
+    const double ms = medianMs(5, [&] {
+      auto again = readStrdUnivariate(path);
+      auto s = shiftDecimals(again->values);
+      d = *describe(s.values, s.offset);
+    });
+    std::vector<double> naive;
+    for (const auto& v : u->values) naive.push_back(v.approx);
+    const Descriptive n = *describe(naive);
+    rows.push_back({name, "mean", logRelativeError(d.mean, u->mean),
+                    logRelativeError(n.mean, u->mean), ms, peakMiB()});
+    rows.push_back(
+        {name, "sd", logRelativeError(d.sd, u->sd), logRelativeError(n.sd, u->sd), ms, peakMiB()});
+  }
+}
+
+// 10^6 simulated trials as CSV text: the whole stats path (parse, shift, one-way, Welch,
+// Tukey, repeated measures over 40 participants, Pearson), timed. Digits compare F and r to
+// a long-double two-pass reference on the same text.
+void millionTrials(std::vector<Row>& rows, std::size_t n) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const char* cues[] = {"stereo", "motion", "stereo_motion"};
+  std::string text = "participant,cue,distance,time_s\n";
+  text.reserve(n * 40);
+  std::vector<long double> dist(n), time(n);
+  std::vector<int> cueOf(n);
+  char line[128];
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = static_cast<int>(i % 3);
+    const double d = std::fabs(0.05 + 0.002 * c + 0.02 * noise(rng));
+    const double t = 40.0 + 5.0 * c + 10.0 * noise(rng) - 100.0 * d;
+    std::snprintf(line, sizeof line, "p%02zu,%s,%.6f,%.3f\n", (i / 3) % 40, cues[c], d, t);
+    text += line;
+    std::sscanf(line + std::string_view(line).find(',', 4) + 1, "%Lf,%Lf", &dist[i], &time[i]);
+    cueOf[i] = c;
+  }
+  AnovaReport report;
+  Pearson pearsonResult;
+  const double ms = medianMs(3, [&] {
+    auto table = parseCsv(text, "million.csv");
+    report = *anovaFromCsv(*table, "cue", "distance", std::string_view("participant"));
+    pearsonResult = *pearsonFromCsv(*table, "distance", "time_s");
+  });
+  // Long-double reference.
+  long double mean[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, grand = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    mean[cueOf[i]] += dist[i], cnt[cueOf[i]] += 1, grand += dist[i];
+  grand /= static_cast<long double>(n);
+  for (int c = 0; c < 3; ++c) mean[c] /= cnt[c];
+  long double ssb = 0, ssw = 0, mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0;
+  for (int c = 0; c < 3; ++c) ssb += cnt[c] * (mean[c] - grand) * (mean[c] - grand);
+  for (std::size_t i = 0; i < n; ++i) {
+    ssw += (dist[i] - mean[cueOf[i]]) * (dist[i] - mean[cueOf[i]]);
+    mx += dist[i], my += time[i];
+  }
+  mx /= static_cast<long double>(n), my /= static_cast<long double>(n);
+  for (std::size_t i = 0; i < n; ++i)
+    sxx += (dist[i] - mx) * (dist[i] - mx), syy += (time[i] - my) * (time[i] - my),
+        sxy += (dist[i] - mx) * (time[i] - my);
+  const long double fRef = (ssb / 2.0L) / (ssw / static_cast<long double>(n - 3));
+  const long double rRef = sxy / std::sqrt(sxx * syy);
+  const std::string name = strf("%zu trials", n);
+  const double peak = peakMiB();
+  rows.push_back({name, "F (+Welch, Tukey, RM)",
+                  logRelativeError(report.oneWay.f, static_cast<double>(fRef)), NAN, ms, peak});
+  rows.push_back({name, "Pearson r", logRelativeError(pearsonResult.r, static_cast<double>(rRef)),
+                  NAN, ms, peak});
+}
+
+void printTable(const std::vector<Row>& rows) {
+  std::printf("| case | statistic | digits (LRE) | naive digits | median ms | peak RSS MiB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|\n");
+  for (const auto& r : rows) {
+    const std::string naive = std::isnan(r.naiveDigits) ? "-" : strf("%.1f", r.naiveDigits);
+    std::printf("| %s | %s | %.1f | %s | %.2f | %.0f |\n", r.name.c_str(), r.statistic.c_str(),
+                r.digits, naive.c_str(), r.medianMs, r.peakMiB);
+  }
+  std::printf(
+      "\ndigits: log relative error against the NIST certified value (capped at 15) or, for\n"
+      "simulated trials, a long-double reference; naive: the same two-pass code on values\n"
+      "rounded straight to double (no exact decimal offset). Times are medians of 5 runs (3\n"
+      "for the simulated trials) and include reading the text; peak RSS is the process's.\n");
+}
+
+}  // namespace
+
+void registerStatsBench(Registry& r) {
+  struct Opts {
+    std::string data = "../shared/data";
+    std::size_t trials = 1000000;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = r.bench.add_subcommand(
+      "stats", "ANOVA/univariate digits against NIST StRD certified values, and 10^6 trials");
+  sub->add_option("--data", o->data, "folder holding nist_anova/ and nist_univariate/")
+      ->capture_default_str();
+  sub->add_option("--trials", o->trials, "simulated trials for the timing case")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{100}, std::size_t{20000000}));
+  sub->add_flag("--json", o->json, "print JSON rows instead of a table");
+  sub->callback([o, &sel = r.selected] {
+    sel = [o] {
+      if (!std::filesystem::exists(o->data))
+        std::fprintf(stderr, "bench stats: %s not found: NIST rows skipped (use --data)\n",
+                     o->data.c_str());
+      std::vector<Row> rows;
+      nistAnova(o->data, rows);
+      nistUnivariate(o->data, rows);
+      millionTrials(rows, o->trials);
+      if (!o->json) {
+        printTable(rows);
+        return 0;
+      }
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& row : rows)
+        j.push_back({{"case", row.name},
+                     {"statistic", row.statistic},
+                     {"digits", row.digits},
+                     {"naive_digits", jsonNumber(row.naiveDigits)},
+                     {"median_ms", row.medianMs},
+                     {"peak_rss_mib", row.peakMiB}});
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace dc::cli
