@@ -1,5 +1,6 @@
 #include "study/data/stats_report.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "volume/strings.h"
@@ -72,6 +73,23 @@ void addRepeated(nlohmann::json& j, const AnovaReport& r) {
   j["paired_bonferroni"] = pairsJson(r.pairedBonferroni, r.groupNames, "t");
 }
 
+// The matrix's columns in the order of the groups, so names, statistics and pairs agree.
+Result<SubjectMatrix> alignConditions(const SubjectMatrix& m,
+                                      const std::vector<std::string>& names) {
+  if (m.conditions.size() != names.size())
+    return makeError(ErrorCode::kBadInput, "subjects and groups name different conditions");
+  SubjectMatrix out = m;
+  out.conditions = names;
+  for (std::size_t s = 0; s < m.cells.size(); ++s)
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      auto it = std::find(m.conditions.begin(), m.conditions.end(), names[c]);
+      if (it == m.conditions.end())
+        return makeError(ErrorCode::kBadInput, "group '" + names[c] + "' has no subjects");
+      out.cells[s][c] = m.cells[s][static_cast<std::size_t>(it - m.conditions.begin())];
+    }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json jsonNumber(double v) {
@@ -105,13 +123,14 @@ Result<AnovaReport> analyseGroups(const Groups& groups, double offset,
   else
     r.tukeySkipped = t.error().message;
   if (subjects) {
-    auto rm = repeatedMeasuresAnova(subjects->cells);
+    auto ordered = alignConditions(*subjects, groups.names);
+    if (!ordered) return std::unexpected(ordered.error());
+    auto rm = repeatedMeasuresAnova(ordered->cells);
     if (!rm) return std::unexpected(rm.error());
-    r.subjects = *subjects;
+    if (auto h = pairedTTests(ordered->cells, Adjustment::kHolm)) r.pairedHolm = *h;
+    if (auto b = pairedTTests(ordered->cells, Adjustment::kBonferroni)) r.pairedBonferroni = *b;
+    r.subjects = std::move(*ordered);
     r.repeated = *rm;
-    r.groupNames = subjects->conditions;  // the same labels, in the matrix's order
-    if (auto h = pairedTTests(subjects->cells, Adjustment::kHolm)) r.pairedHolm = *h;
-    if (auto b = pairedTTests(subjects->cells, Adjustment::kBonferroni)) r.pairedBonferroni = *b;
   }
   return r;
 }

@@ -1,0 +1,131 @@
+#include "study/run/study_export.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "study/data/box_plot.h"
+#include "study/data/csv.h"
+#include "study/data/study_summary.h"
+#include "study/data/tables.h"
+#include "volume/image.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+Result<void> writeText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) return ioError(path.string(), "cannot create file");
+  out << text;
+  out.close();
+  if (!out) return ioError(path.string(), "write failed");
+  return {};
+}
+
+std::string num(double v) {
+  return strf("%.17g", v);
+}
+
+std::string trialsCsv(const std::vector<TrialRecord>& trials) {
+  std::string s =
+      "participant_id,session_id,system,cue,trial_index,is_practice,target_x,target_y,target_z,"
+      "placed_x,placed_y,placed_z,distance,time_s,source,completed_at\n";
+  // append() rather than "," + std::string: GCC 12 warns (-Wrestrict) on the latter.
+  auto field = [&s](const std::string& v) { s.append(",").append(v); };
+  for (const auto& t : trials) {
+    s.append(csvField(t.participantId));
+    field(std::to_string(t.sessionId));
+    field(csvField(t.system));
+    field(csvField(t.cue));
+    field(std::to_string(t.trialIndex));
+    field(t.isPractice ? "1" : "0");
+    for (double v : t.target) field(num(v));
+    for (double v : t.placed) field(num(v));
+    field(num(t.distance));
+    field(num(t.timeS));
+    field(csvField(t.source));
+    field(csvField(t.completedAt));
+    s.append("\n");
+  }
+  return s;
+}
+
+nlohmann::json resultsJson(const StudySummary& s) {
+  nlohmann::json j = {{"trials", s.trials},
+                      {"practice_excluded", s.practiceExcluded},
+                      {"non_finite_excluded", s.nonFiniteExcluded}};
+  nlohmann::json anovas = nlohmann::json::array();
+  for (const auto& a : s.anovas)
+    anovas.push_back({{"system", a.system},
+                      {"metric", a.metric},
+                      {"anova", a.report ? toJson(*a.report) : nlohmann::json(nullptr)},
+                      {"note", a.skipped}});
+  j["anovas"] = anovas;
+  nlohmann::json cells = nlohmann::json::array();
+  for (const auto& c : s.cells) {
+    nlohmann::json cell = {{"system", c.system}, {"cue", c.cue}, {"n", c.distance.size()}};
+    for (auto [name, d] : {std::pair{"accuracy", &c.accuracy}, std::pair{"time", &c.time}})
+      if (*d)
+        cell[name] = {{"mean", (*d)->mean},     {"sd", jsonNumber((*d)->sd)},
+                      {"median", (*d)->median}, {"q1", (*d)->q1},
+                      {"q3", (*d)->q3},         {"min", (*d)->min},
+                      {"max", (*d)->max}};
+    cell["pearson_time_accuracy"] = c.correlation
+                                        ? toJson(*c.correlation)
+                                        : nlohmann::json({{"skipped", c.correlationSkipped}});
+    cells.push_back(cell);
+  }
+  j["cells"] = cells;
+  return j;
+}
+
+std::string resultsText(const StudySummary& s) {
+  std::string t = anovaMarkdown(s) + "\n";
+  for (const auto& a : s.anovas) {
+    t += "== " + systemLabel(a.system) + ", " + a.metric + " across cues ==\n";
+    if (a.report) t += toText(*a.report);
+    if (!a.skipped.empty()) t += "note: " + a.skipped + "\n";
+    t += "\n";
+  }
+  for (const auto& c : s.cells) {
+    t += systemLabel(c.system) + ", " + cueLabel(c.cue) + ": ";
+    t += c.correlation ? toText(*c.correlation) : "no correlation (" + c.correlationSkipped + ")\n";
+  }
+  return t;
+}
+
+Result<void> writePlot(const fs::path& dir, const std::string& stem, const BoxPlot& plot) {
+  auto svg = boxPlotSvg(plot);
+  if (!svg) return std::unexpected(svg.error());
+  if (auto ok = writeText(dir / (stem + ".svg"), *svg); !ok) return ok;
+  auto raster = boxPlotRaster(plot);
+  if (!raster) return std::unexpected(raster.error());
+  Image img(raster->width, raster->height, 3);
+  for (std::size_t i = 0; i < raster->rgb.size(); ++i) img.pixels[i] = raster->rgb[i] / 255.0f;
+  return writeImage((dir / (stem + ".png")).string(), img, PixelDepth::kU8);
+}
+
+}  // namespace
+
+Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir) {
+  std::error_code ec;
+  fs::create_directories(outDir, ec);
+  if (ec) return ioError(outDir, "cannot create folder: " + ec.message());
+  const fs::path dir(outDir);
+  const StudySummary s = summarizeTrials(trials);
+  const std::pair<const char*, std::string> files[] = {
+      {"trials.csv", trialsCsv(trials)}, {"table4.md", table4Markdown(s)},
+      {"table4.tex", table4Latex(s)},    {"table5.md", table5Markdown(s)},
+      {"table5.tex", table5Latex(s)},    {"anova.json", resultsJson(s).dump(2) + "\n"},
+      {"anova.txt", resultsText(s)}};
+  for (const auto& [name, text] : files)
+    if (auto ok = writeText(dir / name, text); !ok) return ok;
+  if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s)); !ok) return ok;
+  return writePlot(dir, "time_boxplot", timeBoxPlot(s));
+}
+
+}  // namespace dc

@@ -1,0 +1,21 @@
+// Everything `depthcue study export` writes for a paper, from the study's trials: the tidy
+// per-trial CSV, seed 004's Tables 4 and 5 (Markdown and LaTeX), the per-system ANOVAs with
+// post-hoc tests (JSON and text), and box plots of accuracy and of time per system × cue
+// (PNG and SVG).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "study/data/trial_record.h"
+#include "volume/error.h"
+
+namespace dc {
+
+// Creates outDir if needed and writes: trials.csv, table4.md, table4.tex, table5.md,
+// table5.tex, anova.json, anova.txt, accuracy_boxplot.{svg,png}, time_boxplot.{svg,png}.
+// Practice trials are in the CSV but not in the statistics.
+[[nodiscard]] Result<void> exportStudy(const std::vector<TrialRecord>& trials,
+                                       const std::string& outDir);
+
+}  // namespace dc
