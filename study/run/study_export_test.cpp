@@ -1,0 +1,66 @@
+// exportStudy writes every file a paper needs, and they read back.
+#include "study/run/study_export.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include "study/data/csv.h"
+#include "study/data/study_test_data.h"
+#include "volume/image.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(StudyExport, WritesAllFiles) {
+  // CSV (one row per trial), Tables 4/5 in Markdown and LaTeX, ANOVA JSON/text and the two
+  // box plots in PNG and SVG; the CSV, JSON and PNG read back.
+  const fs::path dir = fs::temp_directory_path() / ("dc_export_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const auto trials = test::syntheticTrials(4, 4);
+  auto ok = exportStudy(trials, dir.string());
+  ASSERT_TRUE(ok) << ok.error().str();
+  for (const char* f : {"trials.csv", "table4.md", "table4.tex", "table5.md", "table5.tex",
+                        "anova.json", "anova.txt", "accuracy_boxplot.svg", "accuracy_boxplot.png",
+                        "time_boxplot.svg", "time_boxplot.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  auto csv = readCsv((dir / "trials.csv").string());
+  ASSERT_TRUE(csv) << csv.error().str();
+  EXPECT_EQ(csv->rows(), trials.size());
+  EXPECT_EQ(csv->header().size(), 16u);
+  auto j = nlohmann::json::parse(slurp(dir / "anova.json"));
+  ASSERT_EQ(j["anovas"].size(), 4u);
+  EXPECT_EQ(j["anovas"][0]["anova"]["df_between"], 2.0);
+  EXPECT_TRUE(j["anovas"][0]["anova"].contains("epsilon_gg"));
+  EXPECT_EQ(j["cells"].size(), 6u);
+  auto png = readImage((dir / "time_boxplot.png").string());
+  ASSERT_TRUE(png) << png.error().str();
+  EXPECT_EQ(png->width, 900);
+  EXPECT_EQ(png->channels, 3);
+  EXPECT_NE(slurp(dir / "table4.md").find("Stereo & Motion"), std::string::npos);
+  EXPECT_NE(slurp(dir / "anova.txt").find("Greenhouse-Geisser"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(StudyExport, UnwritableFolderIsAnError) {
+  // A folder that cannot be created is reported, not a crash.
+  auto ok = exportStudy(test::syntheticTrials(1, 2), "/proc/no_such_dir/out");
+  ASSERT_FALSE(ok);
+  EXPECT_NE(ok.error().file.find("/proc/no_such_dir"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dc
