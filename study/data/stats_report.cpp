@@ -183,8 +183,8 @@ std::string toText(const AnovaReport& r) {
             a.ssBetween, a.ssWithin, a.msBetween, a.msWithin);
   if (!a.note.empty()) s += "  note: " + a.note + "\n";
   for (std::size_t g = 0; g < r.groupStats.size(); ++g)
-    s += strf("  %s: n = %zu, mean = %.6g, sd = %.6g\n", r.groupNames[g].c_str(), r.groupStats[g].n,
-              r.groupStats[g].mean, r.groupStats[g].sd);
+    s += strf("  %s: n = %zu, mean = %.10g, sd = %.6g\n", r.groupNames[g].c_str(),
+              r.groupStats[g].n, r.groupStats[g].mean, r.groupStats[g].sd);
   if (r.welch)
     s += strf("Welch ANOVA: F(%g, %.4g) = %.6g, %s\n", r.welch->df1, r.welch->df2, r.welch->f,
               formatP(r.welch->p).c_str());

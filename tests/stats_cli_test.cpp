@@ -1,0 +1,224 @@
+// depthcue stats anova|pearson and bench stats driven as a user would: JSON keys, numbers,
+// and bad CSVs exiting 2 with file:line.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/run_command.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+class StatsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("dc_stats_cli_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+  static CommandResult run(const std::string& args) {
+    return runCommand(std::string(DEPTHCUE_EXE) + " " + args);
+  }
+  fs::path dir_;
+};
+
+const char* kTwoGroups = "cue,value\nA,1\nA,2\nA,3\nB,4\nB,5\nB,6\n";
+
+TEST_F(StatsCli, AnovaJsonHasDesignKeys) {
+  // The JSON carries exactly DESIGN.md's keys with the right numbers: F = 13.5 on 1 and 4 df.
+  const std::string f = write("two.csv", kTwoGroups);
+  auto r = run("stats anova --csv " + f + " --group cue --value value --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k :
+       {"F", "df_between", "df_within", "p", "ss_between", "ss_within", "eta_squared", "p_bound"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_DOUBLE_EQ(j["F"].get<double>(), 13.5);
+  EXPECT_EQ(j["df_between"].get<double>(), 1.0);
+  EXPECT_EQ(j["df_within"].get<double>(), 4.0);
+  EXPECT_NEAR(j["p"].get<double>(), 0.02131164112875672, 1e-14);
+  EXPECT_DOUBLE_EQ(j["ss_between"].get<double>(), 13.5);
+  EXPECT_TRUE(j["p_bound"].is_null());
+  EXPECT_FALSE(j.contains("epsilon_gg"));
+}
+
+TEST_F(StatsCli, AnovaTextOutput) {
+  // Without --json a readable summary names F with its degrees of freedom.
+  auto r = run("stats anova --csv " + write("t.csv", kTwoGroups) + " --group cue --value value");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("F(1, 4) = 13.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Tukey HSD"), std::string::npos);
+}
+
+TEST_F(StatsCli, RepeatedMeasuresWithSubject) {
+  // --subject adds the within-subject fields: RM F, GG/HF epsilons and corrected p, Mauchly.
+  std::string csv = "subject,cue,value\n";
+  const double v[5][3] = {{10, 12, 15}, {8, 9, 14}, {11, 15, 14}, {9, 11, 17}, {12, 12, 13}};
+  for (int s = 0; s < 5; ++s)
+    for (int c = 0; c < 3; ++c)
+      csv += strf("s%d,c%d,%g\n", s, c, v[s][c]);
+  auto r = run("stats anova --csv " + write("rm.csv", csv) +
+               " --group cue --value value --subject subject --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"rm_F", "rm_df_conditions", "rm_df_error", "rm_p", "epsilon_gg", "p_gg",
+                        "epsilon_hf", "p_hf", "mauchly_w", "mauchly_p", "partial_eta_squared",
+                        "generalized_eta_squared", "paired_holm", "paired_bonferroni"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["rm_df_conditions"].get<double>(), 2.0);
+  EXPECT_EQ(j["rm_df_error"].get<double>(), 8.0);
+  EXPECT_GE(j["p_gg"].get<double>(), j["rm_p"].get<double>());
+  EXPECT_EQ(j["paired_holm"].size(), 3u);
+}
+
+TEST_F(StatsCli, PearsonJson) {
+  // stats pearson prints r, n, t, df and p (plus the bound and CI).
+  auto r = run("stats pearson --csv " + write("p.csv", "x,y\n1,2\n2,1\n3,4\n4,3\n5,5\n") +
+               " --x x --y y --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"r", "n", "t", "df", "p"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_DOUBLE_EQ(j["r"].get<double>(), 0.8);
+  EXPECT_EQ(j["n"].get<int>(), 5);
+  EXPECT_EQ(j["df"].get<double>(), 3.0);
+  EXPECT_NEAR(j["p"].get<double>(), 0.10408803866182785, 1e-14);
+}
+
+TEST_F(StatsCli, BadCsvExitsTwoWithFileAndLine) {
+  // Malformed input gives exit 2 and one line "depthcue: FILE:LINE: problem".
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* expect;  // after the file name
+  } cases[] = {
+      {"nonnum.csv", "cue,value\nA,1\nB,x2\n", ":3: column 'value': 'x2' is not a number"},
+      {"ragged.csv", "cue,value\nA,1\nB\n", ":3: row has 1 fields but the header has 2"},
+      {"quote.csv", "cue,value\nA,1\n\"B,2\n", ":3: quoted field is never closed"},
+      {"nan.csv", "cue,value\nA,1\nA,2\nB,nan\nB,3\n",
+       ":4: column 'value': value 'nan' is not finite"},
+      {"inf.csv", "cue,value\nA,1\nA,-inf\nB,2\nB,3\n",
+       ":3: column 'value': value '-inf' is not finite"},
+      {"nocol.csv", "cue,val\nA,1\n", ":1: no column 'value' (columns: cue, val)"},
+  };
+  for (const auto& c : cases) {
+    const std::string f = write(c.name, c.text);
+    auto r = run("stats anova --csv " + f + " --group cue --value value");
+    EXPECT_EQ(r.status, 2) << c.name;
+    EXPECT_EQ(r.err, "depthcue: " + f + c.expect + "\n") << c.name;
+    EXPECT_TRUE(r.out.empty()) << c.name;
+  }
+}
+
+TEST_F(StatsCli, DegenerateDataExitsTwoWithReason) {
+  // A single group, singleton groups, a missing file, and n < 3 for r: exit 2 naming the file.
+  const std::string one = write("one.csv", "cue,value\nA,1\nA,2\n");
+  auto r = run("stats anova --csv " + one + " --group cue --value value");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "depthcue: " + one + ": ANOVA needs at least two groups, got 1\n");
+  const std::string singles = write("s.csv", "cue,value\nA,1\nB,2\n");
+  r = run("stats anova --csv " + singles + " --group cue --value value");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("single value"), std::string::npos);
+  r = run("stats anova --csv " + (dir_ / "missing.csv").string() + " --group g --value v");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("missing.csv: cannot open file"), std::string::npos);
+  const std::string two = write("two_rows.csv", "x,y\n1,2\n3,4\n");
+  r = run("stats pearson --csv " + two + " --x x --y y");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("at least 3 pairs"), std::string::npos);
+  r = run("stats anova --csv " + one);
+  EXPECT_EQ(r.status, 2);  // missing required options: usage error
+}
+
+TEST_F(StatsCli, AllEqualAndPerfectCases) {
+  // All values equal: F and p are null (documented NaN) with a note; r = 1: p_bound is set.
+  auto r = run("stats anova --csv " + write("eq.csv", "g,v\nA,2\nA,2\nB,2\nB,2\n") +
+               " --group g --value v --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["F"].is_null());
+  EXPECT_TRUE(j["p"].is_null());
+  EXPECT_FALSE(j["note"].get<std::string>().empty());
+  r = run("stats pearson --csv " + write("r1.csv", "x,y\n1,3\n2,5\n3,7\n4,9\n") +
+          " --x x --y y --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["r"].get<double>(), 1.0);
+  EXPECT_TRUE(j["t"].is_null());  // +inf has no JSON form
+  EXPECT_EQ(j["p_bound"].get<double>(), 1e-300);
+}
+
+TEST_F(StatsCli, UnderflowingPReportsBound) {
+  // An F so large that p underflows: p is 0 only together with p_bound = 1e-300.
+  std::string csv = "g,v\n";
+  for (int i = 0; i < 300; ++i)
+    for (int g = 0; g < 3; ++g) csv += strf("g%d,%d.00000000%d\n", g, g, i % 7);
+  auto r = run("stats anova --csv " + write("big.csv", csv) + " --group g --value v --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["F"].get<double>(), 1e15);
+  EXPECT_EQ(j["p"].get<double>(), 0.0);
+  EXPECT_EQ(j["p_bound"].get<double>(), 1e-300);
+  r = run("stats anova --csv " + (dir_ / "big.csv").string() + " --group g --value v");
+  EXPECT_NE(r.out.find("p < 1e-300"), std::string::npos) << r.out;
+}
+
+TEST_F(StatsCli, NistSmLs09ThroughTheCommandLine) {
+  // SmLs09 (13 constant digits) converted to CSV: the command's F has >= 10 correct digits.
+  const std::string src = std::string(DEPTHCUE_SHARED_DIR) + "/data/nist_anova/SmLs09.dat";
+  if (!fs::exists(src)) GTEST_SKIP() << "no ../shared/data/nist_anova/SmLs09.dat";
+  std::ifstream in(src);
+  std::string line, csv = "treatment,response\n";
+  double certified = 0.0;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.rfind("Between Treatment", 0) == 0)  // certified F: the line's last number
+      certified = std::stod(line.substr(line.find_last_of(' ') + 1));
+    if (n < 61) continue;
+    std::istringstream ss(line);
+    std::string t, v;
+    if (ss >> t >> v) csv += t + "," + v + "\n";
+  }
+  auto r = run("stats anova --csv " + write("smls09.csv", csv) +
+               " --group treatment --value response --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_GT(certified, 0.0);
+  const double f = j["F"].get<double>();
+  EXPECT_GE(-std::log10(std::fabs(f - certified) / certified), 10.0) << f;
+}
+
+TEST_F(StatsCli, BenchStatsJson) {
+  // bench stats reports digits beside time; with the shared data every NIST F has >= 10.
+  const std::string data = std::string(DEPTHCUE_SHARED_DIR) + "/data";
+  auto r = run("bench stats --trials 3000 --json --data " + data);
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j.empty());
+  bool sawTrials = false;
+  for (const auto& row : j) {
+    EXPECT_TRUE(row.contains("median_ms"));
+    if (row["statistic"] == "F" && fs::exists(data)) {
+      EXPECT_GE(row["digits"].get<double>(), 10.0) << row["case"];
+    }
+    if (row["case"] == "3000 trials") sawTrials = true;
+  }
+  EXPECT_TRUE(sawTrials);
+}
+
+}  // namespace
+}  // namespace dc
