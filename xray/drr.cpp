@@ -1,0 +1,227 @@
+#include "xray/drr.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "volume/strings.h"
+#include "xray/lodox_projection.h"
+
+namespace dc {
+namespace {
+
+// Clips the line o + t·d to the box [lo, hi] (slab method); false when it misses.
+bool clipToBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi,
+               double& t0, double& t1) {
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-300) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t1 > t0;
+}
+
+}  // namespace
+
+double AttenuationMap::muPerMm(double value) const {
+  const double mu =
+      kind == Kind::kHounsfield ? muWaterPerMm * (1.0 + value / 1000.0) : linearScalePerMm * value;
+  return std::max(0.0, mu);
+}
+
+Result<AttenuationMap> parseAttenuation(const std::string& spec) {
+  AttenuationMap m;
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  if (kind == "hu") {
+    m.kind = AttenuationMap::Kind::kHounsfield;
+  } else if (kind == "linear") {
+    m.kind = AttenuationMap::Kind::kLinear;
+  } else {
+    return badUsage("--attenuation must be hu[:MU_WATER_PER_MM] or linear[:SCALE_PER_MM], not \"" +
+                    spec + "\"");
+  }
+  if (colon != std::string::npos) {
+    char* end = nullptr;
+    const std::string num = spec.substr(colon + 1);
+    double v = std::strtod(num.c_str(), &end);
+    if (num.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
+      return badUsage("--attenuation: the coefficient must be a positive number, not \"" + num +
+                      "\"");
+    (m.kind == AttenuationMap::Kind::kHounsfield ? m.muWaterPerMm : m.linearScalePerMm) = v;
+  }
+  return m;
+}
+
+glm::dmat4 scannerFromWorld(const Volume& v, const ScannerGeometry& g, const DrrOptions& o) {
+  const auto [lo, hi] = v.worldBounds();
+  const glm::dvec3 place = o.volumeCentreMm.value_or(g.centreOfRotationMm());
+  return glm::translate(glm::dmat4(1.0), place - 0.5 * (lo + hi));
+}
+
+Result<ScannerGeometry> fitGeometryToVolume(const Volume& v, ScannerGeometry g, int widthPx) {
+  const auto [lo, hi] = v.worldBounds();
+  const double radius = 0.5 * glm::length(hi - lo);
+  const double zc = g.centreZOffMm;
+  if (!(radius < zc) || widthPx < 1)
+    return badInput("geometry",
+                    "the volume does not fit between the source and the centre of "
+                    "rotation; give a --geometry with a larger z_off");
+  // The bounding sphere's shadow across the fan, at any gantry angle.
+  const double half = g.sourceToDetectorMm * std::tan(std::asin(radius / zc)) +
+                      std::abs(g.centreXOffMm) * g.sourceToDetectorMm / zc;
+  g.detectorWidthMm = 2.0 * half;
+  g.widthPx = widthPx;
+  g.pixelPitchXMm = g.pixelPitchYMm = g.detectorWidthMm / widthPx;
+  g.heightPx = std::max(1, static_cast<int>(std::ceil((hi.y - lo.y) / g.pixelPitchYMm)));
+  g.scanLengthMm = g.heightPx * g.pixelPitchYMm;
+  return g;
+}
+
+Result<DrrRenderer> DrrRenderer::create(const Volume& v, const ScannerGeometry& g,
+                                        const DrrOptions& o) {
+  if (v.empty()) return badInput("drr", "the volume is empty");
+  if (!(o.stepVoxels > 0 && o.stepVoxels <= 16))
+    return badUsage(strf("--step must be in (0, 16] voxels, not %g", o.stepVoxels));
+  if (auto ok = g.validate("geometry"); !ok) return std::unexpected(ok.error());
+  if (static_cast<double>(g.widthPx) * g.heightPx > double(1 << 28))
+    return badUsage(
+        strf("a %d × %d radiograph is too large; use --binning or a smaller "
+             "detector",
+             g.widthPx, g.heightPx));
+  DrrRenderer r;
+  r.geometry_ = g;
+  r.options_ = o;
+  r.dims_ = v.dims();
+  r.mu_.resize(static_cast<std::size_t>(v.voxelCount()));
+  // Map once, then track the box of μ > 0 so that rays skip the empty space around it.
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  const ValueScaling s = v.scaling();
+  visitVoxels(v, [&](auto voxels) {
+    for (std::int64_t k = 0, n = 0; k < r.dims_[2]; ++k)
+      for (std::int64_t j = 0; j < r.dims_[1]; ++j)
+        for (std::int64_t i = 0; i < r.dims_[0]; ++i, ++n) {
+          const float mu = static_cast<float>(o.attenuation.muPerMm(s.apply(voxels[n])));
+          r.mu_[n] = mu;
+          if (mu > 0) {
+            lo = glm::min(lo, glm::dvec3(i, j, k));
+            hi = glm::max(hi, glm::dvec3(i, j, k));
+          }
+        }
+  });
+  // Interpolation spreads a voxel one cell; clamping at the edges fills the outer half cell.
+  const glm::dvec3 cellLo(-0.5), cellHi = glm::dvec3(r.dims_[0], r.dims_[1], r.dims_[2]) - 0.5;
+  r.boxLo_ = glm::max(lo - 1.0, cellLo);
+  r.boxHi_ = glm::min(hi + 1.0, cellHi);
+  r.voxelFromScanner_ = glm::inverse(scannerFromWorld(v, g, o) * v.worldFromVoxel());
+  const glm::dvec3 sp = v.spacing();
+  r.stepMm_ = o.stepVoxels * std::min({sp.x, sp.y, sp.z});
+  return r;
+}
+
+double DrrRenderer::sample(const glm::dvec3& p) const {
+  // Trilinear between voxel centres, clamped to the edge (constant over the outer half cell).
+  double c[3];
+  std::int64_t i0[3], i1[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(p[a], 0.0, static_cast<double>(dims_[a] - 1));
+    i0[a] = std::min(static_cast<std::int64_t>(c[a]), dims_[a] - 1);
+    i1[a] = std::min(i0[a] + 1, dims_[a] - 1);
+    f[a] = c[a] - static_cast<double>(i0[a]);
+  }
+  const std::int64_t nx = dims_[0], nxy = dims_[0] * dims_[1];
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<double>(mu_[i + nx * j + nxy * k]);
+  };
+  const double c00 = at(i0[0], i0[1], i0[2]) * (1 - f[0]) + at(i1[0], i0[1], i0[2]) * f[0];
+  const double c10 = at(i0[0], i1[1], i0[2]) * (1 - f[0]) + at(i1[0], i1[1], i0[2]) * f[0];
+  const double c01 = at(i0[0], i0[1], i1[2]) * (1 - f[0]) + at(i1[0], i0[1], i1[2]) * f[0];
+  const double c11 = at(i0[0], i1[1], i1[2]) * (1 - f[0]) + at(i1[0], i1[1], i1[2]) * f[0];
+  const double c0 = c00 * (1 - f[1]) + c10 * f[1];
+  const double c1 = c01 * (1 - f[1]) + c11 * f[1];
+  return c0 * (1 - f[2]) + c1 * f[2];
+}
+
+double DrrRenderer::lineIntegral(double thetaDeg, const glm::dvec2& pixel) const {
+  const Ray ray = backProject(geometry_, thetaDeg, pixel);
+  const glm::dvec3 o(voxelFromScanner_ * glm::dvec4(ray.originMm, 1.0));
+  const glm::dvec3 d(voxelFromScanner_ * glm::dvec4(ray.directionMm, 0.0));
+  // From the source to the detector plane (P'_z = L_s), along a unit-length direction.
+  const glm::dvec2 r = pixel - geometry_.principalPointPx();
+  double t0 = 0.0;
+  double t1 = std::hypot(r.x, geometry_.sourceToDetectorPx()) * geometry_.pixelPitchXMm;
+  if (!clipToBox(o, d, boxLo_, boxHi_, t0, t1)) return 0.0;
+  // Midpoint rule over equal steps no longer than stepMm_: exact for constant μ (Beer–Lambert
+  // ∫μ ds with ds in mm, μ per mm).
+  const double len = t1 - t0;
+  const double n = std::max(1.0, std::ceil(len / stepMm_));
+  const double h = len / n;
+  double sum = 0.0;
+  for (double k = 0; k < n; ++k) sum += sample(o + (t0 + (k + 0.5) * h) * d);
+  return sum * h;
+}
+
+Image DrrRenderer::render(double thetaDeg) const {
+  Image img(geometry_.widthPx, geometry_.heightPx, 1);
+  unsigned threads = options_.threads > 0 ? static_cast<unsigned>(options_.threads)
+                                          : std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(img.height));
+  std::atomic<int> nextRow{0};
+  auto work = [&] {
+    for (int y; (y = nextRow.fetch_add(1)) < img.height;) {
+      for (int x = 0; x < img.width; ++x)
+        img.at(x, y, 0) = static_cast<float>(lineIntegral(thetaDeg, {x + 0.5, y + 0.5}));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return img;
+}
+
+Result<RadiographMode> parseRadiographMode(const std::string& name) {
+  if (name == "attenuation") return RadiographMode::kAttenuation;
+  if (name == "transmission") return RadiographMode::kTransmission;
+  if (name == "line-integral") return RadiographMode::kLineIntegral;
+  return badUsage("--mode must be attenuation, transmission or line-integral, not \"" + name +
+                  "\"");
+}
+
+Image radiographFromLineIntegral(const Image& li, RadiographMode mode, double scale) {
+  Image out = li;
+  for (float& p : out.pixels) {
+    const double v = p;
+    p = static_cast<float>(mode == RadiographMode::kAttenuation    ? -std::expm1(-v)
+                           : mode == RadiographMode::kTransmission ? std::exp(-v)
+                                                                   : v * scale);
+  }
+  return out;
+}
+
+Result<std::vector<double>> angleRange(double fromDeg, double toDeg, double stepDeg,
+                                       int maxFrames) {
+  if (!std::isfinite(fromDeg) || !std::isfinite(toDeg) || !std::isfinite(stepDeg) || stepDeg == 0 ||
+      (toDeg - fromDeg) * stepDeg < 0)
+    return badUsage(
+        strf("--sequence %g:%g:%g: the step must be non-zero and go from FROM "
+             "towards TO",
+             fromDeg, toDeg, stepDeg));
+  const double count = std::floor((toDeg - fromDeg) / stepDeg + 1e-9) + 1;
+  if (count > maxFrames)
+    return badUsage(strf("--sequence gives %.0f frames; at most %d", count, maxFrames));
+  std::vector<double> angles;
+  for (int i = 0; i < static_cast<int>(count); ++i) angles.push_back(fromDeg + i * stepDeg);
+  return angles;
+}
+
+}  // namespace dc

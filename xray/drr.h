@@ -1,0 +1,87 @@
+// Radiographs synthesised from a volume in the LODOX geometry (digitally reconstructed
+// radiographs): Beer–Lambert line integrals along each fan ray.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "volume/error.h"
+#include "volume/image.h"
+#include "volume/volume.h"
+#include "xray/scanner_geometry.h"
+
+namespace dc {
+
+// How a volume's scaled values become linear attenuation μ (per mm), clamped at ≥ 0:
+//   kHounsfield: μ = μ_water·(1 + value/1000)  (CT numbers; air −1000 → 0, water 0 → μ_water)
+//   kLinear:     μ = scale·value               (values already proportional to attenuation)
+// μ_water = 0.02 /mm is water near a 60–70 keV effective energy; both are configurable.
+struct AttenuationMap {
+  enum class Kind { kHounsfield, kLinear };
+  Kind kind = Kind::kHounsfield;
+  double muWaterPerMm = 0.02;
+  double linearScalePerMm = 1e-3;
+  [[nodiscard]] double muPerMm(double value) const;
+};
+[[nodiscard]] Result<AttenuationMap> parseAttenuation(
+    const std::string& spec);  // "hu[:MU]" or "linear[:SCALE]"
+
+struct DrrOptions {
+  double stepVoxels = 0.5;  // sample spacing along a ray, in units of the smallest voxel side
+  AttenuationMap attenuation;
+  // Where the volume's world-box centre sits in the scanner frame (mm); default: the centre
+  // of rotation, so that it stays in view as the gantry turns. Axes are kept (a translation).
+  std::optional<glm::dvec3> volumeCentreMm;
+  int threads = 0;  // 0: std::thread::hardware_concurrency()
+};
+
+// Volume world coordinates (mm) to the scanner frame (mm) for these options.
+[[nodiscard]] glm::dmat4 scannerFromWorld(const Volume& v, const ScannerGeometry& g,
+                                          const DrrOptions& o);
+
+// A detector just covering a volume centred on the centre of rotation at every gantry angle,
+// with the base geometry's distances and square pixels, widthPx columns across the fan.
+[[nodiscard]] Result<ScannerGeometry> fitGeometryToVolume(const Volume& v, ScannerGeometry base,
+                                                          int widthPx);
+
+// Holds the attenuation grid so that a sequence of angles maps the volume once.
+class DrrRenderer {
+ public:
+  [[nodiscard]] static Result<DrrRenderer> create(const Volume& v, const ScannerGeometry& g,
+                                                  const DrrOptions& o);
+  // One channel: ∫μ ds along each pixel's ray through the pixel centre (dimensionless).
+  [[nodiscard]] Image render(double thetaDeg) const;
+  [[nodiscard]] double lineIntegral(double thetaDeg, const glm::dvec2& pixel) const;
+  [[nodiscard]] const ScannerGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] std::size_t workingBytes() const { return mu_.size() * sizeof(float); }
+
+ private:
+  ScannerGeometry geometry_;
+  DrrOptions options_;
+  Dims dims_{};
+  std::vector<float> mu_;          // μ per mm at each voxel, x fastest
+  glm::dmat4 voxelFromScanner_{};  // scanner mm → voxel index coordinates
+  glm::dvec3 boxLo_{}, boxHi_{};   // voxel-space box that holds every μ > 0 (after interpolation)
+  double stepMm_ = 0;
+  [[nodiscard]] double sample(const glm::dvec3& voxel) const;
+};
+
+// How a line-integral image becomes a displayable radiograph in [0, 1].
+enum class RadiographMode {
+  kAttenuation,   // 1 − exp(−∫μ): dense matter bright, as radiographs are read
+  kTransmission,  // exp(−∫μ): the detector's signal I/I0
+  kLineIntegral,  // ∫μ·scale, clamped by the writer for integer files
+};
+[[nodiscard]] Result<RadiographMode> parseRadiographMode(const std::string& name);
+[[nodiscard]] Image radiographFromLineIntegral(const Image& lineIntegral, RadiographMode mode,
+                                               double scale = 1.0);
+
+// Angles from..to (inclusive within rounding) in steps of step; refuses step 0 or the wrong
+// sign and more than maxFrames frames.
+[[nodiscard]] Result<std::vector<double>> angleRange(double fromDeg, double toDeg, double stepDeg,
+                                                     int maxFrames = 3600);
+
+}  // namespace dc

@@ -1,0 +1,240 @@
+#include "xray/drr.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "volume/phantom.h"
+#include "xray/lodox_projection.h"
+
+namespace dc {
+namespace {
+
+// 1 mm pixels, L_s = 1000 mm, C = (0, 0, 500) mm; 200 × 120 image.
+ScannerGeometry smallGeometry() {
+  ScannerGeometry g;
+  g.sourceToDetectorMm = 1000;
+  g.detectorWidthMm = 200;
+  g.scanLengthMm = 120;
+  g.pixelPitchXMm = g.pixelPitchYMm = 1.0;
+  g.widthPx = 200;
+  g.heightPx = 120;
+  g.centreXOffMm = 0;
+  g.centreZOffMm = 500;
+  return g;
+}
+
+// A constant box: every voxel the same value, so μ is constant over the whole cell box.
+Volume constantBox(const Dims& dims, const glm::dvec3& spacing, std::int16_t value) {
+  Volume v = *Volume::allocate(dims, ScalarType::kI16);
+  for (auto& x : v.voxels<std::int16_t>()) x = value;
+  v.setSpacingOrigin(spacing);
+  return v;
+}
+
+// The chord of a ray through an axis-aligned box (independent slab intersection).
+double chord(const Ray& ray, const glm::dvec3& lo, const glm::dvec3& hi) {
+  double t0 = 0, t1 = INFINITY;
+  for (int a = 0; a < 3; ++a) {
+    if (ray.directionMm[a] == 0) {
+      if (ray.originMm[a] < lo[a] || ray.originMm[a] > hi[a]) return 0;
+      continue;
+    }
+    double ta = (lo[a] - ray.originMm[a]) / ray.directionMm[a];
+    double tb = (hi[a] - ray.originMm[a]) / ray.directionMm[a];
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  }
+  return std::max(0.0, t1 - t0);
+}
+
+TEST(Drr, AttenuationMapping) {
+  // HU: air → 0, water → μ_water, below air clamps to 0; linear scales and clamps.
+  AttenuationMap hu;
+  EXPECT_DOUBLE_EQ(hu.muPerMm(-1000), 0.0);
+  EXPECT_DOUBLE_EQ(hu.muPerMm(0), 0.02);
+  EXPECT_DOUBLE_EQ(hu.muPerMm(1000), 0.04);
+  EXPECT_DOUBLE_EQ(hu.muPerMm(-3000), 0.0);
+  auto lin = parseAttenuation("linear:0.5");
+  ASSERT_TRUE(lin);
+  EXPECT_DOUBLE_EQ(lin->muPerMm(4), 2.0);
+  EXPECT_DOUBLE_EQ(lin->muPerMm(-4), 0.0);
+  EXPECT_DOUBLE_EQ(parseAttenuation("hu:0.019")->muWaterPerMm, 0.019);
+  EXPECT_FALSE(parseAttenuation("hu:-1"));
+  EXPECT_FALSE(parseAttenuation("hu:x"));
+  EXPECT_FALSE(parseAttenuation("density"));
+}
+
+TEST(Drr, CentralRaysThroughAConstantBoxGiveDepthOverCosine) {
+  // θ = 0: rays entering the front face and leaving the back face cross depth·√(1+(r/L)²).
+  const ScannerGeometry g = smallGeometry();
+  Volume v = constantBox({20, 10, 40}, {1.0, 1.0, 1.0}, 0);  // water: μ = 0.02 /mm
+  DrrOptions o;
+  o.stepVoxels = 0.7;
+  auto r = DrrRenderer::create(v, g, o);
+  ASSERT_TRUE(r) << r.error().str();
+  const Image img = r->render(0.0);
+  // The box spans x ∈ [−10, 10], z ∈ [480, 520] mm; rays with |r_x| ≤ 10·1000/520 cross both
+  // faces. μ is held in float, hence the relative tolerance.
+  for (int x = 80; x < 120; ++x) {
+    const double rx = x + 0.5 - 100.0;
+    if (std::abs(rx) * 520.0 / 1000.0 > 10.0 - 1e-9) continue;  // exits through a side
+    const double expected = 0.02 * 40.0 * std::sqrt(1 + (rx / 1000) * (rx / 1000));
+    EXPECT_NEAR(img.at(x, 60, 0), expected, 2e-7 * expected) << x;
+    EXPECT_NEAR(r->lineIntegral(0.0, {x + 0.5, 60.5}), expected, 1e-7 * expected) << x;
+  }
+  // Along the scan the box covers y ∈ [−5, 5]: rows outside are empty.
+  EXPECT_EQ(img.at(100, 60 + 6, 0), 0.0f);
+  EXPECT_GT(img.at(100, 60 + 4, 0), 0.0f);
+}
+
+TEST(Drr, ConstantBoxEqualsAnalyticChordAtAnyAngle) {
+  // At θ = 0, 27, 90° and for every pixel, including edges, ∫μ = μ·chord (μ held in float).
+  const ScannerGeometry g = smallGeometry();
+  Volume v = constantBox({16, 12, 24}, {1.5, 1.0, 0.75}, 500);  // HU 500 → 0.03 /mm
+  DrrOptions o;
+  o.stepVoxels = 1.3;
+  auto r = DrrRenderer::create(v, g, o);
+  ASSERT_TRUE(r);
+  const auto [wlo, whi] = v.worldBounds();
+  const glm::dvec3 shift(scannerFromWorld(v, g, o)[3]);
+  for (double theta : {0.0, 27.0, 90.0}) {
+    // The volume stays put in the scanner frame; the gantry turns the ray.
+    for (int y = 0; y < g.heightPx; y += 7) {
+      for (int x = 0; x < g.widthPx; x += 3) {
+        Ray ray = backProject(g, theta, {x + 0.5, y + 0.5});
+        const double expected = 0.03 * chord(ray, wlo + shift, whi + shift);
+        EXPECT_NEAR(r->lineIntegral(theta, {x + 0.5, y + 0.5}), expected, 1e-7 * expected + 1e-15)
+            << theta << " " << x << " " << y;
+      }
+    }
+  }
+}
+
+TEST(Drr, BeadsLandWhereProjectPutsThem) {
+  // The centroid of each bead's shadow is where projectPoint puts its centre (< 0.1 px).
+  const glm::dvec3 spacing(0.5);
+  std::vector<Bead> beads{
+      {{10, 12, 10}, 2.0, 1000}, {{30, 20, 25}, 2.5, 1000}, {{20, 30, 34}, 2.0, 1000}};
+  auto ph = makeBeadsPhantom({80, 80, 80}, spacing, beads);
+  ASSERT_TRUE(ph) << ph.error().str();
+  ScannerGeometry g = smallGeometry();
+  g.pixelPitchXMm = g.pixelPitchYMm = 0.4;
+  g.widthPx = 500;
+  g.heightPx = 300;
+  DrrOptions o;
+  o.attenuation.kind = AttenuationMap::Kind::kLinear;
+  o.stepVoxels = 0.25;
+  auto r = DrrRenderer::create(ph->volume, g, o);
+  ASSERT_TRUE(r);
+  const glm::dmat4 toScanner = scannerFromWorld(ph->volume, g, o);
+  for (double theta : {0.0, 40.0, 90.0}) {
+    const Image img = r->render(theta);
+    for (const Bead& b : beads) {
+      auto p = projectPoint(g, theta, glm::dvec3(toScanner * glm::dvec4(b.centreWorld, 1)));
+      ASSERT_TRUE(p);
+      double sw = 0, su = 0, sv = 0;
+      const int half = 14;  // window wider than a shadow (radius ≤ 2.5 mm ·2 / 0.4 mm)
+      for (int y = int(p->pixel.y) - half; y <= int(p->pixel.y) + half; ++y)
+        for (int x = int(p->pixel.x) - half; x <= int(p->pixel.x) + half; ++x) {
+          const double w = img.at(x, y, 0);
+          sw += w;
+          su += w * (x + 0.5);
+          sv += w * (y + 0.5);
+        }
+      ASSERT_GT(sw, 0);
+      EXPECT_NEAR(su / sw, p->pixel.x, 0.1) << theta;
+      EXPECT_NEAR(sv / sw, p->pixel.y, 0.1) << theta;
+    }
+  }
+}
+
+TEST(Drr, ThreadCountDoesNotChangeTheImage) {
+  // Rows are independent: one thread and several give identical pixels.
+  auto ph = makeHeadPhantom({24, 24, 24});
+  ASSERT_TRUE(ph);
+  auto g = fitGeometryToVolume(ph->volume, ScannerGeometry::statscan(), 64);
+  ASSERT_TRUE(g) << g.error().str();
+  DrrOptions one, many;
+  one.threads = 1;
+  many.threads = 4;
+  auto a = DrrRenderer::create(ph->volume, *g, one)->render(15);
+  auto b = DrrRenderer::create(ph->volume, *g, many)->render(15);
+  EXPECT_EQ(a.pixels, b.pixels);
+  float mx = 0;
+  for (float p : a.pixels) mx = std::max(mx, p);
+  EXPECT_GT(mx, 0.3f);  // 24 mm of tissue and bone attenuate noticeably
+}
+
+TEST(Drr, FittedGeometryKeepsTheVolumeInViewAtEveryAngle) {
+  // The fitted detector holds the whole shadow at 0–90°: the border columns stay empty.
+  auto ph = makeHeadPhantom({32, 32, 32});
+  ASSERT_TRUE(ph);
+  auto g = fitGeometryToVolume(ph->volume, ScannerGeometry::statscan(), 96);
+  ASSERT_TRUE(g);
+  DrrOptions o;
+  o.stepVoxels = 1;
+  auto r = DrrRenderer::create(ph->volume, *g, o);
+  for (double theta : {0.0, 45.0, 90.0}) {
+    Image img = r->render(theta);
+    for (int y = 0; y < img.height; ++y) {
+      EXPECT_EQ(img.at(0, y, 0), 0.0f);
+      EXPECT_EQ(img.at(img.width - 1, y, 0), 0.0f);
+    }
+  }
+  ScannerGeometry tight = ScannerGeometry::statscan();
+  tight.centreZOffMm = 10;  // the volume would reach behind the source
+  EXPECT_FALSE(fitGeometryToVolume(ph->volume, tight, 64));
+}
+
+TEST(Drr, RefusesBadOptionsAndHugeImages) {
+  // Step sizes out of range and radiographs too big to hold are usage errors, not crashes.
+  Volume v = constantBox({4, 4, 4}, glm::dvec3(1), 0);
+  DrrOptions o;
+  o.stepVoxels = 0;
+  EXPECT_FALSE(DrrRenderer::create(v, smallGeometry(), o));
+  o.stepVoxels = NAN;
+  EXPECT_FALSE(DrrRenderer::create(v, smallGeometry(), o));
+  auto huge = DrrRenderer::create(v, ScannerGeometry::statscan(), DrrOptions{});
+  ASSERT_FALSE(huge);
+  EXPECT_NE(huge.error().message.find("--binning"), std::string::npos);
+  EXPECT_TRUE(DrrRenderer::create(v, ScannerGeometry::statscan().binned(16), DrrOptions{}));
+}
+
+TEST(Drr, RadiographModesAndSixteenBitFiles) {
+  // Attenuation = 1 − transmission, and a 16-bit PNG keeps more than 8 bits of it.
+  Image li(4, 1, 1);
+  li.pixels = {0.0f, 0.1f, 1.0f, 30.0f};
+  Image att = radiographFromLineIntegral(li, RadiographMode::kAttenuation);
+  Image tr = radiographFromLineIntegral(li, RadiographMode::kTransmission);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(att.pixels[i] + tr.pixels[i], 1.0, 1e-6);
+  EXPECT_EQ(att.pixels[0], 0.0f);
+  EXPECT_NEAR(radiographFromLineIntegral(li, RadiographMode::kLineIntegral, 0.5).pixels[2], 0.5,
+              1e-7);
+  EXPECT_FALSE(parseRadiographMode("negative"));
+  Image ramp(256, 1, 1);
+  for (int i = 0; i < 256; ++i) ramp.pixels[i] = i / 65535.0f * 37;
+  const std::string path = testing::TempDir() + "/drr16.png";
+  ASSERT_TRUE(writeImage(path, ramp, PixelDepth::kU16));
+  auto back = readImage(path);
+  ASSERT_TRUE(back);
+  for (int i = 0; i < 256; ++i) EXPECT_NEAR(back->pixels[i], ramp.pixels[i], 0.6 / 65535);
+}
+
+TEST(Drr, AngleRanges) {
+  // FROM:TO:STEP includes both ends, runs either way, and refuses a zero or backward step.
+  auto a = angleRange(0, 90, 15);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->size(), 7u);
+  EXPECT_DOUBLE_EQ(a->back(), 90);
+  auto b = angleRange(10, 0, -2.5);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->size(), 5u);
+  EXPECT_FALSE(angleRange(0, 10, 0));
+  EXPECT_FALSE(angleRange(0, 10, -1));
+  EXPECT_FALSE(angleRange(0, 1e6, 1e-3));
+}
+
+}  // namespace
+}  // namespace dc
