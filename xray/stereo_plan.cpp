@@ -1,0 +1,112 @@
+#include "xray/stereo_plan.h"
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include <boost/math/tools/toms748_solve.hpp>
+
+#include "volume/strings.h"
+#include "xray/lodox_projection.h"
+
+namespace dc {
+namespace {
+
+constexpr int kGrid = 41;  // samples per side of the region's x–z rectangle
+constexpr double kBracketStepDeg = 0.25;
+
+Result<void> checkRegion(const BoundingRegion& r) {
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(r.loMm[a]) || !std::isfinite(r.hiMm[a]) || !(r.loMm[a] <= r.hiMm[a]))
+      return badInput("plan", "the bounding region must be a finite box with lo ≤ hi");
+  }
+  return {};
+}
+
+}  // namespace
+
+double ParallaxBudget::imagePx() const {
+  if (kind == Kind::kImagePx) return value;
+  const double screenMm = 2.0 * viewingDistanceMm * std::tan(0.5 * value * std::numbers::pi / 180);
+  return screenMm / screenPixelMm / screenPxPerImagePx;
+}
+
+Result<double> maxParallaxPx(const ScannerGeometry& g, double firstThetaDeg, double secondThetaDeg,
+                             const BoundingRegion& region) {
+  double best = 0;
+  const double y = 0.5 * (region.loMm.y + region.hiMm.y);  // parallax does not depend on y
+  for (int i = 0; i < kGrid; ++i) {
+    const double x = region.loMm.x + (region.hiMm.x - region.loMm.x) * i / (kGrid - 1);
+    for (int k = 0; k < kGrid; ++k) {
+      const double z = region.loMm.z + (region.hiMm.z - region.loMm.z) * k / (kGrid - 1);
+      auto a = projectPoint(g, firstThetaDeg, {x, y, z});
+      if (!a) return std::unexpected(a.error());
+      auto b = projectPoint(g, secondThetaDeg, {x, y, z});
+      if (!b) return std::unexpected(b.error());
+      best = std::max(best, std::abs(b->pixel.x - a->pixel.x));
+    }
+  }
+  return best;
+}
+
+Result<StereoPlan> planStereoPair(const ScannerGeometry& g, double firstThetaDeg,
+                                  const BoundingRegion& region, const ParallaxBudget& budget,
+                                  int direction) {
+  if (auto ok = checkRegion(region); !ok) return std::unexpected(ok.error());
+  if (!(firstThetaDeg >= g.gantryMinDeg && firstThetaDeg <= g.gantryMaxDeg))
+    return badInput("plan", strf("the first angle %g° is outside the gantry's range [%g, %g]°",
+                                 firstThetaDeg, g.gantryMinDeg, g.gantryMaxDeg));
+  const double target = budget.imagePx();
+  if (!(target > 0) || !std::isfinite(target))
+    return badInput("plan", "the parallax budget must be a positive, finite amount");
+  StereoPlan plan;
+  plan.firstThetaDeg = firstThetaDeg;
+  plan.targetPx = target;
+  double bestPx = -1, bestTheta = firstThetaDeg;
+  for (int dir : {+1, -1}) {
+    if (direction != 0 && dir != direction) continue;
+    const double limit = dir > 0 ? g.gantryMaxDeg - firstThetaDeg : firstThetaDeg - g.gantryMinDeg;
+    // f(δ) = largest parallax at θ₁ + dir·δ minus the budget; f(0) = −budget < 0.
+    Result<void> failure{};
+    auto f = [&](double delta) {
+      auto p = maxParallaxPx(g, firstThetaDeg, firstThetaDeg + dir * delta, region);
+      if (!p) {
+        failure = std::unexpected(p.error());
+        return 0.0;
+      }
+      return *p - target;
+    };
+    double lo = 0, flo = -target;
+    for (double hi = std::min(kBracketStepDeg, limit); lo < limit;
+         hi = std::min(hi + kBracketStepDeg, limit)) {
+      const double fhi = f(hi);
+      if (!failure) return std::unexpected(failure.error());
+      if (fhi + target > bestPx) bestPx = fhi + target, bestTheta = firstThetaDeg + dir * hi;
+      if (fhi >= 0) {
+        std::uintmax_t iterations = 100;
+        auto root = boost::math::tools::toms748_solve(
+            f, lo, hi, flo, fhi, boost::math::tools::eps_tolerance<double>(40), iterations);
+        if (!failure) return std::unexpected(failure.error());
+        const double delta = fhi == 0 ? hi : 0.5 * (root.first + root.second);
+        plan.met = true;
+        plan.secondThetaDeg = firstThetaDeg + dir * delta;
+        plan.stereoAngleDeg = dir * delta;
+        auto px = maxParallaxPx(g, firstThetaDeg, plan.secondThetaDeg, region);
+        if (!px) return std::unexpected(px.error());
+        plan.maxParallaxPx = *px;
+        return plan;
+      }
+      lo = hi, flo = fhi;
+    }
+  }
+  plan.secondThetaDeg = bestTheta;
+  plan.stereoAngleDeg = bestTheta - firstThetaDeg;
+  plan.maxParallaxPx = std::max(0.0, bestPx);
+  plan.message = strf(
+      "no gantry angle within [%g, %g]° gives %.4g px of parallax over the "
+      "region from %g°; the most reachable is %.4g px at %g°",
+      g.gantryMinDeg, g.gantryMaxDeg, target, firstThetaDeg, plan.maxParallaxPx, bestTheta);
+  return plan;
+}
+
+}  // namespace dc
