@@ -1,0 +1,233 @@
+// depthcue xray drr (radiographs from a volume in the LODOX geometry) and depthcue bench drr.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "study/run/commands.h"
+#include "volume/strings.h"
+#include "volume/volume_io.h"
+#include "xray/drr.h"
+
+namespace dc::cli {
+namespace {
+
+struct DrrOpts {
+  std::string source, geometry, out, sequence, attenuation = "hu", mode = "attenuation", depth;
+  double theta = 0, step = 0.5, scale = 0.25;
+  int binning = 1, threads = 0, widthPx = 512;
+  std::vector<double> place;
+};
+
+// "FROM:TO:STEP" → angles.
+Result<std::vector<double>> parseSequence(const std::string& text) {
+  double a = 0, b = 0, s = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &a, &b, &s, &tail) != 3)
+    return badUsage("--sequence must be FROM:TO:STEP in degrees, not \"" + text + "\"");
+  return angleRange(a, b, s);
+}
+
+Result<PixelDepth> parseDepth(const std::string& depth, const std::string& out) {
+  std::string ext = std::filesystem::path(out).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (depth.empty()) return ext == ".exr" ? PixelDepth::kF32 : PixelDepth::kU16;
+  if (depth == "8") return PixelDepth::kU8;
+  if (depth == "16") return PixelDepth::kU16;
+  if (depth == "float") return PixelDepth::kF32;
+  return badUsage("--depth must be 8, 16 or float, not \"" + depth + "\"");
+}
+
+// The i-th frame's file: OUT itself for one frame, else STEM_000.EXT, STEM_001.EXT, ...
+std::string frameFile(const std::string& out, std::size_t i, std::size_t n) {
+  if (n == 1) return out;
+  std::filesystem::path p(out);
+  return (p.parent_path() / (p.stem().string() + strf("_%03zu", i) + p.extension().string()))
+      .string();
+}
+
+int runDrr(const DrrOpts& o) {
+  auto vol = openVolume(o.source);
+  if (!vol) return report(vol.error());
+  Result<ScannerGeometry> g =
+      o.geometry.empty() ? fitGeometryToVolume(*vol, ScannerGeometry::statscan(), o.widthPx)
+                         : loadGeometry(o.geometry);
+  if (!g) return report(g.error());
+  if (o.binning < 1) return report(badUsage("--binning must be at least 1").error());
+  const ScannerGeometry geometry = g->binned(o.binning);
+  DrrOptions opts;
+  opts.stepVoxels = o.step;
+  opts.threads = o.threads;
+  if (o.place.size() == 3) opts.volumeCentreMm = glm::dvec3(o.place[0], o.place[1], o.place[2]);
+  auto att = parseAttenuation(o.attenuation);
+  if (!att) return report(att.error());
+  opts.attenuation = *att;
+  auto mode = parseRadiographMode(o.mode);
+  if (!mode) return report(mode.error());
+  auto depth = parseDepth(o.depth, o.out);
+  if (!depth) return report(depth.error());
+  auto angles = o.sequence.empty() ? Result<std::vector<double>>(std::vector<double>{o.theta})
+                                   : parseSequence(o.sequence);
+  if (!angles) return report(angles.error());
+  auto renderer = DrrRenderer::create(*vol, geometry, opts);
+  if (!renderer) return report(renderer.error());
+  const auto dir = std::filesystem::path(o.out).parent_path();
+  std::error_code ec;
+  if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+  if (ec) return report(ioError(dir.string(), "cannot create the output folder").error());
+  nlohmann::json frames = nlohmann::json::array();
+  for (std::size_t i = 0; i < angles->size(); ++i) {
+    const double theta = (*angles)[i];
+    const Image li = renderer->render(theta);
+    const std::string file = frameFile(o.out, i, angles->size());
+    if (auto w = writeImage(file, radiographFromLineIntegral(li, *mode, o.scale), *depth); !w)
+      return report(w.error());
+    const float mx =
+        li.pixels.empty() ? 0.0f : *std::max_element(li.pixels.begin(), li.pixels.end());
+    frames.push_back({{"theta_deg", theta}, {"file", file}, {"max_line_integral", mx}});
+  }
+  nlohmann::json j{{"source", o.source}, {"geometry", toJson(geometry)}, {"frames", frames}};
+  if (opts.volumeCentreMm) j["volume_centre_mm"] = o.place;
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
+
+struct BenchOpts {
+  int size = 96, widthPx = 192, repeats = 3;
+  double theta = 30;
+  bool json = false;
+};
+
+double peakRssMib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+int runBench(const BenchOpts& o) {
+  const std::string source = strf("phantom:head:%d", o.size);
+  auto vol = openVolume(source);
+  if (!vol) return report(vol.error());
+  auto g = fitGeometryToVolume(*vol, ScannerGeometry::statscan(), o.widthPx);
+  if (!g) return report(g.error());
+  constexpr double kReferenceStep = 1.0 / 32;
+  auto render = [&](double step, double& ms) -> Result<Image> {
+    DrrOptions opts;
+    opts.stepVoxels = step;
+    auto r = DrrRenderer::create(*vol, *g, opts);
+    if (!r) return std::unexpected(r.error());
+    std::vector<double> times;
+    Image img;
+    for (int k = 0; k < std::max(1, o.repeats); ++k) {
+      auto t0 = std::chrono::steady_clock::now();
+      img = r->render(o.theta);
+      times.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+    ms = times[times.size() / 2];
+    return img;
+  };
+  double refMs = 0;
+  auto ref = render(kReferenceStep, refMs);
+  if (!ref) return report(ref.error());
+  const double workMib =
+      (vol->voxelCount() * 4.0 + static_cast<double>(ref->pixels.size()) * 4.0) / (1 << 20);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double step : {2.0, 1.0, 0.5, 0.25, 0.125}) {
+    double ms = 0;
+    auto img = render(step, ms);
+    if (!img) return report(img.error());
+    double se = 0, mx = 0;
+    for (std::size_t i = 0; i < img->pixels.size(); ++i) {
+      const double e = static_cast<double>(img->pixels[i]) - ref->pixels[i];
+      se += e * e;
+      mx = std::max(mx, std::abs(e));
+    }
+    rows.push_back({{"step_voxels", step},
+                    {"rmse", std::sqrt(se / img->pixels.size())},
+                    {"max_error", mx},
+                    {"median_ms", ms},
+                    {"work_mib", workMib}});
+  }
+  float refMax = *std::max_element(ref->pixels.begin(), ref->pixels.end());
+  nlohmann::json j{{"bench", "drr"},
+                   {"volume", source},
+                   {"width_px", g->widthPx},
+                   {"height_px", g->heightPx},
+                   {"theta_deg", o.theta},
+                   {"reference_step_voxels", kReferenceStep},
+                   {"reference_ms", refMs},
+                   {"reference_max_line_integral", refMax},
+                   {"repeats", o.repeats},
+                   {"rows", rows},
+                   {"peak_rss_mib", peakRssMib()}};
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf(
+      "bench drr: %s, %d x %d px, theta %g deg, error of the line integral against "
+      "step 1/32 voxel (max %.3f; %.0f ms)\n",
+      source.c_str(), g->widthPx, g->heightPx, o.theta, refMax, refMs);
+  std::printf("%-10s %-12s %-12s %-10s %-9s\n", "step_vox", "rmse", "max_err", "median_ms",
+              "work_MiB");
+  for (const auto& r : rows) {
+    std::printf("%-10g %-12.3e %-12.3e %-10.1f %-9.1f\n", r["step_voxels"].get<double>(),
+                r["rmse"].get<double>(), r["max_error"].get<double>(), r["median_ms"].get<double>(),
+                r["work_mib"].get<double>());
+  }
+  std::printf("median of %d runs; work = attenuation grid + image; process peak RSS %.1f MiB\n",
+              o.repeats, peakRssMib());
+  return 0;
+}
+
+}  // namespace
+
+void registerXrayDrr(CLI::App& xray, Registry& r) {
+  auto o = std::make_shared<DrrOpts>();
+  CLI::App* sub = xray.add_subcommand("drr",
+                                      "radiographs synthesised from a volume "
+                                      "(Beer-Lambert line integrals along fan rays)");
+  sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
+  sub->add_option("--geometry", o->geometry,
+                  "scanner geometry JSON (default: Statscan distances, a detector fitted to "
+                  "the volume)");
+  sub->add_option("--width-px", o->widthPx, "columns of the fitted detector (no --geometry)")
+      ->check(CLI::Range(1, 16384));
+  sub->add_option("--theta", o->theta, "gantry angle in degrees");
+  sub->add_option("--sequence", o->sequence, "FROM:TO:STEP degrees: one file per angle");
+  sub->add_option("--out", o->out, "image file (.png/.tif: 16-bit, .exr: float)")->required();
+  sub->add_option("--step", o->step, "sample spacing along rays, in voxels");
+  sub->add_option("--attenuation", o->attenuation,
+                  "hu[:MU_WATER_PER_MM] (mu = mu_w(1 + HU/1000), default 0.02) or "
+                  "linear[:SCALE_PER_MM]");
+  sub->add_option("--mode", o->mode, "attenuation (1-exp(-L)), transmission or line-integral");
+  sub->add_option("--scale", o->scale, "line-integral mode: file value = scale * integral");
+  sub->add_option("--depth", o->depth, "8, 16 or float (default: 16, float for .exr)");
+  sub->add_option("--binning", o->binning, "bin NxN detector pixels into one");
+  sub->add_option("--place", o->place,
+                  "X,Y,Z mm: the volume centre in the scanner frame "
+                  "(default: the centre of rotation)")
+      ->delimiter(',')
+      ->expected(3);
+  sub->add_option("--threads", o->threads, "worker threads (0: all cores)");
+  sub->callback([o, &sel = r.selected] { sel = [o] { return runDrr(*o); }; });
+
+  auto b = std::make_shared<BenchOpts>();
+  CLI::App* bench = r.bench.add_subcommand("drr", "DRR step size against a fine reference");
+  bench->add_option("--size", b->size, "phantom:head:N")->check(CLI::Range(8, 512));
+  bench->add_option("--width-px", b->widthPx, "detector columns")->check(CLI::Range(8, 4096));
+  bench->add_option("--theta", b->theta, "gantry angle in degrees");
+  bench->add_option("--repeats", b->repeats, "timed runs per step")->check(CLI::Range(1, 100));
+  bench->add_flag("--json", b->json, "JSON instead of a table");
+  bench->callback([b, &sel = r.selected] { sel = [b] { return runBench(*b); }; });
+}
+
+}  // namespace dc::cli
