@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 
 #include <boost/math/tools/toms748_solve.hpp>
 
@@ -49,6 +50,45 @@ Result<double> maxParallaxPx(const ScannerGeometry& g, double firstThetaDeg, dou
   return best;
 }
 
+namespace {
+
+// Walks from θ₁ in one direction in small steps until the parallax reaches the target, then
+// refines the bracket with TOMS 748. nullopt when the gantry's range ends first; `best`
+// keeps the largest parallax seen and its angle.
+Result<std::optional<double>> searchDirection(const ScannerGeometry& g, double theta1,
+                                              const BoundingRegion& region, double target, int dir,
+                                              glm::dvec2& best) {
+  const double limit = dir > 0 ? g.gantryMaxDeg - theta1 : theta1 - g.gantryMinDeg;
+  // f(δ) = largest parallax at θ₁ + dir·δ minus the budget; f(0) = −budget < 0.
+  Result<void> failure{};
+  auto f = [&](double delta) {
+    auto p = maxParallaxPx(g, theta1, theta1 + dir * delta, region);
+    if (!p) {
+      failure = std::unexpected(p.error());
+      return 0.0;
+    }
+    return *p - target;
+  };
+  double lo = 0, flo = -target;
+  for (double hi = std::min(kBracketStepDeg, limit); lo < limit;
+       hi = std::min(hi + kBracketStepDeg, limit)) {
+    const double fhi = f(hi);
+    if (!failure) return std::unexpected(failure.error());
+    if (fhi + target > best.x) best = {fhi + target, theta1 + dir * hi};
+    if (fhi >= 0) {
+      std::uintmax_t iterations = 100;
+      auto root = boost::math::tools::toms748_solve(
+          f, lo, hi, flo, fhi, boost::math::tools::eps_tolerance<double>(40), iterations);
+      if (!failure) return std::unexpected(failure.error());
+      return std::optional<double>(fhi == 0 ? hi : 0.5 * (root.first + root.second));
+    }
+    lo = hi, flo = fhi;
+  }
+  return std::optional<double>{};
+}
+
+}  // namespace
+
 Result<StereoPlan> planStereoPair(const ScannerGeometry& g, double firstThetaDeg,
                                   const BoundingRegion& region, const ParallaxBudget& budget,
                                   int direction) {
@@ -62,50 +102,27 @@ Result<StereoPlan> planStereoPair(const ScannerGeometry& g, double firstThetaDeg
   StereoPlan plan;
   plan.firstThetaDeg = firstThetaDeg;
   plan.targetPx = target;
-  double bestPx = -1, bestTheta = firstThetaDeg;
+  glm::dvec2 best(0.0, firstThetaDeg);  // (parallax, angle)
   for (int dir : {+1, -1}) {
     if (direction != 0 && dir != direction) continue;
-    const double limit = dir > 0 ? g.gantryMaxDeg - firstThetaDeg : firstThetaDeg - g.gantryMinDeg;
-    // f(δ) = largest parallax at θ₁ + dir·δ minus the budget; f(0) = −budget < 0.
-    Result<void> failure{};
-    auto f = [&](double delta) {
-      auto p = maxParallaxPx(g, firstThetaDeg, firstThetaDeg + dir * delta, region);
-      if (!p) {
-        failure = std::unexpected(p.error());
-        return 0.0;
-      }
-      return *p - target;
-    };
-    double lo = 0, flo = -target;
-    for (double hi = std::min(kBracketStepDeg, limit); lo < limit;
-         hi = std::min(hi + kBracketStepDeg, limit)) {
-      const double fhi = f(hi);
-      if (!failure) return std::unexpected(failure.error());
-      if (fhi + target > bestPx) bestPx = fhi + target, bestTheta = firstThetaDeg + dir * hi;
-      if (fhi >= 0) {
-        std::uintmax_t iterations = 100;
-        auto root = boost::math::tools::toms748_solve(
-            f, lo, hi, flo, fhi, boost::math::tools::eps_tolerance<double>(40), iterations);
-        if (!failure) return std::unexpected(failure.error());
-        const double delta = fhi == 0 ? hi : 0.5 * (root.first + root.second);
-        plan.met = true;
-        plan.secondThetaDeg = firstThetaDeg + dir * delta;
-        plan.stereoAngleDeg = dir * delta;
-        auto px = maxParallaxPx(g, firstThetaDeg, plan.secondThetaDeg, region);
-        if (!px) return std::unexpected(px.error());
-        plan.maxParallaxPx = *px;
-        return plan;
-      }
-      lo = hi, flo = fhi;
-    }
+    auto delta = searchDirection(g, firstThetaDeg, region, target, dir, best);
+    if (!delta) return std::unexpected(delta.error());
+    if (!*delta) continue;
+    plan.met = true;
+    plan.secondThetaDeg = firstThetaDeg + dir * **delta;
+    plan.stereoAngleDeg = dir * **delta;
+    auto px = maxParallaxPx(g, firstThetaDeg, plan.secondThetaDeg, region);
+    if (!px) return std::unexpected(px.error());
+    plan.maxParallaxPx = *px;
+    return plan;
   }
-  plan.secondThetaDeg = bestTheta;
-  plan.stereoAngleDeg = bestTheta - firstThetaDeg;
-  plan.maxParallaxPx = std::max(0.0, bestPx);
+  plan.secondThetaDeg = best.y;
+  plan.stereoAngleDeg = best.y - firstThetaDeg;
+  plan.maxParallaxPx = best.x;
   plan.message = strf(
       "no gantry angle within [%g, %g]° gives %.4g px of parallax over the "
       "region from %g°; the most reachable is %.4g px at %g°",
-      g.gantryMinDeg, g.gantryMaxDeg, target, firstThetaDeg, plan.maxParallaxPx, bestTheta);
+      g.gantryMinDeg, g.gantryMaxDeg, target, firstThetaDeg, plan.maxParallaxPx, best.y);
   return plan;
 }
 

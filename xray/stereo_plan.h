@@ -2,6 +2,8 @@
 // angle, the object's bounding region and a parallax budget, find the second scan angle.
 #pragma once
 
+#include <string>
+
 #include <glm/glm.hpp>
 
 #include "volume/error.h"

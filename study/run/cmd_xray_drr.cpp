@@ -110,12 +110,13 @@ double peakRssMib() {
   return u.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-int runBench(const BenchOpts& o) {
+// Renders the phantom at each step and at a fine reference step; one JSON row per step.
+Result<nlohmann::json> measureBench(const BenchOpts& o) {
   const std::string source = strf("phantom:head:%d", o.size);
   auto vol = openVolume(source);
-  if (!vol) return report(vol.error());
+  if (!vol) return std::unexpected(vol.error());
   auto g = fitGeometryToVolume(*vol, ScannerGeometry::statscan(), o.widthPx);
-  if (!g) return report(g.error());
+  if (!g) return std::unexpected(g.error());
   constexpr double kReferenceStep = 1.0 / 32;
   auto render = [&](double step, double& ms) -> Result<Image> {
     DrrOptions opts;
@@ -136,14 +137,14 @@ int runBench(const BenchOpts& o) {
   };
   double refMs = 0;
   auto ref = render(kReferenceStep, refMs);
-  if (!ref) return report(ref.error());
+  if (!ref) return std::unexpected(ref.error());
   const double workMib =
       (vol->voxelCount() * 4.0 + static_cast<double>(ref->pixels.size()) * 4.0) / (1 << 20);
   nlohmann::json rows = nlohmann::json::array();
   for (double step : {2.0, 1.0, 0.5, 0.25, 0.125}) {
     double ms = 0;
     auto img = render(step, ms);
-    if (!img) return report(img.error());
+    if (!img) return std::unexpected(img.error());
     double se = 0, mx = 0;
     for (std::size_t i = 0; i < img->pixels.size(); ++i) {
       const double e = static_cast<double>(img->pixels[i]) - ref->pixels[i];
@@ -156,35 +157,46 @@ int runBench(const BenchOpts& o) {
                     {"median_ms", ms},
                     {"work_mib", workMib}});
   }
-  float refMax = *std::max_element(ref->pixels.begin(), ref->pixels.end());
-  nlohmann::json j{{"bench", "drr"},
-                   {"volume", source},
-                   {"width_px", g->widthPx},
-                   {"height_px", g->heightPx},
-                   {"theta_deg", o.theta},
-                   {"reference_step_voxels", kReferenceStep},
-                   {"reference_ms", refMs},
-                   {"reference_max_line_integral", refMax},
-                   {"repeats", o.repeats},
-                   {"rows", rows},
-                   {"peak_rss_mib", peakRssMib()}};
-  if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
-    return 0;
-  }
+  const float refMax = *std::max_element(ref->pixels.begin(), ref->pixels.end());
+  return nlohmann::json{{"bench", "drr"},
+                        {"volume", source},
+                        {"width_px", g->widthPx},
+                        {"height_px", g->heightPx},
+                        {"theta_deg", o.theta},
+                        {"reference_step_voxels", kReferenceStep},
+                        {"reference_ms", refMs},
+                        {"reference_max_line_integral", refMax},
+                        {"repeats", o.repeats},
+                        {"rows", rows},
+                        {"peak_rss_mib", peakRssMib()}};
+}
+
+void printBenchTable(const nlohmann::json& j) {
   std::printf(
       "bench drr: %s, %d x %d px, theta %g deg, error of the line integral against "
-      "step 1/32 voxel (max %.3f; %.0f ms)\n",
-      source.c_str(), g->widthPx, g->heightPx, o.theta, refMax, refMs);
+      "step 1/32 voxel (reference: max %.3f, %.0f ms)\n",
+      j["volume"].get<std::string>().c_str(), j["width_px"].get<int>(), j["height_px"].get<int>(),
+      j["theta_deg"].get<double>(), j["reference_max_line_integral"].get<double>(),
+      j["reference_ms"].get<double>());
   std::printf("%-10s %-12s %-12s %-10s %-9s\n", "step_vox", "rmse", "max_err", "median_ms",
               "work_MiB");
-  for (const auto& r : rows) {
+  for (const auto& r : j["rows"]) {
     std::printf("%-10g %-12.3e %-12.3e %-10.1f %-9.1f\n", r["step_voxels"].get<double>(),
                 r["rmse"].get<double>(), r["max_error"].get<double>(), r["median_ms"].get<double>(),
                 r["work_mib"].get<double>());
   }
   std::printf("median of %d runs; work = attenuation grid + image; process peak RSS %.1f MiB\n",
-              o.repeats, peakRssMib());
+              j["repeats"].get<int>(), j["peak_rss_mib"].get<double>());
+}
+
+int runBench(const BenchOpts& o) {
+  auto j = measureBench(o);
+  if (!j) return report(j.error());
+  if (o.json) {
+    std::printf("%s\n", j->dump(2).c_str());
+  } else {
+    printBenchTable(*j);
+  }
   return 0;
 }
 
