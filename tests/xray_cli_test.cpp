@@ -157,5 +157,33 @@ TEST(XrayCli, BenchDrrPrintsErrorAgainstTime) {
   EXPECT_NE(table.out.find("median_ms"), std::string::npos);
 }
 
+TEST(XrayCli, PrepareCropsAlignsAndPairsASequence) {
+  // DRR frames → prepare: markers follow the crop, pairs are N apart, files are written.
+  const auto dir = tempDir("depthcue_xray_prepare");
+  auto drr = runCommand(kExe + " xray drr phantom:head:16 --width-px 32 --sequence 0:30:10 --out " +
+                        (dir / "in" / "f.png").string());
+  ASSERT_EQ(drr.status, 0) << drr.err;
+  std::ofstream(dir / "m.json")
+      << R"({"markers": {"c": [[16, 6], [17, 6], [18, 6], [19, 6]], "d": [[10, 5], [11, 5], [12, 5], [13, 5]]}})";
+  auto r = runCommand(kExe + " xray prepare " + (dir / "in").string() + " --out " +
+                      (dir / "out").string() + " --markers " + (dir / "m.json").string() +
+                      " --crop 2,1,28,10 --median 1 --align translation --pairs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["frames"].size(), 4u);
+  ASSERT_EQ(j["pairs"].size(), 2u);
+  EXPECT_EQ(j["pairs"][1][1].get<int>(), 3);
+  EXPECT_DOUBLE_EQ(j["markers"]["c"][0][0].get<double>(), 14.0);
+  // Both markers move alike, so translation alignment brings them onto frame 0's exactly.
+  EXPECT_NEAR(j["markers"]["d"][3][0].get<double>(), j["markers"]["d"][0][0].get<double>(), 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "frame_003.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "sequence.json"));
+  std::ofstream(dir / "bad.json") << R"({"markers": {"c": [1]}})";
+  auto bad = runCommand(kExe + " xray prepare " + (dir / "in").string() + " --out " +
+                        (dir / "out2").string() + " --markers " + (dir / "bad.json").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find((dir / "bad.json").string()), std::string::npos);
+}
+
 }  // namespace
 }  // namespace dc

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "volume/strings.h"
 
@@ -256,6 +260,65 @@ Result<void> ImageSequence::medianDenoise(int radius) {
     return badUsage(strf("median radius must be 1–16, not %d", radius));
   for (Frame& f : frames_) f.image = medianFilter(f.image, radius);
   return {};
+}
+
+namespace {
+
+std::optional<glm::dvec2> point(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) return {};
+  glm::dvec2 p(j[0].get<double>(), j[1].get<double>());
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return {};
+  return p;
+}
+
+}  // namespace
+
+Result<void> readMarkers(ImageSequence& seq, const nlohmann::json& j, const std::string& what) {
+  if (!j.is_object() || !j.contains("markers") || !j["markers"].is_object())
+    return badInput(what, "expected {\"markers\": {\"NAME\": [u, v] or [[u, v], ...]}}");
+  for (const auto& [key, value] : j.items())
+    if (key != "markers" && key != "comment")
+      return badInput(what, strf("unknown key \"%s\"", key.c_str()));
+  for (const auto& [name, value] : j["markers"].items()) {
+    if (auto p = point(value)) {
+      seq.placeMarker(name, *p);
+      continue;
+    }
+    if (!value.is_array() || static_cast<int>(value.size()) != seq.size())
+      return badInput(what, strf("marker \"%s\" must be [u, v] or one [u, v] per frame (%d)",
+                                 name.c_str(), seq.size()));
+    seq.placeMarker(name, {0, 0});
+    for (int f = 0; f < seq.size(); ++f) {
+      auto p = point(value[f]);
+      if (!p) return badInput(what, strf("marker \"%s\", frame %d: not [u, v]", name.c_str(), f));
+      if (auto ok = seq.moveMarker(name, f, *p, MarkerSync::kThisFrame); !ok)
+        return std::unexpected(ok.error());
+    }
+  }
+  return {};
+}
+
+Result<void> loadMarkers(ImageSequence& seq, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return badInput(path, "cannot open marker file");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  if (j.is_discarded()) return badInput(path, "not valid JSON");
+  return readMarkers(seq, j, path);
+}
+
+nlohmann::json markersToJson(const ImageSequence& seq) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& name : seq.markerNames()) {
+    nlohmann::json per = nlohmann::json::array();
+    for (int f = 0; f < seq.size(); ++f) {
+      const glm::dvec2 p = *seq.marker(name, f);
+      per.push_back({p.x, p.y});
+    }
+    out[name] = per;
+  }
+  return out;
 }
 
 }  // namespace dc

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "volume/error.h"
 #include "volume/image.h"
@@ -87,6 +88,13 @@ class ImageSequence {
   std::vector<Frame> frames_;
   std::map<std::string, std::vector<glm::dvec2>> markers_;  // name → position per frame
 };
+
+// Markers from JSON: {"markers": {"NAME": [u, v] (every frame) or [[u, v], ...] (one per
+// frame)}}. Unknown keys, wrong shapes and a wrong frame count are bad input naming `what`.
+[[nodiscard]] Result<void> readMarkers(ImageSequence& seq, const nlohmann::json& j,
+                                       const std::string& what);
+[[nodiscard]] Result<void> loadMarkers(ImageSequence& seq, const std::string& path);
+[[nodiscard]] nlohmann::json markersToJson(const ImageSequence& seq);
 
 // Least squares map taking `from` onto `to` (Umeyama without reflection for kSimilarity).
 [[nodiscard]] Result<Similarity2> fitMarkers(std::span<const glm::dvec2> from,

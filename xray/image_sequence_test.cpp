@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "volume/strings.h"
 
@@ -184,6 +185,24 @@ TEST(ImageSequence, MedianRemovesImpulsesAndKeepsEdges) {
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 16; ++x) EXPECT_EQ(out.at(x, y, 0), x < 8 ? 0.2f : 0.8f) << x << "," << y;
   EXPECT_FALSE(seq->medianDenoise(0));
+}
+
+TEST(ImageSequence, MarkersFromJsonRoundTrip) {
+  // Shared and per-frame markers read back as written; bad shapes are refused by name.
+  auto seq = ImageSequence::fromImages({Image(8, 8, 1), Image(8, 8, 1)});
+  ASSERT_TRUE(seq);
+  auto j = nlohmann::json::parse(R"({"markers": {"a": [1, 2], "b": [[3, 4], [5, 6]]}})");
+  ASSERT_TRUE(readMarkers(*seq, j, "m.json"));
+  EXPECT_EQ(*seq->marker("a", 1), glm::dvec2(1, 2));
+  EXPECT_EQ(*seq->marker("b", 1), glm::dvec2(5, 6));
+  EXPECT_EQ(markersToJson(*seq)["b"][0][1].get<double>(), 4.0);
+  for (const char* bad : {R"({"markers": {"a": [1]}})", R"({"markers": {"a": [[1, 2]]}})",
+                          R"({"markers": {"a": ["x", 2]}})", R"({"marks": {}})",
+                          R"({"markers": {}, "extra": 1})"}) {
+    auto r = readMarkers(*seq, nlohmann::json::parse(bad), "m.json");
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().file, "m.json");
+  }
 }
 
 }  // namespace

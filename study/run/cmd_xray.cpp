@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +12,7 @@
 #include "volume/strings.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
+#include "xray/image_sequence.h"
 #include "xray/lodox_projection.h"
 #include "xray/stereo_plan.h"
 
@@ -189,6 +192,91 @@ void registerPlan(CLI::App& xray, Action& selected) {
   });
 }
 
+struct PrepareOpts {
+  std::vector<std::string> files;
+  std::string out, markers, align, angles;
+  std::vector<int> crop;
+  int median = 0, pairs = 0, reference = 0;
+  bool pingPong = false;
+};
+
+// Crop, denoise and align as asked, in that order (the seed's preparation sub-system).
+Result<std::optional<AlignReport>> prepareSequence(ImageSequence& seq, const PrepareOpts& o) {
+  if (!o.markers.empty())
+    if (auto ok = loadMarkers(seq, o.markers); !ok) return std::unexpected(ok.error());
+  if (o.crop.size() == 4)
+    if (auto ok = seq.crop(o.crop[0], o.crop[1], o.crop[2], o.crop[3]); !ok)
+      return std::unexpected(ok.error());
+  if (o.median > 0)
+    if (auto ok = seq.medianDenoise(o.median); !ok) return std::unexpected(ok.error());
+  if (o.align.empty()) return std::optional<AlignReport>{};
+  auto report = seq.alignByMarkers(
+      o.reference, o.align == "similarity" ? AlignModel::kSimilarity : AlignModel::kTranslation);
+  if (!report) return std::unexpected(report.error());
+  return std::optional<AlignReport>(*report);
+}
+
+int runPrepare(const PrepareOpts& o) {
+  auto seq = ImageSequence::load(o.files);
+  if (!seq) return report(seq.error());
+  if (!o.angles.empty()) {
+    double from = 0, step = 0;
+    char tail = 0;
+    if (std::sscanf(o.angles.c_str(), "%lf:%lf%c", &from, &step, &tail) != 2)
+      return report(badUsage("--angles must be FROM:STEP degrees").error());
+    seq->setAngles(from, step);
+  }
+  auto aligned = prepareSequence(*seq, o);
+  if (!aligned) return report(aligned.error());
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) return report(ioError(o.out, "cannot create the output folder").error());
+  nlohmann::json frames = nlohmann::json::array();
+  for (int f = 0; f < seq->size(); ++f) {
+    const std::string file = (std::filesystem::path(o.out) / strf("frame_%03d.png", f)).string();
+    if (auto w = writeImage(file, seq->frame(f).image, PixelDepth::kU16); !w)
+      return report(w.error());
+    nlohmann::json fr{{"file", file}, {"source", seq->frame(f).source}};
+    if (seq->frame(f).thetaDeg) fr["theta_deg"] = *seq->frame(f).thetaDeg;
+    if (*aligned) fr["align_residual_px"] = (*aligned)->residualPx[f];
+    frames.push_back(fr);
+  }
+  nlohmann::json j{
+      {"frames", frames},
+      {"animation", seq->animationOrder(o.pingPong ? Loop::kPingPong : Loop::kForward)},
+      {"markers", markersToJson(*seq)}};
+  if (o.pairs > 0) {
+    auto pairs = seq->stereoPairs(o.pairs);
+    if (!pairs) return report(pairs.error());
+    for (const auto& p : *pairs) j["pairs"].push_back({p.left, p.right});
+  }
+  const std::string index = (std::filesystem::path(o.out) / "sequence.json").string();
+  std::ofstream(index) << j.dump(2) << "\n";
+  printJson(j);
+  return 0;
+}
+
+void registerPrepare(CLI::App& xray, Action& selected) {
+  auto o = std::make_shared<PrepareOpts>();
+  CLI::App* sub = xray.add_subcommand(
+      "prepare",
+      "a sequence or pair from image files (PNG, TIFF, DICOM, 16-bit): crop, "
+      "median, align by markers, stereo pairs; writes 16-bit PNGs and sequence.json");
+  sub->add_option("files", o->files, "image files in order, or one folder")->required();
+  sub->add_option("--out", o->out, "output folder")->required();
+  sub->add_option("--markers", o->markers,
+                  "marker JSON: {\"markers\": {NAME: [u,v] | [[u,v],...]}}");
+  sub->add_option("--crop", o->crop, "X,Y,W,H pixels")->delimiter(',')->expected(4);
+  sub->add_option("--median", o->median, "median denoise radius (1 = 3x3)");
+  sub->add_option("--align", o->align, "translation or similarity (needs --markers)")
+      ->check(CLI::IsMember({"translation", "similarity"}));
+  sub->add_option("--reference", o->reference, "frame the others are aligned to");
+  sub->add_option("--pairs", o->pairs, "stereo pairs N frames apart");
+  sub->add_option("--angles", o->angles, "FROM:STEP gantry angles of the frames");
+  sub->add_flag("--ping-pong", o->pingPong, "animation runs forward then back");
+  sub->callback([o, &selected] { selected = [o] { return runPrepare(*o); }; });
+}
+
 }  // namespace
 
 void registerXrayDrr(CLI::App& xray, Registry& r);  // cmd_xray_drr.cpp: drr, bench drr
@@ -199,6 +287,7 @@ void registerXray(Registry& r) {
   registerProject(*xray, r.selected);
   registerTriangulate(*xray, r.selected);
   registerPlan(*xray, r.selected);
+  registerPrepare(*xray, r.selected);
   registerXrayDrr(*xray, r);
 }
 
