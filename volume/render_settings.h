@@ -21,7 +21,8 @@ namespace dc {
 //             is ≤ 0 the extent of the volume's bounding box along the camera's view axis (so a
 //             face-on texture stack of n slices weighting each slice 1/n gives the same sum).
 // Every result is opacity-weighted colour A·rgb and coverage A, then put over the background:
-// rgb = A·rgb + (1 − A)·bg.a·bg.rgb, a = A + (1 − A)·bg.a.
+// P = A·rgb + (1 − A)·bg.a·bg.rgb, a = A + (1 − A)·bg.a; the image stores straight RGBA
+// (P/a where a > 0), which with the default opaque background is P itself.
 enum class CompositeMode { kDvr, kMip, kMinip, kAdditive };
 
 // Post: interpolate the scalar, then look up the transfer function. Pre: look up the transfer

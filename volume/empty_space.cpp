@@ -1,0 +1,69 @@
+#include "empty_space.h"
+
+#include <algorithm>
+#include <atomic>
+#include <limits>
+#include <thread>
+
+namespace dc {
+namespace {
+
+template <class T>
+void cellRange(std::span<const T> vox, const Dims& d, int a, int b, int c, float& lo, float& hi) {
+  const auto range = [](int cell, std::int64_t n, std::int64_t& from, std::int64_t& to) {
+    from = std::min<std::int64_t>(std::int64_t{cell} * MinMaxGrid::kCell, n - 1);
+    to = std::min<std::int64_t>(std::int64_t{cell + 1} * MinMaxGrid::kCell, n - 1);
+  };
+  std::int64_t i0, i1, j0, j1, k0, k1;
+  range(a, d[0], i0, i1);
+  range(b, d[1], j0, j1);
+  range(c, d[2], k0, k1);
+  T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
+  for (std::int64_t k = k0; k <= k1; ++k) {
+    for (std::int64_t j = j0; j <= j1; ++j) {
+      const T* row = vox.data() + d[0] * (j + d[1] * k);
+      for (std::int64_t i = i0; i <= i1; ++i) {
+        mn = std::min(mn, row[i]);
+        mx = std::max(mx, row[i]);
+      }
+    }
+  }
+  lo = static_cast<float>(mn);
+  hi = static_cast<float>(mx);
+}
+
+}  // namespace
+
+MinMaxGrid::MinMaxGrid(const Volume& volume, int threads) {
+  const Dims& d = volume.dims();
+  const auto count = [](std::int64_t n) {
+    return static_cast<int>(std::max<std::int64_t>(1, (n - 1 + kCell - 1) / kCell));
+  };
+  cells_ = glm::ivec3(count(d[0]), count(d[1]), count(d[2]));
+  const std::size_t n = static_cast<std::size_t>(cells_.x) * cells_.y * cells_.z;
+  min_.resize(n);
+  max_.resize(n);
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<int> nextSlab{0};
+  auto work = [&] {
+    for (int c; (c = nextSlab.fetch_add(1)) < cells_.z;) {
+      for (int b = 0; b < cells_.y; ++b) {
+        for (int a = 0; a < cells_.x; ++a) {
+          const int i = cellIndex(a, b, c);
+          visitVoxels(volume, [&](auto vox) { cellRange(vox, d, a, b, c, min_[i], max_[i]); });
+        }
+      }
+    }
+  };
+  std::vector<std::jthread> pool;
+  for (int t = 1; t < std::min(threads, cells_.z); ++t) pool.emplace_back(work);
+  work();
+}
+
+std::vector<std::uint8_t> MinMaxGrid::visibleCells(const TfTable& table) const {
+  std::vector<std::uint8_t> v(min_.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = table.anyVisible(min_[i], max_[i]) ? 1 : 0;
+  return v;
+}
+
+}  // namespace dc

@@ -1,0 +1,269 @@
+// The ray caster's inner loop (internal to raycaster.cpp): one ray through the volume,
+// templated on the stored type, the compositing mode and whether hooks are present, so the
+// default path has no indirect calls. Runtime flags (shading, pre-classification) are loop
+// invariant and predicted.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <glm/glm.hpp>
+
+#include "volume/depth_cues.h"
+#include "volume/empty_space.h"
+#include "volume/raycaster.h"
+#include "volume/sampler.h"
+#include "volume/shading.h"
+#include "volume/tf_table.h"
+
+namespace dc::detail {
+
+// Everything a ray needs that is the same for the whole image.
+struct MarchSetup {
+  const TfTable* table;
+  const MinMaxGrid* grid;
+  const std::uint8_t* visible;  // per cell for DVR/additive; null: no skipping
+  bool skipExtremes;            // MIP/MinIP may skip cells that cannot beat the running extreme
+  bool invertExtremes;          // value slope < 0: the stored extreme is the opposite one
+  bool shading;
+  bool pre;
+  float dt;            // world units
+  float stepRatio;     // Δs/Δs₀
+  float termination;   // DVR stop opacity
+  float additiveNorm;  // Δs / D
+  glm::mat3 voxelFromWorldLinear;
+  glm::mat3 gradientToWorld;  // transpose of voxelFromWorldLinear, times the value slope
+  PhongTerms phong;
+  const DepthCueShader* cue;
+  const SampleHooks* hooks;
+};
+
+struct RayInput {
+  glm::vec3 originVoxel;  // ray origin in voxel coordinates
+  glm::vec3 dirVoxel;     // voxel units per world unit along the ray
+  glm::vec3 originWorld, dirWorld;
+  float tEnter, tExit;
+  float depth0, depthSlope;  // camera depth = depth0 + t·depthSlope
+  int px, py, thread;
+};
+
+struct MarchCounters {
+  std::int64_t samples = 0, skippedCells = 0;
+};
+
+// α of a sample whose segment is w times the full step: 1 − (1 − α)^w on premultiplied RGBA.
+inline glm::vec4 scaleSegment(const glm::vec4& rgba, float w) {
+  if (w == 1.0f || rgba.a <= 0.0f) return rgba;
+  if (rgba.a >= 1.0f) return w > 0.0f ? rgba : glm::vec4(0.0f);
+  const float a = -std::expm1(w * std::log1p(-rgba.a));
+  return rgba * (a / rgba.a);
+}
+
+template <class T, CompositeMode kMode, bool kHooked>
+class RayMarch {
+ public:
+  RayMarch(const MarchSetup& s, const VoxelSampler<T>& sampler) : s_(s), v_(sampler) {}
+
+  // Premultiplied RGBA of one ray, before the background.
+  glm::vec4 run(const RayInput& r, MarchCounters& n) const {
+    if constexpr (kMode == CompositeMode::kMip || kMode == CompositeMode::kMinip) {
+      const bool wantMax = (kMode == CompositeMode::kMip) != s_.invertExtremes;
+      return wantMax ? extreme<true>(r, n) : extreme<false>(r, n);
+    } else {
+      return integrate(r, n);
+    }
+  }
+
+ private:
+  // Cell of a voxel position and the ray parameter where the ray leaves it.
+  float cellExit(const RayInput& r, const glm::vec3& p, int& cell) const {
+    const glm::ivec3 nc = s_.grid->cells();
+    float tc = std::numeric_limits<float>::infinity();
+    int idx[3];
+    for (int a = 0; a < 3; ++a) {
+      const int c =
+          std::clamp(static_cast<int>(std::floor(p[a] * (1.0f / MinMaxGrid::kCell))), 0, nc[a] - 1);
+      idx[a] = c;
+      const float d = r.dirVoxel[a];
+      if (d > 0.0f && c < nc[a] - 1) {
+        tc = std::min(tc, (static_cast<float>((c + 1) * MinMaxGrid::kCell) - r.originVoxel[a]) / d);
+      } else if (d < 0.0f && c > 0) {
+        tc = std::min(tc, (static_cast<float>(c * MinMaxGrid::kCell) - r.originVoxel[a]) / d);
+      }
+    }
+    cell = s_.grid->cellIndex(idx[0], idx[1], idx[2]);
+    return tc;
+  }
+
+  // Classified sample (premultiplied, step-corrected for DVR, reference otherwise).
+  glm::vec4 classify(const glm::vec3& p, float& stored) const {
+    const auto c = v_.corners(p);
+    stored = VoxelSampler<T>::blend(c);
+    constexpr bool kDvr = kMode == CompositeMode::kDvr;
+    if (!s_.pre) {
+      const float i = s_.table->indexOfStored(stored);
+      return kDvr ? s_.table->corrected(i) : s_.table->reference(i);
+    }
+    glm::vec4 q[8];  // seed 004 §5.2.3 pre-classification: classify voxels, interpolate colour
+    for (int k = 0; k < 8; ++k) q[k] = s_.table->reference(s_.table->indexOfStored(c.v[k]));
+    const glm::vec4 a = glm::mix(q[0], q[1], c.fx), b = glm::mix(q[2], q[3], c.fx);
+    const glm::vec4 d = glm::mix(q[4], q[5], c.fx), e = glm::mix(q[6], q[7], c.fx);
+    const glm::vec4 ref = glm::mix(glm::mix(a, b, c.fy), glm::mix(d, e, c.fy), c.fz);
+    return kDvr ? scaleSegment(ref, s_.stepRatio) : ref;
+  }
+
+  SampleContext context(const RayInput& r, const glm::vec3& p, float t, float stored, float frac,
+                        float transmittance) const {
+    return {p,
+            r.originWorld + r.dirWorld * t,
+            t,
+            r.depth0 + t * r.depthSlope,
+            s_.table->physical(stored),
+            frac,
+            transmittance,
+            r.px,
+            r.py,
+            r.thread};
+  }
+
+  // Classification hooks, shading and the depth cue on one classified sample.
+  glm::vec4 finish(const RayInput& r, const glm::vec3& p, float t, float stored, float frac,
+                   float transmittance, glm::vec4 rgba) const {
+    [[maybe_unused]] SampleContext ctx{};
+    if constexpr (kHooked) {
+      ctx = context(r, p, t, stored, frac, transmittance);
+      if (s_.hooks->classify) s_.hooks->classify(ctx, rgba);
+      if (s_.hooks->weight) {
+        const float w = std::max(0.0f, s_.hooks->weight(ctx));
+        if constexpr (kMode == CompositeMode::kDvr) {
+          rgba = scaleSegment(rgba, w);
+        } else {
+          rgba *= w;
+        }
+      }
+    }
+    if (!(rgba.a > 0.0f) && !(kHooked && s_.hooks->needsGradient)) return glm::vec4(0.0f);
+    bool shaded = false;
+    if constexpr (kHooked) {
+      if (s_.hooks->shade && (s_.shading || s_.hooks->needsGradient)) {
+        s_.hooks->shade(ctx, s_.gradientToWorld * v_.gradient(p), rgba);
+        shaded = true;
+      }
+    }
+    if (s_.shading && !shaded)
+      rgba = s_.phong.apply(rgba, s_.gradientToWorld * v_.gradient(p), -r.dirWorld);
+    return s_.cue->apply(rgba, r.depth0 + t * r.depthSlope);
+  }
+
+  // DVR (front-to-back, seed 004 eq. 3–4) and weighted additive projection along one ray.
+  glm::vec4 integrate(const RayInput& r, MarchCounters& n) const {
+    constexpr bool kDvr = kMode == CompositeMode::kDvr;
+    const float dt = s_.dt, len = r.tExit - r.tEnter;
+    const int count = std::max(1, static_cast<int>(std::ceil(len / dt)));
+    const int full = count - 1;  // samples with a whole segment; the last one is partial
+    const float lastFrac = std::clamp((len - static_cast<float>(full) * dt) / dt, 0.0f, 1.0f);
+    glm::vec4 acc(0.0f);
+    bool done = false;
+    // One sample at parameter t whose segment is frac of a step; returns true to stop.
+    auto step = [&](float t, float frac) {
+      const glm::vec3 p = r.originVoxel + r.dirVoxel * t;
+      float stored;
+      glm::vec4 rgba = classify(p, stored);
+      ++n.samples;
+      if (frac != 1.0f) rgba = kDvr ? scaleSegment(rgba, frac) : rgba * frac;
+      if (!kHooked && !(rgba.a > 0.0f)) return false;
+      rgba = finish(r, p, t, stored, frac, 1.0f - acc.a, rgba);
+      if constexpr (kDvr) {
+        acc += (1.0f - acc.a) * rgba;
+      } else {
+        acc += rgba;
+      }
+      if constexpr (kHooked) {
+        if (s_.hooks->composited)
+          s_.hooks->composited(context(r, p, t, stored, frac, 1.0f - acc.a), rgba, acc);
+      }
+      return kDvr && acc.a >= s_.termination;
+    };
+    int k = 0;
+    while (k < full && !done) {
+      const float t = r.tEnter + (static_cast<float>(k) + 0.5f) * dt;
+      int kEnd = full;
+      if (s_.visible) {
+        int cell;
+        const float tc = cellExit(r, r.originVoxel + r.dirVoxel * t, cell);
+        if (tc < r.tExit)
+          kEnd = std::clamp(static_cast<int>(std::ceil((tc - r.tEnter) / dt - 0.5f)), k + 1, full);
+        if (!s_.visible[cell]) {
+          ++n.skippedCells;
+          k = kEnd;
+          continue;
+        }
+      }
+      for (; k < kEnd; ++k) {
+        if (step(r.tEnter + (static_cast<float>(k) + 0.5f) * dt, 1.0f)) {
+          done = true;
+          break;
+        }
+      }
+    }
+    if (!done && lastFrac > 0.0f)
+      step(r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt, lastFrac);
+    if constexpr (!kDvr) acc = glm::min(acc * s_.additiveNorm, glm::vec4(1.0f));
+    return acc;
+  }
+
+  // MIP (kMax) or MinIP: the extreme stored value along the ray, classified afterwards.
+  template <bool kMax>
+  glm::vec4 extreme(const RayInput& r, MarchCounters& n) const {
+    const float dt = s_.dt, len = r.tExit - r.tEnter;
+    const int count = std::max(1, static_cast<int>(std::ceil(len / dt)));
+    const int full = count - 1;
+    const float lastFrac = std::clamp((len - static_cast<float>(full) * dt) / dt, 0.0f, 1.0f);
+    float best =
+        kMax ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
+    float bestT = r.tEnter;
+    auto take = [&](float t) {
+      const float s = v_.sample(r.originVoxel + r.dirVoxel * t);
+      ++n.samples;
+      if (kMax ? s > best : s < best) {
+        best = s;
+        bestT = t;
+      }
+    };
+    int k = 0;
+    while (k < full) {
+      const float t = r.tEnter + (static_cast<float>(k) + 0.5f) * dt;
+      int kEnd = full;
+      if (s_.skipExtremes) {
+        int cell;
+        const float tc = cellExit(r, r.originVoxel + r.dirVoxel * t, cell);
+        if (tc < r.tExit)
+          kEnd = std::clamp(static_cast<int>(std::ceil((tc - r.tEnter) / dt - 0.5f)), k + 1, full);
+        if (kMax ? s_.grid->maxAt(cell) <= best : s_.grid->minAt(cell) >= best) {
+          ++n.skippedCells;
+          k = kEnd;
+          continue;
+        }
+      }
+      for (; k < kEnd; ++k) take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
+    }
+    if (lastFrac > 0.0f) take(r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt);
+    if (!std::isfinite(best)) return glm::vec4(0.0f);
+    const glm::vec3 p = r.originVoxel + r.dirVoxel * bestT;
+    float stored;
+    glm::vec4 rgba = classify(p, stored);
+    rgba = finish(r, p, bestT, stored, 1.0f, 1.0f, rgba);
+    if constexpr (kHooked) {
+      if (s_.hooks->composited)
+        s_.hooks->composited(context(r, p, bestT, stored, 1.0f, 1.0f), rgba, rgba);
+    }
+    return rgba;
+  }
+
+  const MarchSetup& s_;
+  const VoxelSampler<T>& v_;
+};
+
+}  // namespace dc::detail

@@ -1,0 +1,274 @@
+#include "raycaster.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "volume/depth_cues.h"
+#include "volume/ray_march.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+constexpr int kTile = 16;
+
+int resolveThreads(int requested) {
+  if (requested > 0) return requested;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// Where the ray o + t·d (voxel space) is inside the cell box [−½, n − ½]³, as [t0, t1].
+bool clipToBox(const glm::dvec3& o, const glm::dvec3& d, const Dims& dims, double& t0, double& t1) {
+  for (int a = 0; a < 3; ++a) {
+    const double lo = -0.5, hi = static_cast<double>(dims[a]) - 0.5;
+    if (d[a] == 0.0) {
+      if (o[a] < lo || o[a] > hi) return false;
+      continue;
+    }
+    double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t1 > t0;
+}
+
+// Camera, transforms and per-image constants shared by all tiles.
+struct Frame {
+  glm::dmat4 worldFromClip;
+  glm::dmat4 voxelFromWorld;
+  glm::dmat4 cameraFromWorld;
+  glm::dvec4 background;
+  int width, height;
+};
+
+struct TileWork {
+  const Frame& frame;
+  const Volume& volume;
+  const detail::MarchSetup& setup;
+  Image& image;
+};
+
+template <class T, CompositeMode kMode, bool kHooked>
+void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
+                 detail::MarchCounters& counters, std::int64_t& rays) {
+  const VoxelSampler<T> sampler(w.volume);
+  const detail::RayMarch<T, kMode, kHooked> march(w.setup, sampler);
+  const Frame& f = w.frame;
+  const int tilesX = (f.width + kTile - 1) / kTile, tilesY = (f.height + kTile - 1) / kTile;
+  const glm::dvec4 bg = f.background;
+  for (int tile; (tile = nextTile.fetch_add(1)) < tilesX * tilesY;) {
+    const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+    for (int py = y0; py < std::min(y0 + kTile, f.height); ++py) {
+      for (int px = x0; px < std::min(x0 + kTile, f.width); ++px) {
+        // Camera::rayThroughPixel at the pixel centre, without a matrix inverse per pixel.
+        const double ndcX = 2.0 * (px + 0.5) / f.width - 1.0;
+        const double ndcY = 1.0 - 2.0 * (py + 0.5) / f.height;
+        const glm::dvec4 nh = f.worldFromClip * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
+        const glm::dvec4 fh = f.worldFromClip * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+        const glm::dvec3 nearW = glm::dvec3(nh) / nh.w, farW = glm::dvec3(fh) / fh.w;
+        const double reach = glm::length(farW - nearW);
+        const glm::dvec3 dir = (farW - nearW) / reach;
+        const glm::dvec3 ov(f.voxelFromWorld * glm::dvec4(nearW, 1.0));
+        const glm::dvec3 dv(f.voxelFromWorld * glm::dvec4(dir, 0.0));
+        double t0 = 0.0, t1 = reach;
+        glm::vec4 acc(0.0f);
+        if constexpr (kHooked) {
+          if (w.setup.hooks->beginRay) w.setup.hooks->beginRay(px, py, thread);
+        }
+        if (clipToBox(ov, dv, w.volume.dims(), t0, t1)) {
+          const double d0 = -(f.cameraFromWorld * glm::dvec4(nearW, 1.0)).z;
+          const double ds = -(f.cameraFromWorld * glm::dvec4(dir, 0.0)).z;
+          const detail::RayInput in{glm::vec3(ov),
+                                    glm::vec3(dv),
+                                    glm::vec3(nearW),
+                                    glm::vec3(dir),
+                                    static_cast<float>(t0),
+                                    static_cast<float>(t1),
+                                    static_cast<float>(d0),
+                                    static_cast<float>(ds),
+                                    px,
+                                    py,
+                                    thread};
+          acc = march.run(in, counters);
+          ++rays;
+        }
+        if constexpr (kHooked) {
+          if (w.setup.hooks->endRay) w.setup.hooks->endRay(px, py, thread, acc);
+        }
+        // Over the background (RenderSettings: straight RGBA out).
+        const double a = acc.a + (1.0 - acc.a) * bg.a;
+        const glm::dvec3 p = glm::dvec3(acc) + (1.0 - acc.a) * bg.a * glm::dvec3(bg);
+        const glm::dvec3 rgb = a > 0.0 ? p / a : glm::dvec3(0.0);
+        float* out = &w.image.at(px, py, 0);
+        out[0] = static_cast<float>(rgb.r);
+        out[1] = static_cast<float>(rgb.g);
+        out[2] = static_cast<float>(rgb.b);
+        out[3] = static_cast<float>(a);
+      }
+    }
+  }
+}
+
+using TileFn = void (*)(const TileWork&, std::atomic<int>&, int, detail::MarchCounters&,
+                        std::int64_t&);
+
+template <class T, bool kHooked>
+TileFn pickMode(CompositeMode m) {
+  switch (m) {
+    case CompositeMode::kDvr:
+      return renderTiles<T, CompositeMode::kDvr, kHooked>;
+    case CompositeMode::kMip:
+      return renderTiles<T, CompositeMode::kMip, kHooked>;
+    case CompositeMode::kMinip:
+      return renderTiles<T, CompositeMode::kMinip, kHooked>;
+    case CompositeMode::kAdditive:
+      break;
+  }
+  return renderTiles<T, CompositeMode::kAdditive, kHooked>;
+}
+
+template <bool kHooked>
+TileFn pickType(ScalarType t, CompositeMode m) {
+  switch (t) {
+    case ScalarType::kU8:
+      return pickMode<std::uint8_t, kHooked>(m);
+    case ScalarType::kI16:
+      return pickMode<std::int16_t, kHooked>(m);
+    case ScalarType::kU16:
+      return pickMode<std::uint16_t, kHooked>(m);
+    case ScalarType::kF32:
+      break;
+  }
+  return pickMode<float, kHooked>(m);
+}
+
+Result<void> checkSettings(const Camera& camera, const RenderSettings& s) {
+  if (camera.width <= 0 || camera.height <= 0 || camera.width > 32768 || camera.height > 32768)
+    return badUsage(
+        strf("image size %dx%d is out of range (1..32768)", camera.width, camera.height));
+  if (!(s.sampleStep > 0.0) || !std::isfinite(s.sampleStep))
+    return badUsage("the sample step must be a positive number of voxels");
+  if (!(s.terminationOpacity > 0.0) || s.terminationOpacity > 1.0)
+    return badUsage("the termination opacity must lie in (0, 1]");
+  return {};
+}
+
+}  // namespace
+
+RayCaster::RayCaster(const Volume& volume, TransferFunction tf, int threads)
+    : volume_(volume), grid_(volume, threads), range_(volume.valueRange()) {
+  setTransferFunction(std::move(tf));
+}
+
+void RayCaster::setTransferFunction(TransferFunction tf) {
+  tf_ = std::move(tf);
+  const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], 1.0);
+  visible_ = grid_.visibleCells(table);
+}
+
+std::size_t RayCaster::extraBytes() const {
+  return grid_.byteSize() + visible_.size() + 2 * (TfTable::kDefaultSize + 1) * sizeof(glm::vec4);
+}
+
+Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& settings,
+                                const SampleHooks& hooks, RenderStats* stats) const {
+  const auto started = std::chrono::steady_clock::now();
+  if (auto ok = checkSettings(camera, settings); !ok) return std::unexpected(ok.error());
+  const glm::dvec3 spacing = volume_.spacing();
+  const double minSpacing = std::min({spacing.x, spacing.y, spacing.z});
+  if (!(minSpacing > 0.0) || !std::isfinite(minSpacing))
+    return badInput("", "the volume's voxel spacing must be positive");
+  const double dt = settings.sampleStep * minSpacing;
+  const auto box = volume_.worldBounds();
+  if (glm::length(box[1] - box[0]) / dt > 1e8)
+    return badUsage("the sample step is too small (more than 10^8 samples per ray)");
+  const double ratio = dt / tf_.referenceSpacing();
+  const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], ratio);
+
+  Frame frame{glm::inverse(camera.clipFromWorld()),
+              glm::inverse(volume_.worldFromVoxel()),
+              camera.cameraFromWorld,
+              settings.background,
+              camera.width,
+              camera.height};
+  const glm::dvec2 cueRange = depthCueRange(camera, volume_, settings.depthCue);
+  const DepthCueShader cue(settings.depthCue, cueRange);
+  // D of the additive mode: the box's extent along the view axis (RenderSettings).
+  double depthD = settings.additiveDepth;
+  if (!(depthD > 0.0)) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const Dims& d = volume_.dims();
+    for (int c = 0; c < 8; ++c) {
+      const glm::dvec4 v((c & 1) ? d[0] - 0.5 : -0.5, (c & 2) ? d[1] - 0.5 : -0.5,
+                         (c & 4) ? d[2] - 0.5 : -0.5, 1.0);
+      const double z = cameraDepth(camera, glm::dvec3(volume_.worldFromVoxel() * v));
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    depthD = std::max(hi - lo, minSpacing);
+  }
+
+  const glm::dmat3 vfw(frame.voxelFromWorld);
+  const bool extremes =
+      settings.mode == CompositeMode::kMip || settings.mode == CompositeMode::kMinip;
+  const bool skip = settings.emptySpaceSkipping && !hooks.mayRaiseOpacity;
+  const double range = std::max(range_[1] - range_[0], 1e-30);
+  detail::MarchSetup setup{&table,
+                           &grid_,
+                           skip && !extremes ? visible_.data() : nullptr,
+                           skip && extremes,
+                           volume_.scaling().slope < 0.0,
+                           settings.shading,
+                           settings.classification == Classification::kPre,
+                           static_cast<float>(dt),
+                           static_cast<float>(ratio),
+                           static_cast<float>(settings.terminationOpacity),
+                           static_cast<float>(dt / depthD),
+                           glm::mat3(vfw),
+                           glm::mat3(glm::transpose(vfw) * volume_.scaling().slope),
+                           PhongTerms::from(settings.phong, range / minSpacing),
+                           &cue,
+                           &hooks};
+
+  Image image(camera.width, camera.height, 4);
+  const TileWork work{frame, volume_, setup, image};
+  const TileFn fn = hooks.any() ? pickType<true>(volume_.type(), settings.mode)
+                                : pickType<false>(volume_.type(), settings.mode);
+  const int tiles = ((camera.width + kTile - 1) / kTile) * ((camera.height + kTile - 1) / kTile);
+  const int threads = std::min(resolveThreads(settings.threads), tiles);
+  std::atomic<int> nextTile{0};
+  std::vector<detail::MarchCounters> counters(threads);
+  std::vector<std::int64_t> rays(threads, 0);
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 1; t < threads; ++t)
+      pool.emplace_back([&, t] { fn(work, nextTile, t, counters[t], rays[t]); });
+    fn(work, nextTile, 0, counters[0], rays[0]);
+  }
+  if (stats) {
+    *stats = {};
+    for (int t = 0; t < threads; ++t) {
+      stats->rays += rays[t];
+      stats->samples += counters[t].samples;
+      stats->skippedCells += counters[t].skippedCells;
+    }
+    stats->milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+            .count();
+  }
+  return image;
+}
+
+Result<Image> renderRayCast(const Volume& volume, const TransferFunction& tf, const Camera& camera,
+                            const RenderSettings& settings, const SampleHooks& hooks) {
+  if (volume.empty()) return badInput("", "the volume holds no voxels");
+  const RayCaster caster(volume, tf, settings.threads);
+  return caster.render(camera, settings, hooks);
+}
+
+}  // namespace dc
