@@ -54,7 +54,7 @@ struct MarchCounters {
 };
 
 // α of a sample whose segment is w times the full step: 1 − (1 − α)^w on premultiplied RGBA.
-inline glm::vec4 scaleSegment(const glm::vec4& rgba, float w) {
+DC_HOT_INLINE glm::vec4 scaleSegment(const glm::vec4& rgba, float w) {
   if (w == 1.0f || rgba.a <= 0.0f) return rgba;
   if (rgba.a >= 1.0f) return w > 0.0f ? rgba : glm::vec4(0.0f);
   const float a = -std::expm1(w * std::log1p(-rgba.a));
@@ -98,7 +98,7 @@ class RayMarch {
   }
 
   // Classified sample (premultiplied, step-corrected for DVR, reference otherwise).
-  glm::vec4 classify(const glm::vec3& p, float& stored) const {
+  DC_HOT_INLINE glm::vec4 classify(const glm::vec3& p, float& stored) const {
     const auto c = v_.corners(p);
     stored = VoxelSampler<T>::blend(c);
     constexpr bool kDvr = kMode == CompositeMode::kDvr;
@@ -129,8 +129,8 @@ class RayMarch {
   }
 
   // Classification hooks, shading and the depth cue on one classified sample.
-  glm::vec4 finish(const RayInput& r, const glm::vec3& p, float t, float stored, float frac,
-                   float transmittance, glm::vec4 rgba) const {
+  DC_HOT_INLINE glm::vec4 finish(const RayInput& r, const glm::vec3& p, float t, float stored,
+                                 float frac, float transmittance, glm::vec4 rgba) const {
     [[maybe_unused]] SampleContext ctx{};
     if constexpr (kHooked) {
       ctx = context(r, p, t, stored, frac, transmittance);
@@ -167,7 +167,7 @@ class RayMarch {
     glm::vec4 acc(0.0f);
     bool done = false;
     // One sample at parameter t whose segment is frac of a step; returns true to stop.
-    auto step = [&](float t, float frac) {
+    auto step = [&](float t, float frac) DC_HOT_INLINE_LAMBDA {
       const glm::vec3 p = r.originVoxel + r.dirVoxel * t;
       float stored;
       glm::vec4 rgba = classify(p, stored);
@@ -224,7 +224,7 @@ class RayMarch {
     float best =
         kMax ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
     float bestT = r.tEnter;
-    auto take = [&](float t) {
+    auto take = [&](float t) DC_HOT_INLINE_LAMBDA {
       const float s = v_.sample(r.originVoxel + r.dirVoxel * t);
       ++n.samples;
       if (kMax ? s > best : s < best) {

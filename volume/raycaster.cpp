@@ -1,3 +1,5 @@
+// Force GLM inline in the ray loop (vector operators otherwise stay out of line at -O3).
+#define GLM_FORCE_INLINE
 #include "raycaster.h"
 
 #include <algorithm>
@@ -5,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
+
+#include <time.h>
 #include <vector>
 
 #include "volume/depth_cues.h"
@@ -15,6 +19,12 @@ namespace dc {
 namespace {
 
 constexpr int kTile = 16;
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 int resolveThreads(int requested) {
   if (requested > 0) return requested;
@@ -244,11 +254,16 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
   std::atomic<int> nextTile{0};
   std::vector<detail::MarchCounters> counters(threads);
   std::vector<std::int64_t> rays(threads, 0);
+  std::vector<double> cpu(threads, 0.0);
   {
+    const auto job = [&](int t) {
+      const double c0 = threadCpuMs();
+      fn(work, nextTile, t, counters[t], rays[t]);
+      cpu[t] = threadCpuMs() - c0;
+    };
     std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t)
-      pool.emplace_back([&, t] { fn(work, nextTile, t, counters[t], rays[t]); });
-    fn(work, nextTile, 0, counters[0], rays[0]);
+    for (int t = 1; t < threads; ++t) pool.emplace_back(job, t);
+    job(0);
   }
   if (stats) {
     *stats = {};
@@ -256,6 +271,7 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       stats->rays += rays[t];
       stats->samples += counters[t].samples;
       stats->skippedCells += counters[t].skippedCells;
+      stats->cpuMilliseconds += cpu[t];
     }
     stats->milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)

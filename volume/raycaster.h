@@ -69,7 +69,8 @@ struct RenderStats {
   std::int64_t rays = 0;     // rays that met the volume
   std::int64_t samples = 0;  // samples taken (skipped ones not counted)
   std::int64_t skippedCells = 0;
-  double milliseconds = 0;
+  double milliseconds = 0;     // wall clock of render()
+  double cpuMilliseconds = 0;  // CPU time of the worker threads, summed (less noisy)
 };
 
 // Holds the per-volume acceleration structure (built once) and the per-transfer-function

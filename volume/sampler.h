@@ -11,6 +11,10 @@
 
 #include "volume/volume.h"
 
+// Hot per-sample helpers must inline into the ray loop (GCC otherwise keeps some out of line).
+#define DC_HOT_INLINE inline __attribute__((always_inline))
+#define DC_HOT_INLINE_LAMBDA __attribute__((always_inline))
+
 namespace dc {
 
 template <class T>
@@ -38,7 +42,7 @@ class VoxelSampler {
     float v[8];
     float fx, fy, fz;
   };
-  [[nodiscard]] Corners corners(const glm::vec3& p) const {
+  [[nodiscard]] DC_HOT_INLINE Corners corners(const glm::vec3& p) const {
     Corners c;
     int i0, i1, j0, j1, k0, k1;
     axis(p.x, nx_, i0, i1, c.fx);
@@ -57,9 +61,9 @@ class VoxelSampler {
   }
 
   // Trilinear interpolation of the stored values at p.
-  [[nodiscard]] float sample(const glm::vec3& p) const { return blend(corners(p)); }
+  [[nodiscard]] DC_HOT_INLINE float sample(const glm::vec3& p) const { return blend(corners(p)); }
 
-  [[nodiscard]] static float blend(const Corners& c) {
+  [[nodiscard]] DC_HOT_INLINE static float blend(const Corners& c) {
     const float a = c.v[0] + (c.v[1] - c.v[0]) * c.fx;
     const float b = c.v[2] + (c.v[3] - c.v[2]) * c.fx;
     const float d = c.v[4] + (c.v[5] - c.v[4]) * c.fx;
@@ -70,15 +74,42 @@ class VoxelSampler {
   }
 
   // Central differences of the interpolated field, one voxel each way, in stored units per
-  // voxel (computed only when a caller needs a gradient: shading).
-  [[nodiscard]] glm::vec3 gradient(const glm::vec3& p) const {
-    return 0.5f * glm::vec3(sample(p + glm::vec3(1, 0, 0)) - sample(p - glm::vec3(1, 0, 0)),
-                            sample(p + glm::vec3(0, 1, 0)) - sample(p - glm::vec3(0, 1, 0)),
-                            sample(p + glm::vec3(0, 0, 1)) - sample(p - glm::vec3(0, 0, 1)));
+  // voxel (computed only when a caller needs a gradient: shading). Equal to
+  // (sample(p + e) − sample(p − e))/2 per axis for p inside [0, n − 1]³, but reads the 32 voxels
+  // of the neighbourhood once instead of 48.
+  [[nodiscard]] DC_HOT_INLINE glm::vec3 gradient(const glm::vec3& p) const {
+    int i[4], j[4], k[4];
+    float fx, fy, fz;
+    axis4(p.x, nx_, i, fx);
+    axis4(p.y, ny_, j, fy);
+    axis4(p.z, nz_, k, fz);
+    const auto at = [&](int a, int b, int c) DC_HOT_INLINE_LAMBDA {
+      return static_cast<float>(data_[i[a] + sy_ * j[b] + sz_ * k[c]]);
+    };
+    const auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
+    // Bilinear values on the lines through the neighbourhood, one per offset −1, 0, 1, 2.
+    float bx[4], by[4], bz[4];
+    for (int q = 0; q < 4; ++q) {
+      bx[q] = lerp(lerp(at(q, 1, 1), at(q, 2, 1), fy), lerp(at(q, 1, 2), at(q, 2, 2), fy), fz);
+      by[q] = lerp(lerp(at(1, q, 1), at(2, q, 1), fx), lerp(at(1, q, 2), at(2, q, 2), fx), fz);
+      bz[q] = lerp(lerp(at(1, 1, q), at(2, 1, q), fx), lerp(at(1, 2, q), at(2, 2, q), fx), fy);
+    }
+    return 0.5f * glm::vec3(lerp(bx[2], bx[3], fx) - lerp(bx[0], bx[1], fx),
+                            lerp(by[2], by[3], fy) - lerp(by[0], by[1], fy),
+                            lerp(bz[2], bz[3], fz) - lerp(bz[0], bz[1], fz));
   }
 
  private:
-  static void axis(float x, int n, int& a, int& b, float& f) {
+  // Indices a−1, a, a+1, a+2 (clamped) of the cell holding x, and the fraction in it.
+  DC_HOT_INLINE static void axis4(float x, int n, int* idx, float& f) {
+    int a, b;
+    axis(x, n, a, b, f);
+    idx[0] = std::max(a - 1, 0);
+    idx[1] = a;
+    idx[2] = b;
+    idx[3] = std::min(b + 1, n - 1);
+  }
+  DC_HOT_INLINE static void axis(float x, int n, int& a, int& b, float& f) {
     const float xc = std::clamp(x, 0.0f, static_cast<float>(n - 1));
     a = std::min(static_cast<int>(xc), std::max(n - 2, 0));
     b = std::min(a + 1, n - 1);

@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include "volume/sampler.h"
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
@@ -22,13 +23,17 @@ class TfTable {
   TfTable(const TransferFunction& tf, const ValueScaling& scaling, double lo, double hi,
           double stepRatio, int size = kDefaultSize);
 
-  [[nodiscard]] float indexOfStored(float stored) const {
+  [[nodiscard]] DC_HOT_INLINE float indexOfStored(float stored) const {
     return stored * indexScale_ + indexBias_;
   }
   // Premultiplied RGBA with opacity corrected for the step.
-  [[nodiscard]] glm::vec4 corrected(float index) const { return lerp(corrected_, index); }
+  [[nodiscard]] DC_HOT_INLINE glm::vec4 corrected(float index) const {
+    return lerp(corrected_, index);
+  }
   // Premultiplied RGBA at the reference spacing (MIP, MinIP, additive, pre-classification).
-  [[nodiscard]] glm::vec4 reference(float index) const { return lerp(reference_, index); }
+  [[nodiscard]] DC_HOT_INLINE glm::vec4 reference(float index) const {
+    return lerp(reference_, index);
+  }
   // Whether any value in [storedLo, storedHi] has non-zero opacity (exact for the table:
   // it checks every entry whose linear pieces reach into the interval).
   [[nodiscard]] bool anyVisible(float storedLo, float storedHi) const;
@@ -36,7 +41,7 @@ class TfTable {
   [[nodiscard]] float physical(float stored) const { return stored * slope_ + intercept_; }
 
  private:
-  [[nodiscard]] glm::vec4 lerp(const std::vector<glm::vec4>& t, float index) const {
+  [[nodiscard]] DC_HOT_INLINE glm::vec4 lerp(const std::vector<glm::vec4>& t, float index) const {
     const float x = index < 0.0f ? 0.0f : (index > maxIndex_ ? maxIndex_ : index);
     const int i = static_cast<int>(x);
     const float f = x - static_cast<float>(i);

@@ -1,0 +1,340 @@
+#include "study/run/bench_raycast.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "volume/image_compare.h"
+#include "volume/phantom.h"
+#include "volume/raycaster.h"
+#include "volume/strings.h"
+#include "volume/volume_io.h"
+
+namespace dc::cli {
+namespace {
+
+constexpr double kAzimuth = 30.0, kElevation = 20.0, kFov = 30.0, kRefStep = 0.125;
+
+struct BenchOpts {
+  int size = 256;
+  int width = 512;
+  int frames = 5;
+  int threads = 2;
+  std::vector<double> steps{1.0, 0.5, 0.25};
+  std::string ct = "auto";
+  std::string exportDir;
+  bool json = false;
+};
+
+struct Dataset {
+  std::string name;
+  Volume volume;
+  TransferFunction tf;
+};
+
+struct Row {
+  std::string dataset, coverage;
+  bool shading;
+  double step, rmse, max, ms, peakMiB;
+  std::int64_t samples;
+};
+
+// Peak resident memory of this process (VmHWM), MiB; 0 where /proc is unavailable.
+double peakMiB() {
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0;
+      f >> kb;
+      return kb / 1024.0;
+    }
+    f.ignore(1 << 20, '\n');
+  }
+  return 0.0;
+}
+
+// The head phantom re-quantised to 8 bits (HU = 3500/255·u8 − 1000), the VTK target's type.
+Result<Volume> headU8(int n) {
+  auto ph = makeHeadPhantom({n, n, n});
+  if (!ph) return std::unexpected(ph.error());
+  auto v = Volume::allocate(ph->volume.dims(), ScalarType::kU8, "head phantom");
+  if (!v) return std::unexpected(v.error());
+  const double slope = 3500.0 / 255.0;
+  auto src = ph->volume.voxels<std::int16_t>();
+  auto dst = v->voxels<std::uint8_t>();
+  for (std::size_t i = 0; i < src.size(); ++i)
+    dst[i] =
+        static_cast<std::uint8_t>(std::clamp(std::lround((src[i] + 1000.0) / slope), 0L, 255L));
+  v->setWorldFromVoxel(ph->volume.worldFromVoxel());
+  v->setScaling({slope, -1000.0});
+  return v;
+}
+
+std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& notes) {
+  std::vector<Dataset> out;
+  if (auto h = headU8(o.size)) {
+    out.push_back({strf("head%d-u8", o.size), std::move(*h), *TransferFunction::preset("phantom")});
+  } else {
+    notes.push_back("head phantom: " + h.error().str());
+  }
+  std::string ct = o.ct;
+  if (ct == "auto") ct = "../shared/data/volumes/CThead";
+  if (ct.empty() || ct == "none") return out;
+  if (!std::filesystem::exists(ct)) {
+    notes.push_back(ct + ": not found; real CT skipped");
+    return out;
+  }
+  auto v = openVolume(ct);
+  if (!v) {
+    notes.push_back("real CT skipped: " + v.error().str());
+    return out;
+  }
+  out.push_back({std::filesystem::path(ct).filename().string(), std::move(*v),
+                 *TransferFunction::preset("ct-bone")});
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+double boxCoverage(const Volume& volume, const Camera& camera, int grid) {
+  const auto box = volume.worldBounds();
+  int hit = 0;
+  for (int j = 0; j < grid; ++j) {
+    for (int i = 0; i < grid; ++i) {
+      const Ray r =
+          camera.rayThroughPixel((i + 0.5) * camera.width / grid, (j + 0.5) * camera.height / grid);
+      double t0 = 0, t1 = 1e300;
+      bool in = true;
+      for (int a = 0; a < 3 && in; ++a) {
+        if (r.direction[a] == 0.0) {
+          in = r.origin[a] >= box[0][a] && r.origin[a] <= box[1][a];
+          continue;
+        }
+        double ta = (box[0][a] - r.origin[a]) / r.direction[a];
+        double tb = (box[1][a] - r.origin[a]) / r.direction[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        in = t1 > t0;
+      }
+      hit += in ? 1 : 0;
+    }
+  }
+  return static_cast<double>(hit) / (grid * grid);
+}
+
+Camera coverageCamera(const Volume& volume, double coverage, int width, int height) {
+  const auto box = volume.worldBounds();
+  const glm::dvec3 c = 0.5 * (box[0] + box[1]);
+  const double r = 0.5 * glm::length(box[1] - box[0]);
+  double lo = 0.8 * r, hi = 100.0 * r;  // coverage falls as the distance grows
+  for (int it = 0; it < 40; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    const Camera cam = orbitCamera(c, mid, kAzimuth, kElevation, kFov, width, height);
+    (boxCoverage(volume, cam) > coverage ? lo : hi) = mid;
+  }
+  return orbitCamera(c, std::sqrt(lo * hi), kAzimuth, kElevation, kFov, width, height);
+}
+
+namespace {
+
+nlohmann::json tfJson(const TransferFunction& tf) {
+  return nlohmann::json::parse(tf.toJson());
+}
+
+// Writes the raw voxels (little-endian, x fastest) and returns their description.
+Result<nlohmann::json> exportVolume(const Dataset& d, const std::string& dir) {
+  const std::string file = d.name + ".raw";
+  std::ofstream f(std::filesystem::path(dir) / file, std::ios::binary);
+  const auto bytes = d.volume.bytes();
+  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!f) return ioError(dir + "/" + file, "cannot write the exported volume");
+  const glm::dvec3 sp = d.volume.spacing();
+  const glm::dvec3 org(d.volume.worldFromVoxel()[3]);
+  return nlohmann::json{{"file", file},
+                        {"dims", {d.volume.dims()[0], d.volume.dims()[1], d.volume.dims()[2]}},
+                        {"type", std::string(toString(d.volume.type()))},
+                        {"spacing", {sp.x, sp.y, sp.z}},
+                        {"origin", {org.x, org.y, org.z}},
+                        {"slope", d.volume.scaling().slope},
+                        {"intercept", d.volume.scaling().intercept},
+                        {"tf", tfJson(d.tf)}};
+}
+
+Result<void> writeF32(const Image& im, const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(im.pixels.data()),
+          static_cast<std::streamsize>(im.pixels.size() * sizeof(float)));
+  if (!f) return ioError(path, "cannot write the reference image");
+  return {};
+}
+
+nlohmann::json cameraJson(const Volume& v, const Camera& cam) {
+  const auto box = v.worldBounds();
+  const glm::dvec3 c = 0.5 * (box[0] + box[1]), eye = cam.eyeWorld();
+  return {{"position", {eye.x, eye.y, eye.z}},
+          {"focal", {c.x, c.y, c.z}},
+          {"up", {0.0, 1.0, 0.0}},
+          {"fov", kFov},
+          {"distance", glm::length(eye - c)}};
+}
+
+void printTable(const std::vector<Row>& rows, const BenchOpts& o) {
+  std::printf(
+      "CPU ray caster, %dx%d, %d threads, median of %d frames; error vs %g-voxel "
+      "reference on [0,1] RGB\n",
+      o.width, o.width, o.threads, o.frames, kRefStep);
+  std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %s\n", "dataset", "cover", "shade", "step",
+              "RMSE", "max", "median ms", "peak MiB", "samples/ray");
+  for (const Row& r : rows) {
+    std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.0f %lld\n", r.dataset.c_str(),
+                r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse, r.max, r.ms,
+                r.peakMiB, static_cast<long long>(r.samples));
+  }
+}
+
+// Renders one case: the reference, then each step timed over o.frames frames.
+Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam, double cov,
+                       bool shading, const BenchOpts& o, std::vector<Row>& rows,
+                       nlohmann::json& exportCases) {
+  const std::string covName = cov < 0.5 ? "1/5" : "2/3";
+  RenderSettings s;
+  s.shading = shading;
+  s.threads = o.threads;
+  s.sampleStep = kRefStep;
+  s.terminationOpacity = 1.0;
+  RenderStats st;
+  auto ref = rc.render(cam, s, {}, &st);
+  if (!ref) return std::unexpected(ref.error());
+  rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, peakMiB(),
+                  st.samples / std::max<std::int64_t>(1, st.rays)});
+  s.terminationOpacity = RenderSettings{}.terminationOpacity;
+  for (double step : o.steps) {
+    s.sampleStep = step;
+    std::vector<double> ms;
+    Result<Image> im = Image{};
+    for (int f = 0; f < o.frames; ++f) {
+      im = rc.render(cam, s, {}, &st);
+      if (!im) return std::unexpected(im.error());
+      ms.push_back(st.milliseconds);
+    }
+    auto e = compareRgb(*im, *ref);
+    if (!e) return std::unexpected(e.error());
+    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median(ms), peakMiB(),
+                    st.samples / std::max<std::int64_t>(1, st.rays)});
+  }
+  if (!o.exportDir.empty()) {
+    const std::string file =
+        strf("ref_%s_%s_%s.f32", d.name.c_str(), cov < 0.5 ? "fifth" : "twothirds",
+             shading ? "shaded" : "unshaded");
+    if (auto w = writeF32(*ref, (std::filesystem::path(o.exportDir) / file).string()); !w) return w;
+    exportCases.push_back({{"coverage", covName},
+                           {"shading", shading},
+                           {"reference", file},
+                           {"camera", cameraJson(d.volume, cam)}});
+  }
+  return {};
+}
+
+int runBench(const BenchOpts& o) {
+  if (o.size < 2 || o.width < 8 || o.frames < 1 || o.threads < 0 || o.steps.empty())
+    return report(
+        badUsage("bench raycast: --size ≥ 2, --width ≥ 8, --frames ≥ 1, --steps given").error());
+  std::vector<std::string> notes;
+  std::vector<Dataset> data = loadDatasets(o, notes);
+  if (!o.exportDir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.exportDir, ec);
+    if (ec) return report(ioError(o.exportDir, "cannot create folder: " + ec.message()).error());
+  }
+  std::vector<Row> rows;
+  nlohmann::json scene{{"width", o.width},
+                       {"height", o.width},
+                       {"threads", o.threads},
+                       {"frames", o.frames},
+                       {"steps", o.steps},
+                       {"reference_step", kRefStep},
+                       {"phong",
+                        {{"ambient", PhongParams{}.ambient},
+                         {"diffuse", PhongParams{}.diffuse},
+                         {"specular", PhongParams{}.specular},
+                         {"shininess", PhongParams{}.shininess}}},
+                       {"datasets", nlohmann::json::array()}};
+  for (const Dataset& d : data) {
+    const RayCaster rc(d.volume, d.tf, o.threads);
+    nlohmann::json cases = nlohmann::json::array();
+    for (double cov : {0.2, 2.0 / 3.0}) {
+      const Camera cam = coverageCamera(d.volume, cov, o.width, o.width);
+      for (bool shading : {false, true}) {
+        if (auto ok = benchCase(d, rc, cam, cov, shading, o, rows, cases); !ok)
+          return report(ok.error());
+      }
+    }
+    if (!o.exportDir.empty()) {
+      auto v = exportVolume(d, o.exportDir);
+      if (!v) return report(v.error());
+      (*v)["name"] = d.name;
+      (*v)["cases"] = cases;
+      scene["datasets"].push_back(*v);
+    }
+  }
+  if (!o.exportDir.empty()) {
+    std::ofstream f(std::filesystem::path(o.exportDir) / "scene.json");
+    f << scene.dump(2) << "\n";
+    if (!f) return report(ioError(o.exportDir + "/scene.json", "cannot write").error());
+  }
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const Row& r : rows)
+      j.push_back({{"dataset", r.dataset},
+                   {"coverage", r.coverage},
+                   {"shading", r.shading},
+                   {"step", r.step},
+                   {"rmse", r.rmse},
+                   {"max", r.max},
+                   {"median_ms", r.ms},
+                   {"peak_mib", r.peakMiB},
+                   {"samples_per_ray", r.samples},
+                   {"reference", r.step == kRefStep}});
+    std::printf("%s\n", nlohmann::json{{"rows", j}, {"notes", notes}}.dump(2).c_str());
+  } else {
+    printTable(rows, o);
+    for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void registerBenchRaycast(Registry& r) {
+  auto o = std::make_shared<BenchOpts>();
+  CLI::App* sub = r.bench.add_subcommand(
+      "raycast", "CPU ray caster: error vs 1/8-voxel reference, median ms, peak memory");
+  sub->add_option("--size", o->size, "head phantom edge (voxels)")->capture_default_str();
+  sub->add_option("--width", o->width, "image edge (pixels)")->capture_default_str();
+  sub->add_option("--frames", o->frames, "timed frames per setting")->capture_default_str();
+  sub->add_option("--threads", o->threads, "worker threads (0: all)")->capture_default_str();
+  sub->add_option("--steps", o->steps, "sample steps in voxels")->delimiter(',');
+  sub->add_option("--ct", o->ct, "real CT volume (auto: ../shared/data/volumes/CThead; none)")
+      ->capture_default_str();
+  sub->add_option("--export", o->exportDir,
+                  "write raw volumes, references and scene.json for tests/bench/vtk_raycast.py");
+  sub->add_flag("--json", o->json, "JSON instead of a table");
+  sub->callback([o, &sel = r.selected] { sel = [o] { return runBench(*o); }; });
+}
+
+}  // namespace dc::cli

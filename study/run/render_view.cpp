@@ -1,0 +1,64 @@
+#include "study/run/render_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <glm/gtc/constants.hpp>
+
+namespace dc::cli {
+
+Result<TransferFunction> chooseTransferFunction(const std::string& spec, const std::string& source,
+                                                const Volume& volume) {
+  if (spec != "auto") {
+    if (spec.ends_with(".json") || std::filesystem::exists(spec))
+      return TransferFunction::load(spec);
+    return TransferFunction::preset(spec);
+  }
+  if (source.starts_with("phantom:")) return TransferFunction::preset("phantom");
+  const auto r = volume.valueRange();
+  if (r[0] < -500.0) return TransferFunction::preset("ct-bone");
+  const double lo = r[0], hi = r[1] > r[0] ? r[1] : r[0] + 1.0;
+  return TransferFunction({{lo, glm::dvec3(0.0)}, {hi, glm::dvec3(1.0)}},
+                          {{lo, 0.0}, {lo + 0.15 * (hi - lo), 0.0}, {hi, 0.4}});
+}
+
+double fitDistance(const Volume& volume, double fovDeg, int width, int height) {
+  const auto box = volume.worldBounds();
+  const double radius = 0.5 * glm::length(box[1] - box[0]);
+  const double halfY = glm::radians(fovDeg) * 0.5;
+  const double halfX = std::atan(std::tan(halfY) * width / height);
+  return radius / std::sin(std::min(halfX, halfY));
+}
+
+Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume) {
+  if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
+    return badUsage("--width and --height must lie in 1..16384");
+  if (!(o.fov > 0.0 && o.fov < 180.0)) return badUsage("--fov must lie in (0, 180) degrees");
+  if (!(o.step > 0.0) || !std::isfinite(o.step)) return badUsage("--step must be positive");
+  RenderView v;
+  auto tf = chooseTransferFunction(o.tf, o.source, volume);
+  if (!tf) return std::unexpected(tf.error());
+  v.tf = std::move(*tf);
+  auto mode = parseCompositeMode(o.mode);
+  if (!mode) return badUsage("--mode must be dvr, mip, minip or additive, not \"" + o.mode + "\"");
+  auto cls = parseClassification(o.classification);
+  if (!cls) return badUsage("--classification must be pre or post");
+  auto cue = parseDepthCue(o.depthCue);
+  if (!cue) return badUsage("--depth-cue must be none, chromo or atmos");
+  v.settings.mode = *mode;
+  v.settings.classification = *cls;
+  v.settings.shading = o.shading;
+  v.settings.sampleStep = o.step;
+  v.settings.depthCue.cue = *cue;
+  v.settings.depthCue.strength =
+      o.cueStrength >= 0.0 ? std::min(o.cueStrength, 1.0) : (*cue == DepthCue::kAtmos ? 0.7 : 1.0);
+  v.settings.threads = o.threads;
+  const auto box = volume.worldBounds();
+  const glm::dvec3 target = 0.5 * (box[0] + box[1]);
+  const double dist = o.distance > 0.0 ? o.distance : fitDistance(volume, o.fov, o.width, o.height);
+  v.camera = orbitCamera(target, dist, o.azimuth, o.elevation, o.fov, o.width, o.height);
+  return v;
+}
+
+}  // namespace dc::cli

@@ -1,0 +1,50 @@
+// What `depthcue render` (and its bench) turn the command line into: the volume's transfer
+// function, the camera and the render settings. One function builds them so that other
+// options (stereo, display profiles) can extend the same path.
+#pragma once
+
+#include <string>
+
+#include "volume/camera.h"
+#include "volume/error.h"
+#include "volume/render_settings.h"
+#include "volume/transfer_function.h"
+#include "volume/volume.h"
+
+namespace dc::cli {
+
+struct RenderOptions {
+  std::string source;
+  std::string out;
+  double azimuth = 30.0, elevation = 15.0;
+  double distance = 0.0;  // ≤ 0: the volume's bounding sphere just fills the view
+  double fov = 30.0;
+  int width = 512, height = 512;
+  std::string mode = "dvr";
+  std::string tf = "auto";  // preset name or JSON file; auto picks one from the data
+  bool shading = false;
+  std::string classification = "post";
+  double step = 0.5;
+  std::string depthCue = "none";
+  double cueStrength = -1.0;  // < 0: the cue's default (chromo 1, atmos 0.7)
+  int threads = 0;
+};
+
+struct RenderView {
+  TransferFunction tf;
+  Camera camera;
+  RenderSettings settings;
+};
+
+// The transfer function named by `spec` ("auto", a preset or a JSON file) for `volume`;
+// auto: "phantom" for built-in phantoms, "ct-bone" for data reaching below −500, else a grey
+// ramp over the data's range.
+[[nodiscard]] Result<TransferFunction> chooseTransferFunction(const std::string& spec,
+                                                              const std::string& source,
+                                                              const Volume& volume);
+// The distance at which a camera with vertical field of view fovDeg sees the whole bounding
+// sphere of the volume.
+[[nodiscard]] double fitDistance(const Volume& volume, double fovDeg, int width, int height);
+[[nodiscard]] Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume);
+
+}  // namespace dc::cli
