@@ -1,0 +1,21 @@
+// GLSL 4.50 sources of the texture-stack renderer.
+#pragma once
+
+namespace dc::gl {
+
+// Mode numbers shared with the shaders (uMode).
+inline constexpr int kShaderDvr = 0;
+inline constexpr int kShaderMip = 1;
+inline constexpr int kShaderMinip = 2;
+inline constexpr int kShaderAdditive = 3;
+
+// One textured slice quad of one brick, placed in voxel space; attributeless (gl_VertexID).
+extern const char* const kSliceVertexShader;
+// Classification, shading, opacity correction, depth cues and per-mode output of one sample.
+extern const char* const kSliceFragmentShader;
+// A full-screen triangle.
+extern const char* const kResolveVertexShader;
+// Premultiplied accumulation → clamp (additive), over the background, straight RGBA.
+extern const char* const kResolveFragmentShader;
+
+}  // namespace dc::gl
