@@ -93,6 +93,9 @@ void main() {
     if (uCue == 1) c.rgb *= mix(vec3(1.0), spectrum(t), uCueStrength);
     else c.rgb *= 1.0 - uCueStrength * t;
   }
+  // Every path writes gl_FragDepth (a path that does not would leave it undefined): the
+  // fragment's own depth, tested against opaque geometry drawn first.
+  gl_FragDepth = gl_FragCoord.z;
   if (uMode == 0) {
     // α' = 1 − (1 − α)^(Δs/Δs₀), with α·rgb scaled by the same factor.
     float a = c.a >= 1.0 ? 1.0 : 1.0 - exp((ds / uRefSpacing) * log(1.0 - c.a));

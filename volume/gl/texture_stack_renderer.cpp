@@ -199,7 +199,8 @@ View TextureStackRenderer::State::view(const Camera& camera, const RenderSetting
     dMin = std::min(dMin, depth), dMax = std::max(dMax, depth);
   }
   v.additiveDepth = s.additiveDepth > 0 ? s.additiveDepth : (fMax > fMin ? fMax - fMin : 1.0);
-  v.cueNear = s.depthCue.nearDepth.value_or(dMin);
+  // As dc::depthCueRange: the box's depth range, not behind the eye, overridable.
+  v.cueNear = s.depthCue.nearDepth.value_or(std::max(dMin, 0.0));
   v.cueFar = s.depthCue.farDepth.value_or(dMax);
   return v;
 }
@@ -240,7 +241,8 @@ void TextureStackRenderer::State::setFrameUniforms(const Camera& camera, const R
                   : s.depthCue.cue == DepthCue::kAtmos ? 2
                                                        : 0;
   glProgramUniform1i(p, loc("uCue"), cue);
-  glProgramUniform1f(p, loc("uCueStrength"), static_cast<float>(s.depthCue.strength));
+  glProgramUniform1f(p, loc("uCueStrength"),
+                     static_cast<float>(std::clamp(s.depthCue.strength, 0.0, 1.0)));
   glProgramUniform1f(p, loc("uCueNear"), static_cast<float>(v.cueNear));
   glProgramUniform1f(p, loc("uCueFar"), static_cast<float>(v.cueFar));
 }
@@ -261,8 +263,9 @@ void TextureStackRenderer::State::setBlending(CompositeMode mode, bool geometry)
       glBlendFunc(GL_ONE, GL_ONE);
       break;
     case CompositeMode::kMip:
-    case CompositeMode::kMinip:  // the extreme value wins the depth test
-      glDisable(GL_BLEND);
+    case CompositeMode::kMinip:  // the extreme value wins the depth test; of equal values the
+      glDisable(GL_BLEND);       // nearest, as on a ray marched front to back
+      glDepthFunc(GL_LEQUAL);
       glDepthMask(GL_TRUE);
       break;
   }
@@ -373,6 +376,7 @@ Result<void> TextureStackRenderer::draw(const Camera& camera, const RenderSettin
   glClearColor(0, 0, 0, 0);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glBindVertexArray(s.vao.id());  // core profile: draws need a vertex array, also the hook's
   if (opaque) {
     glDisable(GL_BLEND);
     glEnable(GL_DEPTH_TEST);
@@ -382,7 +386,7 @@ Result<void> TextureStackRenderer::draw(const Camera& camera, const RenderSettin
   s.setFrameUniforms(camera, settings, v, pre);
   s.setBlending(settings.mode, static_cast<bool>(opaque));
   glUseProgram(s.sliceProgram.id());
-  glBindVertexArray(s.vao.id());
+  glBindVertexArray(s.vao.id());  // the hook may have bound its own
   s.drawSlices(v, **data, grad);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
