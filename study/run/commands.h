@@ -24,6 +24,7 @@ int report(const Error& error);
 void registerInfo(Registry& r);    // depthcue info
 void registerDemo(Registry& r);    // depthcue demo
 void registerRender(Registry& r);  // depthcue render, bench render
+void registerBenchRender(Registry& r);  // depthcue bench render (texture stack vs ray caster)
 void registerView(Registry& r);    // depthcue view
 void registerXray(Registry& r);    // depthcue xray ..., bench drr
 void registerStudy(Registry& r);   // depthcue study run|export

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   dc::cli::registerInfo(registry);
   dc::cli::registerDemo(registry);
   dc::cli::registerRender(registry);
+  dc::cli::registerBenchRender(registry);
   dc::cli::registerView(registry);
   dc::cli::registerXray(registry);
   dc::cli::registerStudy(registry);

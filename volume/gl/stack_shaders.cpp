@@ -1,5 +1,7 @@
 #include "volume/gl/stack_shaders.h"
 
+#include "volume/strings.h"
+
 namespace dc::gl {
 
 const char* const kSliceVertexShader = R"(#version 450 core
@@ -22,7 +24,7 @@ void main() {
 }
 )";
 
-const char* const kSliceFragmentShader = R"(#version 450 core
+const char* const kSliceFragmentShader = R"(
 in vec2 vTex;
 in vec3 vWorld;
 layout(binding = 0) uniform sampler2DArray uData;  // scalar (r) or pre-classified (α·rgb, α)
@@ -32,9 +34,11 @@ uniform float uTfSize;
 uniform float uLayer0;
 uniform float uLayer1;
 uniform float uLayerFrac;
-uniform int uMode;
-uniform bool uPre;
-uniform bool uShade;
+// Specialised per variant (see sliceFragmentSource): no run-time branching on these.
+const int uMode = MODE;
+const bool uPre = PRE != 0;
+const bool uShade = SHADE != 0;
+const int uCue = CUE;  // 0 none, 1 chromostereopsis, 2 atmospheric
 uniform bool uOrtho;
 uniform vec3 uEye;
 uniform vec3 uViewDir;
@@ -45,7 +49,6 @@ uniform float uAdditiveScale; // 1/D of weighted additive projection
 uniform mat3 uNormalFromVoxel;
 uniform vec4 uPhong;          // ambient, diffuse, specular, shininess
 uniform float uGradEps;
-uniform int uCue;             // 0 none, 1 chromostereopsis, 2 atmospheric
 uniform float uCueStrength;
 uniform float uCueNear;
 uniform float uCueFar;
@@ -93,9 +96,6 @@ void main() {
     if (uCue == 1) c.rgb *= mix(vec3(1.0), spectrum(t), uCueStrength);
     else c.rgb *= 1.0 - uCueStrength * t;
   }
-  // Every path writes gl_FragDepth (a path that does not would leave it undefined): the
-  // fragment's own depth, tested against opaque geometry drawn first.
-  gl_FragDepth = gl_FragCoord.z;
   if (uMode == 0) {
     // α' = 1 − (1 − α)^(Δs/Δs₀), with α·rgb scaled by the same factor.
     float a = c.a >= 1.0 ? 1.0 : 1.0 - exp((ds / uRefSpacing) * log(1.0 - c.a));
@@ -103,12 +103,23 @@ void main() {
   } else if (uMode == 3) {
     outColour = c * (ds * uAdditiveScale);
   } else {
-    // The depth test keeps the extreme value: the largest value is nearest for MIP.
-    gl_FragDepth = uMode == 1 ? 0.5 * (1.0 - value) : 0.5 * value;
     outColour = c;
   }
+#if MODE == 1 || MODE == 2
+  // The depth test keeps the extreme value: the largest value is nearest for MIP. Only these
+  // variants write gl_FragDepth, so the others keep early depth tests against geometry.
+  gl_FragDepth = uMode == 1 ? 0.5 * (1.0 - value) : 0.5 * value;
+#endif
 }
 )";
+
+std::string sliceFragmentSource(int mode, bool pre, bool shade, int cue) {
+  return strf(
+             "#version 450 core\n#define MODE %d\n#define PRE %d\n#define SHADE %d\n#define CUE "
+             "%d\n",
+             mode, pre ? 1 : 0, shade ? 1 : 0, cue) +
+         kSliceFragmentShader;
+}
 
 const char* const kResolveVertexShader = R"(#version 450 core
 void main() {

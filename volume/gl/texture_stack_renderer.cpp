@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -71,7 +72,8 @@ struct TextureStackRenderer::State {
   double lo = 0.0, hi = 1.0;
   int brickLimit = 2;
   std::vector<glm::vec4> table;  // straight rgb, reference α over [lo, hi]
-  Object tfTexture, sliceProgram, resolveProgram, vao;
+  Object tfTexture, resolveProgram, vao;
+  std::map<int, Object> slicePrograms;  // by variant, compiled when first needed
   std::array<std::array<std::optional<Stack>, 3>, 3> stacks;  // [content][axis]
   Target accum, out;
   int lastAxis = -1;
@@ -80,9 +82,10 @@ struct TextureStackRenderer::State {
   Result<const Stack*> stack(Content content, int axis);
   Result<void> ensureTarget(Target& t, int w, int h, bool depth);
   View view(const Camera& camera, const RenderSettings& s) const;
-  void setFrameUniforms(const Camera& camera, const RenderSettings& s, const View& v, bool pre);
-  void drawSlices(const View& v, const Stack& data, const Stack* grad);
-  void setBlending(CompositeMode mode, bool geometry);
+  Result<GLuint> program(const RenderSettings& s, bool pre);
+  void setFrameUniforms(GLuint p, const Camera& camera, const RenderSettings& s, const View& v);
+  void drawSlices(GLuint p, const View& v, const Stack& data, const Stack* grad);
+  void setBlending(CompositeMode mode);
 };
 
 namespace {
@@ -138,6 +141,21 @@ Result<const Stack*> TextureStackRenderer::State::stack(Content content, int axi
   if (auto ok = checkGl("building a texture stack"); !ok) return std::unexpected(ok.error());
   slot = std::move(s);
   return &*slot;
+}
+
+Result<GLuint> TextureStackRenderer::State::program(const RenderSettings& s, bool pre) {
+  const int mode = s.mode == CompositeMode::kDvr     ? kShaderDvr
+                   : s.mode == CompositeMode::kMip   ? kShaderMip
+                   : s.mode == CompositeMode::kMinip ? kShaderMinip
+                                                     : kShaderAdditive;
+  const int cue = s.depthCue.cue == DepthCue::kChromo  ? 1
+                  : s.depthCue.cue == DepthCue::kAtmos ? 2
+                                                       : 0;
+  const int key = ((mode * 2 + (pre ? 1 : 0)) * 2 + (s.shading ? 1 : 0)) * 3 + cue;
+  if (auto it = slicePrograms.find(key); it != slicePrograms.end()) return it->second.id();
+  auto p = makeProgram(kSliceVertexShader, sliceFragmentSource(mode, pre, s.shading, cue));
+  if (!p) return std::unexpected(p.error());
+  return slicePrograms.emplace(key, std::move(*p)).first->second.id();
 }
 
 Result<void> TextureStackRenderer::State::uploadTf() {
@@ -205,9 +223,8 @@ View TextureStackRenderer::State::view(const Camera& camera, const RenderSetting
   return v;
 }
 
-void TextureStackRenderer::State::setFrameUniforms(const Camera& camera, const RenderSettings& s,
-                                                   const View& v, bool pre) {
-  const GLuint p = sliceProgram.id();
+void TextureStackRenderer::State::setFrameUniforms(GLuint p, const Camera& camera,
+                                                   const RenderSettings& s, const View& v) {
   auto loc = [p](const char* name) { return glGetUniformLocation(p, name); };
   const glm::mat4 clipFromVoxel(camera.clipFromWorld() * volume->worldFromVoxel());
   const glm::mat4 worldFromVoxel(volume->worldFromVoxel());
@@ -219,13 +236,6 @@ void TextureStackRenderer::State::setFrameUniforms(const Camera& camera, const R
   glProgramUniformMatrix3fv(p, loc("uNormalFromVoxel"), 1, GL_FALSE, &normalFromVoxel[0][0]);
   glProgramUniform1i(p, loc("uAxis"), v.axis);
   glProgramUniform1f(p, loc("uTfSize"), static_cast<float>(kTfSize));
-  const int mode = s.mode == CompositeMode::kDvr     ? kShaderDvr
-                   : s.mode == CompositeMode::kMip   ? kShaderMip
-                   : s.mode == CompositeMode::kMinip ? kShaderMinip
-                                                     : kShaderAdditive;
-  glProgramUniform1i(p, loc("uMode"), mode);
-  glProgramUniform1i(p, loc("uPre"), pre ? 1 : 0);
-  glProgramUniform1i(p, loc("uShade"), s.shading ? 1 : 0);
   glProgramUniform1i(p, loc("uOrtho"), camera.isOrthographic() ? 1 : 0);
   const glm::vec3 eye(camera.eyeWorld()), fwd(v.forward), normal(v.planes.normal);
   glProgramUniform3fv(p, loc("uEye"), 1, &eye[0]);
@@ -237,22 +247,17 @@ void TextureStackRenderer::State::setFrameUniforms(const Camera& camera, const R
   const glm::vec4 phong(s.phong.ambient, s.phong.diffuse, s.phong.specular, s.phong.shininess);
   glProgramUniform4fv(p, loc("uPhong"), 1, &phong[0]);
   glProgramUniform1f(p, loc("uGradEps"), static_cast<float>(s.phong.gradientEpsilon));
-  const int cue = s.depthCue.cue == DepthCue::kChromo  ? 1
-                  : s.depthCue.cue == DepthCue::kAtmos ? 2
-                                                       : 0;
-  glProgramUniform1i(p, loc("uCue"), cue);
   glProgramUniform1f(p, loc("uCueStrength"),
                      static_cast<float>(std::clamp(s.depthCue.strength, 0.0, 1.0)));
   glProgramUniform1f(p, loc("uCueNear"), static_cast<float>(v.cueNear));
   glProgramUniform1f(p, loc("uCueFar"), static_cast<float>(v.cueFar));
 }
 
-void TextureStackRenderer::State::setBlending(CompositeMode mode, bool geometry) {
+void TextureStackRenderer::State::setBlending(CompositeMode mode) {
   glEnable(GL_BLEND);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_FALSE);
-  (void)geometry;
   switch (mode) {
     case CompositeMode::kDvr:  // back-to-front "over" on premultiplied colour
       glBlendEquation(GL_FUNC_ADD);
@@ -271,8 +276,8 @@ void TextureStackRenderer::State::setBlending(CompositeMode mode, bool geometry)
   }
 }
 
-void TextureStackRenderer::State::drawSlices(const View& v, const Stack& data, const Stack* grad) {
-  const GLuint p = sliceProgram.id();
+void TextureStackRenderer::State::drawSlices(GLuint p, const View& v, const Stack& data,
+                                             const Stack* grad) {
   const GLint locSlice = glGetUniformLocation(p, "uSlice");
   const GLint locQuad = glGetUniformLocation(p, "uQuad");
   const GLint locTex = glGetUniformLocation(p, "uTexMap");
@@ -334,11 +339,10 @@ Result<TextureStackRenderer> TextureStackRenderer::create(const Volume& volume,
   glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
   s->brickLimit = std::max(2, std::min(maxSize, maxLayers));
   if (options.brickLimit != 0) s->brickLimit = std::min(s->brickLimit, options.brickLimit);
-  auto slice = makeProgram(kSliceVertexShader, kSliceFragmentShader);
-  if (!slice) return std::unexpected(slice.error());
+  // Compile the default variant now so that a broken driver fails here, not mid-frame.
+  if (auto p = s->program(RenderSettings{}, false); !p) return std::unexpected(p.error());
   auto resolve = makeProgram(kResolveVertexShader, kResolveFragmentShader);
   if (!resolve) return std::unexpected(resolve.error());
-  s->sliceProgram = std::move(*slice);
   s->resolveProgram = std::move(*resolve);
   s->vao = makeVertexArray();
   if (auto ok = s->uploadTf(); !ok) return std::unexpected(ok.error());
@@ -383,11 +387,13 @@ Result<void> TextureStackRenderer::draw(const Camera& camera, const RenderSettin
     glDepthFunc(GL_LESS);
     opaque(camera.clipFromWorld());
   }
-  s.setFrameUniforms(camera, settings, v, pre);
-  s.setBlending(settings.mode, static_cast<bool>(opaque));
-  glUseProgram(s.sliceProgram.id());
+  auto program = s.program(settings, pre);
+  if (!program) return std::unexpected(program.error());
+  s.setFrameUniforms(*program, camera, settings, v);
+  s.setBlending(settings.mode);
+  glUseProgram(*program);
   glBindVertexArray(s.vao.id());  // the hook may have bound its own
-  s.drawSlices(v, **data, grad);
+  s.drawSlices(*program, v, **data, grad);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
