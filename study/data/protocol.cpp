@@ -1,0 +1,335 @@
+#include "study/data/protocol.h"
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "study/data/json_lines.h"
+#include "study/data/protocol_checker.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+using nlohmann::json;
+constexpr double kBig = std::numeric_limits<double>::max();
+
+void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayProfile& d) {
+  if (!c.object(j, p,
+                {"screen_width_mm", "screen_height_mm", "viewing_distance_mm", "resolution",
+                 "refresh_hz", "parallax_budget_deg", "stereo_output"}))
+    return;
+  c.number(j, p, "screen_width_mm", d.screenWidthMm, 1.0, 1e5);
+  c.number(j, p, "screen_height_mm", d.screenHeightMm, 1.0, 1e5);
+  c.number(j, p, "viewing_distance_mm", d.viewingDistanceMm, 1.0, 1e5);
+  c.number(j, p, "refresh_hz", d.refreshHz, 1.0, 1000.0);
+  c.number(j, p, "parallax_budget_deg", d.parallaxBudgetDeg, 0.01, 10.0);
+  c.choice(j, p, "stereo_output", d.stereoOutput,
+           {"anaglyph", "quad_buffer", "side_by_side", "interlaced"});
+  if (const json* r = c.member(j, p, "resolution", false)) {
+    std::array<double, 2> px{};
+    if (c.numbers(*r, childPointer(p, "resolution"), px, 1, 16384)) {
+      d.resolutionPx = {static_cast<int>(px[0]), static_cast<int>(px[1])};
+    }
+  }
+}
+
+void readXray(JsonChecker& c, const json& j, const std::string& p, XraySettings& x) {
+  if (!c.object(j, p, {"stereo_angle_deg", "motion_range_deg", "motion_frames", "window"})) return;
+  c.number(j, p, "stereo_angle_deg", x.stereoAngleDeg, 0.1, 45.0);
+  c.number(j, p, "motion_range_deg", x.motionRangeDeg, 0.0, 180.0);
+  c.integer(j, p, "motion_frames", x.motionFrames, 2, 720);
+  if (const json* w = c.member(j, p, "window", false)) {
+    std::array<double, 2> win{};
+    const std::string wp = childPointer(p, "window");
+    if (c.numbers(*w, wp, win, -kBig, kBig)) {
+      if (!(win[0] < win[1]))
+        c.error(wp, JsonChecker::name(wp) + " must have low < high");
+      else
+        x.window = win;
+    }
+  }
+}
+
+void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSettings& v) {
+  if (!c.object(j, p,
+                {"compositing", "transfer_function", "stereo_camera", "motion_amplitude_deg",
+                 "motion_period_s", "image_size"}))
+    return;
+  c.choice(j, p, "compositing", v.compositing, {"dvr", "mip", "minip", "wap"});
+  c.text(j, p, "transfer_function", v.transferFunction);
+  c.choice(j, p, "stereo_camera", v.stereoCamera, {"off_axis", "on_axis", "toe_in"});
+  c.number(j, p, "motion_amplitude_deg", v.motionAmplitudeDeg, 0.0, 90.0);
+  c.number(j, p, "motion_period_s", v.motionPeriodS, 0.1, 600.0);
+  c.integer(j, p, "image_size", v.imageSize, 16, 8192);
+}
+
+void readSystems(JsonChecker& c, const json& j, Protocol& pr) {
+  const std::string p = "/systems";
+  if (!j.is_array() || j.empty()) {
+    c.error(p, "systems must be a non-empty array of {\"system\", \"dataset\", \"settings\"}");
+    return;
+  }
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string sp = childPointer(p, i);
+    if (!c.object(j[i], sp, {"system", "dataset", "settings"})) continue;
+    SystemSpec s;
+    std::string name;
+    c.choice(j[i], sp, "system", name, {"xray", "volume"}, true);
+    if (!name.empty()) {
+      s.system = *parseSystem(name);
+      if (!seen.insert(name).second) c.error(sp, "system \"" + name + "\" is listed twice");
+    }
+    c.text(j[i], sp, "dataset", s.dataset, true);
+    if (const json* st = c.member(j[i], sp, "settings", false); st && !name.empty()) {
+      if (s.system == StudySystem::kXray)
+        readXray(c, *st, childPointer(sp, "settings"), s.xray);
+      else
+        readVolume(c, *st, childPointer(sp, "settings"), s.volume);
+    }
+    pr.systems.push_back(std::move(s));
+  }
+}
+
+void readCues(JsonChecker& c, const json& j, Protocol& pr) {
+  const std::string p = "/cues";
+  if (!j.is_array() || j.empty()) {
+    c.error(p, "cues must be a non-empty array of \"stereo\", \"motion\", \"stereo_motion\"");
+    return;
+  }
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string cp = childPointer(p, i);
+    auto cue = j[i].is_string() ? parseCue(j[i].get<std::string>()) : std::nullopt;
+    if (!cue) {
+      c.error(cp, JsonChecker::name(cp) + " = " + j[i].dump() +
+                      " is not one of: stereo, motion, stereo_motion");
+    } else if (std::find(pr.cues.begin(), pr.cues.end(), *cue) != pr.cues.end()) {
+      c.error(cp, "cue \"" + j[i].get<std::string>() + "\" is listed twice");
+    } else {
+      pr.cues.push_back(*cue);
+    }
+  }
+}
+
+void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSpec& d,
+                  const std::optional<std::array<double, 3>>& dims) {
+  if (j.is_string()) {
+    if (j.get<std::string>() != "phantom") {
+      c.error(p, JsonChecker::name(p) + " must be \"phantom\" or an array of feature points");
+    } else if (!d.source.starts_with("phantom:")) {
+      c.error(p, "features \"phantom\" needs a phantom source, not \"" + d.source + "\"");
+    } else {
+      d.phantomFeatures = true;
+    }
+    return;
+  }
+  if (!j.is_array() || j.empty()) {
+    c.error(p, JsonChecker::name(p) + " must be \"phantom\" or a non-empty array");
+    return;
+  }
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string fp = childPointer(p, i);
+    if (!c.object(j[i], fp, {"id", "unit", "voxel"})) continue;
+    FeaturePoint f;
+    c.text(j[i], fp, "id", f.id, true);
+    if (!f.id.empty() && !ids.insert(f.id).second) c.error(fp, "feature \"" + f.id + "\" twice");
+    const json* unit = c.member(j[i], fp, "unit", false);
+    const json* voxel = c.member(j[i], fp, "voxel", false);
+    if ((unit != nullptr) == (voxel != nullptr)) {
+      c.error(fp, JsonChecker::name(fp) + " needs exactly one of \"unit\" or \"voxel\"");
+      continue;
+    }
+    if (unit) {
+      c.numbers(*unit, childPointer(fp, "unit"), f.unit, 0.0, 1.0);
+    } else if (!dims) {
+      c.error(childPointer(fp, "voxel"), "voxel coordinates need the data set's \"dims\"");
+    } else {
+      std::array<double, 3> v{};
+      if (c.numbers(*voxel, childPointer(fp, "voxel"), v, -0.5, kBig)) {
+        // The cell box [−½, n−½] maps to [0, 1], as Volume::unitFromVoxel does.
+        for (int a = 0; a < 3; ++a) f.unit[a] = (v[a] + 0.5) / (*dims)[a];
+        for (int a = 0; a < 3; ++a) {
+          if (f.unit[a] > 1.0) c.error(childPointer(fp, "voxel"), "voxel lies outside dims");
+        }
+      }
+    }
+    d.features.push_back(f);
+  }
+}
+
+void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Protocol& pr) {
+  const std::string p = "/datasets";
+  if (!j.is_array() || j.empty()) {
+    c.error(p, "datasets must be a non-empty array of {\"id\", \"source\", \"features\"}");
+    return;
+  }
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string dp = childPointer(p, i);
+    if (!c.object(j[i], dp, {"id", "source", "features", "dims"})) continue;
+    DatasetSpec d;
+    c.text(j[i], dp, "id", d.id, true);
+    if (!d.id.empty() && pr.dataset(d.id)) c.error(dp, "data set \"" + d.id + "\" twice");
+    c.text(j[i], dp, "source", d.source, true);
+    if (!d.source.empty() && !d.source.starts_with("phantom:")) {
+      namespace fs = std::filesystem;
+      fs::path sp(d.source);
+      if (sp.is_relative()) sp = fs::path(baseDir) / sp;
+      std::error_code ec;
+      if (!fs::exists(sp, ec)) {
+        c.error(childPointer(dp, "source"), "data set file does not exist: " + sp.string());
+      }
+      d.source = sp.string();
+    }
+    std::optional<std::array<double, 3>> dims;
+    if (const json* dj = c.member(j[i], dp, "dims", false)) {
+      std::array<double, 3> v{};
+      if (c.numbers(*dj, childPointer(dp, "dims"), v, 1.0, 1e6)) dims = v;
+    }
+    if (const json* f = c.member(j[i], dp, "features", true)) {
+      readFeatures(c, *f, childPointer(dp, "features"), d, dims);
+    }
+    pr.datasets.push_back(std::move(d));
+  }
+}
+
+void readTrials(JsonChecker& c, const json& j, TrialSettings& t) {
+  const std::string p = "/trials";
+  if (!c.object(j, p, {"per_condition", "practice_per_condition", "time_limit_s", "cursor_start"}))
+    return;
+  c.integer(j, p, "per_condition", t.perCondition, 1, 1000, true);
+  c.integer(j, p, "practice_per_condition", t.practicePerCondition, 0, 100);
+  c.number(j, p, "time_limit_s", t.timeLimitS, 1.0, 86400.0);
+  if (const json* s = c.member(j, p, "cursor_start", false)) {
+    c.numbers(*s, childPointer(p, "cursor_start"), t.cursorStart, 0.0, 1.0);
+  }
+}
+
+void readCounterbalancing(JsonChecker& c, const json& j, Counterbalancing& cb) {
+  const std::string p = "/counterbalancing";
+  if (!c.object(j, p, {"cue_order", "system_order", "shuffle_features", "seed"})) return;
+  c.choice(j, p, "cue_order", cb.cueOrder, {"latin_square", "fixed"});
+  c.choice(j, p, "system_order", cb.systemOrder, {"alternate", "fixed"});
+  c.boolean(j, p, "shuffle_features", cb.shuffleFeatures);
+  if (const json* s = c.member(j, p, "seed", false)) {
+    if (!s->is_number_unsigned())
+      c.error(childPointer(p, "seed"), "seed must be an integer ≥ 0");
+    else
+      cb.seed = s->get<std::uint64_t>();
+  }
+}
+
+// Checks that need the whole document: references between sections.
+void crossCheck(JsonChecker& c, const Protocol& pr) {
+  for (std::size_t i = 0; i < pr.systems.size(); ++i) {
+    const auto& s = pr.systems[i];
+    if (!s.dataset.empty() && !pr.datasets.empty() && !pr.dataset(s.dataset)) {
+      c.error(childPointer(childPointer("/systems", i), "dataset"),
+              "system " + std::string(toString(s.system)) + " names data set \"" + s.dataset +
+                  "\", which is not in datasets");
+    }
+  }
+}
+
+}  // namespace
+
+const DatasetSpec* Protocol::dataset(std::string_view id) const {
+  for (const auto& d : datasets) {
+    if (d.id == id) return &d;
+  }
+  return nullptr;
+}
+
+std::expected<Protocol, ProtocolErrors> parseProtocol(std::string_view text,
+                                                      const std::string& file,
+                                                      const std::string& baseDir) {
+  auto parsed = parseJsonWithLines(text, file);
+  if (!parsed) return std::unexpected(ProtocolErrors{parsed.error()});
+  const json& j = parsed->value;
+  JsonChecker c(parsed->lines, file);
+  Protocol pr;
+  pr.file = file;
+  pr.text = std::string(text);
+  pr.digest = textDigest(text);
+  if (!c.object(j, "",
+                {"format", "version", "name", "description", "systems", "cues", "datasets",
+                 "trials", "display", "counterbalancing", "feedback_prompt"}))
+    return std::unexpected(c.takeErrors());
+  std::string format;
+  c.choice(j, "", "format", format, {"depthcue-protocol"}, true);
+  int version = 1;
+  c.integer(j, "", "version", version, 1, 1, true);
+  c.text(j, "", "name", pr.name, true);
+  c.text(j, "", "description", pr.description);
+  c.text(j, "", "feedback_prompt", pr.feedbackPrompt);
+  if (const json* s = c.member(j, "", "datasets", true)) readDatasets(c, *s, baseDir, pr);
+  if (const json* s = c.member(j, "", "systems", true)) readSystems(c, *s, pr);
+  if (const json* s = c.member(j, "", "cues", true)) readCues(c, *s, pr);
+  if (const json* s = c.member(j, "", "trials", true)) readTrials(c, *s, pr.trials);
+  if (const json* s = c.member(j, "", "display", false)) readDisplay(c, *s, "/display", pr.display);
+  if (const json* s = c.member(j, "", "counterbalancing", false))
+    readCounterbalancing(c, *s, pr.counterbalancing);
+  crossCheck(c, pr);
+  if (!c.ok()) return std::unexpected(c.takeErrors());
+  return pr;
+}
+
+std::expected<Protocol, ProtocolErrors> loadProtocol(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    return std::unexpected(
+        ProtocolErrors{Error{ErrorCode::kBadInput, "file does not exist", path, 0}});
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (!in && !in.eof()) {
+    return std::unexpected(ProtocolErrors{Error{ErrorCode::kIo, "cannot read", path, 0}});
+  }
+  const std::string base = fs::path(path).parent_path().string();
+  return parseProtocol(ss.str(), path, base.empty() ? "." : base);
+}
+
+std::string textDigest(std::string_view text) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return strf("%016llx", static_cast<unsigned long long>(h));
+}
+
+std::string_view toString(StudySystem s) {
+  return s == StudySystem::kXray ? "xray" : "volume";
+}
+
+std::string_view toString(DepthCue c) {
+  switch (c) {
+    case DepthCue::kStereo:
+      return "stereo";
+    case DepthCue::kMotion:
+      return "motion";
+    case DepthCue::kStereoMotion:
+      return "stereo_motion";
+  }
+  return "?";
+}
+
+std::optional<StudySystem> parseSystem(std::string_view s) {
+  if (s == "xray") return StudySystem::kXray;
+  if (s == "volume") return StudySystem::kVolume;
+  return std::nullopt;
+}
+
+std::optional<DepthCue> parseCue(std::string_view s) {
+  if (s == "stereo") return DepthCue::kStereo;
+  if (s == "motion") return DepthCue::kMotion;
+  if (s == "stereo_motion") return DepthCue::kStereoMotion;
+  return std::nullopt;
+}
+
+}  // namespace dc

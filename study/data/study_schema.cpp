@@ -1,0 +1,94 @@
+#include "study/data/study_schema.h"
+
+#include <array>
+
+namespace dc {
+namespace {
+
+// Version 1: participants, sessions, trials, feedback, and the trial_results view.
+constexpr const char* kV1 = R"sql(
+CREATE TABLE schema_version (version INTEGER NOT NULL);
+INSERT INTO schema_version (version) VALUES (0);
+CREATE TABLE participants (
+  number INTEGER PRIMARY KEY,
+  participant_id TEXT NOT NULL UNIQUE,
+  source TEXT NOT NULL CHECK (source IN ('human', 'scripted')),
+  enrolled_at TEXT NOT NULL
+);
+CREATE TABLE sessions (
+  session_id INTEGER PRIMARY KEY,
+  participant_number INTEGER NOT NULL UNIQUE REFERENCES participants (number),
+  protocol_name TEXT NOT NULL,
+  protocol_digest TEXT NOT NULL,
+  protocol_text TEXT NOT NULL,
+  plan TEXT NOT NULL,
+  observer TEXT NOT NULL,
+  started_at TEXT NOT NULL,
+  finished_at TEXT,
+  resumed_count INTEGER NOT NULL DEFAULT 0
+);
+CREATE TABLE trials (
+  session_id INTEGER NOT NULL REFERENCES sessions (session_id),
+  trial_index INTEGER NOT NULL CHECK (trial_index >= 0),
+  system TEXT NOT NULL CHECK (system IN ('xray', 'volume')),
+  cue TEXT NOT NULL CHECK (cue IN ('stereo', 'motion', 'stereo_motion')),
+  is_practice INTEGER NOT NULL CHECK (is_practice IN (0, 1)),
+  dataset TEXT NOT NULL,
+  feature TEXT NOT NULL,
+  target_x REAL NOT NULL, target_y REAL NOT NULL, target_z REAL NOT NULL,
+  placed_x REAL NOT NULL, placed_y REAL NOT NULL, placed_z REAL NOT NULL,
+  distance REAL NOT NULL CHECK (distance >= 0),
+  time_s REAL NOT NULL CHECK (time_s >= 0),
+  timed_out INTEGER NOT NULL DEFAULT 0 CHECK (timed_out IN (0, 1)),
+  completed_at TEXT NOT NULL,
+  PRIMARY KEY (session_id, trial_index)
+);
+CREATE TABLE feedback (
+  session_id INTEGER PRIMARY KEY REFERENCES sessions (session_id),
+  comments TEXT NOT NULL,
+  submitted_at TEXT NOT NULL
+);
+CREATE VIEW trial_results AS
+  SELECT p.participant_id, t.session_id, t.system, t.cue, t.trial_index, t.is_practice,
+         t.target_x, t.target_y, t.target_z, t.placed_x, t.placed_y, t.placed_z,
+         t.distance, t.time_s, p.source, t.completed_at
+  FROM trials t
+  JOIN sessions s ON s.session_id = t.session_id
+  JOIN participants p ON p.number = s.participant_number;
+)sql";
+
+// Version 2: per-trial frame timing, and the view extended with it (same leading columns).
+constexpr const char* kV2 = R"sql(
+CREATE TABLE frame_timing (
+  session_id INTEGER NOT NULL,
+  trial_index INTEGER NOT NULL,
+  frame_count INTEGER NOT NULL CHECK (frame_count >= 0),
+  dropped_frames INTEGER NOT NULL CHECK (dropped_frames >= 0),
+  refresh_hz REAL NOT NULL,
+  mean_interval_ms REAL,
+  max_interval_ms REAL,
+  intervals_ms BLOB NOT NULL,
+  PRIMARY KEY (session_id, trial_index),
+  FOREIGN KEY (session_id, trial_index) REFERENCES trials (session_id, trial_index)
+);
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+  SELECT p.participant_id, t.session_id, t.system, t.cue, t.trial_index, t.is_practice,
+         t.target_x, t.target_y, t.target_z, t.placed_x, t.placed_y, t.placed_z,
+         t.distance, t.time_s, p.source, t.completed_at,
+         t.dataset, t.feature, t.timed_out, f.frame_count, f.dropped_frames
+  FROM trials t
+  JOIN sessions s ON s.session_id = t.session_id
+  JOIN participants p ON p.number = s.participant_number
+  LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
+)sql";
+
+constexpr std::array<Migration, 2> kMigrations{{{1, kV1}, {2, kV2}}};
+
+}  // namespace
+
+std::span<const Migration> studyMigrations() {
+  return kMigrations;
+}
+
+}  // namespace dc

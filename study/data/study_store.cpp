@@ -1,0 +1,336 @@
+#include "study/data/study_store.h"
+
+#include <sqlite3.h>
+
+#include <bit>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <thread>
+
+#include "study/data/study_schema.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "frame intervals are stored as little-endian float32");
+
+}  // namespace
+
+std::string utcNowIso() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return strf("%s.%03dZ", buf, static_cast<int>(ms));
+}
+
+Error StudyStore::fail(const db::DbError& e) const {
+  return Error{ErrorCode::kDatabase, e.str(), path_, 0};
+}
+
+// Propagates a DbError as the store's Error (the border where SQLite's codes become ours).
+#define DC_DB_TRY(expr)                                                  \
+  do {                                                                   \
+    if (auto r_ = (expr); !r_) return std::unexpected(fail(r_.error())); \
+  } while (0)
+
+Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool exists = path == ":memory:" || fs::exists(path, ec);
+  if (options.readOnly && !exists) return ioError(path, "database does not exist");
+  const auto mode = options.readOnly ? db::OpenMode::kReadOnly : db::OpenMode::kReadWriteCreate;
+  auto d = db::Database::open(path, mode);
+  if (!d) return std::unexpected(Error{ErrorCode::kDatabase, d.error().str(), path, 0});
+  StudyStore store(std::move(*d), path);
+  if (!options.readOnly && store.db_.readOnly()) {
+    return std::unexpected(
+        Error{ErrorCode::kDatabase, "database is read-only; no trial can be recorded", path, 0});
+  }
+  if (auto r = store.configure(options); !r) return std::unexpected(r.error());
+  if (options.readOnly) {
+    auto v = store.schemaVersion();
+    if (!v) return std::unexpected(v.error());
+    if (*v < 1) return badInput(path, "not a DepthCue study database (no schema_version)");
+    if (*v > kStudySchemaVersion) {
+      return badInput(path, strf("database schema version %d is newer than this DepthCue (%d)", *v,
+                                 kStudySchemaVersion));
+    }
+    return store;
+  }
+  if (auto r = store.migrate(); !r) return std::unexpected(r.error());
+  return store;
+}
+
+Result<void> StudyStore::configure(const StoreOptions& options) {
+  sqlite3_busy_timeout(db_.handle(), options.busyTimeoutMs);
+  DC_DB_TRY(db_.exec("PRAGMA foreign_keys = ON"));
+  if (options.readOnly) {
+    DC_DB_TRY(db_.exec("PRAGMA query_only = ON"));
+    return {};
+  }
+  // Switching to WAL needs a moment without other writers; the busy handler does not cover
+  // it, so retry briefly when another process holds the lock.
+  std::optional<std::string> jm;
+  for (int attempt = 0;; ++attempt) {
+    auto r = db_.queryText("PRAGMA journal_mode = WAL");
+    if (r) {
+      jm = *r;
+      break;
+    }
+    if (r.error().primaryCode() != SQLITE_BUSY || attempt > 200)
+      return std::unexpected(fail(r.error()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  if (path_ != ":memory:" && (!jm || *jm != "wal")) {
+    return std::unexpected(
+        Error{ErrorCode::kDatabase,
+              "cannot switch the database to WAL mode (journal_mode is " + jm.value_or("?") + ")",
+              path_, 0});
+  }
+  DC_DB_TRY(db_.exec("PRAGMA synchronous = FULL"));
+  if (options.maxPageCount) {
+    DC_DB_TRY(db_.exec(
+        strf("PRAGMA max_page_count = %lld", static_cast<long long>(*options.maxPageCount))));
+  }
+  return {};
+}
+
+Result<int> StudyStore::schemaVersion() {
+  auto has = db_.queryText(
+      "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'schema_version'");
+  if (!has) return std::unexpected(fail(has.error()));
+  if (!*has || **has == "0") return 0;
+  auto v = db_.queryText("SELECT max(version) FROM schema_version");
+  if (!v) return std::unexpected(fail(v.error()));
+  return *v ? std::stoi(**v) : 0;
+}
+
+Result<void> StudyStore::migrate() {
+  auto tx = db::Transaction::begin(db_);
+  if (!tx) return std::unexpected(fail(tx.error()));
+  auto version = schemaVersion();  // read under the write lock: one process migrates
+  if (!version) return std::unexpected(version.error());
+  if (*version > kStudySchemaVersion) {
+    return badInput(path_, strf("database schema version %d is newer than this DepthCue (%d)",
+                                *version, kStudySchemaVersion));
+  }
+  if (*version == kStudySchemaVersion) return {};  // the transaction rolls back: nothing to do
+  for (const Migration& m : studyMigrations()) {
+    if (m.toVersion <= *version) continue;
+    DC_DB_TRY(db_.exec(m.sql));
+    DC_DB_TRY(db_.exec(strf("UPDATE schema_version SET version = %d", m.toVersion)));
+  }
+  DC_DB_TRY(tx->commit());
+  return {};
+}
+
+Result<SessionInfo> StudyStore::startSession(const NewSession& req) {
+  auto tx = db::Transaction::begin(db_);
+  if (!tx) return std::unexpected(fail(tx.error()));
+  auto existing = findSession(req.participantId);
+  if (!existing) return std::unexpected(existing.error());
+  if (*existing) {
+    return badInput(path_, "participant \"" + req.participantId +
+                               "\" already has a session (started " + (*existing)->startedAt +
+                               "); IDs are never reused: pass --resume to continue it");
+  }
+  auto any = db_.prepare("SELECT 1 FROM participants WHERE participant_id = ?");
+  if (!any) return std::unexpected(fail(any.error()));
+  DC_DB_TRY(any->bindAll(req.participantId));
+  auto row = any->step();
+  if (!row) return std::unexpected(fail(row.error()));
+  if (*row) {
+    return badInput(path_, "participant \"" + req.participantId + "\" is already enrolled");
+  }
+  auto next = db_.queryText("SELECT coalesce(max(number), 0) + 1 FROM participants");
+  if (!next) return std::unexpected(fail(next.error()));
+  SessionInfo s;
+  s.participantNumber = std::stoi(next->value_or("1"));
+  auto plan = req.makePlan(s.participantNumber);
+  if (!plan) return std::unexpected(plan.error());
+  s.participantId = req.participantId;
+  s.source = req.source;
+  s.protocolName = req.protocolName;
+  s.protocolDigest = req.protocolDigest;
+  s.plan = *plan;
+  s.observer = req.observer;
+  s.startedAt = utcNowIso();
+  auto ins = db_.prepare(
+      "INSERT INTO participants (number, participant_id, source, enrolled_at) VALUES (?,?,?,?)");
+  if (!ins) return std::unexpected(fail(ins.error()));
+  DC_DB_TRY(ins->bindAll(s.participantNumber, s.participantId, s.source, s.startedAt));
+  DC_DB_TRY(ins->run());
+  auto ses = db_.prepare(
+      "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text, "
+      "plan, observer, started_at) VALUES (?,?,?,?,?,?,?)");
+  if (!ses) return std::unexpected(fail(ses.error()));
+  DC_DB_TRY(ses->bindAll(s.participantNumber, s.protocolName, s.protocolDigest, req.protocolText,
+                         s.plan, s.observer, s.startedAt));
+  DC_DB_TRY(ses->run());
+  s.sessionId = db_.lastInsertRowId();
+  DC_DB_TRY(tx->commit());
+  return s;
+}
+
+Result<SessionInfo> StudyStore::readSession(db::Statement& st) {
+  SessionInfo s;
+  s.sessionId = st.getInt64(0);
+  s.participantNumber = static_cast<int>(st.getInt64(1));
+  s.participantId = st.getText(2);
+  s.source = st.getText(3);
+  s.protocolName = st.getText(4);
+  s.protocolDigest = st.getText(5);
+  s.plan = st.getText(6);
+  s.observer = st.getText(7);
+  s.startedAt = st.getText(8);
+  if (!st.isNull(9)) s.finishedAt = st.getText(9);
+  return s;
+}
+
+Result<std::optional<SessionInfo>> StudyStore::findSession(const std::string& participantId) {
+  auto st = db_.prepare(
+      "SELECT s.session_id, p.number, p.participant_id, p.source, s.protocol_name, "
+      "s.protocol_digest, s.plan, s.observer, s.started_at, s.finished_at "
+      "FROM sessions s JOIN participants p ON p.number = s.participant_number "
+      "WHERE p.participant_id = ?");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(participantId));
+  auto row = st->step();
+  if (!row) return std::unexpected(fail(row.error()));
+  if (!*row) return std::optional<SessionInfo>{};
+  auto s = readSession(*st);
+  if (!s) return std::unexpected(s.error());
+  return std::optional<SessionInfo>(std::move(*s));
+}
+
+Result<std::vector<int>> StudyStore::completedTrials(std::int64_t sessionId) {
+  auto st = db_.prepare("SELECT trial_index FROM trials WHERE session_id = ? ORDER BY trial_index");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(sessionId));
+  std::vector<int> out;
+  for (;;) {
+    auto row = st->step();
+    if (!row) return std::unexpected(fail(row.error()));
+    if (!*row) break;
+    out.push_back(static_cast<int>(st->getInt64(0)));
+  }
+  return out;
+}
+
+Result<void> StudyStore::noteResumed(std::int64_t sessionId) {
+  auto st =
+      db_.prepare("UPDATE sessions SET resumed_count = resumed_count + 1 WHERE session_id = ?");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(sessionId));
+  DC_DB_TRY(st->run());
+  return {};
+}
+
+Result<void> StudyStore::recordTrial(const TrialResult& t, const FrameTiming& timing) {
+  auto tx = db::Transaction::begin(db_);
+  if (!tx) return std::unexpected(fail(tx.error()));
+  auto st = db_.prepare(
+      "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature, "
+      "target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, timed_out, "
+      "completed_at) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(t.sessionId, t.trialIndex, t.system, t.cue, t.isPractice ? 1 : 0, t.dataset,
+                        t.feature, t.target[0], t.target[1], t.target[2], t.placed[0], t.placed[1],
+                        t.placed[2], t.distance, t.timeS, t.timedOut ? 1 : 0, utcNowIso()));
+  DC_DB_TRY(st->run());
+  double sum = 0.0, mx = 0.0;
+  for (float v : timing.intervalsMs) {
+    sum += v;
+    mx = std::max(mx, static_cast<double>(v));
+  }
+  const auto n = timing.intervalsMs.size();
+  auto ft = db_.prepare(
+      "INSERT INTO frame_timing (session_id, trial_index, frame_count, dropped_frames, "
+      "refresh_hz, mean_interval_ms, max_interval_ms, intervals_ms) VALUES (?,?,?,?,?,?,?,?)");
+  if (!ft) return std::unexpected(fail(ft.error()));
+  DC_DB_TRY(ft->bindAll(t.sessionId, t.trialIndex, static_cast<std::int64_t>(n + (n ? 1 : 0)),
+                        timing.droppedFrames, timing.refreshHz));
+  DC_DB_TRY(n ? ft->bind(6, sum / static_cast<double>(n)) : ft->bindNull(6));
+  DC_DB_TRY(n ? ft->bind(7, mx) : ft->bindNull(7));
+  DC_DB_TRY(ft->bindBlob(8, std::as_bytes(std::span(timing.intervalsMs))));
+  DC_DB_TRY(ft->run());
+  DC_DB_TRY(tx->commit());
+  return {};
+}
+
+Result<void> StudyStore::finishSession(std::int64_t sessionId, const std::string& comments) {
+  auto tx = db::Transaction::begin(db_);
+  if (!tx) return std::unexpected(fail(tx.error()));
+  const std::string now = utcNowIso();
+  auto fb = db_.prepare(
+      "INSERT INTO feedback (session_id, comments, submitted_at) VALUES (?,?,?) "
+      "ON CONFLICT (session_id) DO UPDATE SET comments = excluded.comments, "
+      "submitted_at = excluded.submitted_at");
+  if (!fb) return std::unexpected(fail(fb.error()));
+  DC_DB_TRY(fb->bindAll(sessionId, comments, now));
+  DC_DB_TRY(fb->run());
+  auto st = db_.prepare("UPDATE sessions SET finished_at = ? WHERE session_id = ?");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(now, sessionId));
+  DC_DB_TRY(st->run());
+  DC_DB_TRY(tx->commit());
+  return {};
+}
+
+Result<std::optional<std::string>> StudyStore::feedback(std::int64_t sessionId) {
+  auto st = db_.prepare("SELECT comments FROM feedback WHERE session_id = ?");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(sessionId));
+  auto row = st->step();
+  if (!row) return std::unexpected(fail(row.error()));
+  if (!*row) return std::optional<std::string>{};
+  return std::optional<std::string>(st->getText(0));
+}
+
+Result<std::vector<TrialRecord>> StudyStore::trialResults() {
+  auto st = db_.prepare(
+      "SELECT participant_id, session_id, system, cue, trial_index, is_practice, target_x, "
+      "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at "
+      "FROM trial_results ORDER BY session_id, trial_index");
+  if (!st) return std::unexpected(fail(st.error()));
+  std::vector<TrialRecord> out;
+  for (;;) {
+    auto row = st->step();
+    if (!row) return std::unexpected(fail(row.error()));
+    if (!*row) break;
+    TrialRecord r;
+    r.participantId = st->getText(0);
+    r.sessionId = st->getInt64(1);
+    r.system = st->getText(2);
+    r.cue = st->getText(3);
+    r.trialIndex = static_cast<int>(st->getInt64(4));
+    r.isPractice = st->getInt64(5) != 0;
+    for (int i = 0; i < 3; ++i) {
+      r.target[i] = st->getDouble(6 + i);
+      r.placed[i] = st->getDouble(9 + i);
+    }
+    r.distance = st->getDouble(12);
+    r.timeS = st->getDouble(13);
+    r.source = st->getText(14);
+    r.completedAt = st->getText(15);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+Result<std::string> StudyStore::integrityCheck() {
+  auto r = db_.queryText("PRAGMA integrity_check");
+  if (!r) return std::unexpected(fail(r.error()));
+  return r->value_or("");
+}
+
+}  // namespace dc

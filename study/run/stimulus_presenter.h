@@ -1,0 +1,51 @@
+// What shows a trial's stimulus and reads the participant's cursor: the viewer implements it
+// with real rendering; HeadlessPresenter (headless_presenter.h) drives an Observer without
+// drawing. The trial runner only talks to this interface.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "study/data/observer.h"
+#include "study/data/protocol.h"
+#include "study/data/session_plan.h"
+#include "volume/error.h"
+
+namespace dc {
+
+struct TrialStimulus {
+  const Protocol& protocol;
+  const SystemSpec& system;    // the settings of the system being tested
+  const DatasetSpec& dataset;  // what to show
+  const PlannedTrial& trial;   // cue condition, target (never drawn), practice flag
+  std::array<double, 3> cursorStart{};
+  int number = 0;  // 1-based, of `count` in the session
+  int count = 0;
+};
+
+class StimulusPresenter {
+ public:
+  virtual ~StimulusPresenter() = default;
+  // "human" when a person answers through it, "scripted" for replay files and simulations.
+  [[nodiscard]] virtual std::string source() const = 0;
+  // Stored with the session: "viewer", "script:FILE", "simulated:seed=N".
+  [[nodiscard]] virtual std::string observer() const = 0;
+  [[nodiscard]] virtual double refreshHz() const = 0;
+
+  // Prepares the scene for one trial (nothing is shown yet).
+  [[nodiscard]] virtual Result<void> beginTrial(const TrialStimulus& stimulus) = 0;
+  // Shows one frame with the 3D cursor at `cursorUnit` and returns the steady-clock time at
+  // which it became visible (the buffer swap).
+  [[nodiscard]] virtual Result<std::chrono::steady_clock::time_point> presentFrame(
+      const std::array<double, 3>& cursorUnit) = 0;
+  // Cursor actions since the last poll.
+  [[nodiscard]] virtual std::vector<CursorAction> pollInput() = 0;
+  virtual void endTrial() = 0;
+
+  // The end-of-session comments (a person types them; scripts carry theirs).
+  [[nodiscard]] virtual std::string collectFeedback(const std::string& prompt) = 0;
+};
+
+}  // namespace dc

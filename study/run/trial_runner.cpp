@@ -1,0 +1,132 @@
+#include "study/run/trial_runner.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "volume/strings.h"
+
+namespace dc {
+
+double unitCubeDistance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+int droppedFrames(double intervalS, double refreshHz) {
+  if (!(intervalS > 0) || !(refreshHz > 0)) return 0;
+  const double periods = intervalS * refreshHz;
+  if (periods < 1.5) return 0;
+  return static_cast<int>(std::lround(std::min(periods, 1e6))) - 1;
+}
+
+namespace {
+
+void apply(const CursorAction& a, std::array<double, 3>& cursor) {
+  for (int i = 0; i < 3; ++i) {
+    const double v = a.kind == CursorAction::Kind::kMoveBy ? cursor[i] + a.value[i] : a.value[i];
+    cursor[i] = std::clamp(std::isfinite(v) ? v : cursor[i], 0.0, 1.0);
+  }
+}
+
+}  // namespace
+
+Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus& stimulus,
+                              double timeLimitS) {
+  using clock = std::chrono::steady_clock;
+  if (auto r = presenter.beginTrial(stimulus); !r) return std::unexpected(r.error());
+  TrialOutcome out;
+  out.timing.refreshHz = presenter.refreshHz();
+  std::array<double, 3> cursor = stimulus.cursorStart;
+  clock::time_point first, last;
+  // Guards against a presenter whose clock does not advance.
+  const double maxFrames = timeLimitS * std::max(presenter.refreshHz(), 1.0) * 8.0 + 1000.0;
+  for (std::int64_t frame = 0;; ++frame) {
+    auto shown = presenter.presentFrame(cursor);
+    if (!shown) {
+      presenter.endTrial();
+      return std::unexpected(shown.error());
+    }
+    if (frame == 0) {
+      first = *shown;
+    } else {
+      const double dt = std::chrono::duration<double>(*shown - last).count();
+      out.timing.intervalsMs.push_back(static_cast<float>(dt * 1000.0));
+      out.timing.droppedFrames += droppedFrames(dt, out.timing.refreshHz);
+    }
+    last = *shown;
+    const double elapsed = std::chrono::duration<double>(last - first).count();
+    bool confirmed = false;
+    for (const CursorAction& a : presenter.pollInput()) {
+      if (a.kind == CursorAction::Kind::kConfirm) {
+        confirmed = true;
+        break;
+      }
+      apply(a, cursor);
+    }
+    if (confirmed || elapsed >= timeLimitS) {
+      out.timedOut = !confirmed;
+      out.timeS = elapsed;
+      break;
+    }
+    if (static_cast<double>(frame) > maxFrames) {
+      presenter.endTrial();
+      return makeError(ErrorCode::kInternal, "the presenter's clock does not advance");
+    }
+  }
+  presenter.endTrial();
+  out.placedUnit = cursor;
+  return out;
+}
+
+Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const Protocol& protocol,
+                              StimulusPresenter& presenter, const RunOptions& options) {
+  RunSummary summary;
+  summary.trialsTotal = static_cast<int>(session.plan.trials.size());
+  int done = summary.trialsTotal - static_cast<int>(session.remaining.size());
+  for (int index : session.remaining) {
+    const PlannedTrial& trial = session.plan.trials.at(index);
+    const SystemSpec* sys = nullptr;
+    for (const auto& s : protocol.systems) {
+      if (s.system == trial.system) sys = &s;
+    }
+    const DatasetSpec* ds = protocol.dataset(trial.dataset);
+    if (!sys || !ds) {
+      return badInput(protocol.file, "the session's trial " + std::to_string(index) +
+                                         " needs a system or data set this protocol lacks");
+    }
+    TrialStimulus stim{protocol,           *sys, *ds, trial, protocol.trials.cursorStart, index + 1,
+                       summary.trialsTotal};
+    auto outcome = runTrial(presenter, stim, protocol.trials.timeLimitS);
+    if (!outcome) return std::unexpected(outcome.error());
+    TrialResult r;
+    r.sessionId = session.info.sessionId;
+    r.trialIndex = trial.index;
+    r.system = std::string(toString(trial.system));
+    r.cue = std::string(toString(trial.cue));
+    r.isPractice = trial.isPractice;
+    r.dataset = trial.dataset;
+    r.feature = trial.feature;
+    r.target = trial.targetUnit;
+    r.placed = outcome->placedUnit;
+    r.distance = unitCubeDistance(r.target, r.placed);
+    r.timeS = outcome->timeS;
+    r.timedOut = outcome->timedOut;
+    // Committed before the next trial is shown; on failure nothing more is shown.
+    if (auto saved = store.recordTrial(r, outcome->timing); !saved) {
+      Error e = saved.error();
+      e.message =
+          strf("trial %d of %d was not saved, session stopped: ", index + 1, summary.trialsTotal) +
+          e.message;
+      return std::unexpected(e);
+    }
+    ++done;
+    ++summary.trialsRun;
+    if (options.committed)
+      options.committed({trial, *outcome, r.distance, done, summary.trialsTotal});
+  }
+  summary.feedback = presenter.collectFeedback(protocol.feedbackPrompt);
+  if (auto f = finishSession(store, session, summary.feedback); !f)
+    return std::unexpected(f.error());
+  return summary;
+}
+
+}  // namespace dc
