@@ -295,7 +295,7 @@ std::expected<Protocol, ProtocolErrors> loadProtocol(const std::string& path) {
 }
 
 std::string textDigest(std::string_view text) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a offset basis
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a offset basis
   for (unsigned char ch : text) {
     h ^= ch;
     h *= 1099511628211ull;

@@ -1,0 +1,160 @@
+// Protocol files: the shipped ones load; every kind of mistake is reported, all at once, each
+// with the line it is on; feature points are normalised to the unit cube.
+#include "study/data/protocol.h"
+
+#include <gtest/gtest.h>
+
+#include "study/data/json_lines.h"
+
+namespace dc {
+namespace {
+
+const std::string kSource = DEPTHCUE_SOURCE_DIR;
+
+std::string messages(const ProtocolErrors& errors) {
+  std::string s;
+  for (const auto& e : errors) s += e.str() + "\n";
+  return s;
+}
+
+TEST(Protocol, ShippedProtocolsLoad) {
+  // protocols/replication.json and demo.json validate: both systems, the three cues.
+  for (const char* name : {"replication.json", "demo.json"}) {
+    auto p = loadProtocol(kSource + "/protocols/" + name);
+    ASSERT_TRUE(p) << messages(p.error());
+    EXPECT_EQ(p->systems.size(), 2u);
+    EXPECT_EQ(p->cues.size(), 3u);
+    ASSERT_EQ(p->datasets.size(), 1u);
+    EXPECT_TRUE(p->datasets[0].phantomFeatures);
+    EXPECT_TRUE(p->datasets[0].source.starts_with("phantom:head"));
+    EXPECT_EQ(p->digest.size(), 16u);
+  }
+  auto rep = loadProtocol(kSource + "/protocols/replication.json");
+  ASSERT_TRUE(rep);
+  EXPECT_EQ(rep->trials.perCondition, 6);
+  EXPECT_EQ(rep->systems[1].volume.stereoCamera, "off_axis");
+}
+
+TEST(Protocol, EveryMistakeIsListedWithItsLine) {
+  // Unknown keys, wrong types, missing keys, bad values, a missing file and a dangling
+  // reference all come back together, each on the right line.
+  const std::string text = R"({
+  "format": "depthcue-protocol",
+  "version": 1,
+  "colour": "red",
+  "datasets": [
+    { "id": "ct", "source": "no/such/file.nrrd", "features": [
+      { "id": "a", "unit": [0.5, 1.5, 0.2] },
+      { "id": "b", "unit": [0.1, "x", 0.2] },
+      { "id": "c" }
+    ] },
+    { "id": "ph", "source": "phantom:head:32", "features": "beads" }
+  ],
+  "systems": [
+    { "system": "xray", "dataset": "nowhere", "settings": { "stereo_angle_deg": "four" } },
+    { "system": "hologram", "dataset": "ct" },
+    { "system": "volume", "dataset": "ct", "settings": { "stereo_camera": "fish_eye", "zoom": 2 } }
+  ],
+  "cues": ["stereo", "smell", "stereo"],
+  "trials": { "per_condition": 0, "practice_per_condition": 1.5 },
+  "display": { "refresh_hz": -60, "resolution": [1920] },
+  "counterbalancing": { "cue_order": "random", "shuffle_features": "yes" }
+})";
+  auto p = parseProtocol(text, "bad.json", kSource);
+  ASSERT_FALSE(p);
+  const auto& errors = p.error();
+  const std::string all = messages(errors);
+  struct Want {
+    int line;
+    const char* text;
+  };
+  const Want wants[] = {
+      {1, "missing required key name"},
+      {4, "unknown key \"colour\""},
+      {6, "data set file does not exist"},
+      {7, "datasets[0].features[0].unit[1] = 1.5 is outside [0, 1]"},
+      {8, "datasets[0].features[1].unit[1] must be a number, not string"},
+      {9, "needs exactly one of \"unit\" or \"voxel\""},
+      {11, "must be \"phantom\" or an array"},
+      {14, "systems[0].settings.stereo_angle_deg must be a number"},
+      {14, "names data set \"nowhere\", which is not in datasets"},
+      {15, "systems[1].system = \"hologram\" is not one of: xray, volume"},
+      {16, "systems[2].settings.stereo_camera = \"fish_eye\""},
+      {16, "unknown key \"zoom\""},
+      {18, "cues[1] = \"smell\""},
+      {18, "cue \"stereo\" is listed twice"},
+      {19, "trials.per_condition = 0 is outside [1, 1000]"},
+      {19, "trials.practice_per_condition must be an integer"},
+      {20, "display.refresh_hz = -60 is outside"},
+      {20, "display.resolution must be an array of 2 numbers"},
+      {21, "counterbalancing.cue_order = \"random\""},
+      {21, "counterbalancing.shuffle_features must be true or false"},
+  };
+  for (const Want& w : wants) {
+    bool found = false;
+    for (const Error& e : errors) {
+      if (e.line == w.line && e.message.find(w.text) != std::string::npos) found = true;
+    }
+    EXPECT_TRUE(found) << "line " << w.line << ": " << w.text << "\n--- got:\n" << all;
+  }
+  EXPECT_EQ(errors.size(), std::size(wants)) << all;
+  for (const Error& e : errors) {
+    EXPECT_EQ(e.file, "bad.json");
+    EXPECT_EQ(e.code, ErrorCode::kBadInput);
+  }
+  for (std::size_t i = 1; i < errors.size(); ++i) EXPECT_LE(errors[i - 1].line, errors[i].line);
+}
+
+TEST(Protocol, SyntaxErrorNamesItsLine) {
+  // Broken JSON is one error at the line where the parser stopped.
+  auto p =
+      parseProtocol("{\n  \"name\": \"x\",\n  \"cues\": [\"stereo\",,]\n}\n", "syntax.json", ".");
+  ASSERT_FALSE(p);
+  ASSERT_EQ(p.error().size(), 1u);
+  EXPECT_EQ(p.error()[0].line, 3);
+  EXPECT_NE(p.error()[0].message.find("not valid JSON"), std::string::npos);
+}
+
+TEST(Protocol, MissingProtocolFile) {
+  // A protocol path that does not exist says so.
+  auto p = loadProtocol("/nonexistent/protocol.json");
+  ASSERT_FALSE(p);
+  EXPECT_EQ(p.error()[0].str(), "/nonexistent/protocol.json: file does not exist");
+}
+
+TEST(Protocol, VoxelFeaturesAreNormalisedToTheUnitCube) {
+  // Voxel (i, j, k) of dims n maps to (i + ½)/n: the cell box [−½, n−½] is the unit cube.
+  const std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "v",
+    "datasets": [{"id": "d", "source": "phantom:head:10", "dims": [10, 20, 40],
+                  "features": [{"id": "f", "voxel": [4.5, -0.5, 39.5]}]}],
+    "systems": [{"system": "volume", "dataset": "d"}],
+    "cues": ["motion"], "trials": {"per_condition": 1}})";
+  auto p = parseProtocol(text, "v.json", ".");
+  ASSERT_TRUE(p) << messages(p.error());
+  const auto& u = p->datasets[0].features[0].unit;
+  EXPECT_DOUBLE_EQ(u[0], 0.5);
+  EXPECT_DOUBLE_EQ(u[1], 0.0);
+  EXPECT_DOUBLE_EQ(u[2], 1.0);
+}
+
+TEST(Protocol, DigestChangesWithTheText) {
+  // Any edit to the protocol changes its digest (a resumed session checks it).
+  EXPECT_NE(textDigest("{\"a\": 1}"), textDigest("{\"a\": 2}"));
+  EXPECT_EQ(textDigest(""), "cbf29ce484222325");  // FNV-1a 64 offset basis
+}
+
+TEST(JsonLines, PointersMapToLines) {
+  // Keys, array elements and nested values get their own lines; absent keys their parent's.
+  auto j = parseJsonWithLines("{\n \"a\": [\n  1,\n  {\"b\": true}\n ],\n \"c~/d\": null\n}", "f");
+  ASSERT_TRUE(j);
+  EXPECT_EQ(j->lines.lineOf("/a"), 2);
+  EXPECT_EQ(j->lines.lineOf("/a/0"), 3);
+  EXPECT_EQ(j->lines.lineOf("/a/1"), 4);
+  EXPECT_EQ(j->lines.lineOf("/a/1/b"), 4);
+  EXPECT_EQ(j->lines.lineOf("/a/1/missing"), 4);
+  EXPECT_EQ(j->lines.lineOf(childPointer("", "c~/d")), 6);
+  EXPECT_EQ(j->lines.lineOf(""), 1);
+}
+
+}  // namespace
+}  // namespace dc

@@ -1,0 +1,236 @@
+// The study database contract: pragmas, schema version and migration, the trial_results view,
+// verbatim participant IDs, no second session of an ID, and errors that lose nothing.
+#include "study/data/study_store.h"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "study/data/study_schema.h"
+
+namespace dc {
+namespace {
+
+std::string freshPath(const std::string& name) {
+  const auto p = std::filesystem::path(::testing::TempDir()) /
+                 ("dc_store_" + std::to_string(getpid()) + "_" + name + ".sqlite");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + suffix);
+  return p.string();
+}
+
+NewSession newSession(const std::string& id, const std::string& source = "scripted") {
+  NewSession n{id, source, "test", "digest", "{}", "simulated:seed=1", {}};
+  n.makePlan = [](int number) -> Result<std::string> {
+    return "{\"participant_number\":" + std::to_string(number) + "}";
+  };
+  return n;
+}
+
+TrialResult trial(std::int64_t session, int index) {
+  TrialResult t;
+  t.sessionId = session;
+  t.trialIndex = index;
+  t.system = index % 2 ? "xray" : "volume";
+  t.cue = "stereo";
+  t.dataset = "head";
+  t.feature = "bead1";
+  t.target = {0.1, 0.2, 0.3};
+  t.placed = {0.1, 0.2, 0.35};
+  t.distance = 0.05;
+  t.timeS = 12.5 + index;
+  return t;
+}
+
+FrameTiming timing(std::size_t frames) {
+  FrameTiming f;
+  f.intervalsMs.assign(frames, 16.7f);
+  f.refreshHz = 60;
+  return f;
+}
+
+TEST(StudyStore, OpensWithTheContractPragmas) {
+  // WAL, synchronous=FULL, foreign keys on, busy timeout, and the current schema version.
+  const std::string path = freshPath("pragmas");
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s) << s.error().str();
+  auto& db = s->database();
+  EXPECT_EQ(db.queryText("PRAGMA journal_mode")->value(), "wal");
+  EXPECT_EQ(db.queryText("PRAGMA synchronous")->value(), "2");
+  EXPECT_EQ(db.queryText("PRAGMA foreign_keys")->value(), "1");
+  EXPECT_NE(db.queryText("PRAGMA busy_timeout")->value(), "0");
+  EXPECT_EQ(s->schemaVersion().value(), kStudySchemaVersion);
+}
+
+TEST(StudyStore, TrialResultsViewHasTheDesignColumns) {
+  // The view begins with exactly the DESIGN.md columns, in order.
+  auto s = StudyStore::open(freshPath("view"));
+  ASSERT_TRUE(s);
+  auto st = s->database().prepare("SELECT name FROM pragma_table_info('trial_results')");
+  ASSERT_TRUE(st);
+  std::vector<std::string> cols;
+  while (st->step().value_or(false)) cols.push_back(st->getText(0));
+  const std::vector<std::string> want{"participant_id", "session_id",  "system",   "cue",
+                                      "trial_index",    "is_practice", "target_x", "target_y",
+                                      "target_z",       "placed_x",    "placed_y", "placed_z",
+                                      "distance",       "time_s",      "source",   "completed_at"};
+  ASSERT_GE(cols.size(), want.size());
+  EXPECT_EQ(std::vector<std::string>(cols.begin(), cols.begin() + want.size()), want);
+}
+
+TEST(StudyStore, MigratesVersionOneKeepingData) {
+  // A version-1 file gains frame timing and the extended view; its trials survive.
+  const std::string path = freshPath("migrate");
+  {
+    auto d = db::Database::open(path, db::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(d);
+    ASSERT_TRUE(d->exec(studyMigrations()[0].sql));
+    ASSERT_TRUE(d->exec("UPDATE schema_version SET version = 1"));
+    ASSERT_TRUE(d->exec(
+        "INSERT INTO participants VALUES (1, 'old', 'human', 't');"
+        "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text,"
+        " plan, observer, started_at) VALUES (1, 'p', 'd', '{}', '{}', 'viewer', 't');"
+        "INSERT INTO trials VALUES (1, 0, 'xray', 'motion', 0, 'head', 'bead1', 0.1, 0.1, 0.1,"
+        " 0.2, 0.1, 0.1, 0.1, 30.0, 0, 't')"));
+  }
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ(s->schemaVersion().value(), 2);
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_EQ((*rows)[0].participantId, "old");
+  EXPECT_EQ((*rows)[0].source, "human");
+  EXPECT_TRUE(s->database().exec("SELECT frame_count, dropped_frames FROM trial_results"));
+}
+
+TEST(StudyStore, RefusesANewerSchema) {
+  // A file from a newer DepthCue is refused, not silently downgraded.
+  const std::string path = freshPath("newer");
+  {
+    auto s = StudyStore::open(path);
+    ASSERT_TRUE(s);
+    ASSERT_TRUE(s->database().exec("UPDATE schema_version SET version = 99"));
+  }
+  auto s = StudyStore::open(path);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("newer"), std::string::npos);
+}
+
+TEST(StudyStore, ParticipantIdsAreStoredVerbatimAndNeverReused) {
+  // Nasty IDs round-trip byte for byte; a second session of any of them is refused.
+  auto s = StudyStore::open(freshPath("ids"));
+  ASSERT_TRUE(s);
+  const std::vector<std::string> ids{"O'Brien",       "a\"b\"",      "x; DROP TABLE trials;--",
+                                     "../../etc/pwd", "C:\\temp\\p", "Zoë_名前_🙂",
+                                     "  spaced  ",    "%s%n%d",      "p,1"};
+  for (const auto& id : ids) {
+    auto ses = s->startSession(newSession(id));
+    ASSERT_TRUE(ses) << id << ": " << ses.error().str();
+    ASSERT_TRUE(s->recordTrial(trial(ses->sessionId, 0), timing(3)));
+  }
+  for (const auto& id : ids) {
+    auto again = s->startSession(newSession(id));
+    ASSERT_FALSE(again) << id;
+    EXPECT_EQ(again.error().code, ErrorCode::kBadInput);
+    EXPECT_NE(again.error().message.find("--resume"), std::string::npos);
+  }
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ((*rows)[i].participantId, ids[i]);
+  EXPECT_EQ(s->database().queryText("SELECT count(*) FROM participants")->value(),
+            std::to_string(ids.size()));
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+}
+
+TEST(StudyStore, ParticipantNumbersFollowEnrolment) {
+  // Numbers (the Latin-square row) are 1, 2, 3 in enrolment order and reach the plan.
+  auto s = StudyStore::open(freshPath("numbers"));
+  ASSERT_TRUE(s);
+  for (int i = 1; i <= 3; ++i) {
+    auto ses = s->startSession(newSession("p" + std::to_string(i)));
+    ASSERT_TRUE(ses);
+    EXPECT_EQ(ses->participantNumber, i);
+    EXPECT_EQ(ses->plan, "{\"participant_number\":" + std::to_string(i) + "}");
+  }
+}
+
+TEST(StudyStore, DuplicateTrialIsRefused) {
+  // The same trial cannot be stored twice (a resumed session never duplicates one).
+  auto s = StudyStore::open(freshPath("dup"));
+  ASSERT_TRUE(s);
+  auto ses = s->startSession(newSession("p"));
+  ASSERT_TRUE(ses);
+  ASSERT_TRUE(s->recordTrial(trial(ses->sessionId, 0), timing(2)));
+  auto again = s->recordTrial(trial(ses->sessionId, 0), timing(2));
+  ASSERT_FALSE(again);
+  EXPECT_EQ(again.error().code, ErrorCode::kDatabase);
+  EXPECT_EQ(s->completedTrials(ses->sessionId).value(), std::vector<int>{0});
+  // Nor can a trial name a session that does not exist (foreign keys are on).
+  EXPECT_FALSE(s->recordTrial(trial(12345, 0), timing(2)));
+}
+
+TEST(StudyStore, FullDiskFailsCleanlyAndKeepsCommittedTrials) {
+  // When the file cannot grow, recordTrial fails with SQLITE_FULL and earlier trials remain.
+  const std::string path = freshPath("full");
+  std::int64_t session = 0;
+  {
+    auto s = StudyStore::open(path);
+    ASSERT_TRUE(s);
+    session = s->startSession(newSession("p"))->sessionId;
+  }
+  StoreOptions o;
+  auto pages = StudyStore::open(path)->database().queryText("PRAGMA page_count");
+  o.maxPageCount = std::stoll(pages->value()) + 6;
+  auto s = StudyStore::open(path, o);
+  ASSERT_TRUE(s) << s.error().str();
+  int stored = 0;
+  Result<void> r;
+  for (int i = 0; i < 200 && (r = s->recordTrial(trial(session, i), timing(2000))); ++i) ++stored;
+  ASSERT_FALSE(r) << "the capped database never filled";
+  EXPECT_GT(stored, 0);
+  EXPECT_NE(r.error().message.find("full"), std::string::npos) << r.error().str();
+  EXPECT_NE(r.error().message.find(std::to_string(SQLITE_FULL)), std::string::npos);
+  auto done = s->completedTrials(session);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(static_cast<int>(done->size()), stored);
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+}
+
+TEST(StudyStore, ReadOnlyStoreReadsButNeverWrites) {
+  // Analysis opens read-only: it reads the view, and every write fails as read-only.
+  const std::string path = freshPath("ro");
+  {
+    auto s = StudyStore::open(path);
+    ASSERT_TRUE(s);
+    auto ses = s->startSession(newSession("p"));
+    ASSERT_TRUE(s->recordTrial(trial(ses->sessionId, 0), timing(1)));
+  }
+  StoreOptions o;
+  o.readOnly = true;
+  auto s = StudyStore::open(path, o);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ(s->trialResults()->size(), 1u);
+  auto w = s->startSession(newSession("q"));
+  ASSERT_FALSE(w);
+  EXPECT_NE(w.error().message.find("readonly"), std::string::npos) << w.error().str();
+  EXPECT_FALSE(StudyStore::open(freshPath("ro_missing"), o));
+}
+
+TEST(StudyStore, FeedbackIsStoredWithTheSession) {
+  // End-of-session comments are kept verbatim and the session is marked finished.
+  auto s = StudyStore::open(freshPath("feedback"));
+  ASSERT_TRUE(s);
+  auto ses = s->startSession(newSession("p"));
+  ASSERT_TRUE(ses);
+  ASSERT_TRUE(s->finishSession(ses->sessionId, "motion made me dizzy; \"stereo\" was fine"));
+  EXPECT_EQ(s->feedback(ses->sessionId).value().value(),
+            "motion made me dizzy; \"stereo\" was fine");
+  EXPECT_TRUE(s->findSession("p").value()->finishedAt.has_value());
+}
+
+}  // namespace
+}  // namespace dc
