@@ -1,0 +1,524 @@
+// depthcue study run/export driven as a user (and a crash) would: SIGKILL at random moments
+// never loses or duplicates a committed trial and --resume completes the session; two
+// processes share one database; a full or read-only database stops before the next trial;
+// hostile participant IDs are stored verbatim; a bad protocol lists all its errors.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <regex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "study/data/session.h"
+#include "study/data/simulated_observer.h"
+#include "study/data/study_store.h"
+#include "study/run/dataset_features.h"
+#include "study/run/headless_presenter.h"
+#include "study/run/trial_runner.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Child {
+  pid_t pid = -1;
+  int out = -1;
+  int err = -1;
+};
+
+struct Finished {
+  int status = -1;  // exit status, or 128 + signal
+  std::string out, err;
+};
+
+// uid ≥ 0: the child drops to that user before exec (root ignores file permissions).
+Child spawn(const std::vector<std::string>& args, int uid = -1) {
+  int o[2], e[2];
+  EXPECT_EQ(pipe(o), 0);
+  EXPECT_EQ(pipe(e), 0);
+  Child c;
+  c.pid = fork();
+  if (c.pid == 0) {
+    dup2(o[1], 1);
+    dup2(e[1], 2);
+    close(o[0]);
+    close(e[0]);
+    if (uid >= 0 &&
+        (setgid(static_cast<gid_t>(uid)) != 0 || setuid(static_cast<uid_t>(uid)) != 0)) {
+      _exit(126);
+    }
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(DEPTHCUE_EXE));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(DEPTHCUE_EXE, argv.data());
+    _exit(127);
+  }
+  close(o[1]);
+  close(e[1]);
+  c.out = o[0];
+  c.err = e[0];
+  return c;
+}
+
+std::string drain(int fd) {
+  std::string s;
+  char buf[4096];
+  for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) s.append(buf, static_cast<std::size_t>(n));
+  close(fd);
+  return s;
+}
+
+Finished finish(Child c, bool kill9 = false) {
+  if (kill9) kill(c.pid, SIGKILL);
+  Finished f;
+  // Read before waiting so a chatty child never blocks on a full pipe.
+  f.out = drain(c.out);
+  f.err = drain(c.err);
+  int st = 0;
+  waitpid(c.pid, &st, 0);
+  f.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return f;
+}
+
+Finished run(const std::vector<std::string>& args) {
+  return finish(spawn(args));
+}
+
+// Trial indices the child announced as committed (it prints only after the commit).
+std::vector<int> announced(const std::string& out) {
+  static const std::regex re(R"(committed \(index (\d+)\))");
+  std::vector<int> v;
+  for (std::sregex_iterator it(out.begin(), out.end(), re), end; it != end; ++it) {
+    v.push_back(std::stoi((*it)[1]));
+  }
+  return v;
+}
+
+class StudyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("depthcue_study_cli_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    protocol_ = (dir_ / "quick.json").string();
+    std::ofstream(protocol_) << R"({
+  "format": "depthcue-protocol", "version": 1, "name": "quick",
+  "datasets": [{"id": "head", "source": "phantom:head:16", "features": "phantom"}],
+  "systems": [{"system": "xray", "dataset": "head"}, {"system": "volume", "dataset": "head"}],
+  "cues": ["stereo", "motion", "stereo_motion"],
+  "trials": {"per_condition": 2, "practice_per_condition": 0}
+})";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string db(const std::string& name = "study.sqlite") const { return (dir_ / name).string(); }
+  std::vector<std::string> runArgs(const std::string& id, const std::string& dbPath, int seed,
+                                   bool resume, int delayMs = 0) const {
+    std::vector<std::string> a{"study", "run",         protocol_, "--participant",     id, "--db",
+                               dbPath,  "--simulated", "--seed",  std::to_string(seed)};
+    if (resume) a.push_back("--resume");
+    if (delayMs) a.insert(a.end(), {"--trial-delay-ms", std::to_string(delayMs)});
+    return a;
+  }
+
+  fs::path dir_;
+  std::string protocol_;
+};
+
+constexpr int kTrials = 12;  // 2 systems × 3 cues × 2
+
+struct Row {
+  double px, py, pz, time;
+  std::string completedAt;
+  bool operator==(const Row&) const = default;
+};
+
+std::map<int, Row> trialRows(const std::string& path, const std::string& id) {
+  std::map<int, Row> rows;
+  if (!fs::exists(path)) return rows;  // killed before the file was created
+  StoreOptions o;
+  o.readOnly = true;
+  auto s = StudyStore::open(path, o);
+  if (!s) return rows;  // killed before the schema was committed
+  auto st = s->database().prepare(
+      "SELECT trial_index, placed_x, placed_y, placed_z, time_s, completed_at FROM trial_results "
+      "WHERE participant_id = ?");
+  EXPECT_TRUE(st && st->bindAll(id));
+  while (st->step().value_or(false)) {
+    const int i = static_cast<int>(st->getInt64(0));
+    EXPECT_EQ(rows.count(i), 0u) << "trial " << i << " stored twice";
+    rows[i] =
+        Row{st->getDouble(1), st->getDouble(2), st->getDouble(3), st->getDouble(4), st->getText(5)};
+  }
+  return rows;
+}
+
+std::optional<SessionInfo> sessionOf(const std::string& path, const std::string& id) {
+  if (!fs::exists(path)) return std::nullopt;
+  StoreOptions o;
+  o.readOnly = true;
+  auto s = StudyStore::open(path, o);
+  if (!s) return std::nullopt;  // killed before the schema was committed
+  auto f = s->findSession(id);
+  return f ? *f : std::nullopt;
+}
+
+bool hasSession(const std::string& path, const std::string& id) {
+  return sessionOf(path, id).has_value();
+}
+
+// Reads the child's stdout up to the end of its first line (the session has started).
+std::string readFirstLine(int fd) {
+  std::string s;
+  char c;
+  while (read(fd, &c, 1) == 1) {
+    s += c;
+    if (c == '\n') break;
+  }
+  return s;
+}
+
+// Kills `c` at a random moment: mostly while trials run (after its first line), sometimes
+// during start-up (schema creation, enrolment). Returns what it printed and its status.
+Finished killAtRandom(Child c, std::mt19937& rng, int startupMs) {
+  std::string head;
+  if (rng() % 4 == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(rng() % (startupMs + 1)));
+  } else {
+    head = readFirstLine(c.out);
+    std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 160));
+  }
+  Finished f = finish(c, true);
+  f.out = head + f.out;
+  return f;
+}
+
+// Checks one interrupted run's effect: every announced trial is stored and earlier committed
+// rows are unchanged; returns the rows now stored.
+std::map<int, Row> checkAfterRun(const std::string& path, const std::string& id,
+                                 const std::vector<int>& announcedNow,
+                                 const std::map<int, Row>& before) {
+  const auto rows = trialRows(path, id);
+  for (int i : announcedNow) {
+    EXPECT_EQ(rows.count(i), 1u) << "announced trial " << i << " lost (" << id << ")";
+  }
+  for (const auto& [i, r] : before) {
+    EXPECT_EQ(rows.count(i), 1u) << "committed trial " << i << " vanished (" << id << ")";
+    if (rows.count(i)) EXPECT_EQ(rows.at(i), r) << "committed trial " << i << " changed";
+  }
+  return rows;
+}
+
+void expectCompleteAsReference(const std::string& path, const std::string& id,
+                               const std::map<int, Row>& want) {
+  const auto rows = trialRows(path, id);
+  ASSERT_EQ(rows.size(), want.size()) << id;
+  for (const auto& [i, r] : rows) {
+    // The simulated observer answers by seed and trial index: resuming changes nothing.
+    EXPECT_EQ(r.px, want.at(i).px) << id << " trial " << i;
+    EXPECT_EQ(r.pz, want.at(i).pz) << id << " trial " << i;
+    EXPECT_EQ(r.time, want.at(i).time) << id << " trial " << i;
+  }
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+  EXPECT_TRUE(s->findSession(id).value()->finishedAt.has_value());
+}
+
+TEST_F(StudyCli, SigkillNeverLosesOrDuplicatesATrialAndResumeCompletes) {
+  // depthcue study run killed with SIGKILL at random moments (twice in each of 5 sessions), then
+  // --resume: every trial announced as committed is on disk, none twice, committed rows never
+  // change, the finished session equals an uninterrupted one, integrity_check is ok.
+  const auto reference = db("reference.sqlite");
+  const auto r0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run(runArgs("ref", reference, 5, false)).status, 0);
+  const int startupMs = static_cast<int>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - r0)
+          .count());
+  const auto want = trialRows(reference, "ref");
+  ASSERT_EQ(want.size(), static_cast<std::size_t>(kTrials));
+  std::mt19937 rng(20261212);
+  int kills = 0;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    const std::string id = "crash-" + std::to_string(iteration);
+    // Own file: participant number 1, so the plan equals the reference run's.
+    const std::string path = db("crash-" + std::to_string(iteration) + ".sqlite");
+    std::map<int, Row> committed;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      if (auto done = sessionOf(path, id); done && done->finishedAt) break;  // killed too late
+      Child c = spawn(runArgs(id, path, 5, hasSession(path, id), 12));
+      const Finished f = attempt < 2 ? killAtRandom(c, rng, startupMs) : finish(c);
+      committed = checkAfterRun(path, id, announced(f.out), committed);
+      if (f.status == 128 + SIGKILL)
+        ++kills;
+      else
+        ASSERT_EQ(f.status, 0) << f.err;
+    }
+    expectCompleteAsReference(path, id, want);
+  }
+  EXPECT_GE(kills, 8);
+}
+
+// The child half of the forked crash test: one session through the library, announcing each
+// committed trial on `fd` with an unbuffered write.
+[[noreturn]] void forkedSession(const std::string& protocolPath, const std::string& path,
+                                const std::string& id, int fd) {
+  auto protocol = loadProtocol(protocolPath);
+  if (!protocol || !resolvePhantomFeatures(*protocol)) _exit(3);
+  SimulatedObserver observer(5);
+  HeadlessOptions h;
+  h.realDelayMsPerTrial = 3;
+  HeadlessPresenter presenter(observer, h);
+  auto store = StudyStore::open(path);
+  if (!store) _exit(4);
+  auto found = store->findSession(id);
+  if (!found) _exit(5);
+  if (*found && (*found)->finishedAt) _exit(0);  // killed after the session had finished
+  auto session = openSession(*store, *protocol,
+                             {id, presenter.source(), presenter.observer(), found->has_value()});
+  if (!session) _exit(6);
+  RunOptions ro;
+  ro.committed = [fd](const TrialProgress& p) {
+    const std::string line = "committed (index " + std::to_string(p.trial.index) + ")\n";
+    if (write(fd, line.data(), line.size()) < 0) _exit(7);
+  };
+  _exit(runSession(*store, *session, *protocol, presenter, ro) ? 0 : 8);
+}
+
+TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
+  // 40 sessions run in forked children, each killed at up to 4 random moments (start-up,
+  // between frames, inside commits) and resumed: the same guarantees as above, many times.
+  const auto reference = db("reference.sqlite");
+  ASSERT_EQ(run(runArgs("ref", reference, 5, false)).status, 0);
+  const auto want = trialRows(reference, "ref");
+  ASSERT_EQ(want.size(), static_cast<std::size_t>(kTrials));
+  std::mt19937 rng(4004);
+  int kills = 0, midSession = 0;
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    const std::string id = "fork-" + std::to_string(iteration);
+    const std::string path = db("fork-" + std::to_string(iteration) + ".sqlite");
+    std::map<int, Row> committed;
+    for (int attempt = 0;; ++attempt) {
+      int p[2];
+      ASSERT_EQ(pipe(p), 0);
+      const pid_t pid = fork();
+      if (pid == 0) {
+        close(p[0]);
+        forkedSession(protocol_, path, id, p[1]);
+      }
+      close(p[1]);
+      const bool killIt = attempt < 4;
+      if (killIt) {
+        std::this_thread::sleep_for(std::chrono::microseconds(rng() % 60000));
+        kill(pid, SIGKILL);
+      }
+      const std::string out = drain(p[0]);
+      int st = 0;
+      waitpid(pid, &st, 0);
+      committed = checkAfterRun(path, id, announced(out), committed);
+      if (WIFSIGNALED(st)) {
+        ++kills;
+        if (!committed.empty() && committed.size() < static_cast<std::size_t>(kTrials))
+          ++midSession;
+        continue;
+      }
+      ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "child status " << st;
+      break;
+    }
+    expectCompleteAsReference(path, id, want);
+  }
+  std::printf("[info] %d kills, %d left a session part-done\n", kills, midSession);
+  EXPECT_GT(kills, 100);
+  EXPECT_GT(midSession, 30) << "kills rarely landed inside a session";
+}
+
+TEST_F(StudyCli, TwoProcessesShareOneDatabase) {
+  // Two sessions at once on one file both complete; a race for the same ID has one winner.
+  const auto path = db();
+  Child a = spawn(runArgs("alice", path, 1, false, 3));
+  Child b = spawn(runArgs("bob", path, 2, false, 3));
+  const Finished fa = finish(a), fb = finish(b);
+  EXPECT_EQ(fa.status, 0) << fa.err;
+  EXPECT_EQ(fb.status, 0) << fb.err;
+  EXPECT_EQ(trialRows(path, "alice").size(), static_cast<std::size_t>(kTrials));
+  EXPECT_EQ(trialRows(path, "bob").size(), static_cast<std::size_t>(kTrials));
+  Child c = spawn(runArgs("carol", path, 3, false, 3));
+  Child d = spawn(runArgs("carol", path, 4, false, 3));
+  const Finished fc = finish(c), fd = finish(d);
+  EXPECT_EQ(std::multiset<int>({fc.status, fd.status}), std::multiset<int>({0, 2}))
+      << fc.err << fd.err;
+  EXPECT_NE((fc.err + fd.err).find("already has a session"), std::string::npos);
+  EXPECT_EQ(trialRows(path, "carol").size(), static_cast<std::size_t>(kTrials));
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+  EXPECT_EQ(s->database()
+                .queryText("SELECT group_concat(number) FROM "
+                           "(SELECT number FROM participants ORDER BY number)")
+                ->value(),
+            "1,2,3");
+}
+
+TEST_F(StudyCli, FullDiskStopsBeforeTheNextTrialAndLosesNothing) {
+  // A database capped at a few pages fails at some trial with a clear error (exit 1); every
+  // trial announced before is stored, nothing after was run; --resume then completes it.
+  const auto path = db();
+  auto args = runArgs("p", path, 1, false);
+  args.insert(args.end(), {"--db-max-pages", "16"});
+  const Finished f = run(args);
+  ASSERT_EQ(f.status, 1) << f.out << f.err;
+  EXPECT_NE(f.err.find("was not saved, session stopped"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("full"), std::string::npos) << f.err;
+  const auto done = announced(f.out);
+  ASSERT_FALSE(done.empty()) << "cap too small to store any trial: " << f.err;
+  ASSERT_LT(done.size(), static_cast<std::size_t>(kTrials));
+  EXPECT_EQ(trialRows(path, "p").size(), done.size());
+  const Finished r = run(runArgs("p", path, 1, true));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(announced(r.out).front(), static_cast<int>(done.size()));
+  EXPECT_EQ(trialRows(path, "p").size(), static_cast<std::size_t>(kTrials));
+}
+
+TEST_F(StudyCli, ReadOnlyDatabaseIsRefusedBeforeAnyTrial) {
+  // A database file (and folder) without write permission is refused with a clear error
+  // before any trial is shown; what it holds is untouched. As root, the run drops to nobody.
+  const auto path = db();
+  ASSERT_EQ(run(runArgs("first", path, 1, false)).status, 0);
+  ASSERT_FALSE(fs::exists(path + "-wal"));  // the last connection checkpointed and cleaned up
+  chmod(path.c_str(), 0444);
+  chmod(dir_.c_str(), 0555);
+  const int uid = geteuid() == 0 ? 65534 : -1;
+  const Finished f = finish(spawn(runArgs("second", path, 2, false), uid));
+  chmod(dir_.c_str(), 0755);
+  chmod(path.c_str(), 0644);
+  if (f.status == 126) GTEST_SKIP() << "cannot drop root privileges here";
+  EXPECT_EQ(f.status, 1) << f.out << f.err;
+  EXPECT_NE(f.err.find(path + ": database is read-only; no trial can be recorded"),
+            std::string::npos)
+      << f.err;
+  EXPECT_TRUE(announced(f.out).empty());
+  EXPECT_FALSE(hasSession(path, "second"));
+  EXPECT_EQ(trialRows(path, "first").size(), static_cast<std::size_t>(kTrials));
+}
+
+TEST_F(StudyCli, HostileParticipantIdsAreStoredVerbatim) {
+  // Quotes, semicolons, SQL, unicode, path separators and shell characters are data: stored
+  // byte for byte, exported quoted, and no file is created from them.
+  const std::vector<std::string> ids{
+      "O'Brien \"Bob\"",  "x'; DROP TABLE trials;--", "../../escape", "a/b\\c",
+      "Zoë-名前-🙂", "$(touch pwned)",           "p,1;2"};
+  const auto path = db();
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const Finished f = run(runArgs(ids[i], path, static_cast<int>(i + 1), false));
+    ASSERT_EQ(f.status, 0) << ids[i] << ": " << f.err;
+  }
+  for (const auto& id : ids)
+    EXPECT_EQ(trialRows(path, id).size(), static_cast<std::size_t>(kTrials)) << id;
+  const Finished again = run(runArgs(ids[1], path, 9, false));
+  EXPECT_EQ(again.status, 2);
+  const auto out = (dir_ / "export").string();
+  const Finished e = run({"study", "export", "--db", path, "--out", out});
+  ASSERT_EQ(e.status, 0) << e.err;
+  std::ifstream csv(fs::path(out) / "trials.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), {});
+  EXPECT_NE(text.find("\"O'Brien \"\"Bob\"\"\","), std::string::npos);
+  EXPECT_NE(text.find("\"p,1;2\","), std::string::npos);
+  EXPECT_NE(text.find("\nZoë-名前-🙂,"), std::string::npos);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'),
+            1 + static_cast<long>(ids.size()) * kTrials);
+  std::set<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir_)) {
+    files.insert(fs::relative(entry.path(), dir_).string());
+  }
+  EXPECT_EQ(files, (std::set<std::string>{"quick.json", "study.sqlite", "study.sqlite-wal",
+                                          "study.sqlite-shm", "export", "export/trials.csv"}));
+  EXPECT_FALSE(fs::exists("pwned"));
+}
+
+TEST_F(StudyCli, BadProtocolListsAllItsErrors) {
+  // Every mistake is reported as "depthcue: FILE:LINE: ...", then a count; exit 2, no database.
+  const auto bad = (dir_ / "bad.json").string();
+  std::ofstream(bad) << R"({
+  "format": "depthcue-protocol",
+  "version": 1,
+  "name": "bad",
+  "speed": 3,
+  "datasets": [{"id": "ct", "source": "nowhere.nrrd", "features": [{"id": "a", "unit": [0, 0, 7]}]}],
+  "systems": [{"system": "xray", "dataset": "ct", "settings": {"stereo_angle_deg": true}}],
+  "cues": ["stereo", "taste"],
+  "trials": {"per_condition": -1},
+  "display": {"refresh_hz": "fast"}
+})";
+  const Finished f = run({"study", "run", bad, "--participant", "p", "--db", db(), "--simulated"});
+  EXPECT_EQ(f.status, 2);
+  for (const char* want :
+       {":5: unknown key \"speed\"", ":6: data set file does not exist",
+        ":6: datasets[0].features[0].unit[2] = 7 is outside [0, 1]",
+        ":7: systems[0].settings.stereo_angle_deg must be a number", ":8: cues[1] = \"taste\"",
+        ":9: trials.per_condition = -1", ":10: display.refresh_hz must be a number"}) {
+    EXPECT_NE(f.err.find("depthcue: " + bad + want), std::string::npos) << want << "\n" << f.err;
+  }
+  EXPECT_NE(f.err.find("depthcue: 7 problems in the protocol"), std::string::npos) << f.err;
+  EXPECT_EQ(std::count(f.err.begin(), f.err.end(), '\n'), 8) << f.err;
+  EXPECT_FALSE(fs::exists(db()));
+}
+
+TEST_F(StudyCli, UsageErrors) {
+  // Wrong option combinations, unknown resume and a missing script are clear usage errors.
+  EXPECT_EQ(
+      run({"study", "run", protocol_, "--participant", "p", "--db", db(), "--headless"}).status, 2);
+  const Finished r = run(runArgs("nobody", db(), 1, true));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no session to resume"), std::string::npos) << r.err;
+  const Finished s = run({"study", "run", protocol_, "--participant", "p", "--db", db(),
+                          "--headless", "--script", (dir_ / "none.txt").string()});
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.err.find("none.txt: file does not exist"), std::string::npos) << s.err;
+  const Finished ex = run({"study", "export", "--db", db("absent.sqlite"), "--out", db("o")});
+  EXPECT_NE(ex.status, 0);
+  EXPECT_FALSE(fs::exists(db("absent.sqlite")));
+}
+
+TEST_F(StudyCli, ScriptedReplayRunsAndFeedbackIsStored) {
+  // A replay file places the markers it says and its feedback line is stored.
+  const auto script = (dir_ / "script.txt").string();
+  {
+    std::ofstream f(script);
+    f << "feedback stereo; was \"easy\"\n";
+    for (int i = 0; i < kTrials; ++i) f << "trial\n0.5 aim 0 0 0.01\n1.0 confirm\n";
+  }
+  const Finished f = run({"study", "run", protocol_, "--participant", "s1", "--db", db(),
+                          "--headless", "--script", script});
+  ASSERT_EQ(f.status, 0) << f.err;
+  auto s = StudyStore::open(db());
+  ASSERT_TRUE(s);
+  auto rows = s->trialResults();
+  ASSERT_EQ(rows->size(), static_cast<std::size_t>(kTrials));
+  for (const auto& r : *rows) {
+    EXPECT_NEAR(r.distance, 0.01, 1e-9);
+    EXPECT_NEAR(r.timeS, 1.0, 1.0 / 60 + 1e-9);
+    EXPECT_EQ(r.source, "scripted");
+  }
+  auto ses = s->findSession("s1").value().value();
+  EXPECT_EQ(s->feedback(ses.sessionId).value().value(), "stereo; was \"easy\"");
+  EXPECT_EQ(ses.observer, "script:" + script);
+}
+
+}  // namespace
+}  // namespace dc
