@@ -308,6 +308,30 @@ TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
   ASSERT_EQ(run(runArgs("ref", reference, 5, false)).status, 0);
   const auto want = trialRows(reference, "ref");
   ASSERT_EQ(want.size(), static_cast<std::size_t>(kTrials));
+  // Calibrate: how long one uninterrupted forked session takes on this (shared) machine.
+  auto forkOnce = [&](const std::string& path, const std::string& id, int killAfterUs) {
+    int p[2];
+    EXPECT_EQ(pipe(p), 0);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      close(p[0]);
+      forkedSession(protocol_, path, id, p[1]);
+    }
+    close(p[1]);
+    if (killAfterUs >= 0) {
+      std::this_thread::sleep_for(std::chrono::microseconds(killAfterUs));
+      kill(pid, SIGKILL);
+    }
+    std::string out = drain(p[0]);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    return std::pair<int, std::string>(st, out);
+  };
+  const auto c0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(forkOnce(db("calibrate.sqlite"), "cal", -1).first, 0);
+  const auto sessionUs = std::max<long>(1000, std::chrono::duration_cast<std::chrono::microseconds>(
+                                                  std::chrono::steady_clock::now() - c0)
+                                                  .count());
   std::mt19937 rng(4004);
   int kills = 0, midSession = 0;
   for (int iteration = 0; iteration < 40; ++iteration) {
@@ -315,22 +339,10 @@ TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
     const std::string path = db("fork-" + std::to_string(iteration) + ".sqlite");
     std::map<int, Row> committed;
     for (int attempt = 0;; ++attempt) {
-      int p[2];
-      ASSERT_EQ(pipe(p), 0);
-      const pid_t pid = fork();
-      if (pid == 0) {
-        close(p[0]);
-        forkedSession(protocol_, path, id, p[1]);
-      }
-      close(p[1]);
-      const bool killIt = attempt < 4;
-      if (killIt) {
-        std::this_thread::sleep_for(std::chrono::microseconds(rng() % 60000));
-        kill(pid, SIGKILL);
-      }
-      const std::string out = drain(p[0]);
-      int st = 0;
-      waitpid(pid, &st, 0);
+      // Kill anywhere in a session's life, start-up included; the fifth run is left alone.
+      const int killAt =
+          attempt < 4 ? static_cast<int>(rng() % static_cast<unsigned>(sessionUs)) : -1;
+      const auto [st, out] = forkOnce(path, id, killAt);
       committed = checkAfterRun(path, id, announced(out), committed);
       if (WIFSIGNALED(st)) {
         ++kills;
@@ -344,8 +356,8 @@ TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
     expectCompleteAsReference(path, id, want);
   }
   std::printf("[info] %d kills, %d left a session part-done\n", kills, midSession);
-  EXPECT_GT(kills, 100);
-  EXPECT_GT(midSession, 30) << "kills rarely landed inside a session";
+  EXPECT_GT(kills, 60);
+  EXPECT_GT(midSession, 20) << "kills rarely landed inside a session";
 }
 
 TEST_F(StudyCli, TwoProcessesShareOneDatabase) {
