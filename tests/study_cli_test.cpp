@@ -454,12 +454,18 @@ TEST_F(StudyCli, HostileParticipantIdsAreStoredVerbatim) {
   EXPECT_NE(text.find("\nZoë-名前-🙂,"), std::string::npos);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'),
             1 + static_cast<long>(ids.size()) * kTrials);
-  std::set<std::string> files;
+  // No ID became a path: every file is the protocol, the database or an export file.
+  const std::set<std::string> topLevel{"quick.json", "study.sqlite", "study.sqlite-wal",
+                                       "study.sqlite-shm", "export"};
   for (const auto& entry : fs::recursive_directory_iterator(dir_)) {
-    files.insert(fs::relative(entry.path(), dir_).string());
+    const std::string rel = fs::relative(entry.path(), dir_).string();
+    if (rel.starts_with("export/")) {
+      EXPECT_EQ(rel.find('/', 7), std::string::npos) << rel;
+    } else {
+      EXPECT_TRUE(topLevel.contains(rel)) << rel;
+    }
   }
-  EXPECT_EQ(files, (std::set<std::string>{"quick.json", "study.sqlite", "study.sqlite-wal",
-                                          "study.sqlite-shm", "export", "export/trials.csv"}));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "table4.md"));
   EXPECT_FALSE(fs::exists("pwned"));
 }
 

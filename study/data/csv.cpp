@@ -170,7 +170,10 @@ Result<CsvTable> readCsv(const std::string& path) {
 }
 
 std::string csvField(std::string_view value) {
-  if (value.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(value);
+  // Leading/trailing spaces are quoted too: many readers trim unquoted fields.
+  const bool quote = value.find_first_of(",\"\r\n") != std::string_view::npos ||
+                     (!value.empty() && (value.front() == ' ' || value.back() == ' '));
+  if (!quote) return std::string(value);
   std::string out = "\"";
   for (char c : value) {
     if (c == '"') out.push_back('"');

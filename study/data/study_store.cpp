@@ -59,7 +59,7 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
   if (options.readOnly) {
     auto v = store.schemaVersion();
     if (!v) return std::unexpected(v.error());
-    if (*v < 1) return badInput(path, "not a DepthCue study database (no schema_version)");
+    if (*v < 1) return badInput(path, "not a CueCondition study database (no schema_version)");
     if (*v > kStudySchemaVersion) {
       return badInput(path, strf("database schema version %d is newer than this DepthCue (%d)", *v,
                                  kStudySchemaVersion));

@@ -28,18 +28,6 @@ std::span<const std::string_view> trialCsvColumns() {
   return kColumns;
 }
 
-std::string csvField(std::string_view s) {
-  const bool quote = s.find_first_of(",\"\r\n") != std::string_view::npos ||
-                     (!s.empty() && (s.front() == ' ' || s.back() == ' '));
-  if (!quote) return std::string(s);
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 void writeTrialCsv(std::ostream& out, std::span<const TrialRecord> trials) {
   for (std::size_t i = 0; i < kColumns.size(); ++i) out << (i ? "," : "") << kColumns[i];
   out << "\n";

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "study/data/csv.h"  // csvField
 #include "study/data/trial_record.h"
 #include "volume/error.h"
 
@@ -13,9 +14,6 @@ namespace dc {
 
 // The header row's column names, in order.
 [[nodiscard]] std::span<const std::string_view> trialCsvColumns();
-
-// Quotes a field when it holds a comma, quote, CR/LF or leading/trailing space.
-[[nodiscard]] std::string csvField(std::string_view s);
 
 void writeTrialCsv(std::ostream& out, std::span<const TrialRecord> trials);
 [[nodiscard]] Result<void> writeTrialCsvFile(const std::string& path,

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "study/data/box_plot.h"
-#include "study/data/csv.h"
 #include "study/data/study_summary.h"
 #include "study/data/tables.h"
+#include "study/data/trial_csv.h"
 #include "volume/image.h"
 #include "volume/strings.h"
 
@@ -24,34 +24,6 @@ Result<void> writeText(const fs::path& path, const std::string& text) {
   out.close();
   if (!out) return ioError(path.string(), "write failed");
   return {};
-}
-
-std::string num(double v) {
-  return strf("%.17g", v);
-}
-
-std::string trialsCsv(const std::vector<TrialRecord>& trials) {
-  std::string s =
-      "participant_id,session_id,system,cue,trial_index,is_practice,target_x,target_y,target_z,"
-      "placed_x,placed_y,placed_z,distance,time_s,source,completed_at\n";
-  // append() rather than "," + std::string: GCC 12 warns (-Wrestrict) on the latter.
-  auto field = [&s](const std::string& v) { s.append(",").append(v); };
-  for (const auto& t : trials) {
-    s.append(csvField(t.participantId));
-    field(std::to_string(t.sessionId));
-    field(csvField(t.system));
-    field(csvField(t.cue));
-    field(std::to_string(t.trialIndex));
-    field(t.isPractice ? "1" : "0");
-    for (double v : t.target) field(num(v));
-    for (double v : t.placed) field(num(v));
-    field(num(t.distance));
-    field(num(t.timeS));
-    field(csvField(t.source));
-    field(csvField(t.completedAt));
-    s.append("\n");
-  }
-  return s;
 }
 
 nlohmann::json resultsJson(const StudySummary& s) {
@@ -116,11 +88,14 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
   fs::create_directories(outDir, ec);
   if (ec) return ioError(outDir, "cannot create folder: " + ec.message());
   const fs::path dir(outDir);
+  if (auto ok = writeTrialCsvFile((dir / "trials.csv").string(), trials); !ok) return ok;
   const StudySummary s = summarizeTrials(trials);
   const std::pair<const char*, std::string> files[] = {
-      {"trials.csv", trialsCsv(trials)}, {"table4.md", table4Markdown(s)},
-      {"table4.tex", table4Latex(s)},    {"table5.md", table5Markdown(s)},
-      {"table5.tex", table5Latex(s)},    {"anova.json", resultsJson(s).dump(2) + "\n"},
+      {"table4.md", table4Markdown(s)},
+      {"table4.tex", table4Latex(s)},
+      {"table5.md", table5Markdown(s)},
+      {"table5.tex", table5Latex(s)},
+      {"anova.json", resultsJson(s).dump(2) + "\n"},
       {"anova.txt", resultsText(s)}};
   for (const auto& [name, text] : files)
     if (auto ok = writeText(dir / name, text); !ok) return ok;
