@@ -32,6 +32,7 @@ struct BenchOpts {
   std::string ct = "../shared/data/volumes/CThead";
   std::vector<double> ctSpacing{1.0, 1.0, 2.0};
   std::string ctTf = "ct-cthead";
+  bool ctGiven = false;  // an explicit --ct that cannot be read is an error, the default skipped
   int frames = 3;
   bool quick = false;
   bool json = false;
@@ -171,8 +172,7 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     row.dataset = ds.name;
     row.method = "stack-gl";
     row.setting = s;
-    const int k = std::max(1, static_cast<int>(std::lround(1.0 / s.step)));
-    row.slices = static_cast<int>(ds.volume.dims()[stack->lastAxis()]) * k;
+    row.slices = stack->lastSliceCount();
     std::tie(row.rmse, row.maxErr) = imageError(res->first, *ref);
     row.textureMiB = static_cast<double>(stack->textureBytes()) / (1 << 20);
     row.peakRssMiB = peakRssMiB();
@@ -217,6 +217,7 @@ Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
   if (o.ctSpacing.size() == 3)
     lo.spacing = glm::dvec3(o.ctSpacing[0], o.ctSpacing[1], o.ctSpacing[2]);
   auto ct = openVolume(o.ct, lo);
+  if (!ct && o.ctGiven) return std::unexpected(ct.error());
   if (!ct) {
     std::fprintf(stderr, "depthcue: bench render: skipping the CT: %s\n", ct.error().str().c_str());
     return out;
@@ -313,8 +314,9 @@ void registerBenchRender(Registry& r) {
   sub->add_option("--size", o->size, "output width and height in pixels")->capture_default_str();
   sub->add_option("--phantom-size", o->phantomSize, "head phantom edge in voxels")
       ->capture_default_str();
-  sub->add_option("--ct", o->ct, "real CT volume (any `depthcue info` source); empty: none")
-      ->capture_default_str();
+  CLI::Option* ct =
+      sub->add_option("--ct", o->ct, "real CT volume (any `depthcue info` source); empty: none")
+          ->capture_default_str();
   sub->add_option("--ct-spacing", o->ctSpacing, "voxel spacing X,Y,Z of the CT (raw slices)")
       ->delimiter(',')
       ->expected(3);
@@ -324,7 +326,10 @@ void registerBenchRender(Registry& r) {
       ->capture_default_str();
   sub->add_flag("--quick", o->quick, "one sampling setting per mode");
   sub->add_flag("--json", o->json, "JSON instead of a table");
-  sub->callback([o, &sel = r.selected] { sel = [o] { return runBench(*o); }; });
+  sub->callback([o, ct, &sel = r.selected] {
+    o->ctGiven = ct->count() > 0 && !o->ct.empty();
+    sel = [o] { return runBench(*o); };
+  });
 }
 
 }  // namespace dc::cli

@@ -130,11 +130,12 @@ void main() {
 
 const char* const kResolveFragmentShader = R"(#version 450 core
 layout(binding = 0) uniform sampler2D uAccum;
+uniform ivec2 uOrigin;  // the viewport's lower-left corner in the target
 uniform bool uClampAccum;
 uniform vec4 uBackground;  // straight RGBA
 out vec4 outColour;
 void main() {
-  vec4 acc = texelFetch(uAccum, ivec2(gl_FragCoord.xy), 0);
+  vec4 acc = texelFetch(uAccum, ivec2(gl_FragCoord.xy) - uOrigin, 0);
   if (uClampAccum) acc = min(acc, vec4(1.0));
   acc.a = clamp(acc.a, 0.0, 1.0);
   vec3 p = acc.rgb + (1.0 - acc.a) * uBackground.a * uBackground.rgb;

@@ -77,6 +77,7 @@ struct TextureStackRenderer::State {
   std::array<std::array<std::optional<Stack>, 3>, 3> stacks;  // [content][axis]
   Target accum, out;
   int lastAxis = -1;
+  int lastSlices = 0;
 
   Result<void> uploadTf();
   Result<const Stack*> stack(Content content, int axis);
@@ -349,15 +350,18 @@ Result<TextureStackRenderer> TextureStackRenderer::create(const Volume& volume,
   return TextureStackRenderer(std::move(s));
 }
 
-void TextureStackRenderer::setTransferFunction(const TransferFunction& tf) {
+Result<void> TextureStackRenderer::setTransferFunction(const TransferFunction& tf) {
   s_->tf = tf;
-  (void)s_->uploadTf();
+  return s_->uploadTf();
 }
 
 Result<void> TextureStackRenderer::draw(const Camera& camera, const RenderSettings& settings,
-                                        unsigned fbo, const OpaqueGeometry& opaque) {
+                                        const DrawTarget& target, const OpaqueGeometry& opaque) {
   if (camera.width < 1 || camera.height < 1) {
     return badUsage(strf("image size %d x %d is not positive", camera.width, camera.height));
+  }
+  if (!(settings.sampleStep > 0.0) || !std::isfinite(settings.sampleStep)) {
+    return badUsage(strf("sample step %g is not a positive number", settings.sampleStep));
   }
   State& s = *s_;
   if (auto ok = s.ensureTarget(s.accum, camera.width, camera.height, true); !ok) return ok;
@@ -366,6 +370,7 @@ Result<void> TextureStackRenderer::draw(const Camera& camera, const RenderSettin
   const bool pre = settings.classification == Classification::kPre && !extreme;
   const View v = s.view(camera, settings);
   s.lastAxis = v.axis;
+  s.lastSlices = static_cast<int>(v.positions.size());
   auto data = s.stack(pre ? Content::kClassified : Content::kScalar, v.axis);
   if (!data) return std::unexpected(data.error());
   const Stack* grad = nullptr;
@@ -398,10 +403,11 @@ Result<void> TextureStackRenderer::draw(const Camera& camera, const RenderSettin
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_TRUE);
   // Resolve: the accumulated premultiplied colour over the background, as straight RGBA.
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glViewport(0, 0, camera.width, camera.height);
+  glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+  glViewport(target.x, target.y, camera.width, camera.height);
   glUseProgram(s.resolveProgram.id());
   const GLuint rp = s.resolveProgram.id();
+  glProgramUniform2i(rp, glGetUniformLocation(rp, "uOrigin"), target.x, target.y);
   glProgramUniform1i(rp, glGetUniformLocation(rp, "uClampAccum"),
                      settings.mode == CompositeMode::kAdditive ? 1 : 0);
   const glm::vec4 bg(settings.background);
@@ -421,7 +427,7 @@ Result<Image> TextureStackRenderer::render(const Camera& camera, const RenderSet
   if (auto ok = s_->ensureTarget(s_->out, camera.width, camera.height, false); !ok) {
     return std::unexpected(ok.error());
   }
-  if (auto ok = draw(camera, settings, s_->out.fbo.id(), opaque); !ok) {
+  if (auto ok = draw(camera, settings, {s_->out.fbo.id(), 0, 0}, opaque); !ok) {
     return std::unexpected(ok.error());
   }
   Image img = readColour(s_->out.fbo.id(), camera.width, camera.height);
@@ -452,6 +458,9 @@ int TextureStackRenderer::brickLimit() const {
 }
 int TextureStackRenderer::lastAxis() const {
   return s_->lastAxis;
+}
+int TextureStackRenderer::lastSliceCount() const {
+  return s_->lastSlices;
 }
 
 }  // namespace dc::gl

@@ -7,7 +7,9 @@
 // interpolates them; post-classification interpolates the scalar and looks the transfer
 // function up per fragment. Slices between voxel planes (RenderSettings::sampleStep < 1) blend
 // the two neighbouring planes. Sizes are kept as they are (no padding); a volume larger than
-// the brick limit is split into bricks that share their boundary voxel.
+// the brick limit (GL_MAX_TEXTURE_SIZE, GL_MAX_ARRAY_TEXTURE_LAYERS or a configured one) is
+// split into bricks that share their boundary voxel. MIP and MinIP find the extreme scalar and
+// classify it (as the ray caster does), so they always use the scalar stack.
 #pragma once
 
 #include <functional>
@@ -33,8 +35,18 @@ struct StackOptions {
 // Draws opaque geometry (the viewer's 3D cursor) into the renderer's accumulation buffer
 // before the slices: colour premultiplied with alpha 1, depth written. Slices behind it are
 // then hidden by the depth test and slices in front blend over it (DVR and additive; in MIP
-// and MinIP it is drawn but the extreme-value depth test does not respect it).
+// and MinIP it is drawn but the extreme-value depth test does not respect it). It is called
+// with the accumulation framebuffer and viewport bound, depth test on: it must leave the
+// framebuffer binding alone; it may bind its own program and vertex array.
 using OpaqueGeometry = std::function<void(const glm::dmat4& clipFromWorld)>;
+
+// Where draw() puts the image: a framebuffer (0: the default one) and the lower-left corner
+// of the camera.width × camera.height viewport in it (GL window coordinates).
+struct DrawTarget {
+  unsigned fbo = 0;
+  int x = 0;
+  int y = 0;
+};
 
 class TextureStackRenderer {
  public:
@@ -48,15 +60,15 @@ class TextureStackRenderer {
   ~TextureStackRenderer();
 
   // Takes effect on the next frame; pre-classified stacks are rebuilt when next needed.
-  void setTransferFunction(const TransferFunction& tf);
+  [[nodiscard]] Result<void> setTransferFunction(const TransferFunction& tf);
 
   // Renders camera.width × camera.height straight RGBA (row 0 at the top).
   [[nodiscard]] Result<Image> render(const Camera& camera, const RenderSettings& settings,
                                      const OpaqueGeometry& opaque = {});
-  // Renders into framebuffer `fbo` (0: the default one) over the viewport (0, 0, width,
-  // height) of the camera, writing straight RGBA; leaves blending and depth test off.
+  // Renders into the target's viewport, writing straight RGBA (the background included);
+  // leaves blending and depth test off and the target framebuffer bound.
   [[nodiscard]] Result<void> draw(const Camera& camera, const RenderSettings& settings,
-                                  unsigned fbo, const OpaqueGeometry& opaque = {});
+                                  const DrawTarget& target, const OpaqueGeometry& opaque = {});
 
   // Bytes of volume data held in textures now (stacks, gradients, transfer function).
   [[nodiscard]] std::size_t textureBytes() const;
@@ -65,6 +77,7 @@ class TextureStackRenderer {
   // The brick limit in use and the stack axis of the last frame.
   [[nodiscard]] int brickLimit() const;
   [[nodiscard]] int lastAxis() const;
+  [[nodiscard]] int lastSliceCount() const;
 
  private:
   struct State;

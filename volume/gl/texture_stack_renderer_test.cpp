@@ -48,6 +48,20 @@ TEST(TextureStack, ConstantSlabMatchesClosedForm) {
   }
 }
 
+// Thousands of slices (64 per voxel through 64 voxels) keep the closed form: no drift from
+// accumulating tiny corrected opacities in the float buffer.
+TEST(TextureStack, ThousandsOfSlicesStayExact) {
+  DC_REQUIRE_GL();
+  Volume vol = makeVolume({4, 4, 64}, [](int, int, int) { return 3; });
+  auto r = TextureStackRenderer::create(vol, flatTf(0.02));
+  ASSERT_TRUE(r);
+  auto img = r->render(orthoCamera({1.5, 1.5, 31.5}, {0, 0, 1}, 1.0, 4),
+                       settingsFor(CompositeMode::kDvr, Classification::kPost, 1.0 / 64));
+  ASSERT_TRUE(img);
+  EXPECT_EQ(r->lastSliceCount(), 64 * 64);
+  EXPECT_NEAR(img->at(2, 2, 0), 1.0 - std::pow(0.98, 64.0), 5e-4);
+}
+
 // Seen at 30° off the slab normal the path is L/cos 30°, and the per-slice correction uses it.
 TEST(TextureStack, ObliqueSlabUsesPathLength) {
   DC_REQUIRE_GL();
@@ -212,7 +226,7 @@ TEST(TextureStack, StacksAreBuiltLazilyAndKept) {
   s.classification = Classification::kPre;
   ASSERT_TRUE(r->render(alongX, s));
   EXPECT_EQ(r->stacksBuilt(), 4);
-  r->setTransferFunction(flatTf(0.2));
+  ASSERT_TRUE(r->setTransferFunction(flatTf(0.2)));
   EXPECT_EQ(r->stacksBuilt(), 3);
 }
 
@@ -352,8 +366,15 @@ TEST(TextureStack, RejectsBadArguments) {
   auto r = TextureStackRenderer::create(vol, flatTf(0.1));
   ASSERT_TRUE(r);
   Camera cam = orthoCamera({0.5, 0.5, 0.5}, {0, 0, 1}, 2, 4);
+  RenderSettings nanStep = settingsFor(CompositeMode::kDvr);
+  nanStep.sampleStep = std::nan("");
+  auto img = r->render(cam, nanStep);
+  ASSERT_FALSE(img);
+  EXPECT_EQ(img.error().code, ErrorCode::kBadUsage);
+  nanStep.sampleStep = 0.0;
+  EXPECT_FALSE(r->render(cam, nanStep));
   cam.width = 0;
-  auto img = r->render(cam, settingsFor(CompositeMode::kDvr));
+  img = r->render(cam, settingsFor(CompositeMode::kDvr));
   ASSERT_FALSE(img);
   EXPECT_EQ(img.error().code, ErrorCode::kBadUsage);
 }
