@@ -99,12 +99,15 @@ Camera benchCamera(const Volume& v, int size) {
   return orbitCamera(centre, 2.5 * extent, 30.0, 20.0, 30.0, size, size);
 }
 
+// DVR: pre/post × shading at 1 and 2 slices per voxel (the default), and 4 per voxel for the
+// plain post-classified case; the other modes at 1 and 2 per voxel. --quick: the default only.
 std::vector<Setting> settingsGrid(bool quick) {
   std::vector<Setting> g;
-  const std::vector<double> steps = quick ? std::vector<double>{0.5} : std::vector{1.0, 0.5, 0.25};
+  const std::vector<double> steps = quick ? std::vector<double>{0.5} : std::vector{1.0, 0.5};
   for (auto cls : {Classification::kPost, Classification::kPre})
     for (bool shade : {false, true})
       for (double step : steps) g.push_back({CompositeMode::kDvr, cls, shade, step});
+  if (!quick) g.insert(g.begin() + 2, {CompositeMode::kDvr, Classification::kPost, false, 0.25});
   for (auto mode : {CompositeMode::kMip, CompositeMode::kMinip, CompositeMode::kAdditive})
     for (double step : quick ? std::vector<double>{0.5} : std::vector{1.0, 0.5})
       g.push_back({mode, Classification::kPost, false, step});
@@ -138,22 +141,30 @@ Result<Image> reference(const RayCaster& rc, const Camera& cam, const Setting& s
   return img;
 }
 
+// Renders `frames` times: the median of all (the first, which builds what the setting needs,
+// is also reported on its own) and the first image.
 template <class F>
 Result<std::pair<Image, Row>> timeFrames(int frames, F&& renderOnce) {
   Row row;
-  const double t0 = nowMs();
-  auto img = renderOnce();
-  if (!img) return std::unexpected(img.error());
-  row.firstMs = nowMs() - t0;
   std::vector<double> ms;
+  Image first;
   for (int i = 0; i < frames; ++i) {
     const double t = nowMs();
-    auto again = renderOnce();
-    if (!again) return std::unexpected(again.error());
+    auto img = renderOnce();
+    if (!img) return std::unexpected(img.error());
     ms.push_back(nowMs() - t);
+    if (i == 0) first = std::move(*img);
   }
+  row.firstMs = ms.front();
   row.medianMs = median(ms);
-  return std::pair{std::move(*img), row};
+  return std::pair{std::move(first), row};
+}
+
+void progress(const Row& r) {
+  std::fprintf(stderr, "bench render: %s %s %s %s shading %s step %g: %.1f ms\n", r.dataset.c_str(),
+               r.method.c_str(), std::string(toString(r.setting.mode)).c_str(),
+               std::string(toString(r.setting.cls)).c_str(), r.setting.shading ? "on" : "off",
+               r.setting.step, r.medianMs);
 }
 
 Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row>& rows) {
@@ -176,6 +187,7 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     std::tie(row.rmse, row.maxErr) = imageError(res->first, *ref);
     row.textureMiB = static_cast<double>(stack->textureBytes()) / (1 << 20);
     row.peakRssMiB = peakRssMiB();
+    progress(row);
     rows.push_back(row);
   }
   // The CPU ray caster at its default step (½ voxel, early termination at 0.99) per reference.
@@ -192,6 +204,7 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     std::tie(row.rmse, row.maxErr) = imageError(res->first, ref);
     row.textureMiB = static_cast<double>(rc.extraBytes()) / (1 << 20);
     row.peakRssMiB = peakRssMiB();
+    progress(row);
     rows.push_back(row);
   }
   return {};
@@ -207,11 +220,13 @@ TransferFunction ctheadTf() {
 
 Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
   std::vector<Dataset> out;
-  auto ph = makeHeadPhantom({o.phantomSize, o.phantomSize, o.phantomSize});
-  if (!ph) return std::unexpected(ph.error());
-  auto tf = TransferFunction::preset("phantom");
-  if (!tf) return std::unexpected(tf.error());
-  out.push_back({strf("phantom-%d", o.phantomSize), std::move(ph->volume), *tf});
+  if (o.phantomSize > 0) {
+    auto ph = makeHeadPhantom({o.phantomSize, o.phantomSize, o.phantomSize});
+    if (!ph) return std::unexpected(ph.error());
+    auto tf = TransferFunction::preset("phantom");
+    if (!tf) return std::unexpected(tf.error());
+    out.push_back({strf("phantom-%d", o.phantomSize), std::move(ph->volume), *tf});
+  }
   if (o.ct.empty()) return out;
   LoadOptions lo;
   if (o.ctSpacing.size() == 3)
@@ -241,8 +256,8 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o, const std::str
   std::printf(
       "bench render: %d² output, error vs CPU ray caster at 1/8-voxel steps (RGB on [0,1])\n",
       o.size);
-  std::printf("GL: %s; medians of %d frames (first frame builds stacks)\n", device.c_str(),
-              o.frames);
+  std::printf("GL: %s; medians of %d frames (first_ms: the first, which builds stacks)\n",
+              device.c_str(), o.frames);
   std::printf("%-18s %-12s %-8s %-5s %-5s %-12s %8s %8s %10s %10s %9s %9s\n", "dataset", "method",
               "mode", "class", "shade", "setting", "rmse", "max", "median_ms", "first_ms",
               "tex_MiB", "rss_MiB");
@@ -283,8 +298,8 @@ void printJson(const std::vector<Row>& rows, const BenchOpts& o, const std::stri
 
 int runBench(const BenchOpts& o) {
   if (o.size < 1 || o.size > 8192) return report(badUsage("--size must be in 1..8192").error());
-  if (o.phantomSize < 1 || o.phantomSize > 1024) {
-    return report(badUsage("--phantom-size must be in 1..1024").error());
+  if (o.phantomSize < 0 || o.phantomSize > 1024) {
+    return report(badUsage("--phantom-size must be in 0..1024").error());
   }
   if (o.frames < 1) return report(badUsage("--frames must be at least 1").error());
   auto ctx = gl::OffscreenContext::create(16, 16);
@@ -312,7 +327,7 @@ void registerBenchRender(Registry& r) {
       "texture stack (GL) and CPU ray caster: error vs the 1/8-voxel ray caster "
       "beside median ms per frame and memory");
   sub->add_option("--size", o->size, "output width and height in pixels")->capture_default_str();
-  sub->add_option("--phantom-size", o->phantomSize, "head phantom edge in voxels")
+  sub->add_option("--phantom-size", o->phantomSize, "head phantom edge in voxels (0: none)")
       ->capture_default_str();
   CLI::Option* ct =
       sub->add_option("--ct", o->ct, "real CT volume (any `depthcue info` source); empty: none")
@@ -322,7 +337,7 @@ void registerBenchRender(Registry& r) {
       ->expected(3);
   sub->add_option("--ct-tf", o->ctTf, "CT transfer function: ct-cthead, a preset or FILE.json")
       ->capture_default_str();
-  sub->add_option("--frames", o->frames, "timed frames per setting (after one untimed)")
+  sub->add_option("--frames", o->frames, "frames per setting; the median is reported")
       ->capture_default_str();
   sub->add_flag("--quick", o->quick, "one sampling setting per mode");
   sub->add_flag("--json", o->json, "JSON instead of a table");

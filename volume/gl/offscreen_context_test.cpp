@@ -4,6 +4,12 @@
 
 #include "volume/gl/gl.h"
 
+// Mesa keeps per-thread and per-screen state alive until exit; LeakSanitizer (asan preset)
+// would report it as ours. Only allocations made inside libOSMesa are suppressed.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
+
 namespace dc::gl {
 namespace {
 
