@@ -126,6 +126,7 @@ TEST(Drr, BeadsLandWhereProjectPutsThem) {
   DrrOptions o;
   o.attenuation.kind = AttenuationMap::Kind::kLinear;
   o.stepVoxels = 0.25;
+  o.volumeCentreMm = g.centreOfRotationMm() + glm::dvec3(6, -4, 15);  // placed off centre
   auto r = DrrRenderer::create(ph->volume, g, o);
   ASSERT_TRUE(r);
   const glm::dmat4 toScanner = scannerFromWorld(ph->volume, g, o);

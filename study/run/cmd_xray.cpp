@@ -126,15 +126,50 @@ Result<BoundingRegion> volumeRegion(const std::string& source, const ScannerGeom
   return BoundingRegion{lo + shift, hi + shift};
 }
 
+struct PlanOpts {
+  std::string geometry, volume, direction = "auto";
+  double theta = 0;
+  std::vector<double> region;
+  std::optional<double> parallaxPx, parallaxDeg;
+  ParallaxBudget budget;
+};
+
+int runPlan(const PlanOpts& o) {
+  auto g = geometryOrDefault(o.geometry);
+  if (!g) return report(g.error());
+  Result<BoundingRegion> box = badUsage("xray plan needs --region or --volume");
+  if (o.region.size() == 6) {
+    box = BoundingRegion{{o.region[0], o.region[1], o.region[2]},
+                         {o.region[3], o.region[4], o.region[5]}};
+  } else if (!o.volume.empty()) {
+    box = volumeRegion(o.volume, *g);
+  }
+  if (!box) return report(box.error());
+  ParallaxBudget b = o.budget;
+  if (o.parallaxPx) {
+    b.kind = ParallaxBudget::Kind::kImagePx;
+    b.value = *o.parallaxPx;
+  } else if (o.parallaxDeg) {
+    b.value = *o.parallaxDeg;
+  }
+  const int dir = o.direction == "+" ? 1 : o.direction == "-" ? -1 : 0;
+  auto plan = planStereoPair(*g, o.theta, *box, b, dir);
+  if (!plan) return report(plan.error());
+  nlohmann::json j{{"met", plan->met},
+                   {"first_theta_deg", plan->firstThetaDeg},
+                   {"second_theta_deg", plan->secondThetaDeg},
+                   {"stereo_angle_deg", plan->stereoAngleDeg},
+                   {"max_parallax_px", plan->maxParallaxPx},
+                   {"target_parallax_px", plan->targetPx},
+                   {"region_mm", {vec(box->loMm), vec(box->hiMm)}}};
+  if (!plan->met) j["message"] = plan->message;
+  printJson(j);
+  if (!plan->met) return report(badInput("plan", plan->message).error());
+  return 0;
+}
+
 void registerPlan(CLI::App& xray, Action& selected) {
-  struct Opts {
-    std::string geometry, volume, direction = "auto";
-    double theta = 0;
-    std::vector<double> region;
-    std::optional<double> parallaxPx, parallaxDeg;
-    ParallaxBudget budget;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<PlanOpts>();
   CLI::App* sub = xray.add_subcommand(
       "plan", "the second scan angle whose largest parallax over a region meets a budget");
   sub->add_option("--geometry", o->geometry, "scanner geometry JSON (default: Statscan-like)");
@@ -149,47 +184,15 @@ void registerPlan(CLI::App& xray, Action& selected) {
   auto* px = sub->add_option("--parallax-px", o->parallaxPx, "budget in radiograph pixels");
   sub->add_option("--parallax-deg", o->parallaxDeg, "budget as visual angle (default 1.5)")
       ->excludes(px);
-  sub->add_option("--viewing-distance-mm", o->budget.viewingDistanceMm, "eye to screen");
-  sub->add_option("--screen-pixel-mm", o->budget.screenPixelMm, "size of a screen pixel");
+  sub->add_option("--viewing-distance-mm", o->budget.viewingDistanceMm,
+                  "eye to screen (default 700)");
+  sub->add_option("--screen-pixel-mm", o->budget.screenPixelMm,
+                  "size of a screen pixel (default 0.28)");
   sub->add_option("--display-scale", o->budget.screenPxPerImagePx,
-                  "screen pixels per radiograph pixel");
+                  "screen pixels per radiograph pixel (default 1)");
   sub->add_option("--direction", o->direction, "+, - or auto")
       ->check(CLI::IsMember({"+", "-", "auto"}));
-  sub->callback([o, &selected] {
-    selected = [o] {
-      auto g = geometryOrDefault(o->geometry);
-      if (!g) return report(g.error());
-      Result<BoundingRegion> box = badUsage("xray plan needs --region or --volume");
-      if (o->region.size() == 6) {
-        box = BoundingRegion{{o->region[0], o->region[1], o->region[2]},
-                             {o->region[3], o->region[4], o->region[5]}};
-      } else if (!o->volume.empty()) {
-        box = volumeRegion(o->volume, *g);
-      }
-      if (!box) return report(box.error());
-      ParallaxBudget b = o->budget;
-      if (o->parallaxPx) {
-        b.kind = ParallaxBudget::Kind::kImagePx;
-        b.value = *o->parallaxPx;
-      } else if (o->parallaxDeg) {
-        b.value = *o->parallaxDeg;
-      }
-      const int dir = o->direction == "+" ? 1 : o->direction == "-" ? -1 : 0;
-      auto plan = planStereoPair(*g, o->theta, *box, b, dir);
-      if (!plan) return report(plan.error());
-      nlohmann::json j{{"met", plan->met},
-                       {"first_theta_deg", plan->firstThetaDeg},
-                       {"second_theta_deg", plan->secondThetaDeg},
-                       {"stereo_angle_deg", plan->stereoAngleDeg},
-                       {"max_parallax_px", plan->maxParallaxPx},
-                       {"target_parallax_px", plan->targetPx},
-                       {"region_mm", {vec(box->loMm), vec(box->hiMm)}}};
-      if (!plan->met) j["message"] = plan->message;
-      printJson(j);
-      if (!plan->met) return report(badInput("plan", plan->message).error());
-      return 0;
-    };
-  });
+  sub->callback([o, &selected] { selected = [o] { return runPlan(*o); }; });
 }
 
 struct PrepareOpts {
