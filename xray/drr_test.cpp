@@ -113,7 +113,7 @@ TEST(Drr, ConstantBoxEqualsAnalyticChordAtAnyAngle) {
 }
 
 TEST(Drr, BeadsLandWhereProjectPutsThem) {
-  // The centroid of each bead's shadow is where projectPoint puts its centre (< 0.1 px).
+  // The centroid of each bead's shadow is where projectPoint puts its centre (< 0.02 px).
   const glm::dvec3 spacing(0.5);
   std::vector<Bead> beads{
       {{10, 12, 10}, 2.0, 1000}, {{30, 20, 25}, 2.5, 1000}, {{20, 30, 34}, 2.0, 1000}};
@@ -145,8 +145,8 @@ TEST(Drr, BeadsLandWhereProjectPutsThem) {
           sv += w * (y + 0.5);
         }
       ASSERT_GT(sw, 0);
-      EXPECT_NEAR(su / sw, p->pixel.x, 0.1) << theta;
-      EXPECT_NEAR(sv / sw, p->pixel.y, 0.1) << theta;
+      EXPECT_NEAR(su / sw, p->pixel.x, 0.02) << theta;
+      EXPECT_NEAR(sv / sw, p->pixel.y, 0.02) << theta;
     }
   }
 }
