@@ -116,6 +116,7 @@ TEST(XrayCli, DrrWritesSixteenBitFramesOfASequence) {
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["frames"].size(), 3u);
+  EXPECT_EQ(j["scanner_from_world_offset_mm"].size(), 3u);
   auto a = readImage((dir / "f_000.png").string());
   auto b = readImage((dir / "f_002.png").string());
   ASSERT_TRUE(a && b);

@@ -92,8 +92,12 @@ int runDrr(const DrrOpts& o) {
         li.pixels.empty() ? 0.0f : *std::max_element(li.pixels.begin(), li.pixels.end());
     frames.push_back({{"theta_deg", theta}, {"file", file}, {"max_line_integral", mx}});
   }
-  nlohmann::json j{{"source", o.source}, {"geometry", toJson(geometry)}, {"frames", frames}};
-  if (opts.volumeCentreMm) j["volume_centre_mm"] = o.place;
+  // Where the volume sits, so that its features can be projected into these frames.
+  const glm::dvec3 shift(scannerFromWorld(*vol, geometry, opts)[3]);
+  nlohmann::json j{{"source", o.source},
+                   {"geometry", toJson(geometry)},
+                   {"scanner_from_world_offset_mm", {shift.x, shift.y, shift.z}},
+                   {"frames", frames}};
   std::printf("%s\n", j.dump(2).c_str());
   return 0;
 }
