@@ -1,0 +1,42 @@
+// Stereo output modes (seed 004 §4.3): the two eye images laid out, interleaved or colour-
+// multiplexed into one image, and the inverse: where a mouse position in that image lands.
+#pragma once
+
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "viewer/output_mode.h"
+#include "viewer/parallax.h"
+#include "volume/error.h"
+#include "volume/image.h"
+
+namespace dc {
+
+// The composed image's size for eye images of w × h.
+[[nodiscard]] glm::ivec2 composedSize(OutputMode mode, int w, int h);
+
+// Composes two eye images of equal size and channel count (1, 3 or 4). Mono modes read only
+// their eye (the other may be empty). Quad-buffer is not an image layout and is refused.
+[[nodiscard]] Result<Image> composeStereo(const Image& left, const Image& right, OutputMode mode);
+// The same into a reused image (resized as needed): no allocation per presented frame.
+[[nodiscard]] Result<void> composeStereoInto(const Image& left, const Image& right, OutputMode mode,
+                                             Image& out);
+
+// Where a position in the composed image (pixels, top-left origin, continuous) lands in the
+// eyes. Overlaid modes (anaglyph, interlaced, checkerboard) show both eyes at the same place:
+// bothEyes is set and eye names the one whose sample is displayed there. nullopt: outside.
+struct EyePixel {
+  Eye eye = Eye::kLeft;
+  bool bothEyes = false;
+  glm::dvec2 pixel{0};
+};
+[[nodiscard]] std::optional<EyePixel> eyePixelFromComposed(OutputMode mode, int w, int h,
+                                                           const glm::dvec2& composed);
+
+// Shifts an image horizontally by dx whole pixels (the on-axis pan), filling with zeros.
+[[nodiscard]] Image shiftImage(const Image& image, int dx);
+// Luminance (Rec. 601 weights) of pixel (x, y).
+[[nodiscard]] float luminance(const Image& image, int x, int y);
+
+}  // namespace dc
