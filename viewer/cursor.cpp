@@ -1,0 +1,81 @@
+#include "viewer/cursor.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dc {
+namespace {
+
+// Colour of the cursor disc at normalised radius q ∈ [0, 1]: lit like a sphere seen from the
+// eye, with a dark rim so it stays visible on bright and dark data alike.
+glm::vec3 discColour(const CursorStyle& style, double q, double radiusPx) {
+  if (q * radiusPx > radiusPx - 1.25) return style.colour * 0.2f;
+  const float shade = 0.55f + 0.45f * static_cast<float>(std::sqrt(std::max(0.0, 1.0 - q * q)));
+  return style.colour * shade;
+}
+
+}  // namespace
+
+Result<std::int64_t> drawCursor(const EyeRenderer& renderer, const Camera& camera, int panPx,
+                                const glm::dvec3& world, const CursorStyle& style,
+                                double pixelsPerMm, double viewingDistanceMm, Image& eyeImage) {
+  const glm::dvec3 p = camera.pixelFromWorld(world);
+  if (!(p.z > 0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return 0;
+  const double cx = p.x + panPx, cy = p.y;
+  const double r = std::clamp(style.radiusMm * viewingDistanceMm / p.z * pixelsPerMm, 1.5, 200.0);
+  const int x0 = std::max(0, static_cast<int>(std::floor(cx - r - 1)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(cy - r - 1)));
+  const int x1 = std::min(eyeImage.width, static_cast<int>(std::ceil(cx + r + 1)));
+  const int y1 = std::min(eyeImage.height, static_cast<int>(std::ceil(cy + r + 1)));
+  if (x0 >= x1 || y0 >= y1) return 0;
+  // The volume in front of the cursor's centre over its window, in the eye's own pixels.
+  auto front = renderer.frontLayer(camera, {x0 - panPx, y0}, {x1 - x0, y1 - y0}, p.z);
+  if (!front) return std::unexpected(front.error());
+  const int channels = eyeImage.channels;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const double rho = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
+      const float a = static_cast<float>(std::clamp(r + 0.5 - rho, 0.0, 1.0)) * style.opacity;
+      if (a <= 0.0f) continue;
+      glm::vec4 f(0.0f);
+      const glm::ivec2 q = glm::ivec2(x - panPx, y) - front->origin;
+      if (q.x >= 0 && q.y >= 0 && q.x < front->size.x && q.y < front->size.y) {
+        f = front->accum[static_cast<std::size_t>(q.y) * front->size.x + q.x];
+      }
+      const glm::vec3 c = discColour(style, std::min(1.0, rho / r), r);
+      // Over what lies behind it, under what lies in front: (1 − a)·image + a·(F + T_F·c).
+      const glm::vec3 inserted = glm::vec3(f) + (1.0f - f.a) * c;
+      for (int k = 0; k < std::min(3, channels); ++k) {
+        float& v = eyeImage.at(x, y, k);
+        v = (1.0f - a) * v + a * inserted[k];
+      }
+      if (channels == 4) eyeImage.at(x, y, 3) = 1.0f - (1.0f - a) * (1.0f - eyeImage.at(x, y, 3));
+    }
+  }
+  return front->rays;
+}
+
+void Cursor3D::moveToPixel(const StereoRig& rig, Eye eye, const glm::dvec2& px) {
+  const glm::dmat4& displayFromWorld = rig.params().displayFromWorld;
+  const Camera cam = rig.eyeCamera(eye);
+  const Ray ray = cam.rayThroughPixel(px.x - rig.panPixels(eye), px.y);
+  const glm::dvec3 o(displayFromWorld * glm::dvec4(ray.origin, 1.0));
+  const glm::dvec3 dir(displayFromWorld * glm::dvec4(ray.direction, 0.0));
+  if (!(std::abs(dir.z) > 1e-12)) return;
+  const double z = rig.displayFromWorld(world_).z;
+  const glm::dvec3 hit = o + dir * ((z - o.z) / dir.z);
+  world_ = glm::dvec3(glm::inverse(displayFromWorld) * glm::dvec4(hit, 1.0));
+}
+
+void Cursor3D::moveDepth(const StereoRig& rig, double mm) {
+  const glm::dmat4& displayFromWorld = rig.params().displayFromWorld;
+  const glm::dvec3 d = rig.displayFromWorld(world_) + glm::dvec3(0, 0, mm);
+  world_ = glm::dvec3(glm::inverse(displayFromWorld) * glm::dvec4(d, 1.0));
+}
+
+glm::dvec3 Cursor3D::confirm() {
+  markers_.push_back(world_);
+  return world_;
+}
+
+}  // namespace dc

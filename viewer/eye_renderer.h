@@ -1,0 +1,59 @@
+// Renders one eye of a volume scene with the CPU ray caster, optionally with what the stereo
+// viewer needs besides colour: a representative depth per pixel (for sharing work between
+// the eyes) and the accumulation in front of a given depth over a small window (so the 3D
+// cursor is composited into the volume without re-rendering it).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "volume/camera.h"
+#include "volume/error.h"
+#include "volume/image.h"
+#include "volume/raycaster.h"
+#include "volume/render_settings.h"
+
+namespace dc {
+
+struct EyeImage {
+  Image rgba;  // straight RGBA over an opaque background
+  // Opacity-weighted mean camera depth per pixel (row-major); +inf where nothing is visible.
+  std::vector<float> depth;
+  double milliseconds = 0;
+};
+
+// What lies in front of a depth for every pixel of a window of an eye image: premultiplied
+// colour and opacity accumulated by the ray caster's own samples up to that depth.
+struct FrontLayer {
+  glm::ivec2 origin{0};
+  glm::ivec2 size{0};
+  double depthLimit = 0;
+  std::vector<glm::vec4> accum;  // row-major, size.x · size.y
+  std::int64_t rays = 0;         // rays the ray caster cast for it
+};
+
+// A camera that sees only the pixel window [origin, origin + size) of `full`, with the same
+// rays through the same pixel centres.
+[[nodiscard]] Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size);
+
+class EyeRenderer {
+ public:
+  // The caster (and the volume behind it) must outlive the renderer.
+  EyeRenderer(const RayCaster& caster, const RenderSettings& settings);
+
+  [[nodiscard]] Result<Image> render(const Camera& camera) const;
+  [[nodiscard]] Result<EyeImage> renderWithDepth(const Camera& camera) const;
+  // The accumulation in front of camera depth `depthLimit` over a window (clamped to the
+  // image); cheap: only the window's rays are cast (FrontLayer::rays counts them).
+  [[nodiscard]] Result<FrontLayer> frontLayer(const Camera& camera, glm::ivec2 origin,
+                                              glm::ivec2 size, double depthLimit) const;
+  [[nodiscard]] const RenderSettings& settings() const { return settings_; }
+
+ private:
+  const RayCaster& caster_;
+  RenderSettings settings_;
+};
+
+}  // namespace dc

@@ -1,0 +1,96 @@
+#include "viewer/motion_cue.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "volume/strings.h"
+
+namespace dc {
+
+std::string_view toString(Cue c) {
+  switch (c) {
+    case Cue::kStereo:
+      return "stereo";
+    case Cue::kMotion:
+      return "motion";
+    case Cue::kStereoMotion:
+      break;
+  }
+  return "stereo_motion";
+}
+
+std::optional<Cue> parseCue(std::string_view s) {
+  if (s == "stereo") return Cue::kStereo;
+  if (s == "motion") return Cue::kMotion;
+  if (s == "stereo_motion") return Cue::kStereoMotion;
+  return std::nullopt;
+}
+
+std::string_view toString(MotionKind k) {
+  switch (k) {
+    case MotionKind::kRocking:
+      return "rocking";
+    case MotionKind::kContinuous:
+      return "continuous";
+    case MotionKind::kInteractive:
+      break;
+  }
+  return "interactive";
+}
+
+std::optional<MotionKind> parseMotionKind(std::string_view s) {
+  if (s == "rocking") return MotionKind::kRocking;
+  if (s == "continuous") return MotionKind::kContinuous;
+  if (s == "interactive") return MotionKind::kInteractive;
+  return std::nullopt;
+}
+
+Result<void> validate(const MotionParams& m) {
+  if (!(m.amplitudeDeg > 0 && m.amplitudeDeg <= 90)) {
+    return badUsage(strf("rocking amplitude must lie in (0, 90] degrees (got %g)", m.amplitudeDeg));
+  }
+  if (!(m.periodS > 0) || !std::isfinite(m.periodS)) {
+    return badUsage(strf("motion period must be a positive number of seconds (got %g)", m.periodS));
+  }
+  if (m.frames < 2 || m.frames > 1000) {
+    return badUsage(strf("frames per period must lie in [2, 1000] (got %d)", m.frames));
+  }
+  return {};
+}
+
+double rockingAngleDeg(double tS, double amplitudeDeg, double periodS) {
+  return amplitudeDeg * std::sin(2 * std::numbers::pi * tS / periodS);
+}
+
+double rockingVelocityDegPerS(double tS, double amplitudeDeg, double periodS) {
+  const double w = 2 * std::numbers::pi / periodS;
+  return amplitudeDeg * w * std::cos(w * tS);
+}
+
+double motionAngleDeg(const MotionParams& m, double tS, double interactiveDeg) {
+  switch (m.kind) {
+    case MotionKind::kRocking:
+      return rockingAngleDeg(tS, m.amplitudeDeg, m.periodS);
+    case MotionKind::kContinuous:
+      return std::fmod(360.0 * tS / m.periodS, 360.0);
+    case MotionKind::kInteractive:
+      break;
+  }
+  return interactiveDeg;
+}
+
+std::vector<double> sequenceAngles(const MotionParams& m) {
+  std::vector<double> out;
+  if (m.kind == MotionKind::kInteractive) return out;
+  for (int k = 0; k < m.frames; ++k) out.push_back(motionAngleDeg(m, k * m.periodS / m.frames));
+  return out;
+}
+
+int frameAt(const MotionParams& m, double tS) {
+  const double phase = std::fmod(tS / m.periodS, 1.0);
+  const int k = static_cast<int>(std::floor((phase < 0 ? phase + 1 : phase) * m.frames));
+  return std::clamp(k, 0, m.frames - 1);
+}
+
+}  // namespace dc

@@ -1,0 +1,51 @@
+// The motion cue (kinetic depth effect, seed 004 ch. 3 and §5.2.6): the scene rocks about the
+// screen's vertical axis with angle(t) = A·sin(2πt/T), so its angular velocity follows a
+// cosine (fastest through the centre, at rest at the turning points), turns continuously,
+// or follows the user. On CPU-only machines the frames of one period are rendered once and
+// cycled at the display rate. A condition gets only what it needs: motion-only renders one
+// (centre) eye, stereo-only one pair and no sequence.
+#pragma once
+
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "volume/error.h"
+
+namespace dc {
+
+enum class Cue { kStereo, kMotion, kStereoMotion };
+[[nodiscard]] std::string_view toString(Cue c);  // "stereo", "motion", "stereo_motion"
+[[nodiscard]] std::optional<Cue> parseCue(std::string_view s);
+[[nodiscard]] constexpr bool needsSecondEye(Cue c) {
+  return c != Cue::kMotion;
+}
+[[nodiscard]] constexpr bool needsSequence(Cue c) {
+  return c != Cue::kStereo;
+}
+
+enum class MotionKind { kRocking, kContinuous, kInteractive };
+[[nodiscard]] std::string_view toString(MotionKind k);  // "rocking", "continuous", "interactive"
+[[nodiscard]] std::optional<MotionKind> parseMotionKind(std::string_view s);
+
+struct MotionParams {
+  MotionKind kind = MotionKind::kRocking;
+  double amplitudeDeg = 10;  // A
+  double periodS = 2;        // T (rocking) or one revolution (continuous)
+  int frames = 60;           // frames per period precomputed
+};
+// Amplitude in (0, 90], period > 0, frames in [2, 1000].
+[[nodiscard]] Result<void> validate(const MotionParams& m);
+
+// angle(t) = A·sin(2πt/T) and its derivative A·(2π/T)·cos(2πt/T).
+[[nodiscard]] double rockingAngleDeg(double tS, double amplitudeDeg, double periodS);
+[[nodiscard]] double rockingVelocityDegPerS(double tS, double amplitudeDeg, double periodS);
+// The angle of a motion at time t: rocking, 360·t/T for continuous, `interactiveDeg` for
+// interactive rotation.
+[[nodiscard]] double motionAngleDeg(const MotionParams& m, double tS, double interactiveDeg = 0);
+// The angles of the precomputed frames: frame k at t = k·T/frames (empty for interactive).
+[[nodiscard]] std::vector<double> sequenceAngles(const MotionParams& m);
+// The frame shown at time t when cycling the sequence (nearest earlier frame, wrapping).
+[[nodiscard]] int frameAt(const MotionParams& m, double tS);
+
+}  // namespace dc

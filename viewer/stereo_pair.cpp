@@ -1,0 +1,121 @@
+#include "viewer/stereo_pair.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "viewer/stereo_compose.h"
+
+namespace dc {
+
+std::string_view toString(PairStrategy s) {
+  return s == PairStrategy::kExact ? "exact" : "shared";
+}
+
+std::optional<PairStrategy> parsePairStrategy(std::string_view s) {
+  if (s == "exact") return PairStrategy::kExact;
+  if (s == "shared") return PairStrategy::kShared;
+  return std::nullopt;
+}
+
+Result<Image> renderEye(const EyeRenderer& renderer, const StereoRig& rig, Eye eye) {
+  auto image = renderer.render(rig.eyeCamera(eye));
+  if (!image) return image;
+  const int pan = rig.panPixels(eye);
+  return pan == 0 ? std::move(*image) : shiftImage(*image, pan);
+}
+
+Image warpLeftToRight(const EyeImage& left, const StereoRig& rig, std::int64_t* patched) {
+  const Image& src = left.rgba;
+  const int w = src.width, h = src.height, c = src.channels;
+  const double d = rig.params().viewingDistanceMm, t = rig.eyeSeparationMm();
+  const double ppm = rig.params().viewport.pixelsPerMm();
+  const bool onAxis = rig.params().model == CameraModel::kOnAxis;
+  // Camera-image disparity (right − left, pixels) of a point at camera depth D: off-axis
+  // eq. 15, t·(D − d)/D; on-axis cameras before their pans, −t·d/D.
+  auto disparity = [&](double depth) {
+    return (onAxis ? -t * d / depth : t * (depth - d) / depth) * ppm;
+  };
+  const float bg[4] = {src.pixels[0], src.pixels[1 % c], src.pixels[2 % c], 1.0f};
+  Image out(w, h, c);
+  std::vector<float> zbuf(w);
+  std::int64_t holes = 0;
+  std::vector<double> shift(w);
+  for (int y = 0; y < h; ++y) {
+    std::fill(zbuf.begin(), zbuf.end(), std::numeric_limits<float>::quiet_NaN());
+    const float* depth = &left.depth[static_cast<std::size_t>(y) * w];
+    for (int x = 0; x < w; ++x) shift[x] = std::isinf(depth[x]) ? 0.0 : disparity(depth[x]);
+    // Visible pixels first: each source pixel [x, x + 1) maps to [x + s(x), x + 1 + s(x + 1)]
+    // where its right neighbour continues the same surface, so stretched rows have no cracks.
+    for (int x = 0; x < w; ++x) {
+      const float z = depth[x];
+      if (std::isinf(z)) continue;
+      const double e0 = x + shift[x];
+      double e1 = x + 1 + shift[x];
+      if (x + 1 < w && !std::isinf(depth[x + 1]) && std::abs(shift[x + 1] - shift[x]) < 2.0) {
+        e1 = std::max(e1, x + 1 + shift[x + 1]);
+      }
+      const int t0 = std::max(0, static_cast<int>(std::ceil(e0 - 0.5)));
+      const int t1 = std::min(w - 1, static_cast<int>(std::ceil(e1 - 0.5)) - 1);
+      for (int tx = t0; tx <= t1; ++tx) {
+        if (!std::isnan(zbuf[tx]) && zbuf[tx] <= z) continue;
+        zbuf[tx] = z;
+        for (int k = 0; k < c; ++k) out.at(tx, y, k) = src.at(x, y, k);
+      }
+    }
+    // Empty rays (the background at zero disparity) only where nothing visible landed.
+    const double bgShift = disparity(d);
+    for (int x = 0; x < w; ++x) {
+      if (!std::isinf(depth[x])) continue;
+      const int tx = static_cast<int>(std::floor(x + 0.5 + bgShift));
+      if (tx < 0 || tx >= w || !std::isnan(zbuf[tx])) continue;
+      zbuf[tx] = std::numeric_limits<float>::infinity();
+      for (int k = 0; k < c; ++k) out.at(tx, y, k) = src.at(x, y, k);
+    }
+    // Patch: a hole takes the farther of its nearest filled neighbours (disocclusions show
+    // what lies behind), the background where the row has none.
+    for (int x = 0; x < w; ++x) {
+      if (!std::isnan(zbuf[x])) continue;
+      ++holes;
+      int l = x - 1, r = x + 1;
+      while (l >= 0 && std::isnan(zbuf[l])) --l;
+      while (r < w && std::isnan(zbuf[r])) ++r;
+      int from = -1;
+      if (l >= 0 && r < w)
+        from = zbuf[l] >= zbuf[r] ? l : r;
+      else if (l >= 0)
+        from = l;
+      else if (r < w)
+        from = r;
+      for (int k = 0; k < c; ++k) out.at(x, y, k) = from >= 0 ? out.at(from, y, k) : bg[k];
+    }
+  }
+  if (patched) *patched = holes;
+  return out;
+}
+
+Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig& rig,
+                                    PairStrategy strategy) {
+  const auto start = std::chrono::steady_clock::now();
+  StereoPair pair;
+  if (strategy == PairStrategy::kExact || rig.params().model == CameraModel::kToeIn) {
+    auto l = renderEye(renderer, rig, Eye::kLeft);
+    if (!l) return std::unexpected(l.error());
+    auto r = renderEye(renderer, rig, Eye::kRight);
+    if (!r) return std::unexpected(r.error());
+    pair.left = std::move(*l);
+    pair.right = std::move(*r);
+  } else {
+    auto l = renderer.renderWithDepth(rig.eyeCamera(Eye::kLeft));
+    if (!l) return std::unexpected(l.error());
+    Image right = warpLeftToRight(*l, rig, &pair.patchedPixels);
+    const int panL = rig.panPixels(Eye::kLeft), panR = rig.panPixels(Eye::kRight);
+    pair.left = panL == 0 ? std::move(l->rgba) : shiftImage(l->rgba, panL);
+    pair.right = panR == 0 ? std::move(right) : shiftImage(right, panR);
+  }
+  pair.milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return pair;
+}
+
+}  // namespace dc

@@ -1,0 +1,82 @@
+// The stereo volume scene without GL: a volume placed on a physical display, rendered per eye
+// by the ray caster for a rig at a rocking angle, with the 3D cursor and markers composited
+// in and the eyes composed for an output mode. A RenderContext presents what it makes.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "viewer/cursor.h"
+#include "viewer/display_profile.h"
+#include "viewer/eye_renderer.h"
+#include "viewer/motion_cue.h"
+#include "viewer/stereo_camera.h"
+#include "viewer/stereo_pair.h"
+#include "volume/raycaster.h"
+#include "volume/render_settings.h"
+#include "volume/transfer_function.h"
+#include "volume/volume.h"
+
+namespace dc {
+
+struct VolumeSceneParams {
+  DisplayProfile display;
+  OutputMode mode = OutputMode::kAnaglyphDubois;
+  CameraModel model = CameraModel::kOffAxis;
+  std::optional<double> eyeSeparationMm;
+  double budgetDeg = kDefaultParallaxBudgetDeg;
+  int eyeWidthPx = 0, eyeHeightPx = 0;  // 0: from the display and mode
+  double azimuthDeg = 0, elevationDeg = 0;
+  double fill = 0.8;  // of the smaller screen side covered by the bounding sphere
+  Cue cue = Cue::kStereo;
+  MotionParams motion;
+  PairStrategy strategy = PairStrategy::kExact;
+  RenderSettings render;
+  CursorStyle cursorStyle;
+  CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
+};
+
+// One presented moment: the eyes a condition needs (motion-only: `left` holds the centre eye).
+struct SceneFrame {
+  double spinDeg = 0;
+  Image left, right;
+};
+
+class VolumeScene {
+ public:
+  // The volume must outlive the scene.
+  [[nodiscard]] static Result<std::unique_ptr<VolumeScene>> create(const Volume& volume,
+                                                                   TransferFunction tf,
+                                                                   const VolumeSceneParams& p);
+
+  [[nodiscard]] Result<StereoRig> rigAt(double spinDeg) const;
+  [[nodiscard]] Result<SceneFrame> renderFrame(double spinDeg) const;
+  // Stereo-only: the one frame; motion cues: one period of frames (sequenceAngles).
+  [[nodiscard]] Result<std::vector<SceneFrame>> precompute(double* milliseconds = nullptr) const;
+  // Draws the cursor (may be null) and its markers into the frame's eyes and composes them.
+  // cursorRays (optional) counts the rays cast for the cursor: the volume is not re-rendered.
+  [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
+                                     std::int64_t* cursorRays = nullptr) const;
+
+  [[nodiscard]] const VolumeSceneParams& params() const { return p_; }
+  void setMode(OutputMode m) { p_.mode = m; }
+  void setCue(Cue c) { p_.cue = c; }
+  [[nodiscard]] const EyeViewport& viewport() const { return viewport_; }
+  [[nodiscard]] const EyeRenderer& renderer() const { return *renderer_; }
+  [[nodiscard]] std::array<glm::dvec3, 2> boundsWorld() const { return volume_.worldBounds(); }
+  // The output mode the frames are composed with (motion-only shows the centre eye alone).
+  [[nodiscard]] OutputMode effectiveMode() const;
+
+ private:
+  VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p);
+  [[nodiscard]] Result<void> drawCursors(const StereoRig& rig, Eye eye, const Cursor3D& cursor,
+                                         Image& image, std::int64_t& rays) const;
+  const Volume& volume_;
+  VolumeSceneParams p_;
+  EyeViewport viewport_;
+  std::unique_ptr<RayCaster> caster_;
+  std::unique_ptr<EyeRenderer> renderer_;
+};
+
+}  // namespace dc
