@@ -100,29 +100,36 @@ Result<void> VolumeScene::drawCursors(const StereoRig& rig, Eye eye, const Curso
   return {};
 }
 
-Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
-                                  std::int64_t* cursorRays) const {
-  const OutputMode mode = effectiveMode();
-  std::int64_t rays = 0;
-  if (!cursor) {
-    if (auto ok = composeStereoInto(frame.left, frame.right, mode, out); !ok) return ok;
-    if (cursorRays) *cursorRays = 0;
-    return {};
-  }
+Result<void> VolumeScene::presentEyes(const SceneFrame& frame, const Cursor3D& cursor, Image& left,
+                                      Image& right, std::int64_t* cursorRays) const {
   auto rig = rigAt(frame.spinDeg);
   if (!rig) return std::unexpected(rig.error());
-  Image left = frame.left, right = frame.right;
+  std::int64_t rays = 0;
+  left = frame.left;
+  right = frame.right;
   if (!needsSecondEye(p_.cue)) {
-    if (auto ok = drawCursors(*rig, Eye::kCentre, *cursor, left, rays); !ok) return ok;
+    if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, left, rays); !ok) return ok;
   } else {
     if (!left.pixels.empty()) {
-      if (auto ok = drawCursors(*rig, Eye::kLeft, *cursor, left, rays); !ok) return ok;
+      if (auto ok = drawCursors(*rig, Eye::kLeft, cursor, left, rays); !ok) return ok;
     }
     if (!right.pixels.empty()) {
-      if (auto ok = drawCursors(*rig, Eye::kRight, *cursor, right, rays); !ok) return ok;
+      if (auto ok = drawCursors(*rig, Eye::kRight, cursor, right, rays); !ok) return ok;
     }
   }
   if (cursorRays) *cursorRays = rays;
+  return {};
+}
+
+Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
+                                  std::int64_t* cursorRays) const {
+  const OutputMode mode = effectiveMode();
+  if (!cursor) {
+    if (cursorRays) *cursorRays = 0;
+    return composeStereoInto(frame.left, frame.right, mode, out);
+  }
+  Image left, right;
+  if (auto ok = presentEyes(frame, *cursor, left, right, cursorRays); !ok) return ok;
   return composeStereoInto(left, right, mode, out);
 }
 

@@ -58,6 +58,10 @@ class VolumeScene {
   // cursorRays (optional) counts the rays cast for the cursor: the volume is not re-rendered.
   [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
                                      std::int64_t* cursorRays = nullptr) const;
+  // The eyes with the cursor and markers drawn in, not composed (quad-buffer output).
+  [[nodiscard]] Result<void> presentEyes(const SceneFrame& frame, const Cursor3D& cursor,
+                                         Image& left, Image& right,
+                                         std::int64_t* cursorRays = nullptr) const;
 
   [[nodiscard]] const VolumeSceneParams& params() const { return p_; }
   void setMode(OutputMode m) { p_.mode = m; }

@@ -1,7 +1,173 @@
+// depthcue view SOURCE: the stereo viewer in a GLFW window (or headless with --headless), and
+// depthcue bench stereo: its frame rate, precompute time and stereo-pair cost.
+#include <cstdio>
+#include <memory>
+
 #include "study/run/commands.h"
+#include "viewer/glfw_window_context.h"
+#include "viewer/stereo_bench.h"
+#include "viewer/stereo_compose.h"
+#include "viewer/stereo_options.h"
+#include "viewer/view_loop.h"
+#include "volume/volume_io.h"
 
 namespace dc::cli {
+namespace {
 
-void registerView(Registry&) {}
+struct ViewOpts {
+  std::string source;
+  std::string tf;  // empty: "phantom" for phantoms, else "ct-bone"
+  StereoOptions stereo;
+  bool headless = false;
+  int quitAfter = 0;
+  std::string screenshot;
+  bool noVsync = false;
+};
+
+void addStereoOptions(CLI::App* sub, StereoOptions& s) {
+  sub->add_option("--mode", s.mode,
+                  "output mode: " + outputModeList() + " (default: the display's)");
+  sub->add_option("--cue", s.cue, "depth cue: stereo, motion, stereo_motion")
+      ->capture_default_str();
+  sub->add_option("--display", s.display,
+                  "display profile: desktop, 3dtv, stereoscope or a JSON file")
+      ->capture_default_str();
+  sub->add_option("--camera", s.camera, "stereo camera: " + cameraModelList())
+      ->capture_default_str();
+  sub->add_option("--eye-separation", s.eyeSeparationMm,
+                  "camera separation in mm (default: from the parallax budget)");
+  sub->add_option("--budget", s.budgetDeg, "parallax budget in degrees")->capture_default_str();
+  sub->add_option("--size", s.size, "pixels per eye side (0: from the display)")
+      ->capture_default_str();
+  sub->add_option("--azimuth", s.azimuthDeg, "view azimuth, degrees")->capture_default_str();
+  sub->add_option("--elevation", s.elevationDeg, "view elevation, degrees")->capture_default_str();
+  sub->add_option("--motion", s.motion, "rocking, continuous, interactive")->capture_default_str();
+  sub->add_option("--amplitude", s.amplitudeDeg, "rocking amplitude, degrees")
+      ->capture_default_str();
+  sub->add_option("--period", s.periodS, "rocking period (or one turn), seconds")
+      ->capture_default_str();
+  sub->add_option("--frames", s.frames, "frames per period precomputed")->capture_default_str();
+  sub->add_option("--strategy", s.strategy, "stereo pair: exact (two renders) or shared (warp)")
+      ->capture_default_str();
+}
+
+struct Loaded {
+  std::unique_ptr<Volume> volume;
+  std::unique_ptr<VolumeScene> scene;
+};
+
+Result<Loaded> loadScene(const std::string& source, const std::string& tfName,
+                         const StereoOptions& so) {
+  auto params = sceneParamsFromOptions(so);
+  if (!params) return std::unexpected(params.error());
+  auto vol = openVolume(source);
+  if (!vol) return std::unexpected(vol.error());
+  const std::string name =
+      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom" : "ct-bone");
+  auto tf = resolveTransferFunction(name);
+  if (!tf) return std::unexpected(tf.error());
+  Loaded l;
+  l.volume = std::make_unique<Volume>(std::move(*vol));
+  auto scene = VolumeScene::create(*l.volume, *tf, *params);
+  if (!scene) return std::unexpected(scene.error());
+  l.scene = std::move(*scene);
+  return l;
+}
+
+int runView(const ViewOpts& o) {
+  auto loaded = loadScene(o.source, o.tf, o.stereo);
+  if (!loaded) return report(loaded.error());
+  VolumeScene& scene = *loaded->scene;
+  auto rig = scene.rigAt(0);
+  if (!rig) return report(rig.error());
+  std::fprintf(stderr, "[view] eye separation %.2f mm%s; %s\n", rig->eyeSeparationMm(),
+               rig->usedFallbackSeparation() ? " (0.028 d fallback)" : "",
+               rig->parallaxReport().summary().c_str());
+  const EyeViewport& v = scene.viewport();
+  const OutputMode mode = scene.params().mode;
+  const glm::ivec2 size = mode == OutputMode::kQuadBuffer
+                              ? glm::ivec2(v.widthPx, v.heightPx)
+                              : composedSize(mode, v.widthPx, v.heightPx);
+  if (o.headless && mode == OutputMode::kQuadBuffer) {
+    return report(badUsage("quad-buffer output needs a stereo window; headless, choose one of " +
+                           outputModeList(false))
+                      .error());
+  }
+  Result<std::unique_ptr<RenderContext>> ctx =
+      o.headless ? makeOffscreenContext(size.x, size.y)
+                 : makeWindowContext({size.x, size.y, "DepthCue: " + o.source,
+                                      mode == OutputMode::kQuadBuffer, !o.noVsync, true});
+  if (!ctx) return report(ctx.error());
+  std::fprintf(stderr, "[view] %s\n", (*ctx)->description().c_str());
+  ViewLoopOptions lo;
+  lo.quitAfterFrames = o.headless && o.quitAfter == 0 ? 1 : o.quitAfter;
+  lo.screenshotPath = o.screenshot;
+  if (auto ok = runViewLoop(**ctx, scene, lo); !ok) return report(ok.error());
+  return 0;
+}
+
+struct BenchOpts {
+  std::string source = "phantom:head:128";
+  std::string tf;
+  StereoOptions stereo;
+  StereoBenchParams bench;
+  bool json = false;
+};
+
+int runBench(BenchOpts& o) {
+  o.stereo.size = o.bench.eyeSize;
+  auto loaded = loadScene(o.source, o.tf, o.stereo);
+  if (!loaded) return report(loaded.error());
+  o.bench.scene = loaded->scene->params();
+  o.bench.scene.strategy = parsePairStrategy(o.stereo.strategy).value_or(PairStrategy::kShared);
+  const std::string name =
+      !o.tf.empty() ? o.tf : (o.source.rfind("phantom:", 0) == 0 ? "phantom" : "ct-bone");
+  auto tf = resolveTransferFunction(name);
+  if (!tf) return report(tf.error());
+  auto r = runStereoBench(*loaded->volume, *tf, o.bench);
+  if (!r) return report(r.error());
+  std::printf("%s\n", o.json ? formatJson(*r).c_str() : formatTable(*r).c_str());
+  return 0;
+}
+
+}  // namespace
+
+void registerView(Registry& r) {
+  auto o = std::make_shared<ViewOpts>();
+  CLI::App* sub = r.app.add_subcommand(
+      "view",
+      "open the stereo viewer on a volume or phantom (keys: M/N output mode, C cue, "
+      "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Esc quit)");
+  sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
+  sub->add_option("--tf", o->tf, "transfer function preset or JSON file");
+  addStereoOptions(sub, o->stereo);
+  sub->add_flag("--headless", o->headless, "draw offscreen (OSMesa) instead of a window");
+  sub->add_option("--quit-after", o->quitAfter, "close after this many presented frames");
+  sub->add_option("--screenshot", o->screenshot, "write the last presented frame to this image");
+  sub->add_flag("--no-vsync", o->noVsync, "present as fast as possible");
+  sub->callback([o, &sel = r.selected] { sel = [o] { return runView(*o); }; });
+
+  auto b = std::make_shared<BenchOpts>();
+  b->stereo.strategy = "shared";
+  CLI::App* bench = r.bench.add_subcommand(
+      "stereo",
+      "rocking stereo presented with a moving cursor, precompute time, stereo pair vs mono");
+  bench->add_option("--source", b->source, "volume or phantom")->capture_default_str();
+  bench->add_option("--tf", b->tf, "transfer function preset or JSON file");
+  bench->add_option("--size", b->bench.eyeSize, "pixels per eye side")->capture_default_str();
+  bench->add_option("--frames", b->bench.frames, "frames per eye in the rocking sequence")
+      ->capture_default_str();
+  bench->add_option("--present-frames", b->bench.presentFrames, "frames presented for the rate")
+      ->capture_default_str();
+  bench->add_option("--reps", b->bench.reps, "repetitions per single render")
+      ->capture_default_str();
+  bench->add_option("--mode", b->stereo.mode, "output mode (default: the display's)");
+  bench->add_option("--display", b->stereo.display, "display profile")->capture_default_str();
+  bench->add_option("--camera", b->stereo.camera, "stereo camera")->capture_default_str();
+  bench->add_option("--strategy", b->stereo.strategy, "sequence pairs: exact or shared")
+      ->capture_default_str();
+  bench->add_flag("--json", b->json, "JSON instead of a table");
+  bench->callback([b, &sel = r.selected] { sel = [b] { return runBench(*b); }; });
+}
 
 }  // namespace dc::cli

@@ -1,0 +1,155 @@
+#include "viewer/gl_presenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "volume/gl/gl.h"
+#include "volume/gl/gl_loader.h"
+
+namespace dc {
+namespace {
+
+constexpr const char* kVertex = R"(#version 450 core
+out vec2 uv;
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  uv = vec2(p.x, 1.0 - p.y);
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+constexpr const char* kFragment = R"(#version 450 core
+in vec2 uv;
+out vec4 colour;
+uniform sampler2D image;
+void main() { colour = texture(image, uv); }
+)";
+
+Result<unsigned> compile(unsigned type, const char* source) {
+  const unsigned s = glCreateShader(type);
+  glShaderSource(s, 1, &source, nullptr);
+  glCompileShader(s);
+  int ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = {};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    glDeleteShader(s);
+    return makeError(ErrorCode::kGl, std::string("presenter shader: ") + log);
+  }
+  return s;
+}
+
+}  // namespace
+
+Result<GlPresenter> GlPresenter::create() {
+  GlPresenter p;
+  auto vs = compile(GL_VERTEX_SHADER, kVertex);
+  if (!vs) return std::unexpected(vs.error());
+  auto fs = compile(GL_FRAGMENT_SHADER, kFragment);
+  if (!fs) return std::unexpected(fs.error());
+  p.program_ = glCreateProgram();
+  glAttachShader(p.program_, *vs);
+  glAttachShader(p.program_, *fs);
+  glLinkProgram(p.program_);
+  glDeleteShader(*vs);
+  glDeleteShader(*fs);
+  int linked = 0;
+  glGetProgramiv(p.program_, GL_LINK_STATUS, &linked);
+  if (!linked) return makeError(ErrorCode::kGl, "presenter shader does not link");
+  glCreateVertexArrays(1, &p.vao_);
+  glCreateTextures(GL_TEXTURE_2D, 1, &p.texture_);
+  glTextureParameteri(p.texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(p.texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(p.texture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(p.texture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (auto ok = gl::checkGl("presenter setup"); !ok) return std::unexpected(ok.error());
+  return p;
+}
+
+GlPresenter::GlPresenter(GlPresenter&& o) noexcept {
+  *this = std::move(o);
+}
+
+GlPresenter& GlPresenter::operator=(GlPresenter&& o) noexcept {
+  std::swap(program_, o.program_);
+  std::swap(vao_, o.vao_);
+  std::swap(texture_, o.texture_);
+  std::swap(texW_, o.texW_);
+  std::swap(texH_, o.texH_);
+  std::swap(staging_, o.staging_);
+  std::swap(rect_, o.rect_);
+  return *this;
+}
+
+GlPresenter::~GlPresenter() {
+  if (program_ != 0) glDeleteProgram(program_);
+  if (vao_ != 0) glDeleteVertexArrays(1, &vao_);
+  if (texture_ != 0) glDeleteTextures(1, &texture_);
+}
+
+void GlPresenter::upload(const Image& image) {
+  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
+  staging_.resize(n * 4);
+  const int c = image.channels;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = &image.pixels[i * c];
+    for (int k = 0; k < 4; ++k) {
+      const float v = k < 3 ? p[c >= 3 ? k : 0] : (c == 4 ? p[3] : 1.0f);
+      staging_[i * 4 + k] =
+          static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    }
+  }
+  if (image.width != texW_ || image.height != texH_) {
+    if (texW_ != 0) {
+      glDeleteTextures(1, &texture_);
+      glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+      glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    glTextureStorage2D(texture_, 1, GL_RGBA8, image.width, image.height);
+    texW_ = image.width;
+    texH_ = image.height;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(texture_, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                      staging_.data());
+}
+
+Result<void> GlPresenter::draw(const Image& image, int fbWidth, int fbHeight) {
+  if (image.width < 1 || image.height < 1) return badInput("presenter", "empty image");
+  upload(image);
+  const double scale = std::min(static_cast<double>(fbWidth) / image.width,
+                                static_cast<double>(fbHeight) / image.height);
+  const int w = static_cast<int>(std::lround(image.width * scale));
+  const int h = static_cast<int>(std::lround(image.height * scale));
+  const int x = (fbWidth - w) / 2, y = (fbHeight - h) / 2;
+  rect_ = glm::dvec4(x, y, w, h);
+  glViewport(0, 0, fbWidth, fbHeight);
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glViewport(x, fbHeight - y - h, w, h);
+  glUseProgram(program_);
+  glBindTextureUnit(0, texture_);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  return gl::checkGl("presenter draw");
+}
+
+Result<void> GlPresenter::drawQuadBuffer(const Image& left, const Image& right, int fbWidth,
+                                         int fbHeight) {
+  glDrawBuffer(GL_BACK_LEFT);
+  if (auto ok = draw(left, fbWidth, fbHeight); !ok) return ok;
+  glDrawBuffer(GL_BACK_RIGHT);
+  auto ok = draw(right, fbWidth, fbHeight);
+  glDrawBuffer(GL_BACK);
+  return ok;
+}
+
+glm::dvec2 GlPresenter::imageFromWindow(const glm::dvec2& window, const glm::ivec2& size) const {
+  if (rect_.z <= 0 || rect_.w <= 0) return window;
+  return {(window.x - rect_.x) * size.x / rect_.z, (window.y - rect_.y) * size.y / rect_.w};
+}
+
+}  // namespace dc

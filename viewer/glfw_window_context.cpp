@@ -1,0 +1,135 @@
+#include "viewer/glfw_window_context.h"
+
+// glad before GLFW so that GLFW does not pull in <GL/gl.h>.
+#include "volume/gl/gl.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "viewer/output_mode.h"
+#include "volume/gl/gl_loader.h"
+#include "volume/gl/read_back.h"
+
+namespace dc {
+namespace {
+
+std::string& lastGlfwError() {
+  static std::string error;
+  return error;
+}
+
+void onGlfwError(int, const char* description) {
+  lastGlfwError() = description;
+}
+
+class GlfwWindowContext final : public RenderContext {
+ public:
+  explicit GlfwWindowContext(GLFWwindow* w) : window_(w) {
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetKeyCallback(window_, [](GLFWwindow* win, int key, int, int action, int mods) {
+      auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
+      if (action != GLFW_RELEASE && self->input_.key) self->input_.key(key, mods);
+    });
+    glfwSetCursorPosCallback(window_, [](GLFWwindow* win, double x, double y) {
+      auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
+      if (self->input_.mouseMove) self->input_.mouseMove(x, y);
+    });
+    glfwSetMouseButtonCallback(window_, [](GLFWwindow* win, int button, int action, int) {
+      auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
+      double x = 0, y = 0;
+      glfwGetCursorPos(win, &x, &y);
+      if (action == GLFW_PRESS && self->input_.mouseDown) self->input_.mouseDown(button, x, y);
+    });
+    glfwSetScrollCallback(window_, [](GLFWwindow* win, double, double dy) {
+      auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
+      if (self->input_.scroll) self->input_.scroll(dy);
+    });
+  }
+  ~GlfwWindowContext() override {
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+
+  Result<void> makeCurrent() override {
+    glfwMakeContextCurrent(window_);
+    return {};
+  }
+  int width() const override {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    return w;
+  }
+  int height() const override {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    return h;
+  }
+  bool hasQuadBuffer() const override {
+    GLboolean stereo = GL_FALSE;
+    glGetBooleanv(GL_STEREO, &stereo);
+    return stereo == GL_TRUE;
+  }
+  Result<void> present() override {
+    glfwSwapBuffers(window_);
+    return {};
+  }
+  Image readPixels() override {
+    glReadBuffer(GL_BACK);
+    return gl::readColour(0, width(), height());
+  }
+  bool pollEvents() override {
+    glfwPollEvents();
+    return !glfwWindowShouldClose(window_);
+  }
+  void setInputHandlers(InputHandlers h) override { input_ = std::move(h); }
+  std::string description() const override {
+    const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    return std::string("GLFW window: ") + (r ? r : "?");
+  }
+
+ private:
+  GLFWwindow* window_;
+  InputHandlers input_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o) {
+  glfwSetErrorCallback(onGlfwError);
+  lastGlfwError().clear();
+  if (glfwInit() != GLFW_TRUE) {
+    return makeError(ErrorCode::kGl, "cannot open a window (" + lastGlfwError() +
+                                         "); without a display use `depthcue render --stereo`");
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_STEREO, o.quadBuffer ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_VISIBLE, o.visible ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  GLFWwindow* w = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
+  if (w == nullptr) {
+    const std::string why = lastGlfwError();
+    glfwTerminate();
+    if (o.quadBuffer) {
+      return badUsage("quad-buffer stereo (GL_STEREO) is not offered by this driver (" + why +
+                      "); choose another output mode: " + outputModeList(false));
+    }
+    return makeError(ErrorCode::kGl, "cannot create a GL 4.5 core window: " + why);
+  }
+  glfwMakeContextCurrent(w);
+  auto ctx = std::make_unique<GlfwWindowContext>(w);
+  if (auto ok = gl::loadGl(reinterpret_cast<gl::GetProcFn>(glfwGetProcAddress)); !ok) {
+    return std::unexpected(ok.error());
+  }
+  glfwSwapInterval(o.vsync ? 1 : 0);
+  if (o.quadBuffer && !ctx->hasQuadBuffer()) {
+    return badUsage(
+        "quad-buffer stereo (GL_STEREO) is not offered by this driver; choose "
+        "another output mode: " +
+        outputModeList(false));
+  }
+  return ctx;
+}
+
+}  // namespace dc

@@ -1,0 +1,46 @@
+// One small interface over the two places the viewer draws: a GLFW window (interactive) and
+// the OSMesa offscreen framebuffer (headless: tests, image export, benchmarks). The scene and
+// presenter code issue the same GL calls into either.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "volume/error.h"
+#include "volume/image.h"
+
+namespace dc {
+
+// Input events of a window, in window pixels (top-left origin).
+struct InputHandlers {
+  std::function<void(int key, int mods)> key;  // GLFW key codes, on press and repeat
+  std::function<void(double x, double y)> mouseMove;
+  std::function<void(int button, double x, double y)> mouseDown;
+  std::function<void(double dy)> scroll;
+};
+
+class RenderContext {
+ public:
+  virtual ~RenderContext() = default;
+
+  [[nodiscard]] virtual Result<void> makeCurrent() = 0;
+  // Framebuffer size in pixels.
+  [[nodiscard]] virtual int width() const = 0;
+  [[nodiscard]] virtual int height() const = 0;
+  // Whether GL_BACK_LEFT / GL_BACK_RIGHT exist (quad-buffer stereo).
+  [[nodiscard]] virtual bool hasQuadBuffer() const = 0;
+  // Shows the frame drawn so far (a window swaps; offscreen waits for GL to finish).
+  [[nodiscard]] virtual Result<void> present() = 0;
+  // The drawn frame as RGBA floats, row 0 at the top (call before present() for a window).
+  [[nodiscard]] virtual Image readPixels() = 0;
+  // Windows: handle pending events; false once the user asked to close. Offscreen: true.
+  virtual bool pollEvents() { return true; }
+  virtual void setInputHandlers(InputHandlers) {}
+  [[nodiscard]] virtual std::string description() const = 0;
+};
+
+// The headless context over volume/gl's OSMesa framebuffer.
+[[nodiscard]] Result<std::unique_ptr<RenderContext>> makeOffscreenContext(int width, int height);
+
+}  // namespace dc

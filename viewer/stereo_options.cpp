@@ -1,0 +1,57 @@
+#include "viewer/stereo_options.h"
+
+#include <algorithm>
+
+namespace dc {
+
+std::string cameraModelList() {
+  return "off-axis, on-axis, toe-in";
+}
+
+Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath) {
+  const auto names = TransferFunction::presetNames();
+  if (std::find(names.begin(), names.end(), nameOrPath) != names.end()) {
+    return TransferFunction::preset(nameOrPath);
+  }
+  return TransferFunction::load(nameOrPath);
+}
+
+Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o) {
+  VolumeSceneParams p;
+  auto display = resolveDisplayProfile(o.display);
+  if (!display) return std::unexpected(display.error());
+  p.display = *display;
+  p.mode = p.display.defaultMode;
+  if (!o.mode.empty()) {
+    auto m = parseOutputMode(o.mode);
+    if (!m)
+      return badUsage("unknown output mode \"" + o.mode + "\" (one of " + outputModeList() + ")");
+    p.mode = *m;
+  }
+  auto cue = parseCue(o.cue);
+  if (!cue) return badUsage("unknown cue \"" + o.cue + "\" (stereo, motion, stereo_motion)");
+  p.cue = *cue;
+  auto cam = parseCameraModel(o.camera);
+  if (!cam) return badUsage("unknown camera \"" + o.camera + "\" (" + cameraModelList() + ")");
+  p.model = *cam;
+  auto strategy = parsePairStrategy(o.strategy);
+  if (!strategy) return badUsage("unknown pair strategy \"" + o.strategy + "\" (exact, shared)");
+  p.strategy = *strategy;
+  auto motion = parseMotionKind(o.motion);
+  if (!motion) {
+    return badUsage("unknown motion \"" + o.motion + "\" (rocking, continuous, interactive)");
+  }
+  p.motion.kind = *motion;
+  p.motion.amplitudeDeg = o.amplitudeDeg;
+  p.motion.periodS = o.periodS;
+  p.motion.frames = o.frames;
+  if (o.eyeSeparationMm >= 0) p.eyeSeparationMm = o.eyeSeparationMm;
+  p.budgetDeg = o.budgetDeg;
+  if (o.size < 0 || o.size > 8192) return badUsage("--size must lie in [0, 8192] pixels per eye");
+  p.eyeWidthPx = p.eyeHeightPx = o.size;
+  p.azimuthDeg = o.azimuthDeg;
+  p.elevationDeg = o.elevationDeg;
+  return p;
+}
+
+}  // namespace dc

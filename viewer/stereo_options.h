@@ -1,0 +1,32 @@
+// The stereo settings as the command line spells them (`depthcue view`, `depthcue render
+// --stereo`, `depthcue bench stereo`), turned into scene parameters with one clear error
+// per bad value.
+#pragma once
+
+#include <string>
+
+#include "viewer/volume_scene.h"
+
+namespace dc {
+
+struct StereoOptions {
+  std::string mode;  // empty: the display profile's default
+  std::string cue = "stereo";
+  std::string display = "desktop";
+  std::string camera = "off-axis";
+  std::string strategy = "exact";
+  std::string motion = "rocking";
+  double eyeSeparationMm = -1;  // < 0: from the parallax budget
+  double budgetDeg = kDefaultParallaxBudgetDeg;
+  int size = 512;  // pixels per eye side; 0: from the display and mode
+  double azimuthDeg = 0, elevationDeg = 0;
+  double amplitudeDeg = 10, periodS = 2;
+  int frames = 60;
+};
+
+[[nodiscard]] Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o);
+// A preset name (TransferFunction::presetNames) or a JSON file.
+[[nodiscard]] Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath);
+[[nodiscard]] std::string cameraModelList();  // "off-axis, on-axis, toe-in"
+
+}  // namespace dc
