@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace dc {
 namespace {
@@ -16,18 +17,51 @@ glm::vec3 discColour(const CursorStyle& style, double q, double radiusPx) {
 
 }  // namespace
 
+namespace {
+
+struct Sprite {
+  double cx = 0, cy = 0, r = 0, depth = 0;
+  glm::ivec4 window{0};
+};
+
+std::optional<Sprite> sprite(const Camera& camera, int panPx, const glm::dvec3& world,
+                             const CursorStyle& style, double pixelsPerMm, double viewingDistanceMm,
+                             int width, int height) {
+  const glm::dvec3 p = camera.pixelFromWorld(world);
+  if (!(p.z > 0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return std::nullopt;
+  Sprite s;
+  s.cx = p.x + panPx;
+  s.cy = p.y;
+  s.depth = p.z;
+  // Its size on the screen plane scales with d/depth: nearer looks bigger.
+  s.r = std::clamp(style.radiusMm * viewingDistanceMm / p.z * pixelsPerMm, 1.5, 200.0);
+  if (!(std::abs(s.cx) < 1e6 && std::abs(s.cy) < 1e6)) return std::nullopt;
+  s.window = glm::ivec4(std::max(0, static_cast<int>(std::floor(s.cx - s.r - 1))),
+                        std::max(0, static_cast<int>(std::floor(s.cy - s.r - 1))),
+                        std::min(width, static_cast<int>(std::ceil(s.cx + s.r + 1))),
+                        std::min(height, static_cast<int>(std::ceil(s.cy + s.r + 1))));
+  if (s.window.x >= s.window.z || s.window.y >= s.window.w) return std::nullopt;
+  return s;
+}
+
+}  // namespace
+
+glm::ivec4 cursorWindow(const Camera& camera, int panPx, const glm::dvec3& world,
+                        const CursorStyle& style, double pixelsPerMm, double viewingDistanceMm,
+                        int width, int height) {
+  auto s = sprite(camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, width, height);
+  return s ? s->window : glm::ivec4(0);
+}
+
 Result<std::int64_t> drawCursor(const EyeRenderer& renderer, const Camera& camera, int panPx,
                                 const glm::dvec3& world, const CursorStyle& style,
                                 double pixelsPerMm, double viewingDistanceMm, Image& eyeImage) {
-  const glm::dvec3 p = camera.pixelFromWorld(world);
-  if (!(p.z > 0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return 0;
-  const double cx = p.x + panPx, cy = p.y;
-  const double r = std::clamp(style.radiusMm * viewingDistanceMm / p.z * pixelsPerMm, 1.5, 200.0);
-  const int x0 = std::max(0, static_cast<int>(std::floor(cx - r - 1)));
-  const int y0 = std::max(0, static_cast<int>(std::floor(cy - r - 1)));
-  const int x1 = std::min(eyeImage.width, static_cast<int>(std::ceil(cx + r + 1)));
-  const int y1 = std::min(eyeImage.height, static_cast<int>(std::ceil(cy + r + 1)));
-  if (x0 >= x1 || y0 >= y1) return 0;
+  auto sp = sprite(camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, eyeImage.width,
+                   eyeImage.height);
+  if (!sp) return 0;
+  const double cx = sp->cx, cy = sp->cy, r = sp->r;
+  const int x0 = sp->window.x, y0 = sp->window.y, x1 = sp->window.z, y1 = sp->window.w;
+  const glm::dvec3 p(cx, cy, sp->depth);
   // The volume in front of the cursor's centre over its window, in the eye's own pixels.
   auto front = renderer.frontLayer(camera, {x0 - panPx, y0}, {x1 - x0, y1 - y0}, p.z);
   if (!front) return std::unexpected(front.error());

@@ -29,6 +29,11 @@ struct CursorStyle {
                                               const CursorStyle& style, double pixelsPerMm,
                                               double viewingDistanceMm, Image& eyeImage);
 
+// The pixel rectangle (x0, y0, x1, y1) drawCursor may change; empty (x0 >= x1) off-screen.
+[[nodiscard]] glm::ivec4 cursorWindow(const Camera& camera, int panPx, const glm::dvec3& world,
+                                      const CursorStyle& style, double pixelsPerMm,
+                                      double viewingDistanceMm, int width, int height);
+
 // Cursor state and its input mapping, in world coordinates of the scene (so it stays on the
 // data while the scene rocks) with display-space moves.
 class Cursor3D {

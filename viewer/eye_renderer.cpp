@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 namespace dc {
 
-Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size) {
+Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size, double farDist) {
   // The window's edges in normalised device coordinates, mapped to [−1, 1] in clip space.
   const double xl = 2.0 * origin.x / full.width - 1.0;
   const double xr = 2.0 * (origin.x + size.x) / full.width - 1.0;
@@ -20,7 +21,15 @@ Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size) {
   Camera c = full;
   c.width = size.x;
   c.height = size.y;
-  c.clipFromCamera = windowFromClip * full.clipFromCamera;
+  glm::dmat4 proj = full.clipFromCamera;
+  if (farDist > 0 && !full.isOrthographic()) {
+    // glFrustum's depth row: m22 = −(f + n)/(f − n), m32 = −2·f·n/(f − n).
+    const double n = proj[3][2] / (proj[2][2] - 1.0);
+    const double f = std::max(farDist, n * (1 + 1e-9));
+    proj[2][2] = -(f + n) / (f - n);
+    proj[3][2] = -2.0 * f * n / (f - n);
+  }
+  c.clipFromCamera = windowFromClip * proj;
   return c;
 }
 
@@ -33,8 +42,11 @@ Result<Image> EyeRenderer::render(const Camera& camera) const {
   return caster_.render(camera, settings_);
 }
 
-Result<EyeImage> EyeRenderer::renderWithDepth(const Camera& camera) const {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// Opacity-weighted mean depth per pixel of a render with hooks.
+Result<std::vector<float>> depthPass(const RayCaster& caster, const RenderSettings& settings,
+                                     const Camera& camera, Image* colour) {
   const std::size_t n = static_cast<std::size_t>(camera.width) * camera.height;
   // Each pixel's ray runs on one thread, so per-pixel slots need no locking.
   std::vector<float> depthSum(n, 0.0f), weight(n, 0.0f), lastAlpha(n, 0.0f);
@@ -46,12 +58,63 @@ Result<EyeImage> EyeRenderer::renderWithDepth(const Camera& camera) const {
     depthSum[i] += w * s.depth;
     weight[i] += w;
   };
-  auto image = caster_.render(camera, settings_, hooks);
+  auto image = caster.render(camera, settings, hooks);
   if (!image) return std::unexpected(image.error());
-  EyeImage out{std::move(*image), std::vector<float>(n), 0};
+  if (colour) *colour = std::move(*image);
+  std::vector<float> depth(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out.depth[i] =
-        weight[i] > 1e-4f ? depthSum[i] / weight[i] : std::numeric_limits<float>::infinity();
+    depth[i] = weight[i] > 1e-4f ? depthSum[i] / weight[i] : std::numeric_limits<float>::infinity();
+  }
+  return depth;
+}
+
+// Bilinear upsampling over the finite samples of the 2 × 2 neighbourhood; +inf where none.
+std::vector<float> upsampleDepth(const std::vector<float>& coarse, int cw, int ch, int w, int h) {
+  std::vector<float> out(static_cast<std::size_t>(w) * h);
+  const double sx = static_cast<double>(cw) / w, sy = static_cast<double>(ch) / h;
+  for (int y = 0; y < h; ++y) {
+    const double fy = std::clamp((y + 0.5) * sy - 0.5, 0.0, ch - 1.0);
+    const int y0 = static_cast<int>(fy), y1 = std::min(y0 + 1, ch - 1);
+    const double ty = fy - y0;
+    for (int x = 0; x < w; ++x) {
+      const double fx = std::clamp((x + 0.5) * sx - 0.5, 0.0, cw - 1.0);
+      const int x0 = static_cast<int>(fx), x1 = std::min(x0 + 1, cw - 1);
+      const double tx = fx - x0;
+      const float z[4] = {coarse[y0 * cw + x0], coarse[y0 * cw + x1], coarse[y1 * cw + x0],
+                          coarse[y1 * cw + x1]};
+      const double wt[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+      double sum = 0, wsum = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (std::isinf(z[k])) continue;
+        sum += wt[k] * z[k];
+        wsum += wt[k];
+      }
+      out[static_cast<std::size_t>(y) * w + x] =
+          wsum > 1e-9 ? static_cast<float>(sum / wsum) : std::numeric_limits<float>::infinity();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<EyeImage> EyeRenderer::renderWithDepth(const Camera& camera, int depthScale) const {
+  const auto start = std::chrono::steady_clock::now();
+  EyeImage out;
+  if (depthScale <= 1) {
+    auto depth = depthPass(caster_, settings_, camera, &out.rgba);
+    if (!depth) return std::unexpected(depth.error());
+    out.depth = std::move(*depth);
+  } else {
+    auto image = caster_.render(camera, settings_);
+    if (!image) return std::unexpected(image.error());
+    out.rgba = std::move(*image);
+    Camera coarse = camera;
+    coarse.width = std::max(1, (camera.width + depthScale - 1) / depthScale);
+    coarse.height = std::max(1, (camera.height + depthScale - 1) / depthScale);
+    auto depth = depthPass(caster_, settings_, coarse, nullptr);
+    if (!depth) return std::unexpected(depth.error());
+    out.depth = upsampleDepth(*depth, coarse.width, coarse.height, camera.width, camera.height);
   }
   out.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -73,8 +136,13 @@ Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 orig
   hooks.composited = [&](const SampleContext& c, const glm::vec4&, const glm::vec4& acc) {
     if (c.depth < limit) layer.accum[static_cast<std::size_t>(c.py) * layer.size.x + c.px] = acc;
   };
+  // Rays end at the limit: nothing behind the cursor is marched.
+  const glm::dmat4& proj = camera.clipFromCamera;
+  const double nearDist = camera.isOrthographic() ? 0.0 : proj[3][2] / (proj[2][2] - 1.0);
+  if (!camera.isOrthographic() && depthLimit <= nearDist) return layer;
   RenderStats stats;
-  auto image = caster_.render(cropCamera(camera, layer.origin, layer.size), s, hooks, &stats);
+  auto image =
+      caster_.render(cropCamera(camera, layer.origin, layer.size, depthLimit), s, hooks, &stats);
   if (!image) return std::unexpected(image.error());
   layer.rays = stats.rays;
   return layer;

@@ -35,8 +35,10 @@ struct FrontLayer {
 };
 
 // A camera that sees only the pixel window [origin, origin + size) of `full`, with the same
-// rays through the same pixel centres.
-[[nodiscard]] Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size);
+// rays through the same pixel centres; farDist > 0 moves its far plane (perspective only),
+// which ends the ray caster's rays there.
+[[nodiscard]] Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size,
+                                double farDist = 0);
 
 class EyeRenderer {
  public:
@@ -44,7 +46,10 @@ class EyeRenderer {
   EyeRenderer(const RayCaster& caster, const RenderSettings& settings);
 
   [[nodiscard]] Result<Image> render(const Camera& camera) const;
-  [[nodiscard]] Result<EyeImage> renderWithDepth(const Camera& camera) const;
+  // depthScale > 1: colour at full resolution on the fast path, depth from a pass at
+  // 1/depthScale resolution (its rays through the same frustum), upsampled bilinearly over
+  // the finite neighbours; 1: depth from every pixel's own samples (slower: per-sample hooks).
+  [[nodiscard]] Result<EyeImage> renderWithDepth(const Camera& camera, int depthScale = 1) const;
   // The accumulation in front of camera depth `depthLimit` over a window (clamped to the
   // image); cheap: only the window's rays are cast (FrontLayer::rays counts them).
   [[nodiscard]] Result<FrontLayer> frontLayer(const Camera& camera, glm::ivec2 origin,

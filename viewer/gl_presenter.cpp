@@ -93,12 +93,20 @@ void GlPresenter::upload(const Image& image) {
   const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
   staging_.resize(n * 4);
   const int c = image.channels;
-  for (std::size_t i = 0; i < n; ++i) {
-    const float* p = &image.pixels[i * c];
-    for (int k = 0; k < 4; ++k) {
-      const float v = k < 3 ? p[c >= 3 ? k : 0] : (c == 4 ? p[3] : 1.0f);
-      staging_[i * 4 + k] =
-          static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  const float* src = image.pixels.data();
+  std::uint8_t* dst = staging_.data();
+  auto u8 = [](float v) {
+    return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  };
+  if (c == 4) {
+    for (std::size_t i = 0; i < n * 4; ++i) dst[i] = u8(src[i]);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* p = src + i * c;
+      dst[i * 4 + 0] = u8(p[0]);
+      dst[i * 4 + 1] = u8(p[c >= 3 ? 1 : 0]);
+      dst[i * 4 + 2] = u8(p[c >= 3 ? 2 : 0]);
+      dst[i * 4 + 3] = 255;
     }
   }
   if (image.width != texW_ || image.height != texH_) {

@@ -57,21 +57,25 @@ void copyPixel(const Image& src, int sx, int sy, Image& dst, int dx, int dy) {
   std::copy(s, s + c, &dst.pixels[(static_cast<std::size_t>(dy) * dst.width + dx) * c]);
 }
 
-void placeEye(const Image& src, Image& dst, int ox, int oy) {
-  for (int y = 0; y < src.height; ++y) {
-    const float* s = &src.pixels[static_cast<std::size_t>(y) * src.width * src.channels];
-    std::copy(s, s + static_cast<std::size_t>(src.width) * src.channels,
-              &dst.pixels[((static_cast<std::size_t>(y) + oy) * dst.width + ox) * dst.channels]);
+// Eye rows [y0, y1), columns [x0, x1) copied to the output at offset (ox, oy).
+void placeEye(const Image& src, Image& dst, int ox, int oy, const glm::ivec4& rect) {
+  const std::size_t c = src.channels, n = static_cast<std::size_t>(rect.z - rect.x) * c;
+  for (int y = rect.y; y < rect.w; ++y) {
+    const float* s = &src.pixels[(static_cast<std::size_t>(y) * src.width + rect.x) * c];
+    std::copy(s, s + n,
+              &dst.pixels[((static_cast<std::size_t>(y) + oy) * dst.width + ox + rect.x) * c]);
   }
 }
 
 // Halves the width after the binomial low-pass [1 3 3 1]/8 centred between the two source
-// pixels, so that detail finer than the new pixel pitch does not alias.
-void squeezeEye(const Image& src, Image& dst, int ox) {
+// pixels, so that detail finer than the new pixel pitch does not alias. Only the output
+// columns whose taps reach into the rectangle's columns are written.
+void squeezeEye(const Image& src, Image& dst, int ox, const glm::ivec4& rect) {
   const int half = src.width / 2, c = src.channels;
   constexpr float kTaps[4] = {0.125f, 0.375f, 0.375f, 0.125f};
-  for (int y = 0; y < src.height; ++y) {
-    for (int x = 0; x < half; ++x) {
+  const int k0 = std::max(0, (rect.x - 2) / 2), k1 = std::min(half, (rect.z + 2) / 2 + 1);
+  for (int y = rect.y; y < rect.w; ++y) {
+    for (int x = k0; x < k1; ++x) {
       for (int k = 0; k < c; ++k) {
         float sum = 0;
         for (int j = 0; j < 4; ++j) {
@@ -139,28 +143,42 @@ Result<void> composeStereoInto(const Image& l, const Image& r, OutputMode mode, 
   if (out.width != size.x || out.height != size.y || out.channels != channels) {
     out = Image(size.x, size.y, channels);
   }
+  return composeStereoRegion(l, r, mode, {0, 0, first.width, first.height}, out);
+}
+
+Result<void> composeStereoRegion(const Image& l, const Image& r, OutputMode mode,
+                                 const glm::ivec4& eyeRect, Image& out) {
+  const Image& first = mode == OutputMode::kMonoRight ? r : l;
+  const glm::ivec2 size = composedSize(mode, first.width, first.height);
+  if (out.width != size.x || out.height != size.y) {
+    return badInput("stereo compose", "the output is not sized for these eyes and mode");
+  }
+  const glm::ivec4 rect(std::max(0, eyeRect.x), std::max(0, eyeRect.y),
+                        std::min(first.width, eyeRect.z), std::min(first.height, eyeRect.w));
+  if (rect.x >= rect.z || rect.y >= rect.w) return {};
+  const int channels = out.channels;
   switch (mode) {
     case OutputMode::kMonoLeft:
     case OutputMode::kMonoRight:
-      out.pixels = first.pixels;
+      placeEye(first, out, 0, 0, rect);
       return {};
     case OutputMode::kSideBySideFull:
-      placeEye(l, out, 0, 0);
-      placeEye(r, out, l.width, 0);
+      placeEye(l, out, 0, 0, rect);
+      placeEye(r, out, l.width, 0, rect);
       return {};
     case OutputMode::kTopBottom:
-      placeEye(l, out, 0, 0);
-      placeEye(r, out, 0, l.height);
+      placeEye(l, out, 0, 0, rect);
+      placeEye(r, out, 0, l.height, rect);
       return {};
     case OutputMode::kSideBySideHalf:
-      squeezeEye(l, out, 0);
-      squeezeEye(r, out, l.width / 2);
+      squeezeEye(l, out, 0, rect);
+      squeezeEye(r, out, l.width / 2, rect);
       return {};
     default:
       break;
   }
-  for (int y = 0; y < out.height; ++y) {
-    for (int x = 0; x < out.width; ++x) {
+  for (int y = rect.y; y < rect.w; ++y) {
+    for (int x = rect.x; x < rect.z; ++x) {
       if (!isAnaglyph(mode)) {
         copyPixel(leftShows(mode, x, y) ? l : r, x, y, out, x, y);
         continue;

@@ -23,6 +23,13 @@ namespace dc {
 [[nodiscard]] Result<void> composeStereoInto(const Image& left, const Image& right, OutputMode mode,
                                              Image& out);
 
+// Recomposes only the output pixels fed by eye pixels in eyeRect = (x0, y0, x1, y1), into an
+// output already composed for these eyes (the cursor's window on a cached frame). The eyes
+// need valid pixels only inside eyeRect (side-by-side-half reads 2 columns beyond it).
+[[nodiscard]] Result<void> composeStereoRegion(const Image& left, const Image& right,
+                                               OutputMode mode, const glm::ivec4& eyeRect,
+                                               Image& out);
+
 // Where a position in the composed image (pixels, top-left origin, continuous) lands in the
 // eyes. Overlaid modes (anaglyph, interlaced, checkerboard) show both eyes at the same place:
 // bothEyes is set and eye names the one whose sample is displayed there. nullopt: outside.

@@ -95,7 +95,7 @@ Image warpLeftToRight(const EyeImage& left, const StereoRig& rig, std::int64_t* 
 }
 
 Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig& rig,
-                                    PairStrategy strategy) {
+                                    PairStrategy strategy, int depthScale) {
   const auto start = std::chrono::steady_clock::now();
   StereoPair pair;
   if (strategy == PairStrategy::kExact || rig.params().model == CameraModel::kToeIn) {
@@ -106,7 +106,7 @@ Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig
     pair.left = std::move(*l);
     pair.right = std::move(*r);
   } else {
-    auto l = renderer.renderWithDepth(rig.eyeCamera(Eye::kLeft));
+    auto l = renderer.renderWithDepth(rig.eyeCamera(Eye::kLeft), depthScale);
     if (!l) return std::unexpected(l.error());
     Image right = warpLeftToRight(*l, rig, &pair.patchedPixels);
     const int panL = rig.panPixels(Eye::kLeft), panR = rig.panPixels(Eye::kRight);

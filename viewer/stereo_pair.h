@@ -28,8 +28,11 @@ struct StereoPair {
 
 // One eye's final image (the on-axis pan applied).
 [[nodiscard]] Result<Image> renderEye(const EyeRenderer& renderer, const StereoRig& rig, Eye eye);
+// The shared strategy takes its depths at 1/depthScale resolution (see renderWithDepth).
+inline constexpr int kSharedDepthScale = 4;
 [[nodiscard]] Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig& rig,
-                                                  PairStrategy strategy);
+                                                  PairStrategy strategy,
+                                                  int depthScale = kSharedDepthScale);
 
 // The warp on its own: the right eye's camera image (before any pan) from the left eye's
 // camera image and depths. Counts the pixels it had to patch.

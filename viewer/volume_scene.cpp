@@ -75,6 +75,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
   for (double a : angles) {
     auto f = renderFrame(a);
     if (!f) return std::unexpected(f.error());
+    if (auto ok = composeFrame(*f); !ok) return std::unexpected(ok.error());
     frames.push_back(std::move(*f));
   }
   if (milliseconds) {
@@ -121,16 +122,82 @@ Result<void> VolumeScene::presentEyes(const SceneFrame& frame, const Cursor3D& c
   return {};
 }
 
+Result<void> VolumeScene::composeFrame(SceneFrame& f) const {
+  const OutputMode mode = effectiveMode();
+  if (mode == OutputMode::kQuadBuffer) return {};
+  if (auto ok = composeStereoInto(f.left, f.right, mode, f.composed); !ok) return ok;
+  f.composedMode = mode;
+  return {};
+}
+
+glm::ivec4 VolumeScene::spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const {
+  glm::ivec4 u(viewport_.widthPx, viewport_.heightPx, 0, 0);
+  const double ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm;
+  const std::vector<Eye> eyes = needsSecondEye(p_.cue) ? std::vector<Eye>{Eye::kLeft, Eye::kRight}
+                                                       : std::vector<Eye>{Eye::kCentre};
+  for (Eye eye : eyes) {
+    const Camera cam = rig.eyeCamera(eye);
+    const int pan = rig.panPixels(eye);
+    auto add = [&](const glm::dvec3& w, const CursorStyle& st) {
+      const glm::ivec4 r =
+          cursorWindow(cam, pan, w, st, ppm, d, viewport_.widthPx, viewport_.heightPx);
+      if (r.x >= r.z || r.y >= r.w) return;
+      u = glm::ivec4(std::min(u.x, r.x), std::min(u.y, r.y), std::max(u.z, r.z),
+                     std::max(u.w, r.w));
+    };
+    for (const auto& m : cursor.markers()) add(m, p_.markerStyle);
+    add(cursor.world(), p_.cursorStyle);
+  }
+  return u;
+}
+
 Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
                                   std::int64_t* cursorRays) const {
   const OutputMode mode = effectiveMode();
-  if (!cursor) {
-    if (cursorRays) *cursorRays = 0;
-    return composeStereoInto(frame.left, frame.right, mode, out);
+  if (cursorRays) *cursorRays = 0;
+  if (frame.composedMode == mode) {
+    out = frame.composed;
+  } else if (auto ok = composeStereoInto(frame.left, frame.right, mode, out); !ok) {
+    return ok;
   }
-  Image left, right;
-  if (auto ok = presentEyes(frame, *cursor, left, right, cursorRays); !ok) return ok;
-  return composeStereoInto(left, right, mode, out);
+  if (!cursor) return {};
+  auto rig = rigAt(frame.spinDeg);
+  if (!rig) return std::unexpected(rig.error());
+  glm::ivec4 region = spriteRegion(*rig, *cursor);
+  if (region.x >= region.z || region.y >= region.w) return {};
+  // The half side-by-side filter reads up to 4 columns beyond what changed (and one more).
+  const glm::ivec4 valid(std::max(0, region.x - 6), region.y,
+                         std::min(viewport_.widthPx, region.z + 6), region.w);
+  // Only the region of the work buffers is refreshed, drawn into and recomposed.
+  auto refresh = [&](const Image& src, Image& work) {
+    if (src.pixels.empty()) {
+      work = Image();
+      return;
+    }
+    if (work.width != src.width || work.height != src.height || work.channels != src.channels) {
+      work = Image(src.width, src.height, src.channels);
+    }
+    const std::size_t c = src.channels, n = static_cast<std::size_t>(valid.z - valid.x) * c;
+    for (int y = valid.y; y < valid.w; ++y) {
+      const std::size_t at = (static_cast<std::size_t>(y) * src.width + valid.x) * c;
+      std::copy(&src.pixels[at], &src.pixels[at] + n, &work.pixels[at]);
+    }
+  };
+  refresh(frame.left, workLeft_);
+  refresh(frame.right, workRight_);
+  std::int64_t rays = 0;
+  if (!needsSecondEye(p_.cue)) {
+    if (auto ok = drawCursors(*rig, Eye::kCentre, *cursor, workLeft_, rays); !ok) return ok;
+  } else {
+    if (!workLeft_.pixels.empty()) {
+      if (auto ok = drawCursors(*rig, Eye::kLeft, *cursor, workLeft_, rays); !ok) return ok;
+    }
+    if (!workRight_.pixels.empty()) {
+      if (auto ok = drawCursors(*rig, Eye::kRight, *cursor, workRight_, rays); !ok) return ok;
+    }
+  }
+  if (cursorRays) *cursorRays = rays;
+  return composeStereoRegion(workLeft_, workRight_, mode, region, out);
 }
 
 }  // namespace dc

@@ -41,6 +41,10 @@ struct VolumeSceneParams {
 struct SceneFrame {
   double spinDeg = 0;
   Image left, right;
+  // The eyes composed without cursor for composedMode (precompute fills it), so presenting
+  // recomposes only the cursor's window.
+  Image composed;
+  std::optional<OutputMode> composedMode;
 };
 
 class VolumeScene {
@@ -54,8 +58,10 @@ class VolumeScene {
   [[nodiscard]] Result<SceneFrame> renderFrame(double spinDeg) const;
   // Stereo-only: the one frame; motion cues: one period of frames (sequenceAngles).
   [[nodiscard]] Result<std::vector<SceneFrame>> precompute(double* milliseconds = nullptr) const;
-  // Draws the cursor (may be null) and its markers into the frame's eyes and composes them.
+  // Draws the cursor (may be null) and its markers into the frame's eyes and composes them:
+  // the frame's cached composition is copied and only the sprites' window is recomposed.
   // cursorRays (optional) counts the rays cast for the cursor: the volume is not re-rendered.
+  // Not thread-safe (it reuses work buffers).
   [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
                                      std::int64_t* cursorRays = nullptr) const;
   // The eyes with the cursor and markers drawn in, not composed (quad-buffer output).
@@ -76,11 +82,15 @@ class VolumeScene {
   VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p);
   [[nodiscard]] Result<void> drawCursors(const StereoRig& rig, Eye eye, const Cursor3D& cursor,
                                          Image& image, std::int64_t& rays) const;
+  // The union of the sprites' windows in the eyes a frame shows (x0, y0, x1, y1).
+  [[nodiscard]] glm::ivec4 spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const;
+  [[nodiscard]] Result<void> composeFrame(SceneFrame& f) const;
   const Volume& volume_;
   VolumeSceneParams p_;
   EyeViewport viewport_;
   std::unique_ptr<RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;
+  mutable Image workLeft_, workRight_;
 };
 
 }  // namespace dc

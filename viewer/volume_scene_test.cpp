@@ -168,6 +168,32 @@ TEST(VolumeScene, ConditionsRenderOnlyWhatTheyNeed) {
   EXPECT_FALSE(VolumeScene::create(ph.volume, beadTf(), p));
 }
 
+// Recomposing only the cursor's window of a cached frame gives the same image as drawing the
+// cursor into whole eye copies and composing them, in every layout family.
+TEST(VolumeScene, WindowedCursorCompositeEqualsFullComposite) {
+  Phantom ph = bead({30, 32, 34}, 6);
+  for (auto mode :
+       {OutputMode::kSideBySideFull, OutputMode::kSideBySideHalf, OutputMode::kAnaglyphDubois,
+        OutputMode::kCheckerboard, OutputMode::kMonoRight}) {
+    VolumeSceneParams p = sceneParams(mode);
+    p.eyeWidthPx = p.eyeHeightPx = 96;
+    auto scene = VolumeScene::create(ph.volume, beadTf(0.3), p);
+    ASSERT_TRUE(scene);
+    auto frames = (*scene)->precompute();
+    ASSERT_TRUE(frames);
+    Cursor3D c({28, 30, 40});
+    c.confirm();
+    c.setWorld({34, 33, 26});
+    Image windowed, left, right;
+    ASSERT_TRUE((*scene)->present((*frames)[0], &c, windowed));
+    ASSERT_TRUE((*scene)->presentEyes((*frames)[0], c, left, right));
+    auto full = composeStereo(left, right, mode);
+    ASSERT_TRUE(full);
+    EXPECT_EQ(windowed.pixels, full->pixels) << toString(mode);
+    EXPECT_NE(windowed.pixels, (*frames)[0].composed.pixels) << "the cursor must show";
+  }
+}
+
 // Moving the cursor with the mouse keeps its depth and puts it under the pointer; the wheel
 // moves it in depth; confirming leaves a marker.
 TEST(Cursor, MouseAndDepthMoves) {
