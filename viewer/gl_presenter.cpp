@@ -80,16 +80,21 @@ GlPresenter& GlPresenter::operator=(GlPresenter&& o) noexcept {
   std::swap(texH_, o.texH_);
   std::swap(staging_, o.staging_);
   std::swap(rect_, o.rect_);
+  std::swap(cached_, o.cached_);
+  std::swap(patchTexture_, o.patchTexture_);
+  std::swap(cachedW_, o.cachedW_);
+  std::swap(cachedH_, o.cachedH_);
   return *this;
 }
 
 GlPresenter::~GlPresenter() {
+  releaseCache();
   if (program_ != 0) glDeleteProgram(program_);
   if (vao_ != 0) glDeleteVertexArrays(1, &vao_);
   if (texture_ != 0) glDeleteTextures(1, &texture_);
 }
 
-void GlPresenter::upload(const Image& image) {
+void GlPresenter::toStaging(const Image& image) {
   const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
   staging_.resize(n * 4);
   const int c = image.channels;
@@ -109,6 +114,10 @@ void GlPresenter::upload(const Image& image) {
       dst[i * 4 + 3] = 255;
     }
   }
+}
+
+void GlPresenter::upload(const Image& image) {
+  toStaging(image);
   if (image.width != texW_ || image.height != texH_) {
     if (texW_ != 0) {
       glDeleteTextures(1, &texture_);
@@ -125,24 +134,89 @@ void GlPresenter::upload(const Image& image) {
                       staging_.data());
 }
 
+void GlPresenter::drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight,
+                              bool clear) {
+  const double scale =
+      std::min(static_cast<double>(fbWidth) / imageW, static_cast<double>(fbHeight) / imageH);
+  const int w = static_cast<int>(std::lround(imageW * scale));
+  const int h = static_cast<int>(std::lround(imageH * scale));
+  const int x = (fbWidth - w) / 2, y = (fbHeight - h) / 2;
+  rect_ = glm::dvec4(x, y, w, h);
+  if (clear) {
+    glViewport(0, 0, fbWidth, fbHeight);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  glViewport(x, fbHeight - y - h, w, h);
+  glUseProgram(program_);
+  glBindTextureUnit(0, texture);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
 Result<void> GlPresenter::draw(const Image& image, int fbWidth, int fbHeight) {
   if (image.width < 1 || image.height < 1) return badInput("presenter", "empty image");
   upload(image);
-  const double scale = std::min(static_cast<double>(fbWidth) / image.width,
-                                static_cast<double>(fbHeight) / image.height);
-  const int w = static_cast<int>(std::lround(image.width * scale));
-  const int h = static_cast<int>(std::lround(image.height * scale));
-  const int x = (fbWidth - w) / 2, y = (fbHeight - h) / 2;
-  rect_ = glm::dvec4(x, y, w, h);
-  glViewport(0, 0, fbWidth, fbHeight);
-  glClearColor(0, 0, 0, 1);
-  glClear(GL_COLOR_BUFFER_BIT);
-  glViewport(x, fbHeight - y - h, w, h);
-  glUseProgram(program_);
-  glBindTextureUnit(0, texture_);
-  glBindVertexArray(vao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  drawTexture(texture_, image.width, image.height, fbWidth, fbHeight, true);
   return gl::checkGl("presenter draw");
+}
+
+void GlPresenter::releaseCache() {
+  if (!cached_.empty()) glDeleteTextures(static_cast<int>(cached_.size()), cached_.data());
+  cached_.clear();
+  if (patchTexture_ != 0) glDeleteTextures(1, &patchTexture_);
+  patchTexture_ = 0;
+}
+
+Result<void> GlPresenter::cacheFrames(const std::vector<const Image*>& frames) {
+  releaseCache();
+  if (frames.empty()) return {};
+  cachedW_ = frames[0]->width;
+  cachedH_ = frames[0]->height;
+  auto make = [&] {
+    unsigned t = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &t);
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureStorage2D(t, 1, GL_RGBA8, cachedW_, cachedH_);
+    return t;
+  };
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (const Image* f : frames) {
+    if (f->width != cachedW_ || f->height != cachedH_) {
+      releaseCache();
+      return badInput("presenter", "cached frames differ in size");
+    }
+    toStaging(*f);
+    cached_.push_back(make());
+    glTextureSubImage2D(cached_.back(), 0, 0, 0, cachedW_, cachedH_, GL_RGBA, GL_UNSIGNED_BYTE,
+                        staging_.data());
+  }
+  patchTexture_ = make();
+  return gl::checkGl("presenter cache");
+}
+
+Result<void> GlPresenter::drawCached(int index, const std::vector<ImagePatch>& patches, int fbWidth,
+                                     int fbHeight) {
+  if (index < 0 || index >= cachedFrames()) return badInput("presenter", "no such cached frame");
+  drawTexture(cached_[index], cachedW_, cachedH_, fbWidth, fbHeight, true);
+  // Each patch: its pixels into the patch texture at their place, drawn scissored to them.
+  glEnable(GL_SCISSOR_TEST);
+  for (const auto& p : patches) {
+    toStaging(p.image);
+    glTextureSubImage2D(patchTexture_, 0, p.origin.x, p.origin.y, p.image.width, p.image.height,
+                        GL_RGBA, GL_UNSIGNED_BYTE, staging_.data());
+    const double sx = rect_.z / cachedW_, sy = rect_.w / cachedH_;
+    const int x0 = static_cast<int>(std::ceil(rect_.x + p.origin.x * sx));
+    const int x1 = static_cast<int>(std::floor(rect_.x + (p.origin.x + p.image.width) * sx));
+    const int y0 = static_cast<int>(std::ceil(rect_.y + p.origin.y * sy));
+    const int y1 = static_cast<int>(std::floor(rect_.y + (p.origin.y + p.image.height) * sy));
+    if (x1 <= x0 || y1 <= y0) continue;
+    glScissor(x0, fbHeight - y1, x1 - x0, y1 - y0);
+    drawTexture(patchTexture_, cachedW_, cachedH_, fbWidth, fbHeight, false);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  return gl::checkGl("presenter draw cached");
 }
 
 Result<void> GlPresenter::drawQuadBuffer(const Image& left, const Image& right, int fbWidth,

@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include "viewer/volume_scene.h"
 #include "volume/error.h"
 #include "volume/image.h"
 
@@ -26,6 +27,13 @@ class GlPresenter {
   // Quad-buffer: left into GL_BACK_LEFT, right into GL_BACK_RIGHT.
   [[nodiscard]] Result<void> drawQuadBuffer(const Image& left, const Image& right, int fbWidth,
                                             int fbHeight);
+  // Uploads frames once (the precomputed sequence, composed); drawCached then shows one with
+  // patches (the cursor's window) on top, uploading only the patches.
+  [[nodiscard]] Result<void> cacheFrames(const std::vector<const Image*>& frames);
+  [[nodiscard]] int cachedFrames() const { return static_cast<int>(cached_.size()); }
+  [[nodiscard]] Result<void> drawCached(int index, const std::vector<ImagePatch>& patches,
+                                        int fbWidth, int fbHeight);
+
   // The framebuffer rectangle (x, y from the top-left, width, height) the last image covers:
   // window mouse positions map to image pixels through it.
   [[nodiscard]] glm::dvec4 imageRect() const { return rect_; }
@@ -35,9 +43,15 @@ class GlPresenter {
  private:
   GlPresenter() = default;
   void upload(const Image& image);
+  void toStaging(const Image& image);
+  void drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight, bool clear);
+  void releaseCache();
   unsigned program_ = 0, vao_ = 0, texture_ = 0;
   int texW_ = 0, texH_ = 0;
   std::vector<std::uint8_t> staging_;
+  std::vector<unsigned> cached_;
+  unsigned patchTexture_ = 0;
+  int cachedW_ = 0, cachedH_ = 0;
   glm::dvec4 rect_{0};
 };
 

@@ -81,10 +81,25 @@ Result<void> benchPairs(const VolumeScene& scene, const VolumeSceneParams& sp, i
   auto shared = timed(
       reps, [&] { return renderStereoPair(r, *rig, PairStrategy::kShared); }, sharedMs);
   if (!shared) return std::unexpected(shared.error());
-  const double patched = 100.0 * shared->patchedPixels / (exact->right.width * exact->right.height);
-  out.rows.push_back(
-      {"stereo pair, shared (left + depth warp)", sharedMs, 0, sharedMs / monoMs, 0,
-       "right eye " + rmseMax(shared->right, exact->right) + strf(", %.2f%% px patched", patched)});
+  const double pixels = exact->right.width * exact->right.height;
+  out.rows.push_back({strf("stereo pair, shared (depth at 1/%d + warp)", kSharedDepthScale),
+                      sharedMs, 0, sharedMs / monoMs, 0,
+                      "right eye " + rmseMax(shared->right, exact->right) +
+                          strf(", %.2f%% px patched; t = %.0f mm",
+                               100.0 * shared->patchedPixels / pixels, rig->eyeSeparationMm())});
+  // The warp's error grows with the eye separation: the same at the viewer's own eyes.
+  StereoRigParams ipd = rig->params();
+  ipd.eyeSeparationMm = sp.display.interpupillaryMm;
+  auto ipdRig = StereoRig::create(ipd);
+  if (!ipdRig) return std::unexpected(ipdRig.error());
+  auto ipdExact = renderStereoPair(r, *ipdRig, PairStrategy::kExact);
+  if (!ipdExact) return std::unexpected(ipdExact.error());
+  auto ipdShared = renderStereoPair(r, *ipdRig, PairStrategy::kShared);
+  if (!ipdShared) return std::unexpected(ipdShared.error());
+  out.rows.push_back({"stereo pair, shared, t = interpupillary", ipdShared->milliseconds, 0,
+                      ipdShared->milliseconds / monoMs, 0,
+                      "right eye " + rmseMax(ipdShared->right, ipdExact->right) +
+                          strf("; t = %.0f mm", sp.display.interpupillaryMm)});
   (void)sp;
   return {};
 }
@@ -122,7 +137,12 @@ Result<StereoBenchResult> runStereoBench(const Volume& volume, const TransferFun
   const auto bounds = volume.worldBounds();
   const glm::dvec3 centre = (bounds[0] + bounds[1]) * 0.5, half = (bounds[1] - bounds[0]) * 0.5;
   Cursor3D cursor(centre);
-  Image composed;
+  std::vector<const Image*> composedFrames;
+  for (const auto& f : *frames) composedFrames.push_back(&f.composed);
+  const auto cacheStart = Clock::now();
+  if (auto ok = presenter->cacheFrames(composedFrames); !ok) return std::unexpected(ok.error());
+  const double cacheMs = msSince(cacheStart);
+  std::vector<ImagePatch> patches;
   std::vector<double> frameMs, cursorMs;
   std::int64_t rays = 0, maxRays = 0;
   const auto start = Clock::now();
@@ -131,13 +151,15 @@ Result<StereoBenchResult> runStereoBench(const Volume& volume, const TransferFun
     const double s = i / 60.0;  // the frame the display would show at 60 Hz
     cursor.setWorld(centre +
                     half * 0.4 * glm::dvec3(std::cos(s * 3), std::sin(s * 2), std::sin(s)));
-    const SceneFrame& f = (*frames)[frameAt(sp.motion, s)];
-    if (auto ok = (*scene)->present(f, &cursor, composed, &rays); !ok)
+    const int index = frameAt(sp.motion, s);
+    if (auto ok = (*scene)->presentPatches((*frames)[index], cursor, patches, &rays); !ok) {
       return std::unexpected(ok.error());
+    }
     cursorMs.push_back(msSince(t));
     maxRays = std::max(maxRays, rays);
-    if (auto ok = presenter->draw(composed, size.x, size.y); !ok)
+    if (auto ok = presenter->drawCached(index, patches, size.x, size.y); !ok) {
       return std::unexpected(ok.error());
+    }
     if (auto ok = (*ctx)->present(); !ok) return std::unexpected(ok.error());
     frameMs.push_back(msSince(t));
   }
@@ -147,9 +169,10 @@ Result<StereoBenchResult> runStereoBench(const Volume& volume, const TransferFun
       {strf("present rocking stereo + moving cursor (%s)",
             std::string(toString((*scene)->effectiveMode())).c_str()),
        median(frameMs), totalMs, 0, p.presentFrames / (totalMs / 1000.0),
-       strf("cursor+compose %.2f ms/frame; cursor casts <= %lld rays "
-            "(%.2f%% of a pair): no volume re-render",
-            median(cursorMs), static_cast<long long>(maxRays), 100.0 * maxRays / fullRays)});
+       strf("cursor window %.2f ms/frame, cursor casts <= %lld rays (%.2f%% of a pair): "
+            "no volume re-render; frames to GL once %.0f ms",
+            median(cursorMs), static_cast<long long>(maxRays), 100.0 * maxRays / fullRays,
+            cacheMs)});
   out.peakRssMb = peakRssMb();
   return out;
 }

@@ -57,6 +57,18 @@ void copyPixel(const Image& src, int sx, int sy, Image& dst, int dx, int dy) {
   std::copy(s, s + c, &dst.pixels[(static_cast<std::size_t>(dy) * dst.width + dx) * c]);
 }
 
+// The squeezed columns whose filter taps reach eye columns [x0, x1).
+int squeezedBegin(int x0) {
+  return std::max(0, (x0 - 2) / 2);
+}
+int squeezedEnd(int x1, int half) {
+  return std::min(half, (x1 + 2) / 2 + 1);
+}
+
+glm::ivec4 clampRect(const glm::ivec4& r, int w, int h) {
+  return {std::max(0, r.x), std::max(0, r.y), std::min(w, r.z), std::min(h, r.w)};
+}
+
 // Eye rows [y0, y1), columns [x0, x1) copied to the output at offset (ox, oy).
 void placeEye(const Image& src, Image& dst, int ox, int oy, const glm::ivec4& rect) {
   const std::size_t c = src.channels, n = static_cast<std::size_t>(rect.z - rect.x) * c;
@@ -73,7 +85,7 @@ void placeEye(const Image& src, Image& dst, int ox, int oy, const glm::ivec4& re
 void squeezeEye(const Image& src, Image& dst, int ox, const glm::ivec4& rect) {
   const int half = src.width / 2, c = src.channels;
   constexpr float kTaps[4] = {0.125f, 0.375f, 0.375f, 0.125f};
-  const int k0 = std::max(0, (rect.x - 2) / 2), k1 = std::min(half, (rect.z + 2) / 2 + 1);
+  const int k0 = squeezedBegin(rect.x), k1 = squeezedEnd(rect.z, half);
   for (int y = rect.y; y < rect.w; ++y) {
     for (int x = k0; x < k1; ++x) {
       for (int k = 0; k < c; ++k) {
@@ -153,8 +165,7 @@ Result<void> composeStereoRegion(const Image& l, const Image& r, OutputMode mode
   if (out.width != size.x || out.height != size.y) {
     return badInput("stereo compose", "the output is not sized for these eyes and mode");
   }
-  const glm::ivec4 rect(std::max(0, eyeRect.x), std::max(0, eyeRect.y),
-                        std::min(first.width, eyeRect.z), std::min(first.height, eyeRect.w));
+  const glm::ivec4 rect = clampRect(eyeRect, first.width, first.height);
   if (rect.x >= rect.z || rect.y >= rect.w) return {};
   const int channels = out.channels;
   switch (mode) {
@@ -197,6 +208,24 @@ Result<Image> composeStereo(const Image& left, const Image& right, OutputMode mo
   Image out;
   if (auto ok = composeStereoInto(left, right, mode, out); !ok) return std::unexpected(ok.error());
   return out;
+}
+
+std::vector<glm::ivec4> composedRects(OutputMode mode, int w, int h, const glm::ivec4& eyeRect) {
+  const glm::ivec4 r = clampRect(eyeRect, w, h);
+  if (r.x >= r.z || r.y >= r.w) return {};
+  switch (mode) {
+    case OutputMode::kSideBySideFull:
+      return {r, r + glm::ivec4(w, 0, w, 0)};
+    case OutputMode::kTopBottom:
+      return {r, r + glm::ivec4(0, h, 0, h)};
+    case OutputMode::kSideBySideHalf: {
+      const int half = w / 2, k0 = squeezedBegin(r.x), k1 = squeezedEnd(r.z, half);
+      return {{k0, r.y, k1, r.w}, {half + k0, r.y, half + k1, r.w}};
+    }
+    default:
+      break;
+  }
+  return {r};
 }
 
 std::optional<EyePixel> eyePixelFromComposed(OutputMode mode, int w, int h, const glm::dvec2& p) {

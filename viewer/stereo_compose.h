@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -29,6 +30,10 @@ namespace dc {
 [[nodiscard]] Result<void> composeStereoRegion(const Image& left, const Image& right,
                                                OutputMode mode, const glm::ivec4& eyeRect,
                                                Image& out);
+
+// The output rectangles (x0, y0, x1, y1) composeStereoRegion writes for that eye rectangle.
+[[nodiscard]] std::vector<glm::ivec4> composedRects(OutputMode mode, int w, int h,
+                                                    const glm::ivec4& eyeRect);
 
 // Where a position in the composed image (pixels, top-left origin, continuous) lands in the
 // eyes. Overlaid modes (anaglyph, interlaced, checkerboard) show both eyes at the same place:

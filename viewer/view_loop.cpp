@@ -45,12 +45,19 @@ struct LoopState {
   double depthMm = 0;
 };
 
-Result<void> precompute(VolumeScene& scene, LoopState& s, std::FILE* log) {
+Result<void> precompute(VolumeScene& scene, GlPresenter& presenter, LoopState& s, std::FILE* log) {
   double ms = 0;
   auto frames = scene.precompute(&ms);
   if (!frames) return std::unexpected(frames.error());
   s.frames = std::move(*frames);
   s.dirty = false;
+  std::vector<const Image*> composed;
+  for (const auto& f : s.frames) {
+    if (f.composedMode) composed.push_back(&f.composed);
+  }
+  if (composed.size() == s.frames.size()) {
+    if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
+  }
   std::fprintf(log, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
                std::string(toString(scene.params().mode)).c_str(),
                std::string(toString(scene.params().cue)).c_str(), s.frames.size(), ms);
@@ -146,12 +153,13 @@ Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopO
   const auto b = scene.boundsWorld();
   s.cursor.setWorld((b[0] + b[1]) * 0.5);
   installInput(ctx, scene, s);
-  Image composed, left, right;
+  Image left, right;
+  std::vector<ImagePatch> patches;
   const auto start = Clock::now();
   for (int presented = 0; !s.close; ++presented) {
     if (!ctx.pollEvents()) break;
     if (s.dirty) {
-      if (auto ok = precompute(scene, s, o.log); !ok) return ok;
+      if (auto ok = precompute(scene, *presenter, s, o.log); !ok) return ok;
     }
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     if (!s.paused) s.pausedAt = t;
@@ -165,8 +173,10 @@ Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopO
       auto ok = presenter->drawQuadBuffer(left, right, ctx.width(), ctx.height());
       if (!ok) return ok;
     } else {
-      if (auto ok = scene.present(f, &s.cursor, composed); !ok) return ok;
-      if (auto ok = presenter->draw(composed, ctx.width(), ctx.height()); !ok) return ok;
+      // The frame is on the GPU already: only the cursor's window goes up.
+      if (auto ok = scene.presentPatches(f, s.cursor, patches); !ok) return ok;
+      auto ok = presenter->drawCached(s.frame, patches, ctx.width(), ctx.height());
+      if (!ok) return ok;
     }
     const bool last = o.quitAfterFrames > 0 && presented + 1 >= o.quitAfterFrames;
     if (last && !o.screenshotPath.empty()) {

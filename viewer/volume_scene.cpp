@@ -151,6 +151,20 @@ glm::ivec4 VolumeScene::spriteRegion(const StereoRig& rig, const Cursor3D& curso
   return u;
 }
 
+void applyPatches(const std::vector<ImagePatch>& patches, Image& composed) {
+  for (const auto& p : patches) {
+    const std::size_t c = composed.channels, n = static_cast<std::size_t>(p.image.width) * c;
+    for (int y = 0; y < p.image.height; ++y) {
+      const float* s = &p.image.pixels[static_cast<std::size_t>(y) * n];
+      std::copy(
+          s, s + n,
+          &composed
+               .pixels[((static_cast<std::size_t>(p.origin.y) + y) * composed.width + p.origin.x) *
+                       c]);
+    }
+  }
+}
+
 Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
                                   std::int64_t* cursorRays) const {
   const OutputMode mode = effectiveMode();
@@ -161,14 +175,32 @@ Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* curso
     return ok;
   }
   if (!cursor) return {};
+  std::vector<ImagePatch> patches;
+  if (frame.composedMode == mode) {
+    if (auto ok = presentPatches(frame, *cursor, patches, cursorRays); !ok) return ok;
+  } else {
+    SceneFrame f{frame.spinDeg, frame.left, frame.right, out, mode};
+    if (auto ok = presentPatches(f, *cursor, patches, cursorRays); !ok) return ok;
+  }
+  applyPatches(patches, out);
+  return {};
+}
+
+Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D& cursor,
+                                         std::vector<ImagePatch>& patches,
+                                         std::int64_t* cursorRays) const {
+  patches.clear();
+  if (cursorRays) *cursorRays = 0;
+  const OutputMode mode = effectiveMode();
+  if (frame.composedMode != mode) return badInput("volume scene", "the frame is not composed");
   auto rig = rigAt(frame.spinDeg);
   if (!rig) return std::unexpected(rig.error());
-  glm::ivec4 region = spriteRegion(*rig, *cursor);
+  const glm::ivec4 region = spriteRegion(*rig, cursor);
   if (region.x >= region.z || region.y >= region.w) return {};
-  // The half side-by-side filter reads up to 4 columns beyond what changed (and one more).
+  // The half side-by-side filter reads up to 5 columns beyond what changed.
   const glm::ivec4 valid(std::max(0, region.x - 6), region.y,
                          std::min(viewport_.widthPx, region.z + 6), region.w);
-  // Only the region of the work buffers is refreshed, drawn into and recomposed.
+  // Only that part of the work buffers is refreshed, drawn into and recomposed.
   auto refresh = [&](const Image& src, Image& work) {
     if (src.pixels.empty()) {
       work = Image();
@@ -187,17 +219,34 @@ Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* curso
   refresh(frame.right, workRight_);
   std::int64_t rays = 0;
   if (!needsSecondEye(p_.cue)) {
-    if (auto ok = drawCursors(*rig, Eye::kCentre, *cursor, workLeft_, rays); !ok) return ok;
+    if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, workLeft_, rays); !ok) return ok;
   } else {
     if (!workLeft_.pixels.empty()) {
-      if (auto ok = drawCursors(*rig, Eye::kLeft, *cursor, workLeft_, rays); !ok) return ok;
+      if (auto ok = drawCursors(*rig, Eye::kLeft, cursor, workLeft_, rays); !ok) return ok;
     }
     if (!workRight_.pixels.empty()) {
-      if (auto ok = drawCursors(*rig, Eye::kRight, *cursor, workRight_, rays); !ok) return ok;
+      if (auto ok = drawCursors(*rig, Eye::kRight, cursor, workRight_, rays); !ok) return ok;
     }
   }
   if (cursorRays) *cursorRays = rays;
-  return composeStereoRegion(workLeft_, workRight_, mode, region, out);
+  const Image& c = frame.composed;
+  if (workComposed_.width != c.width || workComposed_.height != c.height ||
+      workComposed_.channels != c.channels) {
+    workComposed_ = Image(c.width, c.height, c.channels);
+  }
+  if (auto ok = composeStereoRegion(workLeft_, workRight_, mode, region, workComposed_); !ok) {
+    return ok;
+  }
+  for (const glm::ivec4& r : composedRects(mode, viewport_.widthPx, viewport_.heightPx, region)) {
+    ImagePatch p{{r.x, r.y}, Image(r.z - r.x, r.w - r.y, c.channels)};
+    const std::size_t ch = c.channels, n = static_cast<std::size_t>(p.image.width) * ch;
+    for (int y = r.y; y < r.w; ++y) {
+      const float* s = &workComposed_.pixels[(static_cast<std::size_t>(y) * c.width + r.x) * ch];
+      std::copy(s, s + n, &p.image.pixels[static_cast<std::size_t>(y - r.y) * n]);
+    }
+    patches.push_back(std::move(p));
+  }
+  return {};
 }
 
 }  // namespace dc

@@ -37,6 +37,13 @@ struct VolumeSceneParams {
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
 };
 
+// A rectangle of a composed image that replaces what lies there (the cursor's window).
+struct ImagePatch {
+  glm::ivec2 origin{0};
+  Image image;
+};
+void applyPatches(const std::vector<ImagePatch>& patches, Image& composed);
+
 // One presented moment: the eyes a condition needs (motion-only: `left` holds the centre eye).
 struct SceneFrame {
   double spinDeg = 0;
@@ -64,6 +71,11 @@ class VolumeScene {
   // Not thread-safe (it reuses work buffers).
   [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
                                      std::int64_t* cursorRays = nullptr) const;
+  // The cursor and markers as patches over frame.composed (which must be filled): what a
+  // presenter with the frame cached draws on top of it each display frame.
+  [[nodiscard]] Result<void> presentPatches(const SceneFrame& frame, const Cursor3D& cursor,
+                                            std::vector<ImagePatch>& patches,
+                                            std::int64_t* cursorRays = nullptr) const;
   // The eyes with the cursor and markers drawn in, not composed (quad-buffer output).
   [[nodiscard]] Result<void> presentEyes(const SceneFrame& frame, const Cursor3D& cursor,
                                          Image& left, Image& right,
@@ -90,7 +102,7 @@ class VolumeScene {
   EyeViewport viewport_;
   std::unique_ptr<RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;
-  mutable Image workLeft_, workRight_;
+  mutable Image workLeft_, workRight_, workComposed_;
 };
 
 }  // namespace dc
