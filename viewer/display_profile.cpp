@@ -108,7 +108,7 @@ Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string
 
 Result<DisplayProfile> loadDisplayProfile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return ioError(path, "cannot open display profile");
+  if (!in) return badInput(path, "cannot open display profile");
   std::stringstream ss;
   ss << in.rdbuf();
   return displayProfileFromJson(ss.str(), path);

@@ -130,7 +130,8 @@ Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 orig
   if (layer.size.x <= 0 || layer.size.y <= 0) return layer;
   layer.accum.assign(static_cast<std::size_t>(layer.size.x) * layer.size.y, glm::vec4(0.0f));
   RenderSettings s = settings_;
-  s.threads = 1;  // a handful of rays: threads would cost more than they save
+  // A handful of rays: threads would cost more than they save; a large cursor has enough.
+  if (layer.size.x * layer.size.y < 512) s.threads = 1;
   const float limit = static_cast<float>(depthLimit);
   SampleHooks hooks;
   hooks.composited = [&](const SampleContext& c, const glm::vec4&, const glm::vec4& acc) {

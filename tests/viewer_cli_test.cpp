@@ -1,0 +1,145 @@
+// The stereo viewer driven as a user would: `depthcue view` headless and in a real GLFW window
+// under Xvfb (xvfb-run is the window process's launcher), its error lines, and bench stereo.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/run_command.h"
+#include "volume/image.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExe = DEPTHCUE_EXE;
+const std::string kView = kExe + " view phantom:head:48 --size 96 ";
+
+bool haveXvfb() {
+  return std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
+}
+
+std::string xvfb(const std::string& cmd) {
+  return "xvfb-run -a -s '-screen 0 1280x1024x24' " + cmd;
+}
+
+fs::path temp(const std::string& name) {
+  return fs::temp_directory_path() / name;
+}
+
+double maxDiff(const Image& a, const Image& b) {
+  double m = 0;
+  for (int y = 0; y < a.height; ++y) {
+    for (int x = 0; x < a.width; ++x) {
+      for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(double(a.at(x, y, c)) - b.at(x, y, c)));
+    }
+  }
+  return m;
+}
+
+// Headless view writes the composed stereo frame at the layout's size.
+TEST(ViewerCli, HeadlessScreenshot) {
+  const fs::path shot = temp("depthcue_view_headless.png");
+  fs::remove(shot);
+  auto r = runCommand(kView + "--headless --mode side-by-side --screenshot " + shot.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("parallax: crossed"), std::string::npos) << "the parallax report";
+  auto im = readImage(shot.string());
+  ASSERT_TRUE(im) << im.error().str();
+  EXPECT_EQ(im->width, 192);
+  EXPECT_EQ(im->height, 96);
+}
+
+// A real GLFW window under Xvfb shows the same pixels as the headless framebuffer.
+TEST(ViewerCli, WindowScreenshotMatchesHeadless) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  for (const std::string mode : {"side-by-side", "anaglyph-dubois", "row-interlaced"}) {
+    const fs::path win = temp("depthcue_view_window_" + mode + ".png");
+    const fs::path head = temp("depthcue_view_head_" + mode + ".png");
+    fs::remove(win);
+    auto w =
+        runCommand(xvfb(kView + "--mode " + mode + " --quit-after 3 --screenshot " + win.string()));
+    ASSERT_EQ(w.status, 0) << w.err;
+    EXPECT_NE(w.err.find("GLFW window"), std::string::npos) << w.err;
+    auto h = runCommand(kView + "--headless --mode " + mode + " --screenshot " + head.string());
+    ASSERT_EQ(h.status, 0) << h.err;
+    auto a = readImage(win.string());
+    auto b = readImage(head.string());
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(a->width, b->width);
+    ASSERT_EQ(a->height, b->height);
+    EXPECT_LE(maxDiff(*a, *b), 2.0 / 255) << mode;
+    double sum = 0;
+    for (float v : a->pixels) sum += v;
+    EXPECT_GT(sum, a->pixels.size() * 0.3) << "the window shows the volume, not a black frame";
+  }
+}
+
+// Quad-buffer stereo where the driver has none: one line naming the other modes, exit 2.
+TEST(ViewerCli, QuadBufferUnavailableIsOneClearLine) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+  auto r = runCommand(xvfb(kView + "--mode quad-buffer --quit-after 1"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("depthcue: quad-buffer stereo (GL_STEREO) is not offered"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("side-by-side, side-by-side-half"), std::string::npos);
+  auto headless = runCommand(kView + "--headless --mode quad-buffer");
+  EXPECT_EQ(headless.status, 2);
+}
+
+// Without a display the window cannot open: a clear error, not a crash.
+TEST(ViewerCli, NoDisplayIsAClearError) {
+  auto r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + kView + "--quit-after 1");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("depthcue: cannot open a window"), std::string::npos) << r.err;
+}
+
+// Bad values name what is wrong and exit 2.
+TEST(ViewerCli, BadOptionsExitTwo) {
+  auto mode = runCommand(kView + "--headless --mode hologram");
+  EXPECT_EQ(mode.status, 2);
+  EXPECT_NE(mode.err.find("unknown output mode \"hologram\""), std::string::npos);
+  auto display = runCommand(kView + "--headless --display /nonexistent/profile.json");
+  EXPECT_EQ(display.status, 2);
+  EXPECT_NE(display.err.find("/nonexistent/profile.json"), std::string::npos);
+  auto budget = runCommand(kView + "--headless --budget 0");
+  EXPECT_EQ(budget.status, 2);
+  EXPECT_NE(budget.err.find("cannot be met"), std::string::npos) << budget.err;
+  auto cue = runCommand(kView + "--headless --cue stereo-motion");
+  EXPECT_EQ(cue.status, 2);
+  auto period = runCommand(kView + "--headless --cue motion --period 0");
+  EXPECT_EQ(period.status, 2);
+}
+
+// The motion cue runs headless and toe-in cameras render too.
+TEST(ViewerCli, MotionAndToeIn) {
+  auto r =
+      runCommand(kView +
+                 "--headless --cue stereo_motion --frames 3 --camera toe-in --eye-separation 63 "
+                 "--mode anaglyph-grey --quit-after 4");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("3 frame(s) precomputed"), std::string::npos) << r.err;
+}
+
+// bench stereo prints its rows as JSON with error beside time.
+TEST(ViewerCli, BenchStereoJson) {
+  auto r = runCommand(kExe +
+                      " bench stereo --source phantom:head:32 --size 48 --frames 4 "
+                      "--present-frames 8 --reps 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_GE(j["rows"].size(), 6u);
+  for (const auto& row : j["rows"]) {
+    EXPECT_GT(row["median_ms"].get<double>(), 0.0) << row.dump();
+    EXPECT_FALSE(row["error"].get<std::string>().empty());
+  }
+  EXPECT_GT(j["rows"].back()["fps"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace dc

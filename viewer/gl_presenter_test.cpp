@@ -1,0 +1,72 @@
+#include "viewer/gl_presenter.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "viewer/render_context.h"
+#include "volume/phantom.h"
+
+namespace dc {
+namespace {
+
+// The offscreen context shows an image pixel for pixel (to 8-bit rounding), row 0 on top.
+TEST(GlPresenter, OffscreenDrawsImageExactly) {
+  auto ctx = makeOffscreenContext(40, 30);
+  ASSERT_TRUE(ctx) << ctx.error().str();
+  auto presenter = GlPresenter::create();
+  ASSERT_TRUE(presenter) << presenter.error().str();
+  Image im(40, 30, 3);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      im.at(x, y, 0) = x / 39.0f;
+      im.at(x, y, 1) = y / 29.0f;
+      im.at(x, y, 2) = 0.5f;
+    }
+  }
+  ASSERT_TRUE(presenter->draw(im, 40, 30));
+  ASSERT_TRUE((*ctx)->present());
+  const Image back = (*ctx)->readPixels();
+  for (int y = 0; y < 30; y += 7) {
+    for (int x = 0; x < 40; x += 5) {
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(back.at(x, y, c), im.at(x, y, c), 0.6 / 255) << x << "," << y;
+    }
+  }
+  EXPECT_FALSE((*ctx)->hasQuadBuffer());
+}
+
+// A cached frame with the cursor's patches on top equals the fully composed frame.
+TEST(GlPresenter, CachedFrameWithPatchesEqualsFullImage) {
+  auto ph = makeBeadsPhantom({48, 48, 48}, glm::dvec3(1), {{{24, 24, 24}, 6, 1000}});
+  ASSERT_TRUE(ph);
+  TransferFunction tf({{0, {1, 1, 1}}, {1000, {1, 1, 1}}}, {{0, 0.0}, {300, 0.0}, {1000, 0.4}});
+  VolumeSceneParams p;
+  p.display = *builtinDisplayProfile("desktop");
+  p.mode = OutputMode::kSideBySideFull;
+  p.eyeWidthPx = p.eyeHeightPx = 64;
+  auto scene = VolumeScene::create(ph->volume, tf, p);
+  ASSERT_TRUE(scene);
+  auto frames = (*scene)->precompute();
+  ASSERT_TRUE(frames);
+  Cursor3D cursor({20, 26, 30});
+  Image full;
+  ASSERT_TRUE((*scene)->present((*frames)[0], &cursor, full));
+  std::vector<ImagePatch> patches;
+  ASSERT_TRUE((*scene)->presentPatches((*frames)[0], cursor, patches));
+  ASSERT_EQ(patches.size(), 2u);  // one window per eye half
+  auto ctx = makeOffscreenContext(full.width, full.height);
+  ASSERT_TRUE(ctx);
+  auto presenter = GlPresenter::create();
+  ASSERT_TRUE(presenter);
+  ASSERT_TRUE(presenter->cacheFrames({&(*frames)[0].composed}));
+  ASSERT_TRUE(presenter->drawCached(0, patches, full.width, full.height));
+  const Image cached = (*ctx)->readPixels();
+  ASSERT_TRUE(presenter->draw(full, full.width, full.height));
+  const Image direct = (*ctx)->readPixels();
+  EXPECT_EQ(cached.pixels, direct.pixels);
+  EXPECT_FALSE(presenter->drawCached(1, patches, full.width, full.height));
+}
+
+}  // namespace
+}  // namespace dc
