@@ -3,8 +3,18 @@
 #include <charconv>
 #include <filesystem>
 
+#include "byte_stream.h"
+#include "dicom_io.h"
+#include "header_fields.h"
+#include "metaimage_io.h"
+#include "nifti_io.h"
+#include "nrrd_io.h"
 #include "phantom.h"
+#include "raw_io.h"
+#include "slice_series.h"
 #include "strings.h"
+#include "volume_geometry.h"
+#include "vtkjs_io.h"
 
 namespace dc {
 namespace {
@@ -50,13 +60,112 @@ std::optional<Result<Volume>> openPhantom(std::string_view source) {
 }
 
 Result<Volume> openVolume(std::string_view source, const LoadOptions& options) {
-  if (auto ph = openPhantom(source)) return std::move(*ph);
-  return readVolumeFile(std::string(source), options);
+  auto ph = openPhantom(source);
+  if (!ph) return readVolumeFile(std::string(source), options);
+  if (*ph && options.spacing) {
+    auto ok = checkSpacing(*options.spacing, source, "--spacing");
+    if (!ok) return badUsage(ok.error().message);
+    (*ph)->setWorldFromVoxel(withSpacing((*ph)->worldFromVoxel(), *options.spacing));
+  }
+  return std::move(*ph);
 }
 
-Result<Volume> readVolumeFile(const std::string& path, const LoadOptions&) {
-  if (!std::filesystem::exists(path)) return badInput(path, "file does not exist");
-  return badInput(path, "unrecognised volume format");
+namespace {
+
+enum class Format { kUnknown, kNrrd, kNifti, kMetaImage, kSidecar, kVtkJsIndex, kDicom };
+
+Format formatFromName(const std::string& path) {
+  const std::string name = toLower(std::filesystem::path(path).filename().string());
+  if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) return Format::kNrrd;
+  if (name.ends_with(".nii") || name.ends_with(".nii.gz") || name.ends_with(".hdr") ||
+      name.ends_with(".hdr.gz")) {
+    return Format::kNifti;
+  }
+  if (name.ends_with(".mhd") || name.ends_with(".mha")) return Format::kMetaImage;
+  if (name.ends_with(".dcm")) return Format::kDicom;
+  if (name == "index.json") return Format::kVtkJsIndex;
+  if (name.ends_with(".json")) return Format::kSidecar;
+  return Format::kUnknown;
+}
+
+// Tells the format from the first bytes when the name does not.
+Format formatFromContent(const std::string& path) {
+  auto s = ByteStream::open(path, Encoding::kRaw);
+  if (!s) return Format::kUnknown;
+  std::string head(kNiftiHeaderBytes, '\0');
+  auto n = s->readSome(std::as_writable_bytes(std::span(head)));
+  if (!n) return Format::kUnknown;
+  head.resize(*n);
+  if (head.starts_with("NRRD000")) return Format::kNrrd;
+  if (head.size() >= kNiftiHeaderBytes && (head.compare(344, 4, std::string("n+1\0", 4)) == 0 ||
+                                           head.compare(344, 4, std::string("ni1\0", 4)) == 0)) {
+    return Format::kNifti;
+  }
+  if (head.starts_with("ObjectType") || head.starts_with("NDims")) return Format::kMetaImage;
+  if (head.size() >= 132 && head.compare(128, 4, "DICM") == 0) return Format::kDicom;
+  return Format::kUnknown;
+}
+
+bool holdsDicom(const std::string& folder) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    if (e.is_regular_file(ec) && looksLikeDicom(e.path().string())) return true;
+  }
+  return false;
+}
+
+bool isDirectory(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+Result<Volume> readByFormat(const std::string& path, const LoadOptions& options) {
+  if (isDirectory(path)) {
+    if (std::filesystem::exists(std::filesystem::path(path) / "index.json")) return readVtkJs(path);
+    if (holdsDicom(path)) return readDicomSeries(path);
+    return readSliceFolder(path, options);
+  }
+  if (path.find('%') != std::string::npos && !std::filesystem::exists(path)) {
+    return readSlicePattern(path);
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return badInput(path, "file does not exist");
+  Format f = formatFromName(path);
+  if (f == Format::kUnknown) f = formatFromContent(path);
+  switch (f) {
+    case Format::kNrrd:
+      return readNrrd(path);
+    case Format::kNifti:
+      return readNifti(path);
+    case Format::kMetaImage:
+      return readMetaImage(path);
+    case Format::kVtkJsIndex:
+      return readVtkJs(std::filesystem::path(path).parent_path().string());
+    case Format::kDicom:
+      return readDicomSeries(std::filesystem::path(path).parent_path().string(), path);
+    case Format::kSidecar:
+      return readRawWithSidecar(path);
+    case Format::kUnknown:
+      break;
+  }
+  if (auto sidecar = findSidecar(path)) return readRawWithSidecar(*sidecar, path);
+  return badInput(path,
+                  "unrecognised volume format (DepthCue reads NRRD, NIfTI-1, MetaImage, vtk.js "
+                  "folders, DICOM folders, raw data with a JSON sidecar, numbered slice series)");
+}
+
+}  // namespace
+
+Result<Volume> readVolumeFile(const std::string& path, const LoadOptions& options) {
+  if (options.spacing) {
+    auto ok = checkSpacing(*options.spacing, path, "--spacing");
+    if (!ok) return badUsage(ok.error().message);
+  }
+  auto vol = readByFormat(path, options);
+  if (vol && options.spacing) {
+    vol->setWorldFromVoxel(withSpacing(vol->worldFromVoxel(), *options.spacing));
+  }
+  return vol;
 }
 
 }  // namespace dc
