@@ -126,6 +126,29 @@ TEST(ViewerCli, MotionAndToeIn) {
   EXPECT_NE(r.err.find("3 frame(s) precomputed"), std::string::npos) << r.err;
 }
 
+// render --stereo writes the composed pair headless at the layout's size, with its report.
+TEST(ViewerCli, RenderStereoWritesComposedPair) {
+  const fs::path out = temp("depthcue_render_stereo.png");
+  fs::remove(out);
+  const std::string base =
+      kExe + " render phantom:head:32 --width 64 --height 48 --out " + out.string();
+  auto r = runCommand(base + " --stereo side-by-side --display stereoscope --camera on-axis");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("parallax: crossed"), std::string::npos) << r.err;
+  auto im = readImage(out.string());
+  ASSERT_TRUE(im);
+  EXPECT_EQ(im->width, 128);
+  EXPECT_EQ(im->height, 48);
+  auto half = runCommand(base + " --stereo side-by-side-half --display 3dtv");
+  ASSERT_EQ(half.status, 0) << half.err;
+  EXPECT_EQ(readImage(out.string())->width, 64);
+  auto quad = runCommand(base + " --stereo quad-buffer");
+  EXPECT_EQ(quad.status, 2);
+  EXPECT_NE(quad.err.find("anaglyph-dubois"), std::string::npos);
+  auto camera = runCommand(base + " --stereo top-bottom --camera sideways");
+  EXPECT_EQ(camera.status, 2);
+}
+
 // bench stereo prints its rows as JSON with error beside time.
 TEST(ViewerCli, BenchStereoJson) {
   auto r = runCommand(kExe +

@@ -20,7 +20,7 @@ std::string_view toString(Cue c) {
   return "stereo_motion";
 }
 
-std::optional<Cue> parseCue(std::string_view s) {
+std::optional<Cue> parseCueCondition(std::string_view s) {
   if (s == "stereo") return Cue::kStereo;
   if (s == "motion") return Cue::kMotion;
   if (s == "stereo_motion") return Cue::kStereoMotion;

@@ -16,7 +16,7 @@ namespace dc {
 
 enum class Cue { kStereo, kMotion, kStereoMotion };
 [[nodiscard]] std::string_view toString(Cue c);  // "stereo", "motion", "stereo_motion"
-[[nodiscard]] std::optional<Cue> parseCue(std::string_view s);
+[[nodiscard]] std::optional<Cue> parseCueCondition(std::string_view s);
 [[nodiscard]] constexpr bool needsSecondEye(Cue c) {
   return c != Cue::kMotion;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "volume/strings.h"
+
 namespace dc {
 
 std::string cameraModelList() {
@@ -28,7 +30,7 @@ Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o) {
       return badUsage("unknown output mode \"" + o.mode + "\" (one of " + outputModeList() + ")");
     p.mode = *m;
   }
-  auto cue = parseCue(o.cue);
+  auto cue = parseCueCondition(o.cue);
   if (!cue) return badUsage("unknown cue \"" + o.cue + "\" (stereo, motion, stereo_motion)");
   p.cue = *cue;
   auto cam = parseCameraModel(o.camera);
@@ -52,6 +54,29 @@ Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o) {
   p.azimuthDeg = o.azimuthDeg;
   p.elevationDeg = o.elevationDeg;
   return p;
+}
+
+Result<StereoImage> renderStereoImage(const Volume& volume, TransferFunction tf,
+                                      const VolumeSceneParams& p) {
+  if (p.mode == OutputMode::kQuadBuffer) {
+    return badUsage("quad-buffer output needs a stereo window; for an image choose one of " +
+                    outputModeList(false));
+  }
+  auto scene = VolumeScene::create(volume, std::move(tf), p);
+  if (!scene) return std::unexpected(scene.error());
+  auto rig = (*scene)->rigAt(0);
+  if (!rig) return std::unexpected(rig.error());
+  auto frame = (*scene)->renderFrame(0);
+  if (!frame) return std::unexpected(frame.error());
+  StereoImage out;
+  if (auto ok = (*scene)->present(*frame, nullptr, out.image); !ok) {
+    return std::unexpected(ok.error());
+  }
+  out.summary = strf("%s %s, eye separation %.2f mm%s; ", std::string(toString(p.mode)).c_str(),
+                     std::string(toString(p.model)).c_str(), rig->eyeSeparationMm(),
+                     rig->usedFallbackSeparation() ? " (0.028 d fallback)" : "") +
+                rig->parallaxReport().summary();
+  return out;
 }
 
 }  // namespace dc

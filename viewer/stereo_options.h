@@ -29,4 +29,13 @@ struct StereoOptions {
 [[nodiscard]] Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath);
 [[nodiscard]] std::string cameraModelList();  // "off-axis, on-axis, toe-in"
 
+// The composed stereo image of a volume for the scene parameters, headless (no GL needed),
+// and the rig's one-line summary (eye separation and parallax report) for the log.
+struct StereoImage {
+  Image image;
+  std::string summary;
+};
+[[nodiscard]] Result<StereoImage> renderStereoImage(const Volume& volume, TransferFunction tf,
+                                                    const VolumeSceneParams& p);
+
 }  // namespace dc

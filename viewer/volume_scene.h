@@ -21,7 +21,7 @@
 namespace dc {
 
 struct VolumeSceneParams {
-  DisplayProfile display;
+  StereoDisplay display;
   OutputMode mode = OutputMode::kAnaglyphDubois;
   CameraModel model = CameraModel::kOffAxis;
   std::optional<double> eyeSeparationMm;

@@ -6,6 +6,7 @@
 #include "study/run/bench_raycast.h"
 #include "study/run/commands.h"
 #include "study/run/render_view.h"
+#include "viewer/stereo_options.h"
 #include "volume/image.h"
 #include "volume/raycaster.h"
 #include "volume/volume_io.h"
@@ -32,11 +33,41 @@ void addViewOptions(CLI::App* sub, RenderOptions& o) {
   sub->add_option("--threads", o.threads, "worker threads (0: all)")->capture_default_str();
 }
 
-int runRender(const RenderOptions& o) {
+// --stereo: the composed stereo pair for a display profile (viewer/stereo_options.h).
+struct StereoRenderOptions {
+  std::string mode, display = "desktop", camera = "off-axis";
+  double eyeSeparation = -1, budget = kDefaultParallaxBudgetDeg;
+};
+
+int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const Volume& vol,
+                    const RenderView& view) {
+  StereoOptions so;
+  so.mode = st.mode;
+  so.display = st.display;
+  so.camera = st.camera;
+  so.eyeSeparationMm = st.eyeSeparation;
+  so.budgetDeg = st.budget;
+  so.azimuthDeg = o.azimuth;
+  so.elevationDeg = o.elevation;
+  auto params = sceneParamsFromOptions(so);
+  if (!params) return report(params.error());
+  params->eyeWidthPx = o.width;
+  params->eyeHeightPx = o.height;
+  params->render = view.settings;
+  auto stereo = renderStereoImage(vol, view.tf, *params);
+  if (!stereo) return report(stereo.error());
+  if (auto w = writeImage(o.out, stereo->image); !w) return report(w.error());
+  std::fprintf(stderr, "[render] %s: %dx%d stereo %s\n", o.out.c_str(), stereo->image.width,
+               stereo->image.height, stereo->summary.c_str());
+  return 0;
+}
+
+int runRender(const RenderOptions& o, const StereoRenderOptions& st) {
   auto vol = openVolume(o.source);
   if (!vol) return report(vol.error());
   auto view = buildRenderView(o, *vol);
   if (!view) return report(view.error());
+  if (!st.mode.empty()) return runStereoRender(o, st, *vol, *view);
   RenderStats stats;
   const RayCaster caster(*vol, view->tf, o.threads);
   auto image = caster.render(view->camera, view->settings, {}, &stats);
@@ -56,7 +87,21 @@ void registerRender(Registry& r) {
   sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
   sub->add_option("--out", o->out, "output image (.png, .tif, .exr)")->required();
   addViewOptions(sub, *o);
-  sub->callback([o, &sel = r.selected] { sel = [o] { return runRender(*o); }; });
+  auto st = std::make_shared<StereoRenderOptions>();
+  sub->add_option("--stereo", st->mode,
+                  "write the composed stereo pair in this output mode (" + outputModeList(false) +
+                      "); --width/--height are per eye, the display sets the frustum");
+  sub->add_option("--display", st->display,
+                  "stereo: display profile (desktop, 3dtv, "
+                  "stereoscope or a JSON file)")
+      ->capture_default_str();
+  sub->add_option("--camera", st->camera, "stereo: off-axis, on-axis or toe-in")
+      ->capture_default_str();
+  sub->add_option("--eye-separation", st->eyeSeparation,
+                  "stereo: camera separation in mm (default: from the parallax budget)");
+  sub->add_option("--budget", st->budget, "stereo: parallax budget in degrees")
+      ->capture_default_str();
+  sub->callback([o, st, &sel = r.selected] { sel = [o, st] { return runRender(*o, *st); }; });
   registerBenchRaycast(r);
 }
 

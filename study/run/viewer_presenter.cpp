@@ -1,11 +1,84 @@
+// The interactive presenter on the stereo viewer (viewer/trial_view.h): a GLFW window showing
+// the trial's volume with the condition's cues, the 3D cursor drawn into both eyes at its
+// depth, and the participant's mouse, wheel and keys as cursor actions.
 #include "study/run/viewer_presenter.h"
 
-namespace dc {
+#include <iostream>
+#include <string>
 
-Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol&) {
-  return makeError(ErrorCode::kGl,
-                   "this build has no interactive study window yet; run headless with "
-                   "--headless --script FILE or --simulated --seed N");
+#include "viewer/trial_view.h"
+
+namespace dc {
+namespace {
+
+class ViewerPresenter final : public StimulusPresenter {
+ public:
+  explicit ViewerPresenter(const Protocol& p) : protocol_(p) {}
+
+  std::string source() const override { return "human"; }
+  std::string observer() const override { return "viewer"; }
+  double refreshHz() const override { return protocol_.display.refreshHz; }
+
+  Result<void> beginTrial(const TrialStimulus& st) override {
+    if (st.system.system != StudySystem::kVolume) {
+      return makeError(ErrorCode::kGl,
+                       "the interactive viewer shows volume trials only; the "
+                       "X-ray scene is not in this build");
+    }
+    const auto& d = protocol_.display;
+    const auto& v = st.system.volume;
+    TrialViewParams p;
+    p.source = st.dataset.source;
+    p.cue = std::string(toString(st.trial.cue));
+    p.screenWidthMm = d.screenWidthMm;
+    p.screenHeightMm = d.screenHeightMm;
+    p.viewingDistanceMm = d.viewingDistanceMm;
+    p.widthPx = d.resolutionPx[0];
+    p.heightPx = d.resolutionPx[1];
+    p.budgetDeg = d.parallaxBudgetDeg;
+    p.stereoOutput = d.stereoOutput;
+    p.stereoCamera = v.stereoCamera;
+    p.compositing = v.compositing;
+    p.transferFunction = v.transferFunction;
+    p.imageSize = v.imageSize;
+    p.amplitudeDeg = v.motionAmplitudeDeg;
+    p.periodS = v.motionPeriodS;
+    p.title = "DepthCue study: " + protocol_.name;
+    return view_.begin(p);
+  }
+
+  Result<std::chrono::steady_clock::time_point> presentFrame(
+      const std::array<double, 3>& cursorUnit) override {
+    return view_.present(cursorUnit);
+  }
+
+  std::vector<CursorAction> pollInput() override {
+    std::vector<CursorAction> out;
+    for (const TrialViewAction& a : view_.poll()) {
+      out.push_back(
+          {a.confirm ? CursorAction::Kind::kConfirm : CursorAction::Kind::kMoveTo, a.unit, a.atS});
+    }
+    return out;
+  }
+
+  void endTrial() override {}
+
+  std::string collectFeedback(const std::string& prompt) override {
+    std::cout << prompt << "\n" << std::flush;
+    std::string line;
+    std::getline(std::cin, line);
+    return line;
+  }
+
+ private:
+  const Protocol& protocol_;
+  TrialView view_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol& protocol) {
+  return std::make_unique<ViewerPresenter>(protocol);
 }
 
 }  // namespace dc

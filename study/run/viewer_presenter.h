@@ -1,6 +1,5 @@
-// The interactive presenter: a person in front of the viewer's window. The viewer engineer
-// implements makeViewerPresenter on top of viewer/ (scenes, stereo output, motion cue, 3D
-// cursor); until then it reports that this build has no interactive presenter.
+// The interactive presenter: a person in front of the viewer's window, on viewer/ (scenes,
+// stereo output, motion cue, 3D cursor). Fails (kGl) when no window can be opened.
 #pragma once
 
 #include <memory>

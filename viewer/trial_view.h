@@ -1,0 +1,54 @@
+// One study trial in the viewer's window, behind a header free of rendering types (so that
+// study/run can include it beside study/data, whose DepthCue differs from volume's): the
+// protocol's settings in plain words, the cursor in unit-cube coordinates of the data set.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "volume/error.h"
+
+namespace dc {
+
+struct TrialViewParams {
+  std::string source;  // data set: file or phantom:head[:N]
+  std::string cue;     // stereo | motion | stereo_motion
+  double screenWidthMm = 520, screenHeightMm = 325, viewingDistanceMm = 700;
+  int widthPx = 1920, heightPx = 1200;
+  double budgetDeg = 1.5;
+  std::string stereoOutput = "anaglyph";  // anaglyph | quad_buffer | side_by_side | interlaced
+  std::string stereoCamera = "off_axis";
+  std::string compositing = "dvr";
+  std::string transferFunction = "bone";
+  int imageSize = 512;
+  double amplitudeDeg = 15, periodS = 4;
+  std::string title = "DepthCue study";
+};
+
+struct TrialViewAction {
+  bool confirm = false;  // else: the cursor moved to `unit`
+  std::array<double, 3> unit{};
+  double atS = 0;  // seconds after the trial's first frame
+};
+
+class TrialView {
+ public:
+  TrialView();
+  ~TrialView();
+  // Loads (and caches) the data set, builds the condition's scene, opens the window once.
+  [[nodiscard]] Result<void> begin(const TrialViewParams& p);
+  // Presents one frame with the cursor; returns when the buffers were swapped.
+  [[nodiscard]] Result<std::chrono::steady_clock::time_point> present(
+      const std::array<double, 3>& cursorUnit);
+  // Mouse (x/y through the layout), wheel and Up/Down (depth), Enter/click (confirm).
+  [[nodiscard]] std::vector<TrialViewAction> poll();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dc
