@@ -133,18 +133,18 @@ Result<StereoDisplay> builtinDisplayProfile(std::string_view name) {
   // A 24-inch 16:9 monitor at arm's length, red-cyan glasses.
   if (name == "desktop") {
     return StereoDisplay{"desktop", 531.0, 299.0, 1920,
-                          1080,      600.0, 63.0,  OutputMode::kAnaglyphDubois};
+                         1080,      600.0, 63.0,  OutputMode::kAnaglyphDubois};
   }
   // A 55-inch 3D TV from the sofa; its half side-by-side input is stretched back per eye.
   if (name == "3dtv") {
     return StereoDisplay{"3dtv", 1210.0, 680.0, 1920,
-                          1080,   2500.0, 63.0,  OutputMode::kSideBySideHalf};
+                         1080,   2500.0, 63.0,  OutputMode::kSideBySideHalf};
   }
   // A Wheatstone-style mirror stereoscope: each eye sees one half of a 24-inch monitor at the
   // optical path length of the mirrors.
   if (name == "stereoscope") {
     return StereoDisplay{"stereoscope", 531.0, 299.0, 1920,
-                          1080,          500.0, 63.0,  OutputMode::kSideBySideFull};
+                         1080,          500.0, 63.0,  OutputMode::kSideBySideFull};
   }
   std::string names;
   for (const auto& n : builtinDisplayProfileNames()) names += (names.empty() ? "" : ", ") + n;

@@ -45,7 +45,7 @@ struct EyeViewport {
 // JSON: {"name", "screen_mm": [w, h], "resolution_px": [w, h], "viewing_distance_mm",
 // "interpupillary_mm" (optional, 63), "output_mode" (optional)}; unknown keys are refused.
 [[nodiscard]] Result<StereoDisplay> displayProfileFromJson(std::string_view text,
-                                                            std::string_view file = {});
+                                                           std::string_view file = {});
 [[nodiscard]] Result<StereoDisplay> loadDisplayProfile(const std::string& path);
 [[nodiscard]] std::string toJson(const StereoDisplay& p);
 
