@@ -1,0 +1,237 @@
+#include "viewer/gl_presenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "volume/gl/gl.h"
+#include "volume/gl/gl_loader.h"
+
+namespace dc {
+namespace {
+
+constexpr const char* kVertex = R"(#version 450 core
+out vec2 uv;
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  uv = vec2(p.x, 1.0 - p.y);
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+constexpr const char* kFragment = R"(#version 450 core
+in vec2 uv;
+out vec4 colour;
+uniform sampler2D image;
+void main() { colour = texture(image, uv); }
+)";
+
+Result<unsigned> compile(unsigned type, const char* source) {
+  const unsigned s = glCreateShader(type);
+  glShaderSource(s, 1, &source, nullptr);
+  glCompileShader(s);
+  int ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = {};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    glDeleteShader(s);
+    return makeError(ErrorCode::kGl, std::string("presenter shader: ") + log);
+  }
+  return s;
+}
+
+}  // namespace
+
+Result<GlPresenter> GlPresenter::create() {
+  GlPresenter p;
+  auto vs = compile(GL_VERTEX_SHADER, kVertex);
+  if (!vs) return std::unexpected(vs.error());
+  auto fs = compile(GL_FRAGMENT_SHADER, kFragment);
+  if (!fs) return std::unexpected(fs.error());
+  p.program_ = glCreateProgram();
+  glAttachShader(p.program_, *vs);
+  glAttachShader(p.program_, *fs);
+  glLinkProgram(p.program_);
+  glDeleteShader(*vs);
+  glDeleteShader(*fs);
+  int linked = 0;
+  glGetProgramiv(p.program_, GL_LINK_STATUS, &linked);
+  if (!linked) return makeError(ErrorCode::kGl, "presenter shader does not link");
+  glCreateVertexArrays(1, &p.vao_);
+  glCreateTextures(GL_TEXTURE_2D, 1, &p.texture_);
+  glTextureParameteri(p.texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(p.texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(p.texture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(p.texture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (auto ok = gl::checkGl("presenter setup"); !ok) return std::unexpected(ok.error());
+  return p;
+}
+
+GlPresenter::GlPresenter(GlPresenter&& o) noexcept {
+  *this = std::move(o);
+}
+
+GlPresenter& GlPresenter::operator=(GlPresenter&& o) noexcept {
+  std::swap(program_, o.program_);
+  std::swap(vao_, o.vao_);
+  std::swap(texture_, o.texture_);
+  std::swap(texW_, o.texW_);
+  std::swap(texH_, o.texH_);
+  std::swap(staging_, o.staging_);
+  std::swap(rect_, o.rect_);
+  std::swap(cached_, o.cached_);
+  std::swap(patchTexture_, o.patchTexture_);
+  std::swap(cachedW_, o.cachedW_);
+  std::swap(cachedH_, o.cachedH_);
+  return *this;
+}
+
+GlPresenter::~GlPresenter() {
+  releaseCache();
+  if (program_ != 0) glDeleteProgram(program_);
+  if (vao_ != 0) glDeleteVertexArrays(1, &vao_);
+  if (texture_ != 0) glDeleteTextures(1, &texture_);
+}
+
+void GlPresenter::toStaging(const Image& image) {
+  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
+  staging_.resize(n * 4);
+  const int c = image.channels;
+  const float* src = image.pixels.data();
+  std::uint8_t* dst = staging_.data();
+  auto u8 = [](float v) {
+    return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  };
+  if (c == 4) {
+    for (std::size_t i = 0; i < n * 4; ++i) dst[i] = u8(src[i]);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* p = src + i * c;
+      dst[i * 4 + 0] = u8(p[0]);
+      dst[i * 4 + 1] = u8(p[c >= 3 ? 1 : 0]);
+      dst[i * 4 + 2] = u8(p[c >= 3 ? 2 : 0]);
+      dst[i * 4 + 3] = 255;
+    }
+  }
+}
+
+void GlPresenter::upload(const Image& image) {
+  toStaging(image);
+  if (image.width != texW_ || image.height != texH_) {
+    if (texW_ != 0) {
+      glDeleteTextures(1, &texture_);
+      glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
+      glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    glTextureStorage2D(texture_, 1, GL_RGBA8, image.width, image.height);
+    texW_ = image.width;
+    texH_ = image.height;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(texture_, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                      staging_.data());
+}
+
+void GlPresenter::drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight,
+                              bool clear) {
+  const double scale =
+      std::min(static_cast<double>(fbWidth) / imageW, static_cast<double>(fbHeight) / imageH);
+  const int w = static_cast<int>(std::lround(imageW * scale));
+  const int h = static_cast<int>(std::lround(imageH * scale));
+  const int x = (fbWidth - w) / 2, y = (fbHeight - h) / 2;
+  rect_ = glm::dvec4(x, y, w, h);
+  if (clear) {
+    glViewport(0, 0, fbWidth, fbHeight);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  glViewport(x, fbHeight - y - h, w, h);
+  glUseProgram(program_);
+  glBindTextureUnit(0, texture);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+Result<void> GlPresenter::draw(const Image& image, int fbWidth, int fbHeight) {
+  if (image.width < 1 || image.height < 1) return badInput("presenter", "empty image");
+  upload(image);
+  drawTexture(texture_, image.width, image.height, fbWidth, fbHeight, true);
+  return gl::checkGl("presenter draw");
+}
+
+void GlPresenter::releaseCache() {
+  if (!cached_.empty()) glDeleteTextures(static_cast<int>(cached_.size()), cached_.data());
+  cached_.clear();
+  if (patchTexture_ != 0) glDeleteTextures(1, &patchTexture_);
+  patchTexture_ = 0;
+}
+
+Result<void> GlPresenter::cacheFrames(const std::vector<const Image*>& frames) {
+  releaseCache();
+  if (frames.empty()) return {};
+  cachedW_ = frames[0]->width;
+  cachedH_ = frames[0]->height;
+  auto make = [&] {
+    unsigned t = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &t);
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureStorage2D(t, 1, GL_RGBA8, cachedW_, cachedH_);
+    return t;
+  };
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (const Image* f : frames) {
+    if (f->width != cachedW_ || f->height != cachedH_) {
+      releaseCache();
+      return badInput("presenter", "cached frames differ in size");
+    }
+    toStaging(*f);
+    cached_.push_back(make());
+    glTextureSubImage2D(cached_.back(), 0, 0, 0, cachedW_, cachedH_, GL_RGBA, GL_UNSIGNED_BYTE,
+                        staging_.data());
+  }
+  patchTexture_ = make();
+  return gl::checkGl("presenter cache");
+}
+
+Result<void> GlPresenter::drawCached(int index, const std::vector<ImagePatch>& patches, int fbWidth,
+                                     int fbHeight) {
+  if (index < 0 || index >= cachedFrames()) return badInput("presenter", "no such cached frame");
+  drawTexture(cached_[index], cachedW_, cachedH_, fbWidth, fbHeight, true);
+  // Each patch: its pixels into the patch texture at their place, drawn scissored to them.
+  glEnable(GL_SCISSOR_TEST);
+  for (const auto& p : patches) {
+    toStaging(p.image);
+    glTextureSubImage2D(patchTexture_, 0, p.origin.x, p.origin.y, p.image.width, p.image.height,
+                        GL_RGBA, GL_UNSIGNED_BYTE, staging_.data());
+    const double sx = rect_.z / cachedW_, sy = rect_.w / cachedH_;
+    const int x0 = static_cast<int>(std::ceil(rect_.x + p.origin.x * sx));
+    const int x1 = static_cast<int>(std::floor(rect_.x + (p.origin.x + p.image.width) * sx));
+    const int y0 = static_cast<int>(std::ceil(rect_.y + p.origin.y * sy));
+    const int y1 = static_cast<int>(std::floor(rect_.y + (p.origin.y + p.image.height) * sy));
+    if (x1 <= x0 || y1 <= y0) continue;
+    glScissor(x0, fbHeight - y1, x1 - x0, y1 - y0);
+    drawTexture(patchTexture_, cachedW_, cachedH_, fbWidth, fbHeight, false);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  return gl::checkGl("presenter draw cached");
+}
+
+Result<void> GlPresenter::drawQuadBuffer(const Image& left, const Image& right, int fbWidth,
+                                         int fbHeight) {
+  glDrawBuffer(GL_BACK_LEFT);
+  if (auto ok = draw(left, fbWidth, fbHeight); !ok) return ok;
+  glDrawBuffer(GL_BACK_RIGHT);
+  auto ok = draw(right, fbWidth, fbHeight);
+  glDrawBuffer(GL_BACK);
+  return ok;
+}
+
+glm::dvec2 GlPresenter::imageFromWindow(const glm::dvec2& window, const glm::ivec2& size) const {
+  if (rect_.z <= 0 || rect_.w <= 0) return window;
+  return {(window.x - rect_.x) * size.x / rect_.z, (window.y - rect_.y) * size.y / rect_.w};
+}
+
+}  // namespace dc

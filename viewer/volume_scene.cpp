@@ -1,0 +1,252 @@
+#include "viewer/volume_scene.h"
+
+#include <chrono>
+
+#include "viewer/stereo_compose.h"
+
+namespace dc {
+
+VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p)
+    : volume_(v), p_(p) {
+  viewport_ = eyeViewport(p.display, p.mode, p.eyeWidthPx, p.eyeHeightPx);
+  caster_ = std::make_unique<RayCaster>(v, std::move(tf), p.render.threads);
+  renderer_ = std::make_unique<EyeRenderer>(*caster_, p.render);
+}
+
+Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, TransferFunction tf,
+                                                         const VolumeSceneParams& p) {
+  if (volume.empty()) return badInput("volume scene", "the volume is empty");
+  if (needsSequence(p.cue)) {
+    if (auto ok = validate(p.motion); !ok) return std::unexpected(ok.error());
+  }
+  std::unique_ptr<VolumeScene> scene(new VolumeScene(volume, std::move(tf), p));
+  if (auto rig = scene->rigAt(0); !rig) return std::unexpected(rig.error());
+  return scene;
+}
+
+Result<StereoRig> VolumeScene::rigAt(double spinDeg) const {
+  StereoRigParams r;
+  r.viewport = viewport_;
+  r.viewingDistanceMm = p_.display.viewingDistanceMm;
+  r.model = p_.model;
+  r.eyeSeparationMm = p_.eyeSeparationMm;
+  r.budgetDeg = p_.budgetDeg;
+  r.sceneBoundsWorld = volume_.worldBounds();
+  r.displayFromWorld = fitSceneToDisplay(r.sceneBoundsWorld, viewport_, p_.azimuthDeg,
+                                         p_.elevationDeg, spinDeg, p_.fill);
+  return StereoRig::create(r);
+}
+
+OutputMode VolumeScene::effectiveMode() const {
+  return needsSecondEye(p_.cue) ? p_.mode : OutputMode::kMonoLeft;
+}
+
+Result<SceneFrame> VolumeScene::renderFrame(double spinDeg) const {
+  auto rig = rigAt(spinDeg);
+  if (!rig) return std::unexpected(rig.error());
+  SceneFrame f;
+  f.spinDeg = spinDeg;
+  const OutputMode mode = effectiveMode();
+  if (!needsSecondEye(p_.cue) || mode == OutputMode::kMonoLeft || mode == OutputMode::kMonoRight) {
+    // One eye only: the centre for motion-only, else the eye the mono mode shows.
+    const Eye eye = !needsSecondEye(p_.cue)
+                        ? Eye::kCentre
+                        : (mode == OutputMode::kMonoLeft ? Eye::kLeft : Eye::kRight);
+    auto im = renderEye(*renderer_, *rig, eye);
+    if (!im) return std::unexpected(im.error());
+    (eye == Eye::kRight ? f.right : f.left) = std::move(*im);
+    return f;
+  }
+  auto pair = renderStereoPair(*renderer_, *rig, p_.strategy);
+  if (!pair) return std::unexpected(pair.error());
+  f.left = std::move(pair->left);
+  f.right = std::move(pair->right);
+  return f;
+}
+
+Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) const {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<double> angles{0.0};
+  if (needsSequence(p_.cue) && p_.motion.kind != MotionKind::kInteractive) {
+    angles = sequenceAngles(p_.motion);
+  }
+  std::vector<SceneFrame> frames;
+  frames.reserve(angles.size());
+  for (double a : angles) {
+    auto f = renderFrame(a);
+    if (!f) return std::unexpected(f.error());
+    if (auto ok = composeFrame(*f); !ok) return std::unexpected(ok.error());
+    frames.push_back(std::move(*f));
+  }
+  if (milliseconds) {
+    *milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  return frames;
+}
+
+Result<void> VolumeScene::drawCursors(const StereoRig& rig, Eye eye, const Cursor3D& cursor,
+                                      Image& image, std::int64_t& rays) const {
+  const Camera cam = rig.eyeCamera(eye);
+  const int pan = rig.panPixels(eye);
+  const double ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm;
+  for (const auto& m : cursor.markers()) {
+    auto n = drawCursor(*renderer_, cam, pan, m, p_.markerStyle, ppm, d, image);
+    if (!n) return std::unexpected(n.error());
+    rays += *n;
+  }
+  auto n = drawCursor(*renderer_, cam, pan, cursor.world(), p_.cursorStyle, ppm, d, image);
+  if (!n) return std::unexpected(n.error());
+  rays += *n;
+  return {};
+}
+
+Result<void> VolumeScene::presentEyes(const SceneFrame& frame, const Cursor3D& cursor, Image& left,
+                                      Image& right, std::int64_t* cursorRays) const {
+  auto rig = rigAt(frame.spinDeg);
+  if (!rig) return std::unexpected(rig.error());
+  std::int64_t rays = 0;
+  left = frame.left;
+  right = frame.right;
+  if (!needsSecondEye(p_.cue)) {
+    if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, left, rays); !ok) return ok;
+  } else {
+    if (!left.pixels.empty()) {
+      if (auto ok = drawCursors(*rig, Eye::kLeft, cursor, left, rays); !ok) return ok;
+    }
+    if (!right.pixels.empty()) {
+      if (auto ok = drawCursors(*rig, Eye::kRight, cursor, right, rays); !ok) return ok;
+    }
+  }
+  if (cursorRays) *cursorRays = rays;
+  return {};
+}
+
+Result<void> VolumeScene::composeFrame(SceneFrame& f) const {
+  const OutputMode mode = effectiveMode();
+  if (mode == OutputMode::kQuadBuffer) return {};
+  if (auto ok = composeStereoInto(f.left, f.right, mode, f.composed); !ok) return ok;
+  f.composedMode = mode;
+  return {};
+}
+
+glm::ivec4 VolumeScene::spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const {
+  glm::ivec4 u(viewport_.widthPx, viewport_.heightPx, 0, 0);
+  const double ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm;
+  const std::vector<Eye> eyes = needsSecondEye(p_.cue) ? std::vector<Eye>{Eye::kLeft, Eye::kRight}
+                                                       : std::vector<Eye>{Eye::kCentre};
+  for (Eye eye : eyes) {
+    const Camera cam = rig.eyeCamera(eye);
+    const int pan = rig.panPixels(eye);
+    auto add = [&](const glm::dvec3& w, const CursorStyle& st) {
+      const glm::ivec4 r =
+          cursorWindow(cam, pan, w, st, ppm, d, viewport_.widthPx, viewport_.heightPx);
+      if (r.x >= r.z || r.y >= r.w) return;
+      u = glm::ivec4(std::min(u.x, r.x), std::min(u.y, r.y), std::max(u.z, r.z),
+                     std::max(u.w, r.w));
+    };
+    for (const auto& m : cursor.markers()) add(m, p_.markerStyle);
+    add(cursor.world(), p_.cursorStyle);
+  }
+  return u;
+}
+
+void applyPatches(const std::vector<ImagePatch>& patches, Image& composed) {
+  for (const auto& p : patches) {
+    const std::size_t c = composed.channels, n = static_cast<std::size_t>(p.image.width) * c;
+    for (int y = 0; y < p.image.height; ++y) {
+      const float* s = &p.image.pixels[static_cast<std::size_t>(y) * n];
+      std::copy(
+          s, s + n,
+          &composed
+               .pixels[((static_cast<std::size_t>(p.origin.y) + y) * composed.width + p.origin.x) *
+                       c]);
+    }
+  }
+}
+
+Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
+                                  std::int64_t* cursorRays) const {
+  const OutputMode mode = effectiveMode();
+  if (cursorRays) *cursorRays = 0;
+  if (frame.composedMode == mode) {
+    out = frame.composed;
+  } else if (auto ok = composeStereoInto(frame.left, frame.right, mode, out); !ok) {
+    return ok;
+  }
+  if (!cursor) return {};
+  std::vector<ImagePatch> patches;
+  if (frame.composedMode == mode) {
+    if (auto ok = presentPatches(frame, *cursor, patches, cursorRays); !ok) return ok;
+  } else {
+    SceneFrame f{frame.spinDeg, frame.left, frame.right, out, mode};
+    if (auto ok = presentPatches(f, *cursor, patches, cursorRays); !ok) return ok;
+  }
+  applyPatches(patches, out);
+  return {};
+}
+
+Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D& cursor,
+                                         std::vector<ImagePatch>& patches,
+                                         std::int64_t* cursorRays) const {
+  patches.clear();
+  if (cursorRays) *cursorRays = 0;
+  const OutputMode mode = effectiveMode();
+  if (frame.composedMode != mode) return badInput("volume scene", "the frame is not composed");
+  auto rig = rigAt(frame.spinDeg);
+  if (!rig) return std::unexpected(rig.error());
+  const glm::ivec4 region = spriteRegion(*rig, cursor);
+  if (region.x >= region.z || region.y >= region.w) return {};
+  // The half side-by-side filter reads up to 5 columns beyond what changed.
+  const glm::ivec4 valid(std::max(0, region.x - 6), region.y,
+                         std::min(viewport_.widthPx, region.z + 6), region.w);
+  // Only that part of the work buffers is refreshed, drawn into and recomposed.
+  auto refresh = [&](const Image& src, Image& work) {
+    if (src.pixels.empty()) {
+      work = Image();
+      return;
+    }
+    if (work.width != src.width || work.height != src.height || work.channels != src.channels) {
+      work = Image(src.width, src.height, src.channels);
+    }
+    const std::size_t c = src.channels, n = static_cast<std::size_t>(valid.z - valid.x) * c;
+    for (int y = valid.y; y < valid.w; ++y) {
+      const std::size_t at = (static_cast<std::size_t>(y) * src.width + valid.x) * c;
+      std::copy(&src.pixels[at], &src.pixels[at] + n, &work.pixels[at]);
+    }
+  };
+  refresh(frame.left, workLeft_);
+  refresh(frame.right, workRight_);
+  std::int64_t rays = 0;
+  if (!needsSecondEye(p_.cue)) {
+    if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, workLeft_, rays); !ok) return ok;
+  } else {
+    if (!workLeft_.pixels.empty()) {
+      if (auto ok = drawCursors(*rig, Eye::kLeft, cursor, workLeft_, rays); !ok) return ok;
+    }
+    if (!workRight_.pixels.empty()) {
+      if (auto ok = drawCursors(*rig, Eye::kRight, cursor, workRight_, rays); !ok) return ok;
+    }
+  }
+  if (cursorRays) *cursorRays = rays;
+  const Image& c = frame.composed;
+  if (workComposed_.width != c.width || workComposed_.height != c.height ||
+      workComposed_.channels != c.channels) {
+    workComposed_ = Image(c.width, c.height, c.channels);
+  }
+  if (auto ok = composeStereoRegion(workLeft_, workRight_, mode, region, workComposed_); !ok) {
+    return ok;
+  }
+  for (const glm::ivec4& r : composedRects(mode, viewport_.widthPx, viewport_.heightPx, region)) {
+    ImagePatch p{{r.x, r.y}, Image(r.z - r.x, r.w - r.y, c.channels)};
+    const std::size_t ch = c.channels, n = static_cast<std::size_t>(p.image.width) * ch;
+    for (int y = r.y; y < r.w; ++y) {
+      const float* s = &workComposed_.pixels[(static_cast<std::size_t>(y) * c.width + r.x) * ch];
+      std::copy(s, s + n, &p.image.pixels[static_cast<std::size_t>(y - r.y) * n]);
+    }
+    patches.push_back(std::move(p));
+  }
+  return {};
+}
+
+}  // namespace dc
