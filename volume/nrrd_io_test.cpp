@@ -129,6 +129,9 @@ TEST(Nrrd, MalformedInputsFailWithFileAndLine) {
        "\x1f\x8b\x08\x00garbagegarbage", "gzip", 0},
       {"gziptrunc", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 64 64 64\nencoding: gzip\n\n",
        gzipped(std::string(262144, 'a')).substr(0, 100), "gzip", 0},
+      {"gzipratio",
+       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n",
+       gzipped(std::string(1000, 'a')), "cannot hold", 0},
       {"gziplarge", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n",
        gzipped(std::string(20, 'a')), "more data", 0},
   };
