@@ -275,14 +275,23 @@ struct Entry {
 };
 
 Result<std::vector<Entry>> scanFolder(const std::string& folder, const std::string& seriesOf) {
+  const auto parseFile = [](const std::string& p) -> Result<DicomSlice> {
+    auto bytes = readTextFile(p, std::uint64_t{1} << 30);
+    if (!bytes) return std::unexpected(bytes.error());
+    return parseDicom(std::as_bytes(std::span(*bytes)), p);
+  };
   std::vector<Entry> all;
   std::error_code ec;
+  if (!seriesOf.empty()) {  // the file asked for must itself be sound
+    auto s = parseFile(seriesOf);
+    if (!s) return std::unexpected(s.error());
+  }
   for (const auto& f : fs::directory_iterator(folder, ec)) {
     const std::string p = f.path().string();
     if (!f.is_regular_file(ec) || !looksLikeDicom(p)) continue;
-    auto bytes = readTextFile(p, std::uint64_t{1} << 30);
-    if (!bytes) return std::unexpected(bytes.error());
-    auto s = parseDicom(std::as_bytes(std::span(*bytes)), p);
+    auto s = parseFile(p);
+    // Opening one file: a broken neighbour of unknown series is not this series' problem.
+    if (!s && !seriesOf.empty()) continue;
     if (!s) return std::unexpected(s.error());
     all.push_back({p, std::move(*s), 0.0});
   }
