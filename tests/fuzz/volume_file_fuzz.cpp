@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "volume/metaimage_io.h"
@@ -13,7 +14,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static const std::string base = "/tmp/depthcue_fuzz_" + std::to_string(getpid());
+  static const std::string base =
+      (std::filesystem::temp_directory_path() / ("depthcue_fuzz_" + std::to_string(getpid())))
+          .string();
   const int which = data[0] % 3;
   const std::string path = base + (which == 0 ? ".nrrd" : which == 1 ? ".nii" : ".mha");
   std::FILE* f = std::fopen(path.c_str(), "wb");
