@@ -39,6 +39,16 @@ double grandMean(std::span<const std::vector<double>> groups, std::size_t n) {
   return m + correction.value() / static_cast<double>(n);
 }
 
+// {every group constant, every value equal}.
+std::pair<bool, bool> constancy(std::span<const std::vector<double>> groups) {
+  bool constant = true;
+  for (const auto& g : groups)
+    for (double v : g) constant = constant && v == g.front();
+  bool equal = constant;
+  for (const auto& g : groups) equal = equal && g.front() == groups.front().front();
+  return {constant, equal};
+}
+
 // Determinant of a small symmetric matrix by Gaussian elimination with partial pivoting.
 double determinant(std::vector<std::vector<double>> a) {
   const std::size_t n = a.size();
@@ -149,11 +159,32 @@ Result<OneWayAnova> oneWayAnova(std::span<const std::vector<double>> groups) {
     return makeError(ErrorCode::kBadInput,
                      "every group has a single value: no within-group variation to test against");
   const double grand = grandMean(groups, a.n);
+  // Seed 004's one-way ANOVA: SS_b = Σ n_i (m_i − m)², SS_w = ΣΣ (x − m_i)². Each group's
+  // offset d_i = m_i − m is averaged from x − m directly, so it keeps its own relative
+  // precision (an error in m moves every d_i alike and SS_b only to second order).
+  CompensatedSum ssBetween, ssWithin;
   for (const auto& g : groups) {
-    const double m = accurateMean(g);  // seed 004: one-way ANOVA, SS_b = Σ n_i (m_i − m)²
-    a.ssBetween += static_cast<double>(g.size()) * (m - grand) * (m - grand);
-    a.ssWithin += centredSumSquares(g, m);
+    const double n = static_cast<double>(g.size());
+    CompensatedSum sum;
+    for (double v : g) sum.add(v - grand);
+    double d = sum.value() / n;
+    CompensatedSum correction;
+    for (double v : g) correction.add((v - grand) - d);
+    d += correction.value() / n;
+    ssBetween.add(n * d * d);
+    CompensatedSum ss;
+    for (double v : g) {
+      const double e = (v - grand) - d;
+      ss.add(e * e);
+    }
+    ssWithin.add(ss.value());
   }
+  a.ssBetween = ssBetween.value();
+  a.ssWithin = ssWithin.value();
+  // Decide the degenerate cases from the data, not from rounding residue near zero.
+  const auto [allConstant, allEqual] = constancy(groups);
+  if (allConstant) a.ssWithin = 0.0;
+  if (allEqual) a.ssBetween = 0.0;
   a.ssTotal = a.ssBetween + a.ssWithin;
   a.msBetween = a.ssBetween / a.dfBetween;
   a.msWithin = a.ssWithin / a.dfWithin;

@@ -76,6 +76,10 @@ TEST(OneWay, DegenerateInputs) {
   EXPECT_TRUE(std::isnan(equal->f));
   EXPECT_TRUE(std::isnan(equal->p.p));
   EXPECT_FALSE(equal->note.empty());
+  // 0.1 is inexact in binary: the sums leave no rounding residue that could pose as an F.
+  auto tenths = oneWayAnova(std::vector<std::vector<double>>{{0.1, 0.1, 0.1}, {0.1, 0.1}});
+  ASSERT_TRUE(tenths);
+  EXPECT_TRUE(std::isnan(tenths->f));
   auto flat = oneWayAnova(std::vector<std::vector<double>>{{1, 1}, {2, 2}});
   ASSERT_TRUE(flat);
   EXPECT_TRUE(std::isinf(flat->f));
@@ -106,6 +110,36 @@ TEST(OneWay, HugeFReportsBoundNotZero) {
   EXPECT_TRUE(r->p.belowFloor());
   EXPECT_EQ(r->p.p, 0.0);
   EXPECT_EQ(r->p.bound, kPFloor);
+}
+
+TEST(OneWay, MillionValuesMatchQuadReference) {
+  // 10^6 trials in three groups: F agrees with a 113-bit (__float128) two-pass reference to
+  // 1e-13 (an 80-bit long double reference is itself off by ~1e-11 here).
+  __extension__ typedef __float128 Quad;
+  std::vector<std::vector<double>> g(3);
+  unsigned state = 12345;
+  auto next = [&] {  // LCG: deterministic, no <random> distribution differences
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0;
+  };
+  for (int i = 0; i < 1000000; ++i) g[i % 3].push_back(40.0 + 0.01 * (i % 3) + next());
+  Quad grand = 0, m[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    for (double v : g[k]) m[k] += v, grand += v;
+    m[k] /= static_cast<Quad>(g[k].size());
+  }
+  grand /= 1000000;
+  Quad ssb = 0, ssw = 0;
+  for (int k = 0; k < 3; ++k) {
+    ssb += static_cast<Quad>(g[k].size()) * (m[k] - grand) * (m[k] - grand);
+    for (double v : g[k]) ssw += (v - m[k]) * (v - m[k]);
+  }
+  const double ref = static_cast<double>((ssb / 2) / (ssw / 999997));
+  auto r = oneWayAnova(g);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->f, ref, 1e-13 * ref);
+  EXPECT_EQ(r->dfWithin, 999997.0);
+  EXPECT_GT(r->p.p, 0.0);
 }
 
 TEST(Welch, TwoGroupsEqualWelchTSquared) {

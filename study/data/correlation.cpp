@@ -29,13 +29,14 @@ Result<Pearson> pearson(std::span<const double> x, std::span<const double> y, do
   if (ax == 0.0 || ay == 0.0)
     return makeError(ErrorCode::kBadInput,
                      strf("%s is constant: the correlation is undefined", ax == 0.0 ? "x" : "y"));
-  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  CompensatedSum cxx, cyy, cxy;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double dx = (x[i] - mx) / ax, dy = (y[i] - my) / ay;
-    sxx += dx * dx;
-    syy += dy * dy;
-    sxy += dx * dy;
+    cxx.add(dx * dx);
+    cyy.add(dy * dy);
+    cxy.add(dx * dy);
   }
+  const double sxx = cxx.value(), syy = cyy.value(), sxy = cxy.value();
   Pearson p;
   p.n = x.size();
   p.df = static_cast<double>(p.n) - 2.0;

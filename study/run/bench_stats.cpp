@@ -95,14 +95,16 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
 
 // 10^6 simulated trials as CSV text: the whole stats path (parse, shift, one-way, Welch,
 // Tukey, repeated measures over 40 participants, Pearson), timed. Digits compare F and r to
-// a long-double two-pass reference on the same text.
+// a 113-bit (__float128) two-pass reference on the same text.
+__extension__ typedef __float128 Quad;
+
 void millionTrials(std::vector<Row>& rows, std::size_t n) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
   const char* cues[] = {"stereo", "motion", "stereo_motion"};
   std::string text = "participant,cue,distance,time_s\n";
   text.reserve(n * 40);
-  std::vector<long double> dist(n), time(n);
+  std::vector<double> dist(n), time(n);
   std::vector<int> cueOf(n);
   char line[128];
   for (std::size_t i = 0; i < n; ++i) {
@@ -111,7 +113,7 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
     const double t = 40.0 + 5.0 * c + 10.0 * noise(rng) - 100.0 * d;
     std::snprintf(line, sizeof line, "p%02zu,%s,%.6f,%.3f\n", (i / 3) % 40, cues[c], d, t);
     text += line;
-    std::sscanf(line + std::string_view(line).find(',', 4) + 1, "%Lf,%Lf", &dist[i], &time[i]);
+    std::sscanf(line + std::string_view(line).find(',', 4) + 1, "%lf,%lf", &dist[i], &time[i]);
     cueOf[i] = c;
   }
   AnovaReport report;
@@ -121,30 +123,31 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
     report = *anovaFromCsv(*table, "cue", "distance", std::string_view("participant"));
     pearsonResult = *pearsonFromCsv(*table, "distance", "time_s");
   });
-  // Long-double reference.
-  long double mean[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, grand = 0;
+  // Quad-precision reference.
+  Quad mean[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, grand = 0;
   for (std::size_t i = 0; i < n; ++i)
     mean[cueOf[i]] += dist[i], cnt[cueOf[i]] += 1, grand += dist[i];
-  grand /= static_cast<long double>(n);
+  grand /= static_cast<Quad>(n);
   for (int c = 0; c < 3; ++c) mean[c] /= cnt[c];
-  long double ssb = 0, ssw = 0, mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0;
+  Quad ssb = 0, ssw = 0, mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0;
   for (int c = 0; c < 3; ++c) ssb += cnt[c] * (mean[c] - grand) * (mean[c] - grand);
   for (std::size_t i = 0; i < n; ++i) {
     ssw += (dist[i] - mean[cueOf[i]]) * (dist[i] - mean[cueOf[i]]);
     mx += dist[i], my += time[i];
   }
-  mx /= static_cast<long double>(n), my /= static_cast<long double>(n);
+  mx /= static_cast<Quad>(n), my /= static_cast<Quad>(n);
   for (std::size_t i = 0; i < n; ++i)
     sxx += (dist[i] - mx) * (dist[i] - mx), syy += (time[i] - my) * (time[i] - my),
         sxy += (dist[i] - mx) * (time[i] - my);
-  const long double fRef = (ssb / 2.0L) / (ssw / static_cast<long double>(n - 3));
-  const long double rRef = sxy / std::sqrt(sxx * syy);
+  const double fRef = static_cast<double>((ssb / 2) / (ssw / static_cast<Quad>(n - 3)));
+  // sqrt in double of the quad r²: the sqrt halves the ratio's 1e-16 relative error.
+  const double rRef = std::copysign(std::sqrt(static_cast<double>(sxy * sxy / (sxx * syy))),
+                                    static_cast<double>(sxy));
   const std::string name = strf("%zu trials", n);
   const double peak = peakMiB();
-  rows.push_back({name, "F (+Welch, Tukey, RM)",
-                  logRelativeError(report.oneWay.f, static_cast<double>(fRef)), NAN, ms, peak});
-  rows.push_back({name, "Pearson r", logRelativeError(pearsonResult.r, static_cast<double>(rRef)),
-                  NAN, ms, peak});
+  rows.push_back(
+      {name, "F (+Welch, Tukey, RM)", logRelativeError(report.oneWay.f, fRef), NAN, ms, peak});
+  rows.push_back({name, "Pearson r", logRelativeError(pearsonResult.r, rRef), NAN, ms, peak});
 }
 
 void printTable(const std::vector<Row>& rows) {
@@ -157,7 +160,7 @@ void printTable(const std::vector<Row>& rows) {
   }
   std::printf(
       "\ndigits: log relative error against the NIST certified value (capped at 15) or, for\n"
-      "simulated trials, a long-double reference; naive: the same two-pass code on values\n"
+      "simulated trials, a __float128 reference; naive: the same two-pass code on values\n"
       "rounded straight to double (no exact decimal offset). Times are medians of 5 runs (3\n"
       "for the simulated trials) and include reading the text; peak RSS is the process's.\n");
 }
