@@ -6,4 +6,4 @@ add_library(dc_base STATIC ${PROJECT_SOURCE_DIR}/volume/error.cpp
 target_include_directories(dc_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dc_base PRIVATE depthcue_warnings)
 dc_add_module(dc_study_data
-  DEPS dc_base SQLite::SQLite3 nlohmann_json::nlohmann_json Boost::boost)
+  DEPS dc_base SQLite::SQLite3 nlohmann_json::nlohmann_json Boost::boost Threads::Threads)

@@ -1,7 +1,9 @@
 #include "study/data/csv.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "volume/strings.h"
 
@@ -106,24 +108,46 @@ Result<std::size_t> CsvTable::column(std::string_view name) const {
                   1);
 }
 
-Result<std::vector<Decimal>> CsvTable::decimals(std::size_t column, bool allowNonFinite) const {
-  std::vector<Decimal> out;
-  out.reserve(rows());
-  for (std::size_t r = 0; r < rows(); ++r) {
+Result<void> CsvTable::parseRows(std::size_t column, bool allowNonFinite, std::size_t begin,
+                                 std::size_t end, Decimal* out) const {
+  for (std::size_t r = begin; r < end; ++r) {
     const std::string_view text = cell(r, column);
     auto d = parseDecimal(text);
+    if (d && (allowNonFinite || d->kind == Decimal::Kind::kFinite)) {
+      out[r] = *d;
+      continue;
+    }
     const std::string shown(text.substr(0, 40));
-    if (!d)
-      return badInput(
-          file_, strf("column '%s': '%s' is not a number", header_[column].c_str(), shown.c_str()),
-          line(r));
-    if (!allowNonFinite && d->kind != Decimal::Kind::kFinite)
-      return badInput(
-          file_,
-          strf("column '%s': value '%s' is not finite", header_[column].c_str(), shown.c_str()),
-          line(r));
-    out.push_back(*d);
+    const char* what = d ? "value '%s' is not finite" : "'%s' is not a number";
+    return badInput(
+        file_, strf("column '%s': ", header_[column].c_str()) + strf(what, shown.c_str()), line(r));
   }
+  return {};
+}
+
+Result<std::vector<Decimal>> CsvTable::decimals(std::size_t column, bool allowNonFinite) const {
+  std::vector<Decimal> out(rows());
+  // Large columns parse in parallel chunks; the first bad row (in file order) is reported.
+  constexpr std::size_t kRowsPerThread = 65536;
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads =
+      std::clamp<std::size_t>(rows() / kRowsPerThread, 1, std::min<std::size_t>(hw, 8));
+  std::vector<Result<void>> results(threads);
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (rows() + threads - 1) / threads;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const std::size_t begin = t * chunk, end = std::min(rows(), begin + chunk);
+    auto work = [&, t, begin, end] {
+      results[t] = parseRows(column, allowNonFinite, begin, end, out.data());
+    };
+    if (t + 1 == threads)
+      work();
+    else
+      pool.emplace_back(work);
+  }
+  for (auto& th : pool) th.join();
+  for (auto& r : results)
+    if (!r) return std::unexpected(r.error());
   return out;
 }
 

@@ -31,6 +31,8 @@ class CsvTable {
   friend Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName);
 
  private:
+  [[nodiscard]] Result<void> parseRows(std::size_t column, bool allowNonFinite, std::size_t begin,
+                                       std::size_t end, Decimal* out) const;
   std::string file_;
   std::vector<std::string> header_;
   std::string text_;                  // unescaped cell contents, back to back

@@ -1,6 +1,7 @@
 #include "study/run/bench_stats.h"
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,7 +27,18 @@ struct Row {
   std::string name, statistic;
   double digits = 0, naiveDigits = NAN;  // LRE against the certified / reference value
   double medianMs = 0, peakMiB = 0;
+  double cpuMs = 0;  // median process CPU time (all threads) of the same runs
 };
+
+struct Timing {
+  double wallMs = 0, cpuMs = 0;
+};
+
+double cpuNowMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 double peakMiB() {
   rusage u{};
@@ -34,17 +46,21 @@ double peakMiB() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-// Median wall time of `reps` runs of f, in ms.
-double medianMs(int reps, const std::function<void()>& f) {
-  std::vector<double> t;
+// Median wall and CPU time of `reps` runs of f, in ms (the machine is shared: CPU time is
+// the steadier of the two).
+Timing medianMs(int reps, const std::function<void()>& f) {
+  std::vector<double> wall, cpu;
   for (int i = 0; i < reps; ++i) {
     const auto a = std::chrono::steady_clock::now();
+    const double c = cpuNowMs();
     f();
-    t.push_back(
+    cpu.push_back(cpuNowMs() - c);
+    wall.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
 void nistAnova(const std::string& dir, std::vector<Row>& rows) {
@@ -56,15 +72,17 @@ void nistAnova(const std::string& dir, std::vector<Row>& rows) {
       std::fprintf(stderr, "bench stats: skipping %s (%s)\n", name, a.error().str().c_str());
       continue;
     }
-    Row r{name, "F", 0, 0, 0, 0};
+    Row r{name, "F", 0, 0, 0, 0, 0};
     double f = 0;
-    r.medianMs = medianMs(5, [&] {
+    const Timing tm = medianMs(5, [&] {
       auto again = readStrdAnova(path);  // timed from text, as a user would run it
       f = oneWayAnova(groupValues(*again))->f;
     });
     r.digits = logRelativeError(f, a->f);
     r.naiveDigits = logRelativeError(oneWayAnova(groupValues(*a, false))->f, a->f);
     r.peakMiB = peakMiB();
+    r.medianMs = tm.wallMs;
+    r.cpuMs = tm.cpuMs;
     rows.push_back(r);
   }
 }
@@ -78,7 +96,7 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
       continue;
     }
     Descriptive d;
-    const double ms = medianMs(5, [&] {
+    const Timing ms = medianMs(5, [&] {
       auto again = readStrdUnivariate(path);
       auto s = shiftDecimals(again->values);
       d = *describe(s.values, s.offset);
@@ -87,9 +105,9 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
     for (const auto& v : u->values) naive.push_back(v.approx);
     const Descriptive n = *describe(naive);
     rows.push_back({name, "mean", logRelativeError(d.mean, u->mean),
-                    logRelativeError(n.mean, u->mean), ms, peakMiB()});
-    rows.push_back(
-        {name, "sd", logRelativeError(d.sd, u->sd), logRelativeError(n.sd, u->sd), ms, peakMiB()});
+                    logRelativeError(n.mean, u->mean), ms.wallMs, peakMiB(), ms.cpuMs});
+    rows.push_back({name, "sd", logRelativeError(d.sd, u->sd), logRelativeError(n.sd, u->sd),
+                    ms.wallMs, peakMiB(), ms.cpuMs});
   }
 }
 
@@ -118,7 +136,7 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
   }
   AnovaReport report;
   Pearson pearsonResult;
-  const double ms = medianMs(3, [&] {
+  const Timing ms = medianMs(3, [&] {
     auto table = parseCsv(text, "million.csv");
     report = *anovaFromCsv(*table, "cue", "distance", std::string_view("participant"));
     pearsonResult = *pearsonFromCsv(*table, "distance", "time_s");
@@ -145,24 +163,28 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
                                     static_cast<double>(sxy));
   const std::string name = strf("%zu trials", n);
   const double peak = peakMiB();
+  rows.push_back({name, "F (+Welch, Tukey, RM)", logRelativeError(report.oneWay.f, fRef), NAN,
+                  ms.wallMs, peak, ms.cpuMs});
   rows.push_back(
-      {name, "F (+Welch, Tukey, RM)", logRelativeError(report.oneWay.f, fRef), NAN, ms, peak});
-  rows.push_back({name, "Pearson r", logRelativeError(pearsonResult.r, rRef), NAN, ms, peak});
+      {name, "Pearson r", logRelativeError(pearsonResult.r, rRef), NAN, ms.wallMs, peak, ms.cpuMs});
 }
 
 void printTable(const std::vector<Row>& rows) {
-  std::printf("| case | statistic | digits (LRE) | naive digits | median ms | peak RSS MiB |\n");
-  std::printf("|---|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "| case | statistic | digits (LRE) | naive digits | median wall ms | median CPU ms | peak "
+      "RSS MiB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& r : rows) {
     const std::string naive = std::isnan(r.naiveDigits) ? "-" : strf("%.1f", r.naiveDigits);
-    std::printf("| %s | %s | %.1f | %s | %.2f | %.0f |\n", r.name.c_str(), r.statistic.c_str(),
-                r.digits, naive.c_str(), r.medianMs, r.peakMiB);
+    std::printf("| %s | %s | %.1f | %s | %.2f | %.2f | %.0f |\n", r.name.c_str(),
+                r.statistic.c_str(), r.digits, naive.c_str(), r.medianMs, r.cpuMs, r.peakMiB);
   }
   std::printf(
       "\ndigits: log relative error against the NIST certified value (capped at 15) or, for\n"
       "simulated trials, a __float128 reference; naive: the same two-pass code on values\n"
       "rounded straight to double (no exact decimal offset). Times are medians of 5 runs (3\n"
-      "for the simulated trials) and include reading the text; peak RSS is the process's.\n");
+      "for the simulated trials) and include reading the text; CPU time sums all threads;\n"
+      "peak RSS is the process's (the executable alone starts near 120 MiB).\n");
 }
 
 }  // namespace
@@ -202,6 +224,7 @@ void registerStatsBench(Registry& r) {
                      {"digits", row.digits},
                      {"naive_digits", jsonNumber(row.naiveDigits)},
                      {"median_ms", row.medianMs},
+                     {"median_cpu_ms", row.cpuMs},
                      {"peak_rss_mib", row.peakMiB}});
       std::printf("%s\n", j.dump(2).c_str());
       return 0;
