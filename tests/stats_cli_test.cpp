@@ -70,8 +70,7 @@ TEST_F(StatsCli, RepeatedMeasuresWithSubject) {
   std::string csv = "subject,cue,value\n";
   const double v[5][3] = {{10, 12, 15}, {8, 9, 14}, {11, 15, 14}, {9, 11, 17}, {12, 12, 13}};
   for (int s = 0; s < 5; ++s)
-    for (int c = 0; c < 3; ++c)
-      csv += strf("s%d,c%d,%g\n", s, c, v[s][c]);
+    for (int c = 0; c < 3; ++c) csv += strf("s%d,c%d,%g\n", s, c, v[s][c]);
   auto r = run("stats anova --csv " + write("rm.csv", csv) +
                " --group cue --value value --subject subject --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -143,6 +142,10 @@ TEST_F(StatsCli, DegenerateDataExitsTwoWithReason) {
   EXPECT_NE(r.err.find("at least 3 pairs"), std::string::npos);
   r = run("stats anova --csv " + one);
   EXPECT_EQ(r.status, 2);  // missing required options: usage error
+  const std::string gap = write("gap.csv", "s,g,v\na,X,1\na,Y,2\nb,X,3\n");
+  r = run("stats anova --csv " + gap + " --group g --value v --subject s");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(gap + ": subject 'b' has no value for 'Y'"), std::string::npos) << r.err;
 }
 
 TEST_F(StatsCli, AllEqualAndPerfectCases) {

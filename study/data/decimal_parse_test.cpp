@@ -2,6 +2,7 @@
 #include "study/data/decimal_parse.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,17 @@ TEST(DecimalParse, ShiftMixedExponentsAndSpecials) {
                            *parseDecimal("1e-300")};
   auto f = shiftDecimals(far);
   EXPECT_EQ(f.values[0], 1e300 - 1e-300);
+}
+
+TEST(DecimalParse, ConversionIsCorrectlyRounded) {
+  // Both the fast path (|m| <= 2^53, |e| <= 22) and the text path round to nearest, as strtod.
+  for (const char* t :
+       {"0.1", "1000000000000.4", "123.456e-7", "9007199254740993", "1e23", "8.98846567431158e307",
+        "4.9e-324", "0.30000000000000004441", "123456789012345678901234567890e-10"}) {
+    auto d = parseDecimal(t);
+    ASSERT_TRUE(d) << t;
+    EXPECT_EQ(d->approx, std::strtod(t, nullptr)) << t;
+  }
 }
 
 TEST(DecimalParse, DecimalText) {
