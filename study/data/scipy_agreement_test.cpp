@@ -45,6 +45,25 @@ pt = stats.ttest_rel(groups[0][:n], groups[1][:n]); out["paired_t"] = pt.statist
 out["paired_p"] = pt.pvalue
 out["q_sf"] = [stats.studentized_range.sf(q, k, df) for (q, k, df) in
                [(3.1, 3, 12), (4.5, 6, 40), (2.2, 2, 7), (5.0, 4, 200)]]
+import numpy as np
+# Repeated measures on the first n values of each group (subjects x 4 conditions), computed
+# independently: Box's (1954) epsilon from the covariance matrix, W from QR contrasts.
+X = np.array([g[:n] for g in groups]).T
+ns, k = X.shape
+gm = X.mean(); ss_c = ns * ((X.mean(0) - gm) ** 2).sum(); ss_s = k * ((X.mean(1) - gm) ** 2).sum()
+ss_e = ((X - gm) ** 2).sum() - ss_c - ss_s
+F = (ss_c / (k - 1)) / (ss_e / ((ns - 1) * (k - 1)))
+S = np.cov(X, rowvar=False)
+sbar = S.mean(); sd = np.trace(S) / k; srow = S.mean(1)
+eps = k**2 * (sd - sbar)**2 / ((k - 1) * ((S**2).sum() - 2 * k * (srow**2).sum() + k**2 * sbar**2))
+D = np.diff(np.eye(k), axis=0).T            # successive differences, k x (k-1)
+Q, _ = np.linalg.qr(D)                      # orthonormal basis of the same contrast space
+T = Q.T @ S @ Q
+p = k - 1
+W = np.linalg.det(T) / (np.trace(T) / p) ** p
+out["rm_F"] = F; out["rm_p"] = stats.f.sf(F, k - 1, (ns - 1) * (k - 1))
+out["rm_eps_gg"] = eps; out["rm_p_gg"] = stats.f.sf(F, eps * (k - 1), eps * (ns - 1) * (k - 1))
+out["rm_mauchly_w"] = W
 json.dump(out, sys.stdout)
 )PY";
 
@@ -72,8 +91,9 @@ void expectRel(double ours, double theirs, double tol, const char* what) {
 }
 
 TEST(ScipyAgreement, RandomDataTo1e10) {
-  // F and p of the one-way ANOVA, r, its p and CI, Tukey p, Welch and paired t, and the
-  // studentized range tail all agree with scipy to 1e-10 relative on random data.
+  // F and p of the one-way ANOVA, r, its p and CI, Tukey p, Welch and paired t, the
+  // studentized range tail, and the 4-condition repeated-measures F, GG epsilon, corrected p
+  // and Mauchly's W (numpy, other formulas) agree with scipy to 1e-10 relative.
   const std::string py = findScipyPython();
   if (py.empty()) GTEST_SKIP() << "python3 with scipy not found (Debian: python3-scipy)";
   const fs::path dir = fs::temp_directory_path() / ("dc_scipy_" + std::to_string(getpid()));
@@ -140,6 +160,16 @@ TEST(ScipyAgreement, RandomDataTo1e10) {
   const double pairedT = ref["paired_t"];
   expectRel(rm->f, pairedT * pairedT, 1e-10, "RM F = paired t^2");
   expectRel(rm->p.p, ref["paired_p"], 1e-10, "RM p = paired p");
+  std::vector<std::vector<double>> matrix(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 4; ++c) matrix[i].push_back(g.values[c][i]);
+  auto rm4 = repeatedMeasuresAnova(matrix);
+  ASSERT_TRUE(rm4) << rm4.error().str();
+  expectRel(rm4->f, ref["rm_F"], 1e-10, "RM F (4 conditions)");
+  expectRel(rm4->p.p, ref["rm_p"], 1e-10, "RM p");
+  expectRel(rm4->epsilonGG, ref["rm_eps_gg"], 1e-10, "Greenhouse-Geisser epsilon (Box's form)");
+  expectRel(rm4->pGG.p, ref["rm_p_gg"], 1e-10, "GG-corrected p");
+  expectRel(rm4->mauchlyW, ref["rm_mauchly_w"], 1e-10, "Mauchly W (QR contrasts)");
   const double qs[][3] = {{3.1, 3, 12}, {4.5, 6, 40}, {2.2, 2, 7}, {5.0, 4, 200}};
   for (int i = 0; i < 4; ++i)
     expectRel(studentizedRangeSf(qs[i][0], static_cast<int>(qs[i][1]), qs[i][2]), ref["q_sf"][i],
