@@ -193,15 +193,4 @@ Result<CsvTable> readCsv(const std::string& path) {
   return parseCsv(ss.str(), path);
 }
 
-std::string csvField(std::string_view value) {
-  if (value.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(value);
-  std::string out = "\"";
-  for (char c : value) {
-    if (c == '"') out.push_back('"');
-    out.push_back(c);
-  }
-  out.push_back('"');
-  return out;
-}
-
 }  // namespace dc

@@ -45,7 +45,6 @@ class CsvTable {
 [[nodiscard]] Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName);
 [[nodiscard]] Result<CsvTable> readCsv(const std::string& path);
 
-// A field quoted for writing when it needs it (comma, quote, CR or LF inside).
-[[nodiscard]] std::string csvField(std::string_view value);
+// Writing CSV fields: csvField in trial_csv.h.
 
 }  // namespace dc
