@@ -1,6 +1,7 @@
 #include "study/run/bench_stats.h"
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -26,7 +27,18 @@ struct Row {
   std::string name, statistic;
   double digits = 0, naiveDigits = NAN;  // LRE against the certified / reference value
   double medianMs = 0, peakMiB = 0;
+  double cpuMs = 0;  // median process CPU time (all threads) of the same runs
 };
+
+struct Timing {
+  double wallMs = 0, cpuMs = 0;
+};
+
+double cpuNowMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 double peakMiB() {
   rusage u{};
@@ -34,17 +46,21 @@ double peakMiB() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-// Median wall time of `reps` runs of f, in ms.
-double medianMs(int reps, const std::function<void()>& f) {
-  std::vector<double> t;
+// Median wall and CPU time of `reps` runs of f, in ms (the machine is shared: CPU time is
+// the steadier of the two).
+Timing medianMs(int reps, const std::function<void()>& f) {
+  std::vector<double> wall, cpu;
   for (int i = 0; i < reps; ++i) {
     const auto a = std::chrono::steady_clock::now();
+    const double c = cpuNowMs();
     f();
-    t.push_back(
+    cpu.push_back(cpuNowMs() - c);
+    wall.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
 void nistAnova(const std::string& dir, std::vector<Row>& rows) {
@@ -56,15 +72,17 @@ void nistAnova(const std::string& dir, std::vector<Row>& rows) {
       std::fprintf(stderr, "bench stats: skipping %s (%s)\n", name, a.error().str().c_str());
       continue;
     }
-    Row r{name, "F", 0, 0, 0, 0};
+    Row r{name, "F", 0, 0, 0, 0, 0};
     double f = 0;
-    r.medianMs = medianMs(5, [&] {
+    const Timing tm = medianMs(5, [&] {
       auto again = readStrdAnova(path);  // timed from text, as a user would run it
       f = oneWayAnova(groupValues(*again))->f;
     });
     r.digits = logRelativeError(f, a->f);
     r.naiveDigits = logRelativeError(oneWayAnova(groupValues(*a, false))->f, a->f);
     r.peakMiB = peakMiB();
+    r.medianMs = tm.wallMs;
+    r.cpuMs = tm.cpuMs;
     rows.push_back(r);
   }
 }
@@ -78,7 +96,7 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
       continue;
     }
     Descriptive d;
-    const double ms = medianMs(5, [&] {
+    const Timing ms = medianMs(5, [&] {
       auto again = readStrdUnivariate(path);
       auto s = shiftDecimals(again->values);
       d = *describe(s.values, s.offset);
@@ -87,22 +105,24 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
     for (const auto& v : u->values) naive.push_back(v.approx);
     const Descriptive n = *describe(naive);
     rows.push_back({name, "mean", logRelativeError(d.mean, u->mean),
-                    logRelativeError(n.mean, u->mean), ms, peakMiB()});
-    rows.push_back(
-        {name, "sd", logRelativeError(d.sd, u->sd), logRelativeError(n.sd, u->sd), ms, peakMiB()});
+                    logRelativeError(n.mean, u->mean), ms.wallMs, peakMiB(), ms.cpuMs});
+    rows.push_back({name, "sd", logRelativeError(d.sd, u->sd), logRelativeError(n.sd, u->sd),
+                    ms.wallMs, peakMiB(), ms.cpuMs});
   }
 }
 
 // 10^6 simulated trials as CSV text: the whole stats path (parse, shift, one-way, Welch,
 // Tukey, repeated measures over 40 participants, Pearson), timed. Digits compare F and r to
-// a long-double two-pass reference on the same text.
+// a 113-bit (__float128) two-pass reference on the same text.
+__extension__ typedef __float128 Quad;
+
 void millionTrials(std::vector<Row>& rows, std::size_t n) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
   const char* cues[] = {"stereo", "motion", "stereo_motion"};
   std::string text = "participant,cue,distance,time_s\n";
   text.reserve(n * 40);
-  std::vector<long double> dist(n), time(n);
+  std::vector<double> dist(n), time(n);
   std::vector<int> cueOf(n);
   char line[128];
   for (std::size_t i = 0; i < n; ++i) {
@@ -111,55 +131,60 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
     const double t = 40.0 + 5.0 * c + 10.0 * noise(rng) - 100.0 * d;
     std::snprintf(line, sizeof line, "p%02zu,%s,%.6f,%.3f\n", (i / 3) % 40, cues[c], d, t);
     text += line;
-    std::sscanf(line + std::string_view(line).find(',', 4) + 1, "%Lf,%Lf", &dist[i], &time[i]);
+    std::sscanf(line + std::string_view(line).find(',', 4) + 1, "%lf,%lf", &dist[i], &time[i]);
     cueOf[i] = c;
   }
   AnovaReport report;
   Pearson pearsonResult;
-  const double ms = medianMs(3, [&] {
+  const Timing ms = medianMs(3, [&] {
     auto table = parseCsv(text, "million.csv");
     report = *anovaFromCsv(*table, "cue", "distance", std::string_view("participant"));
     pearsonResult = *pearsonFromCsv(*table, "distance", "time_s");
   });
-  // Long-double reference.
-  long double mean[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, grand = 0;
+  // Quad-precision reference.
+  Quad mean[3] = {0, 0, 0}, cnt[3] = {0, 0, 0}, grand = 0;
   for (std::size_t i = 0; i < n; ++i)
     mean[cueOf[i]] += dist[i], cnt[cueOf[i]] += 1, grand += dist[i];
-  grand /= static_cast<long double>(n);
+  grand /= static_cast<Quad>(n);
   for (int c = 0; c < 3; ++c) mean[c] /= cnt[c];
-  long double ssb = 0, ssw = 0, mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0;
+  Quad ssb = 0, ssw = 0, mx = 0, my = 0, sxx = 0, syy = 0, sxy = 0;
   for (int c = 0; c < 3; ++c) ssb += cnt[c] * (mean[c] - grand) * (mean[c] - grand);
   for (std::size_t i = 0; i < n; ++i) {
     ssw += (dist[i] - mean[cueOf[i]]) * (dist[i] - mean[cueOf[i]]);
     mx += dist[i], my += time[i];
   }
-  mx /= static_cast<long double>(n), my /= static_cast<long double>(n);
+  mx /= static_cast<Quad>(n), my /= static_cast<Quad>(n);
   for (std::size_t i = 0; i < n; ++i)
     sxx += (dist[i] - mx) * (dist[i] - mx), syy += (time[i] - my) * (time[i] - my),
         sxy += (dist[i] - mx) * (time[i] - my);
-  const long double fRef = (ssb / 2.0L) / (ssw / static_cast<long double>(n - 3));
-  const long double rRef = sxy / std::sqrt(sxx * syy);
+  const double fRef = static_cast<double>((ssb / 2) / (ssw / static_cast<Quad>(n - 3)));
+  // sqrt in double of the quad r²: the sqrt halves the ratio's 1e-16 relative error.
+  const double rRef = std::copysign(std::sqrt(static_cast<double>(sxy * sxy / (sxx * syy))),
+                                    static_cast<double>(sxy));
   const std::string name = strf("%zu trials", n);
   const double peak = peakMiB();
-  rows.push_back({name, "F (+Welch, Tukey, RM)",
-                  logRelativeError(report.oneWay.f, static_cast<double>(fRef)), NAN, ms, peak});
-  rows.push_back({name, "Pearson r", logRelativeError(pearsonResult.r, static_cast<double>(rRef)),
-                  NAN, ms, peak});
+  rows.push_back({name, "F (+Welch, Tukey, RM)", logRelativeError(report.oneWay.f, fRef), NAN,
+                  ms.wallMs, peak, ms.cpuMs});
+  rows.push_back(
+      {name, "Pearson r", logRelativeError(pearsonResult.r, rRef), NAN, ms.wallMs, peak, ms.cpuMs});
 }
 
 void printTable(const std::vector<Row>& rows) {
-  std::printf("| case | statistic | digits (LRE) | naive digits | median ms | peak RSS MiB |\n");
-  std::printf("|---|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "| case | statistic | digits (LRE) | naive digits | median wall ms | median CPU ms | peak "
+      "RSS MiB |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|\n");
   for (const auto& r : rows) {
     const std::string naive = std::isnan(r.naiveDigits) ? "-" : strf("%.1f", r.naiveDigits);
-    std::printf("| %s | %s | %.1f | %s | %.2f | %.0f |\n", r.name.c_str(), r.statistic.c_str(),
-                r.digits, naive.c_str(), r.medianMs, r.peakMiB);
+    std::printf("| %s | %s | %.1f | %s | %.2f | %.2f | %.0f |\n", r.name.c_str(),
+                r.statistic.c_str(), r.digits, naive.c_str(), r.medianMs, r.cpuMs, r.peakMiB);
   }
   std::printf(
       "\ndigits: log relative error against the NIST certified value (capped at 15) or, for\n"
-      "simulated trials, a long-double reference; naive: the same two-pass code on values\n"
+      "simulated trials, a __float128 reference; naive: the same two-pass code on values\n"
       "rounded straight to double (no exact decimal offset). Times are medians of 5 runs (3\n"
-      "for the simulated trials) and include reading the text; peak RSS is the process's.\n");
+      "for the simulated trials) and include reading the text; CPU time sums all threads;\n"
+      "peak RSS is the process's (the executable alone starts near 120 MiB).\n");
 }
 
 }  // namespace
@@ -199,6 +224,7 @@ void registerStatsBench(Registry& r) {
                      {"digits", row.digits},
                      {"naive_digits", jsonNumber(row.naiveDigits)},
                      {"median_ms", row.medianMs},
+                     {"median_cpu_ms", row.cpuMs},
                      {"peak_rss_mib", row.peakMiB}});
       std::printf("%s\n", j.dump(2).c_str());
       return 0;

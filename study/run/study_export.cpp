@@ -88,6 +88,7 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
   fs::create_directories(outDir, ec);
   if (ec) return ioError(outDir, "cannot create folder: " + ec.message());
   const fs::path dir(outDir);
+  // The tidy per-trial CSV is the storage side's format (trial_csv.h), so both agree.
   if (auto ok = writeTrialCsvFile((dir / "trials.csv").string(), trials); !ok) return ok;
   const StudySummary s = summarizeTrials(trials);
   const std::pair<const char*, std::string> files[] = {
