@@ -77,24 +77,73 @@ class RayMarch {
   }
 
  private:
-  // Cell of a voxel position and the ray parameter where the ray leaves it.
-  float cellExit(const RayInput& r, const glm::vec3& p, int& cell) const {
+  // First sample index k with tEnter + (k + ½)·dt ≥ t, clamped to [0, full] (no floor/ceil
+  // calls: without SSE4.1 they are library calls).
+  DC_HOT_INLINE static int firstSampleAt(float t, const RayInput& r, float dt, int full) {
+    const float x = (t - r.tEnter) / dt - 0.5f;
+    if (!(x > 0.0f)) return 0;
+    if (x >= static_cast<float>(full)) return full;
+    const int i = static_cast<int>(x);
+    return static_cast<float>(i) < x ? i + 1 : i;
+  }
+
+  // ⌈len/dt⌉, at least 1: the samples of a ray crossing len (the last one partial).
+  DC_HOT_INLINE static int samplesFor(float len, float dt) {
+    const float x = len / dt;
+    if (!(x > 1.0f)) return 1;
+    const int i = static_cast<int>(x);
+    return static_cast<float>(i) < x ? i + 1 : i;
+  }
+
+  // Walks the macro-cells the ray crosses (3D DDA, Amanatides–Woo) and calls
+  // visit(cell, kBegin, kEnd) for the samples [kBegin, kEnd) inside each; visit returns true
+  // to stop. Samples are attributed to cells by their parameter, so rounding at a boundary
+  // can only hand a sample to the neighbour, whose range overlaps by one voxel.
+  template <class Visit>
+  DC_HOT_INLINE void walkCells(const RayInput& r, int full, Visit&& visit) const {
     const glm::ivec3 nc = s_.grid->cells();
-    float tc = std::numeric_limits<float>::infinity();
-    int idx[3];
+    const float dt = s_.dt;
+    const glm::vec3 p0 = r.originVoxel + r.dirVoxel * (r.tEnter + 0.5f * dt);
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    constexpr float kCell = static_cast<float>(MinMaxGrid::kCell);
+    int c[3], stepC[3];
+    float tNext[3], tDelta[3];
     for (int a = 0; a < 3; ++a) {
-      const int c =
-          std::clamp(static_cast<int>(std::floor(p[a] * (1.0f / MinMaxGrid::kCell))), 0, nc[a] - 1);
-      idx[a] = c;
+      const float x = p0[a] * (1.0f / kCell);
+      c[a] = std::clamp(x > 0.0f ? static_cast<int>(x) : 0, 0, nc[a] - 1);
       const float d = r.dirVoxel[a];
-      if (d > 0.0f && c < nc[a] - 1) {
-        tc = std::min(tc, (static_cast<float>((c + 1) * MinMaxGrid::kCell) - r.originVoxel[a]) / d);
-      } else if (d < 0.0f && c > 0) {
-        tc = std::min(tc, (static_cast<float>(c * MinMaxGrid::kCell) - r.originVoxel[a]) / d);
+      if (d > 0.0f) {
+        stepC[a] = 1;
+        tDelta[a] = kCell / d;
+        tNext[a] =
+            c[a] < nc[a] - 1 ? (static_cast<float>(c[a] + 1) * kCell - r.originVoxel[a]) / d : kInf;
+      } else if (d < 0.0f) {
+        stepC[a] = -1;
+        tDelta[a] = -kCell / d;
+        tNext[a] = c[a] > 0 ? (static_cast<float>(c[a]) * kCell - r.originVoxel[a]) / d : kInf;
+      } else {
+        stepC[a] = 0;
+        tDelta[a] = kInf;
+        tNext[a] = kInf;
       }
     }
-    cell = s_.grid->cellIndex(idx[0], idx[1], idx[2]);
-    return tc;
+    const int strides[3] = {1, nc.x, nc.x * nc.y};
+    int cell = c[0] + strides[1] * c[1] + strides[2] * c[2];
+    int k = 0;
+    while (k < full) {
+      const int a =
+          tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
+      const int kEnd = tNext[a] == kInf ? full : firstSampleAt(tNext[a], r, dt, full);
+      if (kEnd > k) {
+        if (visit(cell, k, kEnd)) return;
+        k = kEnd;
+      }
+      if (tNext[a] == kInf) return;
+      c[a] += stepC[a];
+      cell += stepC[a] * strides[a];
+      const bool last = stepC[a] > 0 ? c[a] >= nc[a] - 1 : c[a] <= 0;
+      tNext[a] = last ? kInf : tNext[a] + tDelta[a];
+    }
   }
 
   // Classified sample (premultiplied, step-corrected for DVR, reference otherwise).
@@ -161,7 +210,7 @@ class RayMarch {
   glm::vec4 integrate(const RayInput& r, MarchCounters& n) const {
     constexpr bool kDvr = kMode == CompositeMode::kDvr;
     const float dt = s_.dt, len = r.tExit - r.tEnter;
-    const int count = std::max(1, static_cast<int>(std::ceil(len / dt)));
+    const int count = samplesFor(len, dt);
     const int full = count - 1;  // samples with a whole segment; the last one is partial
     const float lastFrac = std::clamp((len - static_cast<float>(full) * dt) / dt, 0.0f, 1.0f);
     glm::vec4 acc(0.0f);
@@ -186,27 +235,22 @@ class RayMarch {
       }
       return kDvr && acc.a >= s_.termination;
     };
-    int k = 0;
-    while (k < full && !done) {
-      const float t = r.tEnter + (static_cast<float>(k) + 0.5f) * dt;
-      int kEnd = full;
-      if (s_.visible) {
-        int cell;
-        const float tc = cellExit(r, r.originVoxel + r.dirVoxel * t, cell);
-        if (tc < r.tExit)
-          kEnd = std::clamp(static_cast<int>(std::ceil((tc - r.tEnter) / dt - 0.5f)), k + 1, full);
+    const auto run = [&](int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
+      for (int k = kBegin; k < kEnd; ++k) {
+        if (step(r.tEnter + (static_cast<float>(k) + 0.5f) * dt, 1.0f)) return true;
+      }
+      return false;
+    };
+    if (s_.visible) {
+      walkCells(r, full, [&](int cell, int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
         if (!s_.visible[cell]) {
           ++n.skippedCells;
-          k = kEnd;
-          continue;
+          return false;
         }
-      }
-      for (; k < kEnd; ++k) {
-        if (step(r.tEnter + (static_cast<float>(k) + 0.5f) * dt, 1.0f)) {
-          done = true;
-          break;
-        }
-      }
+        return done = run(kBegin, kEnd);
+      });
+    } else {
+      done = run(0, full);
     }
     if (!done && lastFrac > 0.0f)
       step(r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt, lastFrac);
@@ -218,7 +262,7 @@ class RayMarch {
   template <bool kMax>
   glm::vec4 extreme(const RayInput& r, MarchCounters& n) const {
     const float dt = s_.dt, len = r.tExit - r.tEnter;
-    const int count = std::max(1, static_cast<int>(std::ceil(len / dt)));
+    const int count = samplesFor(len, dt);
     const int full = count - 1;
     const float lastFrac = std::clamp((len - static_cast<float>(full) * dt) / dt, 0.0f, 1.0f);
     float best =
@@ -232,22 +276,17 @@ class RayMarch {
         bestT = t;
       }
     };
-    int k = 0;
-    while (k < full) {
-      const float t = r.tEnter + (static_cast<float>(k) + 0.5f) * dt;
-      int kEnd = full;
-      if (s_.skipExtremes) {
-        int cell;
-        const float tc = cellExit(r, r.originVoxel + r.dirVoxel * t, cell);
-        if (tc < r.tExit)
-          kEnd = std::clamp(static_cast<int>(std::ceil((tc - r.tEnter) / dt - 0.5f)), k + 1, full);
+    if (s_.skipExtremes) {
+      walkCells(r, full, [&](int cell, int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
         if (kMax ? s_.grid->maxAt(cell) <= best : s_.grid->minAt(cell) >= best) {
           ++n.skippedCells;
-          k = kEnd;
-          continue;
+          return false;
         }
-      }
-      for (; k < kEnd; ++k) take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
+        for (int k = kBegin; k < kEnd; ++k) take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
+        return false;
+      });
+    } else {
+      for (int k = 0; k < full; ++k) take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
     }
     if (lastFrac > 0.0f) take(r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt);
     if (!std::isfinite(best)) return glm::vec4(0.0f);
