@@ -29,10 +29,14 @@ struct MarchSetup {
   bool invertExtremes;          // value slope < 0: the stored extreme is the opposite one
   bool shading;
   bool pre;
-  float dt;            // world units
+  float dt;  // world units
+  float invDt;
   float stepRatio;     // Δs/Δs₀
   float termination;   // DVR stop opacity
   float additiveNorm;  // Δs / D
+  // Cells whose samples (and their gradient stencils) stay inside the grid: the unclamped
+  // fast path applies there.
+  glm::ivec3 interiorLo, interiorHi;
   glm::mat3 voxelFromWorldLinear;
   glm::mat3 gradientToWorld;  // transpose of voxelFromWorldLinear, times the value slope
   PhongTerms phong;
@@ -79,8 +83,8 @@ class RayMarch {
  private:
   // First sample index k with tEnter + (k + ½)·dt ≥ t, clamped to [0, full] (no floor/ceil
   // calls: without SSE4.1 they are library calls).
-  DC_HOT_INLINE static int firstSampleAt(float t, const RayInput& r, float dt, int full) {
-    const float x = (t - r.tEnter) / dt - 0.5f;
+  DC_HOT_INLINE int firstSampleAt(float t, const RayInput& r, int full) const {
+    const float x = (t - r.tEnter) * s_.invDt - 0.5f;
     if (!(x > 0.0f)) return 0;
     if (x >= static_cast<float>(full)) return full;
     const int i = static_cast<int>(x);
@@ -95,12 +99,14 @@ class RayMarch {
     return static_cast<float>(i) < x ? i + 1 : i;
   }
 
-  // Walks the macro-cells the ray crosses (3D DDA, Amanatides–Woo) and calls
-  // visit(cell, kBegin, kEnd) for the samples [kBegin, kEnd) inside each; visit returns true
-  // to stop. Samples are attributed to cells by their parameter, so rounding at a boundary
-  // can only hand a sample to the neighbour, whose range overlaps by one voxel.
-  template <class Visit>
-  DC_HOT_INLINE void walkCells(const RayInput& r, int full, Visit&& visit) const {
+  // Walks the macro-cells the ray crosses (3D DDA, Amanatides–Woo). Cells for which
+  // skip(cell) holds cost a few operations; for the others visit(cell, kBegin, kEnd, interior)
+  // gets the samples [kBegin, kEnd) inside (interior: the cell lies in interiorLo..Hi) and
+  // returns true to stop. Samples are attributed to cells
+  // by their parameter, so rounding at a boundary can only hand a sample to the neighbour,
+  // whose value range overlaps by one voxel.
+  template <class Skip, class Visit>
+  DC_HOT_INLINE void walkCells(const RayInput& r, int full, Skip&& skip, Visit&& visit) const {
     const glm::ivec3 nc = s_.grid->cells();
     const float dt = s_.dt;
     const glm::vec3 p0 = r.originVoxel + r.dirVoxel * (r.tEnter + 0.5f * dt);
@@ -112,43 +118,43 @@ class RayMarch {
       const float x = p0[a] * (1.0f / kCell);
       c[a] = std::clamp(x > 0.0f ? static_cast<int>(x) : 0, 0, nc[a] - 1);
       const float d = r.dirVoxel[a];
-      if (d > 0.0f) {
-        stepC[a] = 1;
-        tDelta[a] = kCell / d;
-        tNext[a] =
-            c[a] < nc[a] - 1 ? (static_cast<float>(c[a] + 1) * kCell - r.originVoxel[a]) / d : kInf;
-      } else if (d < 0.0f) {
-        stepC[a] = -1;
-        tDelta[a] = -kCell / d;
-        tNext[a] = c[a] > 0 ? (static_cast<float>(c[a]) * kCell - r.originVoxel[a]) / d : kInf;
-      } else {
-        stepC[a] = 0;
-        tDelta[a] = kInf;
-        tNext[a] = kInf;
-      }
+      stepC[a] = d > 0.0f ? 1 : (d < 0.0f ? -1 : 0);
+      tDelta[a] = stepC[a] != 0 ? kCell / std::abs(d) : kInf;
+      const bool last = stepC[a] > 0 ? c[a] >= nc[a] - 1 : c[a] <= 0;
+      const float bound = static_cast<float>(stepC[a] > 0 ? c[a] + 1 : c[a]) * kCell;
+      tNext[a] = stepC[a] == 0 || last ? kInf : (bound - r.originVoxel[a]) / d;
     }
     const int strides[3] = {1, nc.x, nc.x * nc.y};
     int cell = c[0] + strides[1] * c[1] + strides[2] * c[2];
+    const float tLast = r.tEnter + (static_cast<float>(full) - 0.5f) * dt;  // last full sample
+    float tStart = -kInf;  // where the ray entered the current cell
     int k = 0;
-    while (k < full) {
+    for (;;) {
       const int a =
           tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
-      const int kEnd = tNext[a] == kInf ? full : firstSampleAt(tNext[a], r, dt, full);
-      if (kEnd > k) {
-        if (visit(cell, k, kEnd)) return;
-        k = kEnd;
+      const float tEnd = tNext[a];
+      if (!skip(cell)) {
+        const int kBegin = std::max(k, firstSampleAt(tStart, r, full));
+        const int kEnd = tEnd == kInf ? full : firstSampleAt(tEnd, r, full);
+        const bool interior = c[0] >= s_.interiorLo.x && c[0] <= s_.interiorHi.x &&
+                              c[1] >= s_.interiorLo.y && c[1] <= s_.interiorHi.y &&
+                              c[2] >= s_.interiorLo.z && c[2] <= s_.interiorHi.z;
+        if (kEnd > kBegin && visit(cell, kBegin, kEnd, interior)) return;
+        k = std::max(k, kEnd);
       }
-      if (tNext[a] == kInf) return;
+      if (!(tEnd <= tLast)) return;  // no full sample lies beyond this cell (or tEnd = ∞)
       c[a] += stepC[a];
       cell += stepC[a] * strides[a];
       const bool last = stepC[a] > 0 ? c[a] >= nc[a] - 1 : c[a] <= 0;
-      tNext[a] = last ? kInf : tNext[a] + tDelta[a];
+      tNext[a] = last ? kInf : tEnd + tDelta[a];
+      tStart = tEnd;
     }
   }
 
   // Classified sample (premultiplied, step-corrected for DVR, reference otherwise).
+  template <bool kInterior = false>
   DC_HOT_INLINE glm::vec4 classify(const glm::vec3& p, float& stored) const {
-    const auto c = v_.corners(p);
+    const auto c = kInterior ? v_.cornersInterior(p) : v_.corners(p);
     stored = VoxelSampler<T>::blend(c);
     constexpr bool kDvr = kMode == CompositeMode::kDvr;
     if (!s_.pre) {
@@ -161,6 +167,11 @@ class RayMarch {
     const glm::vec4 d = glm::mix(q[4], q[5], c.fx), e = glm::mix(q[6], q[7], c.fx);
     const glm::vec4 ref = glm::mix(glm::mix(a, b, c.fy), glm::mix(d, e, c.fy), c.fz);
     return kDvr ? scaleSegment(ref, s_.stepRatio) : ref;
+  }
+
+  template <bool kInterior>
+  DC_HOT_INLINE glm::vec3 gradient(const glm::vec3& p) const {
+    return kInterior ? v_.gradientInterior(p) : v_.gradient(p);
   }
 
   SampleContext context(const RayInput& r, const glm::vec3& p, float t, float stored, float frac,
@@ -178,6 +189,7 @@ class RayMarch {
   }
 
   // Classification hooks, shading and the depth cue on one classified sample.
+  template <bool kInterior = false>
   DC_HOT_INLINE glm::vec4 finish(const RayInput& r, const glm::vec3& p, float t, float stored,
                                  float frac, float transmittance, glm::vec4 rgba) const {
     [[maybe_unused]] SampleContext ctx{};
@@ -197,12 +209,12 @@ class RayMarch {
     bool shaded = false;
     if constexpr (kHooked) {
       if (s_.hooks->shade && (s_.shading || s_.hooks->needsGradient)) {
-        s_.hooks->shade(ctx, s_.gradientToWorld * v_.gradient(p), rgba);
+        s_.hooks->shade(ctx, s_.gradientToWorld * gradient<kInterior>(p), rgba);
         shaded = true;
       }
     }
     if (s_.shading && !shaded)
-      rgba = s_.phong.apply(rgba, s_.gradientToWorld * v_.gradient(p), -r.dirWorld);
+      rgba = s_.phong.apply(rgba, s_.gradientToWorld * gradient<kInterior>(p), -r.dirWorld);
     return s_.cue->apply(rgba, r.depth0 + t * r.depthSlope);
   }
 
@@ -216,14 +228,13 @@ class RayMarch {
     glm::vec4 acc(0.0f);
     bool done = false;
     // One sample at parameter t whose segment is frac of a step; returns true to stop.
-    auto step = [&](float t, float frac) DC_HOT_INLINE_LAMBDA {
-      const glm::vec3 p = r.originVoxel + r.dirVoxel * t;
+    auto step = [&]<bool kIn>(const glm::vec3& p, float t, float frac) DC_HOT_INLINE_LAMBDA {
       float stored;
-      glm::vec4 rgba = classify(p, stored);
+      glm::vec4 rgba = classify<kIn>(p, stored);
       ++n.samples;
       if (frac != 1.0f) rgba = kDvr ? scaleSegment(rgba, frac) : rgba * frac;
       if (!kHooked && !(rgba.a > 0.0f)) return false;
-      rgba = finish(r, p, t, stored, frac, 1.0f - acc.a, rgba);
+      rgba = finish<kIn>(r, p, t, stored, frac, 1.0f - acc.a, rgba);
       if constexpr (kDvr) {
         acc += (1.0f - acc.a) * rgba;
       } else {
@@ -235,25 +246,33 @@ class RayMarch {
       }
       return kDvr && acc.a >= s_.termination;
     };
-    const auto run = [&](int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
-      for (int k = kBegin; k < kEnd; ++k) {
-        if (step(r.tEnter + (static_cast<float>(k) + 0.5f) * dt, 1.0f)) return true;
+    // Samples [kBegin, kEnd): the position is stepped, re-anchored at each cell.
+    const auto run = [&]<bool kIn>(int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
+      float t = r.tEnter + (static_cast<float>(kBegin) + 0.5f) * dt;
+      glm::vec3 p = r.originVoxel + r.dirVoxel * t;
+      const glm::vec3 dp = r.dirVoxel * dt;
+      for (int k = kBegin; k < kEnd; ++k, t += dt, p += dp) {
+        if (step.template operator()<kIn>(p, t, 1.0f)) return true;
       }
       return false;
     };
-    if (s_.visible) {
-      walkCells(r, full, [&](int cell, int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
-        if (!s_.visible[cell]) {
-          ++n.skippedCells;
-          return false;
-        }
-        return done = run(kBegin, kEnd);
-      });
-    } else {
-      done = run(0, full);
+    // Without skipping the walk still runs: it re-anchors the stepped position at each cell
+    // and picks the unclamped path for interior cells.
+    walkCells(
+        r, full,
+        [&](int cell) DC_HOT_INLINE_LAMBDA {
+          const bool empty = s_.visible && !s_.visible[cell];
+          n.skippedCells += empty ? 1 : 0;
+          return empty;
+        },
+        [&](int, int kBegin, int kEnd, bool interior) DC_HOT_INLINE_LAMBDA {
+          return done = interior ? run.template operator()<true>(kBegin, kEnd)
+                                 : run.template operator()<false>(kBegin, kEnd);
+        });
+    if (!done && lastFrac > 0.0f) {
+      const float t = r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt;
+      step.template operator()<false>(r.originVoxel + r.dirVoxel * t, t, lastFrac);
     }
-    if (!done && lastFrac > 0.0f)
-      step(r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt, lastFrac);
     if constexpr (!kDvr) acc = glm::min(acc * s_.additiveNorm, glm::vec4(1.0f));
     return acc;
   }
@@ -277,14 +296,18 @@ class RayMarch {
       }
     };
     if (s_.skipExtremes) {
-      walkCells(r, full, [&](int cell, int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
-        if (kMax ? s_.grid->maxAt(cell) <= best : s_.grid->minAt(cell) >= best) {
-          ++n.skippedCells;
-          return false;
-        }
-        for (int k = kBegin; k < kEnd; ++k) take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
-        return false;
-      });
+      walkCells(
+          r, full,
+          [&](int cell) DC_HOT_INLINE_LAMBDA {
+            const bool beaten = kMax ? s_.grid->maxAt(cell) <= best : s_.grid->minAt(cell) >= best;
+            n.skippedCells += beaten ? 1 : 0;
+            return beaten;
+          },
+          [&](int, int kBegin, int kEnd, bool) DC_HOT_INLINE_LAMBDA {
+            for (int k = kBegin; k < kEnd; ++k)
+              take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
+            return false;
+          });
     } else {
       for (int k = 0; k < full; ++k) take(r.tEnter + (static_cast<float>(k) + 0.5f) * dt);
     }

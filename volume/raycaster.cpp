@@ -157,6 +157,19 @@ TileFn pickType(ScalarType t, CompositeMode m) {
   return pickMode<float, kHooked>(m);
 }
 
+// The range of cells (lo or hi end) whose samples have the whole gradient stencil
+// (voxels i − 1 … i + 2 around floor(p)) inside the grid, allowing for rounding at the cell
+// boundary; an empty range where the volume is too thin.
+glm::ivec3 interiorCells(const MinMaxGrid& grid, const Dims& dims, bool hiEnd) {
+  glm::ivec3 out;
+  for (int a = 0; a < 3; ++a) {
+    int hi = grid.cells()[a] - 2;
+    while (hi >= 1 && std::int64_t{MinMaxGrid::kCell} * (hi + 1) + 2 > dims[a] - 1) --hi;
+    out[a] = hiEnd ? hi : 1;
+  }
+  return out;
+}
+
 Result<void> checkSettings(const Camera& camera, const RenderSettings& s) {
   if (camera.width <= 0 || camera.height <= 0 || camera.width > 32768 || camera.height > 32768)
     return badUsage(
@@ -198,7 +211,9 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
   if (glm::length(box[1] - box[0]) / dt > 1e8)
     return badUsage("the sample step is too small (more than 10^8 samples per ray)");
   const double ratio = dt / tf_.referenceSpacing();
-  const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], ratio);
+  // Small enough to stay in L1 for 8-bit data (4 entries per stored level), finer otherwise.
+  const int tableSize = volume_.type() == ScalarType::kU8 ? 1024 : TfTable::kDefaultSize;
+  const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], ratio, tableSize);
 
   Frame frame{glm::inverse(camera.clipFromWorld()),
               glm::inverse(volume_.worldFromVoxel()),
@@ -236,9 +251,12 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
                            settings.shading,
                            settings.classification == Classification::kPre,
                            static_cast<float>(dt),
+                           static_cast<float>(1.0 / dt),
                            static_cast<float>(ratio),
                            static_cast<float>(settings.terminationOpacity),
                            static_cast<float>(dt / depthD),
+                           interiorCells(grid_, volume_.dims(), false),
+                           interiorCells(grid_, volume_.dims(), true),
                            glm::mat3(vfw),
                            glm::mat3(glm::transpose(vfw) * volume_.scaling().slope),
                            PhongTerms::from(settings.phong, range / minSpacing),

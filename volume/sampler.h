@@ -26,7 +26,10 @@ class VoxelSampler {
         ny_(static_cast<int>(v.dims()[1])),
         nz_(static_cast<int>(v.dims()[2])),
         sy_(static_cast<std::int64_t>(v.dims()[0])),
-        sz_(static_cast<std::int64_t>(v.dims()[0]) * v.dims()[1]) {}
+        sz_(static_cast<std::int64_t>(v.dims()[0]) * v.dims()[1]) {
+    const std::int64_t o[8] = {0, 1, sy_, sy_ + 1, sz_, sz_ + 1, sz_ + sy_, sz_ + sy_ + 1};
+    for (int i = 0; i < 8; ++i) offset_[i] = o[i];
+  }
 
   // The stored value at voxel (i, j, k), clamped to the grid.
   [[nodiscard]] float voxel(int i, int j, int k) const {
@@ -60,6 +63,19 @@ class VoxelSampler {
     return c;
   }
 
+  // corners() for p known to lie at least one voxel inside the grid on every side
+  // (1 ≤ p < n − 2): no clamping, the eight addresses by constant offsets.
+  [[nodiscard]] DC_HOT_INLINE Corners cornersInterior(const glm::vec3& p) const {
+    Corners c;
+    const int i = static_cast<int>(p.x), j = static_cast<int>(p.y), k = static_cast<int>(p.z);
+    c.fx = p.x - static_cast<float>(i);
+    c.fy = p.y - static_cast<float>(j);
+    c.fz = p.z - static_cast<float>(k);
+    const T* base = data_ + (i + sy_ * j + sz_ * k);
+    for (int q = 0; q < 8; ++q) c.v[q] = static_cast<float>(base[offset_[q]]);
+    return c;
+  }
+
   // Trilinear interpolation of the stored values at p.
   [[nodiscard]] DC_HOT_INLINE float sample(const glm::vec3& p) const { return blend(corners(p)); }
 
@@ -83,6 +99,21 @@ class VoxelSampler {
     axis4(p.x, nx_, i, fx);
     axis4(p.y, ny_, j, fy);
     axis4(p.z, nz_, k, fz);
+    return gradientAt(i, j, k, fx, fy, fz);
+  }
+
+  // gradient() for p with its stencil inside the grid (2 ≤ p < n − 3): no clamping.
+  [[nodiscard]] DC_HOT_INLINE glm::vec3 gradientInterior(const glm::vec3& p) const {
+    const int a = static_cast<int>(p.x), b = static_cast<int>(p.y), c = static_cast<int>(p.z);
+    const int i[4] = {a - 1, a, a + 1, a + 2}, j[4] = {b - 1, b, b + 1, b + 2},
+              k[4] = {c - 1, c, c + 1, c + 2};
+    return gradientAt(i, j, k, p.x - static_cast<float>(a), p.y - static_cast<float>(b),
+                      p.z - static_cast<float>(c));
+  }
+
+ private:
+  DC_HOT_INLINE glm::vec3 gradientAt(const int* i, const int* j, const int* k, float fx, float fy,
+                                     float fz) const {
     const auto at = [&](int a, int b, int c) DC_HOT_INLINE_LAMBDA {
       return static_cast<float>(data_[i[a] + sy_ * j[b] + sz_ * k[c]]);
     };
@@ -99,7 +130,6 @@ class VoxelSampler {
                             lerp(bz[2], bz[3], fz) - lerp(bz[0], bz[1], fz));
   }
 
- private:
   // Indices a−1, a, a+1, a+2 (clamped) of the cell holding x, and the fraction in it.
   DC_HOT_INLINE static void axis4(float x, int n, int* idx, float& f) {
     int a, b;
@@ -119,6 +149,7 @@ class VoxelSampler {
   const T* data_;
   int nx_, ny_, nz_;
   std::int64_t sy_, sz_;
+  std::int64_t offset_[8];
 };
 
 }  // namespace dc

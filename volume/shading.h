@@ -1,6 +1,7 @@
 // Blinn–Phong with a headlight, two-sided, on premultiplied colour (RenderSettings::phong).
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include <glm/glm.hpp>
@@ -12,11 +13,18 @@ namespace dc {
 struct PhongTerms {
   float ambient, diffuse, specular, shininess;
   float epsilon;  // gradient length below which a sample is left unshaded
+  static constexpr int kLut = 512;
+  std::array<float, kLut + 2> spec{};  // specular·x^shininess on [0, 1], linear between
 
   [[nodiscard]] static PhongTerms from(const PhongParams& p, double gradientScale) {
-    return {static_cast<float>(p.ambient), static_cast<float>(p.diffuse),
-            static_cast<float>(p.specular), static_cast<float>(p.shininess),
-            static_cast<float>(p.gradientEpsilon * gradientScale)};
+    PhongTerms t{static_cast<float>(p.ambient), static_cast<float>(p.diffuse),
+                 static_cast<float>(p.specular), static_cast<float>(p.shininess),
+                 static_cast<float>(p.gradientEpsilon * gradientScale)};
+    for (int i = 0; i <= kLut; ++i)
+      t.spec[i] =
+          static_cast<float>(p.specular * std::pow(static_cast<double>(i) / kLut, p.shininess));
+    t.spec[kLut + 1] = t.spec[kLut];
+    return t;
   }
 
   // c' = c·(ka + kd·|n·l|) + ks·|n·h|^s with h = l (light at the eye); α unchanged.
@@ -26,8 +34,10 @@ struct PhongTerms {
     const float len = glm::length(gradient);
     if (!(len > epsilon)) return rgba;  // zero (or NaN) gradient: no normal, unshaded
     const float ndl = std::abs(glm::dot(gradient, toEye)) / len;
-    const float spec = specular > 0.0f ? specular * std::pow(ndl, shininess) : 0.0f;
-    return {glm::vec3(rgba) * (ambient + diffuse * ndl) + rgba.a * spec, rgba.a};
+    const float x = std::min(ndl, 1.0f) * kLut;
+    const int i = static_cast<int>(x);
+    const float s = spec[i] + (spec[i + 1] - spec[i]) * (x - static_cast<float>(i));
+    return {glm::vec3(rgba) * (ambient + diffuse * ndl) + rgba.a * s, rgba.a};
   }
 };
 

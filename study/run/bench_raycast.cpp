@@ -43,7 +43,7 @@ struct Dataset {
 struct Row {
   std::string dataset, coverage;
   bool shading;
-  double step, rmse, max, ms, peakMiB;
+  double step, rmse, max, ms, cpuMs, peakMiB;
   std::int64_t samples;
 };
 
@@ -201,9 +201,9 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o) {
   std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %s\n", "dataset", "cover", "shade", "step",
               "RMSE", "max", "median ms", "peak MiB", "samples/ray");
   for (const Row& r : rows) {
-    std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.0f %lld\n", r.dataset.c_str(),
-                r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse, r.max, r.ms,
-                r.peakMiB, static_cast<long long>(r.samples));
+    std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-9.0f %lld\n",
+                r.dataset.c_str(), r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse,
+                r.max, r.ms, r.cpuMs, r.peakMiB, static_cast<long long>(r.samples));
   }
 }
 
@@ -220,22 +220,23 @@ Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam,
   RenderStats st;
   auto ref = rc.render(cam, s, {}, &st);
   if (!ref) return std::unexpected(ref.error());
-  rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, peakMiB(),
-                  st.samples / std::max<std::int64_t>(1, st.rays)});
+  rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, st.cpuMilliseconds,
+                  peakMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
   s.terminationOpacity = RenderSettings{}.terminationOpacity;
   for (double step : o.steps) {
     s.sampleStep = step;
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     Result<Image> im = Image{};
     for (int f = 0; f < o.frames; ++f) {
       im = rc.render(cam, s, {}, &st);
       if (!im) return std::unexpected(im.error());
       ms.push_back(st.milliseconds);
+      cpu.push_back(st.cpuMilliseconds);
     }
     auto e = compareRgb(*im, *ref);
     if (!e) return std::unexpected(e.error());
-    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median(ms), peakMiB(),
-                    st.samples / std::max<std::int64_t>(1, st.rays)});
+    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median(ms), median(cpu),
+                    peakMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
   }
   if (!o.exportDir.empty()) {
     const std::string file =
@@ -307,6 +308,7 @@ int runBench(const BenchOpts& o) {
                    {"rmse", r.rmse},
                    {"max", r.max},
                    {"median_ms", r.ms},
+                   {"cpu_ms", r.cpuMs},
                    {"peak_mib", r.peakMiB},
                    {"samples_per_ray", r.samples},
                    {"reference", r.step == kRefStep}});

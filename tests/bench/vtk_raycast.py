@@ -2,8 +2,10 @@
 """VTK's CPU ray caster (vtkFixedPointVolumeRayCastMapper) on the scenes `depthcue bench
 raycast --export DIR` wrote: same volume, transfer function, camera, step and threads. Prints,
 per setting, VTK's RMSE and max error against DepthCue's 1/8-voxel reference (on [0,1] RGB)
-beside VTK's median ms per frame (wall clock of a whole Render(), and the mapper's own
-TimeToDraw), and the process's peak memory.
+beside VTK's median ms per frame (wall clock of a whole Render(), the mapper's own
+TimeToDraw, and the CPU time of all threads during Render()), and the process's peak memory;
+"self" columns: the error against VTK's own render at the reference step (what VTK's sampling
+costs it, apart from its shading and classification differing from DepthCue's).
 
 Needs Debian's python3-vtk9 and an X display (run under `xvfb-run -a`). Usage:
   depthcue bench raycast --export DIR
@@ -75,7 +77,7 @@ def grab(window, w, h):
     return a[::-1].astype(np.float64) / 255.0  # VTK rows run bottom-up
 
 
-def run_case(folder, scene, d, img, case, step, frames, images=None):
+def run_case(folder, scene, d, img, case, step, frames, images=None, self_ref=None):
     w, h = scene["width"], scene["height"]
     mapper = vtk.vtkFixedPointVolumeRayCastMapper()
     mapper.SetInputData(img)
@@ -102,12 +104,14 @@ def run_case(folder, scene, d, img, case, step, frames, images=None):
     cam.SetClippingRange(0.01 * c["distance"], 4.0 * c["distance"])  # as DepthCue's orbit camera
     ren.ResetCameraClippingRange = lambda *a: None
     win.Render()  # warm-up: VTK builds its gradient and min-max tables here
-    wall, draw = [], []
+    wall, draw, cpu = [], [], []
     for _ in range(frames):
         cam.Modified()
+        c0 = time.process_time()  # CPU of all the process's threads: less noisy on a busy host
         t0 = time.perf_counter()
         win.Render()
         wall.append(1e3 * (time.perf_counter() - t0))
+        cpu.append(1e3 * (time.process_time() - c0))
         draw.append(1e3 * mapper.GetTimeToDraw())
     got = grab(win, w, h)
     if images:
@@ -123,11 +127,15 @@ def run_case(folder, scene, d, img, case, step, frames, images=None):
     ref = np.fromfile(os.path.join(folder, case["reference"]), dtype=np.float32)
     ref = ref.reshape(h, w, 4)[..., :3].astype(np.float64)
     diff = got - ref
-    return {
+    self_err = {}
+    if self_ref is not None:
+        sd = got - self_ref
+        self_err = {"self_rmse": float(np.sqrt(np.mean(sd * sd))), "self_max": float(np.max(np.abs(sd)))}
+    return got, {**self_err,
         "dataset": d["name"], "coverage": case["coverage"], "shading": case["shading"],
         "step": step, "rmse": float(np.sqrt(np.mean(diff * diff))),
         "max": float(np.max(np.abs(diff))), "median_ms": statistics.median(wall),
-        "mapper_ms": statistics.median(draw),
+        "mapper_ms": statistics.median(draw), "cpu_ms": statistics.median(cpu),
         "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
 
@@ -146,8 +154,10 @@ def main():
     for d in scene["datasets"]:
         img = load_volume(a.folder, d)
         for case in d["cases"]:
+            # VTK's own fine-step image: its error against itself, free of model differences.
+            own, _ = run_case(a.folder, scene, d, img, case, scene["reference_step"], 1)
             for step in scene["steps"]:
-                rows.append(run_case(a.folder, scene, d, img, case, step, frames, a.images))
+                rows.append(run_case(a.folder, scene, d, img, case, step, frames, a.images, own)[1])
     if a.json:
         print(json.dumps({"rows": rows}, indent=2))
         return 0
@@ -155,11 +165,12 @@ def main():
           f"{scene['width']}x{scene['height']}, {scene['threads']} threads, median of {frames} "
           f"frames; error vs DepthCue's {scene['reference_step']}-voxel reference on [0,1] RGB")
     print(f"{'dataset':<14} {'cover':<5} {'shade':<5} {'step':<6} {'RMSE':<9} {'max':<9} "
-          f"{'median ms':<10} {'mapper ms':<10} {'peak MiB'}")
+          f"{'median ms':<10} {'mapper ms':<10} {'CPU ms':<9} {'peak MiB':<9} {'self RMSE':<10} {'self max'}")
     for r in rows:
         print(f"{r['dataset']:<14} {r['coverage']:<5} {'on' if r['shading'] else 'off':<5} "
               f"{r['step']:<6g} {r['rmse']:<9.5f} {r['max']:<9.5f} {r['median_ms']:<10.1f} "
-              f"{r['mapper_ms']:<10.1f} {r['peak_mib']:.0f}")
+              f"{r['mapper_ms']:<10.1f} {r['cpu_ms']:<9.1f} {r['peak_mib']:<9.0f} "
+              f"{r['self_rmse']:<10.5f} {r['self_max']:.5f}")
     return 0
 
 
