@@ -163,7 +163,9 @@ Result<TransferFunction> TransferFunction::preset(std::string_view name) {
                             {{-600, 0}, {-300, 0.3}, {200, 0.4}, {1000, 0.8}});
   if (name == "ct-xray")
     return TransferFunction({{-1000, glm::dvec3(1)}, {3000, glm::dvec3(1)}},
-                            {{-1000, 0}, {0, 0.01}, {1000, 0.05}, {3000, 0.2}});
+                            // Densities for the weighted additive (X-ray-like) mode, whose
+                            // image is the mean opacity along each ray.
+                            {{-1000, 0}, {-500, 0}, {0, 0.25}, {1000, 0.6}, {3000, 1.0}});
   if (name == "mr")
     return TransferFunction(
         {{0, glm::dvec3(0.3)}, {500, glm::dvec3(0.8, 0.7, 0.6)}, {1500, glm::dvec3(1)}},
