@@ -93,10 +93,24 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
     notes.push_back(ct + ": not found; real CT skipped");
     return out;
   }
-  auto v = openVolume(ct);
+  // CThead is a raw slice series: its 1:1:2 aspect comes from the command line (README).
+  LoadOptions opts;
+  if (std::filesystem::path(ct).filename() == "CThead") opts.spacing = glm::dvec3(1, 1, 2);
+  auto v = openVolume(ct, opts);
   if (!v) {
     notes.push_back("real CT skipped: " + v.error().str());
     return out;
+  }
+  // Unsigned CT numbers (air at 0, CThead's 0…3272) are HU + 1024: shift so the CT presets
+  // classify them as they would Hounsfield units.
+  // (Stored range computed here: Volume caches valueRange(), and setScaling does not reset it.)
+  const auto [lo, hi] = visitVoxels(*v, [](auto vox) {
+    const auto [a, b] = std::minmax_element(vox.begin(), vox.end());
+    return std::pair<double, double>(*a, *b);
+  });
+  if (lo >= 0.0 && hi > 2000.0 && v->scaling().slope == 1.0 && v->scaling().intercept == 0.0) {
+    v->setScaling({v->scaling().slope, -1024.0});
+    notes.push_back(ct + ": values read as HU + 1024");
   }
   out.push_back({std::filesystem::path(ct).filename().string(), std::move(*v),
                  *TransferFunction::preset("ct-bone")});

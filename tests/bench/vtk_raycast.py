@@ -146,18 +146,22 @@ def main():
     ap.add_argument("--frames", type=int, default=0, help="timed frames (default: the scene's)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--images", default=None, help="also write VTK's images as PNG here")
+    ap.add_argument("--steps", default="", help="comma-separated subset of the scene's steps")
     a = ap.parse_args()
     with open(os.path.join(a.folder, "scene.json")) as f:
         scene = json.load(f)
     frames = a.frames or scene["frames"]
+    steps = [float(x) for x in a.steps.split(",")] if a.steps else scene["steps"]
     rows = []
     for d in scene["datasets"]:
         img = load_volume(a.folder, d)
         for case in d["cases"]:
             # VTK's own fine-step image: its error against itself, free of model differences.
             own, _ = run_case(a.folder, scene, d, img, case, scene["reference_step"], 1)
-            for step in scene["steps"]:
+            for step in steps:
                 rows.append(run_case(a.folder, scene, d, img, case, step, frames, a.images, own)[1])
+                if not a.json:
+                    print("# done:", json.dumps(rows[-1]), flush=True)  # survives an abort
     if a.json:
         print(json.dumps({"rows": rows}, indent=2))
         return 0
