@@ -212,8 +212,8 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o) {
       "CPU ray caster, %dx%d, %d threads, median of %d frames; error vs %g-voxel "
       "reference on [0,1] RGB\n",
       o.width, o.width, o.threads, o.frames, kRefStep);
-  std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %s\n", "dataset", "cover", "shade", "step",
-              "RMSE", "max", "median ms", "peak MiB", "samples/ray");
+  std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %-9s %s\n", "dataset", "cover", "shade",
+              "step", "RMSE", "max", "median ms", "CPU ms", "peak MiB", "samples/ray");
   for (const Row& r : rows) {
     std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-9.0f %lld\n",
                 r.dataset.c_str(), r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse,
