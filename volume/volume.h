@@ -64,7 +64,10 @@ class Volume {
   [[nodiscard]] glm::dvec3 spacing() const;
 
   [[nodiscard]] const ValueScaling& scaling() const { return scaling_; }
-  void setScaling(const ValueScaling& s) { scaling_ = s; }
+  void setScaling(const ValueScaling& s) {
+    scaling_ = s;
+    range_.reset();  // the cached range is in scaled values
+  }
 
   [[nodiscard]] std::span<std::byte> bytes() { return {data_.get(), byteSize()}; }
   [[nodiscard]] std::span<const std::byte> bytes() const { return {data_.get(), byteSize()}; }

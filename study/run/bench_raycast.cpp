@@ -43,7 +43,7 @@ struct Dataset {
 struct Row {
   std::string dataset, coverage;
   bool shading;
-  double step, rmse, max, ms, peakMiB;
+  double step, rmse, max, ms, cpuMs, peakMiB;
   std::int64_t samples;
 };
 
@@ -93,10 +93,24 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
     notes.push_back(ct + ": not found; real CT skipped");
     return out;
   }
-  auto v = openVolume(ct);
+  // CThead is a raw slice series: its 1:1:2 aspect comes from the command line (README).
+  LoadOptions opts;
+  if (std::filesystem::path(ct).filename() == "CThead") opts.spacing = glm::dvec3(1, 1, 2);
+  auto v = openVolume(ct, opts);
   if (!v) {
     notes.push_back("real CT skipped: " + v.error().str());
     return out;
+  }
+  // Unsigned CT numbers (air at 0, CThead's 0…3272) are HU + 1024: shift so the CT presets
+  // classify them as they would Hounsfield units.
+  // (Stored range computed here: Volume caches valueRange(), and setScaling does not reset it.)
+  const auto [lo, hi] = visitVoxels(*v, [](auto vox) {
+    const auto [a, b] = std::minmax_element(vox.begin(), vox.end());
+    return std::pair<double, double>(*a, *b);
+  });
+  if (lo >= 0.0 && hi > 2000.0 && v->scaling().slope == 1.0 && v->scaling().intercept == 0.0) {
+    v->setScaling({v->scaling().slope, -1024.0});
+    notes.push_back(ct + ": values read as HU + 1024");
   }
   out.push_back({std::filesystem::path(ct).filename().string(), std::move(*v),
                  *TransferFunction::preset("ct-bone")});
@@ -198,12 +212,12 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o) {
       "CPU ray caster, %dx%d, %d threads, median of %d frames; error vs %g-voxel "
       "reference on [0,1] RGB\n",
       o.width, o.width, o.threads, o.frames, kRefStep);
-  std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %s\n", "dataset", "cover", "shade", "step",
-              "RMSE", "max", "median ms", "peak MiB", "samples/ray");
+  std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %-9s %s\n", "dataset", "cover", "shade",
+              "step", "RMSE", "max", "median ms", "CPU ms", "peak MiB", "samples/ray");
   for (const Row& r : rows) {
-    std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.0f %lld\n", r.dataset.c_str(),
-                r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse, r.max, r.ms,
-                r.peakMiB, static_cast<long long>(r.samples));
+    std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-9.0f %lld\n",
+                r.dataset.c_str(), r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse,
+                r.max, r.ms, r.cpuMs, r.peakMiB, static_cast<long long>(r.samples));
   }
 }
 
@@ -220,22 +234,23 @@ Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam,
   RenderStats st;
   auto ref = rc.render(cam, s, {}, &st);
   if (!ref) return std::unexpected(ref.error());
-  rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, peakMiB(),
-                  st.samples / std::max<std::int64_t>(1, st.rays)});
+  rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, st.cpuMilliseconds,
+                  peakMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
   s.terminationOpacity = RenderSettings{}.terminationOpacity;
   for (double step : o.steps) {
     s.sampleStep = step;
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     Result<Image> im = Image{};
     for (int f = 0; f < o.frames; ++f) {
       im = rc.render(cam, s, {}, &st);
       if (!im) return std::unexpected(im.error());
       ms.push_back(st.milliseconds);
+      cpu.push_back(st.cpuMilliseconds);
     }
     auto e = compareRgb(*im, *ref);
     if (!e) return std::unexpected(e.error());
-    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median(ms), peakMiB(),
-                    st.samples / std::max<std::int64_t>(1, st.rays)});
+    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median(ms), median(cpu),
+                    peakMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
   }
   if (!o.exportDir.empty()) {
     const std::string file =
@@ -307,6 +322,7 @@ int runBench(const BenchOpts& o) {
                    {"rmse", r.rmse},
                    {"max", r.max},
                    {"median_ms", r.ms},
+                   {"cpu_ms", r.cpuMs},
                    {"peak_mib", r.peakMiB},
                    {"samples_per_ray", r.samples},
                    {"reference", r.step == kRefStep}});
