@@ -40,5 +40,6 @@ function(dc_add_module name)
                                PRIVATE DEPTHCUE_SHARED_DIR="${DEPTHCUE_SHARED_DIR}"
                                        DEPTHCUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    set_property(GLOBAL APPEND PROPERTY DEPTHCUE_UNIT_TEST_TARGETS ${name}_tests)
   endif()
 endfunction()
