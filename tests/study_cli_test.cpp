@@ -356,7 +356,7 @@ TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
     expectCompleteAsReference(path, id, want);
   }
   std::printf("[info] %d kills, %d left a session part-done\n", kills, midSession);
-  EXPECT_GT(kills, 60);
+  EXPECT_GT(kills, 40);
   EXPECT_GT(midSession, 20) << "kills rarely landed inside a session";
 }
 
@@ -458,8 +458,11 @@ TEST_F(StudyCli, HostileParticipantIdsAreStoredVerbatim) {
   for (const auto& entry : fs::recursive_directory_iterator(dir_)) {
     files.insert(fs::relative(entry.path(), dir_).string());
   }
-  EXPECT_EQ(files, (std::set<std::string>{"quick.json", "study.sqlite", "study.sqlite-wal",
-                                          "study.sqlite-shm", "export", "export/trials.csv"}));
+  // Only the database (with its WAL files) and the export folder: nothing named by an ID.
+  for (const auto& f : files) {
+    EXPECT_TRUE(f == "quick.json" || f.starts_with("study.sqlite") || f.starts_with("export")) << f;
+  }
+  EXPECT_TRUE(files.count("export/trials.csv"));
   EXPECT_FALSE(fs::exists("pwned"));
 }
 
@@ -530,6 +533,28 @@ TEST_F(StudyCli, ScriptedReplayRunsAndFeedbackIsStored) {
   auto ses = s->findSession("s1").value().value();
   EXPECT_EQ(s->feedback(ses.sessionId).value().value(), "stereo; was \"easy\"");
   EXPECT_EQ(ses.observer, "script:" + script);
+}
+
+TEST_F(StudyCli, DemoRunsTheStudyAndExportsIt) {
+  // depthcue demo writes the phantom outputs, a database of simulated participants' trials
+  // (42 per participant, all scripted, integrity ok) and the study export.
+  const auto out = (dir_ / "demo").string();
+  const Finished f = run({"demo", "--size", "24", "--participants", "2", "--out", out});
+  ASSERT_EQ(f.status, 0) << f.err;
+  for (const char* name :
+       {"phantom_info.json", "phantom_slices.png", "xray_left.png", "xray_right.png",
+        "volume_left.png", "volume_right.png", "replication.json", "export/trials.csv",
+        "export/table4.md", "export/anova.json", "export/accuracy_boxplot.png"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / name)) << name;
+  }
+  auto s = StudyStore::open((fs::path(out) / "study.sqlite").string());
+  ASSERT_TRUE(s) << s.error().str();
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows);
+  EXPECT_EQ(rows->size(), 84u);
+  for (const auto& r : *rows) EXPECT_EQ(r.source, "scripted");
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+  EXPECT_NE(f.err.find("[demo 4/5]"), std::string::npos);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace dc {
 namespace {
 
-PlannedTrial plannedTrial(int index, StudySystem s, DepthCue c) {
+PlannedTrial plannedTrial(int index, StudySystem s, StudyCue c) {
   return PlannedTrial{index, s, c, false, "d", "f", {0.4, 0.5, 0.6}};
 }
 
@@ -24,7 +24,7 @@ TEST(CursorScript, ParsesBlocksAndFeedback) {
   ASSERT_EQ(s->trials.size(), 2u);
   EXPECT_EQ(s->feedback, "Stereo was easy; motion \"wobbly\"");
   ScriptedObserver o(*s);
-  ASSERT_TRUE(o.beginTrial(plannedTrial(1, StudySystem::kXray, DepthCue::kStereo), {}));
+  ASSERT_TRUE(o.beginTrial(plannedTrial(1, StudySystem::kXray, StudyCue::kStereo), {}));
   EXPECT_TRUE(o.actionsUntil(0.2).empty());
   auto a = o.actionsUntil(1.0);
   ASSERT_EQ(a.size(), 2u);
@@ -32,7 +32,7 @@ TEST(CursorScript, ParsesBlocksAndFeedback) {
   EXPECT_DOUBLE_EQ(a[0].value[0], 0.41);
   EXPECT_EQ(a[1].kind, CursorAction::Kind::kConfirm);
   EXPECT_TRUE(o.actionsUntil(5.0).empty());
-  EXPECT_FALSE(o.beginTrial(plannedTrial(2, StudySystem::kXray, DepthCue::kStereo), {}));
+  EXPECT_FALSE(o.beginTrial(plannedTrial(2, StudySystem::kXray, StudyCue::kStereo), {}));
 }
 
 TEST(CursorScript, EveryErrorHasItsLine) {
@@ -53,7 +53,7 @@ TEST(SimulatedObserver, IsDeterministicPerSeedAndTrial) {
   // The same seed and trial give the same actions; another seed does not.
   auto run = [](std::uint64_t seed, int index) {
     SimulatedObserver o(seed);
-    EXPECT_TRUE(o.beginTrial(plannedTrial(index, StudySystem::kVolume, DepthCue::kMotion),
+    EXPECT_TRUE(o.beginTrial(plannedTrial(index, StudySystem::kVolume, StudyCue::kMotion),
                              {0.5, 0.5, 0.5}));
     return o.actionsUntil(1e9);
   };
@@ -71,7 +71,7 @@ struct CaseStats {
   double meanDistance = 0, meanDepthError = 0, meanTime = 0;
 };
 
-CaseStats simulate(StudySystem sys, DepthCue cue, int n) {
+CaseStats simulate(StudySystem sys, StudyCue cue, int n) {
   CaseStats st;
   for (int i = 0; i < n; ++i) {
     SimulatedObserver o(1000 + i);
@@ -94,9 +94,9 @@ TEST(SimulatedObserver, StereoHelpsDepthMostAndBothCuesBest) {
   // Mean depth error: stereo+motion < stereo < motion, in both systems; distances and times
   // lie in the range of seed 004's Table 4 (X-ray less accurate than volume).
   for (StudySystem sys : {StudySystem::kXray, StudySystem::kVolume}) {
-    const auto s = simulate(sys, DepthCue::kStereo, 2000);
-    const auto m = simulate(sys, DepthCue::kMotion, 2000);
-    const auto b = simulate(sys, DepthCue::kStereoMotion, 2000);
+    const auto s = simulate(sys, StudyCue::kStereo, 2000);
+    const auto m = simulate(sys, StudyCue::kMotion, 2000);
+    const auto b = simulate(sys, StudyCue::kStereoMotion, 2000);
     EXPECT_LT(b.meanDepthError, s.meanDepthError);
     EXPECT_LT(s.meanDepthError, m.meanDepthError);
     for (const auto& c : {s, m, b}) {
@@ -106,8 +106,8 @@ TEST(SimulatedObserver, StereoHelpsDepthMostAndBothCuesBest) {
       EXPECT_LT(c.meanTime, 100.0);
     }
   }
-  EXPECT_GT(simulate(StudySystem::kXray, DepthCue::kStereo, 2000).meanDistance,
-            simulate(StudySystem::kVolume, DepthCue::kStereo, 2000).meanDistance);
+  EXPECT_GT(simulate(StudySystem::kXray, StudyCue::kStereo, 2000).meanDistance,
+            simulate(StudySystem::kVolume, StudyCue::kStereo, 2000).meanDistance);
 }
 
 }  // namespace

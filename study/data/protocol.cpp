@@ -307,13 +307,13 @@ std::string_view toString(StudySystem s) {
   return s == StudySystem::kXray ? "xray" : "volume";
 }
 
-std::string_view toString(DepthCue c) {
+std::string_view toString(StudyCue c) {
   switch (c) {
-    case DepthCue::kStereo:
+    case StudyCue::kStereo:
       return "stereo";
-    case DepthCue::kMotion:
+    case StudyCue::kMotion:
       return "motion";
-    case DepthCue::kStereoMotion:
+    case StudyCue::kStereoMotion:
       return "stereo_motion";
   }
   return "?";
@@ -325,10 +325,10 @@ std::optional<StudySystem> parseSystem(std::string_view s) {
   return std::nullopt;
 }
 
-std::optional<DepthCue> parseCue(std::string_view s) {
-  if (s == "stereo") return DepthCue::kStereo;
-  if (s == "motion") return DepthCue::kMotion;
-  if (s == "stereo_motion") return DepthCue::kStereoMotion;
+std::optional<StudyCue> parseCue(std::string_view s) {
+  if (s == "stereo") return StudyCue::kStereo;
+  if (s == "motion") return StudyCue::kMotion;
+  if (s == "stereo_motion") return StudyCue::kStereoMotion;
   return std::nullopt;
 }
 

@@ -16,12 +16,12 @@
 namespace dc {
 
 enum class StudySystem { kXray, kVolume };
-enum class DepthCue { kStereo, kMotion, kStereoMotion };
+enum class StudyCue { kStereo, kMotion, kStereoMotion };
 
 [[nodiscard]] std::string_view toString(StudySystem s);  // "xray" | "volume"
-[[nodiscard]] std::string_view toString(DepthCue c);     // "stereo" | "motion" | "stereo_motion"
+[[nodiscard]] std::string_view toString(StudyCue c);     // "stereo" | "motion" | "stereo_motion"
 [[nodiscard]] std::optional<StudySystem> parseSystem(std::string_view s);
-[[nodiscard]] std::optional<DepthCue> parseCue(std::string_view s);
+[[nodiscard]] std::optional<StudyCue> parseCue(std::string_view s);
 
 struct FeaturePoint {
   std::string id;
@@ -87,7 +87,7 @@ struct Protocol {
   std::string name;
   std::string description;
   std::vector<SystemSpec> systems;  // in the listed order
-  std::vector<DepthCue> cues;
+  std::vector<StudyCue> cues;
   std::vector<DatasetSpec> datasets;
   TrialSettings trials;
   DisplayProfile display;

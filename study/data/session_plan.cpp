@@ -60,7 +60,7 @@ Result<SessionPlan> makeSessionPlan(const Protocol& pr, int participantNumber) {
     if (!ds || ds->features.empty()) {
       return badInput(pr.file, "data set \"" + sys->dataset + "\" has no feature points");
     }
-    for (DepthCue cue : plan.cueOrder) {
+    for (StudyCue cue : plan.cueOrder) {
       const int practice = pr.trials.practicePerCondition;
       const int total = practice + pr.trials.perCondition;
       const auto seq =

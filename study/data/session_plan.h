@@ -14,7 +14,7 @@ namespace dc {
 struct PlannedTrial {
   int index = 0;  // position in the session, 0-based: the trial_index stored
   StudySystem system = StudySystem::kVolume;
-  DepthCue cue = DepthCue::kStereo;
+  StudyCue cue = StudyCue::kStereo;
   bool isPractice = false;
   std::string dataset;
   std::string feature;
@@ -24,7 +24,7 @@ struct PlannedTrial {
 struct SessionPlan {
   int participantNumber = 0;
   std::vector<StudySystem> systemOrder;
-  std::vector<DepthCue> cueOrder;  // from the balanced Latin square row of the participant
+  std::vector<StudyCue> cueOrder;  // from the balanced Latin square row of the participant
   std::vector<PlannedTrial> trials;
 };
 

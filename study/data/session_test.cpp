@@ -52,7 +52,7 @@ TEST(SessionPlan, FollowsTheProtocolAndTheLatinSquare) {
   // 2 systems × 3 cues × (1 practice + 3) trials; cue order is the participant's square row;
   // each condition's features are all used once before any repeats.
   const Protocol p = testProtocol();
-  std::set<std::vector<DepthCue>> orders;
+  std::set<std::vector<StudyCue>> orders;
   for (int n = 1; n <= 6; ++n) {
     auto plan = makeSessionPlan(p, n);
     ASSERT_TRUE(plan);

@@ -29,23 +29,23 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
 
 }  // namespace
 
-CueModel simulatedCueModel(StudySystem system, DepthCue cue) {
+CueModel simulatedCueModel(StudySystem system, StudyCue cue) {
   if (system == StudySystem::kXray) {
     switch (cue) {
-      case DepthCue::kStereo:
+      case StudyCue::kStereo:
         return {0.020, 0.050, 55.0};
-      case DepthCue::kMotion:
+      case StudyCue::kMotion:
         return {0.020, 0.068, 70.0};
-      case DepthCue::kStereoMotion:
+      case StudyCue::kStereoMotion:
         return {0.018, 0.040, 45.0};
     }
   }
   switch (cue) {
-    case DepthCue::kStereo:
+    case StudyCue::kStereo:
       return {0.009, 0.022, 86.0};
-    case DepthCue::kMotion:
+    case StudyCue::kMotion:
       return {0.009, 0.030, 79.0};
-    case DepthCue::kStereoMotion:
+    case StudyCue::kStereoMotion:
       return {0.008, 0.016, 68.0};
   }
   return {};

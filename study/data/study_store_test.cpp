@@ -10,13 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "study/data/study_schema.h"
+#include "volume/strings.h"
 
 namespace dc {
 namespace {
 
 std::string freshPath(const std::string& name) {
   const auto p = std::filesystem::path(::testing::TempDir()) /
-                 ("dc_store_" + std::to_string(getpid()) + "_" + name + ".sqlite");
+                 strf("dc_store_%d_%s.sqlite", static_cast<int>(getpid()), name.c_str());
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + suffix);
   return p.string();
 }
@@ -24,7 +25,7 @@ std::string freshPath(const std::string& name) {
 NewSession newSession(const std::string& id, const std::string& source = "scripted") {
   NewSession n{id, source, "test", "digest", "{}", "simulated:seed=1", {}};
   n.makePlan = [](int number) -> Result<std::string> {
-    return "{\"participant_number\":" + std::to_string(number) + "}";
+    return strf("{\"participant_number\":%d}", number);
   };
   return n;
 }
@@ -151,10 +152,10 @@ TEST(StudyStore, ParticipantNumbersFollowEnrolment) {
   auto s = StudyStore::open(freshPath("numbers"));
   ASSERT_TRUE(s);
   for (int i = 1; i <= 3; ++i) {
-    auto ses = s->startSession(newSession("p" + std::to_string(i)));
+    auto ses = s->startSession(newSession(strf("p%d", i)));
     ASSERT_TRUE(ses);
     EXPECT_EQ(ses->participantNumber, i);
-    EXPECT_EQ(ses->plan, "{\"participant_number\":" + std::to_string(i) + "}");
+    EXPECT_EQ(ses->plan, strf("{\"participant_number\":%d}", i));
   }
 }
 

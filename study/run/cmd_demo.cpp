@@ -1,4 +1,8 @@
-// depthcue demo: the main job on the built-in phantom, headless.
+// depthcue demo: the main job on the built-in phantom, headless — the phantom and its slices,
+// stereo radiographs and volume renderings, the replication protocol run by simulated
+// participants into DIR/study.sqlite, and the study's export (tables, ANOVAs, box plots).
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -7,48 +11,174 @@
 
 #include <nlohmann/json.hpp>
 
+#include "study/data/session.h"
+#include "study/data/simulated_observer.h"
+#include "study/data/study_store.h"
+#include "study/run/builtin_protocol.h"
 #include "study/run/commands.h"
+#include "study/run/dataset_features.h"
+#include "study/run/demo_images.h"
+#include "study/run/headless_presenter.h"
+#include "study/run/study_export.h"
+#include "study/run/trial_runner.h"
 #include "volume/phantom.h"
 #include "volume/slices.h"
+#include "volume/strings.h"
 #include "volume/volume_info.h"
 
 namespace dc::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct DemoOpts {
   std::string out = "depthcue-demo";
+  std::string protocol;  // empty: the built-in replication protocol
   int size = 128;
+  int participants = 6;  // one per row of the 3-cue balanced Latin square
+  bool images = true;
 };
 
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+Result<void> writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) return ioError(path, "cannot write");
+  return {};
+}
+
+Result<void> phantomOutputs(const DemoOpts& o, const Phantom& ph) {
+  nlohmann::json info = volumeInfo(ph.volume);
+  info["features_unit"] = nlohmann::json::array();
+  for (const auto& f : ph.featuresUnit) info["features_unit"].push_back({f.x, f.y, f.z});
+  const std::string infoPath = (fs::path(o.out) / "phantom_info.json").string();
+  if (auto w = writeText(infoPath, info.dump(2) + "\n"); !w) return w;
+  const glm::ivec3 centre(o.size / 2);
+  const std::string slices = (fs::path(o.out) / "phantom_slices.png").string();
+  if (auto w = writeImage(slices, orthogonalSlices(ph.volume, centre, Window{-1000, 2500})); !w)
+    return w;
+  std::fprintf(stderr, "[demo] wrote %s and %s\n", infoPath.c_str(), slices.c_str());
+  return {};
+}
+
+// Loads the protocol the demo runs; the built-in one is first written beside the database so
+// that the results carry the protocol they came from.
+std::expected<Protocol, ProtocolErrors> demoProtocol(const DemoOpts& o) {
+  std::string path = o.protocol;
+  if (path.empty()) {
+    path = (fs::path(o.out) / "replication.json").string();
+    if (auto w = writeText(path, std::string(builtinReplicationProtocol())); !w)
+      return std::unexpected(ProtocolErrors{w.error()});
+  }
+  auto p = loadProtocol(path);
+  if (!p) return p;
+  if (auto r = resolvePhantomFeatures(*p); !r) return std::unexpected(ProtocolErrors{r.error()});
+  return p;
+}
+
+// One simulated participant's whole session, with a progress line per condition.
+Result<int> runParticipant(StudyStore& store, const Protocol& protocol, int k, int of) {
+  const std::string id = strf("sim-%02d", k);
+  SimulatedObserver observer(static_cast<std::uint64_t>(k));
+  HeadlessOptions h;
+  h.refreshHz = protocol.display.refreshHz;
+  h.seed = static_cast<std::uint64_t>(k);
+  h.stallProbability = 0.002;  // the odd dropped frame, as on a real display
+  HeadlessPresenter presenter(observer, h);
+  auto session =
+      openSession(store, protocol, {id, presenter.source(), presenter.observer(), false});
+  if (!session) return std::unexpected(session.error());
+  std::string order;
+  for (auto c : session->plan.cueOrder)
+    order += (order.empty() ? "" : " → ") + std::string(toString(c));
+  std::fprintf(stderr, "[demo] participant %d/%d %s (number %d): %zu trials, cues %s\n", k, of,
+               id.c_str(), session->info.participantNumber, session->plan.trials.size(),
+               order.c_str());
+  RunOptions ro;
+  const bool terminal = isatty(2) == 1;
+  ro.committed = [terminal](const TrialProgress& p) {
+    // A line that counts up on a terminal; one line per participant in a log.
+    if (terminal && (p.done % 7 == 0 || p.done == p.total))
+      std::fprintf(stderr, "\r[demo]   %d/%d trials committed", p.done, p.total);
+    if (p.done == p.total)
+      std::fprintf(stderr, terminal ? "\n" : "[demo]   %d/%d trials committed\n", p.done, p.total);
+  };
+  auto summary = runSession(store, *session, protocol, presenter, ro);
+  if (!summary) return std::unexpected(summary.error());
+  return summary->trialsRun;
+}
+
+Result<void> runStudyPart(const DemoOpts& o, const Protocol& protocol, const std::string& db) {
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(db + suffix);  // a fresh study
+  auto store = StudyStore::open(db);
+  if (!store) return std::unexpected(store.error());
+  int trials = 0;
+  for (int k = 1; k <= o.participants; ++k) {
+    auto n = runParticipant(*store, protocol, k, o.participants);
+    if (!n) return std::unexpected(n.error());
+    trials += *n;
+  }
+  std::fprintf(stderr, "[demo] wrote %s: %d participants, %d trials (source 'scripted')\n",
+               db.c_str(), o.participants, trials);
+  return {};
+}
+
+Result<void> exportPart(const std::string& db, const std::string& dir) {
+  StoreOptions ro;
+  ro.readOnly = true;
+  auto store = StudyStore::open(db, ro);
+  if (!store) return std::unexpected(store.error());
+  auto trials = store->trialResults();
+  if (!trials) return std::unexpected(trials.error());
+  if (auto e = exportStudy(*trials, dir); !e) return e;
+  std::fprintf(stderr,
+               "[demo] exported %zu trials to %s (trials.csv, table4/5 .md/.tex, "
+               "anova.json/.txt, box plots .png/.svg)\n",
+               trials->size(), dir.c_str());
+  return {};
+}
+
 int runDemo(const DemoOpts& o) {
-  namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec)
     return report(Error{ErrorCode::kIo, "cannot create output folder: " + ec.message(), o.out});
-  const auto t0 = std::chrono::steady_clock::now();
-  std::fprintf(stderr, "[demo] building the head phantom at %d^3\n", o.size);
+  const auto t0 = Clock::now();
+  std::fprintf(stderr, "[demo 1/5] building the head phantom at %d^3\n", o.size);
   auto ph = makeHeadPhantom({o.size, o.size, o.size});
   if (!ph) return report(ph.error());
-  const Volume& vol = ph->volume;
-  nlohmann::json info = volumeInfo(vol);
-  info["features_unit"] = nlohmann::json::array();
-  for (const auto& f : ph->featuresUnit) info["features_unit"].push_back({f.x, f.y, f.z});
-  const std::string infoPath = (fs::path(o.out) / "phantom_info.json").string();
-  {
-    std::ofstream f(infoPath);
-    f << info.dump(2) << "\n";
-    if (!f) return report(Error{ErrorCode::kIo, "cannot write", infoPath});
+  if (auto r = phantomOutputs(o, *ph); !r) return report(r.error());
+  auto protocol = demoProtocol(o);
+  if (!protocol) {
+    for (const Error& e : protocol.error()) report(e);
+    return protocol.error().front().exitStatus();
   }
-  std::fprintf(stderr, "[demo] wrote %s\n", infoPath.c_str());
-  const glm::ivec3 centre(o.size / 2);
-  const std::string slicesPath = (fs::path(o.out) / "phantom_slices.png").string();
-  if (auto w = writeImage(slicesPath, orthogonalSlices(vol, centre, Window{-1000, 2500})); !w) {
-    return report(w.error());
+  const SystemSpec* xray = nullptr;
+  for (const auto& s : protocol->systems)
+    if (s.system == StudySystem::kXray) xray = &s;
+  if (o.images) {
+    std::fprintf(stderr, "[demo 2/5] stereo radiographs (LODOX DRR) [%.1f s]\n", since(t0));
+    if (auto r = writeXrayStereoPair(ph->volume, xray ? xray->xray : XraySettings{}, 384, o.out);
+        !r)
+      return report(r.error());
+    std::fprintf(stderr, "[demo 3/5] volume renderings, off-axis stereo pair [%.1f s]\n",
+                 since(t0));
+    if (auto r = writeVolumeStereoPair(ph->volume, strf("phantom:head:%d", o.size), 384, o.out); !r)
+      return report(r.error());
   }
-  std::fprintf(stderr, "[demo] wrote %s\n", slicesPath.c_str());
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::fprintf(stderr, "[demo] done in %.2f s; results in %s\n", s, o.out.c_str());
+  std::fprintf(stderr, "[demo 4/5] %s run headless by %d simulated participants [%.1f s]\n",
+               protocol->name.c_str(), o.participants, since(t0));
+  const std::string db = (fs::path(o.out) / "study.sqlite").string();
+  if (auto r = runStudyPart(o, *protocol, db); !r) return report(r.error());
+  std::fprintf(stderr, "[demo 5/5] export, reading the database read-only [%.1f s]\n", since(t0));
+  if (auto r = exportPart(db, (fs::path(o.out) / "export").string()); !r) return report(r.error());
+  std::fprintf(stderr, "[demo] done in %.1f s; results in %s\n", since(t0), o.out.c_str());
   return 0;
 }
 
@@ -58,9 +188,14 @@ void registerDemo(Registry& r) {
   auto o = std::make_shared<DemoOpts>();
   CLI::App* sub = r.app.add_subcommand("demo", "run the main job headless on the built-in phantom");
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
-  sub->add_option("--size", o->size, "phantom size N (N^3 voxels)")
+  sub->add_option("--size", o->size, "phantom size N (N^3 voxels) for the pictures")
       ->check(CLI::Range(8, 1024))
       ->capture_default_str();
+  sub->add_option("--participants", o->participants, "simulated participants")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub->add_option("--protocol", o->protocol, "protocol file (default: the built-in replication)");
+  sub->add_flag("!--no-images", o->images, "skip the radiographs and volume renderings");
   sub->callback([o, &sel = r.selected] { sel = [o] { return runDemo(*o); }; });
 }
 

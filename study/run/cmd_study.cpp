@@ -8,10 +8,10 @@
 #include "study/data/session.h"
 #include "study/data/simulated_observer.h"
 #include "study/data/study_store.h"
-#include "study/data/trial_csv.h"
 #include "study/run/commands.h"
 #include "study/run/dataset_features.h"
 #include "study/run/headless_presenter.h"
+#include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
 #include "volume/strings.h"
@@ -105,20 +105,16 @@ int runStudy(const RunOpts& o) {
   return 0;
 }
 
-int exportStudy(const std::string& dbPath, const std::string& outDir) {
+int runExport(const std::string& dbPath, const std::string& outDir) {
   StoreOptions so;
-  so.readOnly = true;
+  so.readOnly = true;  // analysis never writes to the study database
   auto store = StudyStore::open(dbPath, so);
   if (!store) return report(store.error());
   auto trials = store->trialResults();
   if (!trials) return report(trials.error());
-  std::error_code ec;
-  std::filesystem::create_directories(outDir, ec);
-  if (ec)
-    return report(Error{ErrorCode::kIo, "cannot create output folder: " + ec.message(), outDir});
-  const std::string csv = (std::filesystem::path(outDir) / "trials.csv").string();
-  if (auto w = writeTrialCsvFile(csv, *trials); !w) return report(w.error());
-  std::printf("[export] wrote %s (%zu trials)\n", csv.c_str(), trials->size());
+  if (auto w = exportStudy(*trials, outDir); !w) return report(w.error());
+  std::printf("[export] %zu trials from %s: tables, ANOVAs and box plots in %s\n", trials->size(),
+              dbPath.c_str(), outDir.c_str());
   return 0;
 }
 
@@ -161,7 +157,7 @@ void registerStudy(Registry& r) {
   CLI::App* ex = study->add_subcommand("export", "export a study database (read-only) as tables");
   ex->add_option("--db", e->db, "study database")->required();
   ex->add_option("--out", e->out, "output folder")->required();
-  ex->callback([e, &sel = r.selected] { sel = [e] { return exportStudy(e->db, e->out); }; });
+  ex->callback([e, &sel = r.selected] { sel = [e] { return runExport(e->db, e->out); }; });
 }
 
 }  // namespace dc::cli
