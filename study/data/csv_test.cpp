@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "study/data/trial_csv.h"
+
 namespace dc {
 namespace {
 
@@ -62,7 +64,7 @@ TEST(Csv, NonFiniteRejectedUnlessAllowed) {
 }
 
 TEST(Csv, FieldQuotingRoundTrips) {
-  // csvField quotes only when needed, and its output parses back to the same text.
+  // The writer's quoting (trial_csv.h) reads back to the same text through this parser.
   EXPECT_EQ(csvField("plain"), "plain");
   EXPECT_EQ(csvField("a,b"), "\"a,b\"");
   const std::string tricky = "he said \"x\",\nthen left";

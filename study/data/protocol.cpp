@@ -307,13 +307,13 @@ std::string_view toString(StudySystem s) {
   return s == StudySystem::kXray ? "xray" : "volume";
 }
 
-std::string_view toString(StudyCue c) {
+std::string_view toString(CueCondition c) {
   switch (c) {
-    case StudyCue::kStereo:
+    case CueCondition::kStereo:
       return "stereo";
-    case StudyCue::kMotion:
+    case CueCondition::kMotion:
       return "motion";
-    case StudyCue::kStereoMotion:
+    case CueCondition::kStereoMotion:
       return "stereo_motion";
   }
   return "?";
@@ -325,10 +325,10 @@ std::optional<StudySystem> parseSystem(std::string_view s) {
   return std::nullopt;
 }
 
-std::optional<StudyCue> parseCue(std::string_view s) {
-  if (s == "stereo") return StudyCue::kStereo;
-  if (s == "motion") return StudyCue::kMotion;
-  if (s == "stereo_motion") return StudyCue::kStereoMotion;
+std::optional<CueCondition> parseCue(std::string_view s) {
+  if (s == "stereo") return CueCondition::kStereo;
+  if (s == "motion") return CueCondition::kMotion;
+  if (s == "stereo_motion") return CueCondition::kStereoMotion;
   return std::nullopt;
 }
 

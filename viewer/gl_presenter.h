@@ -1,0 +1,58 @@
+// Draws composed images into whatever RenderContext is current (window or offscreen): one
+// texture and one full-screen triangle, letterboxed to keep the image's aspect. Quad-buffer
+// stereo draws each eye into its own back buffer.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "viewer/volume_scene.h"
+#include "volume/error.h"
+#include "volume/image.h"
+
+namespace dc {
+
+class GlPresenter {
+ public:
+  // Needs a current GL 4.5 core context; compiles its shader.
+  [[nodiscard]] static Result<GlPresenter> create();
+  GlPresenter(GlPresenter&&) noexcept;
+  GlPresenter& operator=(GlPresenter&&) noexcept;
+  ~GlPresenter();
+
+  // Clears the framebuffer of fbWidth × fbHeight and draws `image` centred, scaled to fit.
+  [[nodiscard]] Result<void> draw(const Image& image, int fbWidth, int fbHeight);
+  // Quad-buffer: left into GL_BACK_LEFT, right into GL_BACK_RIGHT.
+  [[nodiscard]] Result<void> drawQuadBuffer(const Image& left, const Image& right, int fbWidth,
+                                            int fbHeight);
+  // Uploads frames once (the precomputed sequence, composed); drawCached then shows one with
+  // patches (the cursor's window) on top, uploading only the patches.
+  [[nodiscard]] Result<void> cacheFrames(const std::vector<const Image*>& frames);
+  [[nodiscard]] int cachedFrames() const { return static_cast<int>(cached_.size()); }
+  [[nodiscard]] Result<void> drawCached(int index, const std::vector<ImagePatch>& patches,
+                                        int fbWidth, int fbHeight);
+
+  // The framebuffer rectangle (x, y from the top-left, width, height) the last image covers:
+  // window mouse positions map to image pixels through it.
+  [[nodiscard]] glm::dvec4 imageRect() const { return rect_; }
+  [[nodiscard]] glm::dvec2 imageFromWindow(const glm::dvec2& window,
+                                           const glm::ivec2& imageSize) const;
+
+ private:
+  GlPresenter() = default;
+  void upload(const Image& image);
+  void toStaging(const Image& image);
+  void drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight, bool clear);
+  void releaseCache();
+  unsigned program_ = 0, vao_ = 0, texture_ = 0;
+  int texW_ = 0, texH_ = 0;
+  std::vector<std::uint8_t> staging_;
+  std::vector<unsigned> cached_;
+  unsigned patchTexture_ = 0;
+  int cachedW_ = 0, cachedH_ = 0;
+  glm::dvec4 rect_{0};
+};
+
+}  // namespace dc

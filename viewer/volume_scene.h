@@ -1,0 +1,108 @@
+// The stereo volume scene without GL: a volume placed on a physical display, rendered per eye
+// by the ray caster for a rig at a rocking angle, with the 3D cursor and markers composited
+// in and the eyes composed for an output mode. A RenderContext presents what it makes.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "viewer/cursor.h"
+#include "viewer/display_profile.h"
+#include "viewer/eye_renderer.h"
+#include "viewer/motion_cue.h"
+#include "viewer/stereo_camera.h"
+#include "viewer/stereo_pair.h"
+#include "volume/raycaster.h"
+#include "volume/render_settings.h"
+#include "volume/transfer_function.h"
+#include "volume/volume.h"
+
+namespace dc {
+
+struct VolumeSceneParams {
+  StereoDisplay display;
+  OutputMode mode = OutputMode::kAnaglyphDubois;
+  CameraModel model = CameraModel::kOffAxis;
+  std::optional<double> eyeSeparationMm;
+  double budgetDeg = kDefaultParallaxBudgetDeg;
+  int eyeWidthPx = 0, eyeHeightPx = 0;  // 0: from the display and mode
+  double azimuthDeg = 0, elevationDeg = 0;
+  double fill = 0.8;  // of the smaller screen side covered by the bounding sphere
+  Cue cue = Cue::kStereo;
+  MotionParams motion;
+  PairStrategy strategy = PairStrategy::kExact;
+  RenderSettings render;
+  CursorStyle cursorStyle;
+  CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
+};
+
+// A rectangle of a composed image that replaces what lies there (the cursor's window).
+struct ImagePatch {
+  glm::ivec2 origin{0};
+  Image image;
+};
+void applyPatches(const std::vector<ImagePatch>& patches, Image& composed);
+
+// One presented moment: the eyes a condition needs (motion-only: `left` holds the centre eye).
+struct SceneFrame {
+  double spinDeg = 0;
+  Image left, right;
+  // The eyes composed without cursor for composedMode (precompute fills it), so presenting
+  // recomposes only the cursor's window.
+  Image composed;
+  std::optional<OutputMode> composedMode;
+};
+
+class VolumeScene {
+ public:
+  // The volume must outlive the scene.
+  [[nodiscard]] static Result<std::unique_ptr<VolumeScene>> create(const Volume& volume,
+                                                                   TransferFunction tf,
+                                                                   const VolumeSceneParams& p);
+
+  [[nodiscard]] Result<StereoRig> rigAt(double spinDeg) const;
+  [[nodiscard]] Result<SceneFrame> renderFrame(double spinDeg) const;
+  // Stereo-only: the one frame; motion cues: one period of frames (sequenceAngles).
+  [[nodiscard]] Result<std::vector<SceneFrame>> precompute(double* milliseconds = nullptr) const;
+  // Draws the cursor (may be null) and its markers into the frame's eyes and composes them:
+  // the frame's cached composition is copied and only the sprites' window is recomposed.
+  // cursorRays (optional) counts the rays cast for the cursor: the volume is not re-rendered.
+  // Not thread-safe (it reuses work buffers).
+  [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
+                                     std::int64_t* cursorRays = nullptr) const;
+  // The cursor and markers as patches over frame.composed (which must be filled): what a
+  // presenter with the frame cached draws on top of it each display frame.
+  [[nodiscard]] Result<void> presentPatches(const SceneFrame& frame, const Cursor3D& cursor,
+                                            std::vector<ImagePatch>& patches,
+                                            std::int64_t* cursorRays = nullptr) const;
+  // The eyes with the cursor and markers drawn in, not composed (quad-buffer output).
+  [[nodiscard]] Result<void> presentEyes(const SceneFrame& frame, const Cursor3D& cursor,
+                                         Image& left, Image& right,
+                                         std::int64_t* cursorRays = nullptr) const;
+
+  [[nodiscard]] const VolumeSceneParams& params() const { return p_; }
+  void setMode(OutputMode m) { p_.mode = m; }
+  void setCue(Cue c) { p_.cue = c; }
+  [[nodiscard]] const EyeViewport& viewport() const { return viewport_; }
+  [[nodiscard]] const EyeRenderer& renderer() const { return *renderer_; }
+  [[nodiscard]] std::array<glm::dvec3, 2> boundsWorld() const { return volume_.worldBounds(); }
+  // The output mode the frames are composed with (motion-only shows the centre eye alone).
+  [[nodiscard]] OutputMode effectiveMode() const;
+
+ private:
+  VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p);
+  [[nodiscard]] Result<void> drawCursors(const StereoRig& rig, Eye eye, const Cursor3D& cursor,
+                                         Image& image, std::int64_t& rays) const;
+  // The union of the sprites' windows in the eyes a frame shows (x0, y0, x1, y1).
+  [[nodiscard]] glm::ivec4 spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const;
+  [[nodiscard]] Result<void> composeFrame(SceneFrame& f) const;
+  const Volume& volume_;
+  VolumeSceneParams p_;
+  EyeViewport viewport_;
+  std::unique_ptr<RayCaster> caster_;
+  std::unique_ptr<EyeRenderer> renderer_;
+  mutable Image workLeft_, workRight_, workComposed_;
+};
+
+}  // namespace dc
