@@ -107,14 +107,14 @@ int runStudy(const RunOpts& o) {
 
 int runExport(const std::string& dbPath, const std::string& outDir) {
   StoreOptions so;
-  so.readOnly = true;
+  so.readOnly = true;  // analysis never writes to the study database
   auto store = StudyStore::open(dbPath, so);
   if (!store) return report(store.error());
   auto trials = store->trialResults();
   if (!trials) return report(trials.error());
-  if (auto w = dc::exportStudy(*trials, outDir); !w) return report(w.error());
-  std::printf("[export] wrote %zu trials with tables, ANOVA and box plots to %s\n", trials->size(),
-              outDir.c_str());
+  if (auto w = exportStudy(*trials, outDir); !w) return report(w.error());
+  std::printf("[export] %zu trials from %s: tables, ANOVAs and box plots in %s\n", trials->size(),
+              dbPath.c_str(), outDir.c_str());
   return 0;
 }
 
