@@ -152,7 +152,7 @@ double DrrRenderer::sample(const glm::dvec3& p) const {
 }
 
 double DrrRenderer::lineIntegral(double thetaDeg, const glm::dvec2& pixel) const {
-  const Ray ray = backProject(geometry_, thetaDeg, pixel);
+  const FanRay ray = backProject(geometry_, thetaDeg, pixel);
   const glm::dvec3 o(voxelFromScanner_ * glm::dvec4(ray.originMm, 1.0));
   const glm::dvec3 d(voxelFromScanner_ * glm::dvec4(ray.directionMm, 0.0));
   // From the source to the detector plane (P'_z = L_s), along a unit-length direction.

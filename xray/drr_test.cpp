@@ -34,7 +34,7 @@ Volume constantBox(const Dims& dims, const glm::dvec3& spacing, std::int16_t val
 }
 
 // The chord of a ray through an axis-aligned box (independent slab intersection).
-double chord(const Ray& ray, const glm::dvec3& lo, const glm::dvec3& hi) {
+double chord(const FanRay& ray, const glm::dvec3& lo, const glm::dvec3& hi) {
   double t0 = 0, t1 = INFINITY;
   for (int a = 0; a < 3; ++a) {
     if (ray.directionMm[a] == 0) {
@@ -103,7 +103,7 @@ TEST(Drr, ConstantBoxEqualsAnalyticChordAtAnyAngle) {
     // The volume stays put in the scanner frame; the gantry turns the ray.
     for (int y = 0; y < g.heightPx; y += 7) {
       for (int x = 0; x < g.widthPx; x += 3) {
-        Ray ray = backProject(g, theta, {x + 0.5, y + 0.5});
+        FanRay ray = backProject(g, theta, {x + 0.5, y + 0.5});
         const double expected = 0.03 * chord(ray, wlo + shift, whi + shift);
         EXPECT_NEAR(r->lineIntegral(theta, {x + 0.5, y + 0.5}), expected, 1e-7 * expected + 1e-15)
             << theta << " " << x << " " << y;

@@ -119,7 +119,7 @@ Result<Projection> projectPoint(const ScannerGeometry& g, double thetaDeg,
   return out;
 }
 
-Ray backProject(const ScannerGeometry& g, double thetaDeg, const glm::dvec2& pixel) {
+FanRay backProject(const ScannerGeometry& g, double thetaDeg, const glm::dvec2& pixel) {
   const glm::dvec2 r = pixel - g.principalPointPx();
   const glm::dvec3 sourcePx = scannerFromRotatedPx(g, thetaDeg, {0.0, r.y, 0.0});
   // x and z share one pitch, so the direction is the same in pixels and millimetres.

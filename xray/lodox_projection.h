@@ -35,11 +35,12 @@ struct Projection {
 
 // The X-ray through an image position: from the source (at that scan line) towards the
 // detector, in scanner millimetres; direction has unit length.
-struct Ray {
+struct FanRay {
   glm::dvec3 originMm;
   glm::dvec3 directionMm;
 };
-[[nodiscard]] Ray backProject(const ScannerGeometry& g, double thetaDeg, const glm::dvec2& pixel);
+[[nodiscard]] FanRay backProject(const ScannerGeometry& g, double thetaDeg,
+                                 const glm::dvec2& pixel);
 
 // One image position of a feature, seen at one gantry angle.
 struct View {

@@ -91,7 +91,7 @@ TEST(LodoxProjection, BackProjectedRayProjectsBackToItsPixel) {
   for (double theta : {0.0, 33.0, 90.0}) {
     for (glm::dvec2 px : {glm::dvec2(0, 0), glm::dvec2(2000, 1000), glm::dvec2(0, 1000),
                           glm::dvec2(123.25, 456.5), glm::dvec2(1000, 500)}) {
-      Ray ray = backProject(g, theta, px);
+      FanRay ray = backProject(g, theta, px);
       EXPECT_NEAR(glm::length(ray.directionMm), 1.0, 1e-12);
       for (double t : {100.0, 800.0, 1299.0}) {
         auto p = projectPoint(g, theta, ray.originMm + t * ray.directionMm);
@@ -103,7 +103,7 @@ TEST(LodoxProjection, BackProjectedRayProjectsBackToItsPixel) {
     }
   }
   // Just past the edge is outside the image.
-  Ray ray = backProject(g, 0, {2000.001, 10});
+  FanRay ray = backProject(g, 0, {2000.001, 10});
   auto p = projectPoint(g, 0, ray.originMm + 500.0 * ray.directionMm);
   ASSERT_TRUE(p);
   EXPECT_FALSE(p->inImage);

@@ -1,0 +1,213 @@
+#include "viewer/xray_scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "viewer/stereo_compose.h"
+#include "volume/strings.h"
+
+namespace dc {
+
+namespace {
+
+// A one-channel radiograph as RGB grey, so that the sprites keep their colour.
+Image rgbFromGrey(const Image& grey) {
+  Image out(grey.width, grey.height, 3);
+  for (int y = 0; y < grey.height; ++y)
+    for (int x = 0; x < grey.width; ++x)
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = grey.at(x, y, std::min(c, grey.channels - 1));
+  return out;
+}
+
+Result<void> checkParams(const XraySceneParams& p) {
+  if (p.mode == OutputMode::kQuadBuffer)
+    return badUsage("the X-ray scene composes images; quad-buffer shows presentEyes instead");
+  if (needsSequence(p.cue) && (p.rockFrames < 1 || p.rockFrames > 720))
+    return badUsage(strf("rocking frames must be in 1..720, not %d", p.rockFrames));
+  if (!(p.cursorRadiusPx > 0 && p.cursorRadiusPx < 1000))
+    return badUsage(strf("cursor radius must be in (0, 1000) px, not %g", p.cursorRadiusPx));
+  return {};
+}
+
+}  // namespace
+
+std::vector<double> rockingOffsets(double amplitudeDeg, int frames) {
+  std::vector<double> out;
+  if (frames <= 1) return {0.0};
+  for (int i = 0; i < frames; ++i)
+    out.push_back(-amplitudeDeg + 2.0 * amplitudeDeg * i / (frames - 1));
+  return out;
+}
+
+void drawXrayCursor(Image& image, const glm::dvec2& pixel, double radiusPx,
+                    const glm::vec3& colour) {
+  const int x0 = std::max(0, static_cast<int>(std::floor(pixel.x - radiusPx - 2)));
+  const int x1 = std::min(image.width, static_cast<int>(std::ceil(pixel.x + radiusPx + 2)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(pixel.y - radiusPx - 2)));
+  const int y1 = std::min(image.height, static_cast<int>(std::ceil(pixel.y + radiusPx + 2)));
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const double dx = x + 0.5 - pixel.x, dy = y + 0.5 - pixel.y;
+      const double d = std::hypot(dx, dy);
+      const double ring = std::clamp(1.0 - std::abs(d - radiusPx), 0.0, 1.0);
+      const double cross = d <= 0.6 * radiusPx
+                               ? std::clamp(1.0 - std::min(std::abs(dx), std::abs(dy)), 0.0, 1.0)
+                               : 0.0;
+      const float a = static_cast<float>(std::max(ring, cross));
+      if (a <= 0) continue;
+      for (int c = 0; c < 3; ++c)
+        image.at(x, y, c) = image.at(x, y, c) * (1.0f - a) + colour[c] * a;
+    }
+  }
+}
+
+Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
+                                                         const ScannerGeometry& g,
+                                                         const XraySceneParams& p) {
+  if (auto ok = checkParams(p); !ok) return std::unexpected(ok.error());
+  auto drr = DrrRenderer::create(volume, g, p.drr);
+  if (!drr) return std::unexpected(drr.error());
+  std::unique_ptr<XrayScene> s(new XrayScene(g, p));
+  s->scannerFromWorld_ = dc::scannerFromWorld(volume, g, p.drr);
+  s->worldFromScanner_ = glm::inverse(s->scannerFromWorld_);
+  auto radiograph = [&](double theta) {
+    ++s->drrRenders_;
+    return rgbFromGrey(radiographFromLineIntegral(drr->render(theta), p.radiograph));
+  };
+  const bool twoEyes = needsSecondEye(p.cue);
+  const double mid = 0.5 * (p.thetaLeftDeg + p.thetaRightDeg);
+  const std::vector<double> offsets = needsSequence(p.cue)
+                                          ? rockingOffsets(p.rockAmplitudeDeg, p.rockFrames)
+                                          : std::vector<double>{0.0};
+  for (double off : offsets) {
+    XrayFrame f;
+    f.offsetDeg = off;
+    f.thetaLeftDeg = (twoEyes ? p.thetaLeftDeg : mid) + off;
+    f.thetaRightDeg = twoEyes ? p.thetaRightDeg + off : f.thetaLeftDeg;
+    f.left = radiograph(f.thetaLeftDeg);
+    if (twoEyes) f.right = radiograph(f.thetaRightDeg);
+    s->frames_.push_back(std::move(f));
+  }
+  return s;
+}
+
+Result<std::unique_ptr<XrayScene>> XrayScene::fromImages(std::vector<Image> images,
+                                                         const std::vector<double>& anglesDeg,
+                                                         const ScannerGeometry& g,
+                                                         const XraySceneParams& p,
+                                                         int framesApart) {
+  if (auto ok = checkParams(p); !ok) return std::unexpected(ok.error());
+  if (images.empty() || images.size() != anglesDeg.size())
+    return badUsage(
+        strf("the X-ray scene needs one gantry angle per image (%zu images, %zu "
+             "angles)",
+             images.size(), anglesDeg.size()));
+  for (const Image& im : images)
+    if (im.width != g.widthPx || im.height != g.heightPx || im.channels < 1)
+      return badInput("images", strf("a %d × %d image does not match the %d × %d geometry",
+                                     im.width, im.height, g.widthPx, g.heightPx));
+  std::unique_ptr<XrayScene> s(new XrayScene(g, p));
+  const int n = static_cast<int>(images.size());
+  auto add = [&](int l, int r) {
+    XrayFrame f;
+    f.thetaLeftDeg = anglesDeg[l];
+    f.thetaRightDeg = anglesDeg[r];
+    f.offsetDeg = anglesDeg[l] - anglesDeg[0];
+    f.left = rgbFromGrey(images[l]);
+    if (r != l) f.right = rgbFromGrey(images[r]);
+    s->frames_.push_back(std::move(f));
+  };
+  if (p.cue == Cue::kStereo) {
+    if (n != 2) return badUsage(strf("a stereo X-ray scene needs 2 images, not %d", n));
+    add(0, 1);
+  } else if (p.cue == Cue::kMotion) {
+    for (int i = 0; i < n; ++i) add(i, i);
+  } else {
+    if (framesApart < 1 || framesApart >= n)
+      return badUsage(strf("frames apart must be in 1..%d, not %d", n - 1, framesApart));
+    for (int i = 0; i + framesApart < n; ++i) add(i, i + framesApart);
+  }
+  for (const XrayFrame& f : s->frames_)
+    if (needsSecondEye(p.cue) && f.thetaLeftDeg == f.thetaRightDeg)
+      return badInput("images", "the two images of a stereo pair share one gantry angle");
+  return s;
+}
+
+OutputMode XrayScene::effectiveMode() const {
+  return needsSecondEye(p_.cue) ? p_.mode : OutputMode::kMonoLeft;
+}
+
+glm::dvec3 XrayScene::scannerFromWorld(const glm::dvec3& world) const {
+  return glm::dvec3(scannerFromWorld_ * glm::dvec4(world, 1.0));
+}
+
+glm::dvec3 XrayScene::worldFromScanner(const glm::dvec3& scanner) const {
+  return glm::dvec3(worldFromScanner_ * glm::dvec4(scanner, 1.0));
+}
+
+Result<PairProjection> XrayScene::project(int frameIndex, const glm::dvec3& world) const {
+  const XrayFrame& f = frames_.at(frameIndex);
+  return projectToPair(geometry_, f.thetaLeftDeg, f.thetaRightDeg, scannerFromWorld(world));
+}
+
+Result<void> XrayScene::drawSprites(const XrayFrame& f, const Cursor3D& cursor, Image& left,
+                                    Image& right) const {
+  auto drawAt = [&](const glm::dvec3& world, const glm::vec3& colour) -> Result<void> {
+    auto pr = projectToPair(geometry_, f.thetaLeftDeg, f.thetaRightDeg, scannerFromWorld(world));
+    if (!pr) return std::unexpected(pr.error());
+    drawXrayCursor(left, pr->views[0].pixel, p_.cursorRadiusPx, colour);
+    if (!right.pixels.empty()) drawXrayCursor(right, pr->views[1].pixel, p_.cursorRadiusPx, colour);
+    return {};
+  };
+  for (const glm::dvec3& m : cursor.markers())
+    if (auto ok = drawAt(m, p_.markerColour); !ok) return ok;
+  return drawAt(cursor.world(), p_.cursorColour);
+}
+
+Result<void> XrayScene::presentEyes(int frameIndex, const Cursor3D* cursor, Image& left,
+                                    Image& right) const {
+  if (frameIndex < 0 || frameIndex >= frameCount())
+    return badUsage(strf("X-ray frame %d is not in 0..%d", frameIndex, frameCount() - 1));
+  const XrayFrame& f = frames_[frameIndex];
+  left = f.left;
+  right = f.right;
+  if (cursor) return drawSprites(f, *cursor, left, right);
+  return {};
+}
+
+Result<void> XrayScene::present(int frameIndex, const Cursor3D* cursor, Image& out) const {
+  if (auto ok = presentEyes(frameIndex, cursor, workLeft_, workRight_); !ok) return ok;
+  return composeStereoInto(workLeft_, workRight_, effectiveMode(), out);
+}
+
+Result<void> XrayScene::moveCursorToPixel(int frameIndex, const glm::dvec2& pixel,
+                                          Cursor3D& cursor) const {
+  const XrayFrame& f = frames_.at(frameIndex);
+  auto now = projectPoint(geometry_, f.thetaLeftDeg, scannerFromWorld(cursor.world()));
+  if (!now) return std::unexpected(now.error());
+  // Keep P'_z (the depth along the rotated z axis) and move onto the new pixel's fan ray.
+  const FanRay ray = backProject(geometry_, f.thetaLeftDeg, pixel);
+  const glm::dvec3 o =
+      rotatedFromScannerPx(geometry_, f.thetaLeftDeg, geometry_.pixelFromMm(ray.originMm));
+  const glm::dvec3 e = rotatedFromScannerPx(geometry_, f.thetaLeftDeg,
+                                            geometry_.pixelFromMm(ray.originMm + ray.directionMm));
+  if (!(std::abs(e.z - o.z) > 1e-12))
+    return badUsage("the pixel's ray is parallel to the detector");
+  const double t = (now->depthPx - o.z) / (e.z - o.z);
+  cursor.setWorld(worldFromScanner(ray.originMm + t * ray.directionMm));
+  return {};
+}
+
+Result<void> XrayScene::moveCursorDepth(int frameIndex, double mm, Cursor3D& cursor) const {
+  const XrayFrame& f = frames_.at(frameIndex);
+  auto now = projectPoint(geometry_, f.thetaLeftDeg, scannerFromWorld(cursor.world()));
+  if (!now) return std::unexpected(now.error());
+  const FanRay ray = backProject(geometry_, f.thetaLeftDeg, now->pixel);
+  const glm::dvec3 moved = scannerFromWorld(cursor.world()) + mm * ray.directionMm;
+  if (auto ok = projectPoint(geometry_, f.thetaLeftDeg, moved); !ok)
+    return std::unexpected(ok.error());
+  cursor.setWorld(worldFromScanner(moved));
+  return {};
+}
+
+}  // namespace dc

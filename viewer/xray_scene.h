@@ -1,0 +1,111 @@
+// The stereo X-ray scene (issue 5 item 6, seed 004 §5.3.3): two radiographs of the LODOX
+// scanner at gantry angles θL and θR (or a rocking sequence for the motion cue), with the 3D
+// cursor and markers drawn into each image where the LODOX model projects them, so that the
+// cursor's depth is seen through its disparity. No 4×4 matrix can do this projection (the
+// fan is perspective across the table and parallel along it), so nothing here uses a Camera.
+#pragma once
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <memory>
+#include <vector>
+#include "viewer/cursor.h"
+#include "viewer/motion_cue.h"
+#include "viewer/output_mode.h"
+#include "volume/error.h"
+#include "volume/image.h"
+#include "volume/volume.h"
+#include "xray/drr.h"
+#include "xray/lodox_projection.h"
+#include "xray/scanner_geometry.h"
+
+namespace dc {
+
+struct XraySceneParams {
+  double thetaLeftDeg = 0.0, thetaRightDeg = 6.0;
+  OutputMode mode = OutputMode::kAnaglyphGrey;
+  Cue cue = Cue::kStereo;
+  // Motion cue: frames rock over offsets −amplitude..+amplitude about the pair (or about the
+  // pair's mid angle when only one image is shown), precomputed once and cycled.
+  double rockAmplitudeDeg = 5.0;
+  int rockFrames = 9;
+  DrrOptions drr;
+  RadiographMode radiograph = RadiographMode::kAttenuation;
+  double cursorRadiusPx = 4.0;
+  glm::vec3 cursorColour{1.0f, 0.85f, 0.1f};
+  glm::vec3 markerColour{0.1f, 0.9f, 1.0f};
+};
+
+// One presented moment: the gantry angles of its eyes and their radiographs (RGB grey).
+// Motion-only frames hold one image (`left`) at thetaLeftDeg; `right` stays empty.
+struct XrayFrame {
+  double offsetDeg = 0;
+  double thetaLeftDeg = 0, thetaRightDeg = 0;
+  Image left, right;
+};
+
+class XrayScene {
+ public:
+  // Radiographs synthesised from the volume (which need not outlive the scene).
+  [[nodiscard]] static Result<std::unique_ptr<XrayScene>> fromVolume(const Volume& volume,
+                                                                     const ScannerGeometry& g,
+                                                                     const XraySceneParams& p);
+  // Radiographs from files (already loaded): `images` with their gantry angles. Stereo: two
+  // images (left, right); motion: each image is a frame; stereo-motion: frames i and
+  // i + framesApart form a pair. World coordinates are the scanner frame here.
+  [[nodiscard]] static Result<std::unique_ptr<XrayScene>> fromImages(
+      std::vector<Image> images, const std::vector<double>& anglesDeg, const ScannerGeometry& g,
+      const XraySceneParams& p, int framesApart = 1);
+
+  [[nodiscard]] int frameCount() const { return static_cast<int>(frames_.size()); }
+  [[nodiscard]] const XrayFrame& frame(int i) const { return frames_.at(i); }
+  [[nodiscard]] const ScannerGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] const XraySceneParams& params() const { return p_; }
+  [[nodiscard]] int eyeWidth() const { return frames_.front().left.width; }
+  [[nodiscard]] int eyeHeight() const { return frames_.front().left.height; }
+  void setMode(OutputMode m) { p_.mode = m; }
+  // Motion-only shows its one image alone.
+  [[nodiscard]] OutputMode effectiveMode() const;
+  // Radiographs computed so far: all in creation, none when the cursor moves.
+  [[nodiscard]] std::int64_t drrRenders() const { return drrRenders_; }
+
+  // World (the volume's mm, or the scanner frame for loaded images) to scanner mm.
+  [[nodiscard]] glm::dvec3 scannerFromWorld(const glm::dvec3& world) const;
+  [[nodiscard]] glm::dvec3 worldFromScanner(const glm::dvec3& scanner) const;
+  // Where a world point lands in each eye of a frame (motion-only: views[0] only is used).
+  [[nodiscard]] Result<PairProjection> project(int frameIndex, const glm::dvec3& world) const;
+
+  // The eyes with cursor and markers drawn in (right empty in motion-only).
+  [[nodiscard]] Result<void> presentEyes(int frameIndex, const Cursor3D* cursor, Image& left,
+                                         Image& right) const;
+  // Cursor and markers drawn into the cached eyes, then composed for effectiveMode().
+  [[nodiscard]] Result<void> present(int frameIndex, const Cursor3D* cursor, Image& out) const;
+
+  // Cursor input in the X-ray model: put the cursor under a pixel of the left eye (keeping
+  // its depth along the fan ray), or move it along the left eye's ray (the left image does not
+  // change; the right eye's disparity does).
+  [[nodiscard]] Result<void> moveCursorToPixel(int frameIndex, const glm::dvec2& pixel,
+                                               Cursor3D& cursor) const;
+  [[nodiscard]] Result<void> moveCursorDepth(int frameIndex, double mm, Cursor3D& cursor) const;
+
+ private:
+  XrayScene(const ScannerGeometry& g, const XraySceneParams& p) : geometry_(g), p_(p) {}
+  [[nodiscard]] Result<void> drawSprites(const XrayFrame& f, const Cursor3D& cursor, Image& left,
+                                         Image& right) const;
+
+  ScannerGeometry geometry_;
+  XraySceneParams p_;
+  glm::dmat4 scannerFromWorld_{1.0}, worldFromScanner_{1.0};
+  std::vector<XrayFrame> frames_;
+  std::int64_t drrRenders_ = 0;
+  mutable Image workLeft_, workRight_;
+};
+
+// The angle offsets of a rocking sequence: n frames over [−amplitude, amplitude] (n = 1: 0).
+[[nodiscard]] std::vector<double> rockingOffsets(double amplitudeDeg, int frames);
+
+// Draws a ring with a cross at continuous pixel position (u, v) (pixel i spans [i, i+1)),
+// antialiased, into an RGB image.
+void drawXrayCursor(Image& image, const glm::dvec2& pixel, double radiusPx,
+                    const glm::vec3& colour);
+
+}  // namespace dc
