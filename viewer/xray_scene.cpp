@@ -180,6 +180,69 @@ Result<void> XrayScene::present(int frameIndex, const Cursor3D* cursor, Image& o
   return composeStereoInto(workLeft_, workRight_, effectiveMode(), out);
 }
 
+Result<std::vector<Image>> XrayScene::composedFrames() const {
+  std::vector<Image> out(frames_.size());
+  for (std::size_t i = 0; i < frames_.size(); ++i)
+    if (auto ok = composeStereoInto(frames_[i].left, frames_[i].right, effectiveMode(), out[i]);
+        !ok)
+      return std::unexpected(ok.error());
+  return out;
+}
+
+Result<glm::ivec4> XrayScene::spriteRegion(const XrayFrame& f, const Cursor3D& cursor) const {
+  glm::dvec2 lo(INFINITY), hi(-INFINITY);
+  auto add = [&](const glm::dvec3& world) -> Result<void> {
+    auto pr = projectToPair(geometry_, f.thetaLeftDeg, f.thetaRightDeg, scannerFromWorld(world));
+    if (!pr) return std::unexpected(pr.error());
+    for (int e = 0; e < (f.right.pixels.empty() ? 1 : 2); ++e) {
+      lo = glm::min(lo, pr->views[e].pixel);
+      hi = glm::max(hi, pr->views[e].pixel);
+    }
+    return {};
+  };
+  for (const glm::dvec3& m : cursor.markers())
+    if (auto ok = add(m); !ok) return std::unexpected(ok.error());
+  if (auto ok = add(cursor.world()); !ok) return std::unexpected(ok.error());
+  // drawXrayCursor's window (radius + 2) plus one pixel of rounding.
+  const double pad = p_.cursorRadiusPx + 3.0;
+  const int w = f.left.width, h = f.left.height;
+  auto clampTo = [](double x, int n) {
+    return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(n)));
+  };
+  return glm::ivec4(clampTo(std::floor(lo.x - pad), w), clampTo(std::floor(lo.y - pad), h),
+                    clampTo(std::ceil(hi.x + pad), w), clampTo(std::ceil(hi.y + pad), h));
+}
+
+Result<void> XrayScene::presentPatches(int frameIndex, const Cursor3D& cursor,
+                                       std::vector<ImagePatch>& patches) const {
+  patches.clear();
+  if (auto ok = presentEyes(frameIndex, &cursor, workLeft_, workRight_); !ok) return ok;
+  const OutputMode mode = effectiveMode();
+  if (composedCache_.size() != frames_.size() || composedCacheMode_ != mode) {
+    auto all = composedFrames();
+    if (!all) return std::unexpected(all.error());
+    composedCache_ = std::move(*all);
+    composedCacheMode_ = mode;
+  }
+  const XrayFrame& f = frames_[frameIndex];
+  auto rect = spriteRegion(f, cursor);
+  if (!rect) return std::unexpected(rect.error());
+  if (rect->x >= rect->z || rect->y >= rect->w) return {};  // off the images
+  workComposed_ = composedCache_[frameIndex];
+  if (auto ok = composeStereoRegion(workLeft_, workRight_, mode, *rect, workComposed_); !ok)
+    return ok;
+  for (const glm::ivec4& r : composedRects(mode, f.left.width, f.left.height, *rect)) {
+    if (r.x >= r.z || r.y >= r.w) continue;
+    ImagePatch p{{r.x, r.y}, Image(r.z - r.x, r.w - r.y, workComposed_.channels)};
+    for (int y = r.y; y < r.w; ++y)
+      for (int x = r.x; x < r.z; ++x)
+        for (int c = 0; c < workComposed_.channels; ++c)
+          p.image.at(x - r.x, y - r.y, c) = workComposed_.at(x, y, c);
+    patches.push_back(std::move(p));
+  }
+  return {};
+}
+
 Result<void> XrayScene::moveCursorToPixel(int frameIndex, const glm::dvec2& pixel,
                                           Cursor3D& cursor) const {
   const XrayFrame& f = frames_.at(frameIndex);

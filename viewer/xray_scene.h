@@ -11,6 +11,7 @@
 #include "viewer/cursor.h"
 #include "viewer/motion_cue.h"
 #include "viewer/output_mode.h"
+#include "viewer/volume_scene.h"
 #include "volume/error.h"
 #include "volume/image.h"
 #include "volume/volume.h"
@@ -79,6 +80,13 @@ class XrayScene {
                                          Image& right) const;
   // Cursor and markers drawn into the cached eyes, then composed for effectiveMode().
   [[nodiscard]] Result<void> present(int frameIndex, const Cursor3D* cursor, Image& out) const;
+  // Every frame composed without sprites for effectiveMode(): what a presenter caches.
+  [[nodiscard]] Result<std::vector<Image>> composedFrames() const;
+  // The cursor and markers as patches over composedFrames()[frameIndex]: only the sprites'
+  // window is recomposed (applyPatches over the cached frame gives present()'s image).
+  // Not thread-safe (it reuses work buffers).
+  [[nodiscard]] Result<void> presentPatches(int frameIndex, const Cursor3D& cursor,
+                                            std::vector<ImagePatch>& patches) const;
 
   // Cursor input in the X-ray model: put the cursor under a pixel of the left eye (keeping
   // its depth along the fan ray), or move it along the left eye's ray (the left image does not
@@ -97,7 +105,12 @@ class XrayScene {
   glm::dmat4 scannerFromWorld_{1.0}, worldFromScanner_{1.0};
   std::vector<XrayFrame> frames_;
   std::int64_t drrRenders_ = 0;
-  mutable Image workLeft_, workRight_;
+  // The eye rectangle (x0, y0, x1, y1) the sprites of a frame may change, clamped.
+  [[nodiscard]] Result<glm::ivec4> spriteRegion(const XrayFrame& f, const Cursor3D& cursor) const;
+
+  mutable Image workLeft_, workRight_, workComposed_;
+  mutable std::vector<Image> composedCache_;
+  mutable OutputMode composedCacheMode_ = OutputMode::kMonoLeft;
 };
 
 // The angle offsets of a rocking sequence: n frames over [−amplitude, amplitude] (n = 1: 0).

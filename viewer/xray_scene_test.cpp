@@ -160,6 +160,36 @@ TEST(XrayScene, CursorAppearsInEveryOutputModeWhereTheLayoutPutsIt) {
   }
 }
 
+TEST(XrayScene, PatchesOverTheCachedFrameGiveThePresentedImage) {
+  // In every output mode, applying the cursor's patches to the cached composition equals
+  // present(); the patches cover only a small part of the image.
+  Fixture f = makeFixture();
+  auto s = XrayScene::fromVolume(f.phantom.volume, f.geometry, smallParams(Cue::kStereoMotion));
+  ASSERT_TRUE(s);
+  Cursor3D c(volumeCentre(f) + glm::dvec3(-4, 3, 6));
+  c.confirm();
+  c.setWorld(volumeCentre(f) + glm::dvec3(5, -2, -7));
+  for (const std::string& name : outputModeNames()) {
+    const OutputMode mode = *parseOutputMode(name);
+    if (mode == OutputMode::kQuadBuffer) continue;
+    (*s)->setMode(mode);
+    auto cached = (*s)->composedFrames();
+    ASSERT_TRUE(cached);
+    for (int i : {0, 3}) {
+      std::vector<ImagePatch> patches;
+      ASSERT_TRUE((*s)->presentPatches(i, c, patches)) << name;
+      ASSERT_FALSE(patches.empty()) << name;
+      Image patched = (*cached)[i], full;
+      applyPatches(patches, patched);
+      ASSERT_TRUE((*s)->present(i, &c, full));
+      EXPECT_EQ(patched.pixels, full.pixels) << name << " frame " << i;
+      std::size_t area = 0;
+      for (const auto& p : patches) area += std::size_t(p.image.width) * p.image.height;
+      EXPECT_LT(area, std::size_t(full.width) * full.height / 2) << name;
+    }
+  }
+}
+
 TEST(XrayScene, MotionOnlyBuildsNoSecondEyeAndStereoOnlyNoSequence) {
   // Each condition synthesises only the radiographs it shows.
   Fixture f = makeFixture();
