@@ -9,6 +9,7 @@
 #include "viewer/glfw_window_context.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
+#include "viewer/xray_scene.h"
 #include "volume/volume_io.h"
 
 namespace dc {
@@ -50,6 +51,35 @@ Result<TransferFunction> trialTransferFunction(const TrialViewParams& t) {
   return resolveTransferFunction(n);
 }
 
+// The X-ray scene of a trial: radiographs of the data set in a detector fitted to it, the pair
+// at 0° and the stereo angle, the motion cue rocking over the gantry sweep.
+Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialViewParams& t,
+                                             OutputMode mode) {
+  auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), t.imageSize);
+  if (!g) return std::unexpected(g.error());
+  XraySceneParams p;
+  auto cue = parseCueCondition(t.cue);
+  if (!cue) return badUsage("unknown cue '" + t.cue + "'");
+  p.cue = *cue;
+  p.mode = mode;
+  p.thetaLeftDeg = 0;
+  p.thetaRightDeg = t.xrayStereoAngleDeg;
+  p.rockAmplitudeDeg = 0.5 * t.xrayMotionRangeDeg;
+  p.rockFrames = t.xrayMotionFrames;
+  p.cursorRadiusPx = std::max(3.0, t.imageSize / 96.0);
+  return XrayScene::fromVolume(volume, *g, p);
+}
+
+// The rocking sequence shown back and forth: frame index at time t for n frames a period.
+int pingPongFrame(int n, double periodS, double tS) {
+  if (n <= 1) return 0;
+  MotionParams m;
+  m.periodS = periodS;
+  m.frames = 2 * n - 2;
+  const int k = frameAt(m, tS);
+  return k < n ? k : 2 * n - 2 - k;
+}
+
 struct Input {
   glm::dvec2 mouse{0};
   bool mouseMoved = false;
@@ -63,6 +93,8 @@ struct TrialView::Impl {
   std::map<std::string, std::unique_ptr<Volume>> volumes;
   const Volume* volume = nullptr;
   std::unique_ptr<VolumeScene> scene;
+  std::unique_ptr<XrayScene> xray;  // set for X-ray trials (then scene is null)
+  double periodS = 4;
   std::vector<SceneFrame> frames;
   std::unique_ptr<RenderContext> ctx;
   std::unique_ptr<GlPresenter> presenter;
@@ -83,11 +115,20 @@ struct TrialView::Impl {
     return {u.x, u.y, u.z};
   }
 
+  // The eye size and the mode shown, for either scene.
+  glm::ivec2 eyeSize() const {
+    if (xray) return {xray->eyeWidth(), xray->eyeHeight()};
+    return {scene->viewport().widthPx, scene->viewport().heightPx};
+  }
+  OutputMode shownMode() const { return xray ? xray->effectiveMode() : scene->effectiveMode(); }
+
+  [[nodiscard]] Result<void> beginXray(const TrialViewParams& p, OutputMode mode);
+  [[nodiscard]] std::vector<TrialViewAction> pollXray();
+
   Result<void> openWindow(const std::string& title) {
     if (ctx) return {};
-    const EyeViewport& v = scene->viewport();
-    const OutputMode mode = scene->params().mode;
-    const glm::ivec2 size = composedSize(mode, v.widthPx, v.heightPx);
+    const OutputMode mode = xray ? xray->params().mode : scene->params().mode;
+    const glm::ivec2 size = composedSize(mode, eyeSize().x, eyeSize().y);
     auto c =
         makeWindowContext({size.x, size.y, title, mode == OutputMode::kQuadBuffer, true, true});
     if (!c) return std::unexpected(c.error());
@@ -128,6 +169,10 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   s.volume = it->second.get();
   auto params = sceneParams(p);
   if (!params) return std::unexpected(params.error());
+  s.periodS = p.periodS;
+  if (p.system == "xray") return s.beginXray(p, params->mode);
+  if (p.system != "volume") return badUsage("unknown system '" + p.system + "'");
+  s.xray.reset();
   auto tf = trialTransferFunction(p);
   if (!tf) return std::unexpected(tf.error());
   auto scene = VolumeScene::create(*s.volume, *tf, *params);
@@ -145,15 +190,40 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   return {};
 }
 
+Result<void> TrialView::Impl::beginXray(const TrialViewParams& p, OutputMode mode) {
+  Impl& s = *this;
+  if (mode == OutputMode::kQuadBuffer)
+    return badUsage("the X-ray scene is shown in composed modes; quad_buffer is not supported");
+  auto x = xrayScene(*s.volume, p, mode);
+  if (!x) return std::unexpected(x.error());
+  s.scene.reset();
+  s.frames.clear();
+  s.xray = std::move(*x);
+  if (auto ok = s.openWindow(p.title); !ok) return ok;
+  auto composed = s.xray->composedFrames();
+  if (!composed) return std::unexpected(composed.error());
+  std::vector<const Image*> ptrs;
+  for (const auto& f : *composed) ptrs.push_back(&f);
+  if (auto ok = s.presenter->cacheFrames(ptrs); !ok) return ok;
+  s.started = false;
+  s.input = {};
+  return {};
+}
+
 Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursorUnit) {
   Impl& s = *impl_;
-  if (!s.scene) return makeError(ErrorCode::kInternal, "no trial has begun");
+  if (!s.scene && !s.xray) return makeError(ErrorCode::kInternal, "no trial has begun");
   if (!s.ctx->pollEvents()) return makeError(ErrorCode::kIo, "the participant closed the window");
   const double t = s.started ? std::chrono::duration<double>(Clock::now() - s.first).count() : 0.0;
-  s.frame = s.frames.size() > 1 ? frameAt(s.scene->params().motion, t) : 0;
   s.cursor.setWorld(s.worldFromUnit(cursorUnit));
-  if (auto ok = s.scene->presentPatches(s.frames[s.frame], s.cursor, s.patches); !ok) {
-    return std::unexpected(ok.error());
+  if (s.xray) {
+    s.frame = pingPongFrame(s.xray->frameCount(), s.periodS, t);
+    if (auto ok = s.xray->presentPatches(s.frame, s.cursor, s.patches); !ok)
+      return std::unexpected(ok.error());
+  } else {
+    s.frame = s.frames.size() > 1 ? frameAt(s.scene->params().motion, t) : 0;
+    if (auto ok = s.scene->presentPatches(s.frames[s.frame], s.cursor, s.patches); !ok)
+      return std::unexpected(ok.error());
   }
   if (auto ok = s.presenter->drawCached(s.frame, s.patches, s.ctx->width(), s.ctx->height()); !ok) {
     return std::unexpected(ok.error());
@@ -168,6 +238,7 @@ Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursor
 std::vector<TrialViewAction> TrialView::poll() {
   Impl& s = *impl_;
   std::vector<TrialViewAction> out;
+  if (s.xray) return s.pollXray();
   if (!s.scene) return out;
   auto rig = s.scene->rigAt(s.frames[s.frame].spinDeg);
   if (!rig) return out;
@@ -184,6 +255,33 @@ std::vector<TrialViewAction> TrialView::poll() {
     }
   }
   if (s.input.depthMm != 0) s.cursor.moveDepth(*rig, s.input.depthMm);
+  if (moved) out.push_back({false, s.unitFromWorld(s.cursor.world()), t});
+  if (s.input.confirm) out.push_back({true, {}, t});
+  s.input = {};
+  return out;
+}
+
+// X-ray input: the mouse puts the cursor on the fan ray of the pixel under it (in the eye it
+// lands in), the wheel and keys move it along that ray: depth shows only as disparity.
+std::vector<TrialViewAction> TrialView::Impl::pollXray() {
+  Impl& s = *this;
+  std::vector<TrialViewAction> out;
+  const double t = std::chrono::duration<double>(Clock::now() - s.first).count();
+  const bool moved = s.input.mouseMoved || s.input.depthMm != 0;
+  bool ok = true;
+  if (s.input.mouseMoved) {
+    const glm::ivec2 eye = s.eyeSize();
+    const OutputMode mode = s.shownMode();
+    const glm::dvec2 px =
+        s.presenter->imageFromWindow(s.input.mouse, composedSize(mode, eye.x, eye.y));
+    if (auto hit = eyePixelFromComposed(mode, eye.x, eye.y, px)) {
+      const bool right = !hit->bothEyes && hit->eye == Eye::kRight;
+      ok = s.xray->moveCursorToPixel(s.frame, hit->pixel, s.cursor, right).has_value();
+    }
+  }
+  if (s.input.depthMm != 0)
+    ok = s.xray->moveCursorDepth(s.frame, s.input.depthMm, s.cursor).has_value() && ok;
+  (void)ok;  // a move onto or behind the source is refused and the cursor stays
   if (moved) out.push_back({false, s.unitFromWorld(s.cursor.world()), t});
   if (s.input.confirm) out.push_back({true, {}, t});
   s.input = {};

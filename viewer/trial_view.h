@@ -14,8 +14,9 @@
 namespace dc {
 
 struct TrialViewParams {
-  std::string source;  // data set: file or phantom:head[:N]
-  std::string cue;     // stereo | motion | stereo_motion
+  std::string source;             // data set: file or phantom:head[:N]
+  std::string system = "volume";  // volume | xray (radiographs synthesised from the data set)
+  std::string cue;                // stereo | motion | stereo_motion
   double screenWidthMm = 520, screenHeightMm = 325, viewingDistanceMm = 700;
   int widthPx = 1920, heightPx = 1200;
   double budgetDeg = 1.5;
@@ -25,6 +26,9 @@ struct TrialViewParams {
   std::string transferFunction = "bone";
   int imageSize = 512;
   double amplitudeDeg = 15, periodS = 4;
+  // X-ray: the pair's scan-angle difference, the gantry sweep and frames of the motion cue.
+  double xrayStereoAngleDeg = 4, xrayMotionRangeDeg = 20;
+  int xrayMotionFrames = 24;
   std::string title = "DepthCue study";
 };
 
@@ -48,6 +52,7 @@ class TrialView {
 
  private:
   struct Impl;
+
   std::unique_ptr<Impl> impl_;
 };
 

@@ -243,9 +243,11 @@ Result<void> XrayScene::presentPatches(int frameIndex, const Cursor3D& cursor,
   return {};
 }
 
-Result<void> XrayScene::moveCursorToPixel(int frameIndex, const glm::dvec2& pixel,
-                                          Cursor3D& cursor) const {
-  const XrayFrame& f = frames_.at(frameIndex);
+Result<void> XrayScene::moveCursorToPixel(int frameIndex, const glm::dvec2& pixel, Cursor3D& cursor,
+                                          bool rightEye) const {
+  const XrayFrame& f0 = frames_.at(frameIndex);
+  XrayFrame f;  // only the angle of the eye moved in matters
+  f.thetaLeftDeg = rightEye && !f0.right.pixels.empty() ? f0.thetaRightDeg : f0.thetaLeftDeg;
   auto now = projectPoint(geometry_, f.thetaLeftDeg, scannerFromWorld(cursor.world()));
   if (!now) return std::unexpected(now.error());
   // Keep P'_z (the depth along the rotated z axis) and move onto the new pixel's fan ray.

@@ -88,11 +88,11 @@ class XrayScene {
   [[nodiscard]] Result<void> presentPatches(int frameIndex, const Cursor3D& cursor,
                                             std::vector<ImagePatch>& patches) const;
 
-  // Cursor input in the X-ray model: put the cursor under a pixel of the left eye (keeping
-  // its depth along the fan ray), or move it along the left eye's ray (the left image does not
-  // change; the right eye's disparity does).
+  // Cursor input in the X-ray model: put the cursor under a pixel of the left (or right) eye
+  // (keeping its depth along the fan ray), or move it along the left eye's ray (the left image does
+  // not change; the right eye's disparity does).
   [[nodiscard]] Result<void> moveCursorToPixel(int frameIndex, const glm::dvec2& pixel,
-                                               Cursor3D& cursor) const;
+                                               Cursor3D& cursor, bool rightEye = false) const;
   [[nodiscard]] Result<void> moveCursorDepth(int frameIndex, double mm, Cursor3D& cursor) const;
 
  private:

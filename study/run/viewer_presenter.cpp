@@ -1,6 +1,6 @@
 // The interactive presenter on the stereo viewer (viewer/trial_view.h): a GLFW window showing
-// the trial's volume with the condition's cues, the 3D cursor drawn into both eyes at its
-// depth, and the participant's mouse, wheel and keys as cursor actions.
+// the trial's volume (or its X-ray pair / sequence) with the condition's cues, the 3D cursor drawn
+// into both eyes at its depth, and the participant's mouse, wheel and keys as cursor actions.
 #include "study/run/viewer_presenter.h"
 
 #include <iostream>
@@ -20,15 +20,14 @@ class ViewerPresenter final : public StimulusPresenter {
   double refreshHz() const override { return protocol_.display.refreshHz; }
 
   Result<void> beginTrial(const TrialStimulus& st) override {
-    if (st.system.system != StudySystem::kVolume) {
-      return makeError(ErrorCode::kGl,
-                       "the interactive viewer shows volume trials only; the "
-                       "X-ray scene is not in this build");
-    }
     const auto& d = protocol_.display;
     const auto& v = st.system.volume;
     TrialViewParams p;
     p.source = st.dataset.source;
+    p.system = std::string(toString(st.system.system));
+    p.xrayStereoAngleDeg = st.system.xray.stereoAngleDeg;
+    p.xrayMotionRangeDeg = st.system.xray.motionRangeDeg;
+    p.xrayMotionFrames = st.system.xray.motionFrames;
     p.cue = std::string(toString(st.trial.cue));
     p.screenWidthMm = d.screenWidthMm;
     p.screenHeightMm = d.screenHeightMm;
