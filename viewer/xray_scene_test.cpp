@@ -253,6 +253,12 @@ TEST(XrayScene, CursorInputFollowsTheFanRays) {
   EXPECT_NEAR(b->views[0].pixel.x, 40.3, 1e-6);
   EXPECT_NEAR(b->views[0].pixel.y, 20.7, 1e-6);
   EXPECT_GT(std::abs(b->parallaxPx - a->parallaxPx), 1.0);
+  // In the right eye, the pixel is the right view's.
+  ASSERT_TRUE((*s)->moveCursorToPixel(0, glm::dvec2(50.2, 18.4), c, true));
+  auto r = (*s)->project(0, c.world());
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r->views[1].pixel.x, 50.2, 1e-6);
+  EXPECT_NEAR(r->views[1].pixel.y, 18.4, 1e-6);
   // Moving it onto or behind the source is refused and leaves it where it was.
   const glm::dvec3 kept = c.world();
   EXPECT_FALSE((*s)->moveCursorDepth(0, -1e4, c));
