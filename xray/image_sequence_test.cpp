@@ -196,9 +196,9 @@ TEST(ImageSequence, MarkersFromJsonRoundTrip) {
   EXPECT_EQ(*seq->marker("a", 1), glm::dvec2(1, 2));
   EXPECT_EQ(*seq->marker("b", 1), glm::dvec2(5, 6));
   EXPECT_EQ(markersToJson(*seq)["b"][0][1].get<double>(), 4.0);
-  for (const char* bad : {R"({"markers": {"a": [1]}})", R"({"markers": {"a": [[1, 2]]}})",
-                          R"({"markers": {"a": ["x", 2]}})", R"({"marks": {}})",
-                          R"({"markers": {}, "extra": 1})"}) {
+  for (const char* bad :
+       {R"({"markers": {"a": [1]}})", R"({"markers": {"a": [[1, 2]]}})",
+        R"({"markers": {"a": ["x", 2]}})", R"({"marks": {}})", R"({"markers": {}, "extra": 1})"}) {
     auto r = readMarkers(*seq, nlohmann::json::parse(bad), "m.json");
     ASSERT_FALSE(r) << bad;
     EXPECT_EQ(r.error().file, "m.json");

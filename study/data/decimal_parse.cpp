@@ -50,9 +50,8 @@ UInt128 magnitude(Int128 m) {
   return m < 0 ? static_cast<UInt128>(-(m + 1)) + 1 : static_cast<UInt128>(m);
 }
 
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
 // Correctly rounded m * 10^e. Fast path (Clinger 1990): when |m| <= 2^53 and |e| <= 22 both
 // m and 10^|e| are exact doubles, so one multiplication or division rounds once, correctly.

@@ -21,13 +21,13 @@ struct Registry {
 // Prints "depthcue: <file:line: message>" on stderr and returns the error's exit status.
 int report(const Error& error);
 
-void registerInfo(Registry& r);    // depthcue info
-void registerDemo(Registry& r);    // depthcue demo
-void registerRender(Registry& r);  // depthcue render, bench render
+void registerInfo(Registry& r);         // depthcue info
+void registerDemo(Registry& r);         // depthcue demo
+void registerRender(Registry& r);       // depthcue render, bench render
 void registerBenchRender(Registry& r);  // depthcue bench render (texture stack vs ray caster)
-void registerView(Registry& r);    // depthcue view
-void registerXray(Registry& r);    // depthcue xray ..., bench drr
-void registerStudy(Registry& r);   // depthcue study run|export
-void registerStats(Registry& r);   // depthcue stats anova|pearson, bench stats
+void registerView(Registry& r);         // depthcue view
+void registerXray(Registry& r);         // depthcue xray ..., bench drr
+void registerStudy(Registry& r);        // depthcue study run|export
+void registerStats(Registry& r);        // depthcue stats anova|pearson, bench stats
 
 }  // namespace dc::cli
