@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -162,6 +165,45 @@ TEST(ViewerCli, BenchStereoJson) {
     EXPECT_FALSE(row["error"].get<std::string>().empty());
   }
   EXPECT_GT(j["rows"].back()["fps"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace dc
+
+namespace dc {
+namespace {
+
+// Scripted input drives the volume scene's loop headless as the window's events would: the
+// marker is confirmed where the cursor was moved, and a malformed script is named by line.
+TEST(ViewerCli, ScriptedInputPlacesMarkers) {
+  const fs::path dir = temp("depthcue_view_input");
+  fs::create_directories(dir);
+  std::ofstream(dir / "in.txt") << "0 move 48 48\n1 click\n2 key down\n2 key down\n3 key enter\n"
+                                   "4 scroll -2\n5 key space\n";
+  auto r = runCommand(kView + "--headless --mode mono-left --quit-after 7 --input " +
+                      (dir / "in.txt").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<nlohmann::json> markers;
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] == '{') markers.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(markers.size(), 3u) << r.out;
+  auto dist = [&](int a, int b) {
+    double s = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = markers[b]["world"][i].get<double>() - markers[a]["world"][i].get<double>();
+      s += d * d;
+    }
+    return std::sqrt(s);
+  };
+  // Two Down keys and a wheel step of -2 are both 4 display mm along the same line of sight.
+  EXPECT_GT(dist(0, 1), 0.5);
+  EXPECT_NEAR(dist(1, 2), dist(0, 1), 1e-3);
+  EXPECT_NEAR(dist(0, 2), 2 * dist(0, 1), 1e-3);
+  std::ofstream(dir / "bad.txt") << "3 key up\n1 key down\n";
+  auto bad = runCommand(kView + "--headless --input " + (dir / "bad.txt").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bad.txt:2: frames must not decrease"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -81,6 +81,12 @@ class GlfwWindowContext final : public RenderContext {
     return !glfwWindowShouldClose(window_);
   }
   void setInputHandlers(InputHandlers h) override { input_ = std::move(h); }
+  bool resize(int w, int h) override {
+    if (w == width() && h == height()) return true;
+    glfwSetWindowSize(window_, w, h);
+    for (int i = 0; i < 50 && (w != width() || h != height()); ++i) glfwWaitEventsTimeout(0.01);
+    return w == width() && h == height();
+  }
   std::string description() const override {
     const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     return std::string("GLFW window: ") + (r ? r : "?");

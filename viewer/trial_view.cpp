@@ -1,5 +1,6 @@
 #include "viewer/trial_view.h"
 
+#include <cstdio>
 #include <map>
 
 #define GLFW_INCLUDE_NONE
@@ -66,18 +67,9 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   p.thetaRightDeg = t.xrayStereoAngleDeg;
   p.rockAmplitudeDeg = 0.5 * t.xrayMotionRangeDeg;
   p.rockFrames = t.xrayMotionFrames;
+  p.rockPeriodS = t.periodS;
   p.cursorRadiusPx = std::max(3.0, t.imageSize / 96.0);
   return XrayScene::fromVolume(volume, *g, p);
-}
-
-// The rocking sequence shown back and forth: frame index at time t for n frames a period.
-int pingPongFrame(int n, double periodS, double tS) {
-  if (n <= 1) return 0;
-  MotionParams m;
-  m.periodS = periodS;
-  m.frames = 2 * n - 2;
-  const int k = frameAt(m, tS);
-  return k < n ? k : 2 * n - 2 - k;
 }
 
 struct Input {
@@ -94,7 +86,6 @@ struct TrialView::Impl {
   const Volume* volume = nullptr;
   std::unique_ptr<VolumeScene> scene;
   std::unique_ptr<XrayScene> xray;  // set for X-ray trials (then scene is null)
-  double periodS = 4;
   std::vector<SceneFrame> frames;
   std::unique_ptr<RenderContext> ctx;
   std::unique_ptr<GlPresenter> presenter;
@@ -125,10 +116,17 @@ struct TrialView::Impl {
   [[nodiscard]] Result<void> beginXray(const TrialViewParams& p, OutputMode mode);
   [[nodiscard]] std::vector<TrialViewAction> pollXray();
 
+  // Opens the window at the trial's composed size, or resizes it for a trial of another size
+  // (a window manager may refuse; the image is then letterboxed, and the log says so).
   Result<void> openWindow(const std::string& title) {
-    if (ctx) return {};
     const OutputMode mode = xray ? xray->params().mode : scene->params().mode;
     const glm::ivec2 size = composedSize(mode, eyeSize().x, eyeSize().y);
+    if (ctx) {
+      if (!ctx->resize(size.x, size.y))
+        std::fprintf(stderr, "[study] the window stays %d × %d (the trial is %d × %d): scaled\n",
+                     ctx->width(), ctx->height(), size.x, size.y);
+      return {};
+    }
     auto c =
         makeWindowContext({size.x, size.y, title, mode == OutputMode::kQuadBuffer, true, true});
     if (!c) return std::unexpected(c.error());
@@ -169,7 +167,6 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   s.volume = it->second.get();
   auto params = sceneParams(p);
   if (!params) return std::unexpected(params.error());
-  s.periodS = p.periodS;
   if (p.system == "xray") return s.beginXray(p, params->mode);
   if (p.system != "volume") return badUsage("unknown system '" + p.system + "'");
   s.xray.reset();
@@ -217,7 +214,7 @@ Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursor
   const double t = s.started ? std::chrono::duration<double>(Clock::now() - s.first).count() : 0.0;
   s.cursor.setWorld(s.worldFromUnit(cursorUnit));
   if (s.xray) {
-    s.frame = pingPongFrame(s.xray->frameCount(), s.periodS, t);
+    s.frame = s.xray->frameAt(t);
     if (auto ok = s.xray->presentPatches(s.frame, s.cursor, s.patches); !ok)
       return std::unexpected(ok.error());
   } else {

@@ -1,6 +1,11 @@
 #include "viewer/view_loop.h"
 
 #include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
 #include <vector>
 
 #define GLFW_INCLUDE_NONE
@@ -8,6 +13,7 @@
 
 #include "viewer/gl_presenter.h"
 #include "viewer/stereo_compose.h"
+#include "volume/strings.h"
 
 namespace dc {
 namespace {
@@ -31,8 +37,161 @@ Cue nextCue(Cue c) {
   return c == Cue::kStereo ? Cue::kMotion : (c == Cue::kMotion ? Cue::kStereoMotion : Cue::kStereo);
 }
 
+// What the loop needs of a scene: its cached frames, the frame on screen at a time, the cursor's
+// patches over it, and cursor input in that scene's projection.
+class LoopScene {
+ public:
+  virtual ~LoopScene() = default;
+  // Precomputes the frames of the current mode and cue and uploads them.
+  [[nodiscard]] virtual Result<void> prepare(GlPresenter& presenter, std::FILE* log) = 0;
+  [[nodiscard]] virtual int frameAt(double tS) const = 0;
+  [[nodiscard]] virtual OutputMode mode() const = 0;       // as asked
+  [[nodiscard]] virtual OutputMode shownMode() const = 0;  // motion-only: one eye
+  [[nodiscard]] virtual Cue cue() const = 0;
+  [[nodiscard]] virtual glm::ivec2 eyeSize() const = 0;
+  virtual void setMode(OutputMode m) = 0;
+  [[nodiscard]] virtual Result<void> setCue(Cue c) = 0;
+  [[nodiscard]] virtual Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) = 0;
+  [[nodiscard]] virtual Result<void> moveDepth(int frame, double mm, Cursor3D& c) = 0;
+  [[nodiscard]] virtual Result<void> patches(int frame, const Cursor3D& c,
+                                             std::vector<ImagePatch>& out) = 0;
+  // Quad-buffer: both eyes with the cursor drawn in (false: the scene has no such path).
+  [[nodiscard]] virtual Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) = 0;
+  // The JSON fields of a confirmed marker after "marker".
+  [[nodiscard]] virtual std::string markerJson(int frame, const glm::dvec3& world) const = 0;
+};
+
+class VolumeLoopScene final : public LoopScene {
+ public:
+  explicit VolumeLoopScene(VolumeScene& s) : s_(s) {}
+
+  Result<void> prepare(GlPresenter& presenter, std::FILE* log) override {
+    double ms = 0;
+    auto frames = s_.precompute(&ms);
+    if (!frames) return std::unexpected(frames.error());
+    frames_ = std::move(*frames);
+    std::vector<const Image*> composed;
+    for (const auto& f : frames_) {
+      if (f.composedMode) composed.push_back(&f.composed);
+    }
+    if (composed.size() == frames_.size()) {
+      if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
+    }
+    std::fprintf(log, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
+                 std::string(toString(s_.params().mode)).c_str(),
+                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
+    return {};
+  }
+  int frameAt(double tS) const override {
+    const int n = static_cast<int>(frames_.size());
+    return n > 1 ? dc::frameAt(s_.params().motion, tS) % n : 0;
+  }
+  OutputMode mode() const override { return s_.params().mode; }
+  OutputMode shownMode() const override { return s_.effectiveMode(); }
+  Cue cue() const override { return s_.params().cue; }
+  glm::ivec2 eyeSize() const override { return {s_.viewport().widthPx, s_.viewport().heightPx}; }
+  void setMode(OutputMode m) override { s_.setMode(m); }
+  Result<void> setCue(Cue c) override {
+    s_.setCue(c);
+    return {};
+  }
+  Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
+    auto rig = s_.rigAt(frames_[frame].spinDeg);
+    if (!rig) return std::unexpected(rig.error());
+    const bool centre = hit.bothEyes || !needsSecondEye(s_.params().cue);
+    c.moveToPixel(*rig, centre ? Eye::kCentre : hit.eye, hit.pixel);
+    return {};
+  }
+  Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
+    auto rig = s_.rigAt(frames_[frame].spinDeg);
+    if (!rig) return std::unexpected(rig.error());
+    c.moveDepth(*rig, mm);
+    return {};
+  }
+  Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
+    return s_.presentPatches(frames_[frame], c, out);
+  }
+  Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
+    if (auto ok = s_.presentEyes(frames_[frame], c, l, r); !ok) return std::unexpected(ok.error());
+    return true;
+  }
+  std::string markerJson(int, const glm::dvec3& w) const override {
+    return strf("\"world\": [%.4f, %.4f, %.4f]", w.x, w.y, w.z);
+  }
+
+ private:
+  VolumeScene& s_;
+  std::vector<SceneFrame> frames_;
+};
+
+class XrayLoopScene final : public LoopScene {
+ public:
+  XrayLoopScene(std::unique_ptr<XrayScene> s, XraySceneMaker remake)
+      : s_(std::move(s)), remake_(std::move(remake)) {}
+
+  Result<void> prepare(GlPresenter& presenter, std::FILE* log) override {
+    const auto t0 = Clock::now();
+    auto composed = s_->composedFrames();
+    if (!composed) return std::unexpected(composed.error());
+    std::vector<const Image*> ptrs;
+    for (const Image& f : *composed) ptrs.push_back(&f);
+    if (auto ok = presenter.cacheFrames(ptrs); !ok) return ok;
+    const XrayFrame& f = s_->frame(0);
+    std::fprintf(log,
+                 "[view] X-ray, mode %s, cue %s: %d frame(s), gantry %.2f° / %.2f°, composed in "
+                 "%.0f ms\n",
+                 std::string(toString(s_->effectiveMode())).c_str(),
+                 std::string(toString(s_->params().cue)).c_str(), s_->frameCount(), f.thetaLeftDeg,
+                 f.thetaRightDeg,
+                 std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    return {};
+  }
+  int frameAt(double tS) const override { return s_->frameAt(tS); }
+  OutputMode mode() const override { return s_->params().mode; }
+  OutputMode shownMode() const override { return s_->effectiveMode(); }
+  Cue cue() const override { return s_->params().cue; }
+  glm::ivec2 eyeSize() const override { return {s_->eyeWidth(), s_->eyeHeight()}; }
+  void setMode(OutputMode m) override { s_->setMode(m); }
+  Result<void> setCue(Cue c) override {
+    if (!remake_) return {};
+    auto s = remake_(c);
+    if (!s) return std::unexpected(s.error());
+    (*s)->setMode(s_->params().mode);
+    s_ = std::move(*s);
+    return {};
+  }
+  Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
+    const bool right = !hit.bothEyes && hit.eye == Eye::kRight;
+    return s_->moveCursorToPixel(frame, hit.pixel, c, right);
+  }
+  Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
+    return s_->moveCursorDepth(frame, mm, c);
+  }
+  Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
+    return s_->presentPatches(frame, c, out);
+  }
+  Result<bool> eyes(int, const Cursor3D&, Image&, Image&) override { return false; }
+  std::string markerJson(int frame, const glm::dvec3& w) const override {
+    const glm::dvec3 s = s_->scannerFromWorld(w);
+    std::string out = strf("\"world\": [%.6f, %.6f, %.6f], \"scanner_mm\": [%.6f, %.6f, %.6f]", w.x,
+                           w.y, w.z, s.x, s.y, s.z);
+    if (auto pr = s_->project(frame, w)) {
+      const XrayFrame& f = s_->frame(frame);
+      out += strf(", \"left\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaLeftDeg,
+                  pr->views[0].pixel.x, pr->views[0].pixel.y);
+      if (!f.right.pixels.empty())
+        out += strf(", \"right\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaRightDeg,
+                    pr->views[1].pixel.x, pr->views[1].pixel.y);
+    }
+    return out;
+  }
+
+ private:
+  std::unique_ptr<XrayScene> s_;
+  XraySceneMaker remake_;
+};
+
 struct LoopState {
-  std::vector<SceneFrame> frames;
   Cursor3D cursor;
   bool dirty = true;  // the mode or cue changed: precompute again
   bool paused = false;
@@ -43,39 +202,21 @@ struct LoopState {
   bool confirm = false;
   bool close = false;
   double depthMm = 0;
+  std::optional<Cue> cueWanted;
 };
 
-Result<void> precompute(VolumeScene& scene, GlPresenter& presenter, LoopState& s, std::FILE* log) {
-  double ms = 0;
-  auto frames = scene.precompute(&ms);
-  if (!frames) return std::unexpected(frames.error());
-  s.frames = std::move(*frames);
-  s.dirty = false;
-  std::vector<const Image*> composed;
-  for (const auto& f : s.frames) {
-    if (f.composedMode) composed.push_back(&f.composed);
-  }
-  if (composed.size() == s.frames.size()) {
-    if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
-  }
-  std::fprintf(log, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
-               std::string(toString(scene.params().mode)).c_str(),
-               std::string(toString(scene.params().cue)).c_str(), s.frames.size(), ms);
-  return {};
-}
-
-void installInput(RenderContext& ctx, VolumeScene& scene, LoopState& s) {
+InputHandlers makeInput(LoopScene& scene, LoopState& s) {
   InputHandlers h;
   h.key = [&scene, &s](int key, int mods) {
     switch (key) {
       case GLFW_KEY_M:
       case GLFW_KEY_N:
         scene.setMode(
-            stepMode(scene.params().mode, key == GLFW_KEY_N || (mods & GLFW_MOD_SHIFT) ? -1 : 1));
+            stepMode(scene.mode(), key == GLFW_KEY_N || (mods & GLFW_MOD_SHIFT) ? -1 : 1));
         s.dirty = true;
         break;
       case GLFW_KEY_C:
-        scene.setCue(nextCue(scene.params().cue));
+        s.cueWanted = nextCue(s.cueWanted.value_or(scene.cue()));
         s.dirty = true;
         break;
       case GLFW_KEY_UP:
@@ -111,72 +252,105 @@ void installInput(RenderContext& ctx, VolumeScene& scene, LoopState& s) {
     if (button == GLFW_MOUSE_BUTTON_LEFT) s.confirm = true;
   };
   h.scroll = [&s](double dy) { s.depthMm += 2.0 * dy; };
-  ctx.setInputHandlers(std::move(h));
+  return h;
 }
 
-// Applies pending cursor input against the rig of the frame on screen.
-Result<void> applyInput(const VolumeScene& scene, const GlPresenter& presenter, LoopState& s,
-                        const SceneFrame& f, std::FILE* markersOut) {
-  if (!s.mouseMoved && s.depthMm == 0 && !s.confirm) return {};
-  auto rig = scene.rigAt(f.spinDeg);
-  if (!rig) return std::unexpected(rig.error());
-  const EyeViewport& v = scene.viewport();
-  const OutputMode mode = scene.effectiveMode();
+void deliver(const InputHandlers& h, const ScriptedInput& e) {
+  switch (e.kind) {
+    case ScriptedInput::Kind::kKey:
+      h.key(e.key, 0);
+      break;
+    case ScriptedInput::Kind::kMouseMove:
+      h.mouseMove(e.x, e.y);
+      break;
+    case ScriptedInput::Kind::kClick:
+      h.mouseDown(GLFW_MOUSE_BUTTON_LEFT, e.x, e.y);
+      break;
+    case ScriptedInput::Kind::kScroll:
+      h.scroll(e.x);
+      break;
+  }
+}
+
+// Applies pending cursor input against the frame on screen. A move the scene refuses (onto or
+// behind the X-ray source) leaves the cursor where it was.
+void applyInput(LoopScene& scene, const GlPresenter& presenter, LoopState& s,
+                const ViewLoopOptions& o) {
   if (s.mouseMoved) {
-    const glm::ivec2 size = composedSize(mode, v.widthPx, v.heightPx);
-    const glm::dvec2 px = presenter.imageFromWindow(s.mouse, size);
-    if (auto hit = eyePixelFromComposed(mode, v.widthPx, v.heightPx, px)) {
-      const bool centre = hit->bothEyes || !needsSecondEye(scene.params().cue);
-      s.cursor.moveToPixel(*rig, centre ? Eye::kCentre : hit->eye, hit->pixel);
+    const glm::ivec2 eye = scene.eyeSize();
+    const OutputMode mode = scene.shownMode();
+    const glm::dvec2 px = presenter.imageFromWindow(s.mouse, composedSize(mode, eye.x, eye.y));
+    if (auto hit = eyePixelFromComposed(mode, eye.x, eye.y, px)) {
+      if (auto ok = scene.pointAt(s.frame, *hit, s.cursor); !ok)
+        std::fprintf(o.log, "[view] cursor not moved: %s\n", ok.error().str().c_str());
     }
     s.mouseMoved = false;
   }
-  if (s.depthMm != 0) s.cursor.moveDepth(*rig, s.depthMm);
+  if (s.depthMm != 0) {
+    if (auto ok = scene.moveDepth(s.frame, s.depthMm, s.cursor); !ok)
+      std::fprintf(o.log, "[view] cursor not moved: %s\n", ok.error().str().c_str());
+  }
   s.depthMm = 0;
   if (s.confirm) {
     const glm::dvec3 m = s.cursor.confirm();
-    std::fprintf(markersOut, "{\"marker\": %zu, \"world\": [%.4f, %.4f, %.4f]}\n",
-                 s.cursor.markers().size(), m.x, m.y, m.z);
-    std::fflush(markersOut);
+    std::fprintf(o.markersOut, "{\"marker\": %zu, %s}\n", s.cursor.markers().size(),
+                 scene.markerJson(s.frame, m).c_str());
+    std::fflush(o.markersOut);
     s.confirm = false;
   }
-  return {};
 }
 
-}  // namespace
-
-Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopOptions& o) {
+Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursorStart,
+                  const ViewLoopOptions& o) {
   if (auto ok = ctx.makeCurrent(); !ok) return ok;
   auto presenter = GlPresenter::create();
   if (!presenter) return std::unexpected(presenter.error());
   LoopState s;
-  const auto b = scene.boundsWorld();
-  s.cursor.setWorld((b[0] + b[1]) * 0.5);
-  installInput(ctx, scene, s);
+  s.cursor.setWorld(cursorStart);
+  for (const glm::dvec3& m : o.markers) {
+    s.cursor.setWorld(m);
+    (void)s.cursor.confirm();
+  }
+  s.cursor.setWorld(cursorStart);
+  const InputHandlers handlers = makeInput(scene, s);
+  ctx.setInputHandlers(handlers);
   Image left, right;
   std::vector<ImagePatch> patches;
+  std::size_t next = 0;  // scripted events delivered so far
   const auto start = Clock::now();
   for (int presented = 0; !s.close; ++presented) {
     if (!ctx.pollEvents()) break;
+    for (; next < o.script.size() && o.script[next].frame <= presented; ++next)
+      deliver(handlers, o.script[next]);
+    if (s.close) break;
+    if (s.cueWanted) {
+      if (auto ok = scene.setCue(*s.cueWanted); !ok) return ok;
+      s.cueWanted.reset();
+    }
     if (s.dirty) {
-      if (auto ok = precompute(scene, *presenter, s, o.log); !ok) return ok;
+      if (auto ok = scene.prepare(*presenter, o.log); !ok) return ok;
+      s.dirty = false;
     }
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     if (!s.paused) s.pausedAt = t;
     // At the display's rate: the frame of the sequence that belongs to this moment.
-    const MotionParams& m = scene.params().motion;
-    s.frame = s.frames.size() > 1 ? frameAt(m, s.pausedAt) % static_cast<int>(s.frames.size()) : 0;
-    const SceneFrame& f = s.frames[s.frame];
-    if (auto ok = applyInput(scene, *presenter, s, f, o.markersOut); !ok) return ok;
-    if (scene.effectiveMode() == OutputMode::kQuadBuffer && ctx.hasQuadBuffer()) {
-      if (auto ok = scene.presentEyes(f, s.cursor, left, right); !ok) return ok;
-      auto ok = presenter->drawQuadBuffer(left, right, ctx.width(), ctx.height());
-      if (!ok) return ok;
-    } else {
+    s.frame = scene.frameAt(s.pausedAt);
+    applyInput(scene, *presenter, s, o);
+    bool drawn = false;
+    if (scene.shownMode() == OutputMode::kQuadBuffer && ctx.hasQuadBuffer()) {
+      auto two = scene.eyes(s.frame, s.cursor, left, right);
+      if (!two) return std::unexpected(two.error());
+      if (*two) {
+        if (auto ok = presenter->drawQuadBuffer(left, right, ctx.width(), ctx.height()); !ok)
+          return ok;
+        drawn = true;
+      }
+    }
+    if (!drawn) {
       // The frame is on the GPU already: only the cursor's window goes up.
-      if (auto ok = scene.presentPatches(f, s.cursor, patches); !ok) return ok;
-      auto ok = presenter->drawCached(s.frame, patches, ctx.width(), ctx.height());
-      if (!ok) return ok;
+      if (auto ok = scene.patches(s.frame, s.cursor, patches); !ok) return ok;
+      if (auto ok = presenter->drawCached(s.frame, patches, ctx.width(), ctx.height()); !ok)
+        return ok;
     }
     const bool last = o.quitAfterFrames > 0 && presented + 1 >= o.quitAfterFrames;
     if (last && !o.screenshotPath.empty()) {
@@ -187,6 +361,79 @@ Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopO
     if (last) break;
   }
   return {};
+}
+
+}  // namespace
+
+Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopOptions& o) {
+  VolumeLoopScene s(scene);
+  const auto b = scene.boundsWorld();
+  return loop(ctx, s, (b[0] + b[1]) * 0.5, o);
+}
+
+Result<void> runViewLoop(RenderContext& ctx, std::unique_ptr<XrayScene> scene,
+                         const glm::dvec3& cursorStart, const XraySceneMaker& remake,
+                         const ViewLoopOptions& o) {
+  if (!scene) return makeError(ErrorCode::kInternal, "no X-ray scene");
+  XrayLoopScene s(std::move(scene), remake);
+  return loop(ctx, s, cursorStart, o);
+}
+
+Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return badInput(path, "cannot open the input script");
+  static const std::map<std::string, int> keys = {{"up", GLFW_KEY_UP},
+                                                  {"down", GLFW_KEY_DOWN},
+                                                  {"pageup", GLFW_KEY_PAGE_UP},
+                                                  {"pagedown", GLFW_KEY_PAGE_DOWN},
+                                                  {"enter", GLFW_KEY_ENTER},
+                                                  {"space", GLFW_KEY_SPACE},
+                                                  {"backspace", GLFW_KEY_BACKSPACE},
+                                                  {"m", GLFW_KEY_M},
+                                                  {"n", GLFW_KEY_N},
+                                                  {"c", GLFW_KEY_C},
+                                                  {"r", GLFW_KEY_R},
+                                                  {"escape", GLFW_KEY_ESCAPE}};
+  std::vector<ScriptedInput> out;
+  std::string line;
+  for (int lineNo = 1; std::getline(in, line); ++lineNo) {
+    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream ls(line);
+    std::string what;
+    ScriptedInput e;
+    if (!(ls >> e.frame)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      return badInput(path, "expected FRAME EVENT ...", lineNo);
+    }
+    auto bad = [&](const std::string& why) { return badInput(path, why, lineNo); };
+    if (e.frame < 0 || e.frame > 100000000) return bad("the frame must be in 0..1e8");
+    if (!out.empty() && e.frame < out.back().frame) return bad("frames must not decrease");
+    if (!(ls >> what)) return bad("expected an event: key, move, click or scroll");
+    if (what == "key") {
+      std::string name;
+      ls >> name;
+      auto k = keys.find(name);
+      if (k == keys.end()) return bad("unknown key '" + name + "'");
+      e.kind = ScriptedInput::Kind::kKey;
+      e.key = k->second;
+    } else if (what == "move") {
+      e.kind = ScriptedInput::Kind::kMouseMove;
+      if (!(ls >> e.x >> e.y) || !std::isfinite(e.x) || !std::isfinite(e.y))
+        return bad("move needs X Y window pixels");
+    } else if (what == "click") {
+      e.kind = ScriptedInput::Kind::kClick;
+    } else if (what == "scroll") {
+      e.kind = ScriptedInput::Kind::kScroll;
+      if (!(ls >> e.x) || !std::isfinite(e.x) || std::abs(e.x) > 1e4)
+        return bad("scroll needs DY in -1e4..1e4");
+    } else {
+      return bad("unknown event '" + what + "' (key, move, click, scroll)");
+    }
+    std::string rest;
+    if (ls >> rest) return bad("unexpected '" + rest + "'");
+    out.push_back(e);
+  }
+  return out;
 }
 
 }  // namespace dc

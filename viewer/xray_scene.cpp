@@ -24,6 +24,8 @@ Result<void> checkParams(const XraySceneParams& p) {
     return badUsage("the X-ray scene composes images; quad-buffer shows presentEyes instead");
   if (needsSequence(p.cue) && (p.rockFrames < 1 || p.rockFrames > 720))
     return badUsage(strf("rocking frames must be in 1..720, not %d", p.rockFrames));
+  if (needsSequence(p.cue) && !(p.rockPeriodS >= 0.05 && p.rockPeriodS <= 3600))
+    return badUsage(strf("the rocking period must be in 0.05..3600 s, not %g", p.rockPeriodS));
   if (!(p.cursorRadiusPx > 0 && p.cursorRadiusPx < 1000))
     return badUsage(strf("cursor radius must be in (0, 1000) px, not %g", p.cursorRadiusPx));
   return {};
@@ -65,6 +67,9 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
                                                          const ScannerGeometry& g,
                                                          const XraySceneParams& p) {
   if (auto ok = checkParams(p); !ok) return std::unexpected(ok.error());
+  if (needsSecondEye(p.cue) && p.thetaLeftDeg == p.thetaRightDeg)
+    return badUsage(
+        strf("the two images of a stereo pair share one gantry angle (%g°)", p.thetaLeftDeg));
   auto drr = DrrRenderer::create(volume, g, p.drr);
   if (!drr) return std::unexpected(drr.error());
   std::unique_ptr<XrayScene> s(new XrayScene(g, p));
@@ -131,6 +136,16 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromImages(std::vector<Image> imag
     if (needsSecondEye(p.cue) && f.thetaLeftDeg == f.thetaRightDeg)
       return badInput("images", "the two images of a stereo pair share one gantry angle");
   return s;
+}
+
+int XrayScene::frameAt(double tS) const {
+  const int n = frameCount();
+  if (n <= 1) return 0;
+  MotionParams m;
+  m.periodS = p_.rockPeriodS;
+  m.frames = 2 * n - 2;
+  const int k = dc::frameAt(m, tS);
+  return k < n ? k : 2 * n - 2 - k;
 }
 
 OutputMode XrayScene::effectiveMode() const {

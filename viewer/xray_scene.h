@@ -29,6 +29,7 @@ struct XraySceneParams {
   // pair's mid angle when only one image is shown), precomputed once and cycled.
   double rockAmplitudeDeg = 5.0;
   int rockFrames = 9;
+  double rockPeriodS = 4.0;  // one sweep forth and back
   DrrOptions drr;
   RadiographMode radiograph = RadiographMode::kAttenuation;
   double cursorRadiusPx = 4.0;
@@ -59,6 +60,9 @@ class XrayScene {
 
   [[nodiscard]] int frameCount() const { return static_cast<int>(frames_.size()); }
   [[nodiscard]] const XrayFrame& frame(int i) const { return frames_.at(i); }
+  // The frame shown tS seconds into the motion: the sequence runs forth and back (its ends
+  // are the sweep's ends), one round trip per rockPeriodS.
+  [[nodiscard]] int frameAt(double tS) const;
   [[nodiscard]] const ScannerGeometry& geometry() const { return geometry_; }
   [[nodiscard]] const XraySceneParams& params() const { return p_; }
   [[nodiscard]] int eyeWidth() const { return frames_.front().left.width; }

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "study/run/commands.h"
+#include "study/run/view_xray.h"
 #include "viewer/glfw_window_context.h"
 #include "viewer/stereo_bench.h"
 #include "viewer/stereo_compose.h"
@@ -21,7 +22,15 @@ struct ViewOpts {
   bool headless = false;
   int quitAfter = 0;
   std::string screenshot;
+  std::string input;  // scripted input events (headless tests, demos)
   bool noVsync = false;
+  // X-ray
+  std::string system = "volume";
+  std::string geometry;
+  int widthPx = 512;
+  double thetaDeg = 0, stereoAngleDeg = 4;
+  int framesApart = 1;
+  bool framesGiven = false, amplitudeGiven = false;
 };
 
 void addStereoOptions(CLI::App* sub, StereoOptions& s) {
@@ -74,7 +83,77 @@ Result<Loaded> loadScene(const std::string& source, const std::string& tfName,
   return l;
 }
 
+Result<std::unique_ptr<RenderContext>> openContext(const ViewOpts& o, int w, int h, bool quad) {
+  if (o.headless) return makeOffscreenContext(w, h);
+  return makeWindowContext({w, h, "DepthCue: " + o.source, quad, !o.noVsync, true});
+}
+
+Result<ViewLoopOptions> loopOptions(const ViewOpts& o) {
+  ViewLoopOptions lo;
+  lo.quitAfterFrames = o.headless && o.quitAfter == 0 ? 1 : o.quitAfter;
+  lo.screenshotPath = o.screenshot;
+  if (!o.input.empty()) {
+    auto script = loadScriptedInput(o.input);
+    if (!script) return std::unexpected(script.error());
+    lo.script = std::move(*script);
+  }
+  return lo;
+}
+
+// The X-ray scene: a pair at --theta and --theta + --stereo-angle, or the rocking sequence.
+int runXrayView(const ViewOpts& o) {
+  auto params = sceneParamsFromOptions(o.stereo);
+  if (!params) return report(params.error());
+  if (params->mode == OutputMode::kQuadBuffer) {
+    return report(badUsage("the X-ray scene is shown composed; quad-buffer is not offered for "
+                           "it: choose one of " +
+                           outputModeList(false))
+                      .error());
+  }
+  auto lo = loopOptions(o);  // a bad input script is refused before any work
+  if (!lo) return report(lo.error());
+  XrayViewRequest req;
+  req.source = o.source;
+  req.geometry = o.geometry;
+  req.widthPx = o.widthPx;
+  req.framesApart = o.framesApart;
+  req.scene.mode = params->mode;
+  req.scene.cue = params->cue;
+  req.scene.thetaLeftDeg = o.thetaDeg;
+  req.scene.thetaRightDeg = o.thetaDeg + o.stereoAngleDeg;
+  // The gantry sweeps less than a volume rocks: 24 frames over ±10° unless asked otherwise.
+  req.scene.rockFrames = o.framesGiven ? o.stereo.frames : 24;
+  req.scene.rockAmplitudeDeg = o.amplitudeGiven ? o.stereo.amplitudeDeg : 10.0;
+  req.scene.rockPeriodS = o.stereo.periodS;
+  std::shared_ptr<const Volume> cache;
+  auto view = makeXrayView(req, cache);
+  if (!view) return report(view.error());
+  for (const std::string& line : view->markerLog) std::fprintf(stderr, "[view] %s\n", line.c_str());
+  XrayScene& scene = *view->scene;
+  const OutputMode mode = scene.effectiveMode();
+  const glm::ivec2 size = composedSize(mode, scene.eyeWidth(), scene.eyeHeight());
+  auto ctx = openContext(o, size.x, size.y, false);
+  if (!ctx) return report(ctx.error());
+  std::fprintf(stderr, "[view] X-ray %d × %d px per image; %s\n", scene.eyeWidth(),
+               scene.eyeHeight(), (*ctx)->description().c_str());
+  lo->markers = view->markers;
+  XraySceneMaker remake = [req, &cache](Cue cue) -> Result<std::unique_ptr<XrayScene>> {
+    XrayViewRequest r = req;
+    r.scene.cue = cue;
+    auto v = makeXrayView(r, cache);
+    if (!v) return std::unexpected(v.error());
+    return std::move(v->scene);
+  };
+  if (auto ok = runViewLoop(**ctx, std::move(view->scene), view->cursorStart, remake, *lo); !ok)
+    return report(ok.error());
+  return 0;
+}
+
 int runView(const ViewOpts& o) {
+  if (o.system == "xray") return runXrayView(o);
+  if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
+  auto lo = loopOptions(o);
+  if (!lo) return report(lo.error());
   auto loaded = loadScene(o.source, o.tf, o.stereo);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
@@ -93,16 +172,10 @@ int runView(const ViewOpts& o) {
                            outputModeList(false))
                       .error());
   }
-  Result<std::unique_ptr<RenderContext>> ctx =
-      o.headless ? makeOffscreenContext(size.x, size.y)
-                 : makeWindowContext({size.x, size.y, "DepthCue: " + o.source,
-                                      mode == OutputMode::kQuadBuffer, !o.noVsync, true});
+  auto ctx = openContext(o, size.x, size.y, mode == OutputMode::kQuadBuffer);
   if (!ctx) return report(ctx.error());
   std::fprintf(stderr, "[view] %s\n", (*ctx)->description().c_str());
-  ViewLoopOptions lo;
-  lo.quitAfterFrames = o.headless && o.quitAfter == 0 ? 1 : o.quitAfter;
-  lo.screenshotPath = o.screenshot;
-  if (auto ok = runViewLoop(**ctx, scene, lo); !ok) return report(ok.error());
+  if (auto ok = runViewLoop(**ctx, scene, *lo); !ok) return report(ok.error());
   return 0;
 }
 
@@ -138,14 +211,40 @@ void registerView(Registry& r) {
       "view",
       "open the stereo viewer on a volume or phantom (keys: M/N output mode, C cue, "
       "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Esc quit)");
-  sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
+  sub->add_option("source", o->source,
+                  "volume file, folder or phantom:head[:N]; with --system xray also a "
+                  "sequence.json of `xray prepare`")
+      ->required();
   sub->add_option("--tf", o->tf, "transfer function preset or JSON file");
   addStereoOptions(sub, o->stereo);
+  sub->add_option("--system", o->system,
+                  "volume (rendered) or xray (LODOX radiographs of the volume, or a sequence)")
+      ->check(CLI::IsMember({"volume", "xray"}))
+      ->capture_default_str();
+  sub->add_option("--geometry", o->geometry,
+                  "X-ray scanner JSON (default: fitted to the volume; required for a sequence)");
+  sub->add_option("--width-px", o->widthPx, "X-ray: detector columns of the fitted geometry")
+      ->check(CLI::Range(8, 4096))
+      ->capture_default_str();
+  sub->add_option("--theta", o->thetaDeg, "X-ray: gantry angle of the left image, degrees")
+      ->capture_default_str();
+  sub->add_option("--stereo-angle", o->stereoAngleDeg,
+                  "X-ray: gantry angle of the right image minus the left, degrees")
+      ->capture_default_str();
+  sub->add_option("--frames-apart", o->framesApart,
+                  "X-ray sequence: stereo pairs of frames i and i + N")
+      ->capture_default_str();
+  sub->add_option("--input", o->input,
+                  "scripted input events: FRAME key NAME | move X Y | click | scroll DY");
   sub->add_flag("--headless", o->headless, "draw offscreen (OSMesa) instead of a window");
   sub->add_option("--quit-after", o->quitAfter, "close after this many presented frames");
   sub->add_option("--screenshot", o->screenshot, "write the last presented frame to this image");
   sub->add_flag("--no-vsync", o->noVsync, "present as fast as possible");
-  sub->callback([o, &sel = r.selected] { sel = [o] { return runView(*o); }; });
+  sub->callback([o, sub, &sel = r.selected] {
+    o->framesGiven = sub->count("--frames") > 0;
+    o->amplitudeGiven = sub->count("--amplitude") > 0;
+    sel = [o] { return runView(*o); };
+  });
 
   auto b = std::make_shared<BenchOpts>();
   b->stereo.strategy = "shared";

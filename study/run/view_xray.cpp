@@ -1,0 +1,136 @@
+#include "study/run/view_xray.h"
+
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "volume/strings.h"
+#include "volume/volume_io.h"
+#include "xray/lodox_projection.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool isSequenceIndex(const std::string& source) {
+  return fs::path(source).extension() == ".json" && fs::is_regular_file(source);
+}
+
+struct LoadedSequence {
+  std::optional<ScannerGeometry> geometry;  // `xray drr --sequence` writes its own
+  std::vector<Image> images;
+  std::vector<double> angles;
+  std::vector<std::pair<std::string, std::vector<glm::dvec2>>> markers;
+};
+
+// The index of `xray prepare` (sequence.json) or of `xray drr --sequence` (its standard output):
+// {"frames": [{"file", "theta_deg"}...], "markers": {...}, "geometry": {...}}. Frame files are
+// looked up beside the index first, then as written.
+Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryGiven) {
+  std::ifstream in(path);
+  if (!in) return ioError(path, "cannot open the sequence index");
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return badInput(path, "not a JSON object");
+  if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].empty())
+    return badInput(path, "\"frames\" must be a non-empty array");
+  LoadedSequence s;
+  if (j.contains("geometry")) {
+    auto g = geometryFromJson(j["geometry"], path);
+    if (!g) return std::unexpected(g.error());
+    s.geometry = *g;
+  }
+  if (!geometryGiven && !s.geometry)
+    return badUsage(path + " names no geometry: give the images' scanner with --geometry");
+  const fs::path dir = fs::path(path).parent_path();
+  for (std::size_t i = 0; i < j["frames"].size(); ++i) {
+    const auto& f = j["frames"][i];
+    if (!f.is_object() || !f.contains("file") || !f["file"].is_string())
+      return badInput(path, strf("frame %zu has no \"file\"", i));
+    if (!f.contains("theta_deg") || !f["theta_deg"].is_number())
+      return badInput(path, strf("frame %zu has no \"theta_deg\" (prepare it with --angles)", i));
+    const fs::path file = f["file"].get<std::string>();
+    const fs::path beside = dir / file.filename();
+    auto image = readImage(fs::is_regular_file(beside) ? beside.string() : file.string());
+    if (!image) return std::unexpected(image.error());
+    s.images.push_back(std::move(*image));
+    s.angles.push_back(f["theta_deg"].get<double>());
+  }
+  if (j.contains("markers")) {
+    if (!j["markers"].is_object()) return badInput(path, "\"markers\" must be an object");
+    for (const auto& [name, per] : j["markers"].items()) {
+      if (!per.is_array() || per.size() != s.images.size())
+        return badInput(path, "marker \"" + name + "\" needs one [u, v] per frame");
+      std::vector<glm::dvec2> uv;
+      for (const auto& p : per) {
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+          return badInput(path, "marker \"" + name + "\" positions must be [u, v]");
+        uv.emplace_back(p[0].get<double>(), p[1].get<double>());
+      }
+      s.markers.emplace_back(name, std::move(uv));
+    }
+  }
+  return s;
+}
+
+Result<XrayView> fromSequence(const XrayViewRequest& r) {
+  auto seq = loadSequenceIndex(r.source, !r.geometry.empty());
+  if (!seq) return std::unexpected(seq.error());
+  auto g = r.geometry.empty() ? Result<ScannerGeometry>(*seq->geometry) : loadGeometry(r.geometry);
+  if (!g) return std::unexpected(g.error());
+  XrayView v;
+  // The sequence's markers, triangulated from all its frames through the LODOX model.
+  for (const auto& [name, uv] : seq->markers) {
+    std::vector<View> views;
+    for (std::size_t f = 0; f < uv.size(); ++f) views.push_back({seq->angles[f], uv[f]});
+    auto t = triangulate(*g, views);
+    if (!t) {
+      v.markerLog.push_back("marker " + name + " not triangulated: " + t.error().message);
+      continue;
+    }
+    v.markers.push_back(t->pointMm);
+    v.markerLog.push_back(
+        strf("marker %s at (%.2f, %.2f, %.2f) mm, residual %.3f px, condition %.3g", name.c_str(),
+             t->pointMm.x, t->pointMm.y, t->pointMm.z, t->residualPx, t->conditionNumber));
+  }
+  std::vector<Image> images = std::move(seq->images);
+  std::vector<double> angles = std::move(seq->angles);
+  if (r.scene.cue == Cue::kStereo && images.size() > 2) {
+    // A pair from a longer sequence: its first frame and the one framesApart later.
+    if (r.framesApart < 1 || r.framesApart >= static_cast<int>(images.size()))
+      return badUsage(strf("--frames-apart must be in 1..%zu", images.size() - 1));
+    images = {images[0], images[r.framesApart]};
+    angles = {angles[0], angles[r.framesApart]};
+  }
+  auto scene = XrayScene::fromImages(std::move(images), angles, *g, r.scene, r.framesApart);
+  if (!scene) return std::unexpected(scene.error());
+  v.scene = std::move(*scene);
+  v.cursorStart = g->centreOfRotationMm();  // world is the scanner frame here
+  return v;
+}
+
+}  // namespace
+
+Result<XrayView> makeXrayView(const XrayViewRequest& r, std::shared_ptr<const Volume>& cache) {
+  if (isSequenceIndex(r.source)) return fromSequence(r);
+  if (!cache) {
+    auto loaded = openVolume(r.source);
+    if (!loaded) return std::unexpected(loaded.error());
+    cache = std::make_shared<const Volume>(std::move(*loaded));
+  }
+  const Volume* vol = cache.get();
+  auto g = r.geometry.empty() ? fitGeometryToVolume(*vol, ScannerGeometry::statscan(), r.widthPx)
+                              : loadGeometry(r.geometry);
+  if (!g) return std::unexpected(g.error());
+  auto scene = XrayScene::fromVolume(*vol, *g, r.scene);
+  if (!scene) return std::unexpected(scene.error());
+  XrayView v;
+  v.scene = std::move(*scene);
+  const auto b = vol->worldBounds();
+  v.cursorStart = (b[0] + b[1]) * 0.5;
+  return v;
+}
+
+}  // namespace dc

@@ -1,0 +1,38 @@
+// `depthcue view --system xray`: the stereo X-ray scene in the viewer's loop, from a volume
+// (radiographs synthesised in the LODOX geometry) or from a prepared sequence
+// (`depthcue xray prepare` writes sequence.json: frames, gantry angles, markers).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "viewer/xray_scene.h"
+#include "volume/error.h"
+#include "volume/volume.h"
+
+namespace dc {
+
+struct XrayViewRequest {
+  std::string source;    // volume, phantom:..., or a sequence.json
+  std::string geometry;  // scanner JSON; empty: fitted to the volume (needed for a sequence)
+  int widthPx = 512;     // detector columns of the fitted geometry
+  XraySceneParams scene;
+  int framesApart = 1;  // stereo-motion from a sequence: pairs of frames i, i + framesApart
+};
+
+struct XrayView {
+  std::unique_ptr<XrayScene> scene;
+  glm::dvec3 cursorStart{0};           // world: the volume's centre, or the centre of rotation
+  std::vector<glm::dvec3> markers;     // a sequence's markers, triangulated (world)
+  std::vector<std::string> markerLog;  // one line per triangulated marker (residual, condition)
+};
+
+// Builds the scene for the request's cue; called again (with another cue) by the C key. A
+// volume source is read once into `cache` and reused by later calls.
+[[nodiscard]] Result<XrayView> makeXrayView(const XrayViewRequest& r,
+                                            std::shared_ptr<const Volume>& cache);
+
+}  // namespace dc

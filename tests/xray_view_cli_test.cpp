@@ -1,0 +1,235 @@
+// The X-ray scene in `depthcue view --system xray`: radiographs of a volume or a sequence from
+// files in every output mode, the cursor moved by scripted input and confirmed as markers that
+// `xray project` puts on the same pixels, sequence markers triangulated through the LODOX model,
+// a real window under Xvfb, and the refusals.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/run_command.h"
+#include "volume/image.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExe = DEPTHCUE_EXE;
+const std::string kGeometry =
+    std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/geometry/head_phantom.json";
+// 800 × 320 px radiographs of a 64 mm head at the centre of rotation.
+const std::string kXview =
+    kExe + " view phantom:head:64 --system xray --headless --geometry " + kGeometry + " ";
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<nlohmann::json> jsonLines(const std::string& text) {
+  std::vector<nlohmann::json> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] == '{') out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+// `xray project` of a scanner point at a gantry angle: its pixel.
+std::array<double, 2> projectPx(const nlohmann::json& scannerMm, double theta) {
+  char point[160];
+  std::snprintf(point, sizeof point, "%.9f,%.9f,%.9f", scannerMm[0].get<double>(),
+                scannerMm[1].get<double>(), scannerMm[2].get<double>());
+  auto r = runCommand(kExe + " xray project --geometry " + kGeometry + " --theta " +
+                      std::to_string(theta) + " --point " + point);
+  EXPECT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  return {j["pixel"][0].get<double>(), j["pixel"][1].get<double>()};
+}
+
+double meanLuminance(const Image& im) {
+  double s = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) s += im.at(x, y, 0) + im.at(x, y, 1) + im.at(x, y, 2);
+  return s / (3.0 * im.width * im.height);
+}
+
+// Every composed output mode shows the pair at its layout's size, and not blank.
+TEST(XrayViewCli, EveryOutputModeShowsThePair) {
+  const fs::path dir = tempDir("depthcue_xview_modes");
+  struct Case {
+    std::string mode;
+    int w, h;
+  };
+  for (const Case& c : std::vector<Case>{{"side-by-side", 1600, 320},
+                                         {"top-bottom", 800, 640},
+                                         {"anaglyph-dubois", 800, 320},
+                                         {"anaglyph-grey", 800, 320},
+                                         {"row-interlaced", 800, 320},
+                                         {"checkerboard", 800, 320},
+                                         {"mono-left", 800, 320}}) {
+    const fs::path shot = dir / (c.mode + ".png");
+    auto r = runCommand(kXview + "--mode " + c.mode + " --screenshot " + shot.string());
+    ASSERT_EQ(r.status, 0) << c.mode << ": " << r.err;
+    EXPECT_NE(r.err.find("cue stereo: 1 frame(s), gantry 0.00° / 4.00°"), std::string::npos)
+        << r.err;
+    auto im = readImage(shot.string());
+    ASSERT_TRUE(im) << im.error().str();
+    EXPECT_EQ(im->width, c.w) << c.mode;
+    EXPECT_EQ(im->height, c.h) << c.mode;
+    EXPECT_GT(meanLuminance(*im), 0.02) << c.mode << ": the radiographs are missing";
+  }
+}
+
+// Scripted mouse, keys and click: the confirmed marker lies on the clicked pixel's fan ray,
+// `xray project` puts it on the same pixels of both images, and depth keys change only the
+// right image's position (the disparity).
+TEST(XrayViewCli, ConfirmedMarkersProjectWhereTheyAreDrawn) {
+  const fs::path dir = tempDir("depthcue_xview_cursor");
+  std::ofstream(dir / "in.txt") << "# a click, then the same pixel 20 mm deeper\n"
+                                   "0 move 300.5 150.5\n"
+                                   "1 click\n"
+                                   "2 key up\n2 key up\n2 key pageup\n2 scroll 7\n"
+                                   "3 key enter\n";
+  auto r = runCommand(kXview + "--mode anaglyph-dubois --quit-after 5 --input " +
+                      (dir / "in.txt").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto markers = jsonLines(r.out);
+  ASSERT_EQ(markers.size(), 2u) << r.out;
+  for (const auto& m : markers) {
+    EXPECT_NEAR(m["left"]["pixel"][0].get<double>(), 300.5, 1e-3);
+    EXPECT_NEAR(m["left"]["pixel"][1].get<double>(), 150.5, 1e-3);
+    for (const char* eye : {"left", "right"}) {
+      const auto px = projectPx(m["scanner_mm"], m[eye]["theta_deg"].get<double>());
+      EXPECT_NEAR(px[0], m[eye]["pixel"][0].get<double>(), 1e-3) << eye;
+      EXPECT_NEAR(px[1], m[eye]["pixel"][1].get<double>(), 1e-3) << eye;
+    }
+  }
+  // 2 + 2 + 2 + 2·7 = 20 mm along the left image's ray.
+  double moved = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double d =
+        markers[1]["scanner_mm"][i].get<double>() - markers[0]["scanner_mm"][i].get<double>();
+    moved += d * d;
+  }
+  EXPECT_NEAR(std::sqrt(moved), 20.0, 1e-4);
+  const double shift =
+      markers[1]["right"]["pixel"][0].get<double>() - markers[0]["right"]["pixel"][0].get<double>();
+  EXPECT_GT(std::abs(shift), 0.5) << "depth must show as disparity";
+  EXPECT_NEAR(markers[1]["right"]["pixel"][1].get<double>(),
+              markers[0]["right"]["pixel"][1].get<double>(), 1e-6)
+      << "no vertical parallax along the scan";
+}
+
+// A sequence from files (`xray drr --sequence`, then `xray prepare` with markers and angles):
+// shown as rocking motion and as stereo pairs N frames apart; its markers are triangulated
+// back to the point they were projected from.
+TEST(XrayViewCli, PreparedSequenceWithTriangulatedMarkers) {
+  const fs::path dir = tempDir("depthcue_xview_seq");
+  auto drr = runCommand(kExe + " xray drr phantom:head:32 --geometry " + kGeometry +
+                        " --sequence 0:20:10 --out " + (dir / "in" / "f.png").string());
+  ASSERT_EQ(drr.status, 0) << drr.err;
+  const nlohmann::json point = {5.0, -10.0, 790.0};
+  nlohmann::json per = nlohmann::json::array();
+  for (double theta : {0.0, 10.0, 20.0}) {
+    const auto px = projectPx(point, theta);
+    per.push_back({px[0], px[1]});
+  }
+  std::ofstream(dir / "m.json") << nlohmann::json{{"markers", {{"p", per}}}}.dump();
+  auto prep = runCommand(kExe + " xray prepare " + (dir / "in").string() + " --out " +
+                         (dir / "out").string() + " --markers " + (dir / "m.json").string() +
+                         " --angles 0:10");
+  ASSERT_EQ(prep.status, 0) << prep.err;
+  const std::string index = (dir / "out" / "sequence.json").string();
+  const std::string view =
+      kExe + " view " + index + " --system xray --headless --geometry " + kGeometry + " ";
+  auto motion = runCommand(view + "--cue motion --quit-after 3");
+  ASSERT_EQ(motion.status, 0) << motion.err;
+  EXPECT_NE(motion.err.find("cue motion: 3 frame(s)"), std::string::npos) << motion.err;
+  EXPECT_NE(motion.err.find("marker p at (5.00, -10.00, 790.00) mm"), std::string::npos)
+      << motion.err;
+  auto pairs = runCommand(view + "--cue stereo_motion --frames-apart 2 --mode side-by-side");
+  ASSERT_EQ(pairs.status, 0) << pairs.err;
+  EXPECT_NE(pairs.err.find("1 frame(s), gantry 0.00° / 20.00°"), std::string::npos) << pairs.err;
+  // The index `xray drr` prints carries its geometry: no --geometry needed.
+  std::ofstream(dir / "in" / "index.json") << drr.out;
+  auto own = runCommand(kExe + " view " + (dir / "in" / "index.json").string() +
+                        " --system xray --headless --frames-apart 1");
+  ASSERT_EQ(own.status, 0) << own.err;
+  EXPECT_NE(own.err.find("gantry 0.00° / 10.00°"), std::string::npos) << own.err;
+}
+
+// Refusals: one line naming the problem, exit status 2.
+TEST(XrayViewCli, RefusalsAreOneClearLine) {
+  const fs::path dir = tempDir("depthcue_xview_bad");
+  std::ofstream(dir / "in.txt") << "0 move 1 2\n1 jump\n";
+  std::ofstream(dir / "seq.json") << R"({"frames": [{"file": "none.png", "theta_deg": 0}]})";
+  std::ofstream(dir / "nogeo.json") << R"({"frames": [{"file": "a.png"}]})";
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--mode quad-buffer", "quad-buffer is not offered"},
+           {"--input " + (dir / "in.txt").string(), "in.txt:2: unknown event 'jump'"},
+           {"--input " + (dir / "none.txt").string(), "cannot open the input script"},
+           {"--stereo-angle 0", "share one gantry angle"},
+       }) {
+    auto r = runCommand(kXview + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
+  auto noGeo =
+      runCommand(kExe + " view " + (dir / "seq.json").string() + " --system xray --headless");
+  EXPECT_EQ(noGeo.status, 2) << noGeo.err;
+  EXPECT_NE(noGeo.err.find("names no geometry"), std::string::npos) << noGeo.err;
+  auto noAngle = runCommand(kExe + " view " + (dir / "nogeo.json").string() +
+                            " --system xray --headless --geometry " + kGeometry);
+  EXPECT_EQ(noAngle.status, 2) << noAngle.err;
+  EXPECT_NE(noAngle.err.find("no \"theta_deg\""), std::string::npos) << noAngle.err;
+}
+
+// The X-ray scene in a real GLFW window under Xvfb shows what the headless loop shows, and C
+// switches to the motion cue (new radiographs) without closing the window.
+TEST(XrayViewCli, WindowMatchesHeadless) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xvfb-run is not installed";
+  const fs::path dir = tempDir("depthcue_xview_window");
+  const std::string args = "view phantom:head:64 --system xray --geometry " + kGeometry +
+                           " --mode anaglyph-dubois --quit-after 3 --screenshot ";
+  auto head = runCommand(kExe + " " + args + (dir / "h.png").string() + " --headless");
+  ASSERT_EQ(head.status, 0) << head.err;
+  auto win = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kExe + " " + args +
+                        (dir / "w.png").string());
+  ASSERT_EQ(win.status, 0) << win.err;
+  EXPECT_NE(win.err.find("GLFW window"), std::string::npos) << win.err;
+  auto a = readImage((dir / "h.png").string());
+  auto b = readImage((dir / "w.png").string());
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->width, b->width);
+  ASSERT_EQ(a->height, b->height);
+  double worst = 0;
+  for (int y = 0; y < a->height; ++y)
+    for (int x = 0; x < a->width; ++x)
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, static_cast<double>(std::abs(a->at(x, y, c) - b->at(x, y, c))));
+  EXPECT_LT(worst, 2.0 / 255.0);
+  std::ofstream(dir / "in.txt") << "1 key c\n";
+  auto cue = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kExe +
+                        " view phantom:head:32 --system xray --frames 5 --quit-after 4 --input " +
+                        (dir / "in.txt").string());
+  ASSERT_EQ(cue.status, 0) << cue.err;
+  EXPECT_NE(cue.err.find("cue motion: 5 frame(s)"), std::string::npos) << cue.err;
+}
+
+}  // namespace
+}  // namespace dc
