@@ -81,6 +81,7 @@ class GlfwWindowContext final : public RenderContext {
     return !glfwWindowShouldClose(window_);
   }
   void setInputHandlers(InputHandlers h) override { input_ = std::move(h); }
+  void setTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
   bool resize(int w, int h) override {
     if (w == width() && h == height()) return true;
     glfwSetWindowSize(window_, w, h);

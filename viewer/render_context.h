@@ -37,6 +37,7 @@ class RenderContext {
   // Windows: handle pending events; false once the user asked to close. Offscreen: true.
   virtual bool pollEvents() { return true; }
   virtual void setInputHandlers(InputHandlers) {}
+  virtual void setTitle(const std::string&) {}
   // Windows: asks for a new framebuffer size and waits briefly for it; false if not given.
   [[nodiscard]] virtual bool resize(int width, int height) {
     return width == this->width() && height == this->height();

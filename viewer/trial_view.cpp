@@ -184,6 +184,7 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   if (auto ok = s.presenter->cacheFrames(composed); !ok) return ok;
   s.started = false;
   s.input = {};
+  s.ctx->setTitle(p.title);  // last: what the window shows from here belongs to this trial
   return {};
 }
 
@@ -204,6 +205,7 @@ Result<void> TrialView::Impl::beginXray(const TrialViewParams& p, OutputMode mod
   if (auto ok = s.presenter->cacheFrames(ptrs); !ok) return ok;
   s.started = false;
   s.input = {};
+  s.ctx->setTitle(p.title);
   return {};
 }
 

@@ -29,7 +29,7 @@ struct TrialViewParams {
   // X-ray: the pair's scan-angle difference, the gantry sweep and frames of the motion cue.
   double xrayStereoAngleDeg = 4, xrayMotionRangeDeg = 20;
   int xrayMotionFrames = 24;
-  std::string title = "DepthCue study";
+  std::string title = "DepthCue study";  // the window's, set once the trial is ready
 };
 
 struct TrialViewAction {

@@ -105,16 +105,19 @@ int runStudy(const RunOpts& o) {
   return 0;
 }
 
-int runExport(const std::string& dbPath, const std::string& outDir) {
+int runExport(const std::string& dbPath, const std::string& outDir, const std::string& source) {
   StoreOptions so;
   so.readOnly = true;  // analysis never writes to the study database
   auto store = StudyStore::open(dbPath, so);
   if (!store) return report(store.error());
-  auto trials = store->trialResults();
+  auto all = store->trialResults();
+  if (!all) return report(all.error());
+  auto trials = trialsOfSource(*all, source);
   if (!trials) return report(trials.error());
   if (auto w = exportStudy(*trials, outDir); !w) return report(w.error());
-  std::printf("[export] %zu trials from %s: tables, ANOVAs and box plots in %s\n", trials->size(),
-              dbPath.c_str(), outDir.c_str());
+  std::printf("[export] %zu %s trials from %s: tables, ANOVAs and box plots in %s\n",
+              trials->size(), trials->empty() ? "" : trials->front().source.c_str(), dbPath.c_str(),
+              outDir.c_str());
   return 0;
 }
 
@@ -151,13 +154,17 @@ void registerStudy(Registry& r) {
   study->require_subcommand(1);
   registerRun(*study, r.selected);
   struct ExportOpts {
-    std::string db, out;
+    std::string db, out, source;
   };
   auto e = std::make_shared<ExportOpts>();
   CLI::App* ex = study->add_subcommand("export", "export a study database (read-only) as tables");
   ex->add_option("--db", e->db, "study database")->required();
   ex->add_option("--out", e->out, "output folder")->required();
-  ex->callback([e, &sel = r.selected] { sel = [e] { return runExport(e->db, e->out); }; });
+  ex->add_option("--source", e->source,
+                 "human or scripted trials (default: the only source in the database)")
+      ->check(CLI::IsMember({"human", "scripted"}));
+  ex->callback(
+      [e, &sel = r.selected] { sel = [e] { return runExport(e->db, e->out, e->source); }; });
 }
 
 }  // namespace dc::cli

@@ -83,6 +83,27 @@ Result<void> writePlot(const fs::path& dir, const std::string& stem, const BoxPl
 
 }  // namespace
 
+Result<std::vector<TrialRecord>> trialsOfSource(const std::vector<TrialRecord>& all,
+                                                const std::string& source) {
+  if (!source.empty() && source != "human" && source != "scripted")
+    return badUsage("the source must be human or scripted, not '" + source + "'");
+  std::size_t human = 0, scripted = 0;
+  for (const TrialRecord& t : all) (t.source == "human" ? human : scripted)++;
+  std::string want = source;
+  if (want.empty()) {
+    if (human > 0 && scripted > 0)
+      return badUsage(
+          strf("the database holds %zu human and %zu scripted trials, never pooled: "
+               "choose --source human or --source scripted",
+               human, scripted));
+    want = human > 0 ? "human" : "scripted";
+  }
+  std::vector<TrialRecord> out;
+  for (const TrialRecord& t : all)
+    if (t.source == want) out.push_back(t);
+  return out;
+}
+
 Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir) {
   std::error_code ec;
   fs::create_directories(outDir, ec);

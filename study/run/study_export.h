@@ -15,6 +15,12 @@ namespace dc {
 // Creates outDir if needed and writes: trials.csv, table4.md, table4.tex, table5.md,
 // table5.tex, anova.json, anova.txt, accuracy_boxplot.{svg,png}, time_boxplot.{svg,png}.
 // Practice trials are in the CSV but not in the statistics.
+// The trials of one source ("human" or "scripted"): statistics never pool a person's trials
+// with simulated or replayed ones. An empty `source` takes the only source present and refuses
+// a database holding both, naming the counts.
+[[nodiscard]] Result<std::vector<TrialRecord>> trialsOfSource(const std::vector<TrialRecord>& all,
+                                                              const std::string& source);
+
 [[nodiscard]] Result<void> exportStudy(const std::vector<TrialRecord>& trials,
                                        const std::string& outDir);
 

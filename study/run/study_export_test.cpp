@@ -55,6 +55,27 @@ TEST(StudyExport, WritesAllFiles) {
   fs::remove_all(dir);
 }
 
+TEST(StudyExport, SourcesAreNeverPooled) {
+  std::vector<TrialRecord> all(5);
+  for (int i = 0; i < 5; ++i) {
+    all[i].source = i < 2 ? "human" : "scripted";
+    all[i].trialIndex = i;
+  }
+  auto mixed = trialsOfSource(all, "");
+  ASSERT_FALSE(mixed);
+  EXPECT_EQ(mixed.error().exitStatus(), 2);
+  EXPECT_NE(mixed.error().message.find("2 human and 3 scripted"), std::string::npos);
+  auto human = trialsOfSource(all, "human");
+  ASSERT_TRUE(human);
+  ASSERT_EQ(human->size(), 2u);
+  EXPECT_EQ(human->back().trialIndex, 1);
+  EXPECT_EQ(trialsOfSource(all, "scripted")->size(), 3u);
+  all.resize(2);  // human only: taken without asking
+  EXPECT_EQ(trialsOfSource(all, "")->size(), 2u);
+  EXPECT_FALSE(trialsOfSource(all, "robot"));
+  EXPECT_TRUE(trialsOfSource({}, "")->empty());
+}
+
 TEST(StudyExport, UnwritableFolderIsAnError) {
   // A folder that cannot be created is reported, not a crash.
   auto ok = exportStudy(test::syntheticTrials(1, 2), "/proc/no_such_dir/out");

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "viewer/trial_view.h"
+#include "volume/strings.h"
 
 namespace dc {
 namespace {
@@ -42,7 +43,8 @@ class ViewerPresenter final : public StimulusPresenter {
     p.imageSize = v.imageSize;
     p.amplitudeDeg = v.motionAmplitudeDeg;
     p.periodS = v.motionPeriodS;
-    p.title = "DepthCue study: " + protocol_.name;
+    p.title = strf("DepthCue study: %s - trial %d of %d%s", protocol_.name.c_str(), st.number,
+                   st.count, st.trial.isPractice ? " (practice)" : "");
     return view_.begin(p);
   }
 

@@ -1,0 +1,100 @@
+// A human session end to end in the study window: `depthcue study run` with the viewer
+// presenter in a real GLFW window under Xvfb, the participant's mouse and keys arriving as X
+// events (xdotool, tests/window_session.sh), both systems and two cues, the trials committed
+// with source 'human', their timing and frame intervals, and the typed feedback.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "study/data/study_store.h"
+#include "tests/run_command.h"
+
+namespace dc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExe = DEPTHCUE_EXE;
+const std::string kDriver = std::string(DEPTHCUE_SOURCE_DIR) + "/tests/window_session.sh";
+
+bool haveWindowTools() {
+  return std::system("command -v xvfb-run >/dev/null 2>&1 && command -v xdotool >/dev/null 2>&1") ==
+         0;
+}
+
+TEST(StudyWindow, HumanSessionInTheViewerWindow) {
+  if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
+  const fs::path dir = fs::temp_directory_path() / "depthcue_study_window";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "p.json") << R"({
+  "format": "depthcue-protocol", "version": 1, "name": "window-test",
+  "datasets": [ { "id": "head", "source": "phantom:head:48", "features": "phantom" } ],
+  "systems": [
+    { "system": "xray", "dataset": "head", "settings": { "stereo_angle_deg": 4.0, "motion_frames": 4 } },
+    { "system": "volume", "dataset": "head", "settings": { "image_size": 128, "motion_period_s": 2.0 } }
+  ],
+  "cues": ["stereo", "motion"],
+  "trials": { "per_condition": 1, "practice_per_condition": 0, "time_limit_s": 30 },
+  "counterbalancing": { "cue_order": "latin_square", "system_order": "alternate", "seed": 1 }
+})";
+  const std::string comment = "stereo helped; motion was \"dizzying\" — 深さ";
+  std::ofstream(dir / "feedback.txt") << comment << "\n";
+  const std::string db = (dir / "s.sqlite").string();
+  auto r = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kDriver + " 4 " +
+                      (dir / "feedback.txt").string() + " -- " + kExe + " study run " +
+                      (dir / "p.json").string() + " --participant 'p-01' --db " + db);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("session complete: 4 trials run now"), std::string::npos) << r.out;
+
+  auto store = StudyStore::open(db);
+  ASSERT_TRUE(store) << store.error().str();
+  auto rows = store->trialResults();
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 4u);
+  int xray = 0, volume = 0;
+  for (const TrialRecord& t : *rows) {
+    EXPECT_EQ(t.source, "human");
+    EXPECT_EQ(t.participantId, "p-01");
+    (t.system == "xray" ? xray : volume)++;
+    // The driver waits a second after the trial's window appears before it acts.
+    EXPECT_GT(t.timeS, 0.9) << t.system << " " << t.cue;
+    EXPECT_LT(t.timeS, 25.0) << t.system << " " << t.cue << ": timed out, the input was lost";
+    // The mouse moved the cursor away from the start (0.5, 0.5, 0.5) before the confirm.
+    const double moved =
+        std::abs(t.placed[0] - 0.5) + std::abs(t.placed[1] - 0.5) + std::abs(t.placed[2] - 0.5);
+    EXPECT_GT(moved, 0.01) << t.system << " " << t.cue;
+    for (double c : t.placed) {
+      EXPECT_GE(c, 0.0);
+      EXPECT_LE(c, 1.0);
+    }
+  }
+  EXPECT_EQ(xray, 2);
+  EXPECT_EQ(volume, 2);
+  auto session = store->findSession("p-01").value().value();
+  EXPECT_EQ(session.observer, "viewer");
+  EXPECT_EQ(store->feedback(session.sessionId).value().value(), comment);
+  auto frames = store->database().queryText("SELECT min(frame_count) FROM frame_timing");
+  ASSERT_TRUE(frames && *frames);
+  EXPECT_GT(std::stoi(**frames), 10) << "each trial's frame intervals are recorded";
+  EXPECT_EQ(store->integrityCheck().value(), "ok");
+
+  // A simulated participant in the same database: the export never pools the two sources.
+  auto sim = runCommand(kExe + " study run " + (dir / "p.json").string() +
+                        " --participant sim --simulated --quiet --db " + db);
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const std::string out = (dir / "export").string();
+  auto mixed = runCommand(kExe + " study export --db " + db + " --out " + out);
+  EXPECT_EQ(mixed.status, 2);
+  EXPECT_NE(mixed.err.find("4 human and 4 scripted trials, never pooled"), std::string::npos)
+      << mixed.err;
+  auto human = runCommand(kExe + " study export --db " + db + " --out " + out + " --source human");
+  ASSERT_EQ(human.status, 0) << human.err;
+  EXPECT_NE(human.out.find("4 human trials"), std::string::npos) << human.out;
+}
+
+}  // namespace
+}  // namespace dc
