@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,46 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   auto human = runCommand(kExe + " study export --db " + db + " --out " + out + " --source human");
   ASSERT_EQ(human.status, 0) << human.err;
   EXPECT_NE(human.out.find("4 human trials"), std::string::npos) << human.out;
+}
+
+// `depthcue demo --interactive`: the simulated study, then a person's session of the short
+// demo protocol in the window, kept in its own database (source 'human'), exported and
+// compared; a finished participant is never overwritten; no display is refused up front.
+TEST(StudyWindow, InteractiveDemo) {
+  if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
+  const fs::path dir = fs::temp_directory_path() / "depthcue_demo_interactive";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "feedback.txt") << "a demo comment\n";
+  const std::string demo = kExe + " demo --size 24 --participants 2 --no-images --out " +
+                           (dir / "out").string() + " --interactive";
+  auto r = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kDriver + " 12 " +
+                      (dir / "feedback.txt").string() + " -- " + demo);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("[demo 6/6] your session"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("xray stereo_motion"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "trials.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "table4.md"));
+  {
+    auto store = StudyStore::open((dir / "out" / "your_session.sqlite").string());
+    ASSERT_TRUE(store) << store.error().str();
+    auto rows = store->trialResults().value();
+    ASSERT_EQ(rows.size(), 12u);
+    for (const TrialRecord& t : rows) EXPECT_EQ(t.source, "human");
+    auto sims = StudyStore::open((dir / "out" / "study.sqlite").string());
+    ASSERT_TRUE(sims) << sims.error().str();
+    const std::vector<TrialRecord> simRows = sims->trialResults().value();
+    EXPECT_EQ(simRows.size(), 84u);
+    for (const TrialRecord& t : simRows) EXPECT_EQ(t.source, "scripted");
+  }
+  auto again = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + demo);
+  EXPECT_EQ(again.status, 2) << again.err;
+  EXPECT_NE(again.err.find("has a finished session"), std::string::npos) << again.err;
+  auto store = StudyStore::open((dir / "out" / "your_session.sqlite").string());
+  EXPECT_EQ(store->trialResults().value().size(), 12u) << "nothing recorded is lost";
+  auto headless = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + demo);
+  EXPECT_EQ(headless.status, 2);
+  EXPECT_NE(headless.err.find("needs a display"), std::string::npos) << headless.err;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// The replication protocol built into the executable, so that `depthcue demo` runs anywhere.
-// It is protocols/replication.json verbatim (a test keeps the two equal).
+// The protocols built into the executable, so that `depthcue demo` runs anywhere: the
+// replication (protocols/replication.json) and the short demo (protocols/demo.json), each the
+// shipped file verbatim (generated at configure time).
 #pragma once
 
 #include <string_view>
@@ -7,5 +8,6 @@
 namespace dc {
 
 [[nodiscard]] std::string_view builtinReplicationProtocol();
+[[nodiscard]] std::string_view builtinDemoProtocol();
 
 }  // namespace dc

@@ -1,5 +1,4 @@
-// The protocol built into the executable is protocols/replication.json, byte for byte, and
-// it validates.
+// The protocols built into the executable are the shipped files, byte for byte, and validate.
 #include "study/run/builtin_protocol.h"
 
 #include <fstream>
@@ -12,18 +11,27 @@
 namespace dc {
 namespace {
 
-TEST(BuiltinProtocol, EqualsTheShippedFile) {
-  // A change to protocols/replication.json must be copied into builtin_protocol.cpp.
-  std::ifstream f(std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/replication.json",
-                  std::ios::binary);
-  ASSERT_TRUE(f);
+std::string shipped(const std::string& name) {
+  std::ifstream f(std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/" + name, std::ios::binary);
   std::stringstream ss;
   ss << f.rdbuf();
-  EXPECT_EQ(std::string(builtinReplicationProtocol()), ss.str());
+  return ss.str();
+}
+
+TEST(BuiltinProtocol, EqualsTheShippedFile) {
+  EXPECT_EQ(std::string(builtinReplicationProtocol()), shipped("replication.json"));
   auto p = parseProtocol(builtinReplicationProtocol(), "builtin", ".");
   ASSERT_TRUE(p);
   EXPECT_EQ(p->systems.size(), 2u);
   EXPECT_EQ(p->cues.size(), 3u);
+}
+
+TEST(BuiltinProtocol, DemoEqualsTheShippedFile) {
+  EXPECT_EQ(std::string(builtinDemoProtocol()), shipped("demo.json"));
+  auto p = parseProtocol(builtinDemoProtocol(), "builtin demo", ".");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->name, "demo");
+  EXPECT_EQ(p->trials.perCondition, 2);
 }
 
 }  // namespace

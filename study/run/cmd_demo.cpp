@@ -1,12 +1,17 @@
 // depthcue demo: the main job on the built-in phantom, headless — the phantom and its slices,
 // stereo radiographs and volume renderings, the replication protocol run by simulated
 // participants into DIR/study.sqlite, and the study's export (tables, ANOVAs, box plots).
+// With --interactive, a person then runs the short demo protocol in the viewer's window into
+// DIR/your_session.sqlite (source 'human', never mixed with the simulated trials), exported to
+// DIR/your_export and compared with the simulated participants per system and cue.
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +26,7 @@
 #include "study/run/headless_presenter.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
+#include "study/run/viewer_presenter.h"
 #include "volume/phantom.h"
 #include "volume/slices.h"
 #include "volume/strings.h"
@@ -37,6 +43,8 @@ struct DemoOpts {
   int size = 128;
   int participants = 6;  // one per row of the 3-cue balanced Latin square
   bool images = true;
+  bool interactive = false;
+  std::string participant = "you";
 };
 
 using Clock = std::chrono::steady_clock;
@@ -134,7 +142,9 @@ Result<void> exportPart(const std::string& db, const std::string& dir) {
   ro.readOnly = true;
   auto store = StudyStore::open(db, ro);
   if (!store) return std::unexpected(store.error());
-  auto trials = store->trialResults();
+  auto all = store->trialResults();
+  if (!all) return std::unexpected(all.error());
+  auto trials = trialsOfSource(*all, "");
   if (!trials) return std::unexpected(trials.error());
   if (auto e = exportStudy(*trials, dir); !e) return e;
   std::fprintf(stderr,
@@ -144,13 +154,109 @@ Result<void> exportPart(const std::string& db, const std::string& dir) {
   return {};
 }
 
+// Mean distance and time per "system cue" over the non-practice trials.
+struct CellMeans {
+  double distance = 0, time = 0;
+  int n = 0;
+};
+std::map<std::string, CellMeans> cellMeans(const std::vector<TrialRecord>& trials) {
+  std::map<std::string, CellMeans> out;
+  for (const TrialRecord& t : trials) {
+    if (t.isPractice) continue;
+    CellMeans& c = out[t.system + " " + t.cue];
+    c.distance += t.distance;
+    c.time += t.timeS;
+    ++c.n;
+  }
+  for (auto& [key, c] : out) {
+    c.distance /= c.n;
+    c.time /= c.n;
+  }
+  return out;
+}
+
+Result<std::vector<TrialRecord>> readTrials(const std::string& db, const std::string& source) {
+  StoreOptions ro;
+  ro.readOnly = true;
+  auto store = StudyStore::open(db, ro);
+  if (!store) return std::unexpected(store.error());
+  auto all = store->trialResults();
+  if (!all) return std::unexpected(all.error());
+  return trialsOfSource(*all, source);
+}
+
+// The person's session in the window. A session of this ID left unfinished is resumed; a
+// finished one is never overwritten.
+Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
+  const std::string path = (fs::path(o.out) / "demo_protocol.json").string();
+  if (auto w = writeText(path, std::string(builtinDemoProtocol())); !w) return w;
+  auto protocol = loadProtocol(path);
+  if (!protocol) return std::unexpected(protocol.error().front());
+  if (auto r = resolvePhantomFeatures(*protocol); !r) return std::unexpected(r.error());
+  auto presenter = makeViewerPresenter(*protocol);
+  if (!presenter) return std::unexpected(presenter.error());
+  const std::string db = (fs::path(o.out) / "your_session.sqlite").string();
+  auto store = StudyStore::open(db);
+  if (!store) return std::unexpected(store.error());
+  auto found = store->findSession(o.participant);
+  if (!found) return std::unexpected(found.error());
+  if (*found && (*found)->finishedAt) {
+    return badUsage("participant \"" + o.participant + "\" has a finished session in " + db +
+                    "; choose another --participant");
+  }
+  auto session = openSession(
+      *store, *protocol,
+      {o.participant, (*presenter)->source(), (*presenter)->observer(), found->has_value()});
+  if (!session) return std::unexpected(session.error());
+  std::fprintf(stderr,
+               "[demo 6/6] your session, participant \"%s\"%s: %zu of %zu trials. Find the "
+               "marked bead: mouse moves the cursor across, wheel or Up/Down moves it in depth, "
+               "Enter or a click places it.\n",
+               o.participant.c_str(), session->resumed ? " (resumed)" : "",
+               session->remaining.size(), session->plan.trials.size());
+  RunOptions ro;
+  ro.committed = [](const TrialProgress& p) {
+    std::fprintf(stderr, "[demo]   trial %d/%d saved: %s %s, distance %.3f, %.1f s\n", p.done,
+                 p.total, std::string(toString(p.trial.system)).c_str(),
+                 std::string(toString(p.trial.cue)).c_str(), p.distance, p.outcome.timeS);
+  };
+  auto summary = runSession(*store, *session, *protocol, **presenter, ro);
+  if (!summary) return std::unexpected(summary.error());
+  auto yours = readTrials(db, "human");
+  if (!yours) return std::unexpected(yours.error());
+  const std::string dir = (fs::path(o.out) / "your_export").string();
+  if (auto e = exportStudy(*yours, dir); !e) return e;
+  auto sims = readTrials(simDb, "scripted");
+  if (!sims) return std::unexpected(sims.error());
+  const auto mine = cellMeans(*yours), theirs = cellMeans(*sims);
+  std::fprintf(stderr, "[demo] your results (exported to %s) beside the simulated participants':\n",
+               dir.c_str());
+  std::fprintf(stderr, "[demo]   %-22s %10s %10s %10s %10s\n", "condition", "you dist", "sim dist",
+               "you s", "sim s");
+  for (const auto& [key, c] : mine) {
+    auto t = theirs.find(key);
+    std::fprintf(stderr, "[demo]   %-22s %10.4f %10s %10.2f %10s\n", key.c_str(), c.distance,
+                 t == theirs.end() ? "-" : strf("%.4f", t->second.distance).c_str(), c.time,
+                 t == theirs.end() ? "-" : strf("%.2f", t->second.time).c_str());
+  }
+  return {};
+}
+
 int runDemo(const DemoOpts& o) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if (o.interactive && !(display && *display) && !(wayland && *wayland)) {
+    return report(badUsage("demo --interactive needs a display (DISPLAY is not set); "
+                           "`depthcue demo` runs headless")
+                      .error());
+  }
+  const int steps = o.interactive ? 6 : 5;
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec)
     return report(Error{ErrorCode::kIo, "cannot create output folder: " + ec.message(), o.out});
   const auto t0 = Clock::now();
-  std::fprintf(stderr, "[demo 1/5] building the head phantom at %d^3\n", o.size);
+  std::fprintf(stderr, "[demo 1/%d] building the head phantom at %d^3\n", steps, o.size);
   auto ph = makeHeadPhantom({o.size, o.size, o.size});
   if (!ph) return report(ph.error());
   if (auto r = phantomOutputs(o, *ph); !r) return report(r.error());
@@ -163,21 +269,24 @@ int runDemo(const DemoOpts& o) {
   for (const auto& s : protocol->systems)
     if (s.system == StudySystem::kXray) xray = &s;
   if (o.images) {
-    std::fprintf(stderr, "[demo 2/5] stereo radiographs (LODOX DRR) [%.1f s]\n", since(t0));
+    std::fprintf(stderr, "[demo 2/%d] stereo radiographs (LODOX DRR) [%.1f s]\n", steps, since(t0));
     if (auto r = writeXrayStereoPair(ph->volume, xray ? xray->xray : XraySettings{}, 384, o.out);
         !r)
       return report(r.error());
-    std::fprintf(stderr, "[demo 3/5] volume renderings, off-axis stereo pair [%.1f s]\n",
+    std::fprintf(stderr, "[demo 3/%d] volume renderings, off-axis stereo pair [%.1f s]\n", steps,
                  since(t0));
     if (auto r = writeVolumeStereoPair(ph->volume, strf("phantom:head:%d", o.size), 384, o.out); !r)
       return report(r.error());
   }
-  std::fprintf(stderr, "[demo 4/5] %s run headless by %d simulated participants [%.1f s]\n",
+  std::fprintf(stderr, "[demo 4/%d] %s run headless by %d simulated participants [%.1f s]\n", steps,
                protocol->name.c_str(), o.participants, since(t0));
   const std::string db = (fs::path(o.out) / "study.sqlite").string();
   if (auto r = runStudyPart(o, *protocol, db); !r) return report(r.error());
-  std::fprintf(stderr, "[demo 5/5] export, reading the database read-only [%.1f s]\n", since(t0));
+  std::fprintf(stderr, "[demo 5/%d] export, reading the database read-only [%.1f s]\n", steps,
+               since(t0));
   if (auto r = exportPart(db, (fs::path(o.out) / "export").string()); !r) return report(r.error());
+  if (o.interactive)
+    if (auto r = interactivePart(o, db); !r) return report(r.error());
   std::fprintf(stderr, "[demo] done in %.1f s; results in %s\n", since(t0), o.out.c_str());
   return 0;
 }
@@ -196,6 +305,10 @@ void registerDemo(Registry& r) {
       ->capture_default_str();
   sub->add_option("--protocol", o->protocol, "protocol file (default: the built-in replication)");
   sub->add_flag("!--no-images", o->images, "skip the radiographs and volume renderings");
+  sub->add_flag("--interactive", o->interactive,
+                "then run the short demo protocol yourself in the viewer's window");
+  sub->add_option("--participant", o->participant, "your participant ID (--interactive)")
+      ->capture_default_str();
   sub->callback([o, &sel = r.selected] { sel = [o] { return runDemo(*o); }; });
 }
 
