@@ -64,6 +64,29 @@ Result<std::uint64_t> fileSize(const std::string& path) {
   return static_cast<std::uint64_t>(n);
 }
 
+Result<std::string> readFileHead(const std::string& path, std::uint64_t maxBytes) {
+  auto size = fileSize(path);
+  if (!size) return std::unexpected(size.error());
+  auto stream = ByteStream::open(path, Encoding::kRaw);
+  if (!stream) return std::unexpected(stream.error());
+  std::string head(std::min(*size, maxBytes), '\0');
+  auto got = stream->readSome(std::as_writable_bytes(std::span(head)));
+  if (!got) return std::unexpected(got.error());
+  head.resize(*got);
+  return head;
+}
+
+Result<std::string> resolveDataFile(const std::string& headerPath, const std::string& name,
+                                    const std::string& what) {
+  const std::filesystem::path p(name);
+  const std::string data =
+      p.is_absolute() ? p.string() : (std::filesystem::path(headerPath).parent_path() / p).string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(data, ec))
+    return badInput(headerPath, what + " " + name + " does not exist");
+  return data;
+}
+
 Result<std::string> readTextFile(const std::string& path, std::uint64_t maxBytes) {
   auto size = fileSize(path);
   if (!size) return std::unexpected(size.error());

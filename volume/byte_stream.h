@@ -33,6 +33,14 @@ void toNativeEndian(std::span<std::byte> bytes, std::size_t width, Endian from);
 [[nodiscard]] Result<std::string> readTextFile(const std::string& path,
                                                std::uint64_t maxBytes = 16u << 20);
 
+// The first min(file size, maxBytes) bytes of a file: where a text header (NRRD, MetaImage)
+// is looked for before its end is known.
+[[nodiscard]] Result<std::string> readFileHead(const std::string& path, std::uint64_t maxBytes);
+// The data file a header names: absolute, or relative to the header's folder. `what` names the
+// header's field in the error when no such file exists.
+[[nodiscard]] Result<std::string> resolveDataFile(const std::string& headerPath,
+                                                  const std::string& name, const std::string& what);
+
 // A forward-only reader of one file; with kGzip it inflates as it goes.
 class ByteStream {
  public:

@@ -159,27 +159,18 @@ Result<MetaImageHeader> parseMetaImageHeader(std::string_view text, const std::s
 }
 
 Result<Volume> readMetaImage(const std::string& path) {
-  auto size = fileSize(path);
-  if (!size) return std::unexpected(size.error());
-  auto stream = ByteStream::open(path, Encoding::kRaw);
-  if (!stream) return std::unexpected(stream.error());
-  std::string head(std::min<std::uint64_t>(*size, kMaxHeaderBytes), '\0');
-  auto got = stream->readSome(std::as_writable_bytes(std::span(head)));
-  if (!got) return std::unexpected(got.error());
-  head.resize(*got);
-  auto h = parseMetaImageHeader(head, path);
+  auto head = readFileHead(path, kMaxHeaderBytes);
+  if (!head) return std::unexpected(head.error());
+  auto h = parseMetaImageHeader(*head, path);
   if (!h) return std::unexpected(h.error());
   const bool local = h->dataFile == "LOCAL";
   std::string data = path;
   std::uint64_t offset = h->headerBytes;
   if (!local) {
-    std::filesystem::path p(h->dataFile);
-    data = p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).string();
+    auto file = resolveDataFile(path, h->dataFile, "ElementDataFile");
+    if (!file) return std::unexpected(file.error());
+    data = *file;
     offset = 0;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(data, ec)) {
-      return badInput(path, "ElementDataFile " + h->dataFile + " does not exist");
-    }
   }
   auto vol = Volume::allocate(h->dims, h->type, path);
   if (!vol) return vol;

@@ -247,28 +247,18 @@ Result<NrrdHeader> parseNrrdHeader(std::string_view text, const std::string& pat
 }
 
 Result<Volume> readNrrd(const std::string& path) {
-  auto size = fileSize(path);
-  if (!size) return std::unexpected(size.error());
-  auto stream = ByteStream::open(path, Encoding::kRaw);
-  if (!stream) return std::unexpected(stream.error());
-  std::string head(std::min<std::uint64_t>(*size, kMaxHeaderBytes), '\0');
-  auto got = stream->readSome(std::as_writable_bytes(std::span(head)));
-  if (!got) return std::unexpected(got.error());
-  head.resize(*got);
-  auto h = parseNrrdHeader(head, path);
+  auto head = readFileHead(path, kMaxHeaderBytes);
+  if (!head) return std::unexpected(head.error());
+  auto h = parseNrrdHeader(*head, path);
   if (!h) return std::unexpected(h.error());
 
   std::string dataPath = path;
   std::uint64_t offset = h->headerBytes;
   if (!h->dataFile.empty()) {
-    std::filesystem::path p(h->dataFile);
-    dataPath =
-        p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).string();
+    auto file = resolveDataFile(path, h->dataFile, "data file");
+    if (!file) return std::unexpected(file.error());
+    dataPath = *file;
     offset = 0;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(dataPath, ec)) {
-      return badInput(path, "data file " + h->dataFile + " does not exist");
-    }
   }
   auto vol = Volume::allocate(h->dims, h->type, path);  // checks overflow before the file
   if (!vol) return vol;

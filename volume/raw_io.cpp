@@ -6,6 +6,7 @@
 
 #include "gzip_writer.h"
 #include "header_fields.h"
+#include "json_fields.h"
 #include "slice_series.h"
 #include "strings.h"
 #include "volume_geometry.h"
@@ -15,32 +16,9 @@ namespace {
 
 using nlohmann::json;
 
-// j[key] without operator[]'s undefined behaviour on a missing key of a const object.
-const json& field(const json& j, const char* key) {
-  static const json kNull;
-  if (!j.is_object()) return kNull;
-  auto it = j.find(key);
-  return it == j.end() ? kNull : *it;
-}
-
-Result<std::vector<double>> numberArray(const json& v, const char* what, std::size_t n,
-                                        const std::string& path) {
-  if (!v.is_array() || v.size() != n) {
-    return badInput(path, strf("%s must be an array of %zu numbers", what, n));
-  }
-  std::vector<double> out;
-  for (const json& x : v) {
-    if (!x.is_number() || !std::isfinite(x.get<double>())) {
-      return badInput(path, strf("%s must hold finite numbers", what));
-    }
-    out.push_back(x.get<double>());
-  }
-  return out;
-}
-
 Result<std::vector<double>> numbers(const json& j, const char* key, std::size_t n,
                                     const std::string& path) {
-  return numberArray(field(j, key), strf("\"%s\"", key).c_str(), n, path);
+  return jsonNumberArray(jsonField(j, key), strf("\"%s\"", key), n, path);
 }
 
 Result<double> number(const json& v, const char* what, const std::string& path) {
@@ -51,12 +29,12 @@ Result<double> number(const json& v, const char* what, const std::string& path) 
 }
 
 Result<std::string> text(const json& j, const char* key, const std::string& path) {
-  if (!field(j, key).is_string()) return badInput(path, strf("\"%s\" must be a string", key));
-  return field(j, key).get<std::string>();
+  if (!jsonField(j, key).is_string()) return badInput(path, strf("\"%s\" must be a string", key));
+  return jsonField(j, key).get<std::string>();
 }
 
 Result<std::int64_t> integer(const json& j, const char* key, const std::string& path) {
-  const json& v = field(j, key);
+  const json& v = jsonField(j, key);
   if (!v.is_number_integer()) return badInput(path, strf("\"%s\" must be an integer", key));
   return v.get<std::int64_t>();
 }
@@ -117,12 +95,12 @@ Result<void> parseGeometry(const json& j, const std::string& path, RawSidecar& s
   }
   s.worldFromVoxel = worldFromAxes({spacing.x, 0, 0}, {0, spacing.y, 0}, {0, 0, spacing.z}, origin);
   if (j.contains("world_from_voxel")) {
-    const json& m = field(j, "world_from_voxel");
+    const json& m = jsonField(j, "world_from_voxel");
     if (!m.is_array() || m.size() != 4) {
       return badInput(path, "\"world_from_voxel\" must be 4 rows of 4 numbers");
     }
     for (int r = 0; r < 4; ++r) {
-      auto row = numberArray(m[r], "a \"world_from_voxel\" row", 4, path);
+      auto row = jsonNumberArray(m[r], "a \"world_from_voxel\" row", 4, path);
       if (!row) return std::unexpected(row.error());
       for (int c = 0; c < 4; ++c) s.worldFromVoxel[c][r] = (*row)[c];
     }
@@ -130,11 +108,11 @@ Result<void> parseGeometry(const json& j, const std::string& path, RawSidecar& s
     if (!ok) return ok;
   }
   if (j.contains("scaling")) {
-    const json& sc = field(j, "scaling");
+    const json& sc = jsonField(j, "scaling");
     if (!sc.is_object()) return badInput(path, "\"scaling\" must be an object");
-    auto slope = sc.contains("slope") ? number(field(sc, "slope"), "\"slope\"", path) : 1.0;
+    auto slope = sc.contains("slope") ? number(jsonField(sc, "slope"), "\"slope\"", path) : 1.0;
     auto inter =
-        sc.contains("intercept") ? number(field(sc, "intercept"), "\"intercept\"", path) : 0.0;
+        sc.contains("intercept") ? number(jsonField(sc, "intercept"), "\"intercept\"", path) : 0.0;
     if (!slope || !inter || *slope == 0.0) {
       return badInput(path, "\"scaling\" needs a finite non-zero slope and a finite intercept");
     }

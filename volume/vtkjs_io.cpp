@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_fields.h"
 #include "strings.h"
 #include "volume_geometry.h"
 
@@ -13,26 +14,9 @@ namespace {
 
 using nlohmann::json;
 
-const json& field(const json& j, const char* key) {
-  static const json kNull;
-  if (!j.is_object()) return kNull;
-  auto it = j.find(key);
-  return it == j.end() ? kNull : *it;
-}
-
 Result<std::vector<double>> numbers(const json& v, const char* key, std::size_t n,
                                     const std::string& path) {
-  if (!v.is_array() || v.size() != n) {
-    return badInput(path, strf("\"%s\" must be an array of %zu numbers", key, n));
-  }
-  std::vector<double> out;
-  for (const json& x : v) {
-    if (!x.is_number() || !std::isfinite(x.get<double>())) {
-      return badInput(path, strf("\"%s\" must hold finite numbers", key));
-    }
-    out.push_back(x.get<double>());
-  }
-  return out;
+  return jsonNumberArray(v, strf("\"%s\"", key), n, path);
 }
 
 Result<ScalarType> arrayType(const std::string& name, const std::string& path) {
@@ -47,34 +31,34 @@ Result<ScalarType> arrayType(const std::string& name, const std::string& path) {
 
 // The scalar array: the one registered with setScalars, else the first.
 Result<const json*> scalarArray(const json& j, const std::string& path) {
-  const json& arrays = field(field(j, "pointData"), "arrays");
+  const json& arrays = jsonField(jsonField(j, "pointData"), "arrays");
   if (!arrays.is_array() || arrays.empty()) return badInput(path, "pointData has no arrays");
   for (const json& a : arrays) {
-    if (field(field(field(a, "data"), "ref"), "registration") == "setScalars") {
-      return &field(a, "data");
+    if (jsonField(jsonField(jsonField(a, "data"), "ref"), "registration") == "setScalars") {
+      return &jsonField(a, "data");
     }
   }
-  return &field(arrays[0], "data");
+  return &jsonField(arrays[0], "data");
 }
 
 Result<void> parseArray(const json& data, const std::string& path, VtkJsIndex& x) {
-  if (!field(data, "dataType").is_string()) return badInput(path, "array has no dataType");
-  auto type = arrayType(field(data, "dataType").get<std::string>(), path);
+  if (!jsonField(data, "dataType").is_string()) return badInput(path, "array has no dataType");
+  auto type = arrayType(jsonField(data, "dataType").get<std::string>(), path);
   if (!type) return std::unexpected(type.error());
   x.type = *type;
-  const json& comps = field(data, "numberOfComponents");
+  const json& comps = jsonField(data, "numberOfComponents");
   if (!comps.is_null() && comps != 1) {
     return badInput(path, "numberOfComponents must be 1 (one scalar per voxel)");
   }
-  const json& ref = field(data, "ref");
-  const json& encode = field(ref, "encode");
+  const json& ref = jsonField(data, "ref");
+  const json& encode = jsonField(ref, "encode");
   if (encode == "BigEndian") {
     x.endian = Endian::kBig;
   } else if (!encode.is_null() && encode != "LittleEndian") {
     return badInput(path, "ref.encode must be LittleEndian or BigEndian");
   }
-  const json& id = field(ref, "id");
-  const json& base = field(ref, "basepath");
+  const json& id = jsonField(ref, "id");
+  const json& base = jsonField(ref, "basepath");
   if (!id.is_string() || id.get<std::string>().empty() ||
       id.get<std::string>().find('/') != std::string::npos) {
     return badInput(path, "ref.id must name the data file");
@@ -82,7 +66,7 @@ Result<void> parseArray(const json& data, const std::string& path, VtkJsIndex& x
   std::filesystem::path p = base.is_string() ? base.get<std::string>() : std::string();
   if (p.is_absolute()) return badInput(path, "ref.basepath must be relative");
   x.dataPath = (p / id.get<std::string>()).string();
-  const json& size = field(data, "size");
+  const json& size = jsonField(data, "size");
   if (!size.is_null()) {
     const std::uint64_t n = static_cast<std::uint64_t>(x.dims[0]) * x.dims[1] * x.dims[2];
     if (!size.is_number_integer() || size.get<std::int64_t>() < 0 ||
@@ -99,11 +83,11 @@ Result<void> parseArray(const json& data, const std::string& path, VtkJsIndex& x
 Result<VtkJsIndex> parseVtkJsIndex(std::string_view text, const std::string& path) {
   const json j = json::parse(text.begin(), text.end(), nullptr, false);
   if (j.is_discarded() || !j.is_object()) return badInput(path, "index.json is not a JSON object");
-  if (field(j, "vtkClass") != "vtkImageData") {
+  if (jsonField(j, "vtkClass") != "vtkImageData") {
     return badInput(path, "vtkClass must be vtkImageData");
   }
   VtkJsIndex x;
-  auto extent = numbers(field(j, "extent"), "extent", 6, path);
+  auto extent = numbers(jsonField(j, "extent"), "extent", 6, path);
   if (!extent) return std::unexpected(extent.error());
   glm::dvec3 start;
   for (int a = 0; a < 3; ++a) {
@@ -118,20 +102,20 @@ Result<VtkJsIndex> parseVtkJsIndex(std::string_view text, const std::string& pat
   glm::dvec3 spacing(1.0), origin(0.0);
   glm::dmat3 direction(1.0);
   if (j.contains("spacing")) {
-    auto s = numbers(field(j, "spacing"), "spacing", 3, path);
+    auto s = numbers(jsonField(j, "spacing"), "spacing", 3, path);
     if (!s) return std::unexpected(s.error());
     spacing = {(*s)[0], (*s)[1], (*s)[2]};
     auto ok = checkSpacing(spacing, path, "spacing");
     if (!ok) return std::unexpected(ok.error());
   }
   if (j.contains("origin")) {
-    auto o = numbers(field(j, "origin"), "origin", 3, path);
+    auto o = numbers(jsonField(j, "origin"), "origin", 3, path);
     if (!o) return std::unexpected(o.error());
     origin = {(*o)[0], (*o)[1], (*o)[2]};
   }
   if (j.contains("direction")) {
     // vtk.js stores the 3×3 direction column by column: entries 0..2 are the i axis.
-    auto d = numbers(field(j, "direction"), "direction", 9, path);
+    auto d = numbers(jsonField(j, "direction"), "direction", 9, path);
     if (!d) return std::unexpected(d.error());
     for (int c = 0; c < 3; ++c) direction[c] = {(*d)[3 * c], (*d)[3 * c + 1], (*d)[3 * c + 2]};
   }

@@ -138,13 +138,7 @@ Result<void> runStudyPart(const DemoOpts& o, const Protocol& protocol, const std
 }
 
 Result<void> exportPart(const std::string& db, const std::string& dir) {
-  StoreOptions ro;
-  ro.readOnly = true;
-  auto store = StudyStore::open(db, ro);
-  if (!store) return std::unexpected(store.error());
-  auto all = store->trialResults();
-  if (!all) return std::unexpected(all.error());
-  auto trials = trialsOfSource(*all, "");
+  auto trials = readStudyTrials(db, "");
   if (!trials) return std::unexpected(trials.error());
   if (auto e = exportStudy(*trials, dir); !e) return e;
   std::fprintf(stderr,
@@ -173,16 +167,6 @@ std::map<std::string, CellMeans> cellMeans(const std::vector<TrialRecord>& trial
     c.time /= c.n;
   }
   return out;
-}
-
-Result<std::vector<TrialRecord>> readTrials(const std::string& db, const std::string& source) {
-  StoreOptions ro;
-  ro.readOnly = true;
-  auto store = StudyStore::open(db, ro);
-  if (!store) return std::unexpected(store.error());
-  auto all = store->trialResults();
-  if (!all) return std::unexpected(all.error());
-  return trialsOfSource(*all, source);
 }
 
 // The person's session in the window. A session of this ID left unfinished is resumed; a
@@ -222,11 +206,11 @@ Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
   };
   auto summary = runSession(*store, *session, *protocol, **presenter, ro);
   if (!summary) return std::unexpected(summary.error());
-  auto yours = readTrials(db, "human");
+  auto yours = readStudyTrials(db, "human");
   if (!yours) return std::unexpected(yours.error());
   const std::string dir = (fs::path(o.out) / "your_export").string();
   if (auto e = exportStudy(*yours, dir); !e) return e;
-  auto sims = readTrials(simDb, "scripted");
+  auto sims = readStudyTrials(simDb, "scripted");
   if (!sims) return std::unexpected(sims.error());
   const auto mine = cellMeans(*yours), theirs = cellMeans(*sims);
   std::fprintf(stderr, "[demo] your results (exported to %s) beside the simulated participants':\n",

@@ -106,13 +106,7 @@ int runStudy(const RunOpts& o) {
 }
 
 int runExport(const std::string& dbPath, const std::string& outDir, const std::string& source) {
-  StoreOptions so;
-  so.readOnly = true;  // analysis never writes to the study database
-  auto store = StudyStore::open(dbPath, so);
-  if (!store) return report(store.error());
-  auto all = store->trialResults();
-  if (!all) return report(all.error());
-  auto trials = trialsOfSource(*all, source);
+  auto trials = readStudyTrials(dbPath, source);
   if (!trials) return report(trials.error());
   if (auto w = exportStudy(*trials, outDir); !w) return report(w.error());
   std::printf("[export] %zu %s trials from %s: tables, ANOVAs and box plots in %s\n",

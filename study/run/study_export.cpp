@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/data/box_plot.h"
+#include "study/data/study_store.h"
 #include "study/data/study_summary.h"
 #include "study/data/tables.h"
 #include "study/data/trial_csv.h"
@@ -82,6 +83,17 @@ Result<void> writePlot(const fs::path& dir, const std::string& stem, const BoxPl
 }
 
 }  // namespace
+
+Result<std::vector<TrialRecord>> readStudyTrials(const std::string& dbPath,
+                                                 const std::string& source) {
+  StoreOptions ro;
+  ro.readOnly = true;  // analysis never writes to the study database
+  auto store = StudyStore::open(dbPath, ro);
+  if (!store) return std::unexpected(store.error());
+  auto all = store->trialResults();
+  if (!all) return std::unexpected(all.error());
+  return trialsOfSource(*all, source);
+}
 
 Result<std::vector<TrialRecord>> trialsOfSource(const std::vector<TrialRecord>& all,
                                                 const std::string& source) {

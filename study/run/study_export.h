@@ -21,6 +21,10 @@ namespace dc {
 [[nodiscard]] Result<std::vector<TrialRecord>> trialsOfSource(const std::vector<TrialRecord>& all,
                                                               const std::string& source);
 
+// The trials of one source read from a study database, opened read-only.
+[[nodiscard]] Result<std::vector<TrialRecord>> readStudyTrials(const std::string& dbPath,
+                                                               const std::string& source);
+
 [[nodiscard]] Result<void> exportStudy(const std::vector<TrialRecord>& trials,
                                        const std::string& outDir);
 
