@@ -76,9 +76,12 @@ TEST(ViewerCli, WindowScreenshotMatchesHeadless) {
     ASSERT_EQ(a->width, b->width);
     ASSERT_EQ(a->height, b->height);
     EXPECT_LE(maxDiff(*a, *b), 2.0 / 255) << mode;
-    double sum = 0;
-    for (float v : a->pixels) sum += v;
-    EXPECT_GT(sum, a->pixels.size() * 0.3) << "the window shows the volume, not a black frame";
+    // Not a black frame: a good part of the pixels show the head (RGB, alpha left out).
+    int lit = 0;
+    for (int y = 0; y < a->height; ++y)
+      for (int x = 0; x < a->width; ++x)
+        lit += a->at(x, y, 0) + a->at(x, y, 1) + a->at(x, y, 2) > 0.15f;
+    EXPECT_GT(lit, a->width * a->height / 10) << "the window shows the volume, not a black frame";
   }
 }
 

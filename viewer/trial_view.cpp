@@ -46,7 +46,7 @@ Result<VolumeSceneParams> sceneParams(const TrialViewParams& t) {
 }
 
 Result<TransferFunction> trialTransferFunction(const TrialViewParams& t) {
-  if (t.source.rfind("phantom:", 0) == 0) return TransferFunction::preset("phantom");
+  if (t.source.rfind("phantom:", 0) == 0) return TransferFunction::preset("phantom-beads");
   const std::string& n = t.transferFunction;
   if (n == "bone" || n == "soft-tissue" || n == "skin") return TransferFunction::preset("ct-" + n);
   return resolveTransferFunction(n);

@@ -147,7 +147,7 @@ Result<TransferFunction> TransferFunction::load(const std::string& path) {
 }
 
 std::vector<std::string> TransferFunction::presetNames() {
-  return {"ct-bone", "ct-soft-tissue", "ct-skin", "ct-xray", "mr", "phantom"};
+  return {"ct-bone", "ct-soft-tissue", "ct-skin", "ct-xray", "mr", "phantom", "phantom-beads"};
 }
 
 Result<TransferFunction> TransferFunction::preset(std::string_view name) {
@@ -182,6 +182,23 @@ Result<TransferFunction> TransferFunction::preset(std::string_view name) {
                              {60, 0.02},
                              {600, 0.12},
                              {1200, 0.3},
+                             {2200, 0.9},
+                             {2500, 1.0}});
+  if (name == "phantom-beads")
+    // The head phantom for a participant: skin and brain all but clear, the skull a faint
+    // shell, the beads opaque, so that what is looked for shows through.
+    return TransferFunction({{-1000, glm::dvec3(0)},
+                             {0, skin},
+                             {60, flesh},
+                             {900, bone},
+                             {2400, glm::dvec3(1.0, 0.85, 0.2)}},
+                            {{-1000, 0},
+                             {-300, 0},
+                             {0, 0.002},
+                             {60, 0.003},
+                             {600, 0.03},
+                             {1200, 0.08},
+                             {1800, 0.3},
                              {2200, 0.9},
                              {2500, 1.0}});
   return badUsage("unknown transfer function preset \"" + std::string(name) + "\"");

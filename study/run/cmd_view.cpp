@@ -17,7 +17,7 @@ namespace {
 
 struct ViewOpts {
   std::string source;
-  std::string tf;  // empty: "phantom" for phantoms, else "ct-bone"
+  std::string tf;  // empty: "phantom-beads" for phantoms, else "ct-bone"
   StereoOptions stereo;
   bool headless = false;
   int quitAfter = 0;
@@ -72,7 +72,7 @@ Result<Loaded> loadScene(const std::string& source, const std::string& tfName,
   auto vol = openVolume(source);
   if (!vol) return std::unexpected(vol.error());
   const std::string name =
-      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom" : "ct-bone");
+      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "ct-bone");
   auto tf = resolveTransferFunction(name);
   if (!tf) return std::unexpected(tf.error());
   Loaded l;

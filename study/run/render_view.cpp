@@ -15,7 +15,7 @@ Result<TransferFunction> chooseTransferFunction(const std::string& spec, const s
       return TransferFunction::load(spec);
     return TransferFunction::preset(spec);
   }
-  if (source.starts_with("phantom:")) return TransferFunction::preset("phantom");
+  if (source.starts_with("phantom:")) return TransferFunction::preset("phantom-beads");
   const auto r = volume.valueRange();
   if (r[0] < -500.0) return TransferFunction::preset("ct-bone");
   const double lo = r[0], hi = r[1] > r[0] ? r[1] : r[0] + 1.0;
