@@ -178,7 +178,7 @@ TEST(XrayViewCli, RefusalsAreOneClearLine) {
     std::string args, expect;
   };
   for (const Case& c : std::vector<Case>{
-           {"--mode quad-buffer", "quad-buffer is not offered"},
+           {"--mode quad-buffer", "quad-buffer output needs a stereo window"},
            {"--input " + (dir / "in.txt").string(), "in.txt:2: unknown event 'jump'"},
            {"--input " + (dir / "none.txt").string(), "cannot open the input script"},
            {"--stereo-angle 0", "share one gantry angle"},
@@ -229,6 +229,13 @@ TEST(XrayViewCli, WindowMatchesHeadless) {
                         (dir / "in.txt").string());
   ASSERT_EQ(cue.status, 0) << cue.err;
   EXPECT_NE(cue.err.find("cue motion: 5 frame(s)"), std::string::npos) << cue.err;
+  // Quad-buffer needs a stereo framebuffer, which Mesa does not offer: one line, the other modes.
+  auto quad = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kExe +
+                         " view phantom:head:32 --system xray --mode quad-buffer --quit-after 1");
+  EXPECT_EQ(quad.status, 2) << quad.err;
+  EXPECT_NE(quad.err.find("quad-buffer stereo (GL_STEREO) is not offered"), std::string::npos)
+      << quad.err;
+  EXPECT_NE(quad.err.find("side-by-side"), std::string::npos) << quad.err;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "viewer/gl_presenter.h"
 #include "viewer/glfw_window_context.h"
+#include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/xray_scene.h"
@@ -84,12 +85,11 @@ struct Input {
 struct TrialView::Impl {
   std::map<std::string, std::unique_ptr<Volume>> volumes;
   const Volume* volume = nullptr;
-  std::unique_ptr<VolumeScene> scene;
-  std::unique_ptr<XrayScene> xray;  // set for X-ray trials (then scene is null)
-  std::vector<SceneFrame> frames;
+  std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
+  std::unique_ptr<LoopScene> scene;          // the trial's scene, either system
   std::unique_ptr<RenderContext> ctx;
   std::unique_ptr<GlPresenter> presenter;
-  std::vector<ImagePatch> patches;
+  FrameScratch scratch;
   Cursor3D cursor;
   Input input;
   Clock::time_point first;
@@ -106,21 +106,12 @@ struct TrialView::Impl {
     return {u.x, u.y, u.z};
   }
 
-  // The eye size and the mode shown, for either scene.
-  glm::ivec2 eyeSize() const {
-    if (xray) return {xray->eyeWidth(), xray->eyeHeight()};
-    return {scene->viewport().widthPx, scene->viewport().heightPx};
-  }
-  OutputMode shownMode() const { return xray ? xray->effectiveMode() : scene->effectiveMode(); }
-
-  [[nodiscard]] Result<void> beginXray(const TrialViewParams& p, OutputMode mode);
-  [[nodiscard]] std::vector<TrialViewAction> pollXray();
-
   // Opens the window at the trial's composed size, or resizes it for a trial of another size
   // (a window manager may refuse; the image is then letterboxed, and the log says so).
   Result<void> openWindow(const std::string& title) {
-    const OutputMode mode = xray ? xray->params().mode : scene->params().mode;
-    const glm::ivec2 size = composedSize(mode, eyeSize().x, eyeSize().y);
+    const OutputMode mode = scene->mode();
+    const glm::ivec2 eye = scene->eyeSize();
+    const glm::ivec2 size = composedSize(mode, eye.x, eye.y);
     if (ctx) {
       if (!ctx->resize(size.x, size.y))
         std::fprintf(stderr, "[study] the window stays %d × %d (the trial is %d × %d): scaled\n",
@@ -167,66 +158,40 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   s.volume = it->second.get();
   auto params = sceneParams(p);
   if (!params) return std::unexpected(params.error());
-  if (p.system == "xray") return s.beginXray(p, params->mode);
-  if (p.system != "volume") return badUsage("unknown system '" + p.system + "'");
-  s.xray.reset();
-  auto tf = trialTransferFunction(p);
-  if (!tf) return std::unexpected(tf.error());
-  auto scene = VolumeScene::create(*s.volume, *tf, *params);
-  if (!scene) return std::unexpected(scene.error());
-  s.scene = std::move(*scene);
+  s.scene.reset();
+  s.volumeScene.reset();
+  if (p.system == "xray") {
+    auto x = xrayScene(*s.volume, p, params->mode);
+    if (!x) return std::unexpected(x.error());
+    s.scene = makeXrayLoopScene(std::move(*x), nullptr, stderr);
+  } else if (p.system == "volume") {
+    auto tf = trialTransferFunction(p);
+    if (!tf) return std::unexpected(tf.error());
+    auto scene = VolumeScene::create(*s.volume, *tf, *params);
+    if (!scene) return std::unexpected(scene.error());
+    s.volumeScene = std::move(*scene);
+    s.scene = makeVolumeLoopScene(*s.volumeScene, stderr);
+  } else {
+    return badUsage("unknown system '" + p.system + "'");
+  }
   if (auto ok = s.openWindow(p.title); !ok) return ok;
-  auto frames = s.scene->precompute();
-  if (!frames) return std::unexpected(frames.error());
-  s.frames = std::move(*frames);
-  std::vector<const Image*> composed;
-  for (const auto& f : s.frames) composed.push_back(&f.composed);
-  if (auto ok = s.presenter->cacheFrames(composed); !ok) return ok;
+  if (auto ok = s.scene->prepare(*s.presenter); !ok) return ok;
   s.started = false;
+  s.frame = 0;
   s.input = {};
   s.ctx->setTitle(p.title);  // last: what the window shows from here belongs to this trial
   return {};
 }
 
-Result<void> TrialView::Impl::beginXray(const TrialViewParams& p, OutputMode mode) {
-  Impl& s = *this;
-  if (mode == OutputMode::kQuadBuffer)
-    return badUsage("the X-ray scene is shown in composed modes; quad_buffer is not supported");
-  auto x = xrayScene(*s.volume, p, mode);
-  if (!x) return std::unexpected(x.error());
-  s.scene.reset();
-  s.frames.clear();
-  s.xray = std::move(*x);
-  if (auto ok = s.openWindow(p.title); !ok) return ok;
-  auto composed = s.xray->composedFrames();
-  if (!composed) return std::unexpected(composed.error());
-  std::vector<const Image*> ptrs;
-  for (const auto& f : *composed) ptrs.push_back(&f);
-  if (auto ok = s.presenter->cacheFrames(ptrs); !ok) return ok;
-  s.started = false;
-  s.input = {};
-  s.ctx->setTitle(p.title);
-  return {};
-}
-
 Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursorUnit) {
   Impl& s = *impl_;
-  if (!s.scene && !s.xray) return makeError(ErrorCode::kInternal, "no trial has begun");
+  if (!s.scene) return makeError(ErrorCode::kInternal, "no trial has begun");
   if (!s.ctx->pollEvents()) return makeError(ErrorCode::kIo, "the participant closed the window");
   const double t = s.started ? std::chrono::duration<double>(Clock::now() - s.first).count() : 0.0;
   s.cursor.setWorld(s.worldFromUnit(cursorUnit));
-  if (s.xray) {
-    s.frame = s.xray->frameAt(t);
-    if (auto ok = s.xray->presentPatches(s.frame, s.cursor, s.patches); !ok)
-      return std::unexpected(ok.error());
-  } else {
-    s.frame = s.frames.size() > 1 ? frameAt(s.scene->params().motion, t) : 0;
-    if (auto ok = s.scene->presentPatches(s.frames[s.frame], s.cursor, s.patches); !ok)
-      return std::unexpected(ok.error());
-  }
-  if (auto ok = s.presenter->drawCached(s.frame, s.patches, s.ctx->width(), s.ctx->height()); !ok) {
+  s.frame = s.scene->frameAt(t);
+  if (auto ok = drawFrame(*s.scene, *s.presenter, *s.ctx, s.frame, s.cursor, s.scratch); !ok)
     return std::unexpected(ok.error());
-  }
   if (auto ok = s.ctx->present(); !ok) return std::unexpected(ok.error());
   const auto shown = Clock::now();  // the swap returned
   if (!s.started) s.first = shown;
@@ -234,53 +199,19 @@ Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursor
   return shown;
 }
 
+// The mouse puts the cursor under the pixel it points at, in the scene's own projection (the
+// stereo rig, or the X-ray pixel's fan ray, keeping the depth); the wheel and keys move it in
+// depth. A move the scene refuses (onto or behind the X-ray source) leaves the cursor where it
+// was.
 std::vector<TrialViewAction> TrialView::poll() {
   Impl& s = *impl_;
   std::vector<TrialViewAction> out;
-  if (s.xray) return s.pollXray();
   if (!s.scene) return out;
-  auto rig = s.scene->rigAt(s.frames[s.frame].spinDeg);
-  if (!rig) return out;
   const double t = std::chrono::duration<double>(Clock::now() - s.first).count();
   const bool moved = s.input.mouseMoved || s.input.depthMm != 0;
-  if (s.input.mouseMoved) {
-    const EyeViewport& v = s.scene->viewport();
-    const OutputMode mode = s.scene->effectiveMode();
-    const glm::ivec2 size = composedSize(mode, v.widthPx, v.heightPx);
-    const glm::dvec2 px = s.presenter->imageFromWindow(s.input.mouse, size);
-    if (auto hit = eyePixelFromComposed(mode, v.widthPx, v.heightPx, px)) {
-      const bool centre = hit->bothEyes || !needsSecondEye(s.scene->params().cue);
-      s.cursor.moveToPixel(*rig, centre ? Eye::kCentre : hit->eye, hit->pixel);
-    }
-  }
-  if (s.input.depthMm != 0) s.cursor.moveDepth(*rig, s.input.depthMm);
-  if (moved) out.push_back({false, s.unitFromWorld(s.cursor.world()), t});
-  if (s.input.confirm) out.push_back({true, {}, t});
-  s.input = {};
-  return out;
-}
-
-// X-ray input: the mouse puts the cursor on the fan ray of the pixel under it (in the eye it
-// lands in), the wheel and keys move it along that ray: depth shows only as disparity.
-std::vector<TrialViewAction> TrialView::Impl::pollXray() {
-  Impl& s = *this;
-  std::vector<TrialViewAction> out;
-  const double t = std::chrono::duration<double>(Clock::now() - s.first).count();
-  const bool moved = s.input.mouseMoved || s.input.depthMm != 0;
-  bool ok = true;
-  if (s.input.mouseMoved) {
-    const glm::ivec2 eye = s.eyeSize();
-    const OutputMode mode = s.shownMode();
-    const glm::dvec2 px =
-        s.presenter->imageFromWindow(s.input.mouse, composedSize(mode, eye.x, eye.y));
-    if (auto hit = eyePixelFromComposed(mode, eye.x, eye.y, px)) {
-      const bool right = !hit->bothEyes && hit->eye == Eye::kRight;
-      ok = s.xray->moveCursorToPixel(s.frame, hit->pixel, s.cursor, right).has_value();
-    }
-  }
-  if (s.input.depthMm != 0)
-    ok = s.xray->moveCursorDepth(s.frame, s.input.depthMm, s.cursor).has_value() && ok;
-  (void)ok;  // a move onto or behind the source is refused and the cursor stays
+  if (s.input.mouseMoved)
+    (void)pointCursorAt(*s.scene, *s.presenter, s.frame, s.input.mouse, s.cursor);
+  if (s.input.depthMm != 0) (void)s.scene->moveDepth(s.frame, s.input.depthMm, s.cursor);
   if (moved) out.push_back({false, s.unitFromWorld(s.cursor.world()), t});
   if (s.input.confirm) out.push_back({true, {}, t});
   s.input = {};

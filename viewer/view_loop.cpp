@@ -12,6 +12,7 @@
 #include <GLFW/glfw3.h>
 
 #include "viewer/gl_presenter.h"
+#include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "volume/strings.h"
 
@@ -36,160 +37,6 @@ OutputMode stepMode(OutputMode m, int step) {
 Cue nextCue(Cue c) {
   return c == Cue::kStereo ? Cue::kMotion : (c == Cue::kMotion ? Cue::kStereoMotion : Cue::kStereo);
 }
-
-// What the loop needs of a scene: its cached frames, the frame on screen at a time, the cursor's
-// patches over it, and cursor input in that scene's projection.
-class LoopScene {
- public:
-  virtual ~LoopScene() = default;
-  // Precomputes the frames of the current mode and cue and uploads them.
-  [[nodiscard]] virtual Result<void> prepare(GlPresenter& presenter, std::FILE* log) = 0;
-  [[nodiscard]] virtual int frameAt(double tS) const = 0;
-  [[nodiscard]] virtual OutputMode mode() const = 0;       // as asked
-  [[nodiscard]] virtual OutputMode shownMode() const = 0;  // motion-only: one eye
-  [[nodiscard]] virtual Cue cue() const = 0;
-  [[nodiscard]] virtual glm::ivec2 eyeSize() const = 0;
-  virtual void setMode(OutputMode m) = 0;
-  [[nodiscard]] virtual Result<void> setCue(Cue c) = 0;
-  [[nodiscard]] virtual Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) = 0;
-  [[nodiscard]] virtual Result<void> moveDepth(int frame, double mm, Cursor3D& c) = 0;
-  [[nodiscard]] virtual Result<void> patches(int frame, const Cursor3D& c,
-                                             std::vector<ImagePatch>& out) = 0;
-  // Quad-buffer: both eyes with the cursor drawn in (false: the scene has no such path).
-  [[nodiscard]] virtual Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) = 0;
-  // The JSON fields of a confirmed marker after "marker".
-  [[nodiscard]] virtual std::string markerJson(int frame, const glm::dvec3& world) const = 0;
-};
-
-class VolumeLoopScene final : public LoopScene {
- public:
-  explicit VolumeLoopScene(VolumeScene& s) : s_(s) {}
-
-  Result<void> prepare(GlPresenter& presenter, std::FILE* log) override {
-    double ms = 0;
-    auto frames = s_.precompute(&ms);
-    if (!frames) return std::unexpected(frames.error());
-    frames_ = std::move(*frames);
-    std::vector<const Image*> composed;
-    for (const auto& f : frames_) {
-      if (f.composedMode) composed.push_back(&f.composed);
-    }
-    if (composed.size() == frames_.size()) {
-      if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
-    }
-    std::fprintf(log, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
-                 std::string(toString(s_.params().mode)).c_str(),
-                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
-    return {};
-  }
-  int frameAt(double tS) const override {
-    const int n = static_cast<int>(frames_.size());
-    return n > 1 ? dc::frameAt(s_.params().motion, tS) % n : 0;
-  }
-  OutputMode mode() const override { return s_.params().mode; }
-  OutputMode shownMode() const override { return s_.effectiveMode(); }
-  Cue cue() const override { return s_.params().cue; }
-  glm::ivec2 eyeSize() const override { return {s_.viewport().widthPx, s_.viewport().heightPx}; }
-  void setMode(OutputMode m) override { s_.setMode(m); }
-  Result<void> setCue(Cue c) override {
-    s_.setCue(c);
-    return {};
-  }
-  Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
-    auto rig = s_.rigAt(frames_[frame].spinDeg);
-    if (!rig) return std::unexpected(rig.error());
-    const bool centre = hit.bothEyes || !needsSecondEye(s_.params().cue);
-    c.moveToPixel(*rig, centre ? Eye::kCentre : hit.eye, hit.pixel);
-    return {};
-  }
-  Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
-    auto rig = s_.rigAt(frames_[frame].spinDeg);
-    if (!rig) return std::unexpected(rig.error());
-    c.moveDepth(*rig, mm);
-    return {};
-  }
-  Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
-    return s_.presentPatches(frames_[frame], c, out);
-  }
-  Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
-    if (auto ok = s_.presentEyes(frames_[frame], c, l, r); !ok) return std::unexpected(ok.error());
-    return true;
-  }
-  std::string markerJson(int, const glm::dvec3& w) const override {
-    return strf("\"world\": [%.4f, %.4f, %.4f]", w.x, w.y, w.z);
-  }
-
- private:
-  VolumeScene& s_;
-  std::vector<SceneFrame> frames_;
-};
-
-class XrayLoopScene final : public LoopScene {
- public:
-  XrayLoopScene(std::unique_ptr<XrayScene> s, XraySceneMaker remake)
-      : s_(std::move(s)), remake_(std::move(remake)) {}
-
-  Result<void> prepare(GlPresenter& presenter, std::FILE* log) override {
-    const auto t0 = Clock::now();
-    auto composed = s_->composedFrames();
-    if (!composed) return std::unexpected(composed.error());
-    std::vector<const Image*> ptrs;
-    for (const Image& f : *composed) ptrs.push_back(&f);
-    if (auto ok = presenter.cacheFrames(ptrs); !ok) return ok;
-    const XrayFrame& f = s_->frame(0);
-    std::fprintf(log,
-                 "[view] X-ray, mode %s, cue %s: %d frame(s), gantry %.2f° / %.2f°, composed in "
-                 "%.0f ms\n",
-                 std::string(toString(s_->effectiveMode())).c_str(),
-                 std::string(toString(s_->params().cue)).c_str(), s_->frameCount(), f.thetaLeftDeg,
-                 f.thetaRightDeg,
-                 std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    return {};
-  }
-  int frameAt(double tS) const override { return s_->frameAt(tS); }
-  OutputMode mode() const override { return s_->params().mode; }
-  OutputMode shownMode() const override { return s_->effectiveMode(); }
-  Cue cue() const override { return s_->params().cue; }
-  glm::ivec2 eyeSize() const override { return {s_->eyeWidth(), s_->eyeHeight()}; }
-  void setMode(OutputMode m) override { s_->setMode(m); }
-  Result<void> setCue(Cue c) override {
-    if (!remake_) return {};
-    auto s = remake_(c);
-    if (!s) return std::unexpected(s.error());
-    (*s)->setMode(s_->params().mode);
-    s_ = std::move(*s);
-    return {};
-  }
-  Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
-    const bool right = !hit.bothEyes && hit.eye == Eye::kRight;
-    return s_->moveCursorToPixel(frame, hit.pixel, c, right);
-  }
-  Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
-    return s_->moveCursorDepth(frame, mm, c);
-  }
-  Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
-    return s_->presentPatches(frame, c, out);
-  }
-  Result<bool> eyes(int, const Cursor3D&, Image&, Image&) override { return false; }
-  std::string markerJson(int frame, const glm::dvec3& w) const override {
-    const glm::dvec3 s = s_->scannerFromWorld(w);
-    std::string out = strf("\"world\": [%.6f, %.6f, %.6f], \"scanner_mm\": [%.6f, %.6f, %.6f]", w.x,
-                           w.y, w.z, s.x, s.y, s.z);
-    if (auto pr = s_->project(frame, w)) {
-      const XrayFrame& f = s_->frame(frame);
-      out += strf(", \"left\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaLeftDeg,
-                  pr->views[0].pixel.x, pr->views[0].pixel.y);
-      if (!f.right.pixels.empty())
-        out += strf(", \"right\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaRightDeg,
-                    pr->views[1].pixel.x, pr->views[1].pixel.y);
-    }
-    return out;
-  }
-
- private:
-  std::unique_ptr<XrayScene> s_;
-  XraySceneMaker remake_;
-};
 
 struct LoopState {
   Cursor3D cursor;
@@ -277,13 +124,8 @@ void deliver(const InputHandlers& h, const ScriptedInput& e) {
 void applyInput(LoopScene& scene, const GlPresenter& presenter, LoopState& s,
                 const ViewLoopOptions& o) {
   if (s.mouseMoved) {
-    const glm::ivec2 eye = scene.eyeSize();
-    const OutputMode mode = scene.shownMode();
-    const glm::dvec2 px = presenter.imageFromWindow(s.mouse, composedSize(mode, eye.x, eye.y));
-    if (auto hit = eyePixelFromComposed(mode, eye.x, eye.y, px)) {
-      if (auto ok = scene.pointAt(s.frame, *hit, s.cursor); !ok)
-        std::fprintf(o.log, "[view] cursor not moved: %s\n", ok.error().str().c_str());
-    }
+    if (auto ok = pointCursorAt(scene, presenter, s.frame, s.mouse, s.cursor); !ok)
+      std::fprintf(o.log, "[view] cursor not moved: %s\n", ok.error().str().c_str());
     s.mouseMoved = false;
   }
   if (s.depthMm != 0) {
@@ -314,8 +156,7 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
   s.cursor.setWorld(cursorStart);
   const InputHandlers handlers = makeInput(scene, s);
   ctx.setInputHandlers(handlers);
-  Image left, right;
-  std::vector<ImagePatch> patches;
+  FrameScratch scratch;
   std::size_t next = 0;  // scripted events delivered so far
   const auto start = Clock::now();
   for (int presented = 0; !s.close; ++presented) {
@@ -328,7 +169,7 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
       s.cueWanted.reset();
     }
     if (s.dirty) {
-      if (auto ok = scene.prepare(*presenter, o.log); !ok) return ok;
+      if (auto ok = scene.prepare(*presenter); !ok) return ok;
       s.dirty = false;
     }
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
@@ -336,22 +177,7 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
     // At the display's rate: the frame of the sequence that belongs to this moment.
     s.frame = scene.frameAt(s.pausedAt);
     applyInput(scene, *presenter, s, o);
-    bool drawn = false;
-    if (scene.shownMode() == OutputMode::kQuadBuffer && ctx.hasQuadBuffer()) {
-      auto two = scene.eyes(s.frame, s.cursor, left, right);
-      if (!two) return std::unexpected(two.error());
-      if (*two) {
-        if (auto ok = presenter->drawQuadBuffer(left, right, ctx.width(), ctx.height()); !ok)
-          return ok;
-        drawn = true;
-      }
-    }
-    if (!drawn) {
-      // The frame is on the GPU already: only the cursor's window goes up.
-      if (auto ok = scene.patches(s.frame, s.cursor, patches); !ok) return ok;
-      if (auto ok = presenter->drawCached(s.frame, patches, ctx.width(), ctx.height()); !ok)
-        return ok;
-    }
+    if (auto ok = drawFrame(scene, *presenter, ctx, s.frame, s.cursor, scratch); !ok) return ok;
     const bool last = o.quitAfterFrames > 0 && presented + 1 >= o.quitAfterFrames;
     if (last && !o.screenshotPath.empty()) {
       if (auto ok = writeImage(o.screenshotPath, ctx.readPixels()); !ok) return ok;
@@ -366,17 +192,17 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
 }  // namespace
 
 Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopOptions& o) {
-  VolumeLoopScene s(scene);
+  auto s = makeVolumeLoopScene(scene, o.log);
   const auto b = scene.boundsWorld();
-  return loop(ctx, s, (b[0] + b[1]) * 0.5, o);
+  return loop(ctx, *s, (b[0] + b[1]) * 0.5, o);
 }
 
 Result<void> runViewLoop(RenderContext& ctx, std::unique_ptr<XrayScene> scene,
                          const glm::dvec3& cursorStart, const XraySceneMaker& remake,
                          const ViewLoopOptions& o) {
   if (!scene) return makeError(ErrorCode::kInternal, "no X-ray scene");
-  XrayLoopScene s(std::move(scene), remake);
-  return loop(ctx, s, cursorStart, o);
+  auto s = makeXrayLoopScene(std::move(scene), remake, o.log);
+  return loop(ctx, *s, cursorStart, o);
 }
 
 Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {

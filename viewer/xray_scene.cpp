@@ -20,8 +20,6 @@ Image rgbFromGrey(const Image& grey) {
 }
 
 Result<void> checkParams(const XraySceneParams& p) {
-  if (p.mode == OutputMode::kQuadBuffer)
-    return badUsage("the X-ray scene composes images; quad-buffer shows presentEyes instead");
   if (needsSequence(p.cue) && (p.rockFrames < 1 || p.rockFrames > 720))
     return badUsage(strf("rocking frames must be in 1..720, not %d", p.rockFrames));
   if (needsSequence(p.cue) && !(p.rockPeriodS >= 0.05 && p.rockPeriodS <= 3600))
@@ -196,6 +194,9 @@ Result<void> XrayScene::present(int frameIndex, const Cursor3D* cursor, Image& o
 }
 
 Result<std::vector<Image>> XrayScene::composedFrames() const {
+  if (effectiveMode() == OutputMode::kQuadBuffer)
+    return badUsage(
+        "quad-buffer shows each eye in its own buffer (presentEyes): nothing to compose");
   std::vector<Image> out(frames_.size());
   for (std::size_t i = 0; i < frames_.size(); ++i)
     if (auto ok = composeStereoInto(frames_[i].left, frames_[i].right, effectiveMode(), out[i]);

@@ -85,6 +85,7 @@ class XrayScene {
   // Cursor and markers drawn into the cached eyes, then composed for effectiveMode().
   [[nodiscard]] Result<void> present(int frameIndex, const Cursor3D* cursor, Image& out) const;
   // Every frame composed without sprites for effectiveMode(): what a presenter caches.
+  // Quad-buffer composes nothing (each eye goes to its own buffer: presentEyes).
   [[nodiscard]] Result<std::vector<Image>> composedFrames() const;
   // The cursor and markers as patches over composedFrames()[frameIndex]: only the sprites'
   // window is recomposed (applyPatches over the cached frame gives present()'s image).

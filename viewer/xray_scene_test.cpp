@@ -265,14 +265,34 @@ TEST(XrayScene, CursorInputFollowsTheFanRays) {
   EXPECT_EQ(c.world(), kept);
 }
 
-TEST(XrayScene, RefusesBadInput) {
-  // Quad-buffer, empty rocking, mismatched images and same-angle pairs are refused; a
-  // cursor behind the source is an error, not a drawing.
+TEST(XrayScene, QuadBufferGivesBothEyesAndComposesNothing) {
+  // Quad-buffer: each eye with its sprites for its own back buffer, no composed cache.
   Fixture f = makeFixture();
   XraySceneParams p = smallParams();
   p.mode = OutputMode::kQuadBuffer;
-  EXPECT_FALSE(XrayScene::fromVolume(f.phantom.volume, f.geometry, p));
-  p = smallParams(Cue::kMotion);
+  auto s = XrayScene::fromVolume(f.phantom.volume, f.geometry, p);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ((*s)->effectiveMode(), OutputMode::kQuadBuffer);
+  EXPECT_FALSE((*s)->composedFrames());
+  Cursor3D cursor(glm::dvec3(0));
+  Image l, r;
+  ASSERT_TRUE((*s)->presentEyes(0, &cursor, l, r));
+  EXPECT_EQ(l.width, f.geometry.widthPx);
+  EXPECT_EQ(r.width, f.geometry.widthPx);
+  double dl = 0, dr = 0;  // the cursor drawn into each eye
+  for (std::size_t i = 0; i < l.pixels.size(); ++i) {
+    dl += std::abs(l.pixels[i] - (*s)->frame(0).left.pixels[i]);
+    dr += std::abs(r.pixels[i] - (*s)->frame(0).right.pixels[i]);
+  }
+  EXPECT_GT(dl, 0.5);
+  EXPECT_GT(dr, 0.5);
+}
+
+TEST(XrayScene, RefusesBadInput) {
+  // Empty rocking, mismatched images and same-angle pairs are refused; a
+  // cursor behind the source is an error, not a drawing.
+  Fixture f = makeFixture();
+  XraySceneParams p = smallParams(Cue::kMotion);
   p.rockFrames = 0;
   EXPECT_FALSE(XrayScene::fromVolume(f.phantom.volume, f.geometry, p));
   const Image im(f.geometry.widthPx, f.geometry.heightPx, 1, 0.5f);

@@ -104,9 +104,8 @@ Result<ViewLoopOptions> loopOptions(const ViewOpts& o) {
 int runXrayView(const ViewOpts& o) {
   auto params = sceneParamsFromOptions(o.stereo);
   if (!params) return report(params.error());
-  if (params->mode == OutputMode::kQuadBuffer) {
-    return report(badUsage("the X-ray scene is shown composed; quad-buffer is not offered for "
-                           "it: choose one of " +
+  if (o.headless && params->mode == OutputMode::kQuadBuffer) {
+    return report(badUsage("quad-buffer output needs a stereo window; headless, choose one of " +
                            outputModeList(false))
                       .error());
   }
@@ -132,7 +131,7 @@ int runXrayView(const ViewOpts& o) {
   XrayScene& scene = *view->scene;
   const OutputMode mode = scene.effectiveMode();
   const glm::ivec2 size = composedSize(mode, scene.eyeWidth(), scene.eyeHeight());
-  auto ctx = openContext(o, size.x, size.y, false);
+  auto ctx = openContext(o, size.x, size.y, scene.params().mode == OutputMode::kQuadBuffer);
   if (!ctx) return report(ctx.error());
   std::fprintf(stderr, "[view] X-ray %d × %d px per image; %s\n", scene.eyeWidth(),
                scene.eyeHeight(), (*ctx)->description().c_str());

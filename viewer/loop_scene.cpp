@@ -1,0 +1,183 @@
+#include "viewer/loop_scene.h"
+
+#include <chrono>
+
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class VolumeLoopScene final : public LoopScene {
+ public:
+  VolumeLoopScene(VolumeScene& s, std::FILE* log) : s_(s), log_(log) {}
+
+  Result<void> prepare(GlPresenter& presenter) override {
+    double ms = 0;
+    auto frames = s_.precompute(&ms);
+    if (!frames) return std::unexpected(frames.error());
+    frames_ = std::move(*frames);
+    std::vector<const Image*> composed;
+    for (const auto& f : frames_) {
+      if (f.composedMode) composed.push_back(&f.composed);
+    }
+    if (composed.size() == frames_.size()) {
+      if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
+    }
+    std::fprintf(log_, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
+                 std::string(toString(s_.params().mode)).c_str(),
+                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
+    return {};
+  }
+  int frameAt(double tS) const override {
+    const int n = static_cast<int>(frames_.size());
+    return n > 1 ? dc::frameAt(s_.params().motion, tS) % n : 0;
+  }
+  OutputMode mode() const override { return s_.params().mode; }
+  OutputMode shownMode() const override { return s_.effectiveMode(); }
+  Cue cue() const override { return s_.params().cue; }
+  glm::ivec2 eyeSize() const override { return {s_.viewport().widthPx, s_.viewport().heightPx}; }
+  void setMode(OutputMode m) override { s_.setMode(m); }
+  Result<void> setCue(Cue c) override {
+    s_.setCue(c);
+    return {};
+  }
+  Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
+    auto rig = s_.rigAt(frames_[frame].spinDeg);
+    if (!rig) return std::unexpected(rig.error());
+    const bool centre = hit.bothEyes || !needsSecondEye(s_.params().cue);
+    c.moveToPixel(*rig, centre ? Eye::kCentre : hit.eye, hit.pixel);
+    return {};
+  }
+  Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
+    auto rig = s_.rigAt(frames_[frame].spinDeg);
+    if (!rig) return std::unexpected(rig.error());
+    c.moveDepth(*rig, mm);
+    return {};
+  }
+  Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
+    return s_.presentPatches(frames_[frame], c, out);
+  }
+  Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
+    if (auto ok = s_.presentEyes(frames_[frame], c, l, r); !ok) return std::unexpected(ok.error());
+    return true;
+  }
+  std::string markerJson(int, const glm::dvec3& w) const override {
+    return strf("\"world\": [%.4f, %.4f, %.4f]", w.x, w.y, w.z);
+  }
+
+ private:
+  VolumeScene& s_;
+  std::FILE* log_;
+  std::vector<SceneFrame> frames_;
+};
+
+class XrayLoopScene final : public LoopScene {
+ public:
+  XrayLoopScene(std::unique_ptr<XrayScene> s, XraySceneMaker remake, std::FILE* log)
+      : s_(std::move(s)), remake_(std::move(remake)), log_(log) {}
+
+  Result<void> prepare(GlPresenter& presenter) override {
+    const auto t0 = Clock::now();
+    if (s_->effectiveMode() != OutputMode::kQuadBuffer) {
+      auto composed = s_->composedFrames();
+      if (!composed) return std::unexpected(composed.error());
+      std::vector<const Image*> ptrs;
+      for (const Image& f : *composed) ptrs.push_back(&f);
+      if (auto ok = presenter.cacheFrames(ptrs); !ok) return ok;
+    }
+    const XrayFrame& f = s_->frame(0);
+    std::fprintf(log_,
+                 "[view] X-ray, mode %s, cue %s: %d frame(s), gantry %.2f° / %.2f°, composed in "
+                 "%.0f ms\n",
+                 std::string(toString(s_->effectiveMode())).c_str(),
+                 std::string(toString(s_->params().cue)).c_str(), s_->frameCount(), f.thetaLeftDeg,
+                 f.thetaRightDeg,
+                 std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    return {};
+  }
+  int frameAt(double tS) const override { return s_->frameAt(tS); }
+  OutputMode mode() const override { return s_->params().mode; }
+  OutputMode shownMode() const override { return s_->effectiveMode(); }
+  Cue cue() const override { return s_->params().cue; }
+  glm::ivec2 eyeSize() const override { return {s_->eyeWidth(), s_->eyeHeight()}; }
+  void setMode(OutputMode m) override { s_->setMode(m); }
+  Result<void> setCue(Cue c) override {
+    if (!remake_) return {};
+    auto s = remake_(c);
+    if (!s) return std::unexpected(s.error());
+    (*s)->setMode(s_->params().mode);
+    s_ = std::move(*s);
+    return {};
+  }
+  Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
+    const bool right = !hit.bothEyes && hit.eye == Eye::kRight;
+    return s_->moveCursorToPixel(frame, hit.pixel, c, right);
+  }
+  Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
+    return s_->moveCursorDepth(frame, mm, c);
+  }
+  Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
+    return s_->presentPatches(frame, c, out);
+  }
+  Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
+    if (auto ok = s_->presentEyes(frame, &c, l, r); !ok) return std::unexpected(ok.error());
+    return true;
+  }
+  std::string markerJson(int frame, const glm::dvec3& w) const override {
+    const glm::dvec3 s = s_->scannerFromWorld(w);
+    std::string out = strf("\"world\": [%.6f, %.6f, %.6f], \"scanner_mm\": [%.6f, %.6f, %.6f]", w.x,
+                           w.y, w.z, s.x, s.y, s.z);
+    if (auto pr = s_->project(frame, w)) {
+      const XrayFrame& f = s_->frame(frame);
+      out += strf(", \"left\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaLeftDeg,
+                  pr->views[0].pixel.x, pr->views[0].pixel.y);
+      if (!f.right.pixels.empty())
+        out += strf(", \"right\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaRightDeg,
+                    pr->views[1].pixel.x, pr->views[1].pixel.y);
+    }
+    return out;
+  }
+
+ private:
+  std::unique_ptr<XrayScene> s_;
+  XraySceneMaker remake_;
+  std::FILE* log_;
+};
+
+}  // namespace
+
+Result<void> pointCursorAt(LoopScene& scene, const GlPresenter& presenter, int frame,
+                           const glm::dvec2& window, Cursor3D& cursor) {
+  const glm::ivec2 eye = scene.eyeSize();
+  const OutputMode mode = scene.shownMode();
+  const glm::dvec2 px = presenter.imageFromWindow(window, composedSize(mode, eye.x, eye.y));
+  auto hit = eyePixelFromComposed(mode, eye.x, eye.y, px);
+  if (!hit) return {};
+  return scene.pointAt(frame, *hit, cursor);
+}
+
+Result<void> drawFrame(LoopScene& scene, GlPresenter& presenter, RenderContext& ctx, int frame,
+                       const Cursor3D& cursor, FrameScratch& scratch) {
+  if (scene.shownMode() == OutputMode::kQuadBuffer && ctx.hasQuadBuffer()) {
+    auto two = scene.eyes(frame, cursor, scratch.left, scratch.right);
+    if (!two) return std::unexpected(two.error());
+    if (*two)
+      return presenter.drawQuadBuffer(scratch.left, scratch.right, ctx.width(), ctx.height());
+  }
+  // The frame is on the GPU already: only the cursor's window goes up.
+  if (auto ok = scene.patches(frame, cursor, scratch.patches); !ok) return ok;
+  return presenter.drawCached(frame, scratch.patches, ctx.width(), ctx.height());
+}
+
+std::unique_ptr<LoopScene> makeVolumeLoopScene(VolumeScene& scene, std::FILE* log) {
+  return std::make_unique<VolumeLoopScene>(scene, log);
+}
+
+std::unique_ptr<LoopScene> makeXrayLoopScene(std::unique_ptr<XrayScene> scene,
+                                             XraySceneMaker remake, std::FILE* log) {
+  return std::make_unique<XrayLoopScene>(std::move(scene), std::move(remake), log);
+}
+
+}  // namespace dc

@@ -1,0 +1,66 @@
+// A scene as the interactive loops see it (`depthcue view` and the study's trial window): its
+// frames precomputed and uploaded, the frame on screen at a time, the cursor's patches over it
+// (or both eyes for quad-buffer), and cursor input in the scene's own projection: the volume
+// scene's stereo rig, or the X-ray scene's LODOX fan rays.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "viewer/gl_presenter.h"
+#include "viewer/render_context.h"
+#include "viewer/stereo_compose.h"
+#include "viewer/view_loop.h"
+#include "viewer/volume_scene.h"
+#include "viewer/xray_scene.h"
+
+namespace dc {
+
+// What the loop needs of a scene: its cached frames, the frame on screen at a time, the cursor's
+// patches over it, and cursor input in that scene's projection.
+class LoopScene {
+ public:
+  virtual ~LoopScene() = default;
+  // Precomputes the frames of the current mode and cue and uploads them.
+  [[nodiscard]] virtual Result<void> prepare(GlPresenter& presenter) = 0;
+  [[nodiscard]] virtual int frameAt(double tS) const = 0;
+  [[nodiscard]] virtual OutputMode mode() const = 0;       // as asked
+  [[nodiscard]] virtual OutputMode shownMode() const = 0;  // motion-only: one eye
+  [[nodiscard]] virtual Cue cue() const = 0;
+  [[nodiscard]] virtual glm::ivec2 eyeSize() const = 0;
+  virtual void setMode(OutputMode m) = 0;
+  [[nodiscard]] virtual Result<void> setCue(Cue c) = 0;
+  [[nodiscard]] virtual Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) = 0;
+  [[nodiscard]] virtual Result<void> moveDepth(int frame, double mm, Cursor3D& c) = 0;
+  [[nodiscard]] virtual Result<void> patches(int frame, const Cursor3D& c,
+                                             std::vector<ImagePatch>& out) = 0;
+  // Quad-buffer: both eyes with the cursor drawn in (false: the scene has no such path).
+  [[nodiscard]] virtual Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) = 0;
+  // The JSON fields of a confirmed marker after "marker".
+  [[nodiscard]] virtual std::string markerJson(int frame, const glm::dvec3& world) const = 0;
+};
+
+// The volume scene (which must outlive the result) and the X-ray scene; status lines go to log.
+[[nodiscard]] std::unique_ptr<LoopScene> makeVolumeLoopScene(VolumeScene& scene, std::FILE* log);
+// `remake` builds the X-ray scene of another cue (the C key); without it setCue does nothing.
+[[nodiscard]] std::unique_ptr<LoopScene> makeXrayLoopScene(std::unique_ptr<XrayScene> scene,
+                                                           XraySceneMaker remake, std::FILE* log);
+
+// Moves the cursor under a window position (pixels, top-left origin) through the image the
+// presenter last drew. Outside the image nothing moves.
+[[nodiscard]] Result<void> pointCursorAt(LoopScene& scene, const GlPresenter& presenter, int frame,
+                                         const glm::dvec2& window, Cursor3D& cursor);
+
+// Draws frame `frame` with the cursor into the current context: both eyes into their own back
+// buffers for quad-buffer (when the context has them), else the cached frame with the cursor's
+// patches uploaded over it. `left`, `right`, `patches` are reused work buffers.
+struct FrameScratch {
+  Image left, right;
+  std::vector<ImagePatch> patches;
+};
+[[nodiscard]] Result<void> drawFrame(LoopScene& scene, GlPresenter& presenter, RenderContext& ctx,
+                                     int frame, const Cursor3D& cursor, FrameScratch& scratch);
+
+}  // namespace dc
