@@ -2,6 +2,7 @@
 // presenter in a real GLFW window under Xvfb, the participant's mouse and keys arriving as X
 // events (xdotool, tests/window_session.sh), both systems and two cues, the trials committed
 // with source 'human', their timing and frame intervals, and the typed feedback.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -135,6 +136,25 @@ TEST(StudyWindow, InteractiveDemo) {
   auto headless = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + demo);
   EXPECT_EQ(headless.status, 2);
   EXPECT_NE(headless.err.find("needs a display"), std::string::npos) << headless.err;
+}
+
+// Without a display a human session is refused before anything is recorded: one line, exit
+// status 2, and the same ID can start once a display is there (no empty session to resume).
+TEST(StudyWindow, NoDisplayRecordsNothing) {
+  const fs::path dir = fs::temp_directory_path() / "depthcue_study_nodisplay";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string protocol = std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/demo.json";
+  const std::string db = (dir / "s.sqlite").string();
+  for (int i = 0; i < 2; ++i) {
+    auto r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + kExe + " study run " + protocol +
+                        " --participant p1 --db " + db);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot open a window"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("already has a session"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.out.find("[study]"), std::string::npos) << r.out;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The stereo viewer driven as a user would: `depthcue view` headless and in a real GLFW window
 // under Xvfb (xvfb-run is the window process's launcher), its error lines, and bench stereo.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -101,7 +102,8 @@ TEST(ViewerCli, QuadBufferUnavailableIsOneClearLine) {
 // Without a display the window cannot open: a clear error, not a crash.
 TEST(ViewerCli, NoDisplayIsAClearError) {
   auto r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + kView + "--quit-after 1");
-  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("depthcue: cannot open a window"), std::string::npos) << r.err;
 }
 

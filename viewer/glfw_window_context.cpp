@@ -98,15 +98,27 @@ class GlfwWindowContext final : public RenderContext {
   InputHandlers input_;
 };
 
-}  // namespace
-
-Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o) {
+// A missing display is the user's set-up, not a fault: exit status 2, one line.
+Result<void> initGlfw() {
   glfwSetErrorCallback(onGlfwError);
   lastGlfwError().clear();
   if (glfwInit() != GLFW_TRUE) {
-    return makeError(ErrorCode::kGl, "cannot open a window (" + lastGlfwError() +
-                                         "); without a display use `depthcue render --stereo`");
+    return badUsage("cannot open a window (" + lastGlfwError() +
+                    "); without a display use `depthcue render --stereo` or --headless");
   }
+  return {};
+}
+
+}  // namespace
+
+Result<void> checkWindowSystem() {
+  if (auto ok = initGlfw(); !ok) return ok;
+  glfwTerminate();
+  return {};
+}
+
+Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o) {
+  if (auto ok = initGlfw(); !ok) return std::unexpected(ok.error());
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);

@@ -22,4 +22,8 @@ struct WindowOptions {
 
 [[nodiscard]] Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o);
 
+// Whether windows can be opened at all (a display is there), without opening one: callers
+// check before they record anything that a window will follow.
+[[nodiscard]] Result<void> checkWindowSystem();
+
 }  // namespace dc

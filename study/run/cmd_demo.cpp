@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -27,6 +26,7 @@
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
+#include "viewer/glfw_window_context.h"
 #include "volume/phantom.h"
 #include "volume/slices.h"
 #include "volume/strings.h"
@@ -227,12 +227,12 @@ Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
 }
 
 int runDemo(const DemoOpts& o) {
-  const char* display = std::getenv("DISPLAY");
-  const char* wayland = std::getenv("WAYLAND_DISPLAY");
-  if (o.interactive && !(display && *display) && !(wayland && *wayland)) {
-    return report(badUsage("demo --interactive needs a display (DISPLAY is not set); "
-                           "`depthcue demo` runs headless")
-                      .error());
+  if (o.interactive) {
+    if (auto ok = checkWindowSystem(); !ok) {
+      return report(badUsage("demo --interactive needs a display: " + ok.error().message +
+                             "; `depthcue demo` runs headless")
+                        .error());
+    }
   }
   const int steps = o.interactive ? 6 : 5;
   std::error_code ec;

@@ -88,7 +88,10 @@ Result<std::unique_ptr<RenderContext>> openContext(const ViewOpts& o, int w, int
   return makeWindowContext({w, h, "DepthCue: " + o.source, quad, !o.noVsync, true});
 }
 
+// The input script, and a display when a window will be needed: both checked before any work.
 Result<ViewLoopOptions> loopOptions(const ViewOpts& o) {
+  if (!o.headless)
+    if (auto ok = checkWindowSystem(); !ok) return std::unexpected(ok.error());
   ViewLoopOptions lo;
   lo.quitAfterFrames = o.headless && o.quitAfter == 0 ? 1 : o.quitAfter;
   lo.screenshotPath = o.screenshot;

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "viewer/glfw_window_context.h"
 #include "viewer/trial_view.h"
 #include "volume/strings.h"
 
@@ -79,6 +80,8 @@ class ViewerPresenter final : public StimulusPresenter {
 }  // namespace
 
 Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol& protocol) {
+  // Before any session is recorded: no display means no session, not an empty one to resume.
+  if (auto ok = checkWindowSystem(); !ok) return std::unexpected(ok.error());
   return std::make_unique<ViewerPresenter>(protocol);
 }
 

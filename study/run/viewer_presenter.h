@@ -1,5 +1,6 @@
 // The interactive presenter: a person in front of the viewer's window, on viewer/ (scenes,
-// stereo output, motion cue, 3D cursor). Fails (kGl) when no window can be opened.
+// stereo output, motion cue, 3D cursor). Fails (exit status 2) when no window can be opened,
+// before anything is recorded.
 #pragma once
 
 #include <memory>
