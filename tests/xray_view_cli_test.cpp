@@ -238,5 +238,29 @@ TEST(XrayViewCli, WindowMatchesHeadless) {
   EXPECT_NE(quad.err.find("side-by-side"), std::string::npos) << quad.err;
 }
 
+// bench xray-view prints error beside time for every row: the radiograph against a finer step,
+// patched frames against a full redraw (exactly equal), the cursor against its projection.
+TEST(XrayViewCli, BenchPrintsErrorBesideTime) {
+  auto r = runCommand(kExe +
+                      " bench xray-view --source phantom:head:32 --width-px 64 --frames 4 "
+                      "--present-frames 20 --reps 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["bench"], "xray-view");
+  ASSERT_EQ(j["rows"].size(), 5u);
+  for (const auto& row : j["rows"]) {
+    EXPECT_GT(row["median_ms"].get<double>(), 0.0) << row.dump();
+    EXPECT_FALSE(row["error"].get<std::string>().empty()) << row.dump();
+  }
+  EXPECT_NE(j["rows"][0]["error"].get<std::string>().find("vs step/4"), std::string::npos);
+  EXPECT_NE(j["rows"][2]["error"].get<std::string>().find("8 radiographs"), std::string::npos);
+  const std::string present = j["rows"][4]["error"];
+  EXPECT_NE(present.find("patched = full redraw (max 0.0e+00)"), std::string::npos) << present;
+  double px = 99;
+  ASSERT_EQ(std::sscanf(present.c_str() + present.find("cursor drawn") + 13, "%lf", &px), 1);
+  EXPECT_LT(px, 0.1) << present;
+  EXPECT_GT(j["rows"][4]["fps"].get<double>(), 0.0);
+}
+
 }  // namespace
 }  // namespace dc

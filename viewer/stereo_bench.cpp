@@ -178,9 +178,9 @@ Result<StereoBenchResult> runStereoBench(const Volume& volume, const TransferFun
 }
 
 std::string formatTable(const StereoBenchResult& r) {
-  std::string s = "bench stereo -- " + r.machine + "\n" + r.parallax + "\n";
-  s += strf("%-52s %11s %11s %7s %8s  %s\n", "case", "median ms", "total ms", "x mono", "fps",
-            "error / check");
+  std::string s = "bench " + r.name + " -- " + r.machine + "\n" + r.parallax + "\n";
+  s += strf("%-52s %11s %11s %7s %8s  %s\n", "case", "median ms", "total ms", r.ratioLabel.c_str(),
+            "fps", "error / check");
   for (const auto& row : r.rows) {
     s += strf("%-52s %11.2f %11s %7s %8s  %s\n", row.what.c_str(), row.medianMs,
               row.totalMs > 0 ? strf("%.1f", row.totalMs).c_str() : "-",
@@ -193,6 +193,7 @@ std::string formatTable(const StereoBenchResult& r) {
 
 std::string formatJson(const StereoBenchResult& r) {
   nlohmann::json j;
+  j["bench"] = r.name;
   j["machine"] = r.machine;
   j["parallax"] = r.parallax;
   j["peak_rss_mb"] = r.peakRssMb;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "viewer/volume_scene.h"
+#include "viewer/xray_scene.h"
 
 namespace dc {
 
@@ -29,6 +30,8 @@ struct StereoBenchRow {
 };
 
 struct StereoBenchResult {
+  std::string name = "stereo";        // the bench's name in the table's title
+  std::string ratioLabel = "x mono";  // what the ratio column is against
   std::vector<StereoBenchRow> rows;
   std::string machine;   // the GL renderer that presented
   std::string parallax;  // the scene's parallax report
@@ -38,6 +41,20 @@ struct StereoBenchResult {
 [[nodiscard]] Result<StereoBenchResult> runStereoBench(const Volume& volume,
                                                        const TransferFunction& tf,
                                                        const StereoBenchParams& p);
+// `depthcue bench xray-view`: the X-ray scene's cost, error beside time. One radiograph against
+// a reference at a quarter of the step, the stereo pair and the rocking sequence synthesised,
+// the frames composed for the output mode, and presenting with a moving cursor (patched frames
+// checked against a full redraw, the cursor's drawn centre against its LODOX projection).
+struct XrayViewBenchParams {
+  int widthPx = 512;        // detector columns of the geometry fitted to the volume
+  int frames = 24;          // rocking sequence
+  int presentFrames = 240;  // frames presented for the rate
+  int reps = 3;
+  XraySceneParams scene;
+};
+[[nodiscard]] Result<StereoBenchResult> runXrayViewBench(const Volume& volume,
+                                                         const XrayViewBenchParams& p);
+
 [[nodiscard]] std::string formatTable(const StereoBenchResult& r);
 [[nodiscard]] std::string formatJson(const StereoBenchResult& r);
 

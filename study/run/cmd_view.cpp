@@ -205,6 +205,21 @@ int runBench(BenchOpts& o) {
   return 0;
 }
 
+struct XrayBenchOpts {
+  std::string source = "phantom:head:128";
+  XrayViewBenchParams bench;
+  bool json = false;
+};
+
+int runXrayBench(XrayBenchOpts& o) {
+  auto vol = openVolume(o.source);
+  if (!vol) return report(vol.error());
+  auto r = runXrayViewBench(*vol, o.bench);
+  if (!r) return report(r.error());
+  std::printf("%s\n", o.json ? formatJson(*r).c_str() : formatTable(*r).c_str());
+  return 0;
+}
+
 }  // namespace
 
 void registerView(Registry& r) {
@@ -269,6 +284,32 @@ void registerView(Registry& r) {
       ->capture_default_str();
   bench->add_flag("--json", b->json, "JSON instead of a table");
   bench->callback([b, &sel = r.selected] { sel = [b] { return runBench(*b); }; });
+
+  auto x = std::make_shared<XrayBenchOpts>();
+  x->bench.scene.mode = OutputMode::kAnaglyphDubois;
+  x->bench.scene.thetaRightDeg = 4;
+  x->bench.scene.rockAmplitudeDeg = 10;
+  x->bench.scene.drr.stepVoxels = 1.0;
+  CLI::App* xb = r.bench.add_subcommand(
+      "xray-view", "the X-ray scene: radiograph error and time, pair and sequence, presenting");
+  xb->add_option("--source", x->source, "volume or phantom")->capture_default_str();
+  xb->add_option("--width-px", x->bench.widthPx, "detector columns")
+      ->check(CLI::Range(8, 4096))
+      ->capture_default_str();
+  xb->add_option("--frames", x->bench.frames, "rocking sequence frames")
+      ->check(CLI::Range(2, 720))
+      ->capture_default_str();
+  xb->add_option("--present-frames", x->bench.presentFrames, "frames presented for the rate")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  xb->add_option("--reps", x->bench.reps, "repetitions of the single radiograph")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  xb->add_option("--step", x->bench.scene.drr.stepVoxels, "DRR step in voxels")
+      ->check(CLI::Range(0.05, 8.0))
+      ->capture_default_str();
+  xb->add_flag("--json", x->json, "JSON instead of a table");
+  xb->callback([x, &sel = r.selected] { sel = [x] { return runXrayBench(*x); }; });
 }
 
 }  // namespace dc::cli

@@ -1,0 +1,167 @@
+// `depthcue bench xray-view` (declared in stereo_bench.h, whose table it shares).
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "viewer/loop_scene.h"
+#include "viewer/stereo_bench.h"
+#include "volume/strings.h"
+
+namespace dc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+double peakRssMbNow() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// RMSE and max over the first channel of two one-channel images.
+std::string imageError(const Image& a, const Image& ref) {
+  double se = 0, mx = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d = a.pixels[i] - ref.pixels[i];
+    se += d * d;
+    mx = std::max(mx, std::abs(d));
+  }
+  return strf("RMSE %.2e, max %.2e vs step/4", std::sqrt(se / a.pixels.size()), mx);
+}
+
+// The cursor's coverage-weighted centre in an eye drawn over grey (its colour has r > b).
+std::optional<glm::dvec2> spriteCentre(const Image& drawn, const Image& plain) {
+  double sw = 0, su = 0, sv = 0;
+  for (int y = 0; y < drawn.height; ++y)
+    for (int x = 0; x < drawn.width; ++x) {
+      const double a = std::abs(drawn.at(x, y, 0) - plain.at(x, y, 0)) +
+                       std::abs(drawn.at(x, y, 2) - plain.at(x, y, 2));
+      if (a <= 1e-4) continue;
+      sw += a;
+      su += a * (x + 0.5);
+      sv += a * (y + 0.5);
+    }
+  if (sw <= 0) return std::nullopt;
+  return glm::dvec2(su / sw, sv / sw);
+}
+
+}  // namespace
+
+Result<StereoBenchResult> runXrayViewBench(const Volume& volume, const XrayViewBenchParams& p) {
+  if (p.reps < 1 || p.presentFrames < 1 || p.frames < 2)
+    return badUsage("bench xray-view needs reps ≥ 1, present frames ≥ 1 and frames ≥ 2");
+  StereoBenchResult out;
+  out.name = "xray-view";
+  out.ratioLabel = "x 1 DRR";
+  auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), p.widthPx);
+  if (!g) return std::unexpected(g.error());
+  out.parallax =
+      strf("LODOX geometry fitted to the volume: %d × %d px, %.3f mm pitch; pair %g° / %g°",
+           g->widthPx, g->heightPx, g->pixelPitchXMm, p.scene.thetaLeftDeg, p.scene.thetaRightDeg);
+
+  // One radiograph against a reference at a quarter of the step.
+  auto drr = DrrRenderer::create(volume, *g, p.scene.drr);
+  if (!drr) return std::unexpected(drr.error());
+  DrrOptions fine = p.scene.drr;
+  fine.stepVoxels *= 0.25;
+  auto ref = DrrRenderer::create(volume, *g, fine);
+  if (!ref) return std::unexpected(ref.error());
+  const Image refImage =
+      radiographFromLineIntegral(ref->render(p.scene.thetaLeftDeg), p.scene.radiograph);
+  std::vector<double> ms;
+  Image one;
+  for (int i = 0; i <= p.reps; ++i) {
+    const auto t = Clock::now();
+    one = radiographFromLineIntegral(drr->render(p.scene.thetaLeftDeg), p.scene.radiograph);
+    if (i > 0) ms.push_back(msSince(t));  // the first is a warm-up
+  }
+  std::sort(ms.begin(), ms.end());
+  const double drrMs = ms[ms.size() / 2];
+  out.rows.push_back({strf("radiograph, step %.2g voxels", p.scene.drr.stepVoxels), drrMs, 0, 1.0,
+                      0, imageError(one, refImage)});
+
+  // The scenes a trial builds: the pair, and the rocking sequence of the motion cues.
+  XraySceneParams sp = p.scene;
+  sp.cue = Cue::kStereo;
+  auto t0 = Clock::now();
+  auto pair = XrayScene::fromVolume(volume, *g, sp);
+  if (!pair) return std::unexpected(pair.error());
+  double total = msSince(t0);
+  out.rows.push_back({"stereo pair scene (2 radiographs)", total / 2, total, total / drrMs, 0,
+                      strf("%lld radiographs", static_cast<long long>((*pair)->drrRenders()))});
+  sp.cue = Cue::kStereoMotion;
+  sp.rockFrames = p.frames;
+  t0 = Clock::now();
+  auto seq = XrayScene::fromVolume(volume, *g, sp);
+  if (!seq) return std::unexpected(seq.error());
+  total = msSince(t0);
+  const auto renders = (*seq)->drrRenders();
+  out.rows.push_back({strf("rocking sequence, %d frames x 2 eyes", p.frames),
+                      total / static_cast<double>(renders), total, total / drrMs, 0,
+                      strf("%lld radiographs", static_cast<long long>(renders))});
+  t0 = Clock::now();
+  auto composed = (*seq)->composedFrames();
+  if (!composed) return std::unexpected(composed.error());
+  total = msSince(t0);
+  out.rows.push_back({"compose the sequence, " + std::string(toString((*seq)->effectiveMode())),
+                      total / static_cast<double>(composed->size()), total, 0, 0,
+                      "once per trial (and per mode change)"});
+
+  // Presenting: the cursor moves every frame; only its patches are uploaded.
+  const XrayScene& scene = **seq;
+  const glm::ivec2 size = composedSize(scene.effectiveMode(), scene.eyeWidth(), scene.eyeHeight());
+  auto ctx = makeOffscreenContext(size.x, size.y);
+  if (!ctx) return std::unexpected(ctx.error());
+  out.machine = (*ctx)->description();
+  auto presenter = GlPresenter::create();
+  if (!presenter) return std::unexpected(presenter.error());
+  std::vector<const Image*> ptrs;
+  for (const Image& f : *composed) ptrs.push_back(&f);
+  if (auto ok = presenter->cacheFrames(ptrs); !ok) return std::unexpected(ok.error());
+  const auto [lo, hi] = volume.worldBounds();
+  const glm::dvec3 centre = 0.5 * (lo + hi), half = 0.3 * (hi - lo);
+  std::vector<ImagePatch> patches;
+  double worstPatch = 0, worstCentre = 0;
+  Image full, left, right;
+  t0 = Clock::now();
+  for (int i = 0; i < p.presentFrames; ++i) {
+    const double a = 2.0 * M_PI * i / p.presentFrames;
+    Cursor3D cursor(
+        centre + glm::dvec3(half.x * std::cos(a), half.y * std::sin(a), half.z * std::sin(2 * a)));
+    const int f = i % scene.frameCount();
+    if (auto ok = scene.presentPatches(f, cursor, patches); !ok) return std::unexpected(ok.error());
+    if (auto ok = presenter->drawCached(f, patches, size.x, size.y); !ok)
+      return std::unexpected(ok.error());
+    if (auto ok = (*ctx)->present(); !ok) return std::unexpected(ok.error());
+    if (i % 60 == 0) {  // checks, outside the rate's meaning but inside its time
+      Image patched = (*composed)[f];
+      applyPatches(patches, patched);
+      if (auto ok = scene.present(f, &cursor, full); !ok) return std::unexpected(ok.error());
+      for (std::size_t k = 0; k < full.pixels.size(); ++k)
+        worstPatch =
+            std::max(worstPatch, static_cast<double>(std::abs(full.pixels[k] - patched.pixels[k])));
+      if (auto ok = scene.presentEyes(f, &cursor, left, right); !ok)
+        return std::unexpected(ok.error());
+      auto pr = scene.project(f, cursor.world());
+      auto drawn = spriteCentre(left, scene.frame(f).left);
+      if (pr && drawn)
+        worstCentre = std::max(worstCentre, glm::length(*drawn - pr->views[0].pixel));
+    }
+  }
+  total = msSince(t0);
+  out.rows.push_back(
+      {strf("present %d frames, moving cursor", p.presentFrames), total / p.presentFrames, total, 0,
+       1000.0 * p.presentFrames / total,
+       strf("patched = full redraw (max %.1e); cursor drawn %.3f px from its projection",
+            worstPatch, worstCentre)});
+  out.peakRssMb = peakRssMbNow();
+  return out;
+}
+
+}  // namespace dc
