@@ -170,37 +170,33 @@ Result<TransferFunction> TransferFunction::preset(std::string_view name) {
     return TransferFunction(
         {{0, glm::dvec3(0.3)}, {500, glm::dvec3(0.8, 0.7, 0.6)}, {1500, glm::dvec3(1)}},
         {{0, 0}, {100, 0}, {400, 0.05}, {1500, 0.4}});
+  // The head phantom's tissues: skin, brain, skull, and the beads in yellow.
+  const std::vector<ColourPoint> phantom = {{-1000, glm::dvec3(0)},
+                                            {0, skin},
+                                            {60, flesh},
+                                            {900, bone},
+                                            {2400, glm::dvec3(1.0, 0.85, 0.2)}};
   if (name == "phantom")
-    return TransferFunction({{-1000, glm::dvec3(0)},
-                             {0, skin},
-                             {60, flesh},
-                             {900, bone},
-                             {2400, glm::dvec3(1.0, 0.85, 0.2)}},
-                            {{-1000, 0},
-                             {-300, 0},
-                             {0, 0.01},
-                             {60, 0.02},
-                             {600, 0.12},
-                             {1200, 0.3},
-                             {2200, 0.9},
-                             {2500, 1.0}});
+    return TransferFunction(phantom, {{-1000, 0},
+                                      {-300, 0},
+                                      {0, 0.01},
+                                      {60, 0.02},
+                                      {600, 0.12},
+                                      {1200, 0.3},
+                                      {2200, 0.9},
+                                      {2500, 1.0}});
   if (name == "phantom-beads")
     // The head phantom for a participant: skin and brain all but clear, the skull a faint
     // shell, the beads opaque, so that what is looked for shows through.
-    return TransferFunction({{-1000, glm::dvec3(0)},
-                             {0, skin},
-                             {60, flesh},
-                             {900, bone},
-                             {2400, glm::dvec3(1.0, 0.85, 0.2)}},
-                            {{-1000, 0},
-                             {-300, 0},
-                             {0, 0.002},
-                             {60, 0.003},
-                             {600, 0.03},
-                             {1200, 0.08},
-                             {1800, 0.3},
-                             {2200, 0.9},
-                             {2500, 1.0}});
+    return TransferFunction(phantom, {{-1000, 0},
+                                      {-300, 0},
+                                      {0, 0.002},
+                                      {60, 0.003},
+                                      {600, 0.03},
+                                      {1200, 0.08},
+                                      {1800, 0.3},
+                                      {2200, 0.9},
+                                      {2500, 1.0}});
   return badUsage("unknown transfer function preset \"" + std::string(name) + "\"");
 }
 
