@@ -80,7 +80,7 @@ TEST(XrayViewCli, EveryOutputModeShowsThePair) {
     const fs::path shot = dir / (c.mode + ".png");
     auto r = runCommand(kXview + "--mode " + c.mode + " --screenshot " + shot.string());
     ASSERT_EQ(r.status, 0) << c.mode << ": " << r.err;
-    EXPECT_NE(r.err.find("cue stereo: 1 frame(s), gantry 0.00° / 4.00°"), std::string::npos)
+    EXPECT_NE(r.err.find("cue stereo: 1 frame(s), gantry 0.00° / 4.00°, window"), std::string::npos)
         << r.err;
     auto im = readImage(shot.string());
     ASSERT_TRUE(im) << im.error().str();
@@ -182,6 +182,7 @@ TEST(XrayViewCli, RefusalsAreOneClearLine) {
            {"--input " + (dir / "in.txt").string(), "in.txt:2: unknown event 'jump'"},
            {"--input " + (dir / "none.txt").string(), "cannot open the input script"},
            {"--stereo-angle 0", "share one gantry angle"},
+           {"--window 0.9,0.2", "low < high"},
        }) {
     auto r = runCommand(kXview + c.args);
     EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;

@@ -89,11 +89,11 @@ class XrayLoopScene final : public LoopScene {
     }
     const XrayFrame& f = s_->frame(0);
     std::fprintf(log_,
-                 "[view] X-ray, mode %s, cue %s: %d frame(s), gantry %.2f° / %.2f°, composed in "
-                 "%.0f ms\n",
+                 "[view] X-ray, mode %s, cue %s: %d frame(s), gantry %.2f° / %.2f°, window "
+                 "%.4g..%.4g, composed in %.0f ms\n",
                  std::string(toString(s_->effectiveMode())).c_str(),
                  std::string(toString(s_->params().cue)).c_str(), s_->frameCount(), f.thetaLeftDeg,
-                 f.thetaRightDeg,
+                 f.thetaRightDeg, s_->displayWindow().x, s_->displayWindow().y,
                  std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     return {};
   }

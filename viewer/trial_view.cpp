@@ -69,6 +69,7 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   p.rockAmplitudeDeg = 0.5 * t.xrayMotionRangeDeg;
   p.rockFrames = t.xrayMotionFrames;
   p.rockPeriodS = t.periodS;
+  if (t.xrayWindow) p.displayWindow = glm::dvec2((*t.xrayWindow)[0], (*t.xrayWindow)[1]);
   p.cursorRadiusPx = std::max(3.0, t.imageSize / 96.0);
   return XrayScene::fromVolume(volume, *g, p);
 }

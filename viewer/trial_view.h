@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,8 @@ struct TrialViewParams {
   // X-ray: the pair's scan-angle difference, the gantry sweep and frames of the motion cue.
   double xrayStereoAngleDeg = 4, xrayMotionRangeDeg = 20;
   int xrayMotionFrames = 24;
-  std::string title = "DepthCue study";  // the window's, set once the trial is ready
+  std::optional<std::array<double, 2>> xrayWindow;  // radiograph display window; auto if absent
+  std::string title = "DepthCue study";             // the window's, set once the trial is ready
 };
 
 struct TrialViewAction {

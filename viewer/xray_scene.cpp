@@ -10,12 +10,17 @@ namespace dc {
 
 namespace {
 
-// A one-channel radiograph as RGB grey, so that the sprites keep their colour.
-Image rgbFromGrey(const Image& grey) {
+// A radiograph as RGB through the display window lo..hi, so that the sprites keep their
+// colour (a one-channel image becomes grey).
+Image rgbWindowed(const Image& grey, double lo, double hi) {
   Image out(grey.width, grey.height, 3);
+  const double scale = 1.0 / (hi - lo);
   for (int y = 0; y < grey.height; ++y)
     for (int x = 0; x < grey.width; ++x)
-      for (int c = 0; c < 3; ++c) out.at(x, y, c) = grey.at(x, y, std::min(c, grey.channels - 1));
+      for (int c = 0; c < 3; ++c) {
+        const double v = (grey.at(x, y, std::min(c, grey.channels - 1)) - lo) * scale;
+        out.at(x, y, c) = std::isfinite(v) ? static_cast<float>(std::clamp(v, 0.0, 1.0)) : 0.0f;
+      }
   return out;
 }
 
@@ -24,6 +29,10 @@ Result<void> checkParams(const XraySceneParams& p) {
     return badUsage(strf("rocking frames must be in 1..720, not %d", p.rockFrames));
   if (needsSequence(p.cue) && !(p.rockPeriodS >= 0.05 && p.rockPeriodS <= 3600))
     return badUsage(strf("the rocking period must be in 0.05..3600 s, not %g", p.rockPeriodS));
+  if (p.displayWindow && !(std::isfinite(p.displayWindow->x) && std::isfinite(p.displayWindow->y) &&
+                           p.displayWindow->x < p.displayWindow->y))
+    return badUsage(strf("the display window must be finite with low < high, not %g..%g",
+                         p.displayWindow->x, p.displayWindow->y));
   if (!(p.cursorRadiusPx > 0 && p.cursorRadiusPx < 1000))
     return badUsage(strf("cursor radius must be in (0, 1000) px, not %g", p.cursorRadiusPx));
   return {};
@@ -75,7 +84,7 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
   s->worldFromScanner_ = glm::inverse(s->scannerFromWorld_);
   auto radiograph = [&](double theta) {
     ++s->drrRenders_;
-    return rgbFromGrey(radiographFromLineIntegral(drr->render(theta), p.radiograph));
+    return radiographFromLineIntegral(drr->render(theta), p.radiograph);
   };
   const bool twoEyes = needsSecondEye(p.cue);
   const double mid = 0.5 * (p.thetaLeftDeg + p.thetaRightDeg);
@@ -91,6 +100,7 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
     if (twoEyes) f.right = radiograph(f.thetaRightDeg);
     s->frames_.push_back(std::move(f));
   }
+  if (auto ok = s->finishFrames(); !ok) return std::unexpected(ok.error());
   return s;
 }
 
@@ -116,8 +126,8 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromImages(std::vector<Image> imag
     f.thetaLeftDeg = anglesDeg[l];
     f.thetaRightDeg = anglesDeg[r];
     f.offsetDeg = anglesDeg[l] - anglesDeg[0];
-    f.left = rgbFromGrey(images[l]);
-    if (r != l) f.right = rgbFromGrey(images[r]);
+    f.left = images[l];
+    if (r != l) f.right = images[r];
     s->frames_.push_back(std::move(f));
   };
   if (p.cue == Cue::kStereo) {
@@ -133,7 +143,37 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromImages(std::vector<Image> imag
   for (const XrayFrame& f : s->frames_)
     if (needsSecondEye(p.cue) && f.thetaLeftDeg == f.thetaRightDeg)
       return badInput("images", "the two images of a stereo pair share one gantry angle");
+  if (auto ok = s->finishFrames(); !ok) return std::unexpected(ok.error());
   return s;
+}
+
+Result<void> XrayScene::finishFrames() {
+  if (p_.displayWindow) {
+    window_ = *p_.displayWindow;
+  } else {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const XrayFrame& f : frames_)
+      for (const Image* im : {&f.left, &f.right}) {
+        const int channels = std::min(3, im->channels);  // alpha is not shown
+        for (std::size_t i = 0; i < im->pixels.size(); ++i) {
+          const float v = im->pixels[i];
+          if (static_cast<int>(i % im->channels) < channels && std::isfinite(v)) {
+            lo = std::min(lo, static_cast<double>(v));
+            hi = std::max(hi, static_cast<double>(v));
+          }
+        }
+      }
+    if (!(lo < hi)) {  // blank or constant images: shown as they are
+      lo = std::isfinite(lo) ? std::min(lo, 0.0) : 0.0;
+      hi = lo + 1.0;
+    }
+    window_ = {lo, hi};
+  }
+  for (XrayFrame& f : frames_) {
+    f.left = rgbWindowed(f.left, window_.x, window_.y);
+    if (!f.right.pixels.empty()) f.right = rgbWindowed(f.right, window_.x, window_.y);
+  }
+  return {};
 }
 
 int XrayScene::frameAt(double tS) const {

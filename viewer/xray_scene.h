@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <memory>
+#include <optional>
 #include <vector>
 #include "viewer/cursor.h"
 #include "viewer/motion_cue.h"
@@ -32,6 +33,9 @@ struct XraySceneParams {
   double rockPeriodS = 4.0;  // one sweep forth and back
   DrrOptions drr;
   RadiographMode radiograph = RadiographMode::kAttenuation;
+  // Radiograph values lo..hi shown black..white, the same for every frame (no flicker in
+  // the motion cue); absent: the range of all the scene's radiographs.
+  std::optional<glm::dvec2> displayWindow;
   double cursorRadiusPx = 4.0;
   glm::vec3 cursorColour{1.0f, 0.85f, 0.1f};
   glm::vec3 markerColour{0.1f, 0.9f, 1.0f};
@@ -65,6 +69,8 @@ class XrayScene {
   [[nodiscard]] int frameAt(double tS) const;
   [[nodiscard]] const ScannerGeometry& geometry() const { return geometry_; }
   [[nodiscard]] const XraySceneParams& params() const { return p_; }
+  // The display window used (given, or the radiographs' range).
+  [[nodiscard]] glm::dvec2 displayWindow() const { return window_; }
   [[nodiscard]] int eyeWidth() const { return frames_.front().left.width; }
   [[nodiscard]] int eyeHeight() const { return frames_.front().left.height; }
   void setMode(OutputMode m) { p_.mode = m; }
@@ -110,6 +116,9 @@ class XrayScene {
   glm::dmat4 scannerFromWorld_{1.0}, worldFromScanner_{1.0};
   std::vector<XrayFrame> frames_;
   std::int64_t drrRenders_ = 0;
+  glm::dvec2 window_{0, 1};
+  // The frames' radiographs (as made or loaded) to RGB eyes through the display window.
+  [[nodiscard]] Result<void> finishFrames();
   // The eye rectangle (x0, y0, x1, y1) the sprites of a frame may change, clamped.
   [[nodiscard]] Result<glm::ivec4> spriteRegion(const XrayFrame& f, const Cursor3D& cursor) const;
 

@@ -1,5 +1,6 @@
 #include "viewer/xray_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -286,6 +287,43 @@ TEST(XrayScene, QuadBufferGivesBothEyesAndComposesNothing) {
   }
   EXPECT_GT(dl, 0.5);
   EXPECT_GT(dr, 0.5);
+}
+
+TEST(XrayScene, DisplayWindowIsOneForAllFrames) {
+  // Auto: the range of every radiograph of the sequence maps to black..white, the same for
+  // all frames (the motion cue does not flicker); a given window clamps; a reversed one is
+  // refused.
+  Fixture f = makeFixture();
+  XraySceneParams p = smallParams(Cue::kMotion);
+  auto s = XrayScene::fromVolume(f.phantom.volume, f.geometry, p);
+  ASSERT_TRUE(s) << s.error().str();
+  float lo = 1, hi = 0;
+  std::vector<float> framesMax;
+  for (int i = 0; i < (*s)->frameCount(); ++i) {
+    const Image& im = (*s)->frame(i).left;
+    float m = 0;
+    for (float v : im.pixels) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      m = std::max(m, v);
+    }
+    framesMax.push_back(m);
+  }
+  EXPECT_FLOAT_EQ(lo, 0.0f);
+  EXPECT_FLOAT_EQ(hi, 1.0f);
+  EXPECT_GT((*s)->displayWindow().y, (*s)->displayWindow().x);
+  // One window: not every frame reaches white on its own.
+  EXPECT_LT(*std::min_element(framesMax.begin(), framesMax.end()), 1.0f);
+
+  p.displayWindow = glm::dvec2(0.0, 1e-3);  // nearly everything above: clamped to white
+  auto clamped = XrayScene::fromVolume(f.phantom.volume, f.geometry, p);
+  ASSERT_TRUE(clamped);
+  auto white = [](const Image& im) { return std::count(im.pixels.begin(), im.pixels.end(), 1.0f); };
+  EXPECT_GT(white((*clamped)->frame(0).left), 10 * std::max<long>(1, white((*s)->frame(0).left)));
+  p.displayWindow = glm::dvec2(0.5, 0.5);
+  EXPECT_FALSE(XrayScene::fromVolume(f.phantom.volume, f.geometry, p));
+  p.displayWindow = glm::dvec2(NAN, 1.0);
+  EXPECT_FALSE(XrayScene::fromVolume(f.phantom.volume, f.geometry, p));
 }
 
 TEST(XrayScene, RefusesBadInput) {

@@ -30,6 +30,7 @@ struct ViewOpts {
   int widthPx = 512;
   double thetaDeg = 0, stereoAngleDeg = 4;
   int framesApart = 1;
+  std::vector<double> window;  // X-ray display window LO,HI
   bool framesGiven = false, amplitudeGiven = false;
 };
 
@@ -127,6 +128,7 @@ int runXrayView(const ViewOpts& o) {
   req.scene.rockFrames = o.framesGiven ? o.stereo.frames : 24;
   req.scene.rockAmplitudeDeg = o.amplitudeGiven ? o.stereo.amplitudeDeg : 10.0;
   req.scene.rockPeriodS = o.stereo.periodS;
+  if (o.window.size() == 2) req.scene.displayWindow = glm::dvec2(o.window[0], o.window[1]);
   std::shared_ptr<const Volume> cache;
   auto view = makeXrayView(req, cache);
   if (!view) return report(view.error());
@@ -248,6 +250,10 @@ void registerView(Registry& r) {
   sub->add_option("--stereo-angle", o->stereoAngleDeg,
                   "X-ray: gantry angle of the right image minus the left, degrees")
       ->capture_default_str();
+  sub->add_option("--window", o->window,
+                  "X-ray: radiograph values LO,HI shown black to white (default: their range)")
+      ->delimiter(',')
+      ->expected(2);
   sub->add_option("--frames-apart", o->framesApart,
                   "X-ray sequence: stereo pairs of frames i and i + N")
       ->capture_default_str();

@@ -30,6 +30,7 @@ class ViewerPresenter final : public StimulusPresenter {
     p.xrayStereoAngleDeg = st.system.xray.stereoAngleDeg;
     p.xrayMotionRangeDeg = st.system.xray.motionRangeDeg;
     p.xrayMotionFrames = st.system.xray.motionFrames;
+    p.xrayWindow = st.system.xray.window;
     p.cue = std::string(toString(st.trial.cue));
     p.screenWidthMm = d.screenWidthMm;
     p.screenHeightMm = d.screenHeightMm;
