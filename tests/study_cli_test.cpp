@@ -220,7 +220,9 @@ std::map<int, Row> checkAfterRun(const std::string& path, const std::string& id,
   }
   for (const auto& [i, r] : before) {
     EXPECT_EQ(rows.count(i), 1u) << "committed trial " << i << " vanished (" << id << ")";
-    if (rows.count(i)) EXPECT_EQ(rows.at(i), r) << "committed trial " << i << " changed";
+    if (rows.count(i)) {
+      EXPECT_EQ(rows.at(i), r) << "committed trial " << i << " changed";
+    }
   }
   return rows;
 }

@@ -36,7 +36,7 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   "format": "depthcue-protocol", "version": 1, "name": "window-test",
   "datasets": [ { "id": "head", "source": "phantom:head:48", "features": "phantom" } ],
   "systems": [
-    { "system": "xray", "dataset": "head", "settings": { "stereo_angle_deg": 4.0, "motion_frames": 4, "window": [0.0, 0.8] } },
+    { "system": "xray", "dataset": "head", "settings": { "stereo_angle_deg": "auto", "motion_frames": 4, "window": [0.0, 0.8] } },
     { "system": "volume", "dataset": "head", "settings": { "image_size": 128, "motion_period_s": 2.0 } }
   ],
   "cues": ["stereo", "motion"],
@@ -53,6 +53,8 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   EXPECT_NE(r.out.find("session complete: 4 trials run now"), std::string::npos) << r.out;
   // The protocol's X-ray display window reaches the scene (auto would be the radiographs' range).
   EXPECT_NE(r.err.find("window 0..0.8,"), std::string::npos) << r.err;
+  // "auto": the stereo pair's angle planned for the display's 1.5° budget.
+  EXPECT_NE(r.err.find("[study] X-ray pair planned: 0.000° / "), std::string::npos) << r.err;
 
   auto store = StudyStore::open(db);
   ASSERT_TRUE(store) << store.error().str();

@@ -168,6 +168,26 @@ TEST(XrayViewCli, PreparedSequenceWithTriangulatedMarkers) {
   EXPECT_NE(own.err.find("gantry 0.00° / 10.00°"), std::string::npos) << own.err;
 }
 
+// --stereo-angle auto: the right image's angle planned so the pair's largest parallax meets
+// the display's budget; the bigger the budget, the wider the pair.
+TEST(XrayViewCli, StereoAnglePlannedForTheBudget) {
+  double angles[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    auto r = runCommand(kXview + "--stereo-angle auto --budget " + (i == 0 ? "0.5" : "1.0"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto at = r.err.find("pair planned: 0.000° / ");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    double largest = 0, target = 0;
+    ASSERT_EQ(std::sscanf(r.err.c_str() + at + std::string("pair planned: 0.000° / ").size(),
+                          "%lf°, largest parallax %lf of %lf px", &angles[i], &largest, &target),
+              3)
+        << r.err;
+    EXPECT_NEAR(largest, target, 0.1) << r.err;
+  }
+  EXPECT_GT(angles[0], 0.0);
+  EXPECT_GT(angles[1], angles[0]);
+}
+
 // Refusals: one line naming the problem, exit status 2.
 TEST(XrayViewCli, RefusalsAreOneClearLine) {
   const fs::path dir = tempDir("depthcue_xview_bad");
@@ -183,12 +203,18 @@ TEST(XrayViewCli, RefusalsAreOneClearLine) {
            {"--input " + (dir / "none.txt").string(), "cannot open the input script"},
            {"--stereo-angle 0", "share one gantry angle"},
            {"--window 0.9,0.2", "low < high"},
+           {"--stereo-angle wide", "must be degrees or auto"},
        }) {
     auto r = runCommand(kXview + c.args);
     EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
   }
+  auto seqAuto =
+      runCommand(kExe + " view " + (dir / "seq.json").string() +
+                 " --system xray --headless --stereo-angle auto --geometry " + kGeometry);
+  EXPECT_EQ(seqAuto.status, 2) << seqAuto.err;
+  EXPECT_NE(seqAuto.err.find("a sequence's angles"), std::string::npos) << seqAuto.err;
   auto noGeo =
       runCommand(kExe + " view " + (dir / "seq.json").string() + " --system xray --headless");
   EXPECT_EQ(noGeo.status, 2) << noGeo.err;

@@ -66,6 +66,21 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   p.mode = mode;
   p.thetaLeftDeg = 0;
   p.thetaRightDeg = t.xrayStereoAngleDeg;
+  if (t.xrayStereoAngleAuto && needsSecondEye(p.cue)) {
+    // The pair's largest parallax on this display meets the protocol's budget: the radiograph
+    // is shown one image pixel per screen pixel.
+    ParallaxBudget b;
+    b.value = t.budgetDeg;
+    b.viewingDistanceMm = t.viewingDistanceMm;
+    b.screenPixelMm = t.screenWidthMm / t.widthPx;
+    auto plan = planPairForVolume(volume, *g, p.drr, p.thetaLeftDeg, b);
+    if (!plan) return std::unexpected(plan.error());
+    p.thetaRightDeg = plan->secondThetaDeg;
+    std::fprintf(
+        stderr, "[study] X-ray pair planned: %.3f° / %.3f°, largest parallax %.1f of %.1f px%s%s\n",
+        p.thetaLeftDeg, p.thetaRightDeg, plan->maxParallaxPx, plan->targetPx, plan->met ? "" : "; ",
+        plan->met ? "" : plan->message.c_str());
+  }
   p.rockAmplitudeDeg = 0.5 * t.xrayMotionRangeDeg;
   p.rockFrames = t.xrayMotionFrames;
   p.rockPeriodS = t.periodS;

@@ -29,6 +29,7 @@ struct TrialViewParams {
   double amplitudeDeg = 15, periodS = 4;
   // X-ray: the pair's scan-angle difference, the gantry sweep and frames of the motion cue.
   double xrayStereoAngleDeg = 4, xrayMotionRangeDeg = 20;
+  bool xrayStereoAngleAuto = false;  // plan the pair for the parallax budget instead
   int xrayMotionFrames = 24;
   std::optional<std::array<double, 2>> xrayWindow;  // radiograph display window; auto if absent
   std::string title = "DepthCue study";             // the window's, set once the trial is ready

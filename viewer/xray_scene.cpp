@@ -40,6 +40,21 @@ Result<void> checkParams(const XraySceneParams& p) {
 
 }  // namespace
 
+Result<StereoPlan> planPairForVolume(const Volume& volume, const ScannerGeometry& g,
+                                     const DrrOptions& drr, double thetaLeftDeg,
+                                     const ParallaxBudget& budget) {
+  const glm::dmat4 toScanner = scannerFromWorld(volume, g, drr);
+  const auto [lo, hi] = volume.worldBounds();
+  BoundingRegion box{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    const glm::dvec3 s(toScanner * glm::dvec4(corner, 1.0));
+    box.loMm = glm::min(box.loMm, s);
+    box.hiMm = glm::max(box.hiMm, s);
+  }
+  return planStereoPair(g, thetaLeftDeg, box, budget, +1);
+}
+
 std::vector<double> rockingOffsets(double amplitudeDeg, int frames) {
   std::vector<double> out;
   if (frames <= 1) return {0.0};

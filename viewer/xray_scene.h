@@ -19,6 +19,7 @@
 #include "xray/drr.h"
 #include "xray/lodox_projection.h"
 #include "xray/scanner_geometry.h"
+#include "xray/stereo_plan.h"
 
 namespace dc {
 
@@ -126,6 +127,14 @@ class XrayScene {
   mutable std::vector<Image> composedCache_;
   mutable OutputMode composedCacheMode_ = OutputMode::kMonoLeft;
 };
+
+// The second gantry angle of a pair from thetaLeftDeg (towards larger angles) whose largest
+// parallax over the volume's box meets the budget (xray/stereo_plan, seed 004 §5.3.2). When the
+// gantry cannot reach it, met is false and the plan holds the reachable angle with the most
+// parallax, and why.
+[[nodiscard]] Result<StereoPlan> planPairForVolume(const Volume& volume, const ScannerGeometry& g,
+                                                   const DrrOptions& drr, double thetaLeftDeg,
+                                                   const ParallaxBudget& budget);
 
 // The angle offsets of a rocking sequence: n frames over [−amplitude, amplitude] (n = 1: 0).
 [[nodiscard]] std::vector<double> rockingOffsets(double amplitudeDeg, int frames);

@@ -326,6 +326,38 @@ TEST(XrayScene, DisplayWindowIsOneForAllFrames) {
   EXPECT_FALSE(XrayScene::fromVolume(f.phantom.volume, f.geometry, p));
 }
 
+TEST(XrayScene, PlannedPairMeetsTheParallaxBudget) {
+  // The planned second angle gives the budget's parallax at the volume box's worst corner
+  // region (within the planner's tolerance); an unreachable budget says so with the most the
+  // gantry gives.
+  Fixture f = makeFixture();
+  ParallaxBudget b;
+  b.kind = ParallaxBudget::Kind::kImagePx;
+  b.value = 3.0;
+  auto plan = planPairForVolume(f.phantom.volume, f.geometry, DrrOptions{}, 0.0, b);
+  ASSERT_TRUE(plan) << plan.error().str();
+  ASSERT_TRUE(plan->met) << plan->message;
+  EXPECT_GT(plan->secondThetaDeg, 0.0);
+  EXPECT_NEAR(plan->maxParallaxPx, 3.0, 1e-3);
+  // The corners of the volume's box through the pair: none beyond the budget.
+  const glm::dmat4 toScanner = scannerFromWorld(f.phantom.volume, f.geometry, DrrOptions{});
+  const auto [lo, hi] = f.phantom.volume.worldBounds();
+  double worst = 0;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 c(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    auto pr = projectToPair(f.geometry, 0.0, plan->secondThetaDeg,
+                            glm::dvec3(toScanner * glm::dvec4(c, 1.0)));
+    ASSERT_TRUE(pr);
+    worst = std::max(worst, std::abs(pr->parallaxPx));
+  }
+  EXPECT_LE(worst, 3.0 + 1e-3);
+  b.value = 1e6;
+  auto far = planPairForVolume(f.phantom.volume, f.geometry, DrrOptions{}, 0.0, b);
+  ASSERT_TRUE(far);
+  EXPECT_FALSE(far->met);
+  EXPECT_FALSE(far->message.empty());
+}
+
 TEST(XrayScene, RefusesBadInput) {
   // Empty rocking, mismatched images and same-angle pairs are refused; a
   // cursor behind the source is an error, not a drawing.

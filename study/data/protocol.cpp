@@ -38,7 +38,10 @@ void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayPro
 
 void readXray(JsonChecker& c, const json& j, const std::string& p, XraySettings& x) {
   if (!c.object(j, p, {"stereo_angle_deg", "motion_range_deg", "motion_frames", "window"})) return;
-  c.number(j, p, "stereo_angle_deg", x.stereoAngleDeg, 0.1, 45.0);
+  if (j.is_object() && j.contains("stereo_angle_deg") && j["stereo_angle_deg"] == "auto")
+    x.stereoAngleAuto = true;  // planned per trial from the display's parallax budget
+  else
+    c.number(j, p, "stereo_angle_deg", x.stereoAngleDeg, 0.1, 45.0);
   c.number(j, p, "motion_range_deg", x.motionRangeDeg, 0.0, 180.0);
   c.integer(j, p, "motion_frames", x.motionFrames, 2, 720);
   if (const json* w = c.member(j, p, "window", false)) {

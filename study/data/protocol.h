@@ -47,6 +47,7 @@ struct DisplayProfile {
 
 struct XraySettings {
   double stereoAngleDeg = 4.0;                  // scan-angle difference of the stereo pair
+  bool stereoAngleAuto = false;                 // "auto": planned for the display's parallax budget
   double motionRangeDeg = 20.0;                 // gantry sweep shown as the motion cue
   int motionFrames = 24;                        // radiographs in the motion sequence
   std::optional<std::array<double, 2>> window;  // display window (lo, hi); auto when absent

@@ -137,6 +137,29 @@ TEST(Protocol, VoxelFeaturesAreNormalisedToTheUnitCube) {
   EXPECT_DOUBLE_EQ(u[2], 1.0);
 }
 
+TEST(Protocol, XrayStereoAngleMayBePlanned) {
+  // "auto": the pair's angle is planned for the display's parallax budget; a number is kept;
+  // any other string is an error naming the key.
+  auto parse = [](const std::string& angle) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "x",
+      "datasets": [{"id": "d", "source": "phantom:head:10", "features": "phantom"}],
+      "systems": [{"system": "xray", "dataset": "d", "settings": {"stereo_angle_deg": )" +
+                             angle + R"(}}], "cues": ["stereo"], "trials": {"per_condition": 1}})",
+                         "x.json", ".");
+  };
+  auto planned = parse("\"auto\"");
+  ASSERT_TRUE(planned) << messages(planned.error());
+  EXPECT_TRUE(planned->systems[0].xray.stereoAngleAuto);
+  auto fixed = parse("6.5");
+  ASSERT_TRUE(fixed);
+  EXPECT_FALSE(fixed->systems[0].xray.stereoAngleAuto);
+  EXPECT_DOUBLE_EQ(fixed->systems[0].xray.stereoAngleDeg, 6.5);
+  auto bad = parse("\"wide\"");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(messages(bad.error()).find("stereo_angle_deg must be a number"), std::string::npos)
+      << messages(bad.error());
+}
+
 TEST(Protocol, DigestChangesWithTheText) {
   // Any edit to the protocol changes its digest (a resumed session checks it).
   EXPECT_NE(textDigest("{\"a\": 1}"), textDigest("{\"a\": 2}"));

@@ -13,15 +13,16 @@ namespace dc {
 namespace {
 
 Protocol testProtocol(int perCondition = 3, int practice = 1) {
-  std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "t",
+  // Built by concatenation: GCC 12's -Wrestrict misfires on std::string::replace here.
+  const std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "t",
     "datasets": [{"id": "d", "source": "phantom:head:8", "features": [
        {"id": "f1", "unit": [0.1, 0.1, 0.1]}, {"id": "f2", "unit": [0.5, 0.5, 0.5]},
        {"id": "f3", "unit": [0.9, 0.9, 0.9]}]}],
     "systems": [{"system": "xray", "dataset": "d"}, {"system": "volume", "dataset": "d"}],
     "cues": ["stereo", "motion", "stereo_motion"],
-    "trials": {"per_condition": PER, "practice_per_condition": PRACTICE}})";
-  text.replace(text.find("PER"), 3, std::to_string(perCondition));
-  text.replace(text.find("PRACTICE"), 8, std::to_string(practice));
+    "trials": {"per_condition": )" +
+                           std::to_string(perCondition) + R"(, "practice_per_condition": )" +
+                           std::to_string(practice) + "}}";
   auto p = parseProtocol(text, "t.json", ".");
   EXPECT_TRUE(p);
   return *p;

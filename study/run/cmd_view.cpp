@@ -1,6 +1,8 @@
 // depthcue view SOURCE: the stereo viewer in a GLFW window (or headless with --headless), and
 // depthcue bench stereo: its frame rate, precompute time and stereo-pair cost.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "study/run/commands.h"
@@ -28,7 +30,8 @@ struct ViewOpts {
   std::string system = "volume";
   std::string geometry;
   int widthPx = 512;
-  double thetaDeg = 0, stereoAngleDeg = 4;
+  double thetaDeg = 0;
+  std::string stereoAngle = "4";  // degrees, or "auto": planned for the parallax budget
   int framesApart = 1;
   std::vector<double> window;  // X-ray display window LO,HI
   bool framesGiven = false, amplitudeGiven = false;
@@ -123,7 +126,21 @@ int runXrayView(const ViewOpts& o) {
   req.scene.mode = params->mode;
   req.scene.cue = params->cue;
   req.scene.thetaLeftDeg = o.thetaDeg;
-  req.scene.thetaRightDeg = o.thetaDeg + o.stereoAngleDeg;
+  if (o.stereoAngle == "auto") {
+    ParallaxBudget b;
+    b.value = o.stereo.budgetDeg;
+    b.viewingDistanceMm = params->display.viewingDistanceMm;
+    b.screenPixelMm = params->display.mmPerPixelX();
+    req.planBudget = b;
+  } else {
+    char* end = nullptr;
+    const double angle = std::strtod(o.stereoAngle.c_str(), &end);
+    if (end == o.stereoAngle.c_str() || *end != '\0' || !std::isfinite(angle))
+      return report(
+          badUsage("--stereo-angle must be degrees or auto, not \"" + o.stereoAngle + "\"")
+              .error());
+    req.scene.thetaRightDeg = o.thetaDeg + angle;
+  }
   // The gantry sweeps less than a volume rocks: 24 frames over ±10° unless asked otherwise.
   req.scene.rockFrames = o.framesGiven ? o.stereo.frames : 24;
   req.scene.rockAmplitudeDeg = o.amplitudeGiven ? o.stereo.amplitudeDeg : 10.0;
@@ -132,7 +149,7 @@ int runXrayView(const ViewOpts& o) {
   std::shared_ptr<const Volume> cache;
   auto view = makeXrayView(req, cache);
   if (!view) return report(view.error());
-  for (const std::string& line : view->markerLog) std::fprintf(stderr, "[view] %s\n", line.c_str());
+  for (const std::string& line : view->log) std::fprintf(stderr, "[view] %s\n", line.c_str());
   XrayScene& scene = *view->scene;
   const OutputMode mode = scene.effectiveMode();
   const glm::ivec2 size = composedSize(mode, scene.eyeWidth(), scene.eyeHeight());
@@ -247,8 +264,9 @@ void registerView(Registry& r) {
       ->capture_default_str();
   sub->add_option("--theta", o->thetaDeg, "X-ray: gantry angle of the left image, degrees")
       ->capture_default_str();
-  sub->add_option("--stereo-angle", o->stereoAngleDeg,
-                  "X-ray: gantry angle of the right image minus the left, degrees")
+  sub->add_option("--stereo-angle", o->stereoAngle,
+                  "X-ray: gantry angle of the right image minus the left, degrees, or auto "
+                  "(planned for the display's parallax budget)")
       ->capture_default_str();
   sub->add_option("--window", o->window,
                   "X-ray: radiograph values LO,HI shown black to white (default: their range)")

@@ -19,13 +19,15 @@ namespace {
 using clock = std::chrono::steady_clock;
 
 Protocol testProtocol(int perCondition) {
-  std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "t",
+  // Built by concatenation: GCC 12's -Wrestrict misfires on std::string::replace here.
+  const std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "t",
     "datasets": [{"id": "d", "source": "phantom:head:8", "features": [
        {"id": "f1", "unit": [0.1, 0.2, 0.3]}, {"id": "f2", "unit": [0.7, 0.6, 0.5]}]}],
     "systems": [{"system": "xray", "dataset": "d"}, {"system": "volume", "dataset": "d"}],
     "cues": ["stereo", "motion", "stereo_motion"], "display": {"refresh_hz": 100},
-    "trials": {"per_condition": PER, "practice_per_condition": 0, "time_limit_s": 2}})";
-  text.replace(text.find("PER"), 3, std::to_string(perCondition));
+    "trials": {"per_condition": )" +
+                           std::to_string(perCondition) +
+                           R"(, "practice_per_condition": 0, "time_limit_s": 2}})";
   auto p = parseProtocol(text, "t.json", ".");
   EXPECT_TRUE(p);
   return *p;
@@ -230,7 +232,9 @@ TEST(TrialRunner, ReadOnlyDatabaseStopsBeforeTheNextTrialIsShown) {
   ASSERT_TRUE(s);
   SpyPresenter spy(rig.headless, *store, s->info.sessionId);
   spy.beforeTrial = [&](int shown) {
-    if (shown == 3) ASSERT_TRUE(store->database().exec("PRAGMA query_only = ON"));
+    if (shown == 3) {
+      ASSERT_TRUE(store->database().exec("PRAGMA query_only = ON"));
+    }
   };
   auto sum = runSession(*store, *s, rig.protocol, spy);
   ASSERT_FALSE(sum);

@@ -76,6 +76,10 @@ Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryG
 }
 
 Result<XrayView> fromSequence(const XrayViewRequest& r) {
+  if (r.planBudget)
+    return badUsage(
+        "--stereo-angle auto plans the radiographs of a volume; a sequence's angles "
+        "are those it was taken at (choose the pair with --frames-apart)");
   auto seq = loadSequenceIndex(r.source, !r.geometry.empty());
   if (!seq) return std::unexpected(seq.error());
   auto g = r.geometry.empty() ? Result<ScannerGeometry>(*seq->geometry) : loadGeometry(r.geometry);
@@ -87,13 +91,13 @@ Result<XrayView> fromSequence(const XrayViewRequest& r) {
     for (std::size_t f = 0; f < uv.size(); ++f) views.push_back({seq->angles[f], uv[f]});
     auto t = triangulate(*g, views);
     if (!t) {
-      v.markerLog.push_back("marker " + name + " not triangulated: " + t.error().message);
+      v.log.push_back("marker " + name + " not triangulated: " + t.error().message);
       continue;
     }
     v.markers.push_back(t->pointMm);
-    v.markerLog.push_back(
-        strf("marker %s at (%.2f, %.2f, %.2f) mm, residual %.3f px, condition %.3g", name.c_str(),
-             t->pointMm.x, t->pointMm.y, t->pointMm.z, t->residualPx, t->conditionNumber));
+    v.log.push_back(strf("marker %s at (%.2f, %.2f, %.2f) mm, residual %.3f px, condition %.3g",
+                         name.c_str(), t->pointMm.x, t->pointMm.y, t->pointMm.z, t->residualPx,
+                         t->conditionNumber));
   }
   std::vector<Image> images = std::move(seq->images);
   std::vector<double> angles = std::move(seq->angles);
@@ -124,9 +128,19 @@ Result<XrayView> makeXrayView(const XrayViewRequest& r, std::shared_ptr<const Vo
   auto g = r.geometry.empty() ? fitGeometryToVolume(*vol, ScannerGeometry::statscan(), r.widthPx)
                               : loadGeometry(r.geometry);
   if (!g) return std::unexpected(g.error());
-  auto scene = XrayScene::fromVolume(*vol, *g, r.scene);
-  if (!scene) return std::unexpected(scene.error());
   XrayView v;
+  XraySceneParams params = r.scene;
+  if (r.planBudget && needsSecondEye(params.cue)) {
+    auto plan = planPairForVolume(*vol, *g, params.drr, params.thetaLeftDeg, *r.planBudget);
+    if (!plan) return std::unexpected(plan.error());
+    params.thetaRightDeg = plan->secondThetaDeg;
+    v.log.push_back(strf("pair planned: %.3f° / %.3f°, largest parallax %.1f of %.1f px%s%s",
+                         params.thetaLeftDeg, params.thetaRightDeg, plan->maxParallaxPx,
+                         plan->targetPx, plan->met ? "" : "; ",
+                         plan->met ? "" : plan->message.c_str()));
+  }
+  auto scene = XrayScene::fromVolume(*vol, *g, params);
+  if (!scene) return std::unexpected(scene.error());
   v.scene = std::move(*scene);
   const auto b = vol->worldBounds();
   v.cursorStart = (b[0] + b[1]) * 0.5;

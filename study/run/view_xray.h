@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,13 +22,15 @@ struct XrayViewRequest {
   int widthPx = 512;     // detector columns of the fitted geometry
   XraySceneParams scene;
   int framesApart = 1;  // stereo-motion from a sequence: pairs of frames i, i + framesApart
+  // Set: the right image's angle is planned for this parallax budget (a volume source only).
+  std::optional<ParallaxBudget> planBudget;
 };
 
 struct XrayView {
   std::unique_ptr<XrayScene> scene;
-  glm::dvec3 cursorStart{0};           // world: the volume's centre, or the centre of rotation
-  std::vector<glm::dvec3> markers;     // a sequence's markers, triangulated (world)
-  std::vector<std::string> markerLog;  // one line per triangulated marker (residual, condition)
+  glm::dvec3 cursorStart{0};        // world: the volume's centre, or the centre of rotation
+  std::vector<glm::dvec3> markers;  // a sequence's markers, triangulated (world)
+  std::vector<std::string> log;  // the planned pair, the triangulated markers (residual, condition)
 };
 
 // Builds the scene for the request's cue; called again (with another cue) by the C key. A

@@ -28,6 +28,7 @@ class ViewerPresenter final : public StimulusPresenter {
     p.source = st.dataset.source;
     p.system = std::string(toString(st.system.system));
     p.xrayStereoAngleDeg = st.system.xray.stereoAngleDeg;
+    p.xrayStereoAngleAuto = st.system.xray.stereoAngleAuto;
     p.xrayMotionRangeDeg = st.system.xray.motionRangeDeg;
     p.xrayMotionFrames = st.system.xray.motionFrames;
     p.xrayWindow = st.system.xray.window;
