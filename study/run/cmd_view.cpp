@@ -258,7 +258,7 @@ void registerView(Registry& r) {
       ->check(CLI::IsMember({"volume", "xray"}))
       ->capture_default_str();
   sub->add_option("--geometry", o->geometry,
-                  "X-ray scanner JSON (default: fitted to the volume; required for a sequence)");
+                  "X-ray scanner JSON (default: fitted to the volume, or a sequence index's own)");
   sub->add_option("--width-px", o->widthPx, "X-ray: detector columns of the fitted geometry")
       ->check(CLI::Range(8, 4096))
       ->capture_default_str();
