@@ -19,12 +19,20 @@ TEST(GlCli, BenchRenderJsonHasBothMethodsWithinTarget) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["rows"].is_array());
-  int stack = 0, cpu = 0;
+  int stack = 0, cpu = 0, bricked = 0;
+  double plainDvr = -1, brickedDvr = -2;
   for (const auto& row : j["rows"]) {
     const double rmse = row["rmse"].get<double>();
     ASSERT_TRUE(std::isfinite(rmse));
     EXPECT_GT(row["median_ms"].get<double>(), 0.0);
-    if (row["method"] == "stack-gl") {
+    const std::string method = row["method"];
+    if (method.starts_with("stack-gl-bricks-")) {
+      ++bricked;  // the default setting through bricks of half the volume's side
+      brickedDvr = rmse;
+      EXPECT_EQ(method, "stack-gl-bricks-13");
+    } else if (method == "stack-gl") {
+      if (row["mode"] == "dvr" && row["classification"] == "post" && row["shading"] == false)
+        plainDvr = rmse;
       ++stack;
       if (row["mode"] == "dvr") {
         EXPECT_LE(rmse, 0.02) << row.dump();
@@ -35,6 +43,8 @@ TEST(GlCli, BenchRenderJsonHasBothMethodsWithinTarget) {
   }
   EXPECT_EQ(stack, 7);  // 4 DVR (pre/post × shading) + MIP, MinIP, additive
   EXPECT_EQ(cpu, 7);
+  EXPECT_EQ(bricked, 1);
+  EXPECT_NEAR(brickedDvr, plainDvr, 1e-3) << "bricks draw what one texture draws";
 }
 
 TEST(GlCli, BenchRenderRejectsBadArguments) {

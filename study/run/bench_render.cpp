@@ -34,6 +34,7 @@ struct BenchOpts {
   std::string ctTf = "ct-cthead";
   bool ctGiven = false;  // an explicit --ct that cannot be read is an error, the default skipped
   int frames = 3;
+  int brickLimit = -1;  // the bricked row's brick side; -1: half the largest dimension, 0: none
   bool quick = false;
   bool json = false;
 };
@@ -190,6 +191,31 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     progress(row);
     rows.push_back(row);
   }
+  // The default setting again through bricks (a volume larger than the GL limits is drawn this
+  // way): the error against the same reference, and the cost of the bricks.
+  const Dims& d = ds.volume.dims();
+  const int limit =
+      o.brickLimit >= 0 ? o.brickLimit : static_cast<int>(std::max({d[0], d[1], d[2]}) / 2 + 1);
+  if (limit >= 2) {
+    auto bricked = gl::TextureStackRenderer::create(ds.volume, ds.tf, gl::StackOptions{limit});
+    if (!bricked) return std::unexpected(bricked.error());
+    const Setting s{CompositeMode::kDvr, Classification::kPost, false, 0.5};
+    auto ref = reference(rc, cam, s, refs);
+    if (!ref) return std::unexpected(ref.error());
+    const RenderSettings rs = toSettings(s);
+    auto res = timeFrames(o.frames, [&] { return bricked->render(cam, rs); });
+    if (!res) return std::unexpected(res.error());
+    Row row = res->second;
+    row.dataset = ds.name;
+    row.method = strf("stack-gl-bricks-%d", bricked->brickLimit());
+    row.setting = s;
+    row.slices = bricked->lastSliceCount();
+    std::tie(row.rmse, row.maxErr) = imageError(res->first, *ref);
+    row.textureMiB = static_cast<double>(bricked->textureBytes()) / (1 << 20);
+    row.peakRssMiB = peakRssMiB();
+    progress(row);
+    rows.push_back(row);
+  }
   // The CPU ray caster at its default step (½ voxel, early termination at 0.99) per reference.
   for (const auto& [key, ref] : refs) {
     const Setting s{static_cast<CompositeMode>(std::get<0>(key)),
@@ -249,7 +275,8 @@ Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
 }
 
 std::string settingName(const Row& r) {
-  return r.method == "stack-gl" ? strf("slices %d", r.slices) : strf("step %.3g", r.setting.step);
+  return r.method.starts_with("stack-gl") ? strf("slices %d", r.slices)
+                                          : strf("step %.3g", r.setting.step);
 }
 
 void printTable(const std::vector<Row>& rows, const BenchOpts& o, const std::string& device) {
@@ -258,11 +285,11 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o, const std::str
       o.size);
   std::printf("GL: %s; medians of %d frames (first_ms: the first, which builds stacks)\n",
               device.c_str(), o.frames);
-  std::printf("%-18s %-12s %-8s %-5s %-5s %-12s %8s %8s %10s %10s %9s %9s\n", "dataset", "method",
+  std::printf("%-18s %-18s %-8s %-5s %-5s %-12s %8s %8s %10s %10s %9s %9s\n", "dataset", "method",
               "mode", "class", "shade", "setting", "rmse", "max", "median_ms", "first_ms",
               "tex_MiB", "rss_MiB");
   for (const Row& r : rows) {
-    std::printf("%-18s %-12s %-8s %-5s %-5s %-12s %8.4f %8.4f %10.1f %10.1f %9.1f %9.1f\n",
+    std::printf("%-18s %-18s %-8s %-5s %-5s %-12s %8.4f %8.4f %10.1f %10.1f %9.1f %9.1f\n",
                 r.dataset.c_str(), r.method.c_str(), std::string(toString(r.setting.mode)).c_str(),
                 std::string(toString(r.setting.cls)).c_str(), r.setting.shading ? "on" : "off",
                 settingName(r).c_str(), r.rmse, r.maxErr, r.medianMs, r.firstMs, r.textureMiB,
@@ -339,6 +366,9 @@ void registerBenchRender(Registry& r) {
       ->capture_default_str();
   sub->add_option("--frames", o->frames, "frames per setting; the median is reported")
       ->capture_default_str();
+  sub->add_option("--brick-limit", o->brickLimit,
+                  "brick side of the bricked row (default: half the largest dimension; 0: no row)")
+      ->check(CLI::Range(0, 1 << 16));
   sub->add_flag("--quick", o->quick, "one sampling setting per mode");
   sub->add_flag("--json", o->json, "JSON instead of a table");
   sub->callback([o, ct, &sel = r.selected] {
