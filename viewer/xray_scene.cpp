@@ -63,6 +63,24 @@ std::vector<double> rockingOffsets(double amplitudeDeg, int frames) {
   return out;
 }
 
+std::optional<glm::dvec2> spriteCentre(const Image& drawn, const Image& plain) {
+  double sw = 0, su = 0, sv = 0;
+  for (int y = 0; y < drawn.height; ++y)
+    for (int x = 0; x < drawn.width; ++x) {
+      // Red and blue only: for a colour whose red and blue bracket the grey (the cursor's and
+      // the markers'), |Δr| + |Δb| is the coverage times |red − blue| whatever the grey.
+      const int b = std::min(2, drawn.channels - 1), pb = std::min(2, plain.channels - 1);
+      const double a = std::abs(drawn.at(x, y, 0) - plain.at(x, y, 0)) +
+                       std::abs(drawn.at(x, y, b) - plain.at(x, y, pb));
+      if (a <= 1e-4) continue;
+      sw += a;
+      su += a * (x + 0.5);
+      sv += a * (y + 0.5);
+    }
+  if (sw <= 0) return std::nullopt;
+  return glm::dvec2(su / sw, sv / sw);
+}
+
 void drawXrayCursor(Image& image, const glm::dvec2& pixel, double radiusPx,
                     const glm::vec3& colour) {
   const int x0 = std::max(0, static_cast<int>(std::floor(pixel.x - radiusPx - 2)));

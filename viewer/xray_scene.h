@@ -139,6 +139,11 @@ class XrayScene {
 // The angle offsets of a rocking sequence: n frames over [−amplitude, amplitude] (n = 1: 0).
 [[nodiscard]] std::vector<double> rockingOffsets(double amplitudeDeg, int frames);
 
+// Where sprites were drawn into a grey eye: the coverage-weighted centre (pixel i spans
+// [i, i+1)) of what differs between `drawn` and the same eye without sprites; exact for sprite
+// colours whose red and blue bracket the grey (the cursor's and the markers'). nullopt: none.
+[[nodiscard]] std::optional<glm::dvec2> spriteCentre(const Image& drawn, const Image& plain);
+
 // Draws a ring with a cross at continuous pixel position (u, v) (pixel i spans [i, i+1)),
 // antialiased, into an RGB image.
 void drawXrayCursor(Image& image, const glm::dvec2& pixel, double radiusPx,

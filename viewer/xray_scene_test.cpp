@@ -358,6 +358,24 @@ TEST(XrayScene, PlannedPairMeetsTheParallaxBudget) {
   EXPECT_FALSE(far->message.empty());
 }
 
+TEST(XrayScene, SpriteCentreFindsTheDrawnCursor) {
+  // The drawn ring-and-cross is symmetric: its centre is the continuous position it was drawn
+  // at, to a small fraction of a pixel; nothing drawn, no centre.
+  Image plain(64, 40, 3, 0.4f);
+  for (int y = 0; y < plain.height; ++y)  // a grey ramp under the sprite, as in a radiograph
+    for (int x = 0; x < plain.width; ++x)
+      for (int c = 0; c < 3; ++c) plain.at(x, y, c) = 0.15f + 0.8f * x / plain.width;
+  for (const glm::dvec2 at : {glm::dvec2(20.3, 10.7), glm::dvec2(40.5, 30.5)}) {
+    Image drawn = plain;
+    drawXrayCursor(drawn, at, 5.0, {1.0f, 0.85f, 0.1f});
+    auto c = spriteCentre(drawn, plain);
+    ASSERT_TRUE(c);
+    EXPECT_NEAR(c->x, at.x, 0.05);
+    EXPECT_NEAR(c->y, at.y, 0.05);
+  }
+  EXPECT_FALSE(spriteCentre(plain, plain));
+}
+
 TEST(XrayScene, RefusesBadInput) {
   // Empty rocking, mismatched images and same-angle pairs are refused; a
   // cursor behind the source is an error, not a drawing.

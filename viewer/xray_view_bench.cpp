@@ -35,22 +35,6 @@ std::string imageError(const Image& a, const Image& ref) {
   return strf("RMSE %.2e, max %.2e vs step/4", std::sqrt(se / a.pixels.size()), mx);
 }
 
-// The cursor's coverage-weighted centre in an eye drawn over grey (its colour has r > b).
-std::optional<glm::dvec2> spriteCentre(const Image& drawn, const Image& plain) {
-  double sw = 0, su = 0, sv = 0;
-  for (int y = 0; y < drawn.height; ++y)
-    for (int x = 0; x < drawn.width; ++x) {
-      const double a = std::abs(drawn.at(x, y, 0) - plain.at(x, y, 0)) +
-                       std::abs(drawn.at(x, y, 2) - plain.at(x, y, 2));
-      if (a <= 1e-4) continue;
-      sw += a;
-      su += a * (x + 0.5);
-      sv += a * (y + 0.5);
-    }
-  if (sw <= 0) return std::nullopt;
-  return glm::dvec2(su / sw, sv / sw);
-}
-
 }  // namespace
 
 Result<StereoBenchResult> runXrayViewBench(const Volume& volume, const XrayViewBenchParams& p) {

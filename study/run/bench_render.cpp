@@ -174,23 +174,28 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
   std::map<RefKey, Image> refs;
   auto stack = gl::TextureStackRenderer::create(ds.volume, ds.tf);
   if (!stack) return std::unexpected(stack.error());
-  for (const Setting& s : settingsGrid(o.quick)) {
+  // One texture-stack row: the setting timed, its error against the reference.
+  auto stackRow = [&](gl::TextureStackRenderer& r, const Setting& s,
+                      const std::string& method) -> Result<void> {
     auto ref = reference(rc, cam, s, refs);
     if (!ref) return std::unexpected(ref.error());
     const RenderSettings rs = toSettings(s);
-    auto res = timeFrames(o.frames, [&] { return stack->render(cam, rs); });
+    auto res = timeFrames(o.frames, [&] { return r.render(cam, rs); });
     if (!res) return std::unexpected(res.error());
     Row row = res->second;
     row.dataset = ds.name;
-    row.method = "stack-gl";
+    row.method = method;
     row.setting = s;
-    row.slices = stack->lastSliceCount();
+    row.slices = r.lastSliceCount();
     std::tie(row.rmse, row.maxErr) = imageError(res->first, *ref);
-    row.textureMiB = static_cast<double>(stack->textureBytes()) / (1 << 20);
+    row.textureMiB = static_cast<double>(r.textureBytes()) / (1 << 20);
     row.peakRssMiB = peakRssMiB();
     progress(row);
     rows.push_back(row);
-  }
+    return {};
+  };
+  for (const Setting& s : settingsGrid(o.quick))
+    if (auto ok = stackRow(*stack, s, "stack-gl"); !ok) return ok;
   // The default setting again through bricks (a volume larger than the GL limits is drawn this
   // way): the error against the same reference, and the cost of the bricks.
   const Dims& d = ds.volume.dims();
@@ -200,21 +205,8 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     auto bricked = gl::TextureStackRenderer::create(ds.volume, ds.tf, gl::StackOptions{limit});
     if (!bricked) return std::unexpected(bricked.error());
     const Setting s{CompositeMode::kDvr, Classification::kPost, false, 0.5};
-    auto ref = reference(rc, cam, s, refs);
-    if (!ref) return std::unexpected(ref.error());
-    const RenderSettings rs = toSettings(s);
-    auto res = timeFrames(o.frames, [&] { return bricked->render(cam, rs); });
-    if (!res) return std::unexpected(res.error());
-    Row row = res->second;
-    row.dataset = ds.name;
-    row.method = strf("stack-gl-bricks-%d", bricked->brickLimit());
-    row.setting = s;
-    row.slices = bricked->lastSliceCount();
-    std::tie(row.rmse, row.maxErr) = imageError(res->first, *ref);
-    row.textureMiB = static_cast<double>(bricked->textureBytes()) / (1 << 20);
-    row.peakRssMiB = peakRssMiB();
-    progress(row);
-    rows.push_back(row);
+    const std::string method = strf("stack-gl-bricks-%d", bricked->brickLimit());
+    if (auto ok = stackRow(*bricked, s, method); !ok) return ok;
   }
   // The CPU ray caster at its default step (½ voxel, early termination at 0.99) per reference.
   for (const auto& [key, ref] : refs) {
