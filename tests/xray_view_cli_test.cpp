@@ -152,9 +152,14 @@ TEST(XrayViewCli, PreparedSequenceWithTriangulatedMarkers) {
   const std::string index = (dir / "out" / "sequence.json").string();
   const std::string view =
       kExe + " view " + index + " --system xray --headless --geometry " + kGeometry + " ";
-  auto motion = runCommand(view + "--cue motion --quit-after 3");
+  std::ofstream(dir / "c.txt") << "1 key c\n";  // the next cue from the same loaded sequence
+  auto motion =
+      runCommand(view + "--cue motion --quit-after 3 --input " + (dir / "c.txt").string());
   ASSERT_EQ(motion.status, 0) << motion.err;
   EXPECT_NE(motion.err.find("cue motion: 3 frame(s)"), std::string::npos) << motion.err;
+  EXPECT_NE(motion.err.find("cue stereo_motion: 2 frame(s), gantry 0.00° / 10.00°"),
+            std::string::npos)
+      << motion.err;
   EXPECT_NE(motion.err.find("marker p at (5.00, -10.00, 790.00) mm"), std::string::npos)
       << motion.err;
   auto pairs = runCommand(view + "--cue stereo_motion --frames-apart 2 --mode side-by-side");

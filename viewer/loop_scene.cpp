@@ -59,9 +59,8 @@ class VolumeLoopScene final : public LoopScene {
   Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
     return s_.presentPatches(frames_[frame], c, out);
   }
-  Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
-    if (auto ok = s_.presentEyes(frames_[frame], c, l, r); !ok) return std::unexpected(ok.error());
-    return true;
+  Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
+    return s_.presentEyes(frames_[frame], c, l, r);
   }
   std::string markerJson(int, const glm::dvec3& w) const override {
     return strf("\"world\": [%.4f, %.4f, %.4f]", w.x, w.y, w.z);
@@ -121,9 +120,8 @@ class XrayLoopScene final : public LoopScene {
   Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
     return s_->presentPatches(frame, c, out);
   }
-  Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
-    if (auto ok = s_->presentEyes(frame, &c, l, r); !ok) return std::unexpected(ok.error());
-    return true;
+  Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
+    return s_->presentEyes(frame, &c, l, r);
   }
   std::string markerJson(int frame, const glm::dvec3& w) const override {
     const glm::dvec3 s = s_->scannerFromWorld(w);
@@ -161,10 +159,8 @@ Result<void> pointCursorAt(LoopScene& scene, const GlPresenter& presenter, int f
 Result<void> drawFrame(LoopScene& scene, GlPresenter& presenter, RenderContext& ctx, int frame,
                        const Cursor3D& cursor, FrameScratch& scratch) {
   if (scene.shownMode() == OutputMode::kQuadBuffer && ctx.hasQuadBuffer()) {
-    auto two = scene.eyes(frame, cursor, scratch.left, scratch.right);
-    if (!two) return std::unexpected(two.error());
-    if (*two)
-      return presenter.drawQuadBuffer(scratch.left, scratch.right, ctx.width(), ctx.height());
+    if (auto ok = scene.eyes(frame, cursor, scratch.left, scratch.right); !ok) return ok;
+    return presenter.drawQuadBuffer(scratch.left, scratch.right, ctx.width(), ctx.height());
   }
   // The frame is on the GPU already: only the cursor's window goes up.
   if (auto ok = scene.patches(frame, cursor, scratch.patches); !ok) return ok;

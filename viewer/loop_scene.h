@@ -36,8 +36,8 @@ class LoopScene {
   [[nodiscard]] virtual Result<void> moveDepth(int frame, double mm, Cursor3D& c) = 0;
   [[nodiscard]] virtual Result<void> patches(int frame, const Cursor3D& c,
                                              std::vector<ImagePatch>& out) = 0;
-  // Quad-buffer: both eyes with the cursor drawn in (false: the scene has no such path).
-  [[nodiscard]] virtual Result<bool> eyes(int frame, const Cursor3D& c, Image& l, Image& r) = 0;
+  // Quad-buffer: both eyes with the cursor drawn in.
+  [[nodiscard]] virtual Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) = 0;
   // The JSON fields of a confirmed marker after "marker".
   [[nodiscard]] virtual std::string markerJson(int frame, const glm::dvec3& world) const = 0;
 };

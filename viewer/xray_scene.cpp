@@ -133,7 +133,7 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
     if (twoEyes) f.right = radiograph(f.thetaRightDeg);
     s->frames_.push_back(std::move(f));
   }
-  if (auto ok = s->finishFrames(); !ok) return std::unexpected(ok.error());
+  s->finishFrames();
   return s;
 }
 
@@ -176,11 +176,11 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromImages(std::vector<Image> imag
   for (const XrayFrame& f : s->frames_)
     if (needsSecondEye(p.cue) && f.thetaLeftDeg == f.thetaRightDeg)
       return badInput("images", "the two images of a stereo pair share one gantry angle");
-  if (auto ok = s->finishFrames(); !ok) return std::unexpected(ok.error());
+  s->finishFrames();
   return s;
 }
 
-Result<void> XrayScene::finishFrames() {
+void XrayScene::finishFrames() {
   if (p_.displayWindow) {
     window_ = *p_.displayWindow;
   } else {
@@ -206,7 +206,6 @@ Result<void> XrayScene::finishFrames() {
     f.left = rgbWindowed(f.left, window_.x, window_.y);
     if (!f.right.pixels.empty()) f.right = rgbWindowed(f.right, window_.x, window_.y);
   }
-  return {};
 }
 
 int XrayScene::frameAt(double tS) const {

@@ -119,7 +119,7 @@ class XrayScene {
   std::int64_t drrRenders_ = 0;
   glm::dvec2 window_{0, 1};
   // The frames' radiographs (as made or loaded) to RGB eyes through the display window.
-  [[nodiscard]] Result<void> finishFrames();
+  void finishFrames();
   // The eye rectangle (x0, y0, x1, y1) the sprites of a frame may change, clamped.
   [[nodiscard]] Result<glm::ivec4> spriteRegion(const XrayFrame& f, const Cursor3D& cursor) const;
 

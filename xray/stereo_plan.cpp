@@ -32,6 +32,21 @@ double ParallaxBudget::imagePx() const {
   return screenMm / screenPixelMm / screenPxPerImagePx;
 }
 
+ParallaxBudget ParallaxBudget::onScreen(double degrees, double viewingDistanceMm,
+                                        double screenPixelMm) {
+  ParallaxBudget b;
+  b.kind = Kind::kDegrees;
+  b.value = degrees;
+  b.viewingDistanceMm = viewingDistanceMm;
+  b.screenPixelMm = screenPixelMm;
+  return b;
+}
+
+std::string StereoPlan::summary() const {
+  return strf("%.3f° / %.3f°, largest parallax %.1f of %.1f px%s%s", firstThetaDeg, secondThetaDeg,
+              maxParallaxPx, targetPx, met ? "" : "; ", met ? "" : message.c_str());
+}
+
 Result<double> maxParallaxPx(const ScannerGeometry& g, double firstThetaDeg, double secondThetaDeg,
                              const BoundingRegion& region) {
   double best = 0;

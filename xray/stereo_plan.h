@@ -28,6 +28,9 @@ struct ParallaxBudget {
   double screenPxPerImagePx = 1.0;   // display zoom of the radiograph
   // The budget as a parallax in radiograph pixels: 2·d·tan(β/2) on screen, over the zoom.
   [[nodiscard]] double imagePx() const;
+  // β degrees on a display, the radiograph shown one image pixel per screen pixel.
+  [[nodiscard]] static ParallaxBudget onScreen(double degrees, double viewingDistanceMm,
+                                               double screenPixelMm);
 };
 
 struct StereoPlan {
@@ -38,6 +41,9 @@ struct StereoPlan {
   double maxParallaxPx = 0;   // the largest |u₂ − u₁| over the region at secondThetaDeg
   double targetPx = 0;
   std::string message;  // why not, when !met
+
+  // "0.000° / 18.732°, largest parallax 56.8 of 56.8 px" (and why not, when !met).
+  [[nodiscard]] std::string summary() const;
 };
 
 // max over the region of |u(θ₂) − u(θ₁)|: parallax depends on x and z only (r_y is

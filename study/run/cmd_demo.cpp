@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +17,7 @@
 #include "study/data/session.h"
 #include "study/data/simulated_observer.h"
 #include "study/data/study_store.h"
+#include "study/data/study_summary.h"
 #include "study/run/builtin_protocol.h"
 #include "study/run/commands.h"
 #include "study/run/dataset_features.h"
@@ -148,27 +148,6 @@ Result<void> exportPart(const std::string& db, const std::string& dir) {
   return {};
 }
 
-// Mean distance and time per "system cue" over the non-practice trials.
-struct CellMeans {
-  double distance = 0, time = 0;
-  int n = 0;
-};
-std::map<std::string, CellMeans> cellMeans(const std::vector<TrialRecord>& trials) {
-  std::map<std::string, CellMeans> out;
-  for (const TrialRecord& t : trials) {
-    if (t.isPractice) continue;
-    CellMeans& c = out[t.system + " " + t.cue];
-    c.distance += t.distance;
-    c.time += t.timeS;
-    ++c.n;
-  }
-  for (auto& [key, c] : out) {
-    c.distance /= c.n;
-    c.time /= c.n;
-  }
-  return out;
-}
-
 // The person's session in the window. A session of this ID left unfinished is resumed; a
 // finished one is never overwritten.
 Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
@@ -212,16 +191,21 @@ Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
   if (auto e = exportStudy(*yours, dir); !e) return e;
   auto sims = readStudyTrials(simDb, "scripted");
   if (!sims) return std::unexpected(sims.error());
-  const auto mine = cellMeans(*yours), theirs = cellMeans(*sims);
+  // The cells of Table 4 and 5 (practice left out), the person's beside the simulated ones.
+  const StudySummary mine = summarizeTrials(*yours), theirs = summarizeTrials(*sims);
   std::fprintf(stderr, "[demo] your results (exported to %s) beside the simulated participants':\n",
                dir.c_str());
-  std::fprintf(stderr, "[demo]   %-22s %10s %10s %10s %10s\n", "condition", "you dist", "sim dist",
+  std::fprintf(stderr, "[demo]   %-24s %10s %10s %10s %10s\n", "condition", "you dist", "sim dist",
                "you s", "sim s");
-  for (const auto& [key, c] : mine) {
-    auto t = theirs.find(key);
-    std::fprintf(stderr, "[demo]   %-22s %10.4f %10s %10.2f %10s\n", key.c_str(), c.distance,
-                 t == theirs.end() ? "-" : strf("%.4f", t->second.distance).c_str(), c.time,
-                 t == theirs.end() ? "-" : strf("%.2f", t->second.time).c_str());
+  for (const CueCell& c : mine.cells) {
+    if (!c.accuracy || !c.time) continue;
+    const CueCell* t = nullptr;
+    for (const CueCell& o : theirs.cells)
+      if (o.system == c.system && o.cue == c.cue && o.accuracy && o.time) t = &o;
+    const std::string name = systemLabel(c.system) + ", " + cueLabel(c.cue);
+    std::fprintf(stderr, "[demo]   %-24s %10.4f %10s %10.2f %10s\n", name.c_str(), c.accuracy->mean,
+                 t ? strf("%.4f", t->accuracy->mean).c_str() : "-", c.time->mean,
+                 t ? strf("%.2f", t->time->mean).c_str() : "-");
   }
   return {};
 }

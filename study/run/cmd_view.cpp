@@ -127,11 +127,8 @@ int runXrayView(const ViewOpts& o) {
   req.scene.cue = params->cue;
   req.scene.thetaLeftDeg = o.thetaDeg;
   if (o.stereoAngle == "auto") {
-    ParallaxBudget b;
-    b.value = o.stereo.budgetDeg;
-    b.viewingDistanceMm = params->display.viewingDistanceMm;
-    b.screenPixelMm = params->display.mmPerPixelX();
-    req.planBudget = b;
+    req.planBudget = ParallaxBudget::onScreen(o.stereo.budgetDeg, params->display.viewingDistanceMm,
+                                              params->display.mmPerPixelX());
   } else {
     char* end = nullptr;
     const double angle = std::strtod(o.stereoAngle.c_str(), &end);
@@ -146,7 +143,7 @@ int runXrayView(const ViewOpts& o) {
   req.scene.rockAmplitudeDeg = o.amplitudeGiven ? o.stereo.amplitudeDeg : 10.0;
   req.scene.rockPeriodS = o.stereo.periodS;
   if (o.window.size() == 2) req.scene.displayWindow = glm::dvec2(o.window[0], o.window[1]);
-  std::shared_ptr<const Volume> cache;
+  XraySourceCache cache;
   auto view = makeXrayView(req, cache);
   if (!view) return report(view.error());
   for (const std::string& line : view->log) std::fprintf(stderr, "[view] %s\n", line.c_str());

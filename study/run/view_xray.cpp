@@ -11,13 +11,6 @@
 #include "xray/lodox_projection.h"
 
 namespace dc {
-namespace {
-
-namespace fs = std::filesystem;
-
-bool isSequenceIndex(const std::string& source) {
-  return fs::path(source).extension() == ".json" && fs::is_regular_file(source);
-}
 
 struct LoadedSequence {
   std::optional<ScannerGeometry> geometry;  // `xray drr --sequence` writes its own
@@ -25,6 +18,14 @@ struct LoadedSequence {
   std::vector<double> angles;
   std::vector<std::pair<std::string, std::vector<glm::dvec2>>> markers;
 };
+
+namespace {
+
+namespace fs = std::filesystem;
+
+bool isSequenceIndex(const std::string& source) {
+  return fs::path(source).extension() == ".json" && fs::is_regular_file(source);
+}
 
 // The index of `xray prepare` (sequence.json) or of `xray drr --sequence` (its standard output):
 // {"frames": [{"file", "theta_deg"}...], "markers": {...}, "geometry": {...}}. Frame files are
@@ -75,13 +76,17 @@ Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryG
   return s;
 }
 
-Result<XrayView> fromSequence(const XrayViewRequest& r) {
+Result<XrayView> fromSequence(const XrayViewRequest& r, XraySourceCache& cache) {
   if (r.planBudget)
     return badUsage(
         "--stereo-angle auto plans the radiographs of a volume; a sequence's angles "
         "are those it was taken at (choose the pair with --frames-apart)");
-  auto seq = loadSequenceIndex(r.source, !r.geometry.empty());
-  if (!seq) return std::unexpected(seq.error());
+  if (!cache.sequence) {
+    auto loaded = loadSequenceIndex(r.source, !r.geometry.empty());
+    if (!loaded) return std::unexpected(loaded.error());
+    cache.sequence = std::make_shared<const LoadedSequence>(std::move(*loaded));
+  }
+  const LoadedSequence* seq = cache.sequence.get();
   auto g = r.geometry.empty() ? Result<ScannerGeometry>(*seq->geometry) : loadGeometry(r.geometry);
   if (!g) return std::unexpected(g.error());
   XrayView v;
@@ -99,14 +104,18 @@ Result<XrayView> fromSequence(const XrayViewRequest& r) {
                          name.c_str(), t->pointMm.x, t->pointMm.y, t->pointMm.z, t->residualPx,
                          t->conditionNumber));
   }
-  std::vector<Image> images = std::move(seq->images);
-  std::vector<double> angles = std::move(seq->angles);
-  if (r.scene.cue == Cue::kStereo && images.size() > 2) {
+  std::vector<Image> images;
+  std::vector<double> angles;
+  const std::size_t n = seq->images.size();
+  if (r.scene.cue == Cue::kStereo && n > 2) {
     // A pair from a longer sequence: its first frame and the one framesApart later.
-    if (r.framesApart < 1 || r.framesApart >= static_cast<int>(images.size()))
-      return badUsage(strf("--frames-apart must be in 1..%zu", images.size() - 1));
-    images = {images[0], images[r.framesApart]};
-    angles = {angles[0], angles[r.framesApart]};
+    if (r.framesApart < 1 || r.framesApart >= static_cast<int>(n))
+      return badUsage(strf("--frames-apart must be in 1..%zu", n - 1));
+    images = {seq->images[0], seq->images[r.framesApart]};
+    angles = {seq->angles[0], seq->angles[r.framesApart]};
+  } else {
+    images = seq->images;
+    angles = seq->angles;
   }
   auto scene = XrayScene::fromImages(std::move(images), angles, *g, r.scene, r.framesApart);
   if (!scene) return std::unexpected(scene.error());
@@ -117,14 +126,14 @@ Result<XrayView> fromSequence(const XrayViewRequest& r) {
 
 }  // namespace
 
-Result<XrayView> makeXrayView(const XrayViewRequest& r, std::shared_ptr<const Volume>& cache) {
-  if (isSequenceIndex(r.source)) return fromSequence(r);
-  if (!cache) {
+Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache) {
+  if (cache.sequence || isSequenceIndex(r.source)) return fromSequence(r, cache);
+  if (!cache.volume) {
     auto loaded = openVolume(r.source);
     if (!loaded) return std::unexpected(loaded.error());
-    cache = std::make_shared<const Volume>(std::move(*loaded));
+    cache.volume = std::make_shared<const Volume>(std::move(*loaded));
   }
-  const Volume* vol = cache.get();
+  const Volume* vol = cache.volume.get();
   auto g = r.geometry.empty() ? fitGeometryToVolume(*vol, ScannerGeometry::statscan(), r.widthPx)
                               : loadGeometry(r.geometry);
   if (!g) return std::unexpected(g.error());
@@ -134,10 +143,7 @@ Result<XrayView> makeXrayView(const XrayViewRequest& r, std::shared_ptr<const Vo
     auto plan = planPairForVolume(*vol, *g, params.drr, params.thetaLeftDeg, *r.planBudget);
     if (!plan) return std::unexpected(plan.error());
     params.thetaRightDeg = plan->secondThetaDeg;
-    v.log.push_back(strf("pair planned: %.3f° / %.3f°, largest parallax %.1f of %.1f px%s%s",
-                         params.thetaLeftDeg, params.thetaRightDeg, plan->maxParallaxPx,
-                         plan->targetPx, plan->met ? "" : "; ",
-                         plan->met ? "" : plan->message.c_str()));
+    v.log.push_back("pair planned: " + plan->summary());
   }
   auto scene = XrayScene::fromVolume(*vol, *g, params);
   if (!scene) return std::unexpected(scene.error());

@@ -18,7 +18,7 @@ namespace dc {
 
 struct XrayViewRequest {
   std::string source;    // volume, phantom:..., or a sequence.json
-  std::string geometry;  // scanner JSON; empty: fitted to the volume (needed for a sequence)
+  std::string geometry;  // scanner JSON; empty: fitted to the volume, or a sequence index's own
   int widthPx = 512;     // detector columns of the fitted geometry
   XraySceneParams scene;
   int framesApart = 1;  // stereo-motion from a sequence: pairs of frames i, i + framesApart
@@ -33,9 +33,15 @@ struct XrayView {
   std::vector<std::string> log;  // the planned pair, the triangulated markers (residual, condition)
 };
 
-// Builds the scene for the request's cue; called again (with another cue) by the C key. A
-// volume source is read once into `cache` and reused by later calls.
-[[nodiscard]] Result<XrayView> makeXrayView(const XrayViewRequest& r,
-                                            std::shared_ptr<const Volume>& cache);
+// What a source holds once read: the volume, or the sequence's images, angles and markers.
+struct LoadedSequence;
+struct XraySourceCache {
+  std::shared_ptr<const Volume> volume;
+  std::shared_ptr<const LoadedSequence> sequence;
+};
+
+// Builds the scene for the request's cue; called again (with another cue) by the C key. The
+// source is read once into `cache` and reused by later calls.
+[[nodiscard]] Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache);
 
 }  // namespace dc
