@@ -118,6 +118,14 @@ TEST(StudyWindow, InteractiveDemo) {
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("[demo 6/6] your session"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("xray stereo_motion"), std::string::npos) << r.err;
+  // Two trials per condition, one after the other: each condition's scene is built once.
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = r.err.find(what); at != std::string::npos; at = r.err.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("[view] X-ray, mode"), 3u) << r.err;
+  EXPECT_EQ(count("frame(s) precomputed in"), 3u) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "trials.csv"));
   EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "table4.md"));
   {

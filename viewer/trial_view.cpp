@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -69,17 +70,12 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   if (t.xrayStereoAngleAuto && needsSecondEye(p.cue)) {
     // The pair's largest parallax on this display meets the protocol's budget: the radiograph
     // is shown one image pixel per screen pixel.
-    ParallaxBudget b;
-    b.value = t.budgetDeg;
-    b.viewingDistanceMm = t.viewingDistanceMm;
-    b.screenPixelMm = t.screenWidthMm / t.widthPx;
+    const auto b =
+        ParallaxBudget::onScreen(t.budgetDeg, t.viewingDistanceMm, t.screenWidthMm / t.widthPx);
     auto plan = planPairForVolume(volume, *g, p.drr, p.thetaLeftDeg, b);
     if (!plan) return std::unexpected(plan.error());
     p.thetaRightDeg = plan->secondThetaDeg;
-    std::fprintf(
-        stderr, "[study] X-ray pair planned: %.3f° / %.3f°, largest parallax %.1f of %.1f px%s%s\n",
-        p.thetaLeftDeg, p.thetaRightDeg, plan->maxParallaxPx, plan->targetPx, plan->met ? "" : "; ",
-        plan->met ? "" : plan->message.c_str());
+    std::fprintf(stderr, "[study] X-ray pair planned: %s\n", plan->summary().c_str());
   }
   p.rockAmplitudeDeg = 0.5 * t.xrayMotionRangeDeg;
   p.rockFrames = t.xrayMotionFrames;
@@ -103,6 +99,7 @@ struct TrialView::Impl {
   const Volume* volume = nullptr;
   std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
   std::unique_ptr<LoopScene> scene;          // the trial's scene, either system
+  std::optional<TrialViewParams> sceneOf;    // what `scene` was built for (title cleared)
   std::unique_ptr<RenderContext> ctx;
   std::unique_ptr<GlPresenter> presenter;
   FrameScratch scratch;
@@ -121,6 +118,10 @@ struct TrialView::Impl {
     const glm::dvec3 u = volume->unitFromVoxel(voxel);
     return {u.x, u.y, u.z};
   }
+
+  // The trial's scene: the data set (loaded once), the scene of its system and cue, the window
+  // sized for it, the frames precomputed and uploaded.
+  [[nodiscard]] Result<void> buildScene(const TrialViewParams& p);
 
   // Opens the window at the trial's composed size, or resizes it for a trial of another size
   // (a window manager may refuse; the image is then letterboxed, and the log says so).
@@ -165,6 +166,23 @@ TrialView::~TrialView() = default;
 
 Result<void> TrialView::begin(const TrialViewParams& p) {
   Impl& s = *impl_;
+  TrialViewParams key = p;
+  key.title.clear();
+  if (!(s.scene && s.sceneOf == key))  // else the same condition again: its frames are on the GPU
+    if (auto ok = s.buildScene(p); !ok) return ok;
+  s.sceneOf = key;
+  s.started = false;
+  s.frame = 0;
+  s.input = {};
+  s.ctx->setTitle(p.title);  // last: what the window shows from here belongs to this trial
+  return {};
+}
+
+Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
+  Impl& s = *this;
+  s.scene.reset();
+  s.sceneOf.reset();
+  s.volumeScene.reset();
   auto it = s.volumes.find(p.source);
   if (it == s.volumes.end()) {
     auto v = openVolume(p.source);
@@ -174,8 +192,6 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   s.volume = it->second.get();
   auto params = sceneParams(p);
   if (!params) return std::unexpected(params.error());
-  s.scene.reset();
-  s.volumeScene.reset();
   if (p.system == "xray") {
     auto x = xrayScene(*s.volume, p, params->mode);
     if (!x) return std::unexpected(x.error());
@@ -191,12 +207,7 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
     return badUsage("unknown system '" + p.system + "'");
   }
   if (auto ok = s.openWindow(p.title); !ok) return ok;
-  if (auto ok = s.scene->prepare(*s.presenter); !ok) return ok;
-  s.started = false;
-  s.frame = 0;
-  s.input = {};
-  s.ctx->setTitle(p.title);  // last: what the window shows from here belongs to this trial
-  return {};
+  return s.scene->prepare(*s.presenter);
 }
 
 Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursorUnit) {

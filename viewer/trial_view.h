@@ -33,6 +33,8 @@ struct TrialViewParams {
   int xrayMotionFrames = 24;
   std::optional<std::array<double, 2>> xrayWindow;  // radiograph display window; auto if absent
   std::string title = "DepthCue study";             // the window's, set once the trial is ready
+
+  bool operator==(const TrialViewParams&) const = default;
 };
 
 struct TrialViewAction {
@@ -45,7 +47,9 @@ class TrialView {
  public:
   TrialView();
   ~TrialView();
-  // Loads (and caches) the data set, builds the condition's scene, opens the window once.
+  // Loads (and caches) the data set, builds the condition's scene, opens the window once. A
+  // trial whose parameters equal the last one's (title aside: consecutive trials of one
+  // condition) keeps its scene: the radiographs and precomputed frames are not made again.
   [[nodiscard]] Result<void> begin(const TrialViewParams& p);
   // Presents one frame with the cursor; returns when the buffers were swapped.
   [[nodiscard]] Result<std::chrono::steady_clock::time_point> present(
