@@ -38,6 +38,7 @@ if(DEPTHCUE_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+add_subdirectory(volume/base)
 add_subdirectory(volume)
 add_subdirectory(volume/gl)
 add_subdirectory(xray)

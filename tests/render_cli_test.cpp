@@ -9,6 +9,7 @@
 #include "volume/image.h"
 
 namespace dc {
+using namespace dc::volume;
 namespace {
 
 std::string exe() {

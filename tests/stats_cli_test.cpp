@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/run_command.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
 namespace dc {
 namespace {

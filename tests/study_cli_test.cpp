@@ -29,6 +29,7 @@
 #include "study/run/trial_runner.h"
 
 namespace dc {
+using namespace dc::study;
 namespace {
 
 namespace fs = std::filesystem;

@@ -15,6 +15,7 @@
 #include "tests/run_command.h"
 
 namespace dc {
+using namespace dc::study;
 namespace {
 
 namespace fs = std::filesystem;

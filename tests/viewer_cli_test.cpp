@@ -16,6 +16,7 @@
 #include "volume/image.h"
 
 namespace dc {
+using namespace dc::volume;
 namespace {
 
 namespace fs = std::filesystem;

@@ -10,6 +10,7 @@
 #include "volume/image.h"
 
 namespace dc {
+using namespace dc::volume;
 namespace {
 
 const std::string kExe = DEPTHCUE_EXE;

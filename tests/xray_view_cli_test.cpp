@@ -18,6 +18,7 @@
 #include "volume/image.h"
 
 namespace dc {
+using namespace dc::volume;
 namespace {
 
 namespace fs = std::filesystem;

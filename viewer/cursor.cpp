@@ -4,7 +4,8 @@
 #include <cmath>
 #include <optional>
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 // Colour of the cursor disc at normalised radius q ∈ [0, 1]: lit like a sphere seen from the
@@ -112,4 +113,4 @@ glm::dvec3 Cursor3D::confirm() {
   return world_;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

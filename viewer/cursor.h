@@ -11,10 +11,10 @@
 
 #include "viewer/eye_renderer.h"
 #include "viewer/stereo_camera.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct CursorStyle {
   double radiusMm = 2.5;  // on the screen plane; nearer looks bigger (perspective)
@@ -24,15 +24,17 @@ struct CursorStyle {
 
 // Draws a sphere-like disc at `world` into an eye image rendered by `renderer` with `camera`
 // and shifted by panPx (the on-axis pan). Returns the rays cast (0 when it is off-screen).
-[[nodiscard]] Result<std::int64_t> drawCursor(const EyeRenderer& renderer, const Camera& camera,
-                                              int panPx, const glm::dvec3& world,
-                                              const CursorStyle& style, double pixelsPerMm,
-                                              double viewingDistanceMm, Image& eyeImage);
+[[nodiscard]] Result<std::int64_t> drawCursor(const EyeRenderer& renderer,
+                                              const volume::Camera& camera, int panPx,
+                                              const glm::dvec3& world, const CursorStyle& style,
+                                              double pixelsPerMm, double viewingDistanceMm,
+                                              volume::Image& eyeImage);
 
 // The pixel rectangle (x0, y0, x1, y1) drawCursor may change; empty (x0 >= x1) off-screen.
-[[nodiscard]] glm::ivec4 cursorWindow(const Camera& camera, int panPx, const glm::dvec3& world,
-                                      const CursorStyle& style, double pixelsPerMm,
-                                      double viewingDistanceMm, int width, int height);
+[[nodiscard]] glm::ivec4 cursorWindow(const volume::Camera& camera, int panPx,
+                                      const glm::dvec3& world, const CursorStyle& style,
+                                      double pixelsPerMm, double viewingDistanceMm, int width,
+                                      int height);
 
 // Cursor state and its input mapping, in world coordinates of the scene (so it stays on the
 // data while the scene rocks) with display-space moves.
@@ -56,4 +58,4 @@ class Cursor3D {
   std::vector<glm::dvec3> markers_;
 };
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace dc {
+namespace dc::viewer {
 namespace {
 
 using nlohmann::json;
@@ -162,4 +162,4 @@ Result<StereoDisplay> resolveDisplayProfile(const std::string& nameOrPath) {
   return loadDisplayProfile(nameOrPath);
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "viewer/output_mode.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct StereoDisplay {
   std::string name;
@@ -56,4 +56,4 @@ struct EyeViewport {
 // A built-in name, else a JSON file.
 [[nodiscard]] Result<StereoDisplay> resolveDisplayProfile(const std::string& nameOrPath);
 
-}  // namespace dc
+}  // namespace dc::viewer

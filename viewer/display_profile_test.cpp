@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::viewer {
 namespace {
 
 // The built-in profiles exist, are physically plausible and pick their documented modes.
@@ -85,4 +85,4 @@ TEST(OutputMode, NamesRoundTrip) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

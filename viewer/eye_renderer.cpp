@@ -5,7 +5,8 @@
 #include <cmath>
 #include <limits>
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 
 Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size, double farDist) {
   // The window's edges in normalised device coordinates, mapped to [−1, 1] in clip space.
@@ -149,4 +150,4 @@ Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 orig
   return layer;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -9,16 +9,16 @@
 
 #include <glm/glm.hpp>
 
+#include "volume/base/result.h"
 #include "volume/camera.h"
-#include "volume/error.h"
 #include "volume/image.h"
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct EyeImage {
-  Image rgba;  // straight RGBA over an opaque background
+  volume::Image rgba;  // straight RGBA over an opaque background
   // Opacity-weighted mean camera depth per pixel (row-major); +inf where nothing is visible.
   std::vector<float> depth;
   double milliseconds = 0;
@@ -37,28 +37,29 @@ struct FrontLayer {
 // A camera that sees only the pixel window [origin, origin + size) of `full`, with the same
 // rays through the same pixel centres; farDist > 0 moves its far plane (perspective only),
 // which ends the ray caster's rays there.
-[[nodiscard]] Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size,
-                                double farDist = 0);
+[[nodiscard]] volume::Camera cropCamera(const volume::Camera& full, glm::ivec2 origin,
+                                        glm::ivec2 size, double farDist = 0);
 
 class EyeRenderer {
  public:
   // The caster (and the volume behind it) must outlive the renderer.
-  EyeRenderer(const RayCaster& caster, const RenderSettings& settings);
+  EyeRenderer(const volume::RayCaster& caster, const volume::RenderSettings& settings);
 
-  [[nodiscard]] Result<Image> render(const Camera& camera) const;
+  [[nodiscard]] Result<volume::Image> render(const volume::Camera& camera) const;
   // depthScale > 1: colour at full resolution on the fast path, depth from a pass at
   // 1/depthScale resolution (its rays through the same frustum), upsampled bilinearly over
   // the finite neighbours; 1: depth from every pixel's own samples (slower: per-sample hooks).
-  [[nodiscard]] Result<EyeImage> renderWithDepth(const Camera& camera, int depthScale = 1) const;
+  [[nodiscard]] Result<EyeImage> renderWithDepth(const volume::Camera& camera,
+                                                 int depthScale = 1) const;
   // The accumulation in front of camera depth `depthLimit` over a window (clamped to the
   // image); cheap: only the window's rays are cast (FrontLayer::rays counts them).
-  [[nodiscard]] Result<FrontLayer> frontLayer(const Camera& camera, glm::ivec2 origin,
+  [[nodiscard]] Result<FrontLayer> frontLayer(const volume::Camera& camera, glm::ivec2 origin,
                                               glm::ivec2 size, double depthLimit) const;
-  [[nodiscard]] const RenderSettings& settings() const { return settings_; }
+  [[nodiscard]] const volume::RenderSettings& settings() const { return settings_; }
 
  private:
-  const RayCaster& caster_;
-  RenderSettings settings_;
+  const volume::RayCaster& caster_;
+  volume::RenderSettings settings_;
 };
 
-}  // namespace dc
+}  // namespace dc::viewer

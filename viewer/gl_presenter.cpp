@@ -7,7 +7,8 @@
 #include "volume/gl/gl.h"
 #include "volume/gl/gl_loader.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 constexpr const char* kVertex = R"(#version 450 core
@@ -234,4 +235,4 @@ glm::dvec2 GlPresenter::imageFromWindow(const glm::dvec2& window, const glm::ive
   return {(window.x - rect_.x) * size.x / rect_.z, (window.y - rect_.y) * size.y / rect_.w};
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

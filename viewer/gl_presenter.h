@@ -9,10 +9,10 @@
 #include <glm/glm.hpp>
 
 #include "viewer/volume_scene.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::viewer {
 
 class GlPresenter {
  public:
@@ -23,13 +23,13 @@ class GlPresenter {
   ~GlPresenter();
 
   // Clears the framebuffer of fbWidth × fbHeight and draws `image` centred, scaled to fit.
-  [[nodiscard]] Result<void> draw(const Image& image, int fbWidth, int fbHeight);
+  [[nodiscard]] Result<void> draw(const volume::Image& image, int fbWidth, int fbHeight);
   // Quad-buffer: left into GL_BACK_LEFT, right into GL_BACK_RIGHT.
-  [[nodiscard]] Result<void> drawQuadBuffer(const Image& left, const Image& right, int fbWidth,
-                                            int fbHeight);
+  [[nodiscard]] Result<void> drawQuadBuffer(const volume::Image& left, const volume::Image& right,
+                                            int fbWidth, int fbHeight);
   // Uploads frames once (the precomputed sequence, composed); drawCached then shows one with
   // patches (the cursor's window) on top, uploading only the patches.
-  [[nodiscard]] Result<void> cacheFrames(const std::vector<const Image*>& frames);
+  [[nodiscard]] Result<void> cacheFrames(const std::vector<const volume::Image*>& frames);
   [[nodiscard]] int cachedFrames() const { return static_cast<int>(cached_.size()); }
   [[nodiscard]] Result<void> drawCached(int index, const std::vector<ImagePatch>& patches,
                                         int fbWidth, int fbHeight);
@@ -42,8 +42,8 @@ class GlPresenter {
 
  private:
   GlPresenter() = default;
-  void upload(const Image& image);
-  void toStaging(const Image& image);
+  void upload(const volume::Image& image);
+  void toStaging(const volume::Image& image);
   void drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight, bool clear);
   void releaseCache();
   unsigned program_ = 0, vao_ = 0, texture_ = 0;
@@ -55,4 +55,4 @@ class GlPresenter {
   glm::dvec4 rect_{0};
 };
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -7,7 +7,8 @@
 #include "viewer/render_context.h"
 #include "volume/phantom.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 // The offscreen context shows an image pixel for pixel (to 8-bit rounding), row 0 on top.
@@ -69,4 +70,4 @@ TEST(GlPresenter, CachedFrameWithPatchesEqualsFullImage) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

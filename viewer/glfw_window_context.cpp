@@ -9,7 +9,8 @@
 #include "volume/gl/gl_loader.h"
 #include "volume/gl/read_back.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 std::string& lastGlfwError() {
@@ -151,4 +152,4 @@ Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o)
   return ctx;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

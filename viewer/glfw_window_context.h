@@ -9,7 +9,7 @@
 
 #include "viewer/render_context.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct WindowOptions {
   int width = 1024;
@@ -26,4 +26,4 @@ struct WindowOptions {
 // check before they record anything that a window will follow.
 [[nodiscard]] Result<void> checkWindowSystem();
 
-}  // namespace dc
+}  // namespace dc::viewer

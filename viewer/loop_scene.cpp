@@ -2,9 +2,11 @@
 
 #include <chrono>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -32,7 +34,7 @@ class VolumeLoopScene final : public LoopScene {
   }
   int frameAt(double tS) const override {
     const int n = static_cast<int>(frames_.size());
-    return n > 1 ? dc::frameAt(s_.params().motion, tS) % n : 0;
+    return n > 1 ? viewer::frameAt(s_.params().motion, tS) % n : 0;
   }
   OutputMode mode() const override { return s_.params().mode; }
   OutputMode shownMode() const override { return s_.effectiveMode(); }
@@ -176,4 +178,4 @@ std::unique_ptr<LoopScene> makeXrayLoopScene(std::unique_ptr<XrayScene> scene,
   return std::make_unique<XrayLoopScene>(std::move(scene), std::move(remake), log);
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

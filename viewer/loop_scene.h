@@ -16,7 +16,7 @@
 #include "viewer/volume_scene.h"
 #include "viewer/xray_scene.h"
 
-namespace dc {
+namespace dc::viewer {
 
 // What the loop needs of a scene: its cached frames, the frame on screen at a time, the cursor's
 // patches over it, and cursor input in that scene's projection.
@@ -37,7 +37,8 @@ class LoopScene {
   [[nodiscard]] virtual Result<void> patches(int frame, const Cursor3D& c,
                                              std::vector<ImagePatch>& out) = 0;
   // Quad-buffer: both eyes with the cursor drawn in.
-  [[nodiscard]] virtual Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) = 0;
+  [[nodiscard]] virtual Result<void> eyes(int frame, const Cursor3D& c, volume::Image& l,
+                                          volume::Image& r) = 0;
   // The JSON fields of a confirmed marker after "marker".
   [[nodiscard]] virtual std::string markerJson(int frame, const glm::dvec3& world) const = 0;
 };
@@ -57,10 +58,10 @@ class LoopScene {
 // buffers for quad-buffer (when the context has them), else the cached frame with the cursor's
 // patches uploaded over it. `left`, `right`, `patches` are reused work buffers.
 struct FrameScratch {
-  Image left, right;
+  volume::Image left, right;
   std::vector<ImagePatch> patches;
 };
 [[nodiscard]] Result<void> drawFrame(LoopScene& scene, GlPresenter& presenter, RenderContext& ctx,
                                      int frame, const Cursor3D& cursor, FrameScratch& scratch);
 
-}  // namespace dc
+}  // namespace dc::viewer

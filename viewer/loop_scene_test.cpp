@@ -15,7 +15,9 @@
 #include "viewer/stereo_options.h"
 #include "volume/phantom.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 namespace fs = std::filesystem;
@@ -160,4 +162,4 @@ TEST(ScriptedInput, ParsesEventsAndNamesTheBadLine) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

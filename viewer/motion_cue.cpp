@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
 
 std::string_view toString(Cue c) {
   switch (c) {
@@ -93,4 +93,4 @@ int frameAt(const MotionParams& m, double tS) {
   return std::clamp(k, 0, m.frames - 1);
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

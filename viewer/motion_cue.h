@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::viewer {
 
 enum class Cue { kStereo, kMotion, kStereoMotion };
 [[nodiscard]] std::string_view toString(Cue c);  // "stereo", "motion", "stereo_motion"
@@ -48,4 +48,4 @@ struct MotionParams {
 // The frame shown at time t when cycling the sequence (nearest earlier frame, wrapping).
 [[nodiscard]] int frameAt(const MotionParams& m, double tS);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::viewer {
 namespace {
 
 // Rocking follows A·sin(2πt/T): its velocity is the cosine profile (numerical derivative),
@@ -65,4 +65,4 @@ TEST(MotionCue, Validation) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

@@ -3,7 +3,8 @@
 #include "volume/gl/gl.h"
 #include "volume/gl/offscreen_context.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 class OffscreenRenderContext final : public RenderContext {
@@ -32,4 +33,4 @@ Result<std::unique_ptr<RenderContext>> makeOffscreenContext(int width, int heigh
   return std::make_unique<OffscreenRenderContext>(std::move(*ctx));
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

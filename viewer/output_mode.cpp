@@ -3,7 +3,7 @@
 #include <array>
 #include <utility>
 
-namespace dc {
+namespace dc::viewer {
 namespace {
 
 constexpr std::array<std::pair<OutputMode, std::string_view>, 13> kNames{{
@@ -58,4 +58,4 @@ bool showsBothEyes(OutputMode m) {
   return m != OutputMode::kMonoLeft && m != OutputMode::kMonoRight;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace dc {
+namespace dc::viewer {
 
 enum class OutputMode {
   kQuadBuffer,            // GL_STEREO back-left/back-right buffers (shutter glasses)
@@ -33,4 +33,4 @@ enum class OutputMode {
 // How many eyes a mode shows (mono modes need only one rendered).
 [[nodiscard]] bool showsBothEyes(OutputMode m);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -4,9 +4,9 @@
 #include <limits>
 #include <numbers>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -104,4 +104,4 @@ Result<EyeSeparation> eyeSeparationForBudget(double zNear, double zFar, double d
   return EyeSeparation{t, false};
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

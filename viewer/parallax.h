@@ -9,9 +9,9 @@
 
 #include <glm/glm.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::viewer {
 
 // α of the seed: −1 left, +1 right; the centre eye (mono) has 0.
 enum class Eye { kLeft, kRight, kCentre };
@@ -57,4 +57,4 @@ struct EyeSeparation {
 [[nodiscard]] Result<EyeSeparation> eyeSeparationForBudget(double zNear, double zFar, double d,
                                                            double budgetDeg);
 
-}  // namespace dc
+}  // namespace dc::viewer

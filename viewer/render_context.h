@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::viewer {
 
 // Input events of a window, in window pixels (top-left origin).
 struct InputHandlers {
@@ -33,7 +33,7 @@ class RenderContext {
   // Shows the frame drawn so far (a window swaps; offscreen waits for GL to finish).
   [[nodiscard]] virtual Result<void> present() = 0;
   // The drawn frame as RGBA floats, row 0 at the top (call before present() for a window).
-  [[nodiscard]] virtual Image readPixels() = 0;
+  [[nodiscard]] virtual volume::Image readPixels() = 0;
   // Windows: handle pending events; false once the user asked to close. Offscreen: true.
   virtual bool pollEvents() { return true; }
   virtual void setInputHandlers(InputHandlers) {}
@@ -48,4 +48,4 @@ class RenderContext {
 // The headless context over volume/gl's OSMesa framebuffer.
 [[nodiscard]] Result<std::unique_ptr<RenderContext>> makeOffscreenContext(int width, int height);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -11,9 +11,11 @@
 #include "viewer/gl_presenter.h"
 #include "viewer/render_context.h"
 #include "viewer/stereo_compose.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -208,4 +210,4 @@ std::string formatJson(const StereoBenchResult& r) {
   return j.dump(2);
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -10,7 +10,7 @@
 #include "viewer/volume_scene.h"
 #include "viewer/xray_scene.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct StereoBenchParams {
   int eyeSize = 512;
@@ -38,8 +38,8 @@ struct StereoBenchResult {
   double peakRssMb = 0;
 };
 
-[[nodiscard]] Result<StereoBenchResult> runStereoBench(const Volume& volume,
-                                                       const TransferFunction& tf,
+[[nodiscard]] Result<StereoBenchResult> runStereoBench(const volume::Volume& volume,
+                                                       const volume::TransferFunction& tf,
                                                        const StereoBenchParams& p);
 // `depthcue bench xray-view`: the X-ray scene's cost, error beside time. One radiograph against
 // a reference at a quarter of the step, the stereo pair and the rocking sequence synthesised,
@@ -52,10 +52,10 @@ struct XrayViewBenchParams {
   int reps = 3;
   XraySceneParams scene;
 };
-[[nodiscard]] Result<StereoBenchResult> runXrayViewBench(const Volume& volume,
+[[nodiscard]] Result<StereoBenchResult> runXrayViewBench(const volume::Volume& volume,
                                                          const XrayViewBenchParams& p);
 
 [[nodiscard]] std::string formatTable(const StereoBenchResult& r);
 [[nodiscard]] std::string formatJson(const StereoBenchResult& r);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -6,9 +6,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 std::array<glm::dvec3, 8> corners(const std::array<glm::dvec3, 2>& b) {
@@ -208,4 +209,4 @@ glm::dmat4 fitSceneToDisplay(const std::array<glm::dvec3, 2>& boundsWorld,
          glm::translate(glm::dmat4(1.0), -centre);
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -12,10 +12,10 @@
 
 #include "viewer/display_profile.h"
 #include "viewer/parallax.h"
+#include "volume/base/result.h"
 #include "volume/camera.h"
-#include "volume/error.h"
 
-namespace dc {
+namespace dc::viewer {
 
 enum class CameraModel { kOffAxis, kOnAxis, kToeIn };
 [[nodiscard]] std::string_view toString(CameraModel m);  // "off-axis", "on-axis", "toe-in"
@@ -50,7 +50,7 @@ class StereoRig {
   // Fails when the scene reaches the eyes, the budget cannot be met, or the numbers are bad.
   [[nodiscard]] static Result<StereoRig> create(const StereoRigParams& p);
 
-  [[nodiscard]] Camera eyeCamera(Eye eye) const;
+  [[nodiscard]] volume::Camera eyeCamera(Eye eye) const;
   // On-axis: the whole-pixel pan (α·t/2 on screen) applied to the eye's image; 0 otherwise.
   [[nodiscard]] int panPixels(Eye eye) const;
   [[nodiscard]] double exactPanPixels(Eye eye) const;
@@ -88,4 +88,4 @@ class StereoRig {
                                            double elevationDeg, double spinDeg = 0,
                                            double fill = 0.8, double zeroParallaxZ = 0);
 
-}  // namespace dc
+}  // namespace dc::viewer

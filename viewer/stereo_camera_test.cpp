@@ -5,7 +5,8 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 EyeViewport viewport() {
@@ -202,4 +203,4 @@ TEST(StereoCamera, FitSceneToDisplay) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

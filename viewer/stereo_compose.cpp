@@ -4,9 +4,10 @@
 #include <array>
 #include <cmath>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 using Mat3 = std::array<std::array<float, 3>, 3>;
@@ -277,4 +278,4 @@ float luminance(const Image& image, int x, int y) {
   return lum(rgbAt(image, x, y));
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -9,27 +9,28 @@
 
 #include "viewer/output_mode.h"
 #include "viewer/parallax.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::viewer {
 
 // The composed image's size for eye images of w × h.
 [[nodiscard]] glm::ivec2 composedSize(OutputMode mode, int w, int h);
 
 // Composes two eye images of equal size and channel count (1, 3 or 4). Mono modes read only
 // their eye (the other may be empty). Quad-buffer is not an image layout and is refused.
-[[nodiscard]] Result<Image> composeStereo(const Image& left, const Image& right, OutputMode mode);
+[[nodiscard]] Result<volume::Image> composeStereo(const volume::Image& left,
+                                                  const volume::Image& right, OutputMode mode);
 // The same into a reused image (resized as needed): no allocation per presented frame.
-[[nodiscard]] Result<void> composeStereoInto(const Image& left, const Image& right, OutputMode mode,
-                                             Image& out);
+[[nodiscard]] Result<void> composeStereoInto(const volume::Image& left, const volume::Image& right,
+                                             OutputMode mode, volume::Image& out);
 
 // Recomposes only the output pixels fed by eye pixels in eyeRect = (x0, y0, x1, y1), into an
 // output already composed for these eyes (the cursor's window on a cached frame). The eyes
 // need valid pixels only inside eyeRect (side-by-side-half reads 2 columns beyond it).
-[[nodiscard]] Result<void> composeStereoRegion(const Image& left, const Image& right,
-                                               OutputMode mode, const glm::ivec4& eyeRect,
-                                               Image& out);
+[[nodiscard]] Result<void> composeStereoRegion(const volume::Image& left,
+                                               const volume::Image& right, OutputMode mode,
+                                               const glm::ivec4& eyeRect, volume::Image& out);
 
 // The output rectangles (x0, y0, x1, y1) composeStereoRegion writes for that eye rectangle.
 [[nodiscard]] std::vector<glm::ivec4> composedRects(OutputMode mode, int w, int h,
@@ -47,8 +48,8 @@ struct EyePixel {
                                                            const glm::dvec2& composed);
 
 // Shifts an image horizontally by dx whole pixels (the on-axis pan), filling with zeros.
-[[nodiscard]] Image shiftImage(const Image& image, int dx);
+[[nodiscard]] volume::Image shiftImage(const volume::Image& image, int dx);
 // Luminance (Rec. 601 weights) of pixel (x, y).
-[[nodiscard]] float luminance(const Image& image, int x, int y);
+[[nodiscard]] float luminance(const volume::Image& image, int x, int y);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -4,7 +4,8 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 // An eye image whose every pixel encodes (eye, x, y) so layouts can be read back.
@@ -171,4 +172,4 @@ TEST(StereoCompose, ShiftImage) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

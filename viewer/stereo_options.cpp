@@ -2,9 +2,10 @@
 
 #include <algorithm>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 
 std::string cameraModelList() {
   return "off-axis, on-axis, toe-in";
@@ -79,4 +80,4 @@ Result<StereoImage> renderStereoImage(const Volume& volume, TransferFunction tf,
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

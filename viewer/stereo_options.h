@@ -7,7 +7,7 @@
 
 #include "viewer/volume_scene.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct StereoOptions {
   std::string mode;  // empty: the display profile's default
@@ -26,16 +26,18 @@ struct StereoOptions {
 
 [[nodiscard]] Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o);
 // A preset name (TransferFunction::presetNames) or a JSON file.
-[[nodiscard]] Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath);
+[[nodiscard]] Result<volume::TransferFunction> resolveTransferFunction(
+    const std::string& nameOrPath);
 [[nodiscard]] std::string cameraModelList();  // "off-axis, on-axis, toe-in"
 
 // The composed stereo image of a volume for the scene parameters, headless (no GL needed),
 // and the rig's one-line summary (eye separation and parallax report) for the log.
 struct StereoImage {
-  Image image;
+  volume::Image image;
   std::string summary;
 };
-[[nodiscard]] Result<StereoImage> renderStereoImage(const Volume& volume, TransferFunction tf,
+[[nodiscard]] Result<StereoImage> renderStereoImage(const volume::Volume& volume,
+                                                    volume::TransferFunction tf,
                                                     const VolumeSceneParams& p);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -6,7 +6,8 @@
 
 #include "viewer/stereo_compose.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 
 std::string_view toString(PairStrategy s) {
   return s == PairStrategy::kExact ? "exact" : "shared";
@@ -118,4 +119,4 @@ Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig
   return pair;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

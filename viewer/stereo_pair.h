@@ -11,23 +11,24 @@
 
 #include "viewer/eye_renderer.h"
 #include "viewer/stereo_camera.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::viewer {
 
 enum class PairStrategy { kExact, kShared };
 [[nodiscard]] std::string_view toString(PairStrategy s);  // "exact", "shared"
 [[nodiscard]] std::optional<PairStrategy> parsePairStrategy(std::string_view s);
 
 struct StereoPair {
-  Image left, right;  // final eye images, on-axis pan applied
+  volume::Image left, right;  // final eye images, on-axis pan applied
   std::int64_t patchedPixels = 0;
   double milliseconds = 0;
 };
 
 // One eye's final image (the on-axis pan applied).
-[[nodiscard]] Result<Image> renderEye(const EyeRenderer& renderer, const StereoRig& rig, Eye eye);
+[[nodiscard]] Result<volume::Image> renderEye(const EyeRenderer& renderer, const StereoRig& rig,
+                                              Eye eye);
 // The shared strategy takes its depths at 1/depthScale resolution (see renderWithDepth).
 inline constexpr int kSharedDepthScale = 4;
 [[nodiscard]] Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig& rig,
@@ -36,7 +37,7 @@ inline constexpr int kSharedDepthScale = 4;
 
 // The warp on its own: the right eye's camera image (before any pan) from the left eye's
 // camera image and depths. Counts the pixels it had to patch.
-[[nodiscard]] Image warpLeftToRight(const EyeImage& left, const StereoRig& rig,
-                                    std::int64_t* patched = nullptr);
+[[nodiscard]] volume::Image warpLeftToRight(const EyeImage& left, const StereoRig& rig,
+                                            std::int64_t* patched = nullptr);
 
-}  // namespace dc
+}  // namespace dc::viewer

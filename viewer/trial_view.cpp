@@ -15,7 +15,9 @@
 #include "viewer/xray_scene.h"
 #include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -245,4 +247,4 @@ std::vector<TrialViewAction> TrialView::poll() {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct TrialViewParams {
   std::string source;             // data set: file or phantom:head[:N]
@@ -63,4 +63,4 @@ class TrialView {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace dc
+}  // namespace dc::viewer

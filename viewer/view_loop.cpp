@@ -14,9 +14,11 @@
 #include "viewer/gl_presenter.h"
 #include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -262,4 +264,4 @@ Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -13,7 +13,7 @@
 #include "viewer/volume_scene.h"
 #include "viewer/xray_scene.h"
 
-namespace dc {
+namespace dc::viewer {
 
 // A scripted input event for headless runs (`depthcue view --input FILE`): delivered through
 // the same handlers as the window's events, before frame `frame` is drawn.
@@ -52,4 +52,4 @@ using XraySceneMaker = std::function<Result<std::unique_ptr<XrayScene>>(Cue)>;
 // pagedown, enter, space, backspace, m, n, c, r, escape.
 [[nodiscard]] Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path);
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -4,7 +4,8 @@
 
 #include "viewer/stereo_compose.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 
 VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p)
     : volume_(v), p_(p) {
@@ -249,4 +250,4 @@ Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

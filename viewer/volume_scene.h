@@ -18,7 +18,7 @@
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct VolumeSceneParams {
   StereoDisplay display;
@@ -32,7 +32,7 @@ struct VolumeSceneParams {
   Cue cue = Cue::kStereo;
   MotionParams motion;
   PairStrategy strategy = PairStrategy::kExact;
-  RenderSettings render;
+  volume::RenderSettings render;
   CursorStyle cursorStyle;
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
 };
@@ -40,25 +40,25 @@ struct VolumeSceneParams {
 // A rectangle of a composed image that replaces what lies there (the cursor's window).
 struct ImagePatch {
   glm::ivec2 origin{0};
-  Image image;
+  volume::Image image;
 };
-void applyPatches(const std::vector<ImagePatch>& patches, Image& composed);
+void applyPatches(const std::vector<ImagePatch>& patches, volume::Image& composed);
 
 // One presented moment: the eyes a condition needs (motion-only: `left` holds the centre eye).
 struct SceneFrame {
   double spinDeg = 0;
-  Image left, right;
+  volume::Image left, right;
   // The eyes composed without cursor for composedMode (precompute fills it), so presenting
   // recomposes only the cursor's window.
-  Image composed;
+  volume::Image composed;
   std::optional<OutputMode> composedMode;
 };
 
 class VolumeScene {
  public:
   // The volume must outlive the scene.
-  [[nodiscard]] static Result<std::unique_ptr<VolumeScene>> create(const Volume& volume,
-                                                                   TransferFunction tf,
+  [[nodiscard]] static Result<std::unique_ptr<VolumeScene>> create(const volume::Volume& volume,
+                                                                   volume::TransferFunction tf,
                                                                    const VolumeSceneParams& p);
 
   [[nodiscard]] Result<StereoRig> rigAt(double spinDeg) const;
@@ -69,8 +69,8 @@ class VolumeScene {
   // the frame's cached composition is copied and only the sprites' window is recomposed.
   // cursorRays (optional) counts the rays cast for the cursor: the volume is not re-rendered.
   // Not thread-safe (it reuses work buffers).
-  [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor, Image& out,
-                                     std::int64_t* cursorRays = nullptr) const;
+  [[nodiscard]] Result<void> present(const SceneFrame& frame, const Cursor3D* cursor,
+                                     volume::Image& out, std::int64_t* cursorRays = nullptr) const;
   // The cursor and markers as patches over frame.composed (which must be filled): what a
   // presenter with the frame cached draws on top of it each display frame.
   [[nodiscard]] Result<void> presentPatches(const SceneFrame& frame, const Cursor3D& cursor,
@@ -78,7 +78,7 @@ class VolumeScene {
                                             std::int64_t* cursorRays = nullptr) const;
   // The eyes with the cursor and markers drawn in, not composed (quad-buffer output).
   [[nodiscard]] Result<void> presentEyes(const SceneFrame& frame, const Cursor3D& cursor,
-                                         Image& left, Image& right,
+                                         volume::Image& left, volume::Image& right,
                                          std::int64_t* cursorRays = nullptr) const;
 
   [[nodiscard]] const VolumeSceneParams& params() const { return p_; }
@@ -91,18 +91,18 @@ class VolumeScene {
   [[nodiscard]] OutputMode effectiveMode() const;
 
  private:
-  VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p);
+  VolumeScene(const volume::Volume& v, volume::TransferFunction tf, const VolumeSceneParams& p);
   [[nodiscard]] Result<void> drawCursors(const StereoRig& rig, Eye eye, const Cursor3D& cursor,
-                                         Image& image, std::int64_t& rays) const;
+                                         volume::Image& image, std::int64_t& rays) const;
   // The union of the sprites' windows in the eyes a frame shows (x0, y0, x1, y1).
   [[nodiscard]] glm::ivec4 spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const;
   [[nodiscard]] Result<void> composeFrame(SceneFrame& f) const;
-  const Volume& volume_;
+  const volume::Volume& volume_;
   VolumeSceneParams p_;
   EyeViewport viewport_;
-  std::unique_ptr<RayCaster> caster_;
+  std::unique_ptr<volume::RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;
-  mutable Image workLeft_, workRight_, workComposed_;
+  mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 
-}  // namespace dc
+}  // namespace dc::viewer

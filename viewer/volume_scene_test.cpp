@@ -7,7 +7,8 @@
 #include "viewer/stereo_compose.h"
 #include "volume/phantom.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
 namespace {
 
 // A white, fully opaque (or `alpha`) bead classification on an empty background.
@@ -216,4 +217,4 @@ TEST(Cursor, MouseAndDepthMoves) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

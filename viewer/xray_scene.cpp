@@ -4,9 +4,11 @@
 #include <cmath>
 
 #include "viewer/stereo_compose.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 
 namespace {
 
@@ -113,7 +115,7 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
   auto drr = DrrRenderer::create(volume, g, p.drr);
   if (!drr) return std::unexpected(drr.error());
   std::unique_ptr<XrayScene> s(new XrayScene(g, p));
-  s->scannerFromWorld_ = dc::scannerFromWorld(volume, g, p.drr);
+  s->scannerFromWorld_ = xray::scannerFromWorld(volume, g, p.drr);
   s->worldFromScanner_ = glm::inverse(s->scannerFromWorld_);
   auto radiograph = [&](double theta) {
     ++s->drrRenders_;
@@ -214,7 +216,7 @@ int XrayScene::frameAt(double tS) const {
   MotionParams m;
   m.periodS = p_.rockPeriodS;
   m.frames = 2 * n - 2;
-  const int k = dc::frameAt(m, tS);
+  const int k = viewer::frameAt(m, tS);
   return k < n ? k : 2 * n - 2 - k;
 }
 
@@ -363,4 +365,4 @@ Result<void> XrayScene::moveCursorDepth(int frameIndex, double mm, Cursor3D& cur
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

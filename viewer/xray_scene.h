@@ -13,7 +13,7 @@
 #include "viewer/motion_cue.h"
 #include "viewer/output_mode.h"
 #include "viewer/volume_scene.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 #include "volume/volume.h"
 #include "xray/drr.h"
@@ -21,7 +21,7 @@
 #include "xray/scanner_geometry.h"
 #include "xray/stereo_plan.h"
 
-namespace dc {
+namespace dc::viewer {
 
 struct XraySceneParams {
   double thetaLeftDeg = 0.0, thetaRightDeg = 6.0;
@@ -32,8 +32,8 @@ struct XraySceneParams {
   double rockAmplitudeDeg = 5.0;
   int rockFrames = 9;
   double rockPeriodS = 4.0;  // one sweep forth and back
-  DrrOptions drr;
-  RadiographMode radiograph = RadiographMode::kAttenuation;
+  xray::DrrOptions drr;
+  xray::RadiographMode radiograph = xray::RadiographMode::kAttenuation;
   // Radiograph values lo..hi shown black..white, the same for every frame (no flicker in
   // the motion cue); absent: the range of all the scene's radiographs.
   std::optional<glm::dvec2> displayWindow;
@@ -47,28 +47,28 @@ struct XraySceneParams {
 struct XrayFrame {
   double offsetDeg = 0;
   double thetaLeftDeg = 0, thetaRightDeg = 0;
-  Image left, right;
+  volume::Image left, right;
 };
 
 class XrayScene {
  public:
   // Radiographs synthesised from the volume (which need not outlive the scene).
-  [[nodiscard]] static Result<std::unique_ptr<XrayScene>> fromVolume(const Volume& volume,
-                                                                     const ScannerGeometry& g,
+  [[nodiscard]] static Result<std::unique_ptr<XrayScene>> fromVolume(const volume::Volume& volume,
+                                                                     const xray::ScannerGeometry& g,
                                                                      const XraySceneParams& p);
   // Radiographs from files (already loaded): `images` with their gantry angles. Stereo: two
   // images (left, right); motion: each image is a frame; stereo-motion: frames i and
   // i + framesApart form a pair. World coordinates are the scanner frame here.
   [[nodiscard]] static Result<std::unique_ptr<XrayScene>> fromImages(
-      std::vector<Image> images, const std::vector<double>& anglesDeg, const ScannerGeometry& g,
-      const XraySceneParams& p, int framesApart = 1);
+      std::vector<volume::Image> images, const std::vector<double>& anglesDeg,
+      const xray::ScannerGeometry& g, const XraySceneParams& p, int framesApart = 1);
 
   [[nodiscard]] int frameCount() const { return static_cast<int>(frames_.size()); }
   [[nodiscard]] const XrayFrame& frame(int i) const { return frames_.at(i); }
   // The frame shown tS seconds into the motion: the sequence runs forth and back (its ends
   // are the sweep's ends), one round trip per rockPeriodS.
   [[nodiscard]] int frameAt(double tS) const;
-  [[nodiscard]] const ScannerGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] const xray::ScannerGeometry& geometry() const { return geometry_; }
   [[nodiscard]] const XraySceneParams& params() const { return p_; }
   // The display window used (given, or the radiographs' range).
   [[nodiscard]] glm::dvec2 displayWindow() const { return window_; }
@@ -84,16 +84,17 @@ class XrayScene {
   [[nodiscard]] glm::dvec3 scannerFromWorld(const glm::dvec3& world) const;
   [[nodiscard]] glm::dvec3 worldFromScanner(const glm::dvec3& scanner) const;
   // Where a world point lands in each eye of a frame (motion-only: views[0] only is used).
-  [[nodiscard]] Result<PairProjection> project(int frameIndex, const glm::dvec3& world) const;
+  [[nodiscard]] Result<xray::PairProjection> project(int frameIndex, const glm::dvec3& world) const;
 
   // The eyes with cursor and markers drawn in (right empty in motion-only).
-  [[nodiscard]] Result<void> presentEyes(int frameIndex, const Cursor3D* cursor, Image& left,
-                                         Image& right) const;
+  [[nodiscard]] Result<void> presentEyes(int frameIndex, const Cursor3D* cursor,
+                                         volume::Image& left, volume::Image& right) const;
   // Cursor and markers drawn into the cached eyes, then composed for effectiveMode().
-  [[nodiscard]] Result<void> present(int frameIndex, const Cursor3D* cursor, Image& out) const;
+  [[nodiscard]] Result<void> present(int frameIndex, const Cursor3D* cursor,
+                                     volume::Image& out) const;
   // Every frame composed without sprites for effectiveMode(): what a presenter caches.
   // Quad-buffer composes nothing (each eye goes to its own buffer: presentEyes).
-  [[nodiscard]] Result<std::vector<Image>> composedFrames() const;
+  [[nodiscard]] Result<std::vector<volume::Image>> composedFrames() const;
   // The cursor and markers as patches over composedFrames()[frameIndex]: only the sprites'
   // window is recomposed (applyPatches over the cached frame gives present()'s image).
   // Not thread-safe (it reuses work buffers).
@@ -108,11 +109,11 @@ class XrayScene {
   [[nodiscard]] Result<void> moveCursorDepth(int frameIndex, double mm, Cursor3D& cursor) const;
 
  private:
-  XrayScene(const ScannerGeometry& g, const XraySceneParams& p) : geometry_(g), p_(p) {}
-  [[nodiscard]] Result<void> drawSprites(const XrayFrame& f, const Cursor3D& cursor, Image& left,
-                                         Image& right) const;
+  XrayScene(const xray::ScannerGeometry& g, const XraySceneParams& p) : geometry_(g), p_(p) {}
+  [[nodiscard]] Result<void> drawSprites(const XrayFrame& f, const Cursor3D& cursor,
+                                         volume::Image& left, volume::Image& right) const;
 
-  ScannerGeometry geometry_;
+  xray::ScannerGeometry geometry_;
   XraySceneParams p_;
   glm::dmat4 scannerFromWorld_{1.0}, worldFromScanner_{1.0};
   std::vector<XrayFrame> frames_;
@@ -123,8 +124,8 @@ class XrayScene {
   // The eye rectangle (x0, y0, x1, y1) the sprites of a frame may change, clamped.
   [[nodiscard]] Result<glm::ivec4> spriteRegion(const XrayFrame& f, const Cursor3D& cursor) const;
 
-  mutable Image workLeft_, workRight_, workComposed_;
-  mutable std::vector<Image> composedCache_;
+  mutable volume::Image workLeft_, workRight_, workComposed_;
+  mutable std::vector<volume::Image> composedCache_;
   mutable OutputMode composedCacheMode_ = OutputMode::kMonoLeft;
 };
 
@@ -132,9 +133,11 @@ class XrayScene {
 // parallax over the volume's box meets the budget (xray/stereo_plan, seed 004 §5.3.2). When the
 // gantry cannot reach it, met is false and the plan holds the reachable angle with the most
 // parallax, and why.
-[[nodiscard]] Result<StereoPlan> planPairForVolume(const Volume& volume, const ScannerGeometry& g,
-                                                   const DrrOptions& drr, double thetaLeftDeg,
-                                                   const ParallaxBudget& budget);
+[[nodiscard]] Result<xray::StereoPlan> planPairForVolume(const volume::Volume& volume,
+                                                         const xray::ScannerGeometry& g,
+                                                         const xray::DrrOptions& drr,
+                                                         double thetaLeftDeg,
+                                                         const xray::ParallaxBudget& budget);
 
 // The angle offsets of a rocking sequence: n frames over [−amplitude, amplitude] (n = 1: 0).
 [[nodiscard]] std::vector<double> rockingOffsets(double amplitudeDeg, int frames);
@@ -142,11 +145,12 @@ class XrayScene {
 // Where sprites were drawn into a grey eye: the coverage-weighted centre (pixel i spans
 // [i, i+1)) of what differs between `drawn` and the same eye without sprites; exact for sprite
 // colours whose red and blue bracket the grey (the cursor's and the markers'). nullopt: none.
-[[nodiscard]] std::optional<glm::dvec2> spriteCentre(const Image& drawn, const Image& plain);
+[[nodiscard]] std::optional<glm::dvec2> spriteCentre(const volume::Image& drawn,
+                                                     const volume::Image& plain);
 
 // Draws a ring with a cross at continuous pixel position (u, v) (pixel i spans [i, i+1)),
 // antialiased, into an RGB image.
-void drawXrayCursor(Image& image, const glm::dvec2& pixel, double radiusPx,
+void drawXrayCursor(volume::Image& image, const glm::dvec2& pixel, double radiusPx,
                     const glm::vec3& colour);
 
-}  // namespace dc
+}  // namespace dc::viewer

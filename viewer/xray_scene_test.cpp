@@ -8,7 +8,9 @@
 #include "viewer/stereo_compose.h"
 #include "volume/phantom.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 // A 32³ beads volume (1 mm voxels) and a 96-column detector fitted to it.
@@ -408,4 +410,4 @@ TEST(XrayScene, LoadedSequenceFormsPairsFramesApart) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::viewer

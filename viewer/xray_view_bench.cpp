@@ -7,9 +7,11 @@
 
 #include "viewer/loop_scene.h"
 #include "viewer/stereo_bench.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::viewer {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -148,4 +150,4 @@ Result<StereoBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::viewer

@@ -1,4 +1,4 @@
-#include "byte_stream.h"
+#include "volume/byte_stream.h"
 
 #include <algorithm>
 #include <bit>
@@ -11,9 +11,9 @@
 
 #include <zlib.h>
 
-#include "strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::volume {
 
 Endian nativeEndian() {
   return std::endian::native == std::endian::little ? Endian::kLittle : Endian::kBig;
@@ -272,4 +272,4 @@ Result<void> readVoxelData(const std::string& path, std::uint64_t offset, Encodi
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::volume

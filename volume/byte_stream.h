@@ -10,9 +10,9 @@
 #include <string>
 #include <string_view>
 
-#include "error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 enum class Endian : std::uint8_t { kLittle, kBig };
 enum class Encoding : std::uint8_t { kRaw, kGzip };  // kGzip inflates gzip or zlib streams
@@ -88,4 +88,4 @@ class ByteStream {
                                          Encoding encoding, Endian endian, std::size_t width,
                                          std::span<std::byte> dst);
 
-}  // namespace dc
+}  // namespace dc::volume

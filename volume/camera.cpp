@@ -1,10 +1,10 @@
-#include "camera.h"
+#include "volume/camera.h"
 
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
 
-namespace dc {
+namespace dc::volume {
 
 glm::dvec3 Camera::eyeWorld() const {
   return glm::dvec3(glm::inverse(cameraFromWorld) * glm::dvec4(0, 0, 0, 1));
@@ -53,4 +53,4 @@ Camera orbitCamera(const glm::dvec3& target, double dist, double azimuthDeg, dou
   return Camera::lookAt(eye, target, up, fovYDeg, width, height, dist * 0.01, dist * 4.0);
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -4,7 +4,7 @@
 
 #include <glm/glm.hpp>
 
-namespace dc {
+namespace dc::volume {
 
 struct Ray {
   glm::dvec3 origin;
@@ -42,4 +42,4 @@ struct Camera {
 [[nodiscard]] Camera orbitCamera(const glm::dvec3& target, double dist, double azimuthDeg,
                                  double elevationDeg, double fovYDeg, int width, int height);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,10 +1,10 @@
-#include "depth_cues.h"
+#include "volume/depth_cues.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace dc {
+namespace dc::volume {
 
 double cameraDepth(const Camera& camera, const glm::dvec3& world) {
   return -(camera.cameraFromWorld * glm::dvec4(world, 1.0)).z;
@@ -47,4 +47,4 @@ glm::dvec3 DepthCueShader::factor(double t) const {
   return glm::dvec3(1.0);
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -11,7 +11,7 @@
 #include "volume/render_settings.h"
 #include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 // Camera-space depth (along −z) of a world point.
 [[nodiscard]] double cameraDepth(const Camera& camera, const glm::dvec3& world);
@@ -47,4 +47,4 @@ class DepthCueShader {
   std::array<glm::vec3, kSize> lut_{};
 };
 
-}  // namespace dc
+}  // namespace dc::volume

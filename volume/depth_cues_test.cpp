@@ -5,7 +5,7 @@
 
 #include "volume/raycaster.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 Camera frontCamera() {  // looks down −z at a 4×4×16 box from z = 40
@@ -101,4 +101,4 @@ TEST(DepthCues, RenderedLayersAreColouredByDepth) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,4 +1,4 @@
-#include "dicom_io.h"
+#include "volume/dicom_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,11 +7,11 @@
 #include <map>
 #include <vector>
 
-#include "header_fields.h"
-#include "strings.h"
-#include "volume_geometry.h"
+#include "volume/base/format.h"
+#include "volume/header_fields.h"
+#include "volume/volume_geometry.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 namespace fs = std::filesystem;
@@ -382,4 +382,4 @@ Result<Volume> readDicomSeries(const std::string& folder, const std::string& ser
   return vol;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

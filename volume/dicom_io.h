@@ -15,10 +15,10 @@
 
 #include <glm/glm.hpp>
 
-#include "byte_stream.h"
-#include "volume.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct DicomSlice {
   std::int64_t rows = 0, columns = 0;
@@ -45,4 +45,4 @@ struct DicomSlice {
 [[nodiscard]] Result<Volume> readDicomSeries(const std::string& folder,
                                              const std::string& seriesOf = {});
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -11,7 +11,7 @@
 #include "volume/test_files.h"
 #include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using testing::freshDir;
@@ -131,4 +131,4 @@ TEST(Dicom, BrokenSeriesAreBadInput) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,11 +1,11 @@
-#include "empty_space.h"
+#include "volume/empty_space.h"
 
 #include <algorithm>
 #include <atomic>
 #include <limits>
 #include <thread>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 template <class T>
@@ -66,4 +66,4 @@ std::vector<std::uint8_t> MinMaxGrid::visibleCells(const TfTable& table) const {
   return v;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -11,7 +11,7 @@
 #include "volume/tf_table.h"
 #include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 class MinMaxGrid {
  public:
@@ -38,4 +38,4 @@ class MinMaxGrid {
   std::vector<float> min_, max_;
 };
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -15,7 +15,7 @@
 #include "volume/raw_io.h"
 #include "volume/vtkjs_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 namespace fs = std::filesystem;
@@ -77,4 +77,4 @@ TEST(FuzzCorpus, EveryRegressionInputParsesOrFailsCleanly) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,13 +1,13 @@
-#include "gradients.h"
+#include "volume/gradients.h"
 
 #include <algorithm>
 #include <cmath>
 #include <new>
 #include <thread>
 
-#include "strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 constexpr double kNormalScale = 32767.0;
@@ -124,4 +124,4 @@ Result<Gradients> computeGradients(const Volume& volume, int threads) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -7,9 +7,9 @@
 
 #include <glm/glm.hpp>
 
-#include "volume.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 // One voxel's gradient: the unit normal's components as signed 16-bit (±32767 = ±1), and the
 // magnitude as unsigned 16-bit (65535 = Gradients::maxMagnitude). A voxel with no gradient
@@ -36,4 +36,4 @@ struct Gradients {
 // of worldFromVoxel's linear part. Multi-threaded over slices (threads 0: all cores).
 [[nodiscard]] Result<Gradients> computeGradients(const Volume& volume, int threads = 0);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 Volume ramp(const Dims& d, double a, double b, double c, double base) {
@@ -96,4 +96,4 @@ TEST(Gradients, NonFiniteNeighboursGiveNoNormal) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,4 +1,4 @@
-#include "gzip_writer.h"
+#include "volume/gzip_writer.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -9,7 +9,7 @@
 
 #include <zlib.h>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 struct FileCloser {
@@ -66,4 +66,4 @@ Result<void> writeVolumeBytes(const std::string& path, std::string_view header,
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::volume

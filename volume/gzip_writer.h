@@ -7,11 +7,11 @@
 #include <string>
 #include <string_view>
 
-#include "error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 [[nodiscard]] Result<void> writeVolumeBytes(const std::string& path, std::string_view header,
                                             std::span<const std::byte> data, bool compress);
 
-}  // namespace dc
+}  // namespace dc::volume

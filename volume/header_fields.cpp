@@ -1,9 +1,9 @@
-#include "header_fields.h"
+#include "volume/header_fields.h"
 
 #include <charconv>
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 
 std::string_view trim(std::string_view s) {
   const auto isBlank = [](char c) {
@@ -72,4 +72,4 @@ std::optional<std::vector<double>> parseFiniteList(std::string_view s) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

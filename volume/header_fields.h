@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace dc {
+namespace dc::volume {
 
 [[nodiscard]] std::string_view trim(std::string_view s);
 [[nodiscard]] std::string toLower(std::string_view s);
@@ -21,4 +21,4 @@ namespace dc {
 // n finite doubles separated by blanks or commas, e.g. "1 1 2" or "1,1,2".
 [[nodiscard]] std::optional<std::vector<double>> parseFiniteList(std::string_view s);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,9 +1,9 @@
-#include "histogram.h"
+#include "volume/histogram.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 
 double Histogram::quantile(double q) const {
   if (total == 0 || counts.empty()) return lo;
@@ -56,4 +56,4 @@ Histogram computeHistogram(const Volume& volume, int bins, double lo, double hi)
   return h;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "volume.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct Histogram {
   double lo = 0.0;  // scaled value at the left edge of bin 0
@@ -25,4 +25,4 @@ struct Histogram {
 [[nodiscard]] Histogram computeHistogram(const Volume& volume, int bins);
 [[nodiscard]] Histogram computeHistogram(const Volume& volume, int bins, double lo, double hi);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,11 +1,11 @@
-#include "image.h"
+#include "volume/image.h"
 
 #include <algorithm>
 #include <filesystem>
 
 #include <OpenImageIO/imageio.h>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 std::string lowerExtension(const std::string& path) {
@@ -61,4 +61,4 @@ Result<Image> readImage(const std::string& path) {
   return img;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

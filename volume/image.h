@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 // Interleaved channels, row 0 at the top, values nominally in [0, 1].
 struct Image {
@@ -35,4 +35,4 @@ enum class PixelDepth { kAuto, kU8, kU16, kF32 };
 // Reads any format OpenImageIO knows; integer formats are mapped to [0, 1].
 [[nodiscard]] Result<Image> readImage(const std::string& path);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,11 +1,11 @@
-#include "image_compare.h"
+#include "volume/image_compare.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::volume {
 
 Result<ImageError> compareRgb(const Image& image, const Image& reference) {
   if (image.width != reference.width || image.height != reference.height)
@@ -28,4 +28,4 @@ Result<ImageError> compareRgb(const Image& image, const Image& reference) {
   return e;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -2,10 +2,10 @@
 // benchmark prints beside its run time.
 #pragma once
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct ImageError {
   double rmse = 0;  // root mean square over the pixels' colour channels
@@ -16,4 +16,4 @@ struct ImageError {
 // background). Images must have the same size and at least three channels.
 [[nodiscard]] Result<ImageError> compareRgb(const Image& image, const Image& reference);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::volume {
 
 const nlohmann::json& jsonField(const nlohmann::json& j, const char* key) {
   static const nlohmann::json kNull;
@@ -26,4 +26,4 @@ Result<std::vector<double>> jsonNumberArray(const nlohmann::json& v, const std::
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

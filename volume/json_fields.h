@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 // j[key], or a null value when j is not an object or has no such key.
 [[nodiscard]] const nlohmann::json& jsonField(const nlohmann::json& j, const char* key);
@@ -21,4 +21,4 @@ namespace dc {
                                                           const std::string& what, std::size_t n,
                                                           const std::string& path);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,13 +1,13 @@
-#include "metaimage_io.h"
+#include "volume/metaimage_io.h"
 
 #include <filesystem>
 #include <optional>
 
-#include "header_fields.h"
-#include "strings.h"
-#include "volume_geometry.h"
+#include "volume/base/format.h"
+#include "volume/header_fields.h"
+#include "volume/volume_geometry.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 constexpr std::size_t kMaxHeaderBytes = 1u << 20;
@@ -194,4 +194,4 @@ Result<Volume> readMetaImage(const std::string& path) {
   return vol;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

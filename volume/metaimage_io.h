@@ -9,10 +9,10 @@
 
 #include <glm/glm.hpp>
 
-#include "byte_stream.h"
-#include "volume.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct MetaImageHeader {
   Dims dims{0, 0, 0};
@@ -30,4 +30,4 @@ struct MetaImageHeader {
 
 [[nodiscard]] Result<Volume> readMetaImage(const std::string& path);
 
-}  // namespace dc
+}  // namespace dc::volume

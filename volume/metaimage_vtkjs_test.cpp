@@ -7,7 +7,7 @@
 #include "volume/volume_io.h"
 #include "volume/vtkjs_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using testing::freshDir;
@@ -111,4 +111,4 @@ TEST(VtkJs, MalformedIndexIsBadInput) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

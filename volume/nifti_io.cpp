@@ -1,13 +1,13 @@
-#include "nifti_io.h"
+#include "volume/nifti_io.h"
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 
-#include "strings.h"
-#include "volume_geometry.h"
+#include "volume/base/format.h"
+#include "volume/volume_geometry.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 // Field reader over the header bytes in the file's byte order.
@@ -203,4 +203,4 @@ Result<Volume> readNifti(const std::string& path) {
   return vol;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

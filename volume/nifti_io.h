@@ -10,10 +10,10 @@
 
 #include <glm/glm.hpp>
 
-#include "byte_stream.h"
-#include "volume.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 inline constexpr std::size_t kNiftiHeaderBytes = 348;
 
@@ -33,4 +33,4 @@ struct NiftiHeader {
 
 [[nodiscard]] Result<Volume> readNifti(const std::string& path);
 
-}  // namespace dc
+}  // namespace dc::volume

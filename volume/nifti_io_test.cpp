@@ -9,7 +9,7 @@
 #include "volume/test_files.h"
 #include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using testing::freshDir;
@@ -179,4 +179,4 @@ TEST(Nifti, MalformedHeadersAreBadInput) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

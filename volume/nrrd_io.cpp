@@ -1,16 +1,16 @@
-#include "nrrd_io.h"
+#include "volume/nrrd_io.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 
-#include "gzip_writer.h"
-#include "header_fields.h"
-#include "strings.h"
-#include "volume_geometry.h"
+#include "volume/base/format.h"
+#include "volume/gzip_writer.h"
+#include "volume/header_fields.h"
+#include "volume/volume_geometry.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 constexpr std::size_t kMaxHeaderBytes = 1u << 20;
@@ -314,4 +314,4 @@ Result<void> writeNrrd(const Volume& volume, const std::string& path, bool compr
   return writeVolumeBytes(path, header, volume.bytes(), compress);
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -9,11 +9,11 @@
 
 #include <glm/glm.hpp>
 
-#include "byte_stream.h"
-#include "volume.h"
-#include "volume_io.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
+#include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct NrrdHeader {
   ScalarType type = ScalarType::kU8;
@@ -37,4 +37,4 @@ struct NrrdHeader {
 [[nodiscard]] Result<void> writeNrrd(const Volume& volume, const std::string& path,
                                      bool compress = false);
 
-}  // namespace dc
+}  // namespace dc::volume

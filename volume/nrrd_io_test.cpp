@@ -7,7 +7,7 @@
 #include "volume/test_files.h"
 #include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using testing::freshDir;
@@ -152,4 +152,4 @@ TEST(Nrrd, MalformedInputsFailWithFileAndLine) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,10 +1,10 @@
-#include "phantom.h"
+#include "volume/phantom.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 // Approximate signed distance to an axis-aligned ellipsoid (negative inside), in the units
@@ -111,4 +111,4 @@ Result<Phantom> makeBeadsPhantom(const Dims& dims, const glm::dvec3& spacing,
   return ph;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -5,9 +5,9 @@
 
 #include <glm/glm.hpp>
 
-#include "volume.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 // Values of the head phantom, in Hounsfield-like units (stored as i16, scaling identity).
 inline constexpr double kPhantomAirHu = -1000.0;
@@ -39,4 +39,4 @@ struct Bead {
 [[nodiscard]] Result<Phantom> makeBeadsPhantom(const Dims& dims, const glm::dvec3& spacing,
                                                const std::vector<Bead>& beads);
 
-}  // namespace dc
+}  // namespace dc::volume

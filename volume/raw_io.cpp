@@ -1,17 +1,17 @@
-#include "raw_io.h"
+#include "volume/raw_io.h"
 
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
-#include "gzip_writer.h"
-#include "header_fields.h"
-#include "json_fields.h"
-#include "slice_series.h"
-#include "strings.h"
-#include "volume_geometry.h"
+#include "volume/base/format.h"
+#include "volume/gzip_writer.h"
+#include "volume/header_fields.h"
+#include "volume/json_fields.h"
+#include "volume/slice_series.h"
+#include "volume/volume_geometry.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using nlohmann::json;
@@ -141,12 +141,12 @@ Result<RawSidecar> parseRawSidecar(std::string_view text, const std::string& pat
   if (ok) ok = parseGeometry(j, path, s);
   if (!ok) return std::unexpected(ok.error());
   if (j.contains("data")) {
-    auto d = dc::text(j, "data", path);
+    auto d = volume::text(j, "data", path);
     if (!d || d->empty()) return badInput(path, "\"data\" must name a file");
     s.data = *d;
   }
   if (j.contains("slices")) {
-    auto p = dc::text(j, "slices", path);
+    auto p = volume::text(j, "slices", path);
     if (!p) return std::unexpected(p.error());
     auto pat = checkSlicePattern(*p);
     if (!pat) return badInput(path, "\"slices\" " + pat.error().message);
@@ -232,4 +232,4 @@ Result<void> writeRaw(const Volume& volume, const std::string& path) {
   return writeVolumeBytes(path + ".json", text, {}, false);
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -16,10 +16,10 @@
 
 #include <glm/glm.hpp>
 
-#include "byte_stream.h"
-#include "volume.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct RawSidecar {
   Dims dims{0, 0, 0};  // for a series dims[2] is last − first + 1
@@ -49,4 +49,4 @@ struct RawSidecar {
 // Writes path (raw voxels, native endian) and path + ".json".
 [[nodiscard]] Result<void> writeRaw(const Volume& volume, const std::string& path);
 
-}  // namespace dc
+}  // namespace dc::volume

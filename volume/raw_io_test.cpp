@@ -8,7 +8,7 @@
 #include "volume/test_files.h"
 #include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using testing::freshDir;
@@ -165,4 +165,4 @@ TEST(SliceSeries, EndianGuessPrefersTheSmoothReading) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

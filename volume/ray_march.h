@@ -18,7 +18,7 @@
 #include "volume/shading.h"
 #include "volume/tf_table.h"
 
-namespace dc::detail {
+namespace dc::volume::detail {
 
 // Everything a ray needs that is the same for the whole image.
 struct MarchSetup {
@@ -328,4 +328,4 @@ class RayMarch {
   const VoxelSampler<T>& v_;
 };
 
-}  // namespace dc::detail
+}  // namespace dc::volume::detail

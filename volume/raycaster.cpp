@@ -1,6 +1,6 @@
 // Force GLM inline in the ray loop (vector operators otherwise stay out of line at -O3).
 #define GLM_FORCE_INLINE
-#include "raycaster.h"
+#include "volume/raycaster.h"
 
 #include <algorithm>
 #include <atomic>
@@ -11,11 +11,11 @@
 #include <time.h>
 #include <vector>
 
+#include "volume/base/format.h"
 #include "volume/depth_cues.h"
 #include "volume/ray_march.h"
-#include "volume/strings.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 constexpr int kTile = 16;
@@ -305,4 +305,4 @@ Result<Image> renderRayCast(const Volume& volume, const TransferFunction& tf, co
   return caster.render(camera, settings, hooks);
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -12,15 +12,15 @@
 
 #include <glm/glm.hpp>
 
+#include "volume/base/result.h"
 #include "volume/camera.h"
 #include "volume/empty_space.h"
-#include "volume/error.h"
 #include "volume/image.h"
 #include "volume/render_settings.h"
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 // What a hook sees at one sample. Colours are premultiplied: (α·r, α·g, α·b, α).
 struct SampleContext {
@@ -104,4 +104,4 @@ class RayCaster {
                                           const Camera& camera, const RenderSettings& settings,
                                           const SampleHooks& hooks = {});
 
-}  // namespace dc
+}  // namespace dc::volume

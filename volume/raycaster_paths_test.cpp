@@ -8,7 +8,7 @@
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 struct HeadScene {
@@ -205,4 +205,4 @@ TEST(RayCasterPaths, RefusesBadSettings) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -8,7 +8,7 @@
 
 #include "volume/phantom.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 Volume constantVolume(const Dims& d, float value) {
@@ -235,4 +235,4 @@ TEST(RayCaster, ShadingDarkensGrazingSurfaces) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,10 +1,10 @@
-#include "render_settings.h"
+#include "volume/render_settings.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 
 glm::dvec3 depthCueSpectrum(double t) {
   static constexpr std::array<glm::dvec3, 6> kStops{glm::dvec3(1, 0, 0), glm::dvec3(1, 1, 0),
@@ -69,4 +69,4 @@ std::optional<DepthCue> parseDepthCue(std::string_view s) {
   return std::nullopt;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

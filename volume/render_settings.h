@@ -9,7 +9,7 @@
 
 #include <glm/glm.hpp>
 
-namespace dc {
+namespace dc::volume {
 
 // How the samples along a ray become one pixel (seed 004 §5.2.1, eq. 3–4 and Listing 4).
 //  kDvr       front-to-back "over": C += T·α·c, T *= 1 − α, with α corrected for the step.
@@ -89,4 +89,4 @@ struct RenderSettings {
 [[nodiscard]] std::optional<Classification> parseClassification(std::string_view s);
 [[nodiscard]] std::optional<DepthCue> parseDepthCue(std::string_view s);
 
-}  // namespace dc
+}  // namespace dc::volume

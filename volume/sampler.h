@@ -15,7 +15,7 @@
 #define DC_HOT_INLINE inline __attribute__((always_inline))
 #define DC_HOT_INLINE_LAMBDA __attribute__((always_inline))
 
-namespace dc {
+namespace dc::volume {
 
 template <class T>
 class VoxelSampler {
@@ -152,4 +152,4 @@ class VoxelSampler {
   std::int64_t offset_[8];
 };
 
-}  // namespace dc
+}  // namespace dc::volume

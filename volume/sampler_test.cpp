@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 Volume noise(const Dims& d) {
@@ -62,4 +62,4 @@ TEST(Sampler, GradientOfRampConstantAndThinVolumes) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

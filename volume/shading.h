@@ -8,7 +8,7 @@
 
 #include "volume/render_settings.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct PhongTerms {
   float ambient, diffuse, specular, shininess;
@@ -41,4 +41,4 @@ struct PhongTerms {
   }
 };
 
-}  // namespace dc
+}  // namespace dc::volume

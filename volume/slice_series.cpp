@@ -1,4 +1,4 @@
-#include "slice_series.h"
+#include "volume/slice_series.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <map>
 
-#include "header_fields.h"
-#include "raw_io.h"
-#include "strings.h"
+#include "volume/base/format.h"
+#include "volume/header_fields.h"
+#include "volume/raw_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 namespace fs = std::filesystem;
@@ -201,4 +201,4 @@ Result<Volume> readSlicePattern(const std::string& pattern) {
   return readHeaderlessSlices(sliceFilesFromPattern(pattern, first, count), pattern);
 }
 
-}  // namespace dc
+}  // namespace dc::volume

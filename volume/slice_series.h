@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "byte_stream.h"
-#include "volume.h"
-#include "volume_io.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
+#include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::volume {
 
 // A printf pattern must hold exactly one %d (optionally %0Nd) and no other conversion.
 [[nodiscard]] Result<void> checkSlicePattern(const std::string& pattern);
@@ -39,4 +39,4 @@ namespace dc {
 // are smooth; the wrong order looks like noise).
 [[nodiscard]] Endian guessEndian16(std::span<const std::byte> bytes, std::int64_t rowLength);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,9 +1,9 @@
-#include "slices.h"
+#include "volume/slices.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 
 Image orthogonalSlices(const Volume& volume, const glm::ivec3& at, const Window& window,
                        int panelSize) {
@@ -38,4 +38,4 @@ Image orthogonalSlices(const Volume& volume, const glm::ivec3& at, const Window&
   return img;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -10,7 +10,7 @@
 
 #include <zlib.h>
 
-namespace dc::testing {
+namespace dc::volume::testing {
 
 inline std::filesystem::path freshDir(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / ("depthcue_io_" + name);
@@ -49,4 +49,4 @@ inline std::string shorts(int n, int step, bool bigEndian) {
   return s;
 }
 
-}  // namespace dc::testing
+}  // namespace dc::volume::testing

@@ -1,9 +1,9 @@
-#include "tf_table.h"
+#include "volume/tf_table.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 
 TfTable::TfTable(const TransferFunction& tf, const ValueScaling& scaling, double lo, double hi,
                  double stepRatio, int size)
@@ -43,4 +43,4 @@ bool TfTable::anyVisible(float storedLo, float storedHi) const {
   return visiblePrefix_[i1 + 1] - visiblePrefix_[i0] > 0;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -12,7 +12,7 @@
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 class TfTable {
  public:
@@ -55,4 +55,4 @@ class TfTable {
   double stepRatio_ = 1;
 };
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,4 +1,4 @@
-#include "transfer_function.h"
+#include "volume/transfer_function.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 template <class P, class Get>
@@ -200,4 +200,4 @@ Result<TransferFunction> TransferFunction::preset(std::string_view name) {
   return badUsage("unknown transfer function preset \"" + std::string(name) + "\"");
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -7,9 +7,9 @@
 
 #include <glm/glm.hpp>
 
-#include "error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct ColourPoint {
   double value;
@@ -61,4 +61,4 @@ class TransferFunction {
 // α' = 1 − (1 − α)^(ds/ds₀), exact at α = 1 and stable for tiny α (log1p/expm1).
 [[nodiscard]] double correctOpacity(double alpha, double ratio);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -6,7 +6,7 @@
 
 #include "volume/tf_table.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 // α' = 1 − (1 − α)^r: exact at the ends, identity at r = 1, stable for tiny α and r.
@@ -67,4 +67,4 @@ TEST(TfTable, MatchesFunctionAndVisibility) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,4 +1,4 @@
-#include "volume.h"
+#include "volume/volume.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::volume {
 
 std::size_t bytesPerVoxel(ScalarType type) {
   switch (type) {
@@ -157,4 +157,4 @@ glm::dvec3 Volume::voxelFromUnit(const glm::dvec3& unit) const {
   return unit * glm::dvec3(dims_[0], dims_[1], dims_[2]) - 0.5;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -11,9 +11,9 @@
 
 #include <glm/glm.hpp>
 
-#include "error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 enum class ScalarType : std::uint8_t { kU8, kI16, kU16, kF32 };
 
@@ -141,4 +141,4 @@ decltype(auto) visitVoxels(const Volume& v, F&& f) {
   return f(v.voxels<float>());
 }
 
-}  // namespace dc
+}  // namespace dc::volume

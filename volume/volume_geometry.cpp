@@ -1,10 +1,10 @@
-#include "volume_geometry.h"
+#include "volume/volume_geometry.h"
 
 #include <cmath>
 
-#include "strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::volume {
 
 Result<void> checkSpacing(const glm::dvec3& s, std::string_view file, std::string_view field,
                           int line) {
@@ -77,4 +77,4 @@ glm::dmat4 withSpacing(const glm::dmat4& worldFromVoxel, const glm::dvec3& spaci
   return m;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

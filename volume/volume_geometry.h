@@ -6,9 +6,9 @@
 
 #include <glm/glm.hpp>
 
-#include "error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::volume {
 
 // Every component finite and > 0 (the message names the field and the file's line).
 [[nodiscard]] Result<void> checkSpacing(const glm::dvec3& spacing, std::string_view file,
@@ -29,4 +29,4 @@ namespace dc {
 // Keeps each axis direction and sets its length to spacing (the --spacing override).
 [[nodiscard]] glm::dmat4 withSpacing(const glm::dmat4& worldFromVoxel, const glm::dvec3& spacing);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,10 +1,10 @@
-#include "volume_info.h"
+#include "volume/volume_info.h"
 
 #include <nlohmann/json.hpp>
 
-#include "histogram.h"
+#include "volume/histogram.h"
 
-namespace dc {
+namespace dc::volume {
 
 nlohmann::json volumeInfo(const Volume& volume) {
   nlohmann::json j;
@@ -38,4 +38,4 @@ nlohmann::json volumeInfo(const Volume& volume) {
   return j;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

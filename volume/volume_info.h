@@ -3,11 +3,11 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "volume.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 // dims, spacing, scalar type, scaling, value range, world bounds, histogram summary.
 [[nodiscard]] nlohmann::json volumeInfo(const Volume& volume);
 
-}  // namespace dc
+}  // namespace dc::volume

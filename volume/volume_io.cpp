@@ -1,22 +1,22 @@
-#include "volume_io.h"
+#include "volume/volume_io.h"
 
 #include <charconv>
 #include <filesystem>
 
-#include "byte_stream.h"
-#include "dicom_io.h"
-#include "header_fields.h"
-#include "metaimage_io.h"
-#include "nifti_io.h"
-#include "nrrd_io.h"
-#include "phantom.h"
-#include "raw_io.h"
-#include "slice_series.h"
-#include "strings.h"
-#include "volume_geometry.h"
-#include "vtkjs_io.h"
+#include "volume/base/format.h"
+#include "volume/byte_stream.h"
+#include "volume/dicom_io.h"
+#include "volume/header_fields.h"
+#include "volume/metaimage_io.h"
+#include "volume/nifti_io.h"
+#include "volume/nrrd_io.h"
+#include "volume/phantom.h"
+#include "volume/raw_io.h"
+#include "volume/slice_series.h"
+#include "volume/volume_geometry.h"
+#include "volume/vtkjs_io.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 bool parseInt(std::string_view s, std::int64_t& out) {
@@ -168,4 +168,4 @@ Result<Volume> readVolumeFile(const std::string& path, const LoadOptions& option
   return vol;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -7,9 +7,9 @@
 
 #include <glm/glm.hpp>
 
-#include "volume.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 // What the command line can add to a file that does not say it (raw slice series).
 struct LoadOptions {
@@ -26,4 +26,4 @@ struct LoadOptions {
 // Reads a volume file, dispatching on its content and extension.
 [[nodiscard]] Result<Volume> readVolumeFile(const std::string& path, const LoadOptions& options);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 namespace fs = std::filesystem;
@@ -138,4 +138,4 @@ TEST(RealVolumes, CtHeadPatternReadsTheSameVolume) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -8,7 +8,7 @@
 #include "volume/phantom.h"
 #include "volume/window.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 TEST(Volume, RefusesNonPositiveDimensions) {
@@ -124,4 +124,4 @@ TEST(Window, MapsCutOffsAndNaN) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,15 +1,15 @@
-#include "vtkjs_io.h"
+#include "volume/vtkjs_io.h"
 
 #include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
-#include "json_fields.h"
-#include "strings.h"
-#include "volume_geometry.h"
+#include "volume/base/format.h"
+#include "volume/json_fields.h"
+#include "volume/volume_geometry.h"
 
-namespace dc {
+namespace dc::volume {
 namespace {
 
 using nlohmann::json;
@@ -155,4 +155,4 @@ Result<Volume> readVtkJs(const std::string& folder) {
   return vol;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

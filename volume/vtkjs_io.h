@@ -7,10 +7,10 @@
 
 #include <glm/glm.hpp>
 
-#include "byte_stream.h"
-#include "volume.h"
+#include "volume/byte_stream.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct VtkJsIndex {
   Dims dims{0, 0, 0};
@@ -25,4 +25,4 @@ struct VtkJsIndex {
 // folder: the dataset folder (holding index.json).
 [[nodiscard]] Result<Volume> readVtkJs(const std::string& folder);
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -1,8 +1,8 @@
-#include "window.h"
+#include "volume/window.h"
 
 #include <cmath>
 
-namespace dc {
+namespace dc::volume {
 
 std::uint8_t Window::map(double v) const {
   if (!(v > lo)) return 0;  // NaN maps to 0 too
@@ -27,4 +27,4 @@ Result<Volume> windowTo8Bit(const Volume& volume, const Window& window) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::volume

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "volume.h"
+#include "volume/volume.h"
 
-namespace dc {
+namespace dc::volume {
 
 struct Window {
   double lo;  // maps to 0
@@ -17,4 +17,4 @@ struct Window {
 // A new u8 volume with the same geometry; built only when a renderer asks for 8-bit data.
 [[nodiscard]] Result<Volume> windowTo8Bit(const Volume& volume, const Window& window);
 
-}  // namespace dc
+}  // namespace dc::volume

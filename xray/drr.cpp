@@ -7,10 +7,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 #include "xray/lodox_projection.h"
 
-namespace dc {
+namespace dc::xray {
+using namespace dc::volume;
 namespace {
 
 // Clips the line o + t·d to the box [lo, hi] (slab method); false when it misses.
@@ -224,4 +225,4 @@ Result<std::vector<double>> angleRange(double fromDeg, double toDeg, double step
   return angles;
 }
 
-}  // namespace dc
+}  // namespace dc::xray

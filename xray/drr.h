@@ -8,12 +8,12 @@
 
 #include <glm/glm.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 #include "volume/volume.h"
 #include "xray/scanner_geometry.h"
 
-namespace dc {
+namespace dc::xray {
 
 // How a volume's scaled values become linear attenuation μ (per mm), clamped at ≥ 0:
 //   kHounsfield: μ = μ_water·(1 + value/1000)  (CT numbers; air −1000 → 0, water 0 → μ_water)
@@ -39,21 +39,21 @@ struct DrrOptions {
 };
 
 // Volume world coordinates (mm) to the scanner frame (mm) for these options.
-[[nodiscard]] glm::dmat4 scannerFromWorld(const Volume& v, const ScannerGeometry& g,
+[[nodiscard]] glm::dmat4 scannerFromWorld(const volume::Volume& v, const ScannerGeometry& g,
                                           const DrrOptions& o);
 
 // A detector just covering a volume centred on the centre of rotation at every gantry angle,
 // with the base geometry's distances and square pixels, widthPx columns across the fan.
-[[nodiscard]] Result<ScannerGeometry> fitGeometryToVolume(const Volume& v, ScannerGeometry base,
-                                                          int widthPx);
+[[nodiscard]] Result<ScannerGeometry> fitGeometryToVolume(const volume::Volume& v,
+                                                          ScannerGeometry base, int widthPx);
 
 // Holds the attenuation grid so that a sequence of angles maps the volume once.
 class DrrRenderer {
  public:
-  [[nodiscard]] static Result<DrrRenderer> create(const Volume& v, const ScannerGeometry& g,
+  [[nodiscard]] static Result<DrrRenderer> create(const volume::Volume& v, const ScannerGeometry& g,
                                                   const DrrOptions& o);
   // One channel: ∫μ ds along each pixel's ray through the pixel centre (dimensionless).
-  [[nodiscard]] Image render(double thetaDeg) const;
+  [[nodiscard]] volume::Image render(double thetaDeg) const;
   [[nodiscard]] double lineIntegral(double thetaDeg, const glm::dvec2& pixel) const;
   [[nodiscard]] const ScannerGeometry& geometry() const { return geometry_; }
   [[nodiscard]] std::size_t workingBytes() const { return mu_.size() * sizeof(float); }
@@ -61,7 +61,7 @@ class DrrRenderer {
  private:
   ScannerGeometry geometry_;
   DrrOptions options_;
-  Dims dims_{};
+  volume::Dims dims_{};
   std::vector<float> mu_;          // μ per mm at each voxel, x fastest
   glm::dmat4 voxelFromScanner_{};  // scanner mm → voxel index coordinates
   glm::dvec3 boxLo_{}, boxHi_{};   // voxel-space box that holds every μ > 0 (after interpolation)
@@ -76,12 +76,12 @@ enum class RadiographMode {
   kLineIntegral,  // ∫μ·scale, clamped by the writer for integer files
 };
 [[nodiscard]] Result<RadiographMode> parseRadiographMode(const std::string& name);
-[[nodiscard]] Image radiographFromLineIntegral(const Image& lineIntegral, RadiographMode mode,
-                                               double scale = 1.0);
+[[nodiscard]] volume::Image radiographFromLineIntegral(const volume::Image& lineIntegral,
+                                                       RadiographMode mode, double scale = 1.0);
 
 // Angles from..to (inclusive within rounding) in steps of step; refuses step 0 or the wrong
 // sign and more than maxFrames frames.
 [[nodiscard]] Result<std::vector<double>> angleRange(double fromDeg, double toDeg, double stepDeg,
                                                      int maxFrames = 3600);
 
-}  // namespace dc
+}  // namespace dc::xray

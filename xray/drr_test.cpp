@@ -8,7 +8,8 @@
 #include "volume/phantom.h"
 #include "xray/lodox_projection.h"
 
-namespace dc {
+namespace dc::xray {
+using namespace dc::volume;
 namespace {
 
 // 1 mm pixels, L_s = 1000 mm, C = (0, 0, 500) mm; 200 × 120 image.
@@ -238,4 +239,4 @@ TEST(Drr, AngleRanges) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::xray

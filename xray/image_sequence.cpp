@@ -10,9 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::xray {
+using namespace dc::volume;
 namespace {
 
 bool isImageFile(const std::filesystem::path& p) {
@@ -321,4 +322,4 @@ nlohmann::json markersToJson(const ImageSequence& seq) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::xray

@@ -12,10 +12,10 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json_fwd.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::xray {
 
 // A 2D map from a frame's pixels to the reference's: q = scale·R(angle)·p + translation.
 struct Similarity2 {
@@ -46,7 +46,7 @@ struct AlignReport {
 class ImageSequence {
  public:
   struct Frame {
-    Image image;
+    volume::Image image;
     std::string source;              // file it came from ("" when built in memory)
     std::optional<double> thetaDeg;  // gantry angle, when known
   };
@@ -54,7 +54,7 @@ class ImageSequence {
   // Files in the given order (a single folder: its image files sorted by name), all of one
   // size and channel count, read through OpenImageIO (PNG, TIFF, DICOM, EXR; 16-bit kept).
   [[nodiscard]] static Result<ImageSequence> load(std::span<const std::string> paths);
-  [[nodiscard]] static Result<ImageSequence> fromImages(std::vector<Image> images);
+  [[nodiscard]] static Result<ImageSequence> fromImages(std::vector<volume::Image> images);
 
   [[nodiscard]] int size() const { return static_cast<int>(frames_.size()); }
   [[nodiscard]] const Frame& frame(int i) const { return frames_.at(i); }
@@ -100,7 +100,7 @@ class ImageSequence {
 [[nodiscard]] Result<Similarity2> fitMarkers(std::span<const glm::dvec2> from,
                                              std::span<const glm::dvec2> to, AlignModel model);
 // image resampled so that output pixel q shows input position map⁻¹(q) (bilinear, 0 outside).
-[[nodiscard]] Image warpImage(const Image& image, const Similarity2& map);
-[[nodiscard]] Image medianFilter(const Image& image, int radius);
+[[nodiscard]] volume::Image warpImage(const volume::Image& image, const Similarity2& map);
+[[nodiscard]] volume::Image medianFilter(const volume::Image& image, int radius);
 
-}  // namespace dc
+}  // namespace dc::xray

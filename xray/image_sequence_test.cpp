@@ -6,9 +6,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::xray {
+using namespace dc::volume;
 namespace {
 
 // Gaussian blobs at the given centres: features that alignment and markers can follow.
@@ -206,4 +207,4 @@ TEST(ImageSequence, MarkersFromJsonRoundTrip) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::xray

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::xray {
 namespace {
 
 double radians(double deg) {
@@ -185,4 +185,4 @@ Result<PairProjection> projectToPair(const ScannerGeometry& g, double leftThetaD
   return PairProjection{{*l, *r}, r->pixel.x - l->pixel.x};
 }
 
-}  // namespace dc
+}  // namespace dc::xray

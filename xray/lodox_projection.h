@@ -8,10 +8,10 @@
 
 #include <glm/glm.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "xray/scanner_geometry.h"
 
-namespace dc {
+namespace dc::xray {
 
 // Where a point lands at one gantry angle. r is relative to the central ray at the centre of
 // the scan (eq. 24–25), pixel is the image position (u right, v down; pixel i spans [i, i+1)).
@@ -75,4 +75,4 @@ struct PairProjection {
 [[nodiscard]] Result<PairProjection> projectToPair(const ScannerGeometry& g, double leftThetaDeg,
                                                    double rightThetaDeg, const glm::dvec3& pointMm);
 
-}  // namespace dc
+}  // namespace dc::xray

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::xray {
 namespace {
 
 // A small, round-numbered scanner: L_s = 13000 px, C = (0, 0, 8000) px, 2000 × 1000 image.
@@ -220,4 +220,4 @@ TEST(LodoxProjection, PairProjectionGivesParallaxWithoutVerticalDisparity) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::xray

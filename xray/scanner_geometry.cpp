@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::xray {
 namespace {
 
 // Largest image we accept from a geometry file (a corrupt file must not allocate terabytes).
@@ -161,4 +161,4 @@ nlohmann::json toJson(const ScannerGeometry& g) {
           {"gantry_range_deg", {g.gantryMinDeg, g.gantryMaxDeg}}};
 }
 
-}  // namespace dc
+}  // namespace dc::xray

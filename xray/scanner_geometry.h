@@ -7,9 +7,9 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json_fwd.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::xray {
 
 // Scanner frame (DESIGN "LODOX projection"): origin at the X-ray source at the centre of the
 // scan, z from the source towards the detector, x across the fan, y along the scan. Lengths
@@ -61,4 +61,4 @@ struct ScannerGeometry {
 [[nodiscard]] Result<ScannerGeometry> loadGeometry(const std::string& path);
 [[nodiscard]] nlohmann::json toJson(const ScannerGeometry& g);
 
-}  // namespace dc
+}  // namespace dc::xray

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-namespace dc {
+namespace dc::xray {
 namespace {
 
 Result<ScannerGeometry> parse(const char* text) {
@@ -106,4 +106,4 @@ TEST(ScannerGeometry, BinningScalesPitchAndResolutionAndJsonRoundTrips) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::xray

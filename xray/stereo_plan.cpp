@@ -7,10 +7,10 @@
 
 #include <boost/math/tools/toms748_solve.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 #include "xray/lodox_projection.h"
 
-namespace dc {
+namespace dc::xray {
 namespace {
 
 constexpr int kGrid = 41;  // samples per side of the region's x–z rectangle
@@ -141,4 +141,4 @@ Result<StereoPlan> planStereoPair(const ScannerGeometry& g, double firstThetaDeg
   return plan;
 }
 
-}  // namespace dc
+}  // namespace dc::xray

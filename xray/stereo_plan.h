@@ -6,10 +6,10 @@
 
 #include <glm/glm.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "xray/scanner_geometry.h"
 
-namespace dc {
+namespace dc::xray {
 
 // An axis-aligned box in the scanner frame (mm) that holds the object.
 struct BoundingRegion {
@@ -59,4 +59,4 @@ struct StereoPlan {
                                                 const BoundingRegion& region,
                                                 const ParallaxBudget& budget, int direction = 0);
 
-}  // namespace dc
+}  // namespace dc::xray

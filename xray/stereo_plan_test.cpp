@@ -6,7 +6,7 @@
 
 #include "xray/lodox_projection.h"
 
-namespace dc {
+namespace dc::xray {
 namespace {
 
 // Statscan distances with 0.5 mm pixels; a 100 mm box around the centre of rotation.
@@ -92,4 +92,4 @@ TEST(StereoPlan, RefusesBadInput) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::xray

@@ -5,9 +5,9 @@
 #include <limits>
 
 #include "study/data/descriptive.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -301,4 +301,4 @@ Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<doubl
   return rm;
 }
 
-}  // namespace dc
+}  // namespace dc::study

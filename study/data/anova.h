@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "study/data/distributions.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct OneWayAnova {
   std::size_t groups = 0, n = 0;
@@ -58,4 +58,4 @@ struct RepeatedMeasures {
 [[nodiscard]] Result<RepeatedMeasures> repeatedMeasuresAnova(
     std::span<const std::vector<double>> data);
 
-}  // namespace dc
+}  // namespace dc::study

@@ -8,7 +8,7 @@
 #include "study/data/strd.h"
 #include "study/data/strd_test_util.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 class NistAnova : public ::testing::TestWithParam<const char*> {};
@@ -245,4 +245,4 @@ TEST(RepeatedMeasures, DegenerateInputs) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -5,9 +5,9 @@
 #include <array>
 #include <cstdint>
 
-namespace dc {
+namespace dc::study {
 
 // The five column bytes of a character; unknown characters draw as a hollow box.
 [[nodiscard]] std::array<std::uint8_t, 5> glyph(char c);
 
-}  // namespace dc
+}  // namespace dc::study

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <functional>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr Rgb kInk{30, 30, 30};
@@ -168,4 +168,4 @@ BoxPlot timeBoxPlot(const StudySummary& s) {
   return studyPlot(s, false);
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -9,9 +9,9 @@
 
 #include "study/data/plot_canvas.h"
 #include "study/data/study_summary.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct BoxStats {
   std::size_t n = 0;
@@ -53,4 +53,4 @@ struct RgbRaster {
 // A "nice" tick step (1, 2 or 5 × 10^k) for about `count` ticks over a range.
 [[nodiscard]] double niceStep(double range, int count);
 
-}  // namespace dc
+}  // namespace dc::study

@@ -7,7 +7,7 @@
 
 #include "study/data/study_test_data.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(BoxStats, QuartilesWhiskersOutliers) {
@@ -93,4 +93,4 @@ TEST(BoxPlot, NiceSteps) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -5,9 +5,9 @@
 #include <limits>
 
 #include "study/data/descriptive.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 
 Result<Pearson> pearson(std::span<const double> x, std::span<const double> y, double ciLevel) {
   if (x.size() != y.size())
@@ -61,4 +61,4 @@ Result<Pearson> pearson(std::span<const double> x, std::span<const double> y, do
   return p;
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "study/data/distributions.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct Pearson {
   std::size_t n = 0;
@@ -28,4 +28,4 @@ struct Pearson {
 [[nodiscard]] Result<Pearson> pearson(std::span<const double> x, std::span<const double> y,
                                       double ciLevel = 0.95);
 
-}  // namespace dc
+}  // namespace dc::study

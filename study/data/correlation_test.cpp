@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(Pearson, SmallExample) {
@@ -64,4 +64,4 @@ TEST(Pearson, StiffAndScaledDataKeepR) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

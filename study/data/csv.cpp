@@ -5,9 +5,9 @@
 #include <sstream>
 #include <thread>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // One pass over the text: fields of one record, the record's first line, quotes handled.
@@ -193,4 +193,4 @@ Result<CsvTable> readCsv(const std::string& path) {
   return parseCsv(ss.str(), path);
 }
 
-}  // namespace dc
+}  // namespace dc::study

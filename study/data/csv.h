@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "study/data/decimal_parse.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 // Cells live in one buffer; a table of 10^6 rows costs a few bytes per cell beyond its text.
 class CsvTable {
@@ -47,4 +47,4 @@ class CsvTable {
 
 // Writing CSV fields: csvField in trial_csv.h.
 
-}  // namespace dc
+}  // namespace dc::study

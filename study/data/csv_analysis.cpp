@@ -1,6 +1,6 @@
 #include "study/data/csv_analysis.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // A statistics error about a whole file: name the file, keep the message.
@@ -72,4 +72,4 @@ Result<Pearson> pearsonFromCsv(const CsvTable& table, std::string_view x, std::s
   return p;
 }
 
-}  // namespace dc
+}  // namespace dc::study

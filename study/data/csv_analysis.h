@@ -11,7 +11,7 @@
 #include "study/data/grouping.h"
 #include "study/data/stats_report.h"
 
-namespace dc {
+namespace dc::study {
 
 struct GroupedColumn {
   Groups groups;        // shifted values
@@ -37,4 +37,4 @@ struct PairedColumns {
 [[nodiscard]] Result<Pearson> pearsonFromCsv(const CsvTable& table, std::string_view x,
                                              std::string_view y);
 
-}  // namespace dc
+}  // namespace dc::study

@@ -5,7 +5,7 @@
 
 #include "study/data/trial_csv.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(Csv, QuotedFieldsAndCrlf) {
@@ -82,4 +82,4 @@ TEST(Csv, MissingFileIsInputError) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 std::vector<std::string> words(const std::string& line) {
@@ -162,4 +162,4 @@ Result<void> ScriptedObserver::beginTrial(const PlannedTrial& trial, const std::
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::study

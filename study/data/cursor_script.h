@@ -15,7 +15,7 @@
 
 #include "study/data/observer.h"
 
-namespace dc {
+namespace dc::study {
 
 struct ScriptAction {
   enum class Kind { kMove, kNudge, kAim, kConfirm };
@@ -54,4 +54,4 @@ class ScriptedObserver final : public Observer {
   ActionQueue queue_;
 };
 
-}  // namespace dc
+}  // namespace dc::study

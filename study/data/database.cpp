@@ -4,7 +4,7 @@
 
 #include <utility>
 
-namespace dc::db {
+namespace dc::study::db {
 
 std::string DbError::str() const {
   return message + " (" + sqlite3_errstr(primaryCode()) + ", SQLite code " + std::to_string(code) +
@@ -218,4 +218,4 @@ DbResult<void> Transaction::commit() {
   return {};
 }
 
-}  // namespace dc::db
+}  // namespace dc::study::db

@@ -13,7 +13,7 @@
 struct sqlite3;
 struct sqlite3_stmt;
 
-namespace dc::db {
+namespace dc::study::db {
 
 // What SQLite said: its extended result code and its sentence (plus what we were doing).
 struct DbError {
@@ -135,4 +135,4 @@ class Transaction {
   Database* db_ = nullptr;  // null once committed or rolled back
 };
 
-}  // namespace dc::db
+}  // namespace dc::study::db

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc::db {
+namespace dc::study::db {
 namespace {
 
 Database memory() {
@@ -107,4 +107,4 @@ TEST(Database, MissingFileInReadOnlyModeFails) {
 }
 
 }  // namespace
-}  // namespace dc::db
+}  // namespace dc::study::db

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr int kMaxDigits = 36;        // significant digits an Int128 mantissa holds with room
@@ -208,4 +208,4 @@ ShiftedValues shiftDecimals(std::span<const Decimal> decimals) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::study

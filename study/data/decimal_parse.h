@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace dc {
+namespace dc::study {
 
 // 128-bit integers (a GCC/Clang extension; -Wpedantic is told so once here).
 __extension__ typedef __int128 Int128;
@@ -50,4 +50,4 @@ struct ShiftedValues {
 // Exact decimal text of m * 10^e (no exponent notation for modest e).
 [[nodiscard]] std::string decimalText(Int128 mantissa, int exponent);
 
-}  // namespace dc
+}  // namespace dc::study

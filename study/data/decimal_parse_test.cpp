@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(DecimalParse, MantissaAndExponent) {
@@ -102,4 +102,4 @@ TEST(DecimalParse, DecimalText) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 
 double accurateMean(std::span<const double> x) {
   if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -62,4 +62,4 @@ Result<Descriptive> describe(std::span<const double> x, double offset) {
   return d;
 }
 
-}  // namespace dc
+}  // namespace dc::study

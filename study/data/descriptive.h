@@ -7,9 +7,9 @@
 #include <span>
 #include <vector>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct Descriptive {
   std::size_t n = 0;
@@ -48,4 +48,4 @@ class CompensatedSum {
 // Quantile of sorted data, type 7: h = (n - 1) p, linear between neighbours.
 [[nodiscard]] double quantileSorted(std::span<const double> sorted, double p);
 
-}  // namespace dc
+}  // namespace dc::study

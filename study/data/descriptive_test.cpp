@@ -8,7 +8,7 @@
 #include "study/data/strd.h"
 #include "study/data/strd_test_util.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 class NistUnivariate : public ::testing::TestWithParam<const char*> {};
@@ -80,4 +80,4 @@ TEST(Descriptive, NaiveSumFailsWhereTwoPassHolds) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

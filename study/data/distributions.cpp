@@ -9,7 +9,7 @@
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -69,4 +69,4 @@ double tUpperQuantile(double upperTail, double df) {
   return boost::math::quantile(boost::math::complement(boost::math::students_t(df), upperTail));
 }
 
-}  // namespace dc
+}  // namespace dc::study

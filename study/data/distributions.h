@@ -3,7 +3,7 @@
 // bound ("p < 1e-300"), never as a silent 0. The only file that includes Boost distributions.
 #pragma once
 
-namespace dc {
+namespace dc::study {
 
 inline constexpr double kPFloor = 1e-300;
 
@@ -21,4 +21,4 @@ struct PValue {
 // t with P(T > t) = upperTail.
 [[nodiscard]] double tUpperQuantile(double upperTail, double df);
 
-}  // namespace dc
+}  // namespace dc::study

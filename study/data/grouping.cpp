@@ -3,9 +3,9 @@
 #include <unordered_map>
 
 #include "study/data/descriptive.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // Index of each distinct label, in order of first appearance.
@@ -56,4 +56,4 @@ Result<SubjectMatrix> subjectMatrix(std::span<const std::string_view> subjects,
   return m;
 }
 
-}  // namespace dc
+}  // namespace dc::study

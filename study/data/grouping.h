@@ -7,9 +7,9 @@
 #include <string_view>
 #include <vector>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct Groups {
   std::vector<std::string> names;  // in order of first appearance
@@ -33,4 +33,4 @@ struct SubjectMatrix {
                                                   std::span<const std::string_view> conditions,
                                                   std::span<const double> values);
 
-}  // namespace dc
+}  // namespace dc::study

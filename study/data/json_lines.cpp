@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <iterator>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // A char iterator that publishes how far the parser has read.
@@ -165,4 +165,4 @@ Result<ParsedJson> parseJsonWithLines(std::string_view text, const std::string& 
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 class JsonLines {
  public:
@@ -37,4 +37,4 @@ struct ParsedJson {
 [[nodiscard]] std::string childPointer(const std::string& parent, std::string_view key);
 [[nodiscard]] std::string childPointer(const std::string& parent, std::size_t index);
 
-}  // namespace dc
+}  // namespace dc::study

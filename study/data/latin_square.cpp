@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
-namespace dc {
+namespace dc::study {
 
 std::vector<std::vector<int>> balancedLatinSquare(int n) {
   assert(n >= 1);
@@ -40,4 +40,4 @@ std::vector<int> conditionOrder(int conditions, int participantNumber) {
   return rows[r];
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-namespace dc {
+namespace dc::study {
 
 // Williams' design: n rows for even n; for odd n the n rows and their mirror images (2n rows),
 // so for 3 conditions all 6 orders. Entries are condition indices 0..n-1. n must be ≥ 1.
@@ -13,4 +13,4 @@ namespace dc {
 // The order for a participant numbered from 1 (rows used in turn, then again).
 [[nodiscard]] std::vector<int> conditionOrder(int conditions, int participantNumber);
 
-}  // namespace dc
+}  // namespace dc::study

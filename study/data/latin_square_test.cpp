@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(LatinSquare, ThreeCuesGiveAllSixOrders) {
@@ -57,4 +57,4 @@ TEST(LatinSquare, ParticipantNumbersCycleThroughRows) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "study/data/session_plan.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct CursorAction {
   enum class Kind {
@@ -55,4 +55,4 @@ class ActionQueue {
   std::size_t next_ = 0;
 };
 
-}  // namespace dc
+}  // namespace dc::study

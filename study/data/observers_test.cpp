@@ -7,7 +7,7 @@
 #include "study/data/cursor_script.h"
 #include "study/data/simulated_observer.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 PlannedTrial plannedTrial(int index, StudySystem s, CueCondition c) {
@@ -111,4 +111,4 @@ TEST(SimulatedObserver, StereoHelpsDepthMostAndBothCuesBest) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "study/data/bitmap_font.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 int fontScale(double fontPx) {
@@ -214,4 +214,4 @@ std::vector<std::uint8_t> Canvas::raster() const {
   return r.take();
 }
 
-}  // namespace dc
+}  // namespace dc::study

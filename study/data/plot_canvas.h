@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace dc {
+namespace dc::study {
 
 struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
@@ -60,4 +60,4 @@ class Canvas {
 // Width in pixels of text drawn by the raster back end (SVG uses the same estimate).
 [[nodiscard]] double textWidth(const std::string& s, double fontPx);
 
-}  // namespace dc
+}  // namespace dc::study

@@ -8,9 +8,9 @@
 #include "study/data/anova.h"
 #include "study/data/descriptive.h"
 #include "study/data/studentized_range.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -145,4 +145,4 @@ Result<std::vector<PairComparison>> pooledTTests(std::span<const std::vector<dou
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::study

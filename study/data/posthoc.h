@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "study/data/distributions.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct PairComparison {
   std::size_t a = 0, b = 0;  // group (condition) indices, a < b
@@ -39,4 +39,4 @@ enum class Adjustment { kBonferroni, kHolm };
 // Bonferroni: min(1, m·p). Holm (1979): step-down, monotone. Bounds scale the same way.
 void adjustPValues(std::vector<PairComparison>& pairs, Adjustment adjustment);
 
-}  // namespace dc
+}  // namespace dc::study

@@ -8,7 +8,7 @@
 
 #include "study/data/studentized_range.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -123,4 +123,4 @@ TEST(PostHoc, PooledTTests) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

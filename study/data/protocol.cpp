@@ -8,9 +8,9 @@
 
 #include "study/data/json_lines.h"
 #include "study/data/protocol_checker.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 using nlohmann::json;
@@ -335,4 +335,4 @@ std::optional<CueCondition> parseCue(std::string_view s) {
   return std::nullopt;
 }
 
-}  // namespace dc
+}  // namespace dc::study

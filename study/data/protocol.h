@@ -11,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 enum class StudySystem { kXray, kVolume };
 enum class CueCondition { kStereo, kMotion, kStereoMotion };
@@ -111,4 +111,4 @@ using ProtocolErrors = std::vector<Error>;
 // 64-bit FNV-1a of the bytes, as 16 hex digits (identifies a protocol text; not security).
 [[nodiscard]] std::string textDigest(std::string_view text);
 
-}  // namespace dc
+}  // namespace dc::study

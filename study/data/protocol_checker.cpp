@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 
 void JsonChecker::error(const std::string& pointer, const std::string& message) {
   errors_.push_back(Error{ErrorCode::kBadInput, message, file_, lines_.lineOf(pointer)});
@@ -150,4 +150,4 @@ void JsonChecker::boolean(const nlohmann::json& obj, const std::string& pointer,
   }
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "study/data/json_lines.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 class JsonChecker {
  public:
@@ -77,4 +77,4 @@ class JsonChecker {
   std::vector<Error> errors_;
 };
 
-}  // namespace dc
+}  // namespace dc::study

@@ -6,7 +6,7 @@
 
 #include "study/data/json_lines.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 const std::string kSource = DEPTHCUE_SOURCE_DIR;
@@ -180,4 +180,4 @@ TEST(JsonLines, PointersMapToLines) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -19,7 +19,7 @@
 #include "study/data/posthoc.h"
 #include "study/data/studentized_range.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -178,4 +178,4 @@ TEST(ScipyAgreement, RandomDataTo1e10) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 
 Result<void> checkParticipantId(const std::string& id) {
   if (id.empty()) return badUsage("--participant must not be empty");
@@ -73,4 +73,4 @@ Result<void> finishSession(StudyStore& store, const ActiveSession& session,
   return store.finishSession(session.info.sessionId, feedback);
 }
 
-}  // namespace dc
+}  // namespace dc::study

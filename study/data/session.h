@@ -10,7 +10,7 @@
 #include "study/data/session_plan.h"
 #include "study/data/study_store.h"
 
-namespace dc {
+namespace dc::study {
 
 struct SessionRequest {
   std::string participantId;  // stored verbatim
@@ -36,4 +36,4 @@ struct ActiveSession {
 [[nodiscard]] Result<void> finishSession(StudyStore& store, const ActiveSession& session,
                                          const std::string& feedback);
 
-}  // namespace dc
+}  // namespace dc::study

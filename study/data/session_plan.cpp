@@ -6,7 +6,7 @@
 
 #include "study/data/latin_square.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // Deterministic Fisher–Yates (std::shuffle's draws are library-specific).
@@ -125,4 +125,4 @@ Result<SessionPlan> planFromJson(const std::string& text) {
   }
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "study/data/protocol.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct PlannedTrial {
   int index = 0;  // position in the session, 0-based: the trial_index stored
@@ -37,4 +37,4 @@ struct SessionPlan {
 [[nodiscard]] std::string planToJson(const SessionPlan& plan);
 [[nodiscard]] Result<SessionPlan> planFromJson(const std::string& text);
 
-}  // namespace dc
+}  // namespace dc::study

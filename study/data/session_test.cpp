@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 Protocol testProtocol(int perCondition = 3, int practice = 1) {
@@ -139,4 +139,4 @@ TEST(Session, RejectsControlCharactersInIds) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

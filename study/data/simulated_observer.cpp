@@ -5,9 +5,9 @@
 #include <numbers>
 #include <random>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // Portable draws: the 53 high bits of mt19937_64 and Box–Muller.
@@ -100,4 +100,4 @@ Result<void> SimulatedObserver::beginTrial(const PlannedTrial& trial,
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::study

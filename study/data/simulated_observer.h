@@ -6,7 +6,7 @@
 
 #include "study/data/observer.h"
 
-namespace dc {
+namespace dc::study {
 
 // Error and time of one (system, cue) case. Depth is the unit cube's z (the viewing axis of
 // both systems' default views); lateral is x and y.
@@ -42,4 +42,4 @@ class SimulatedObserver final : public Observer {
   ActionQueue queue_;
 };
 
-}  // namespace dc
+}  // namespace dc::study

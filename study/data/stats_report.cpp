@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 nlohmann::json pJson(const PValue& p) {
@@ -230,4 +230,4 @@ std::string toText(const Pearson& p) {
               p.significant() ? ", significant at .05" : "");
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -15,7 +15,7 @@
 #include "study/data/grouping.h"
 #include "study/data/posthoc.h"
 
-namespace dc {
+namespace dc::study {
 
 struct AnovaReport {
   std::vector<std::string> groupNames;
@@ -52,4 +52,4 @@ struct AnovaReport {
 // A finite number as a JSON number, anything else as null.
 [[nodiscard]] nlohmann::json jsonNumber(double v);
 
-}  // namespace dc
+}  // namespace dc::study

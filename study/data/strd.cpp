@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr int kFirstDataLine = 61;
@@ -154,4 +154,4 @@ double logRelativeError(double x, double certified, double digits) {
   return std::clamp(-std::log10(err), 0.0, digits);
 }
 
-}  // namespace dc
+}  // namespace dc::study

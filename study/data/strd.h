@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "study/data/decimal_parse.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct StrdAnova {
   std::vector<std::string> treatments;  // in order of first appearance
@@ -34,4 +34,4 @@ struct StrdUnivariate {
 // (the certified values carry 15 significant digits).
 [[nodiscard]] double logRelativeError(double x, double certified, double digits = 15.0);
 
-}  // namespace dc
+}  // namespace dc::study

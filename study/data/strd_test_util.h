@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-namespace dc::test {
+namespace dc::study::test {
 
 inline std::string sharedData(const std::string& rel) {
   return std::string(DEPTHCUE_SHARED_DIR) + "/data/" + rel;
@@ -13,4 +13,4 @@ inline bool haveSharedData(const std::string& rel) {
   return std::filesystem::exists(sharedData(rel));
 }
 
-}  // namespace dc::test
+}  // namespace dc::study::test

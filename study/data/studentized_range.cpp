@@ -8,7 +8,7 @@
 #include <boost/math/quadrature/gauss.hpp>
 #include <boost/math/tools/roots.hpp>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -142,4 +142,4 @@ double studentizedRangeUpperQuantile(double upperTail, int k, double df) {
   return 0.5 * (a + b);
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -5,7 +5,7 @@
 // A = Φ(z), B = Φ(z − w), so small p-values keep their relative accuracy.
 #pragma once
 
-namespace dc {
+namespace dc::study {
 
 // k >= 2 groups, df >= 1 (df = +inf allowed). NaN for invalid arguments.
 [[nodiscard]] double studentizedRangeCdf(double q, int k, double df);
@@ -13,4 +13,4 @@ namespace dc {
 // q with P(Q > q) = upperTail (e.g. 0.05 for the HSD critical value).
 [[nodiscard]] double studentizedRangeUpperQuantile(double upperTail, int k, double df);
 
-}  // namespace dc
+}  // namespace dc::study

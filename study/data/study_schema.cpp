@@ -2,7 +2,7 @@
 
 #include <array>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // Version 1: participants, sessions, trials, feedback, and the trial_results view.
@@ -91,4 +91,4 @@ std::span<const Migration> studyMigrations() {
   return kMigrations;
 }
 
-}  // namespace dc
+}  // namespace dc::study

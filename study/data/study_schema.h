@@ -3,7 +3,7 @@
 
 #include <span>
 
-namespace dc {
+namespace dc::study {
 
 struct Migration {
   int toVersion;    // schema_version after this step
@@ -13,4 +13,4 @@ struct Migration {
 // Migration i takes the schema from version i to i + 1 (version 0: an empty file).
 [[nodiscard]] std::span<const Migration> studyMigrations();
 
-}  // namespace dc
+}  // namespace dc::study

@@ -10,9 +10,9 @@
 #include <thread>
 
 #include "study/data/study_schema.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 static_assert(std::endian::native == std::endian::little,
@@ -333,4 +333,4 @@ Result<std::string> StudyStore::integrityCheck() {
   return r->value_or("");
 }
 
-}  // namespace dc
+}  // namespace dc::study

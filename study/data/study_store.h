@@ -12,9 +12,9 @@
 
 #include "study/data/database.h"
 #include "study/data/trial_record.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 inline constexpr int kStudySchemaVersion = 2;
 
@@ -107,4 +107,4 @@ class StudyStore {
 // Current UTC time as ISO 8601 with milliseconds: 2026-12-12T09:44:46.123Z.
 [[nodiscard]] std::string utcNowIso();
 
-}  // namespace dc
+}  // namespace dc::study

@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "study/data/study_schema.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 std::string freshPath(const std::string& name) {
@@ -234,4 +234,4 @@ TEST(StudyStore, FeedbackIsStoredWithTheSession) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

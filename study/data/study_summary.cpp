@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // Seed order: systems X-ray then volume; cues stereo & motion, motion, stereo.
@@ -120,4 +120,4 @@ StudySummary summarizeTrials(const std::vector<TrialRecord>& trials) {
   return s;
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -11,7 +11,7 @@
 #include "study/data/stats_report.h"
 #include "study/data/trial_record.h"
 
-namespace dc {
+namespace dc::study {
 
 struct CueCell {
   std::string system, cue;       // as stored: "xray"/"volume", "stereo"/"motion"/"stereo_motion"
@@ -42,4 +42,4 @@ struct StudySummary {
 [[nodiscard]] std::string systemLabel(const std::string& system);
 [[nodiscard]] std::string cueLabel(const std::string& cue);
 
-}  // namespace dc
+}  // namespace dc::study

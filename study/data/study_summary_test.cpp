@@ -6,7 +6,7 @@
 #include "study/data/study_test_data.h"
 #include "study/data/tables.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(StudySummary, CellsInSeedOrderWithoutPractice) {
@@ -104,4 +104,4 @@ TEST(Tables, Table5MarksSignificance) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -8,7 +8,7 @@
 
 #include "study/data/trial_record.h"
 
-namespace dc::test {
+namespace dc::study::test {
 
 inline std::vector<TrialRecord> syntheticTrials(int participants, int trialsPerCue,
                                                 unsigned seed = 3) {
@@ -38,4 +38,4 @@ inline std::vector<TrialRecord> syntheticTrials(int participants, int trialsPerC
   return out;
 }
 
-}  // namespace dc::test
+}  // namespace dc::study::test

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 // Seed 004 Table 4 prints distances with 5 decimals and seconds with 2.
@@ -201,4 +201,4 @@ std::string anovaMarkdown(const StudySummary& s) {
   return out;
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -7,7 +7,7 @@
 
 #include "study/data/study_summary.h"
 
-namespace dc {
+namespace dc::study {
 
 [[nodiscard]] std::string table4Markdown(const StudySummary& s);
 [[nodiscard]] std::string table4Latex(const StudySummary& s);
@@ -20,4 +20,4 @@ namespace dc {
 // LaTeX special characters escaped (& % $ # _ { } ~ ^ \).
 [[nodiscard]] std::string latexEscape(const std::string& text);
 
-}  // namespace dc
+}  // namespace dc::study

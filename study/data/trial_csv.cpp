@@ -3,9 +3,9 @@
 #include <array>
 #include <fstream>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 constexpr std::array<std::string_view, 16> kColumns{
@@ -62,4 +62,4 @@ Result<void> writeTrialCsvFile(const std::string& path, std::span<const TrialRec
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "study/data/trial_record.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 // The header row's column names, in order.
 [[nodiscard]] std::span<const std::string_view> trialCsvColumns();
@@ -21,4 +21,4 @@ void writeTrialCsv(std::ostream& out, std::span<const TrialRecord> trials);
 [[nodiscard]] Result<void> writeTrialCsvFile(const std::string& path,
                                              std::span<const TrialRecord> trials);
 
-}  // namespace dc
+}  // namespace dc::study

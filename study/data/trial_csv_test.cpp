@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 TEST(TrialCsv, QuotesOnlyWhatNeedsIt) {
@@ -51,4 +51,4 @@ TEST(TrialCsv, RowsMatchTheHeader) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-namespace dc {
+namespace dc::study {
 
 struct TrialRecord {
   std::string participantId;
@@ -22,4 +22,4 @@ struct TrialRecord {
   std::string completedAt;  // ISO 8601 UTC
 };
 
-}  // namespace dc
+}  // namespace dc::study

@@ -12,13 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "volume/base/format.h"
 #include "volume/image_compare.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
-#include "volume/strings.h"
 #include "volume/volume_io.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
 namespace {
 
 constexpr double kAzimuth = 30.0, kElevation = 20.0, kFov = 30.0, kRefStep = 0.125;
@@ -353,4 +354,4 @@ void registerBenchRaycast(Registry& r) {
   sub->callback([o, &sel = r.selected] { sel = [o] { return runBench(*o); }; });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

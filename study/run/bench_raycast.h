@@ -7,14 +7,16 @@
 #include "volume/camera.h"
 #include "volume/volume.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 
 void registerBenchRaycast(Registry& r);
 
 // A camera on the bench's orbit (azimuth 30°, elevation 20°, fov 30°) at the distance where
 // the volume's bounding box covers the given fraction of the image.
-[[nodiscard]] Camera coverageCamera(const Volume& volume, double coverage, int width, int height);
+[[nodiscard]] volume::Camera coverageCamera(const volume::Volume& volume, double coverage,
+                                            int width, int height);
 // The fraction of pixels whose rays meet the volume's bounding box.
-[[nodiscard]] double boxCoverage(const Volume& volume, const Camera& camera, int grid = 96);
+[[nodiscard]] double boxCoverage(const volume::Volume& volume, const volume::Camera& camera,
+                                 int grid = 96);
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -16,14 +16,15 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
+#include "volume/base/format.h"
 #include "volume/gl/offscreen_context.h"
 #include "volume/gl/texture_stack_renderer.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
-#include "volume/strings.h"
 #include "volume/volume_io.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
 namespace {
 
 struct BenchOpts {
@@ -369,4 +370,4 @@ void registerBenchRender(Registry& r) {
   });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -18,9 +18,9 @@
 
 #include "study/data/csv_analysis.h"
 #include "study/data/strd.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 namespace {
 
 struct Row {
@@ -232,4 +232,4 @@ void registerStatsBench(Registry& r) {
   });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

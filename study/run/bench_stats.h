@@ -4,8 +4,8 @@
 
 #include "study/run/commands.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 
 void registerStatsBench(Registry& r);
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

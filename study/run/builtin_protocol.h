@@ -5,9 +5,9 @@
 
 #include <string_view>
 
-namespace dc {
+namespace dc::study {
 
 [[nodiscard]] std::string_view builtinReplicationProtocol();
 [[nodiscard]] std::string_view builtinDemoProtocol();
 
-}  // namespace dc
+}  // namespace dc::study

@@ -8,7 +8,7 @@
 
 #include "study/data/protocol.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 std::string shipped(const std::string& name) {
@@ -35,4 +35,4 @@ TEST(BuiltinProtocol, DemoEqualsTheShippedFile) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

@@ -27,12 +27,14 @@
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
 #include "viewer/glfw_window_context.h"
+#include "volume/base/format.h"
 #include "volume/phantom.h"
 #include "volume/slices.h"
-#include "volume/strings.h"
 #include "volume/volume_info.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
+using namespace dc::viewer;
 namespace {
 
 namespace fs = std::filesystem;
@@ -280,4 +282,4 @@ void registerDemo(Registry& r) {
   sub->callback([o, &sel = r.selected] { sel = [o] { return runDemo(*o); }; });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -8,7 +8,8 @@
 #include "volume/volume_info.h"
 #include "volume/volume_io.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
 
 void registerInfo(Registry& r) {
   struct Opts {
@@ -36,4 +37,4 @@ void registerInfo(Registry& r) {
   });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -11,7 +11,9 @@
 #include "volume/raycaster.h"
 #include "volume/volume_io.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
+using namespace dc::viewer;
 namespace {
 
 void addViewOptions(CLI::App* sub, RenderOptions& o) {
@@ -105,4 +107,4 @@ void registerRender(Registry& r) {
   registerBenchRaycast(r);
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

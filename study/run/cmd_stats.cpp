@@ -9,7 +9,7 @@
 #include "study/run/bench_stats.h"
 #include "study/run/commands.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 namespace {
 
 void registerAnova(CLI::App& stats, Action& selected) {
@@ -83,4 +83,4 @@ void registerStats(Registry& r) {
   registerStatsBench(r);
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -14,9 +14,9 @@
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 namespace {
 
 struct RunOpts {
@@ -161,4 +161,4 @@ void registerStudy(Registry& r) {
       [e, &sel = r.selected] { sel = [e] { return runExport(e->db, e->out, e->source); }; });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -14,7 +14,10 @@
 #include "viewer/view_loop.h"
 #include "volume/volume_io.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
+using namespace dc::xray;
+using namespace dc::viewer;
 namespace {
 
 struct ViewOpts {
@@ -333,4 +336,4 @@ void registerView(Registry& r) {
   xb->callback([x, &sel = r.selected] { sel = [x] { return runXrayBench(*x); }; });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -9,14 +9,16 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
 #include "xray/image_sequence.h"
 #include "xray/lodox_projection.h"
 #include "xray/stereo_plan.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 nlohmann::json vec(const glm::dvec3& v) {
@@ -294,4 +296,4 @@ void registerXray(Registry& r) {
   registerXrayDrr(*xray, r);
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

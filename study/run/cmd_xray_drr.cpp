@@ -11,11 +11,13 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 struct DrrOpts {
@@ -246,4 +248,4 @@ void registerXrayDrr(CLI::App& xray, Registry& r) {
   bench->callback([b, &sel = r.selected] { sel = [b] { return runBench(*b); }; });
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

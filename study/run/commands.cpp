@@ -1,12 +1,12 @@
-#include "commands.h"
+#include "study/run/commands.h"
 
 #include <cstdio>
 
-namespace dc::cli {
+namespace dc::study::cli {
 
 int report(const Error& error) {
   std::fprintf(stderr, "depthcue: %s\n", error.str().c_str());
   return error.exitStatus();
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -5,9 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 
 // The action a parsed subcommand runs; it returns the process exit status.
 using Action = std::function<int()>;
@@ -30,4 +30,4 @@ void registerXray(Registry& r);         // depthcue xray ..., bench drr
 void registerStudy(Registry& r);        // depthcue study run|export
 void registerStats(Registry& r);        // depthcue stats anova|pearson, bench stats
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

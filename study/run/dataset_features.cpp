@@ -3,7 +3,8 @@
 #include "volume/phantom.h"
 #include "volume/volume_io.h"
 
-namespace dc {
+namespace dc::study {
+using namespace dc::volume;
 
 Result<void> resolvePhantomFeatures(Protocol& protocol) {
   for (DatasetSpec& d : protocol.datasets) {
@@ -22,4 +23,4 @@ Result<void> resolvePhantomFeatures(Protocol& protocol) {
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -3,10 +3,10 @@
 
 #include "study/data/protocol.h"
 
-namespace dc {
+namespace dc::study {
 
 // For each data set with "features": "phantom", builds the phantom and copies its beads
 // (ids bead1, bead2, ...). Other data sets are left as declared.
 [[nodiscard]] Result<void> resolvePhantomFeatures(Protocol& protocol);
 
-}  // namespace dc
+}  // namespace dc::study

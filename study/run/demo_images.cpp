@@ -8,7 +8,9 @@
 #include "volume/raycaster.h"
 #include "xray/drr.h"
 
-namespace dc {
+namespace dc::study {
+using namespace dc::volume;
+using namespace dc::xray;
 namespace {
 
 std::string file(const std::string& dir, const char* name) {
@@ -80,4 +82,4 @@ Result<void> writeVolumeStereoPair(const Volume& volume, const std::string& sour
   return {};
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -10,16 +10,16 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "depthcue 0.1.0");
   CLI::App& bench = *app.add_subcommand("bench", "error-against-run-time benchmarks");
   bench.require_subcommand(1);
-  dc::cli::Action selected;
-  dc::cli::Registry registry{app, bench, selected};
-  dc::cli::registerInfo(registry);
-  dc::cli::registerDemo(registry);
-  dc::cli::registerRender(registry);
-  dc::cli::registerBenchRender(registry);
-  dc::cli::registerView(registry);
-  dc::cli::registerXray(registry);
-  dc::cli::registerStudy(registry);
-  dc::cli::registerStats(registry);
+  dc::study::cli::Action selected;
+  dc::study::cli::Registry registry{app, bench, selected};
+  dc::study::cli::registerInfo(registry);
+  dc::study::cli::registerDemo(registry);
+  dc::study::cli::registerRender(registry);
+  dc::study::cli::registerBenchRender(registry);
+  dc::study::cli::registerView(registry);
+  dc::study::cli::registerXray(registry);
+  dc::study::cli::registerStudy(registry);
+  dc::study::cli::registerStats(registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -2,7 +2,7 @@
 
 #include <thread>
 
-namespace dc {
+namespace dc::study {
 
 HeadlessPresenter::HeadlessPresenter(Observer& observer, const HeadlessOptions& options)
     : observer_(observer),
@@ -49,4 +49,4 @@ std::string HeadlessPresenter::collectFeedback(const std::string&) {
   return options_.feedback.empty() ? observer_.feedback() : options_.feedback;
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -8,7 +8,7 @@
 
 #include "study/run/stimulus_presenter.h"
 
-namespace dc {
+namespace dc::study {
 
 struct HeadlessOptions {
   double refreshHz = 60.0;
@@ -44,4 +44,4 @@ class HeadlessPresenter final : public StimulusPresenter {
   std::int64_t frames_ = 0;
 };
 
-}  // namespace dc
+}  // namespace dc::study

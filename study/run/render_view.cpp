@@ -6,7 +6,8 @@
 
 #include <glm/gtc/constants.hpp>
 
-namespace dc::cli {
+namespace dc::study::cli {
+using namespace dc::volume;
 
 Result<TransferFunction> chooseTransferFunction(const std::string& spec, const std::string& source,
                                                 const Volume& volume) {
@@ -61,4 +62,4 @@ Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume)
   return v;
 }
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

@@ -5,13 +5,13 @@
 
 #include <string>
 
+#include "volume/base/result.h"
 #include "volume/camera.h"
-#include "volume/error.h"
 #include "volume/render_settings.h"
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc::cli {
+namespace dc::study::cli {
 
 struct RenderOptions {
   std::string source;
@@ -31,20 +31,22 @@ struct RenderOptions {
 };
 
 struct RenderView {
-  TransferFunction tf;
-  Camera camera;
-  RenderSettings settings;
+  volume::TransferFunction tf;
+  volume::Camera camera;
+  volume::RenderSettings settings;
 };
 
 // The transfer function named by `spec` ("auto", a preset or a JSON file) for `volume`;
 // auto: "phantom" for built-in phantoms, "ct-bone" for data reaching below −500, else a grey
 // ramp over the data's range.
-[[nodiscard]] Result<TransferFunction> chooseTransferFunction(const std::string& spec,
-                                                              const std::string& source,
-                                                              const Volume& volume);
+[[nodiscard]] Result<volume::TransferFunction> chooseTransferFunction(const std::string& spec,
+                                                                      const std::string& source,
+                                                                      const volume::Volume& volume);
 // The distance at which a camera with vertical field of view fovDeg sees the whole bounding
 // sphere of the volume.
-[[nodiscard]] double fitDistance(const Volume& volume, double fovDeg, int width, int height);
-[[nodiscard]] Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume);
+[[nodiscard]] double fitDistance(const volume::Volume& volume, double fovDeg, int width,
+                                 int height);
+[[nodiscard]] Result<RenderView> buildRenderView(const RenderOptions& o,
+                                                 const volume::Volume& volume);
 
-}  // namespace dc::cli
+}  // namespace dc::study::cli

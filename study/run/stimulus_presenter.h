@@ -11,9 +11,9 @@
 #include "study/data/observer.h"
 #include "study/data/protocol.h"
 #include "study/data/session_plan.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 struct TrialStimulus {
   const Protocol& protocol;
@@ -48,4 +48,4 @@ class StimulusPresenter {
   [[nodiscard]] virtual std::string collectFeedback(const std::string& prompt) = 0;
 };
 
-}  // namespace dc
+}  // namespace dc::study

@@ -10,10 +10,11 @@
 #include "study/data/study_summary.h"
 #include "study/data/tables.h"
 #include "study/data/trial_csv.h"
+#include "volume/base/format.h"
 #include "volume/image.h"
-#include "volume/strings.h"
 
-namespace dc {
+namespace dc::study {
+using namespace dc::volume;
 namespace {
 
 namespace fs = std::filesystem;
@@ -137,4 +138,4 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
   return writePlot(dir, "time_boxplot", timeBoxPlot(s));
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "study/data/trial_record.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc {
+namespace dc::study {
 
 // Creates outDir if needed and writes: trials.csv, table4.md, table4.tex, table5.md,
 // table5.tex, anova.json, anova.txt, accuracy_boxplot.{svg,png}, time_boxplot.{svg,png}.
@@ -28,4 +28,4 @@ namespace dc {
 [[nodiscard]] Result<void> exportStudy(const std::vector<TrialRecord>& trials,
                                        const std::string& outDir);
 
-}  // namespace dc
+}  // namespace dc::study

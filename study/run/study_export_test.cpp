@@ -13,7 +13,8 @@
 #include "study/data/study_test_data.h"
 #include "volume/image.h"
 
-namespace dc {
+namespace dc::study {
+using namespace dc::volume;
 namespace {
 
 namespace fs = std::filesystem;
@@ -84,4 +85,4 @@ TEST(StudyExport, UnwritableFolderIsAnError) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

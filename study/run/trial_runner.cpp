@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
 
 double unitCubeDistance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
@@ -129,4 +129,4 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
   return summary;
 }
 
-}  // namespace dc
+}  // namespace dc::study

@@ -11,7 +11,7 @@
 #include "study/data/study_store.h"
 #include "study/run/stimulus_presenter.h"
 
-namespace dc {
+namespace dc::study {
 
 struct TrialOutcome {
   std::array<double, 3> placedUnit{};
@@ -53,4 +53,4 @@ struct RunSummary {
                                             const Protocol& protocol, StimulusPresenter& presenter,
                                             const RunOptions& options = {});
 
-}  // namespace dc
+}  // namespace dc::study

@@ -13,7 +13,7 @@
 #include "study/data/simulated_observer.h"
 #include "study/run/headless_presenter.h"
 
-namespace dc {
+namespace dc::study {
 namespace {
 
 using clock = std::chrono::steady_clock;
@@ -246,4 +246,4 @@ TEST(TrialRunner, ReadOnlyDatabaseStopsBeforeTheNextTrialIsShown) {
 }
 
 }  // namespace
-}  // namespace dc
+}  // namespace dc::study

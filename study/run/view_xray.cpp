@@ -6,11 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/lodox_projection.h"
 
-namespace dc {
+namespace dc::study {
+using namespace dc::volume;
+using namespace dc::xray;
+using namespace dc::viewer;
 
 struct LoadedSequence {
   std::optional<ScannerGeometry> geometry;  // `xray drr --sequence` writes its own
@@ -153,4 +156,4 @@ Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache) 
   return v;
 }
 
-}  // namespace dc
+}  // namespace dc::study

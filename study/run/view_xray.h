@@ -11,23 +11,23 @@
 #include <glm/glm.hpp>
 
 #include "viewer/xray_scene.h"
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/volume.h"
 
-namespace dc {
+namespace dc::study {
 
 struct XrayViewRequest {
   std::string source;    // volume, phantom:..., or a sequence.json
   std::string geometry;  // scanner JSON; empty: fitted to the volume, or a sequence index's own
   int widthPx = 512;     // detector columns of the fitted geometry
-  XraySceneParams scene;
+  viewer::XraySceneParams scene;
   int framesApart = 1;  // stereo-motion from a sequence: pairs of frames i, i + framesApart
   // Set: the right image's angle is planned for this parallax budget (a volume source only).
-  std::optional<ParallaxBudget> planBudget;
+  std::optional<xray::ParallaxBudget> planBudget;
 };
 
 struct XrayView {
-  std::unique_ptr<XrayScene> scene;
+  std::unique_ptr<viewer::XrayScene> scene;
   glm::dvec3 cursorStart{0};        // world: the volume's centre, or the centre of rotation
   std::vector<glm::dvec3> markers;  // a sequence's markers, triangulated (world)
   std::vector<std::string> log;  // the planned pair, the triangulated markers (residual, condition)
@@ -36,7 +36,7 @@ struct XrayView {
 // What a source holds once read: the volume, or the sequence's images, angles and markers.
 struct LoadedSequence;
 struct XraySourceCache {
-  std::shared_ptr<const Volume> volume;
+  std::shared_ptr<const volume::Volume> volume;
   std::shared_ptr<const LoadedSequence> sequence;
 };
 
@@ -44,4 +44,4 @@ struct XraySourceCache {
 // source is read once into `cache` and reused by later calls.
 [[nodiscard]] Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache);
 
-}  // namespace dc
+}  // namespace dc::study

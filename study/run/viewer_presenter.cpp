@@ -8,9 +8,11 @@
 
 #include "viewer/glfw_window_context.h"
 #include "viewer/trial_view.h"
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc {
+namespace dc::study {
+using namespace dc::volume;
+using namespace dc::viewer;
 namespace {
 
 class ViewerPresenter final : public StimulusPresenter {
@@ -87,4 +89,4 @@ Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol& p
   return std::make_unique<ViewerPresenter>(protocol);
 }
 
-}  // namespace dc
+}  // namespace dc::study

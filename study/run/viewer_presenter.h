@@ -8,9 +8,9 @@
 #include "study/data/protocol.h"
 #include "study/run/stimulus_presenter.h"
 
-namespace dc {
+namespace dc::study {
 
 [[nodiscard]] Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(
     const Protocol& protocol);
 
-}  // namespace dc
+}  // namespace dc::study

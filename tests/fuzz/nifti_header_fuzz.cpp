@@ -6,7 +6,7 @@
 #include "volume/nifti_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto h = dc::parseNiftiHeader(std::as_bytes(std::span(data, size)), "fuzz.nii");
+  auto h = dc::volume::parseNiftiHeader(std::as_bytes(std::span(data, size)), "fuzz.nii");
   if (!h && h.error().message.empty()) __builtin_trap();
   return 0;
 }

@@ -23,9 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!f) return 0;
   std::fwrite(data + 1, 1, size - 1, f);
   std::fclose(f);
-  auto v = which == 0   ? dc::readNrrd(path)
-           : which == 1 ? dc::readNifti(path)
-                        : dc::readMetaImage(path);
+  auto v = which == 0   ? dc::volume::readNrrd(path)
+           : which == 1 ? dc::volume::readNifti(path)
+                        : dc::volume::readMetaImage(path);
   if (!v && v.error().message.empty()) __builtin_trap();
   std::remove(path.c_str());
   return 0;

@@ -1,9 +1,9 @@
 #include "volume/gl/gl_loader.h"
 
+#include "volume/base/format.h"
 #include "volume/gl/gl.h"
-#include "volume/strings.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 Result<void> loadGl(GetProcFn getProc) {
   if (getProc == nullptr) return makeError(ErrorCode::kGl, "no GetProcAddress function given");
@@ -54,4 +54,4 @@ Result<void> checkGl(const char* what) {
   return makeError(ErrorCode::kGl, std::string(what) + ": " + e);
 }
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -3,9 +3,9 @@
 
 #include <string>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 using ProcFn = void (*)();
 using GetProcFn = ProcFn (*)(const char* name);
@@ -22,4 +22,4 @@ using GetProcFn = ProcFn (*)(const char* name);
 // kGl error "<what>: GL_..." when GL has a pending error.
 [[nodiscard]] Result<void> checkGl(const char* what);
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

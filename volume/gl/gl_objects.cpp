@@ -4,7 +4,7 @@
 
 #include "volume/gl/gl.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 void Object::release() {
   if (id_ == 0) return;
@@ -89,4 +89,4 @@ Result<Object> makeProgram(std::string_view vertexSource, std::string_view fragm
   return program;
 }
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

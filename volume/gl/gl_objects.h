@@ -5,9 +5,9 @@
 #include <string_view>
 #include <utility>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 enum class ObjectKind { kTexture, kFramebuffer, kVertexArray, kProgram };
 
@@ -44,4 +44,4 @@ class Object {
 [[nodiscard]] Result<Object> makeProgram(std::string_view vertexSource,
                                          std::string_view fragmentSource);
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

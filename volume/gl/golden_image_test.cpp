@@ -9,7 +9,7 @@
 #include "volume/gl/texture_stack_renderer.h"
 #include "volume/phantom.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 
 struct GoldenCase {
@@ -82,4 +82,4 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -4,10 +4,10 @@
 #include <vector>
 
 // glad first: it defines the GL types osmesa.h needs and keeps <GL/gl.h> out.
+#include "volume/base/format.h"
 #include "volume/gl/gl.h"
 #include "volume/gl/gl_loader.h"
 #include "volume/gl/read_back.h"
-#include "volume/strings.h"
 
 #ifndef GLAPI
 #define GLAPI extern
@@ -17,7 +17,7 @@
 #endif
 #include <GL/osmesa.h>
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 struct OffscreenContext::State {
   OSMesaContext context = nullptr;
@@ -114,4 +114,4 @@ std::string OffscreenContext::description() const {
   return str(GL_RENDERER) + ", " + str(GL_VERSION);
 }
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

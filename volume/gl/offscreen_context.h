@@ -4,10 +4,10 @@
 #include <memory>
 #include <string>
 
-#include "volume/error.h"
+#include "volume/base/result.h"
 #include "volume/image.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 // Owns an OSMesa context and the RGBA8 + 24-bit depth buffer it draws into. Creating it makes
 // it current on this thread and loads the GL functions. Move-only; destroying it releases the
@@ -36,4 +36,4 @@ class OffscreenContext {
   std::unique_ptr<State> s_;
 };
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

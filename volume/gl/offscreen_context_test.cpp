@@ -10,7 +10,7 @@ extern "C" const char* __lsan_default_suppressions() {
   return "leak:libOSMesa.so\n";
 }
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 
 // A cleared offscreen framebuffer reads back as the clear colour, with row 0 at the top.
@@ -84,4 +84,4 @@ TEST(OffscreenContext, TwoContextsAreIndependent) {
 }
 
 }  // namespace
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -4,7 +4,7 @@
 
 #include "volume/gl/gl.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 template <class T>
 void flipRows(std::vector<T>& px, int width, int height, int channels) {
@@ -35,4 +35,4 @@ std::vector<float> readDepth(unsigned fbo, int width, int height) {
   return d;
 }
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -5,7 +5,7 @@
 
 #include "volume/image.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 // The colour attachment 0 of framebuffer fbo (0: the default framebuffer) as RGBA floats, row
 // 0 at the top. Waits for rendering to finish. Leaves fbo bound for reading.
@@ -13,4 +13,4 @@ namespace dc::gl {
 // Window-space depth in [0, 1] of framebuffer fbo, row 0 at the top.
 [[nodiscard]] std::vector<float> readDepth(unsigned fbo, int width, int height);
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 std::vector<Span> splitAxis(int n, int limit) {
   assert(n >= 1 && limit >= 2);
@@ -176,4 +176,4 @@ std::vector<std::int16_t> gradientTexels(const Volume& vol, const BrickBox& b, d
   return out;
 }
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -12,7 +12,7 @@
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 // Inclusive voxel index range [first, last] of one brick along one axis.
 struct Span {
@@ -84,4 +84,4 @@ struct BrickBox {
 [[nodiscard]] std::vector<std::int16_t> gradientTexels(const Volume& vol, const BrickBox& b,
                                                        double lo, double hi);
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

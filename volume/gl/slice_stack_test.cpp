@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 
 // Spans cover 0 .. n−1, respect the limit and share exactly their boundary voxel.
@@ -95,4 +95,4 @@ TEST(SliceStack, BrickTexels) {
 }
 
 }  // namespace
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

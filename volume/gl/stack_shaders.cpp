@@ -1,8 +1,8 @@
 #include "volume/gl/stack_shaders.h"
 
-#include "volume/strings.h"
+#include "volume/base/format.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 const char* const kSliceVertexShader = R"(#version 450 core
 uniform mat4 uClipFromVoxel;
@@ -144,4 +144,4 @@ void main() {
 }
 )";
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

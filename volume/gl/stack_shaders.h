@@ -3,7 +3,7 @@
 
 #include <string>
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 // Mode numbers shared with the shaders (uMode).
 inline constexpr int kShaderDvr = 0;
@@ -23,4 +23,4 @@ extern const char* const kResolveVertexShader;
 // Premultiplied accumulation → clamp (additive), over the background, straight RGBA.
 extern const char* const kResolveFragmentShader;
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

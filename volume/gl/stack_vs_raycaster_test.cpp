@@ -11,7 +11,7 @@
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 
 struct Case {
@@ -99,4 +99,4 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -15,7 +15,7 @@
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc::gl::testing {
+namespace dc::volume::gl::testing {
 
 // The context shared by a test binary (created on first use; tests skip without OSMesa).
 inline OffscreenContext* sharedContext() {
@@ -27,7 +27,7 @@ inline OffscreenContext* sharedContext() {
 
 #define DC_REQUIRE_GL()                                                \
   do {                                                                 \
-    if (::dc::gl::testing::sharedContext() == nullptr) {               \
+    if (::dc::volume::gl::testing::sharedContext() == nullptr) {       \
       GTEST_SKIP() << "no OSMesa GL 4.5 core context on this machine"; \
     }                                                                  \
   } while (0)
@@ -84,4 +84,4 @@ inline ImageError compareImages(const Image& a, const Image& b) {
   return e;
 }
 
-}  // namespace dc::gl::testing
+}  // namespace dc::volume::gl::testing

@@ -7,15 +7,15 @@
 #include <optional>
 #include <vector>
 
+#include "volume/base/format.h"
 #include "volume/gl/gl.h"
 #include "volume/gl/gl_loader.h"
 #include "volume/gl/gl_objects.h"
 #include "volume/gl/read_back.h"
 #include "volume/gl/slice_stack.h"
 #include "volume/gl/stack_shaders.h"
-#include "volume/strings.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 
 constexpr int kTfSize = 4096;
@@ -463,4 +463,4 @@ int TextureStackRenderer::lastSliceCount() const {
   return s_->lastSlices;
 }
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -17,14 +17,14 @@
 
 #include <glm/glm.hpp>
 
+#include "volume/base/result.h"
 #include "volume/camera.h"
-#include "volume/error.h"
 #include "volume/image.h"
 #include "volume/render_settings.h"
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 
 struct StackOptions {
   // Largest brick side in texels (≥ 2); 0: the context's GL_MAX_TEXTURE_SIZE and
@@ -85,4 +85,4 @@ class TextureStackRenderer {
   std::unique_ptr<State> s_;
 };
 
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

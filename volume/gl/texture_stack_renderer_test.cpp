@@ -10,7 +10,7 @@
 #include "volume/gl/test_support.h"
 #include "volume/phantom.h"
 
-namespace dc::gl {
+namespace dc::volume::gl {
 namespace {
 
 using testing::compareImages;
@@ -380,4 +380,4 @@ TEST(TextureStack, RejectsBadArguments) {
 }
 
 }  // namespace
-}  // namespace dc::gl
+}  // namespace dc::volume::gl

@@ -1,4 +1,4 @@
-#include "error.h"
+#include "volume/base/result.h"
 
 namespace dc {
 

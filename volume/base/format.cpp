@@ -1,4 +1,4 @@
-#include "strings.h"
+#include "volume/base/format.h"
 
 #include <cstdarg>
 #include <cstdio>
