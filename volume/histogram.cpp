@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 namespace dc::volume {
 
@@ -54,6 +56,89 @@ Histogram computeHistogram(const Volume& volume, int bins, double lo, double hi)
     }
   });
   return h;
+}
+
+namespace {
+
+// The sorted values' element k (0-based) from per-stored-value counts, scaled; counts are in
+// stored order, so a negative slope reverses the order.
+struct CountedValues {
+  std::vector<std::uint64_t> counts;  // per stored value, offset by `base`
+  std::int64_t base = 0;
+  std::uint64_t total = 0;
+  ValueScaling scaling;
+
+  [[nodiscard]] double element(std::uint64_t k) const {
+    const bool reversed = scaling.slope < 0;
+    if (reversed) k = total - 1 - k;
+    std::uint64_t cum = 0;
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      cum += counts[i];
+      if (cum > k) return scaling.apply(static_cast<double>(base + static_cast<std::int64_t>(i)));
+    }
+    return scaling.apply(static_cast<double>(base + static_cast<std::int64_t>(counts.size()) - 1));
+  }
+};
+
+template <class T>
+CountedValues countValues(std::span<const T> voxels, const ValueScaling& s) {
+  CountedValues c;
+  c.scaling = s;
+  c.base = std::numeric_limits<T>::min();
+  c.counts.assign(std::size_t{1} << (8 * sizeof(T)), 0);
+  for (const T x : voxels)
+    c.counts[static_cast<std::size_t>(static_cast<std::int64_t>(x) - c.base)]++;
+  c.total = voxels.size();
+  return c;
+}
+
+// numpy's "linear" interpolation between the order statistics at floor(h) and floor(h) + 1.
+template <class At>
+std::vector<double> interpolate(std::span<const double> qs, std::uint64_t n, At&& at) {
+  std::vector<double> out;
+  for (double q : qs) {
+    if (n == 0) {
+      out.push_back(std::nan(""));
+      continue;
+    }
+    const double h = std::clamp(q, 0.0, 1.0) * static_cast<double>(n - 1);
+    const auto k = static_cast<std::uint64_t>(std::floor(h));
+    const double f = h - static_cast<double>(k);
+    const double a = at(k);
+    out.push_back(f > 0 && k + 1 < n ? a + f * (at(k + 1) - a) : a);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> voxelPercentiles(const Volume& volume, std::span<const double> qs) {
+  const ValueScaling s = volume.scaling();
+  if (volume.type() != ScalarType::kF32 && std::isfinite(s.slope) && std::isfinite(s.intercept) &&
+      s.slope != 0) {
+    const CountedValues c = visitVoxels(volume, [&](auto voxels) {
+      using T = typename decltype(voxels)::value_type;
+      if constexpr (std::is_same_v<std::remove_const_t<T>, float>) {
+        return CountedValues{};
+      } else {
+        return countValues<std::remove_const_t<T>>(voxels, s);
+      }
+    });
+    return interpolate(qs, c.total, [&](std::uint64_t k) { return c.element(k); });
+  }
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(volume.voxelCount()));
+  visitVoxels(volume, [&](auto voxels) {
+    for (auto x : voxels) {
+      const double v = s.apply(static_cast<double>(x));
+      if (std::isfinite(v)) values.push_back(v);
+    }
+  });
+  return interpolate(qs, values.size(), [&](std::uint64_t k) {
+    auto it = values.begin() + static_cast<std::ptrdiff_t>(k);
+    std::nth_element(values.begin(), it, values.end());
+    return *it;
+  });
 }
 
 }  // namespace dc::volume

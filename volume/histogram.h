@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "volume/volume.h"
@@ -20,6 +21,13 @@ struct Histogram {
   // Mean and standard deviation estimated from bin centres.
   [[nodiscard]] double mean() const;
 };
+
+// Exact percentiles of the voxels' scaled values, as numpy.percentile's default ("linear": the
+// sorted values interpolated at index q·(n − 1)), one per q ∈ [0, 1] in `qs`. Non-finite values
+// are left out; NaN for each q when no voxel is finite. Integer volumes are counted exactly per
+// stored value; float volumes are selected with nth_element on a copy.
+[[nodiscard]] std::vector<double> voxelPercentiles(const Volume& volume,
+                                                   std::span<const double> qs);
 
 // bins ≥ 1 equal-width bins over the volume's scaled value range (or [lo, hi] if given).
 [[nodiscard]] Histogram computeHistogram(const Volume& volume, int bins);

@@ -1,5 +1,7 @@
 #include "volume/volume_info.h"
 
+#include <array>
+
 #include <nlohmann/json.hpp>
 
 #include "volume/histogram.h"
@@ -29,10 +31,14 @@ nlohmann::json volumeInfo(const Volume& volume) {
   hj["lo"] = h.lo;
   hj["hi"] = h.hi;
   hj["mean"] = h.mean();
-  hj["percentiles"] = {{"p1", h.quantile(0.01)},  {"p5", h.quantile(0.05)},
-                       {"p25", h.quantile(0.25)}, {"p50", h.quantile(0.5)},
-                       {"p75", h.quantile(0.75)}, {"p95", h.quantile(0.95)},
-                       {"p99", h.quantile(0.99)}};
+  // Exact (numpy.percentile's default), not read off the 64 bins: a volume that is mostly
+  // background would otherwise report a median inside the first bin.
+  constexpr std::array<double, 7> kQs{0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99};
+  constexpr std::array<const char*, 7> kNames{"p1", "p5", "p25", "p50", "p75", "p95", "p99"};
+  const std::vector<double> p = voxelPercentiles(volume, kQs);
+  nlohmann::json pj = nlohmann::json::object();
+  for (std::size_t i = 0; i < kQs.size(); ++i) pj[kNames[i]] = p[i];
+  hj["percentiles"] = pj;
   hj["counts"] = h.counts;
   j["histogram"] = hj;
   return j;

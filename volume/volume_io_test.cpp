@@ -3,11 +3,15 @@
 #include "volume/volume_io.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "volume/histogram.h"
 
 namespace dc::volume {
 namespace {
@@ -64,6 +68,31 @@ TEST(RealVolumes, NiftiFilesMatchTheReadme) {
   for (const auto& e : all) {
     const Volume v = load(e);
     check(e, v);
+  }
+}
+
+TEST(RealVolumes, PercentilesEqualNumpys) {
+  // info's percentiles equal numpy.percentile (default method) of the scaled voxels, computed
+  // once with numpy over the same files: CT_AVM is 95.9 % zeros, so its median is 0.
+  SKIP_WITHOUT_SHARED();
+  struct Case {
+    const char* path;
+    std::array<double, 7> want;  // p1 p5 p25 p50 p75 p95 p99
+  };
+  const Case cases[] = {
+      {"CT_AVM.nii.gz", {0, 0, 0, 0, 0, 0, 205.402354}},
+      {"spmMotor.nii.gz", {-1.580453189, -0.6054693907, 0, 0, 0, 1.726997558, 2.976149174}},
+      {"spm12_OldNorm/T1.nii",
+       {0.01028835098, 0.02743560262, 0.04115340393, 0.2572087746, 0.4664052445, 0.6618839132,
+        0.7304729198}},
+  };
+  const double qs[] = {0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99};
+  for (const Case& c : cases) {
+    auto v = openVolume((kVolumes / c.path).string());
+    ASSERT_TRUE(v) << c.path;
+    const auto got = voxelPercentiles(*v, qs);
+    for (int i = 0; i < 7; ++i)
+      EXPECT_NEAR(got[i], c.want[i], 1e-8 * (1 + std::abs(c.want[i]))) << c.path << " q=" << qs[i];
   }
 }
 

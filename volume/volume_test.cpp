@@ -1,6 +1,10 @@
 #include "volume/volume.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -109,6 +113,68 @@ TEST(Histogram, QuantilesOfKnownData) {
   EXPECT_EQ(h.total, 100u);
   EXPECT_NEAR(h.quantile(0.5), 50.0, 1e-9);
   EXPECT_NEAR(h.mean(), 50.0, 1e-9);
+}
+
+// numpy.percentile's default: the sorted values interpolated at q·(n − 1).
+double sortedPercentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double h = q * static_cast<double>(v.size() - 1);
+  const auto k = static_cast<std::size_t>(std::floor(h));
+  return k + 1 < v.size() ? v[k] + (h - k) * (v[k + 1] - v[k]) : v[k];
+}
+
+TEST(Percentiles, EqualSortedValuesForEveryType) {
+  // Exact percentiles equal a full sort's for u8, i16 with a negative slope and f32 with NaN
+  // and ±inf voxels (left out), at the edges q = 0 and 1 and between order statistics.
+  const std::vector<double> qs{0.0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1.0};
+  std::uint32_t seed = 12345;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  for (ScalarType t : {ScalarType::kU8, ScalarType::kI16, ScalarType::kF32}) {
+    auto v = Volume::allocate({17, 13, 5}, t);
+    ASSERT_TRUE(v);
+    std::vector<double> finite;
+    for (std::int64_t i = 0; i < v->voxelCount(); ++i) {
+      const std::uint32_t r = next() >> 8;
+      if (t == ScalarType::kU8) {
+        v->voxels<std::uint8_t>()[i] = static_cast<std::uint8_t>(r % 7 == 0 ? 0 : r % 256);
+      } else if (t == ScalarType::kI16) {
+        v->voxels<std::int16_t>()[i] =
+            static_cast<std::int16_t>(static_cast<int>(r % 60000) - 30000);
+      } else {
+        float x = static_cast<float>(r % 100000) * 1e-3f - 20.0f;
+        if (i % 97 == 0) x = std::nanf("");
+        if (i % 101 == 0) x = std::numeric_limits<float>::infinity();
+        v->voxels<float>()[i] = x;
+      }
+    }
+    if (t == ScalarType::kI16) v->setScaling({-0.5, 100.0});
+    for (std::int64_t i = 0; i < v->voxelCount(); ++i) {
+      const auto [x, y, z] = std::array{i % 17, (i / 17) % 13, i / (17 * 13)};
+      const double val = v->valueAt(x, y, z);
+      if (std::isfinite(val)) finite.push_back(val);
+    }
+    const std::vector<double> got = voxelPercentiles(*v, qs);
+    ASSERT_EQ(got.size(), qs.size());
+    for (std::size_t i = 0; i < qs.size(); ++i)
+      EXPECT_NEAR(got[i], sortedPercentile(finite, qs[i]), 1e-9 * (1 + std::abs(got[i])))
+          << toString(t) << " q=" << qs[i];
+  }
+}
+
+TEST(Percentiles, MostlyBackgroundHasAZeroMedian) {
+  // 96 % zeros: every percentile up to p95 is 0 (the 64-bin estimate said 4.5 before), and a
+  // volume with no finite voxel gives NaN rather than a number.
+  auto v = Volume::allocate({100, 1, 1}, ScalarType::kF32);
+  ASSERT_TRUE(v);
+  auto d = v->voxels<float>();
+  for (int i = 0; i < 100; ++i) d[i] = i < 96 ? 0.0f : 500.0f + i;
+  const double q[] = {0.5, 0.95, 0.99};
+  const auto p = voxelPercentiles(*v, q);
+  EXPECT_EQ(p[0], 0.0);
+  EXPECT_EQ(p[1], 0.0);
+  EXPECT_NEAR(p[2], 598.0 + 0.01 * (599.0 - 598.0), 1e-9);  // h = 0.99 · 99 = 98.01
+  for (float& x : d) x = std::nanf("");
+  EXPECT_TRUE(std::isnan(voxelPercentiles(*v, q)[0]));
 }
 
 TEST(Window, MapsCutOffsAndNaN) {
