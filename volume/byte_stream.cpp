@@ -162,15 +162,21 @@ Result<std::size_t> ByteStream::readPlain(std::span<std::byte> dst) {
 Result<std::size_t> ByteStream::readInflated(std::span<std::byte> dst) {
   Inflater& f = *inflater_;
   std::size_t done = 0;
+  // Refills the input buffer; a full buffer leaves fileDone false even when it held the last
+  // bytes (compressed data of an exact multiple of the buffer size), which the next read finds.
+  auto refill = [&]() -> Result<void> {
+    const std::size_t n = std::fread(f.in.data(), 1, f.in.size(), file_);
+    if (n < f.in.size()) {
+      if (std::ferror(file_)) return ioError(path_, "read failed");
+      f.fileDone = true;
+    }
+    f.z.next_in = f.in.data();
+    f.z.avail_in = static_cast<uInt>(n);
+    return {};
+  };
   while (done < dst.size() && !f.streamDone) {
     if (f.z.avail_in == 0 && !f.fileDone) {
-      const std::size_t n = std::fread(f.in.data(), 1, f.in.size(), file_);
-      if (n < f.in.size()) {
-        if (std::ferror(file_)) return ioError(path_, "read failed");
-        f.fileDone = true;
-      }
-      f.z.next_in = f.in.data();
-      f.z.avail_in = static_cast<uInt>(n);
+      if (auto r = refill(); !r) return std::unexpected(r.error());
     }
     const std::size_t want = std::min<std::size_t>(dst.size() - done, 1u << 30);
     f.z.next_out = reinterpret_cast<Bytef*>(dst.data() + done);
@@ -178,7 +184,11 @@ Result<std::size_t> ByteStream::readInflated(std::span<std::byte> dst) {
     const int rc = inflate(&f.z, Z_NO_FLUSH);
     done += want - f.z.avail_out;
     if (rc == Z_STREAM_END) {
-      // A further gzip member (concatenated files) continues the data.
+      // A further gzip member (concatenated files) continues the data; the member may have
+      // ended exactly at the end of the buffer, so look for more input before deciding.
+      if (f.z.avail_in == 0 && !f.fileDone) {
+        if (auto r = refill(); !r) return std::unexpected(r.error());
+      }
       if (f.z.avail_in == 0 && f.fileDone) {
         f.streamDone = true;
       } else if (inflateReset(&f.z) != Z_OK) {

@@ -2,6 +2,11 @@
 // every kind of malformed header refused with the file and line.
 #include "volume/nrrd_io.h"
 
+#include <zlib.h>
+
+#include <string>
+#include <string_view>
+
 #include <gtest/gtest.h>
 
 #include "volume/test_files.h"
@@ -44,6 +49,44 @@ TEST(Nrrd, ReadsDetachedGzipLittleEndianAndLps) {
   EXPECT_EQ(v->storedAt(2, 1, 1), 77);
   EXPECT_EQ(glm::dvec3(v->worldFromVoxel()[3]), glm::dvec3(-1, -2, 3));
   EXPECT_EQ(v->worldFromVoxel()[0][0], -0.5);
+}
+
+// gzip of `data` at `level` (0: stored blocks, whose size grows byte for byte with the data).
+std::string gzipAt(std::string_view data, int level) {
+  z_stream z{};
+  deflateInit2(&z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&z, data.size()) + 64, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
+
+TEST(Nrrd, GzipOfExactlyTheReadBufferSizeIsWhole) {
+  // A valid gzip stream whose compressed size is an exact multiple of the 256 KiB read buffer
+  // (262 144 and 524 288 bytes) reads whole: it was refused as "truncated".
+  for (const std::size_t target : {std::size_t{262144}, std::size_t{524288}}) {
+    std::string gz, raw;
+    for (std::size_t n = target; n > target - 4096 && gz.size() != target; --n) {
+      raw.assign(n, '\0');
+      for (std::size_t i = 0; i < n; ++i) raw[i] = static_cast<char>((i * 2654435761u) >> 13);
+      gz = gzipAt(raw, 0);
+    }
+    ASSERT_EQ(gz.size(), target) << "no payload gives a stream of that size";
+    const auto dir = freshDir("nrrd_gz_exact");
+    writeFile(dir / "e.raw.gz", gz);
+    writeFile(dir / "e.nhdr",
+              "NRRD0004\ntype: uchar\ndimension: 3\nsizes: " + std::to_string(raw.size()) +
+                  " 1 1\nencoding: gzip\ndata file: e.raw.gz\n");
+    auto v = readNrrd((dir / "e.nhdr").string());
+    ASSERT_TRUE(v) << v.error().str();
+    EXPECT_EQ(v->storedAt(static_cast<std::int64_t>(raw.size()) - 1, 0, 0),
+              static_cast<std::uint8_t>(raw.back()));
+  }
 }
 
 TEST(Nrrd, SpacingsWithoutDirections) {
