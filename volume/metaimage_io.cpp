@@ -172,23 +172,26 @@ Result<Volume> readMetaImage(const std::string& path) {
     data = *file;
     offset = 0;
   }
-  auto vol = Volume::allocate(h->dims, h->type, path);
-  if (!vol) return vol;
+  // The size the header claims is checked against the file before anything is allocated.
+  auto claimed = Volume::checkedByteSize(h->dims, h->type, path);
+  if (!claimed) return std::unexpected(claimed.error());
   if (h->headerSize == -1) {
     auto dsize = fileSize(data);
     if (!dsize) return std::unexpected(dsize.error());
-    if (*dsize < offset + vol->byteSize()) {
-      return badInput(
-          data, strf("truncated: needs %llu bytes of data", (unsigned long long)vol->byteSize()));
+    if (*dsize < offset + *claimed) {
+      return badInput(data,
+                      strf("truncated: needs %llu bytes of data", (unsigned long long)*claimed));
     }
-    offset = *dsize - vol->byteSize();
+    offset = *dsize - *claimed;
   } else {
     offset += static_cast<std::uint64_t>(h->headerSize);
   }
-  auto r = checkDataSize(data, offset, h->encoding, vol->byteSize());
-  if (r) {
-    r = readVoxelData(data, offset, h->encoding, h->endian, bytesPerVoxel(h->type), vol->bytes());
-  }
+  auto fits = checkDataSize(data, offset, h->encoding, *claimed);
+  if (!fits) return std::unexpected(fits.error());
+  auto vol = Volume::allocate(h->dims, h->type, path);
+  if (!vol) return vol;
+  auto r =
+      readVoxelData(data, offset, h->encoding, h->endian, bytesPerVoxel(h->type), vol->bytes());
   if (!r) return std::unexpected(r.error());
   vol->setWorldFromVoxel(h->worldFromVoxel);
   return vol;

@@ -177,21 +177,23 @@ Result<Volume> readNifti(const std::string& path) {
     dataPath = std::filesystem::exists(p + ".gz") && !std::filesystem::exists(p) ? p + ".gz" : p;
     dataEnc = dataPath.ends_with(".gz") ? Encoding::kGzip : Encoding::kRaw;
   }
+  // The size the header claims is checked against the file before anything is allocated.
+  auto claimed = Volume::checkedByteSize(h->dims, h->type, path);
+  if (!claimed) return std::unexpected(claimed.error());
+  auto fits = h->pair ? checkDataSize(dataPath, dataEnc == Encoding::kRaw ? offset : 0, dataEnc,
+                                      *claimed + (dataEnc == Encoding::kGzip ? offset : 0))
+                      : checkDataSize(path, enc == Encoding::kRaw ? offset : 0, enc,
+                                      *claimed + (enc == Encoding::kGzip ? offset : 0));
+  if (!fits) return std::unexpected(fits.error());
   auto vol = Volume::allocate(h->dims, h->type, path);
   if (!vol) return vol;
   if (h->pair) {
-    auto fits = checkDataSize(dataPath, dataEnc == Encoding::kRaw ? offset : 0, dataEnc,
-                              vol->byteSize() + (dataEnc == Encoding::kGzip ? offset : 0));
-    if (!fits) return std::unexpected(fits.error());
     auto d = ByteStream::open(dataPath, dataEnc, dataEnc == Encoding::kRaw ? offset : 0);
     if (!d) return std::unexpected(d.error());
     if (dataEnc == Encoding::kGzip) r = d->skip(offset, "vox_offset");
     if (r) r = d->readExact(vol->bytes(), "voxel data");
     if (r) r = d->expectEnd();
   } else {
-    auto fits = checkDataSize(path, enc == Encoding::kRaw ? offset : 0, enc,
-                              vol->byteSize() + (enc == Encoding::kGzip ? offset : 0));
-    if (!fits) return std::unexpected(fits.error());
     r = s->skip(offset - kNiftiHeaderBytes, "the header extension");
     if (r) r = s->readExact(vol->bytes(), "voxel data");
     if (r) r = s->expectEnd();

@@ -260,9 +260,10 @@ Result<Volume> readNrrd(const std::string& path) {
     dataPath = *file;
     offset = 0;
   }
-  auto vol = Volume::allocate(h->dims, h->type, path);  // checks overflow before the file
-  if (!vol) return vol;
-  const std::uint64_t dataBytes = vol->byteSize();
+  // The size the header claims is checked against the file before anything is allocated.
+  auto claimed = Volume::checkedByteSize(h->dims, h->type, path);
+  if (!claimed) return std::unexpected(claimed.error());
+  const std::uint64_t dataBytes = *claimed;
   if (h->encoding == Encoding::kRaw) {
     auto dsize = fileSize(dataPath);
     if (!dsize) return std::unexpected(dsize.error());
@@ -279,6 +280,8 @@ Result<Volume> readNrrd(const std::string& path) {
   auto fits = checkDataSize(dataPath, offset, h->encoding,
                             dataBytes + (h->encoding == Encoding::kGzip ? h->byteSkip : 0));
   if (!fits) return std::unexpected(fits.error());
+  auto vol = Volume::allocate(h->dims, h->type, path);
+  if (!vol) return vol;
   auto s = ByteStream::open(dataPath, h->encoding, offset);
   if (!s) return std::unexpected(s.error());
   if (h->encoding == Encoding::kGzip && h->byteSkip > 0) {

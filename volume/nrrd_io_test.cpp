@@ -89,6 +89,26 @@ TEST(Nrrd, GzipOfExactlyTheReadBufferSizeIsWhole) {
   }
 }
 
+TEST(Nrrd, HugeClaimOfATinyFileIsBadInputBeforeAllocating) {
+  // A 100-byte file whose header claims 27 GB (raw) or 1 GiB (gzip) is bad input naming the
+  // file (exit 2), found from the file's size before any voxel memory is asked for.
+  const auto dir = freshDir("nrrd_huge");
+  writeFile(dir / "h.nrrd",
+            "NRRD0004\ntype: short\ndimension: 3\nsizes: 3000 3000 1500\nencoding: raw\n\nab");
+  auto v = readNrrd((dir / "h.nrrd").string());
+  ASSERT_FALSE(v);
+  EXPECT_EQ(v.error().code, ErrorCode::kBadInput) << v.error().str();
+  EXPECT_NE(v.error().str().find("h.nrrd"), std::string::npos) << v.error().str();
+  writeFile(dir / "g.raw.gz", gzipped(std::string(64, 'x')));
+  writeFile(dir / "g.nhdr",
+            "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n"
+            "data file: g.raw.gz\n");
+  v = readNrrd((dir / "g.nhdr").string());
+  ASSERT_FALSE(v);
+  EXPECT_EQ(v.error().code, ErrorCode::kBadInput) << v.error().str();
+  EXPECT_NE(v.error().str().find("g.raw.gz"), std::string::npos) << v.error().str();
+}
+
 TEST(Nrrd, SpacingsWithoutDirections) {
   // "spacings" alone gives an axis-aligned grid at the origin.
   const auto dir = freshDir("nrrd_sp");

@@ -202,12 +202,15 @@ Result<Volume> readRawWithSidecar(const std::string& sidecarPath, const std::str
       return badInput(sidecarPath, "names no data file that exists (give \"data\")");
     }
   }
+  // The size the header claims is checked against the file before anything is allocated.
+  auto claimed = Volume::checkedByteSize(s->dims, s->type, sidecarPath);
+  if (!claimed) return std::unexpected(claimed.error());
+  auto fits = checkDataSize(data, s->offset, s->encoding, *claimed);
+  if (!fits) return std::unexpected(fits.error());
   auto vol = Volume::allocate(s->dims, s->type, sidecarPath);
   if (!vol) return vol;
-  auto r = checkDataSize(data, s->offset, s->encoding, vol->byteSize());
-  if (r)
-    r = readVoxelData(data, s->offset, s->encoding, s->endian, bytesPerVoxel(s->type),
-                      vol->bytes());
+  auto r =
+      readVoxelData(data, s->offset, s->encoding, s->endian, bytesPerVoxel(s->type), vol->bytes());
   if (!r) return std::unexpected(r.error());
   vol->setWorldFromVoxel(s->worldFromVoxel);
   vol->setScaling(s->scaling);

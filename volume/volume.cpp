@@ -56,7 +56,8 @@ void assertScalarType(bool ok, ScalarType have, std::string_view want) {
   std::abort();
 }
 
-Result<Volume> Volume::allocate(const Dims& dims, ScalarType type, std::string_view what) {
+Result<std::uint64_t> Volume::checkedByteSize(const Dims& dims, ScalarType type,
+                                              std::string_view what) {
   std::string source = what.empty() ? std::string("volume") : std::string(what);
   for (auto d : dims) {
     if (d <= 0) {
@@ -78,6 +79,14 @@ Result<Volume> Volume::allocate(const Dims& dims, ScalarType type, std::string_v
                          (long long)dims[0], (long long)dims[1], (long long)dims[2],
                          bytes / 1073741824.0, (unsigned long long)(kMaxVolumeBytes >> 30)));
   }
+  return bytes;
+}
+
+Result<Volume> Volume::allocate(const Dims& dims, ScalarType type, std::string_view what) {
+  auto checked = checkedByteSize(dims, type, what);
+  if (!checked) return std::unexpected(checked.error());
+  const std::uint64_t bytes = *checked;
+  const std::string source = what.empty() ? std::string("volume") : std::string(what);
   Volume v;
   try {
     v.data_ = std::make_unique_for_overwrite<std::byte[]>(bytes);

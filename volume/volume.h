@@ -46,6 +46,9 @@ class Volume {
 
   // Checks that every dimension is positive and that the byte size neither overflows nor
   // passes kMaxVolumeBytes; `what` names the source for the error message. Data is uninitialised.
+  // allocate's checks alone: the byte size, for readers to check against their file first.
+  [[nodiscard]] static Result<std::uint64_t> checkedByteSize(const Dims& dims, ScalarType type,
+                                                             std::string_view what = {});
   [[nodiscard]] static Result<Volume> allocate(const Dims& dims, ScalarType type,
                                                std::string_view what = {});
   [[nodiscard]] Volume clone() const;

@@ -146,10 +146,14 @@ Result<Volume> readVtkJs(const std::string& folder) {
   } else if (!std::filesystem::exists(data, ec)) {
     return badInput(indexPath, "data file " + x->dataPath + "(.gz) does not exist");
   }
+  // The size the header claims is checked against the file before anything is allocated.
+  auto claimed = Volume::checkedByteSize(x->dims, x->type, indexPath);
+  if (!claimed) return std::unexpected(claimed.error());
+  auto fits = checkDataSize(data, 0, enc, *claimed);
+  if (!fits) return std::unexpected(fits.error());
   auto vol = Volume::allocate(x->dims, x->type, indexPath);
   if (!vol) return vol;
-  auto r = checkDataSize(data, 0, enc, vol->byteSize());
-  if (r) r = readVoxelData(data, 0, enc, x->endian, bytesPerVoxel(x->type), vol->bytes());
+  auto r = readVoxelData(data, 0, enc, x->endian, bytesPerVoxel(x->type), vol->bytes());
   if (!r) return std::unexpected(r.error());
   vol->setWorldFromVoxel(x->worldFromVoxel);
   return vol;
