@@ -1,6 +1,15 @@
 # Running studies (needs the viewer) and the depthcue executable with its subcommands.
 dc_add_module(dc_study_run DEPS dc_viewer dc_study_data CLI11::CLI11)
 
+# depthcue bench: one file per benchmark in bench/, in the same library (registerBenches).
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+list(FILTER bench_sources EXCLUDE REGEX "_test\\.cpp$")
+target_sources(dc_study_run PRIVATE ${bench_sources})
+file(GLOB bench_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_test.cpp)
+if(TARGET dc_study_run_tests)
+  target_sources(dc_study_run_tests PRIVATE ${bench_tests})
+endif()
+
 # The protocols the executable carries (depthcue demo), from the shipped files.
 set(protocol_files ${PROJECT_SOURCE_DIR}/protocols/replication.json
                    ${PROJECT_SOURCE_DIR}/protocols/demo.json)

@@ -1,9 +1,8 @@
-// depthcue render SOURCE --out FILE: one mono view of a volume through the CPU ray caster;
-// depthcue bench raycast: its error against run time (bench_raycast.cpp).
+// depthcue render SOURCE --out FILE: one mono view of a volume through the CPU ray caster (its
+// error against run time: depthcue bench raycast, bench/raycast.cpp).
 #include <cstdio>
 #include <memory>
 
-#include "study/run/bench_raycast.h"
 #include "study/run/commands.h"
 #include "study/run/render_view.h"
 #include "viewer/stereo_options.h"
@@ -104,7 +103,6 @@ void registerRender(Registry& r) {
   sub->add_option("--budget", st->budget, "stereo: parallax budget in degrees")
       ->capture_default_str();
   sub->callback([o, st, &sel = r.selected] { sel = [o, st] { return runRender(*o, *st); }; });
-  registerBenchRaycast(r);
 }
 
 }  // namespace dc::study::cli

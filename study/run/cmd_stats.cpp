@@ -1,12 +1,11 @@
 // depthcue stats anova|pearson: the study's tests on any tidy CSV; bench stats lives in
-// bench_stats.cpp.
+// bench/stats.cpp.
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "study/data/csv_analysis.h"
-#include "study/run/bench_stats.h"
 #include "study/run/commands.h"
 
 namespace dc::study::cli {
@@ -80,7 +79,6 @@ void registerStats(Registry& r) {
   stats->require_subcommand(1);
   registerAnova(*stats, r.selected);
   registerPearson(*stats, r.selected);
-  registerStatsBench(r);
 }
 
 }  // namespace dc::study::cli

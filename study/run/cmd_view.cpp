@@ -1,5 +1,5 @@
-// depthcue view SOURCE: the stereo viewer in a GLFW window (or headless with --headless), and
-// depthcue bench stereo: its frame rate, precompute time and stereo-pair cost.
+// depthcue view SOURCE: the stereo viewer in a GLFW window (or headless with --headless); its
+// cost is measured by depthcue bench stereo and xray-view (bench/stereo.cpp, bench/xray_view.cpp).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -7,12 +7,11 @@
 
 #include "study/run/commands.h"
 #include "study/run/view_xray.h"
+#include "study/run/volume_scene_loader.h"
 #include "viewer/glfw_window_context.h"
-#include "viewer/stereo_bench.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/view_loop.h"
-#include "volume/volume_io.h"
 
 namespace dc::study::cli {
 using namespace dc::volume;
@@ -65,29 +64,6 @@ void addStereoOptions(CLI::App* sub, StereoOptions& s) {
   sub->add_option("--frames", s.frames, "frames per period precomputed")->capture_default_str();
   sub->add_option("--strategy", s.strategy, "stereo pair: exact (two renders) or shared (warp)")
       ->capture_default_str();
-}
-
-struct Loaded {
-  std::unique_ptr<Volume> volume;
-  std::unique_ptr<VolumeScene> scene;
-};
-
-Result<Loaded> loadScene(const std::string& source, const std::string& tfName,
-                         const StereoOptions& so) {
-  auto params = sceneParamsFromOptions(so);
-  if (!params) return std::unexpected(params.error());
-  auto vol = openVolume(source);
-  if (!vol) return std::unexpected(vol.error());
-  const std::string name =
-      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "ct-bone");
-  auto tf = resolveTransferFunction(name);
-  if (!tf) return std::unexpected(tf.error());
-  Loaded l;
-  l.volume = std::make_unique<Volume>(std::move(*vol));
-  auto scene = VolumeScene::create(*l.volume, *tf, *params);
-  if (!scene) return std::unexpected(scene.error());
-  l.scene = std::move(*scene);
-  return l;
 }
 
 Result<std::unique_ptr<RenderContext>> openContext(const ViewOpts& o, int w, int h, bool quad) {
@@ -175,7 +151,7 @@ int runView(const ViewOpts& o) {
   if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
   auto lo = loopOptions(o);
   if (!lo) return report(lo.error());
-  auto loaded = loadScene(o.source, o.tf, o.stereo);
+  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
   auto rig = scene.rigAt(0);
@@ -197,45 +173,6 @@ int runView(const ViewOpts& o) {
   if (!ctx) return report(ctx.error());
   std::fprintf(stderr, "[view] %s\n", (*ctx)->description().c_str());
   if (auto ok = runViewLoop(**ctx, scene, *lo); !ok) return report(ok.error());
-  return 0;
-}
-
-struct BenchOpts {
-  std::string source = "phantom:head:128";
-  std::string tf;
-  StereoOptions stereo;
-  StereoBenchParams bench;
-  bool json = false;
-};
-
-int runBench(BenchOpts& o) {
-  o.stereo.size = o.bench.eyeSize;
-  auto loaded = loadScene(o.source, o.tf, o.stereo);
-  if (!loaded) return report(loaded.error());
-  o.bench.scene = loaded->scene->params();
-  o.bench.scene.strategy = parsePairStrategy(o.stereo.strategy).value_or(PairStrategy::kShared);
-  const std::string name =
-      !o.tf.empty() ? o.tf : (o.source.rfind("phantom:", 0) == 0 ? "phantom" : "ct-bone");
-  auto tf = resolveTransferFunction(name);
-  if (!tf) return report(tf.error());
-  auto r = runStereoBench(*loaded->volume, *tf, o.bench);
-  if (!r) return report(r.error());
-  std::printf("%s\n", o.json ? formatJson(*r).c_str() : formatTable(*r).c_str());
-  return 0;
-}
-
-struct XrayBenchOpts {
-  std::string source = "phantom:head:128";
-  XrayViewBenchParams bench;
-  bool json = false;
-};
-
-int runXrayBench(XrayBenchOpts& o) {
-  auto vol = openVolume(o.source);
-  if (!vol) return report(vol.error());
-  auto r = runXrayViewBench(*vol, o.bench);
-  if (!r) return report(r.error());
-  std::printf("%s\n", o.json ? formatJson(*r).c_str() : formatTable(*r).c_str());
   return 0;
 }
 
@@ -286,54 +223,6 @@ void registerView(Registry& r) {
     o->amplitudeGiven = sub->count("--amplitude") > 0;
     sel = [o] { return runView(*o); };
   });
-
-  auto b = std::make_shared<BenchOpts>();
-  b->stereo.strategy = "shared";
-  CLI::App* bench = r.bench.add_subcommand(
-      "stereo",
-      "rocking stereo presented with a moving cursor, precompute time, stereo pair vs mono");
-  bench->add_option("--source", b->source, "volume or phantom")->capture_default_str();
-  bench->add_option("--tf", b->tf, "transfer function preset or JSON file");
-  bench->add_option("--size", b->bench.eyeSize, "pixels per eye side")->capture_default_str();
-  bench->add_option("--frames", b->bench.frames, "frames per eye in the rocking sequence")
-      ->capture_default_str();
-  bench->add_option("--present-frames", b->bench.presentFrames, "frames presented for the rate")
-      ->capture_default_str();
-  bench->add_option("--reps", b->bench.reps, "repetitions per single render")
-      ->capture_default_str();
-  bench->add_option("--mode", b->stereo.mode, "output mode (default: the display's)");
-  bench->add_option("--display", b->stereo.display, "display profile")->capture_default_str();
-  bench->add_option("--camera", b->stereo.camera, "stereo camera")->capture_default_str();
-  bench->add_option("--strategy", b->stereo.strategy, "sequence pairs: exact or shared")
-      ->capture_default_str();
-  bench->add_flag("--json", b->json, "JSON instead of a table");
-  bench->callback([b, &sel = r.selected] { sel = [b] { return runBench(*b); }; });
-
-  auto x = std::make_shared<XrayBenchOpts>();
-  x->bench.scene.mode = OutputMode::kAnaglyphDubois;
-  x->bench.scene.thetaRightDeg = 4;
-  x->bench.scene.rockAmplitudeDeg = 10;
-  x->bench.scene.drr.stepVoxels = 1.0;
-  CLI::App* xb = r.bench.add_subcommand(
-      "xray-view", "the X-ray scene: radiograph error and time, pair and sequence, presenting");
-  xb->add_option("--source", x->source, "volume or phantom")->capture_default_str();
-  xb->add_option("--width-px", x->bench.widthPx, "detector columns")
-      ->check(CLI::Range(8, 4096))
-      ->capture_default_str();
-  xb->add_option("--frames", x->bench.frames, "rocking sequence frames")
-      ->check(CLI::Range(2, 720))
-      ->capture_default_str();
-  xb->add_option("--present-frames", x->bench.presentFrames, "frames presented for the rate")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  xb->add_option("--reps", x->bench.reps, "repetitions of the single radiograph")
-      ->check(CLI::Range(1, 100))
-      ->capture_default_str();
-  xb->add_option("--step", x->bench.scene.drr.stepVoxels, "DRR step in voxels")
-      ->check(CLI::Range(0.05, 8.0))
-      ->capture_default_str();
-  xb->add_flag("--json", x->json, "JSON instead of a table");
-  xb->callback([x, &sel = r.selected] { sel = [x] { return runXrayBench(*x); }; });
 }
 
 }  // namespace dc::study::cli

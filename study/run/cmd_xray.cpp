@@ -1,4 +1,4 @@
-// depthcue xray project|triangulate|plan|drr and depthcue bench drr: the LODOX tools.
+// depthcue xray project|triangulate|plan|drr: the LODOX tools.
 
 #include <algorithm>
 #include <cstdio>
@@ -284,7 +284,7 @@ void registerPrepare(CLI::App& xray, Action& selected) {
 
 }  // namespace
 
-void registerXrayDrr(CLI::App& xray, Registry& r);  // cmd_xray_drr.cpp: drr, bench drr
+void registerXrayDrr(CLI::App& xray, Action& selected);  // cmd_xray_drr.cpp
 
 void registerXray(Registry& r) {
   CLI::App* xray = r.app.add_subcommand("xray", "LODOX geometry and radiograph tools");
@@ -293,7 +293,7 @@ void registerXray(Registry& r) {
   registerTriangulate(*xray, r.selected);
   registerPlan(*xray, r.selected);
   registerPrepare(*xray, r.selected);
-  registerXrayDrr(*xray, r);
+  registerXrayDrr(*xray, r.selected);
 }
 
 }  // namespace dc::study::cli

@@ -13,21 +13,24 @@ namespace dc::study::cli {
 using Action = std::function<int()>;
 
 struct Registry {
-  CLI::App& app;    // top level: depthcue
-  CLI::App& bench;  // depthcue bench: each benchmark is a subcommand of it
+  CLI::App& app;  // top level: depthcue
   Action& selected;
 };
 
 // Prints "depthcue: <file:line: message>" on stderr and returns the error's exit status.
 int report(const Error& error);
 
-void registerInfo(Registry& r);         // depthcue info
-void registerDemo(Registry& r);         // depthcue demo
-void registerRender(Registry& r);       // depthcue render, bench render
-void registerBenchRender(Registry& r);  // depthcue bench render (texture stack vs ray caster)
-void registerView(Registry& r);         // depthcue view
-void registerXray(Registry& r);         // depthcue xray ..., bench drr
-void registerStudy(Registry& r);        // depthcue study run|export
-void registerStats(Registry& r);        // depthcue stats anova|pearson, bench stats
+// One function per subcommand family, each adding its subcommand (and theirs) to r.app.
+void registerBenches(Registry& r);  // depthcue bench raycast|render|stereo|xray-view|drr|stats
+void registerInfo(Registry& r);     // depthcue info
+void registerDemo(Registry& r);     // depthcue demo
+void registerRender(Registry& r);   // depthcue render
+void registerView(Registry& r);     // depthcue view
+void registerXray(Registry& r);     // depthcue xray project|triangulate|plan|prepare|drr
+void registerStudy(Registry& r);    // depthcue study run|export
+void registerStats(Registry& r);    // depthcue stats anova|pearson
+
+// Every family above, in the order of `depthcue --help` (commands.cpp).
+void registerCommands(Registry& r);
 
 }  // namespace dc::study::cli

@@ -8,18 +8,9 @@ int main(int argc, char** argv) {
   CLI::App app{"DepthCue: depth-perception studies on stereo X-ray and volume rendering"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "depthcue 0.1.0");
-  CLI::App& bench = *app.add_subcommand("bench", "error-against-run-time benchmarks");
-  bench.require_subcommand(1);
   dc::study::cli::Action selected;
-  dc::study::cli::Registry registry{app, bench, selected};
-  dc::study::cli::registerInfo(registry);
-  dc::study::cli::registerDemo(registry);
-  dc::study::cli::registerRender(registry);
-  dc::study::cli::registerBenchRender(registry);
-  dc::study::cli::registerView(registry);
-  dc::study::cli::registerXray(registry);
-  dc::study::cli::registerStudy(registry);
-  dc::study::cli::registerStats(registry);
+  dc::study::cli::Registry registry{app, selected};
+  dc::study::cli::registerCommands(registry);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

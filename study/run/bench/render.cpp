@@ -2,10 +2,7 @@
 // ray caster at 1/8-voxel steps — RMSE and max error on [0, 1] beside the median time per frame
 // and memory — for each compositing mode, classification, shading and sampling setting, on the
 // head phantom and on a real CT (seed 004 §5.2; issue 3 item 6).
-#include <sys/resource.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -15,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "study/run/commands.h"
+#include "study/run/bench/bench.h"
 #include "volume/base/format.h"
 #include "volume/gl/offscreen_context.h"
 #include "volume/gl/texture_stack_renderer.h"
@@ -23,7 +20,7 @@
 #include "volume/raycaster.h"
 #include "volume/volume_io.h"
 
-namespace dc::study::cli {
+namespace dc::study::cli::bench {
 using namespace dc::volume;
 namespace {
 
@@ -59,23 +56,6 @@ struct Dataset {
   Volume volume;
   TransferFunction tf;
 };
-
-double peakRssMiB() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return static_cast<double>(ru.ru_maxrss) / 1024.0;
-}
-
-double nowMs() {
-  using namespace std::chrono;
-  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
 
 // RGB error with both images clamped to [0, 1].
 std::pair<double, double> imageError(const Image& a, const Image& b) {
@@ -151,10 +131,10 @@ Result<std::pair<Image, Row>> timeFrames(int frames, F&& renderOnce) {
   std::vector<double> ms;
   Image first;
   for (int i = 0; i < frames; ++i) {
-    const double t = nowMs();
+    const auto t = Clock::now();
     auto img = renderOnce();
     if (!img) return std::unexpected(img.error());
-    ms.push_back(nowMs() - t);
+    ms.push_back(msSince(t));
     if (i == 0) first = std::move(*img);
   }
   row.firstMs = ms.front();
@@ -340,9 +320,9 @@ int runBench(const BenchOpts& o) {
 
 }  // namespace
 
-void registerBenchRender(Registry& r) {
+void registerRender(CLI::App& bench, Action& selected) {
   auto o = std::make_shared<BenchOpts>();
-  CLI::App* sub = r.bench.add_subcommand(
+  CLI::App* sub = bench.add_subcommand(
       "render",
       "texture stack (GL) and CPU ray caster: error vs the 1/8-voxel ray caster "
       "beside median ms per frame and memory");
@@ -364,10 +344,10 @@ void registerBenchRender(Registry& r) {
       ->check(CLI::Range(0, 1 << 16));
   sub->add_flag("--quick", o->quick, "one sampling setting per mode");
   sub->add_flag("--json", o->json, "JSON instead of a table");
-  sub->callback([o, ct, &sel = r.selected] {
+  sub->callback([o, ct, &selected] {
     o->ctGiven = ct->count() > 0 && !o->ct.empty();
-    sel = [o] { return runBench(*o); };
+    selected = [o] { return runBench(*o); };
   });
 }
 
-}  // namespace dc::study::cli
+}  // namespace dc::study::cli::bench

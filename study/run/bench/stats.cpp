@@ -1,10 +1,8 @@
-#include "study/run/bench_stats.h"
-
-#include <sys/resource.h>
+// depthcue bench stats: digits against certified values (NIST StRD) beside run time and
+// memory, and the time of a 10^6-trial analysis.
 #include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,9 +16,10 @@
 
 #include "study/data/csv_analysis.h"
 #include "study/data/strd.h"
+#include "study/run/bench/bench.h"
 #include "volume/base/format.h"
 
-namespace dc::study::cli {
+namespace dc::study::cli::bench {
 namespace {
 
 struct Row {
@@ -40,27 +39,18 @@ double cpuNowMs() {
   return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
-double peakMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
-
 // Median wall and CPU time of `reps` runs of f, in ms (the machine is shared: CPU time is
 // the steadier of the two).
 Timing medianMs(int reps, const std::function<void()>& f) {
   std::vector<double> wall, cpu;
   for (int i = 0; i < reps; ++i) {
-    const auto a = std::chrono::steady_clock::now();
+    const auto a = Clock::now();
     const double c = cpuNowMs();
     f();
     cpu.push_back(cpuNowMs() - c);
-    wall.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    wall.push_back(msSince(a));
   }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+  return {upperMedian(wall), upperMedian(cpu)};
 }
 
 void nistAnova(const std::string& dir, std::vector<Row>& rows) {
@@ -80,7 +70,7 @@ void nistAnova(const std::string& dir, std::vector<Row>& rows) {
     });
     r.digits = logRelativeError(f, a->f);
     r.naiveDigits = logRelativeError(oneWayAnova(groupValues(*a, false))->f, a->f);
-    r.peakMiB = peakMiB();
+    r.peakMiB = peakRssMiB();
     r.medianMs = tm.wallMs;
     r.cpuMs = tm.cpuMs;
     rows.push_back(r);
@@ -105,9 +95,9 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
     for (const auto& v : u->values) naive.push_back(v.approx);
     const Descriptive n = *describe(naive);
     rows.push_back({name, "mean", logRelativeError(d.mean, u->mean),
-                    logRelativeError(n.mean, u->mean), ms.wallMs, peakMiB(), ms.cpuMs});
+                    logRelativeError(n.mean, u->mean), ms.wallMs, peakRssMiB(), ms.cpuMs});
     rows.push_back({name, "sd", logRelativeError(d.sd, u->sd), logRelativeError(n.sd, u->sd),
-                    ms.wallMs, peakMiB(), ms.cpuMs});
+                    ms.wallMs, peakRssMiB(), ms.cpuMs});
   }
 }
 
@@ -162,7 +152,7 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
   const double rRef = std::copysign(std::sqrt(static_cast<double>(sxy * sxy / (sxx * syy))),
                                     static_cast<double>(sxy));
   const std::string name = strf("%zu trials", n);
-  const double peak = peakMiB();
+  const double peak = peakRssMiB();
   rows.push_back({name, "F (+Welch, Tukey, RM)", logRelativeError(report.oneWay.f, fRef), NAN,
                   ms.wallMs, peak, ms.cpuMs});
   rows.push_back(
@@ -189,14 +179,14 @@ void printTable(const std::vector<Row>& rows) {
 
 }  // namespace
 
-void registerStatsBench(Registry& r) {
+void registerStats(CLI::App& bench, Action& selected) {
   struct Opts {
     std::string data = "../shared/data";
     std::size_t trials = 1000000;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = r.bench.add_subcommand(
+  CLI::App* sub = bench.add_subcommand(
       "stats", "ANOVA/univariate digits against NIST StRD certified values, and 10^6 trials");
   sub->add_option("--data", o->data, "folder holding nist_anova/ and nist_univariate/")
       ->capture_default_str();
@@ -204,8 +194,8 @@ void registerStatsBench(Registry& r) {
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{100}, std::size_t{20000000}));
   sub->add_flag("--json", o->json, "print JSON rows instead of a table");
-  sub->callback([o, &sel = r.selected] {
-    sel = [o] {
+  sub->callback([o, &selected] {
+    selected = [o] {
       if (!std::filesystem::exists(o->data))
         std::fprintf(stderr, "bench stats: %s not found: NIST rows skipped (use --data)\n",
                      o->data.c_str());
@@ -232,4 +222,4 @@ void registerStatsBench(Registry& r) {
   });
 }
 
-}  // namespace dc::study::cli
+}  // namespace dc::study::cli::bench

@@ -1,30 +1,34 @@
-// `depthcue bench xray-view` (declared in stereo_bench.h, whose table it shares).
-#include <sys/resource.h>
-
+// depthcue bench xray-view: the X-ray scene's cost, error beside time. One radiograph against
+// a reference at a quarter of the step, the stereo pair and the rocking sequence synthesised,
+// the frames composed for the output mode, and presenting with a moving cursor (patched frames
+// checked against a full redraw, the cursor's drawn centre against its LODOX projection).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
+#include "study/run/bench/bench.h"
+#include "viewer/gl_presenter.h"
 #include "viewer/loop_scene.h"
-#include "viewer/stereo_bench.h"
+#include "viewer/render_context.h"
+#include "viewer/stereo_compose.h"
+#include "viewer/xray_scene.h"
 #include "volume/base/format.h"
+#include "volume/volume_io.h"
 
-namespace dc::viewer {
+namespace dc::study::cli::bench {
 using namespace dc::volume;
 using namespace dc::xray;
+using namespace dc::viewer;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-double peakRssMbNow() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
+struct XrayViewBenchParams {
+  int widthPx = 512;        // detector columns of the geometry fitted to the volume
+  int frames = 24;          // rocking sequence
+  int presentFrames = 240;  // frames presented for the rate
+  int reps = 3;
+  XraySceneParams scene;
+};
 
 // RMSE and max over the first channel of two one-channel images.
 std::string imageError(const Image& a, const Image& ref) {
@@ -37,12 +41,10 @@ std::string imageError(const Image& a, const Image& ref) {
   return strf("RMSE %.2e, max %.2e vs step/4", std::sqrt(se / a.pixels.size()), mx);
 }
 
-}  // namespace
-
-Result<StereoBenchResult> runXrayViewBench(const Volume& volume, const XrayViewBenchParams& p) {
+Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewBenchParams& p) {
   if (p.reps < 1 || p.presentFrames < 1 || p.frames < 2)
     return badUsage("bench xray-view needs reps ≥ 1, present frames ≥ 1 and frames ≥ 2");
-  StereoBenchResult out;
+  ViewerBenchResult out;
   out.name = "xray-view";
   out.ratioLabel = "x 1 DRR";
   auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), p.widthPx);
@@ -67,8 +69,7 @@ Result<StereoBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
     one = radiographFromLineIntegral(drr->render(p.scene.thetaLeftDeg), p.scene.radiograph);
     if (i > 0) ms.push_back(msSince(t));  // the first is a warm-up
   }
-  std::sort(ms.begin(), ms.end());
-  const double drrMs = ms[ms.size() / 2];
+  const double drrMs = upperMedian(ms);
   out.rows.push_back({strf("radiograph, step %.2g voxels", p.scene.drr.stepVoxels), drrMs, 0, 1.0,
                       0, imageError(one, refImage)});
 
@@ -146,8 +147,53 @@ Result<StereoBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
        1000.0 * p.presentFrames / total,
        strf("patched = full redraw (max %.1e); cursor drawn %.3f px from its projection",
             worstPatch, worstCentre)});
-  out.peakRssMb = peakRssMbNow();
+  out.peakRssMb = peakRssMiB();
   return out;
 }
 
-}  // namespace dc::viewer
+struct XrayBenchOpts {
+  std::string source = "phantom:head:128";
+  XrayViewBenchParams bench;
+  bool json = false;
+};
+
+int runXrayBench(XrayBenchOpts& o) {
+  auto vol = openVolume(o.source);
+  if (!vol) return report(vol.error());
+  auto r = runXrayViewBench(*vol, o.bench);
+  if (!r) return report(r.error());
+  std::printf("%s\n", o.json ? formatJson(*r).c_str() : formatTable(*r).c_str());
+  return 0;
+}
+
+}  // namespace
+
+void registerXrayView(CLI::App& bench, Action& selected) {
+  auto x = std::make_shared<XrayBenchOpts>();
+  x->bench.scene.mode = OutputMode::kAnaglyphDubois;
+  x->bench.scene.thetaRightDeg = 4;
+  x->bench.scene.rockAmplitudeDeg = 10;
+  x->bench.scene.drr.stepVoxels = 1.0;
+  CLI::App* xb = bench.add_subcommand(
+      "xray-view", "the X-ray scene: radiograph error and time, pair and sequence, presenting");
+  xb->add_option("--source", x->source, "volume or phantom")->capture_default_str();
+  xb->add_option("--width-px", x->bench.widthPx, "detector columns")
+      ->check(CLI::Range(8, 4096))
+      ->capture_default_str();
+  xb->add_option("--frames", x->bench.frames, "rocking sequence frames")
+      ->check(CLI::Range(2, 720))
+      ->capture_default_str();
+  xb->add_option("--present-frames", x->bench.presentFrames, "frames presented for the rate")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  xb->add_option("--reps", x->bench.reps, "repetitions of the single radiograph")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  xb->add_option("--step", x->bench.scene.drr.stepVoxels, "DRR step in voxels")
+      ->check(CLI::Range(0.05, 8.0))
+      ->capture_default_str();
+  xb->add_flag("--json", x->json, "JSON instead of a table");
+  xb->callback([x, &selected] { selected = [x] { return runXrayBench(*x); }; });
+}
+
+}  // namespace dc::study::cli::bench

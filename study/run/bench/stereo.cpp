@@ -1,33 +1,33 @@
-#include "viewer/stereo_bench.h"
-
-#include <sys/resource.h>
-
+// depthcue bench stereo: what the stereo viewer costs on this machine, error beside time.
+// Mono frame against exact and shared stereo pairs (with the shared pair's image error),
+// precomputing a rocking sequence for both eyes, and presenting it with a moving cursor
+// through the offscreen GL context at the display's pace.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
-#include <nlohmann/json.hpp>
-
+#include "study/run/bench/bench.h"
+#include "study/run/volume_scene_loader.h"
 #include "viewer/gl_presenter.h"
 #include "viewer/render_context.h"
 #include "viewer/stereo_compose.h"
+#include "viewer/stereo_options.h"
+#include "viewer/volume_scene.h"
 #include "volume/base/format.h"
 
-namespace dc::viewer {
+namespace dc::study::cli::bench {
 using namespace dc::volume;
-using namespace dc::xray;
+using namespace dc::viewer;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
+struct StereoBenchParams {
+  int eyeSize = 512;
+  int frames = 60;          // per eye in the sequence
+  int presentFrames = 240;  // frames presented for the frame-rate measurement
+  int reps = 3;             // repetitions for the median of single renders
+  VolumeSceneParams scene;  // display, mode, camera, render settings
+};
 
 std::string rmseMax(const Image& a, const Image& b) {
   double se = 0, mx = 0;
@@ -43,12 +43,6 @@ std::string rmseMax(const Image& a, const Image& b) {
   return strf("RMSE %.4f, max %.3f", std::sqrt(se / (n * c)), mx);
 }
 
-double peakRssMb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-
 // Times `f` reps times; returns the median in ms and keeps the last result.
 template <class F>
 auto timed(int reps, F&& f, double& medianMs) -> decltype(f()) {
@@ -60,12 +54,12 @@ auto timed(int reps, F&& f, double& medianMs) -> decltype(f()) {
     ms.push_back(msSince(t));
     if (!last) break;
   }
-  medianMs = median(ms);
+  medianMs = upperMedian(ms);
   return last;
 }
 
 Result<void> benchPairs(const VolumeScene& scene, const VolumeSceneParams& sp, int reps,
-                        StereoBenchResult& out, double& monoMs) {
+                        ViewerBenchResult& out, double& monoMs) {
   auto rig = scene.rigAt(0);
   if (!rig) return std::unexpected(rig.error());
   out.parallax = rig->parallaxReport().summary();
@@ -106,11 +100,9 @@ Result<void> benchPairs(const VolumeScene& scene, const VolumeSceneParams& sp, i
   return {};
 }
 
-}  // namespace
-
-Result<StereoBenchResult> runStereoBench(const Volume& volume, const TransferFunction& tf,
+Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFunction& tf,
                                          const StereoBenchParams& p) {
-  StereoBenchResult out;
+  ViewerBenchResult out;
   VolumeSceneParams sp = p.scene;
   sp.eyeWidthPx = sp.eyeHeightPx = p.eyeSize;
   sp.cue = Cue::kStereoMotion;
@@ -170,44 +162,62 @@ Result<StereoBenchResult> runStereoBench(const Volume& volume, const TransferFun
   out.rows.push_back(
       {strf("present rocking stereo + moving cursor (%s)",
             std::string(toString((*scene)->effectiveMode())).c_str()),
-       median(frameMs), totalMs, 0, p.presentFrames / (totalMs / 1000.0),
+       upperMedian(frameMs), totalMs, 0, p.presentFrames / (totalMs / 1000.0),
        strf("cursor window %.2f ms/frame, cursor casts <= %lld rays (%.2f%% of a pair): "
             "no volume re-render; frames to GL once %.0f ms",
-            median(cursorMs), static_cast<long long>(maxRays), 100.0 * maxRays / fullRays,
+            upperMedian(cursorMs), static_cast<long long>(maxRays), 100.0 * maxRays / fullRays,
             cacheMs)});
-  out.peakRssMb = peakRssMb();
+  out.peakRssMb = peakRssMiB();
   return out;
 }
 
-std::string formatTable(const StereoBenchResult& r) {
-  std::string s = "bench " + r.name + " -- " + r.machine + "\n" + r.parallax + "\n";
-  s += strf("%-52s %11s %11s %7s %8s  %s\n", "case", "median ms", "total ms", r.ratioLabel.c_str(),
-            "fps", "error / check");
-  for (const auto& row : r.rows) {
-    s += strf("%-52s %11.2f %11s %7s %8s  %s\n", row.what.c_str(), row.medianMs,
-              row.totalMs > 0 ? strf("%.1f", row.totalMs).c_str() : "-",
-              row.ratio > 0 ? strf("%.2f", row.ratio).c_str() : "-",
-              row.fps > 0 ? strf("%.1f", row.fps).c_str() : "-", row.error.c_str());
-  }
-  s += strf("peak memory %.0f MB\n", r.peakRssMb);
-  return s;
+struct BenchOpts {
+  std::string source = "phantom:head:128";
+  std::string tf;
+  StereoOptions stereo;
+  StereoBenchParams bench;
+  bool json = false;
+};
+
+int runBench(BenchOpts& o) {
+  o.stereo.size = o.bench.eyeSize;
+  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo);
+  if (!loaded) return report(loaded.error());
+  o.bench.scene = loaded->scene->params();
+  o.bench.scene.strategy = parsePairStrategy(o.stereo.strategy).value_or(PairStrategy::kShared);
+  const std::string name =
+      !o.tf.empty() ? o.tf : (o.source.rfind("phantom:", 0) == 0 ? "phantom" : "ct-bone");
+  auto tf = resolveTransferFunction(name);
+  if (!tf) return report(tf.error());
+  auto r = runStereoBench(*loaded->volume, *tf, o.bench);
+  if (!r) return report(r.error());
+  std::printf("%s\n", o.json ? formatJson(*r).c_str() : formatTable(*r).c_str());
+  return 0;
 }
 
-std::string formatJson(const StereoBenchResult& r) {
-  nlohmann::json j;
-  j["bench"] = r.name;
-  j["machine"] = r.machine;
-  j["parallax"] = r.parallax;
-  j["peak_rss_mb"] = r.peakRssMb;
-  for (const auto& row : r.rows) {
-    j["rows"].push_back({{"case", row.what},
-                         {"median_ms", row.medianMs},
-                         {"total_ms", row.totalMs},
-                         {"ratio_to_mono", row.ratio},
-                         {"fps", row.fps},
-                         {"error", row.error}});
-  }
-  return j.dump(2);
+}  // namespace
+
+void registerStereo(CLI::App& bench, Action& selected) {
+  auto b = std::make_shared<BenchOpts>();
+  b->stereo.strategy = "shared";
+  CLI::App* sub = bench.add_subcommand(
+      "stereo",
+      "rocking stereo presented with a moving cursor, precompute time, stereo pair vs mono");
+  sub->add_option("--source", b->source, "volume or phantom")->capture_default_str();
+  sub->add_option("--tf", b->tf, "transfer function preset or JSON file");
+  sub->add_option("--size", b->bench.eyeSize, "pixels per eye side")->capture_default_str();
+  sub->add_option("--frames", b->bench.frames, "frames per eye in the rocking sequence")
+      ->capture_default_str();
+  sub->add_option("--present-frames", b->bench.presentFrames, "frames presented for the rate")
+      ->capture_default_str();
+  sub->add_option("--reps", b->bench.reps, "repetitions per single render")->capture_default_str();
+  sub->add_option("--mode", b->stereo.mode, "output mode (default: the display's)");
+  sub->add_option("--display", b->stereo.display, "display profile")->capture_default_str();
+  sub->add_option("--camera", b->stereo.camera, "stereo camera")->capture_default_str();
+  sub->add_option("--strategy", b->stereo.strategy, "sequence pairs: exact or shared")
+      ->capture_default_str();
+  sub->add_flag("--json", b->json, "JSON instead of a table");
+  sub->callback([b, &selected] { selected = [b] { return runBench(*b); }; });
 }
 
-}  // namespace dc::viewer
+}  // namespace dc::study::cli::bench

@@ -1,7 +1,7 @@
-#include "study/run/bench_raycast.h"
-
+// depthcue bench raycast: the CPU ray caster's error against its own 1/8-voxel reference
+// beside the median run time and peak memory, per step, shading and image coverage, on the
+// head phantom (8-bit, as in the VTK comparison) and a real CT when one can be read.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,13 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "study/run/bench/bench.h"
 #include "volume/base/format.h"
 #include "volume/image_compare.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
 #include "volume/volume_io.h"
 
-namespace dc::study::cli {
+namespace dc::study::cli::bench {
 using namespace dc::volume;
 namespace {
 
@@ -47,21 +48,6 @@ struct Row {
   double step, rmse, max, ms, cpuMs, peakMiB;
   std::int64_t samples;
 };
-
-// Peak resident memory of this process (VmHWM), MiB; 0 where /proc is unavailable.
-double peakMiB() {
-  std::ifstream f("/proc/self/status");
-  std::string key;
-  while (f >> key) {
-    if (key == "VmHWM:") {
-      double kb = 0;
-      f >> kb;
-      return kb / 1024.0;
-    }
-    f.ignore(1 << 20, '\n');
-  }
-  return 0.0;
-}
 
 // The head phantom re-quantised to 8 bits (HU = 3500/255·u8 − 1000), the VTK target's type.
 Result<Volume> headU8(int n) {
@@ -118,14 +104,8 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
   return out;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-}  // namespace
-
-double boxCoverage(const Volume& volume, const Camera& camera, int grid) {
+// The fraction of pixels whose rays meet the volume's bounding box.
+double boxCoverage(const Volume& volume, const Camera& camera, int grid = 96) {
   const auto box = volume.worldBounds();
   int hit = 0;
   for (int j = 0; j < grid; ++j) {
@@ -152,6 +132,8 @@ double boxCoverage(const Volume& volume, const Camera& camera, int grid) {
   return static_cast<double>(hit) / (grid * grid);
 }
 
+// A camera on the bench's orbit (azimuth 30°, elevation 20°, fov 30°) at the distance where
+// the volume's bounding box covers the given fraction of the image.
 Camera coverageCamera(const Volume& volume, double coverage, int width, int height) {
   const auto box = volume.worldBounds();
   const glm::dvec3 c = 0.5 * (box[0] + box[1]);
@@ -164,8 +146,6 @@ Camera coverageCamera(const Volume& volume, double coverage, int width, int heig
   }
   return orbitCamera(c, std::sqrt(lo * hi), kAzimuth, kElevation, kFov, width, height);
 }
-
-namespace {
 
 nlohmann::json tfJson(const TransferFunction& tf) {
   return nlohmann::json::parse(tf.toJson());
@@ -236,7 +216,7 @@ Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam,
   auto ref = rc.render(cam, s, {}, &st);
   if (!ref) return std::unexpected(ref.error());
   rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, st.cpuMilliseconds,
-                  peakMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
+                  peakRssMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
   s.terminationOpacity = RenderSettings{}.terminationOpacity;
   for (double step : o.steps) {
     s.sampleStep = step;
@@ -250,8 +230,9 @@ Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam,
     }
     auto e = compareRgb(*im, *ref);
     if (!e) return std::unexpected(e.error());
-    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median(ms), median(cpu),
-                    peakMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
+    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, upperMedian(ms),
+                    upperMedian(cpu), peakRssMiB(),
+                    st.samples / std::max<std::int64_t>(1, st.rays)});
   }
   if (!o.exportDir.empty()) {
     const std::string file =
@@ -337,9 +318,9 @@ int runBench(const BenchOpts& o) {
 
 }  // namespace
 
-void registerBenchRaycast(Registry& r) {
+void registerRaycast(CLI::App& bench, Action& selected) {
   auto o = std::make_shared<BenchOpts>();
-  CLI::App* sub = r.bench.add_subcommand(
+  CLI::App* sub = bench.add_subcommand(
       "raycast", "CPU ray caster: error vs 1/8-voxel reference, median ms, peak memory");
   sub->add_option("--size", o->size, "head phantom edge (voxels)")->capture_default_str();
   sub->add_option("--width", o->width, "image edge (pixels)")->capture_default_str();
@@ -351,7 +332,7 @@ void registerBenchRaycast(Registry& r) {
   sub->add_option("--export", o->exportDir,
                   "write raw volumes, references and scene.json for tests/bench/vtk_raycast.py");
   sub->add_flag("--json", o->json, "JSON instead of a table");
-  sub->callback([o, &sel = r.selected] { sel = [o] { return runBench(*o); }; });
+  sub->callback([o, &selected] { selected = [o] { return runBench(*o); }; });
 }
 
-}  // namespace dc::study::cli
+}  // namespace dc::study::cli::bench

@@ -1,0 +1,79 @@
+#include "study/run/bench/bench.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "volume/base/format.h"
+
+namespace dc::study::cli {
+
+void registerBenches(Registry& r) {
+  CLI::App& bench = *r.app.add_subcommand("bench", "error-against-run-time benchmarks");
+  bench.require_subcommand(1);
+  bench::registerRaycast(bench, r.selected);
+  bench::registerRender(bench, r.selected);
+  bench::registerStereo(bench, r.selected);
+  bench::registerXrayView(bench, r.selected);
+  bench::registerDrr(bench, r.selected);
+  bench::registerStats(bench, r.selected);
+}
+
+namespace bench {
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n == 0 ? 0.0 : (n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]));
+}
+
+double upperMedian(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0.0 : values[values.size() / 2];
+}
+
+double peakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+std::string formatTable(const ViewerBenchResult& r) {
+  std::string s = "bench " + r.name + " -- " + r.machine + "\n" + r.parallax + "\n";
+  s += strf("%-52s %11s %11s %7s %8s  %s\n", "case", "median ms", "total ms", r.ratioLabel.c_str(),
+            "fps", "error / check");
+  for (const auto& row : r.rows) {
+    s += strf("%-52s %11.2f %11s %7s %8s  %s\n", row.what.c_str(), row.medianMs,
+              row.totalMs > 0 ? strf("%.1f", row.totalMs).c_str() : "-",
+              row.ratio > 0 ? strf("%.2f", row.ratio).c_str() : "-",
+              row.fps > 0 ? strf("%.1f", row.fps).c_str() : "-", row.error.c_str());
+  }
+  s += strf("peak memory %.0f MB\n", r.peakRssMb);
+  return s;
+}
+
+std::string formatJson(const ViewerBenchResult& r) {
+  nlohmann::json j;
+  j["bench"] = r.name;
+  j["machine"] = r.machine;
+  j["parallax"] = r.parallax;
+  j["peak_rss_mb"] = r.peakRssMb;
+  for (const auto& row : r.rows) {
+    j["rows"].push_back({{"case", row.what},
+                         {"median_ms", row.medianMs},
+                         {"total_ms", row.totalMs},
+                         {"ratio_to_mono", row.ratio},
+                         {"fps", row.fps},
+                         {"error", row.error}});
+  }
+  return j.dump(2);
+}
+
+}  // namespace bench
+}  // namespace dc::study::cli

@@ -1,0 +1,27 @@
+#include "study/run/volume_scene_loader.h"
+
+#include "volume/volume_io.h"
+
+namespace dc::study::cli {
+using namespace dc::volume;
+using namespace dc::viewer;
+
+Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string& tfName,
+                                    const StereoOptions& so) {
+  auto params = sceneParamsFromOptions(so);
+  if (!params) return std::unexpected(params.error());
+  auto vol = openVolume(source);
+  if (!vol) return std::unexpected(vol.error());
+  const std::string name =
+      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "ct-bone");
+  auto tf = resolveTransferFunction(name);
+  if (!tf) return std::unexpected(tf.error());
+  LoadedScene l;
+  l.volume = std::make_unique<Volume>(std::move(*vol));
+  auto scene = VolumeScene::create(*l.volume, *tf, *params);
+  if (!scene) return std::unexpected(scene.error());
+  l.scene = std::move(*scene);
+  return l;
+}
+
+}  // namespace dc::study::cli

@@ -1,0 +1,25 @@
+// A volume and its stereo scene from a source and the stereo options: what `depthcue view`
+// shows and what `depthcue bench stereo` takes its scene parameters from.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "viewer/stereo_options.h"
+#include "viewer/volume_scene.h"
+#include "volume/base/result.h"
+#include "volume/volume.h"
+
+namespace dc::study::cli {
+
+struct LoadedScene {
+  std::unique_ptr<volume::Volume> volume;
+  std::unique_ptr<viewer::VolumeScene> scene;
+};
+
+// tfName empty: "phantom-beads" for phantoms, else "ct-bone".
+[[nodiscard]] Result<LoadedScene> loadVolumeScene(const std::string& source,
+                                                  const std::string& tfName,
+                                                  const viewer::StereoOptions& so);
+
+}  // namespace dc::study::cli
