@@ -93,17 +93,17 @@ void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
         if (clipToBox(ov, dv, w.volume.dims(), t0, t1)) {
           const double d0 = -(f.cameraFromWorld * glm::dvec4(nearW, 1.0)).z;
           const double ds = -(f.cameraFromWorld * glm::dvec4(dir, 0.0)).z;
-          const detail::RayInput in{glm::vec3(ov),
-                                    glm::vec3(dv),
-                                    glm::vec3(nearW),
-                                    glm::vec3(dir),
-                                    static_cast<float>(t0),
-                                    static_cast<float>(t1),
-                                    static_cast<float>(d0),
-                                    static_cast<float>(ds),
-                                    px,
-                                    py,
-                                    thread};
+          const detail::RayInput in{.originVoxel = glm::vec3(ov),
+                                    .dirVoxel = glm::vec3(dv),
+                                    .originWorld = glm::vec3(nearW),
+                                    .dirWorld = glm::vec3(dir),
+                                    .tEnter = static_cast<float>(t0),
+                                    .tExit = static_cast<float>(t1),
+                                    .depth0 = static_cast<float>(d0),
+                                    .depthSlope = static_cast<float>(ds),
+                                    .px = px,
+                                    .py = py,
+                                    .thread = thread};
           acc = march.run(in, counters);
           ++rays;
         }
@@ -215,12 +215,12 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
   const int tableSize = volume_.type() == ScalarType::kU8 ? 1024 : TfTable::kDefaultSize;
   const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], ratio, tableSize);
 
-  Frame frame{glm::inverse(camera.clipFromWorld()),
-              glm::inverse(volume_.worldFromVoxel()),
-              camera.cameraFromWorld,
-              settings.background,
-              camera.width,
-              camera.height};
+  const Frame frame{.worldFromClip = glm::inverse(camera.clipFromWorld()),
+                    .voxelFromWorld = glm::inverse(volume_.worldFromVoxel()),
+                    .cameraFromWorld = camera.cameraFromWorld,
+                    .background = settings.background,
+                    .width = camera.width,
+                    .height = camera.height};
   const glm::dvec2 cueRange = depthCueRange(camera, volume_, settings.depthCue);
   const DepthCueShader cue(settings.depthCue, cueRange);
   // D of the additive mode: the box's extent along the view axis (RenderSettings).
@@ -243,25 +243,26 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       settings.mode == CompositeMode::kMip || settings.mode == CompositeMode::kMinip;
   const bool skip = settings.emptySpaceSkipping && !hooks.mayRaiseOpacity;
   const double range = std::max(range_[1] - range_[0], 1e-30);
-  detail::MarchSetup setup{&table,
-                           &grid_,
-                           skip && !extremes ? visible_.data() : nullptr,
-                           skip && extremes,
-                           volume_.scaling().slope < 0.0,
-                           settings.shading,
-                           settings.classification == Classification::kPre,
-                           static_cast<float>(dt),
-                           static_cast<float>(1.0 / dt),
-                           static_cast<float>(ratio),
-                           static_cast<float>(settings.terminationOpacity),
-                           static_cast<float>(dt / depthD),
-                           interiorCells(grid_, volume_.dims(), false),
-                           interiorCells(grid_, volume_.dims(), true),
-                           glm::mat3(vfw),
-                           glm::mat3(glm::transpose(vfw) * volume_.scaling().slope),
-                           PhongTerms::from(settings.phong, range / minSpacing),
-                           &cue,
-                           &hooks};
+  const detail::MarchSetup setup{
+      .table = &table,
+      .grid = &grid_,
+      .visible = skip && !extremes ? visible_.data() : nullptr,
+      .skipExtremes = skip && extremes,
+      .invertExtremes = volume_.scaling().slope < 0.0,
+      .shading = settings.shading,
+      .pre = settings.classification == Classification::kPre,
+      .dt = static_cast<float>(dt),
+      .invDt = static_cast<float>(1.0 / dt),
+      .stepRatio = static_cast<float>(ratio),
+      .termination = static_cast<float>(settings.terminationOpacity),
+      .additiveNorm = static_cast<float>(dt / depthD),
+      .interiorLo = interiorCells(grid_, volume_.dims(), false),
+      .interiorHi = interiorCells(grid_, volume_.dims(), true),
+      .voxelFromWorldLinear = glm::mat3(vfw),
+      .gradientToWorld = glm::mat3(glm::transpose(vfw) * volume_.scaling().slope),
+      .phong = PhongTerms::from(settings.phong, range / minSpacing),
+      .cue = &cue,
+      .hooks = &hooks};
 
   Image image(camera.width, camera.height, 4);
   const TileWork work{frame, volume_, setup, image};
