@@ -1,9 +1,9 @@
 #include "volume/empty_space.h"
 
 #include <algorithm>
-#include <atomic>
 #include <limits>
-#include <thread>
+
+#include "volume/base/parallel_for.h"
 
 namespace dc::volume {
 namespace {
@@ -43,21 +43,16 @@ MinMaxGrid::MinMaxGrid(const Volume& volume, int threads) {
   const std::size_t n = static_cast<std::size_t>(cells_.x) * cells_.y * cells_.z;
   min_.resize(n);
   max_.resize(n);
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<int> nextSlab{0};
-  auto work = [&] {
-    for (int c; (c = nextSlab.fetch_add(1)) < cells_.z;) {
-      for (int b = 0; b < cells_.y; ++b) {
-        for (int a = 0; a < cells_.x; ++a) {
-          const int i = cellIndex(a, b, c);
-          visitVoxels(volume, [&](auto vox) { cellRange(vox, d, a, b, c, min_[i], max_[i]); });
-        }
+  // One slab of cells (along z) per chunk.
+  parallelFor(cells_.z, threads, [&](std::int64_t slab) {
+    const int c = static_cast<int>(slab);
+    for (int b = 0; b < cells_.y; ++b) {
+      for (int a = 0; a < cells_.x; ++a) {
+        const int i = cellIndex(a, b, c);
+        visitVoxels(volume, [&](auto vox) { cellRange(vox, d, a, b, c, min_[i], max_[i]); });
       }
     }
-  };
-  std::vector<std::jthread> pool;
-  for (int t = 1; t < std::min(threads, cells_.z); ++t) pool.emplace_back(work);
-  work();
+  });
 }
 
 std::vector<std::uint8_t> MinMaxGrid::visibleCells(const TfTable& table) const {

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <new>
-#include <thread>
 
 #include "volume/base/format.h"
+#include "volume/base/parallel_for.h"
 
 namespace dc::volume {
 namespace {
@@ -45,16 +45,6 @@ void forEachGradient(std::span<const T> data, const Dims& d, const Frame& frame,
   }
 }
 
-template <class Job>
-void parallelSlices(std::int64_t nz, int threads, Job&& job) {
-  const int n = std::max(1, std::min<int>(threads, static_cast<int>(nz)));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n; ++t) {
-    pool.emplace_back([&, t] { job(t, nz * t / n, nz * (t + 1) / n); });
-  }
-  for (auto& th : pool) th.join();
-}
-
 std::int16_t quantiseUnit(double c) {
   return static_cast<std::int16_t>(std::lround(std::clamp(c, -1.0, 1.0) * kNormalScale));
 }
@@ -79,7 +69,6 @@ double Gradients::magnitude(std::int64_t index) const {
 
 Result<Gradients> computeGradients(const Volume& volume, int threads) {
   if (volume.empty()) return badInput("volume", "no voxels to take gradients of");
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Gradients out;
   out.dims = volume.dims();
   try {
@@ -92,22 +81,22 @@ Result<Gradients> computeGradients(const Volume& volume, int threads) {
   // A gradient transforms covariantly: ∇_world = (M⁻¹)ᵀ ∇_index; scaled values carry slope.
   const Frame frame{glm::transpose(glm::inverse(linear)) * volume.scaling().slope};
   const Dims d = volume.dims();
-  std::vector<double> maxima(static_cast<std::size_t>(threads), 0.0);
+  // One slice per chunk; the maximum is exact, so the order of the slices does not matter.
+  std::vector<double> maxima(static_cast<std::size_t>(parallelWorkers(d[2], threads)), 0.0);
   visitVoxels(volume, [&](auto data) {
-    parallelSlices(d[2], threads, [&](int t, std::int64_t z0, std::int64_t z1) {
-      double m = 0.0;
+    parallelFor(d[2], threads, [&](std::int64_t z0, std::int64_t z1, int t) {
+      double& m = maxima[static_cast<std::size_t>(t)];
       forEachGradient(data, d, frame, z0, z1, [&m](std::int64_t, const glm::dvec3& g) {
         const double len = glm::length(g);
         if (std::isfinite(len)) m = std::max(m, len);
       });
-      maxima[static_cast<std::size_t>(t)] = m;
     });
   });
   out.maxMagnitude = *std::max_element(maxima.begin(), maxima.end());
   if (out.maxMagnitude == 0.0) return out;  // constant volume: no normals anywhere
   const double toMagnitude = kMagnitudeScale / out.maxMagnitude;
   visitVoxels(volume, [&](auto data) {
-    parallelSlices(d[2], threads, [&](int, std::int64_t z0, std::int64_t z1) {
+    parallelFor(d[2], threads, [&](std::int64_t z0, std::int64_t z1) {
       forEachGradient(data, d, frame, z0, z1, [&](std::int64_t n, const glm::dvec3& g) {
         const double len = glm::length(g);
         QuantisedGradient q;

@@ -95,5 +95,28 @@ TEST(Gradients, NonFiniteNeighboursGiveNoNormal) {
   EXPECT_EQ(g->normal(v.index(0, 0, 0)), glm::dvec3(1, 0, 0));
 }
 
+TEST(Gradients, ThreadCountDoesNotChangeTheResult) {
+  // 1, 3 and 16 threads over an uneven, irregular volume give the same bits.
+  auto v = Volume::allocate({9, 7, 13}, ScalarType::kF32);
+  ASSERT_TRUE(v);
+  std::uint32_t state = 12345;
+  for (float& x : v->voxels<float>()) {
+    state = state * 1664525u + 1013904223u;
+    x = static_cast<float>(state >> 8) / 65536.0f;
+  }
+  auto one = computeGradients(*v, 1);
+  ASSERT_TRUE(one);
+  for (const int threads : {3, 16}) {
+    auto many = computeGradients(*v, threads);
+    ASSERT_TRUE(many);
+    EXPECT_EQ(many->maxMagnitude, one->maxMagnitude);
+    for (std::size_t n = 0; n < one->voxels.size(); ++n) {
+      const QuantisedGradient &a = one->voxels[n], &b = many->voxels[n];
+      ASSERT_TRUE(a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && a.magnitude == b.magnitude)
+          << "voxel " << n << ", " << threads << " threads";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dc::volume

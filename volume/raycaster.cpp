@@ -3,15 +3,14 @@
 #include "volume/raycaster.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include <time.h>
 #include <vector>
 
 #include "volume/base/format.h"
+#include "volume/base/parallel_for.h"
 #include "volume/depth_cues.h"
 #include "volume/ray_march.h"
 
@@ -24,11 +23,6 @@ double threadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-int resolveThreads(int requested) {
-  if (requested > 0) return requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 // Where the ray o + t·d (voxel space) is inside the cell box [−½, n − ½]³, as [t0, t1].
@@ -63,15 +57,16 @@ struct TileWork {
   Image& image;
 };
 
+// Renders tiles [tileBegin, tileEnd) on worker `thread`.
 template <class T, CompositeMode kMode, bool kHooked>
-void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
+void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
                  detail::MarchCounters& counters, std::int64_t& rays) {
   const VoxelSampler<T> sampler(w.volume);
   const detail::RayMarch<T, kMode, kHooked> march(w.setup, sampler);
   const Frame& f = w.frame;
-  const int tilesX = (f.width + kTile - 1) / kTile, tilesY = (f.height + kTile - 1) / kTile;
+  const int tilesX = (f.width + kTile - 1) / kTile;
   const glm::dvec4 bg = f.background;
-  for (int tile; (tile = nextTile.fetch_add(1)) < tilesX * tilesY;) {
+  for (int tile = tileBegin; tile < tileEnd; ++tile) {
     const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
     for (int py = y0; py < std::min(y0 + kTile, f.height); ++py) {
       for (int px = x0; px < std::min(x0 + kTile, f.width); ++px) {
@@ -124,8 +119,7 @@ void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
   }
 }
 
-using TileFn = void (*)(const TileWork&, std::atomic<int>&, int, detail::MarchCounters&,
-                        std::int64_t&);
+using TileFn = void (*)(const TileWork&, int, int, int, detail::MarchCounters&, std::int64_t&);
 
 template <class T, bool kHooked>
 TileFn pickMode(CompositeMode m) {
@@ -269,21 +263,17 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
   const TileFn fn = hooks.any() ? pickType<true>(volume_.type(), settings.mode)
                                 : pickType<false>(volume_.type(), settings.mode);
   const int tiles = ((camera.width + kTile - 1) / kTile) * ((camera.height + kTile - 1) / kTile);
-  const int threads = std::min(resolveThreads(settings.threads), tiles);
-  std::atomic<int> nextTile{0};
+  const int threads = parallelWorkers(tiles, settings.threads);
   std::vector<detail::MarchCounters> counters(threads);
   std::vector<std::int64_t> rays(threads, 0);
   std::vector<double> cpu(threads, 0.0);
-  {
-    const auto job = [&](int t) {
-      const double c0 = threadCpuMs();
-      fn(work, nextTile, t, counters[t], rays[t]);
-      cpu[t] = threadCpuMs() - c0;
-    };
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(job, t);
-    job(0);
-  }
+  // One tile per chunk: tiles that miss the volume cost nearly nothing, so hand them out one
+  // at a time.
+  parallelFor(tiles, settings.threads, [&](std::int64_t begin, std::int64_t end, int t) {
+    const double c0 = threadCpuMs();
+    fn(work, static_cast<int>(begin), static_cast<int>(end), t, counters[t], rays[t]);
+    cpu[t] += threadCpuMs() - c0;
+  });
   if (stats) {
     *stats = {};
     for (int t = 0; t < threads; ++t) {

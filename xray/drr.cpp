@@ -1,13 +1,12 @@
 #include "xray/drr.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "volume/base/format.h"
+#include "volume/base/parallel_for.h"
 #include "xray/lodox_projection.h"
 
 namespace dc::xray {
@@ -173,20 +172,11 @@ double DrrRenderer::lineIntegral(double thetaDeg, const glm::dvec2& pixel) const
 
 Image DrrRenderer::render(double thetaDeg) const {
   Image img(geometry_.widthPx, geometry_.heightPx, 1);
-  unsigned threads = options_.threads > 0 ? static_cast<unsigned>(options_.threads)
-                                          : std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(img.height));
-  std::atomic<int> nextRow{0};
-  auto work = [&] {
-    for (int y; (y = nextRow.fetch_add(1)) < img.height;) {
-      for (int x = 0; x < img.width; ++x)
-        img.at(x, y, 0) = static_cast<float>(lineIntegral(thetaDeg, {x + 0.5, y + 0.5}));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  parallelFor(img.height, options_.threads, [&](std::int64_t row) {
+    const int y = static_cast<int>(row);
+    for (int x = 0; x < img.width; ++x)
+      img.at(x, y, 0) = static_cast<float>(lineIntegral(thetaDeg, {x + 0.5, y + 0.5}));
+  });
   return img;
 }
 

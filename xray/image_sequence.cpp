@@ -6,11 +6,11 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
+#include "volume/base/parallel_for.h"
 
 namespace dc::xray {
 using namespace dc::volume;
@@ -116,12 +116,9 @@ Image medianFilter(const Image& image, int radius) {
           out.at(x, y, c) = *mid;
         }
   };
-  const int threads = std::clamp<int>(std::thread::hardware_concurrency(), 1, image.height);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(rows, image.height * t / threads, image.height * (t + 1) / threads);
-  rows(0, image.height / threads);
-  for (auto& t : pool) t.join();
+  parallelFor(image.height, 0, [&](std::int64_t y0, std::int64_t y1) {
+    rows(static_cast<int>(y0), static_cast<int>(y1));
+  });
   return out;
 }
 

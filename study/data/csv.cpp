@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "volume/base/format.h"
+#include "volume/base/parallel_for.h"
 
 namespace dc::study {
 namespace {
@@ -127,25 +127,18 @@ Result<void> CsvTable::parseRows(std::size_t column, bool allowNonFinite, std::s
 
 Result<std::vector<Decimal>> CsvTable::decimals(std::size_t column, bool allowNonFinite) const {
   std::vector<Decimal> out(rows());
-  // Large columns parse in parallel chunks; the first bad row (in file order) is reported.
-  constexpr std::size_t kRowsPerThread = 65536;
-  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads =
-      std::clamp<std::size_t>(rows() / kRowsPerThread, 1, std::min<std::size_t>(hw, 8));
-  std::vector<Result<void>> results(threads);
-  std::vector<std::thread> pool;
-  const std::size_t chunk = (rows() + threads - 1) / threads;
-  for (std::size_t t = 0; t < threads; ++t) {
-    const std::size_t begin = t * chunk, end = std::min(rows(), begin + chunk);
-    auto work = [&, t, begin, end] {
-      results[t] = parseRows(column, allowNonFinite, begin, end, out.data());
-    };
-    if (t + 1 == threads)
-      work();
-    else
-      pool.emplace_back(work);
-  }
-  for (auto& th : pool) th.join();
+  // Large columns parse in parallel chunks; the first bad row (in file order) is reported:
+  // each chunk stops at its first bad row and the first failing chunk wins.
+  constexpr std::int64_t kRowsPerChunk = 65536;
+  const auto count = static_cast<std::int64_t>(rows());
+  std::vector<Result<void>> results(
+      static_cast<std::size_t>((count + kRowsPerChunk - 1) / kRowsPerChunk));
+  parallelFor(count, std::min(resolveThreads(0), 8), kRowsPerChunk,
+              [&](std::int64_t begin, std::int64_t end) {
+                results[static_cast<std::size_t>(begin / kRowsPerChunk)] =
+                    parseRows(column, allowNonFinite, static_cast<std::size_t>(begin),
+                              static_cast<std::size_t>(end), out.data());
+              });
   for (auto& r : results)
     if (!r) return std::unexpected(r.error());
   return out;

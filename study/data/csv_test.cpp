@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "study/data/trial_csv.h"
 
 namespace dc::study {
@@ -61,6 +63,29 @@ TEST(Csv, NonFiniteRejectedUnlessAllowed) {
   auto lax = t->decimals(0, true);
   ASSERT_TRUE(lax);
   EXPECT_EQ((*lax)[2].kind, Decimal::Kind::kPosInf);
+}
+
+TEST(Csv, LargeColumnReportsTheFirstBadRowInFileOrder) {
+  // Over several parallel chunks of rows, every value is read and, of two bad rows in
+  // different chunks, the earlier one in the file is reported.
+  const int rows = 300000;
+  std::string text = "v\n";
+  for (int r = 0; r < rows; ++r) text += std::to_string(r) + "\n";
+  auto good = parseCsv(text, "big.csv");
+  ASSERT_TRUE(good) << good.error().str();
+  auto values = good->decimals(0);
+  ASSERT_TRUE(values) << values.error().str();
+  ASSERT_EQ(values->size(), static_cast<std::size_t>(rows));
+  for (int r = 0; r < rows; r += 997) EXPECT_EQ((*values)[r].approx, r);
+  EXPECT_EQ(values->back().approx, rows - 1);
+  const std::string late = "\n250000\n", early = "\n70000\n";
+  text.replace(text.find(late), late.size(), "\nlate\n");
+  text.replace(text.find(early), early.size(), "\nearly\n");
+  auto bad = parseCsv(text, "big.csv");
+  ASSERT_TRUE(bad) << bad.error().str();
+  auto d = bad->decimals(0);
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().str(), "big.csv:70002: column 'v': 'early' is not a number");
 }
 
 TEST(Csv, FieldQuotingRoundTrips) {
