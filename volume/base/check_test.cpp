@@ -23,12 +23,14 @@ TEST(Check, PassingChecksEvaluateOperandsOnce) {
 
 // A failing check names the file and line and the expression, and aborts.
 TEST(CheckDeathTest, FailureNamesFileLineAndExpression) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // the pool's threads may be running
   const int n = 0;
   EXPECT_DEATH(DC_CHECK(n > 0), "check_test\\.cpp:[0-9]+: check failed: n > 0");
 }
 
 // A failing comparison prints both operands' values.
 TEST(CheckDeathTest, ComparisonPrintsBothOperands) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // the pool's threads may be running
   const int width = 3, limit = 8;
   EXPECT_DEATH(DC_CHECK_GE(width, limit),
                "check_test\\.cpp:[0-9]+: check failed: width >= limit \\(3 vs 8\\)");
