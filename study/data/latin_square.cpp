@@ -1,12 +1,13 @@
 #include "study/data/latin_square.h"
 
 #include <algorithm>
-#include <cassert>
+
+#include "volume/base/check.h"
 
 namespace dc::study {
 
 std::vector<std::vector<int>> balancedLatinSquare(int n) {
-  assert(n >= 1);
+  DC_CHECK_GE(n, 1);
   // First row 0, 1, n−1, 2, n−2, ...; each further row adds 1 (mod n).
   std::vector<int> first;
   first.reserve(n);

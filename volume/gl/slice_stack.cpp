@@ -1,14 +1,16 @@
 #include "volume/gl/slice_stack.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numeric>
+
+#include "volume/base/check.h"
 
 namespace dc::volume::gl {
 
 std::vector<Span> splitAxis(int n, int limit) {
-  assert(n >= 1 && limit >= 2);
+  DC_CHECK_GE(n, 1);
+  DC_CHECK_GE(limit, 2);
   if (n <= limit) return {{0, n - 1}};
   std::vector<Span> spans;
   for (int s = 0;;) {
@@ -49,7 +51,7 @@ int spanHolding(const std::vector<Span>& spans, int layer0, int layer1) {
   for (std::size_t i = 0; i < spans.size(); ++i) {
     if (spans[i].first <= layer0 && layer1 <= spans[i].last) return static_cast<int>(i);
   }
-  assert(false && "layers straddle no span");
+  DC_CHECK(!"layers straddle no span");
   return 0;
 }
 
