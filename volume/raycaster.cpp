@@ -3,15 +3,14 @@
 #include "volume/raycaster.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
 #include <time.h>
 #include <vector>
 
 #include "volume/base/format.h"
+#include "volume/base/parallel_for.h"
 #include "volume/depth_cues.h"
 #include "volume/ray_march.h"
 
@@ -24,11 +23,6 @@ double threadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-int resolveThreads(int requested) {
-  if (requested > 0) return requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 // Where the ray o + t·d (voxel space) is inside the cell box [−½, n − ½]³, as [t0, t1].
@@ -63,15 +57,16 @@ struct TileWork {
   Image& image;
 };
 
+// Renders tiles [tileBegin, tileEnd) on worker `thread`.
 template <class T, CompositeMode kMode, bool kHooked>
-void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
+void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
                  detail::MarchCounters& counters, std::int64_t& rays) {
   const VoxelSampler<T> sampler(w.volume);
   const detail::RayMarch<T, kMode, kHooked> march(w.setup, sampler);
   const Frame& f = w.frame;
-  const int tilesX = (f.width + kTile - 1) / kTile, tilesY = (f.height + kTile - 1) / kTile;
+  const int tilesX = (f.width + kTile - 1) / kTile;
   const glm::dvec4 bg = f.background;
-  for (int tile; (tile = nextTile.fetch_add(1)) < tilesX * tilesY;) {
+  for (int tile = tileBegin; tile < tileEnd; ++tile) {
     const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
     for (int py = y0; py < std::min(y0 + kTile, f.height); ++py) {
       for (int px = x0; px < std::min(x0 + kTile, f.width); ++px) {
@@ -93,17 +88,17 @@ void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
         if (clipToBox(ov, dv, w.volume.dims(), t0, t1)) {
           const double d0 = -(f.cameraFromWorld * glm::dvec4(nearW, 1.0)).z;
           const double ds = -(f.cameraFromWorld * glm::dvec4(dir, 0.0)).z;
-          const detail::RayInput in{glm::vec3(ov),
-                                    glm::vec3(dv),
-                                    glm::vec3(nearW),
-                                    glm::vec3(dir),
-                                    static_cast<float>(t0),
-                                    static_cast<float>(t1),
-                                    static_cast<float>(d0),
-                                    static_cast<float>(ds),
-                                    px,
-                                    py,
-                                    thread};
+          const detail::RayInput in{.originVoxel = glm::vec3(ov),
+                                    .dirVoxel = glm::vec3(dv),
+                                    .originWorld = glm::vec3(nearW),
+                                    .dirWorld = glm::vec3(dir),
+                                    .tEnter = static_cast<float>(t0),
+                                    .tExit = static_cast<float>(t1),
+                                    .depth0 = static_cast<float>(d0),
+                                    .depthSlope = static_cast<float>(ds),
+                                    .px = px,
+                                    .py = py,
+                                    .thread = thread};
           acc = march.run(in, counters);
           ++rays;
         }
@@ -124,8 +119,7 @@ void renderTiles(const TileWork& w, std::atomic<int>& nextTile, int thread,
   }
 }
 
-using TileFn = void (*)(const TileWork&, std::atomic<int>&, int, detail::MarchCounters&,
-                        std::int64_t&);
+using TileFn = void (*)(const TileWork&, int, int, int, detail::MarchCounters&, std::int64_t&);
 
 template <class T, bool kHooked>
 TileFn pickMode(CompositeMode m) {
@@ -215,12 +209,12 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
   const int tableSize = volume_.type() == ScalarType::kU8 ? 1024 : TfTable::kDefaultSize;
   const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], ratio, tableSize);
 
-  Frame frame{glm::inverse(camera.clipFromWorld()),
-              glm::inverse(volume_.worldFromVoxel()),
-              camera.cameraFromWorld,
-              settings.background,
-              camera.width,
-              camera.height};
+  const Frame frame{.worldFromClip = glm::inverse(camera.clipFromWorld()),
+                    .voxelFromWorld = glm::inverse(volume_.worldFromVoxel()),
+                    .cameraFromWorld = camera.cameraFromWorld,
+                    .background = settings.background,
+                    .width = camera.width,
+                    .height = camera.height};
   const glm::dvec2 cueRange = depthCueRange(camera, volume_, settings.depthCue);
   const DepthCueShader cue(settings.depthCue, cueRange);
   // D of the additive mode: the box's extent along the view axis (RenderSettings).
@@ -243,46 +237,43 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       settings.mode == CompositeMode::kMip || settings.mode == CompositeMode::kMinip;
   const bool skip = settings.emptySpaceSkipping && !hooks.mayRaiseOpacity;
   const double range = std::max(range_[1] - range_[0], 1e-30);
-  detail::MarchSetup setup{&table,
-                           &grid_,
-                           skip && !extremes ? visible_.data() : nullptr,
-                           skip && extremes,
-                           volume_.scaling().slope < 0.0,
-                           settings.shading,
-                           settings.classification == Classification::kPre,
-                           static_cast<float>(dt),
-                           static_cast<float>(1.0 / dt),
-                           static_cast<float>(ratio),
-                           static_cast<float>(settings.terminationOpacity),
-                           static_cast<float>(dt / depthD),
-                           interiorCells(grid_, volume_.dims(), false),
-                           interiorCells(grid_, volume_.dims(), true),
-                           glm::mat3(vfw),
-                           glm::mat3(glm::transpose(vfw) * volume_.scaling().slope),
-                           PhongTerms::from(settings.phong, range / minSpacing),
-                           &cue,
-                           &hooks};
+  const detail::MarchSetup setup{
+      .table = &table,
+      .grid = &grid_,
+      .visible = skip && !extremes ? visible_.data() : nullptr,
+      .skipExtremes = skip && extremes,
+      .invertExtremes = volume_.scaling().slope < 0.0,
+      .shading = settings.shading,
+      .pre = settings.classification == Classification::kPre,
+      .dt = static_cast<float>(dt),
+      .invDt = static_cast<float>(1.0 / dt),
+      .stepRatio = static_cast<float>(ratio),
+      .termination = static_cast<float>(settings.terminationOpacity),
+      .additiveNorm = static_cast<float>(dt / depthD),
+      .interiorLo = interiorCells(grid_, volume_.dims(), false),
+      .interiorHi = interiorCells(grid_, volume_.dims(), true),
+      .voxelFromWorldLinear = glm::mat3(vfw),
+      .gradientToWorld = glm::mat3(glm::transpose(vfw) * volume_.scaling().slope),
+      .phong = PhongTerms::from(settings.phong, range / minSpacing),
+      .cue = &cue,
+      .hooks = &hooks};
 
   Image image(camera.width, camera.height, 4);
   const TileWork work{frame, volume_, setup, image};
   const TileFn fn = hooks.any() ? pickType<true>(volume_.type(), settings.mode)
                                 : pickType<false>(volume_.type(), settings.mode);
   const int tiles = ((camera.width + kTile - 1) / kTile) * ((camera.height + kTile - 1) / kTile);
-  const int threads = std::min(resolveThreads(settings.threads), tiles);
-  std::atomic<int> nextTile{0};
+  const int threads = parallelWorkers(tiles, settings.threads);
   std::vector<detail::MarchCounters> counters(threads);
   std::vector<std::int64_t> rays(threads, 0);
   std::vector<double> cpu(threads, 0.0);
-  {
-    const auto job = [&](int t) {
-      const double c0 = threadCpuMs();
-      fn(work, nextTile, t, counters[t], rays[t]);
-      cpu[t] = threadCpuMs() - c0;
-    };
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(job, t);
-    job(0);
-  }
+  // One tile per chunk: tiles that miss the volume cost nearly nothing, so hand them out one
+  // at a time.
+  parallelFor(tiles, settings.threads, [&](std::int64_t begin, std::int64_t end, int t) {
+    const double c0 = threadCpuMs();
+    fn(work, static_cast<int>(begin), static_cast<int>(end), t, counters[t], rays[t]);
+    cpu[t] += threadCpuMs() - c0;
+  });
   if (stats) {
     *stats = {};
     for (int t = 0; t < threads; ++t) {
