@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -27,7 +28,7 @@ std::string slurp(const fs::path& p) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-// Runs parse on every file of one corpus folder; returns how many there were.
+// Runs parse on every file of one corpus folder; returns how many it replayed.
 int replay(const char* folder, const std::function<std::string(const std::string&)>& parse) {
   int n = 0;
   if (!fs::is_directory(kCorpus / folder)) return 0;
@@ -39,6 +40,15 @@ int replay(const char* folder, const std::function<std::string(const std::string
   return n;
 }
 
+// The corpus files on disk: every regular file below the corpus folder but its README.
+int filesOnDisk() {
+  int n = 0;
+  if (!fs::is_directory(kCorpus)) return 0;
+  for (const auto& e : fs::recursive_directory_iterator(kCorpus))
+    if (e.is_regular_file() && e.path() != kCorpus / "README.md") ++n;
+  return n;
+}
+
 template <class R>
 std::string outcome(const R& r) {
   if (r) return {};
@@ -46,25 +56,30 @@ std::string outcome(const R& r) {
 }
 
 TEST(FuzzCorpus, EveryRegressionInputParsesOrFailsCleanly) {
-  // The kept inputs of all seven fuzzers still return; none is left out of the corpus.
-  int total = 0;
-  total += replay("nrrd_header",
-                  [](const std::string& s) { return outcome(parseNrrdHeader(s, "corpus.nrrd")); });
-  total += replay("nifti_header", [](const std::string& s) {
+  // Every file of the corpus is replayed through its parser and returns; none is left out.
+  const int onDisk = filesOnDisk();
+  ASSERT_GT(onDisk, 0) << kCorpus << " is missing or empty";
+  std::map<std::string, int> replayed;
+  const auto replayFolder = [&](const char* folder,
+                                const std::function<std::string(const std::string&)>& parse) {
+    replayed[folder] = replay(folder, parse);
+  };
+  replayFolder("nrrd_header",
+               [](const std::string& s) { return outcome(parseNrrdHeader(s, "corpus.nrrd")); });
+  replayFolder("nifti_header", [](const std::string& s) {
     return outcome(parseNiftiHeader(std::as_bytes(std::span(s)), "corpus.nii"));
   });
-  total += replay("metaimage_header", [](const std::string& s) {
-    return outcome(parseMetaImageHeader(s, "corpus.mha"));
-  });
-  total += replay("raw_sidecar",
-                  [](const std::string& s) { return outcome(parseRawSidecar(s, "corpus.json")); });
-  total += replay("vtkjs_index",
-                  [](const std::string& s) { return outcome(parseVtkJsIndex(s, "index.json")); });
-  total += replay("dicom_header", [](const std::string& s) {
+  replayFolder("metaimage_header",
+               [](const std::string& s) { return outcome(parseMetaImageHeader(s, "corpus.mha")); });
+  replayFolder("raw_sidecar",
+               [](const std::string& s) { return outcome(parseRawSidecar(s, "corpus.json")); });
+  replayFolder("vtkjs_index",
+               [](const std::string& s) { return outcome(parseVtkJsIndex(s, "index.json")); });
+  replayFolder("dicom_header", [](const std::string& s) {
     return outcome(parseDicom(std::as_bytes(std::span(s)), "corpus.dcm"));
   });
   const auto tmp = fs::temp_directory_path() / "depthcue_corpus_volume_file";
-  total += replay("volume_file", [&](const std::string& s) {
+  replayFolder("volume_file", [&](const std::string& s) {
     if (s.empty()) return std::string();
     const int which = static_cast<unsigned char>(s[0]) % 3;
     const std::string path = tmp.string() + (which == 0 ? ".nrrd" : which == 1 ? ".nii" : ".mha");
@@ -73,7 +88,12 @@ TEST(FuzzCorpus, EveryRegressionInputParsesOrFailsCleanly) {
            : which == 1 ? outcome(readNifti(path))
                         : outcome(readMetaImage(path));
   });
-  EXPECT_GE(total, 7) << "tests/data/fuzz is missing";
+  int total = 0;
+  for (const auto& [folder, n] : replayed) {
+    EXPECT_GT(n, 0) << "no input replayed from " << (kCorpus / folder);
+    total += n;
+  }
+  EXPECT_EQ(total, onDisk) << "corpus files outside the seven replayed folders";
 }
 
 }  // namespace
