@@ -64,8 +64,10 @@ class VolumeLoopScene final : public LoopScene {
   Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
     return s_.presentEyes(frames_[frame], c, l, r);
   }
-  std::string markerJson(int, const glm::dvec3& w) const override {
-    return strf("\"world\": [%.4f, %.4f, %.4f]", w.x, w.y, w.z);
+  MarkerReport marker(int, const glm::dvec3& w) const override {
+    MarkerReport m;
+    m.world = w;
+    return m;
   }
 
  private:
@@ -125,19 +127,17 @@ class XrayLoopScene final : public LoopScene {
   Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
     return s_->presentEyes(frame, &c, l, r);
   }
-  std::string markerJson(int frame, const glm::dvec3& w) const override {
-    const glm::dvec3 s = s_->scannerFromWorld(w);
-    std::string out = strf("\"world\": [%.6f, %.6f, %.6f], \"scanner_mm\": [%.6f, %.6f, %.6f]", w.x,
-                           w.y, w.z, s.x, s.y, s.z);
+  MarkerReport marker(int frame, const glm::dvec3& w) const override {
+    MarkerReport m;
+    m.world = w;
+    m.scannerMm = s_->scannerFromWorld(w);
     if (auto pr = s_->project(frame, w)) {
       const XrayFrame& f = s_->frame(frame);
-      out += strf(", \"left\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaLeftDeg,
-                  pr->views[0].pixel.x, pr->views[0].pixel.y);
+      m.left = MarkerReport::View{f.thetaLeftDeg, pr->views[0].pixel};
       if (!f.right.pixels.empty())
-        out += strf(", \"right\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", f.thetaRightDeg,
-                    pr->views[1].pixel.x, pr->views[1].pixel.y);
+        m.right = MarkerReport::View{f.thetaRightDeg, pr->views[1].pixel};
     }
-    return out;
+    return m;
   }
 
  private:
@@ -147,6 +147,22 @@ class XrayLoopScene final : public LoopScene {
 };
 
 }  // namespace
+
+std::string markerJson(const MarkerReport& m) {
+  const glm::dvec3& w = m.world;
+  // The X-ray scene's positions to the micrometre, the volume scene's to 0.1 mm, as always.
+  if (!m.scannerMm) return strf("\"world\": [%.4f, %.4f, %.4f]", w.x, w.y, w.z);
+  const glm::dvec3& s = *m.scannerMm;
+  std::string out = strf("\"world\": [%.6f, %.6f, %.6f], \"scanner_mm\": [%.6f, %.6f, %.6f]", w.x,
+                         w.y, w.z, s.x, s.y, s.z);
+  if (m.left)
+    out += strf(", \"left\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", m.left->thetaDeg,
+                m.left->pixel.x, m.left->pixel.y);
+  if (m.right)
+    out += strf(", \"right\": {\"theta_deg\": %.4f, \"pixel\": [%.4f, %.4f]}", m.right->thetaDeg,
+                m.right->pixel.x, m.right->pixel.y);
+  return out;
+}
 
 Result<void> pointCursorAt(LoopScene& scene, const GlPresenter& presenter, int frame,
                            const glm::dvec2& window, Cursor3D& cursor) {

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,21 @@
 #include "viewer/xray_scene.h"
 
 namespace dc::viewer {
+
+// A confirmed marker as its scene places it: the world position and, in the X-ray scene, the
+// scanner position and the marker's pixel in each radiograph of the frame (when it projects).
+struct MarkerReport {
+  struct View {
+    double thetaDeg = 0.0;
+    glm::dvec2 pixel{0.0};
+  };
+  glm::dvec3 world{0.0};
+  std::optional<glm::dvec3> scannerMm;  // X-ray scene only
+  std::optional<View> left, right;
+};
+
+// The JSON fields of a marker after "marker" (what `depthcue view` prints on a confirm).
+[[nodiscard]] std::string markerJson(const MarkerReport& marker);
 
 // What the loop needs of a scene: its cached frames, the frame on screen at a time, the cursor's
 // patches over it, and cursor input in that scene's projection.
@@ -39,8 +55,7 @@ class LoopScene {
   // Quad-buffer: both eyes with the cursor drawn in.
   [[nodiscard]] virtual Result<void> eyes(int frame, const Cursor3D& c, volume::Image& l,
                                           volume::Image& r) = 0;
-  // The JSON fields of a confirmed marker after "marker".
-  [[nodiscard]] virtual std::string markerJson(int frame, const glm::dvec3& world) const = 0;
+  [[nodiscard]] virtual MarkerReport marker(int frame, const glm::dvec3& world) const = 0;
 };
 
 // The volume scene (which must outlive the result) and the X-ray scene; status lines go to log.

@@ -3,11 +3,11 @@
 // run forth and back, the drawn frame carries the cursor; and scripted input files parse strictly.
 #include "viewer/loop_scene.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -66,17 +66,11 @@ TEST(LoopScene, XrayPointerLandsOnTheClickedPixelOfEachLayout) {
     const glm::dvec2 window(sbs ? eye.x + 40.5 : 40.5, 10.5);
     ASSERT_TRUE(pointCursorAt(*f.scene, *presenter, 0, window, cursor));
     // Where the cursor now projects: the clicked pixel in the eye that was clicked.
-    std::string json = f.scene->markerJson(0, cursor.world());
-    const std::string key = sbs ? "\"right\": {" : "\"left\": {";
-    const auto at = json.find(key);
-    ASSERT_NE(at, std::string::npos) << json;
-    double theta = 0, u = 0, v = 0;
-    ASSERT_EQ(std::sscanf(json.c_str() + at + key.size(),
-                          " \"theta_deg\": %lf, \"pixel\": [%lf, %lf]", &theta, &u, &v),
-              3)
-        << json;
-    EXPECT_NEAR(u, 40.5, 1e-3) << json;
-    EXPECT_NEAR(v, 10.5, 1e-3) << json;
+    const MarkerReport m = f.scene->marker(0, cursor.world());
+    const auto& view = sbs ? m.right : m.left;
+    ASSERT_TRUE(view) << markerJson(m);
+    EXPECT_NEAR(view->pixel.x, 40.5, 1e-3) << markerJson(m);
+    EXPECT_NEAR(view->pixel.y, 10.5, 1e-3) << markerJson(m);
     // Off the image: the cursor stays.
     const glm::dvec3 before = cursor.world();
     ASSERT_TRUE(pointCursorAt(*f.scene, *presenter, 0, {-50, -50}, cursor));
@@ -123,6 +117,38 @@ TEST(LoopScene, VolumeDepthMovesAlongTheLineOfSight) {
   EXPECT_GT(glm::length(m - a), 0.1);
   EXPECT_NEAR(glm::length(c - m), glm::length(m - a), 1e-9);
   EXPECT_NEAR(glm::dot(glm::normalize(c - m), glm::normalize(m - a)), 1.0, 1e-9);
+}
+
+TEST(LoopScene, MarkerJsonCarriesTheReportedFields) {
+  // The printed marker is the report: world (and, for X-ray, scanner and per-eye pixels) parse
+  // back to the struct's values; absent views are absent keys.
+  MarkerReport volume;
+  volume.world = {1.25, -2.5, 30.0};
+  const auto v = nlohmann::json::parse("{" + markerJson(volume) + "}");
+  EXPECT_EQ(v.size(), 1u) << v.dump();
+  EXPECT_EQ(v["world"].get<std::vector<double>>(), (std::vector<double>{1.25, -2.5, 30.0}));
+
+  XrayFixture f = xrayFixture(OutputMode::kSideBySideFull);
+  const MarkerReport x = f.scene->marker(0, glm::dvec3(16, 14, 16));
+  ASSERT_TRUE(x.scannerMm && x.left && x.right) << markerJson(x);
+  const auto j = nlohmann::json::parse("{" + markerJson(x) + "}");
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(j["world"][i].get<double>(), x.world[i], 1e-6);
+    EXPECT_NEAR(j["scanner_mm"][i].get<double>(), (*x.scannerMm)[i], 1e-6);
+  }
+  EXPECT_NEAR(j["left"]["theta_deg"].get<double>(), x.left->thetaDeg, 1e-4);
+  EXPECT_NEAR(j["right"]["theta_deg"].get<double>(), x.right->thetaDeg, 1e-4);
+  EXPECT_NEAR(j["right"]["theta_deg"].get<double>(), 8.0, 1e-4);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(j["left"]["pixel"][i].get<double>(), x.left->pixel[i], 1e-4);
+    EXPECT_NEAR(j["right"]["pixel"][i].get<double>(), x.right->pixel[i], 1e-4);
+  }
+  // A motion-only scene has no right radiograph: no "right" key.
+  XrayFixture mono = xrayFixture(OutputMode::kMonoLeft, Cue::kMotion);
+  const MarkerReport one = mono.scene->marker(0, glm::dvec3(16, 14, 16));
+  EXPECT_TRUE(one.left);
+  EXPECT_FALSE(one.right);
+  EXPECT_FALSE(nlohmann::json::parse("{" + markerJson(one) + "}").contains("right"));
 }
 
 TEST(ScriptedInput, ParsesEventsAndNamesTheBadLine) {

@@ -138,7 +138,7 @@ void applyInput(LoopScene& scene, const GlPresenter& presenter, LoopState& s,
   if (s.confirm) {
     const glm::dvec3 m = s.cursor.confirm();
     std::fprintf(o.markersOut, "{\"marker\": %zu, %s}\n", s.cursor.markers().size(),
-                 scene.markerJson(s.frame, m).c_str());
+                 markerJson(scene.marker(s.frame, m)).c_str());
     std::fflush(o.markersOut);
     s.confirm = false;
   }
