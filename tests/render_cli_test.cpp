@@ -1,9 +1,12 @@
 // depthcue render and bench raycast driven as a user would.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/run_command.h"
 #include "volume/image.h"
@@ -94,8 +97,18 @@ TEST(RenderCli, BenchRaycastSmall) {
   r = runCommand(exe() +
                  " bench raycast --size 24 --width 32 --frames 1 --steps 1,0.5 --ct none --json");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("\"rmse\""), std::string::npos);
-  EXPECT_NE(r.out.find("\"median_ms\""), std::string::npos);
+  // Every row: the phantom, a finite error against the reference, a time; both steps present.
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["rows"].is_array()) << r.out;
+  std::set<double> steps;
+  for (const auto& row : j["rows"]) {
+    EXPECT_EQ(row["dataset"], "head24-u8") << row.dump();
+    const double rmse = row["rmse"].get<double>();
+    EXPECT_TRUE(std::isfinite(rmse) && rmse >= 0.0) << row.dump();
+    EXPECT_GT(row["median_ms"].get<double>(), 0.0) << row.dump();
+    if (!row["reference"].get<bool>()) steps.insert(row["step"].get<double>());
+  }
+  EXPECT_EQ(steps, (std::set<double>{0.5, 1.0})) << r.out;
 }
 
 }  // namespace
