@@ -195,11 +195,12 @@ std::string readFirstLine(int fd) {
   return s;
 }
 
-// Kills `c` at a random moment: mostly while trials run (after its first line), sometimes
-// during start-up (schema creation, enrolment). Returns what it printed and its status.
-Finished killAtRandom(Child c, std::mt19937& rng, int startupMs) {
+// Kills `c` at a random moment: while trials run (within 160 ms of its first line), or, when
+// `startupToo`, a quarter of the time during start-up (schema creation, enrolment). Returns
+// what it printed and its status.
+Finished killAtRandom(Child c, std::mt19937& rng, int startupMs, bool startupToo) {
   std::string head;
-  if (rng() % 4 == 0) {
+  if (startupToo && rng() % 4 == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(rng() % (startupMs + 1)));
   } else {
     head = readFirstLine(c.out);
@@ -245,9 +246,10 @@ void expectCompleteAsReference(const std::string& path, const std::string& id,
 }
 
 TEST_F(StudyCli, SigkillNeverLosesOrDuplicatesATrialAndResumeCompletes) {
-  // depthcue study run killed with SIGKILL at random moments (twice in each of 5 sessions), then
-  // --resume: every trial announced as committed is on disk, none twice, committed rows never
-  // change, the finished session equals an uninterrupted one, integrity_check is ok.
+  // depthcue study run killed with SIGKILL at random moments (up to twice in each of 5
+  // sessions), then --resume: every trial announced as committed is on disk, none twice,
+  // committed rows never change, the finished session equals an uninterrupted one, and
+  // integrity_check is ok.
   const auto reference = db("reference.sqlite");
   const auto r0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run(runArgs("ref", reference, 5, false)).status, 0);
@@ -265,8 +267,13 @@ TEST_F(StudyCli, SigkillNeverLosesOrDuplicatesATrialAndResumeCompletes) {
     std::map<int, Row> committed;
     for (int attempt = 0; attempt < 3; ++attempt) {
       if (auto done = sessionOf(path, id); done && done->finishedAt) break;  // killed too late
-      Child c = spawn(runArgs(id, path, 5, hasSession(path, id), 12));
-      const Finished f = attempt < 2 ? killAtRandom(c, rng, startupMs) : finish(c);
+      // In even sessions the first run is killed while its trials run: 12 trials of 40 ms each
+      // still lie ahead of its first line, so the kill lands inside the session unless this
+      // process is held up for over 300 ms. Other runs may be killed in start-up too (schema
+      // creation, enrolment, resume); the third finishes.
+      Child c = spawn(runArgs(id, path, 5, hasSession(path, id), 40));
+      const bool aimed = attempt == 0 && iteration % 2 == 0;
+      const Finished f = attempt < 2 ? killAtRandom(c, rng, startupMs, !aimed) : finish(c);
       committed = checkAfterRun(path, id, announced(f.out), committed);
       if (f.status == 128 + SIGKILL)
         ++kills;
@@ -275,13 +282,14 @@ TEST_F(StudyCli, SigkillNeverLosesOrDuplicatesATrialAndResumeCompletes) {
     }
     expectCompleteAsReference(path, id, want);
   }
-  EXPECT_GE(kills, 8);
+  EXPECT_GE(kills, 3) << "the first run of an even session was not killed inside it";
 }
 
 // The child half of the forked crash test: one session through the library, announcing each
-// committed trial on `fd` with an unbuffered write.
+// committed trial on `fd` with an unbuffered write. With holdAfter > 0 it stops after that many
+// announcements of this run, blocked on `holdFd` (never written) until it is killed.
 [[noreturn]] void forkedSession(const std::string& protocolPath, const std::string& path,
-                                const std::string& id, int fd) {
+                                const std::string& id, int fd, int holdAfter, int holdFd) {
   auto protocol = loadProtocol(protocolPath);
   if (!protocol || !resolvePhantomFeatures(*protocol)) _exit(3);
   SimulatedObserver observer(5);
@@ -297,41 +305,64 @@ TEST_F(StudyCli, SigkillNeverLosesOrDuplicatesATrialAndResumeCompletes) {
                              {id, presenter.source(), presenter.observer(), found->has_value()});
   if (!session) _exit(6);
   RunOptions ro;
-  ro.committed = [fd](const TrialProgress& p) {
+  int announcedNow = 0;
+  ro.committed = [fd, holdAfter, holdFd, &announcedNow](const TrialProgress& p) {
     const std::string line = "committed (index " + std::to_string(p.trial.index) + ")\n";
     if (write(fd, line.data(), line.size()) < 0) _exit(7);
+    if (++announcedNow == holdAfter) {
+      char c;
+      while (read(holdFd, &c, 1) != 0) {
+      }
+      _exit(9);  // the parent closed the hold pipe instead of killing
+    }
   };
   _exit(runSession(*store, *session, *protocol, presenter, ro) ? 0 : 8);
 }
 
 TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
-  // 40 sessions run in forked children, each killed at up to 4 random moments (start-up,
-  // between frames, inside commits) and resumed: the same guarantees as above, many times.
+  // 40 sessions run in forked children, killed at up to 4 random moments (start-up, between
+  // frames, inside commits; in even sessions the first kill while the child waits between two
+  // trials) and resumed: the same guarantees as above, many times.
   const auto reference = db("reference.sqlite");
   ASSERT_EQ(run(runArgs("ref", reference, 5, false)).status, 0);
   const auto want = trialRows(reference, "ref");
   ASSERT_EQ(want.size(), static_cast<std::size_t>(kTrials));
-  // Calibrate: how long one uninterrupted forked session takes on this (shared) machine.
-  auto forkOnce = [&](const std::string& path, const std::string& id, int killAfterUs) {
-    int p[2];
+  // killAfterUs ≥ 0: SIGKILL after that long; holdAfter > 0: SIGKILL once the child has
+  // announced that many trials and waits (so the kill lands mid-session on any machine load).
+  auto forkOnce = [&](const std::string& path, const std::string& id, int killAfterUs,
+                      int holdAfter) {
+    int p[2], hold[2];
     EXPECT_EQ(pipe(p), 0);
+    EXPECT_EQ(pipe(hold), 0);
     const pid_t pid = fork();
     if (pid == 0) {
       close(p[0]);
-      forkedSession(protocol_, path, id, p[1]);
+      close(hold[1]);
+      forkedSession(protocol_, path, id, p[1], holdAfter, hold[0]);
     }
     close(p[1]);
-    if (killAfterUs >= 0) {
+    close(hold[0]);
+    std::string out;
+    if (holdAfter > 0) {
+      while (static_cast<int>(announced(out).size()) < holdAfter) {
+        const std::string line = readFirstLine(p[0]);
+        if (line.empty()) break;  // the child ended early: the checks below report it
+        out += line;
+      }
+      kill(pid, SIGKILL);
+    } else if (killAfterUs >= 0) {
       std::this_thread::sleep_for(std::chrono::microseconds(killAfterUs));
       kill(pid, SIGKILL);
     }
-    std::string out = drain(p[0]);
+    out += drain(p[0]);
     int st = 0;
     waitpid(pid, &st, 0);
+    close(hold[1]);
     return std::pair<int, std::string>(st, out);
   };
+  // Calibrate: how long one uninterrupted forked session takes on this (shared) machine.
   const auto c0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(forkOnce(db("calibrate.sqlite"), "cal", -1).first, 0);
+  ASSERT_EQ(forkOnce(db("calibrate.sqlite"), "cal", -1, 0).first, 0);
   const auto sessionUs = std::max<long>(1000, std::chrono::duration_cast<std::chrono::microseconds>(
                                                   std::chrono::steady_clock::now() - c0)
                                                   .count());
@@ -342,11 +373,18 @@ TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
     const std::string path = db("fork-" + std::to_string(iteration) + ".sqlite");
     std::map<int, Row> committed;
     for (int attempt = 0;; ++attempt) {
-      // Kill anywhere in a session's life, start-up included; the fifth run is left alone.
+      // Even sessions: first a kill after trial 1..11. Then (odd sessions: from the start) a
+      // kill anywhere in a session's life, start-up included; the fifth run is left alone.
+      const bool held = attempt == 0 && iteration % 2 == 0;
+      const int holdAfter = held ? 1 + static_cast<int>(rng() % (kTrials - 1)) : 0;
       const int killAt =
-          attempt < 4 ? static_cast<int>(rng() % static_cast<unsigned>(sessionUs)) : -1;
-      const auto [st, out] = forkOnce(path, id, killAt);
+          !held && attempt < 4 ? static_cast<int>(rng() % static_cast<unsigned>(sessionUs)) : -1;
+      const auto [st, out] = forkOnce(path, id, killAt, holdAfter);
       committed = checkAfterRun(path, id, announced(out), committed);
+      if (holdAfter > 0) {
+        ASSERT_TRUE(WIFSIGNALED(st)) << "held child status " << st;
+        ASSERT_EQ(committed.size(), static_cast<std::size_t>(holdAfter)) << id;
+      }
       if (WIFSIGNALED(st)) {
         ++kills;
         if (!committed.empty() && committed.size() < static_cast<std::size_t>(kTrials))
@@ -359,8 +397,6 @@ TEST_F(StudyCli, ForkedSessionsSurviveManySigkills) {
     expectCompleteAsReference(path, id, want);
   }
   std::printf("[info] %d kills, %d left a session part-done\n", kills, midSession);
-  EXPECT_GT(kills, 40);
-  EXPECT_GT(midSession, 20) << "kills rarely landed inside a session";
 }
 
 TEST_F(StudyCli, TwoProcessesShareOneDatabase) {
