@@ -69,7 +69,6 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
     (t.system == "xray" ? xray : volume)++;
     // The driver waits a second after the trial's window appears before it acts.
     EXPECT_GT(t.timeS, 0.9) << t.system << " " << t.cue;
-    EXPECT_LT(t.timeS, 25.0) << t.system << " " << t.cue << ": timed out, the input was lost";
     // The mouse moved the cursor away from the start (0.5, 0.5, 0.5) before the confirm.
     const double moved =
         std::abs(t.placed[0] - 0.5) + std::abs(t.placed[1] - 0.5) + std::abs(t.placed[2] - 0.5);
@@ -81,12 +80,29 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   }
   EXPECT_EQ(xray, 2);
   EXPECT_EQ(volume, 2);
+  // Every trial ended on the participant's confirm, none at the time limit (the input arrived).
+  auto answered =
+      store->database().queryText("SELECT count(*) FROM trial_results WHERE timed_out = 0");
+  ASSERT_TRUE(answered);
+  EXPECT_EQ(answered->value_or(""), "4") << "a trial timed out: the input was lost";
   auto session = store->findSession("p-01").value().value();
   EXPECT_EQ(session.observer, "viewer");
   EXPECT_EQ(store->feedback(session.sessionId).value().value(), comment);
-  auto frames = store->database().queryText("SELECT min(frame_count) FROM frame_timing");
-  ASSERT_TRUE(frames && *frames);
-  EXPECT_GT(std::stoi(**frames), 10) << "each trial's frame intervals are recorded";
+  // Each trial's frame intervals are recorded: at least the first stimulus frame and the one
+  // the confirm arrived on, and together they span the trial's time.
+  auto timing = store->database().prepare(
+      "SELECT t.trial_index, f.frame_count, f.mean_interval_ms, t.time_s FROM frame_timing f "
+      "JOIN trials t ON t.session_id = f.session_id AND t.trial_index = f.trial_index");
+  ASSERT_TRUE(timing);
+  int timed = 0;
+  while (timing->step().value_or(false)) {
+    ++timed;
+    const std::int64_t frames = timing->getInt64(1);
+    EXPECT_GE(frames, 2) << "trial " << timing->getInt64(0);
+    const double spanMs = timing->getDouble(2) * static_cast<double>(frames - 1);
+    EXPECT_NEAR(spanMs, timing->getDouble(3) * 1000.0, 1.0) << "trial " << timing->getInt64(0);
+  }
+  EXPECT_EQ(timed, 4);
   EXPECT_EQ(store->integrityCheck().value(), "ok");
 
   // A simulated participant in the same database: the export never pools the two sources.
