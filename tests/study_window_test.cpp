@@ -2,6 +2,8 @@
 // presenter in a real GLFW window under Xvfb, the participant's mouse and keys arriving as X
 // events (xdotool, tests/window_session.sh), both systems and two cues, the trials committed
 // with source 'human', their timing and frame intervals, and the typed feedback.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -30,7 +32,8 @@ bool haveWindowTools() {
 
 TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
-  const fs::path dir = fs::temp_directory_path() / "depthcue_study_window";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_window_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "p.json") << R"({
@@ -124,7 +127,8 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
 // compared; a finished participant is never overwritten; no display is refused up front.
 TEST(StudyWindow, InteractiveDemo) {
   if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
-  const fs::path dir = fs::temp_directory_path() / "depthcue_demo_interactive";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_demo_interactive_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "feedback.txt") << "a demo comment\n";
@@ -170,7 +174,8 @@ TEST(StudyWindow, InteractiveDemo) {
 // Without a display a human session is refused before anything is recorded: one line, exit
 // status 2, and the same ID can start once a display is there (no empty session to resume).
 TEST(StudyWindow, NoDisplayRecordsNothing) {
-  const fs::path dir = fs::temp_directory_path() / "depthcue_study_nodisplay";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_nodisplay_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string protocol = std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/demo.json";
