@@ -2,6 +2,8 @@
 // presenter in a real GLFW window under Xvfb, the participant's mouse and keys arriving as X
 // events (xdotool, tests/window_session.sh), both systems and two cues, the trials committed
 // with source 'human', their timing and frame intervals, and the typed feedback.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -30,7 +32,8 @@ bool haveWindowTools() {
 
 TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
-  const fs::path dir = fs::temp_directory_path() / "depthcue_study_window";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_window_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "p.json") << R"({
@@ -69,7 +72,6 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
     (t.system == "xray" ? xray : volume)++;
     // The driver waits a second after the trial's window appears before it acts.
     EXPECT_GT(t.timeS, 0.9) << t.system << " " << t.cue;
-    EXPECT_LT(t.timeS, 25.0) << t.system << " " << t.cue << ": timed out, the input was lost";
     // The mouse moved the cursor away from the start (0.5, 0.5, 0.5) before the confirm.
     const double moved =
         std::abs(t.placed[0] - 0.5) + std::abs(t.placed[1] - 0.5) + std::abs(t.placed[2] - 0.5);
@@ -81,12 +83,29 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   }
   EXPECT_EQ(xray, 2);
   EXPECT_EQ(volume, 2);
+  // Every trial ended on the participant's confirm, none at the time limit (the input arrived).
+  auto answered =
+      store->database().queryText("SELECT count(*) FROM trial_results WHERE timed_out = 0");
+  ASSERT_TRUE(answered);
+  EXPECT_EQ(answered->value_or(""), "4") << "a trial timed out: the input was lost";
   auto session = store->findSession("p-01").value().value();
   EXPECT_EQ(session.observer, "viewer");
   EXPECT_EQ(store->feedback(session.sessionId).value().value(), comment);
-  auto frames = store->database().queryText("SELECT min(frame_count) FROM frame_timing");
-  ASSERT_TRUE(frames && *frames);
-  EXPECT_GT(std::stoi(**frames), 10) << "each trial's frame intervals are recorded";
+  // Each trial's frame intervals are recorded: at least the first stimulus frame and the one
+  // the confirm arrived on, and together they span the trial's time.
+  auto timing = store->database().prepare(
+      "SELECT t.trial_index, f.frame_count, f.mean_interval_ms, t.time_s FROM frame_timing f "
+      "JOIN trials t ON t.session_id = f.session_id AND t.trial_index = f.trial_index");
+  ASSERT_TRUE(timing);
+  int timed = 0;
+  while (timing->step().value_or(false)) {
+    ++timed;
+    const std::int64_t frames = timing->getInt64(1);
+    EXPECT_GE(frames, 2) << "trial " << timing->getInt64(0);
+    const double spanMs = timing->getDouble(2) * static_cast<double>(frames - 1);
+    EXPECT_NEAR(spanMs, timing->getDouble(3) * 1000.0, 1.0) << "trial " << timing->getInt64(0);
+  }
+  EXPECT_EQ(timed, 4);
   EXPECT_EQ(store->integrityCheck().value(), "ok");
 
   // A simulated participant in the same database: the export never pools the two sources.
@@ -108,7 +127,8 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
 // compared; a finished participant is never overwritten; no display is refused up front.
 TEST(StudyWindow, InteractiveDemo) {
   if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
-  const fs::path dir = fs::temp_directory_path() / "depthcue_demo_interactive";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_demo_interactive_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "feedback.txt") << "a demo comment\n";
@@ -154,7 +174,8 @@ TEST(StudyWindow, InteractiveDemo) {
 // Without a display a human session is refused before anything is recorded: one line, exit
 // status 2, and the same ID can start once a display is there (no empty session to resume).
 TEST(StudyWindow, NoDisplayRecordsNothing) {
-  const fs::path dir = fs::temp_directory_path() / "depthcue_study_nodisplay";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_nodisplay_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string protocol = std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/demo.json";
