@@ -9,6 +9,32 @@ if(DEPTHCUE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# dc_module_include_root(NAME OUT_VAR) makes the include root of the current folder's target:
+# build/include/NAME/<folder>/ holds a link to every header (*.h, *.hpp, *.inl) and subfolder
+# of the source folder but the subfolders that are targets of their own (volume/ leaves out
+# volume/base/ and volume/gl/). A target thus reaches, by path from the repository root
+# ("volume/volume.h"), only its own headers and those of what it links. Stale links go on
+# every configure; the glob makes a new file or folder re-run the configure step.
+function(dc_module_include_root name out_var)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(root ${PROJECT_BINARY_DIR}/include/${name})
+  file(REMOVE_RECURSE ${root})
+  file(MAKE_DIRECTORY ${root}/${folder})
+  file(GLOB entries LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  foreach(entry ${entries})
+    if(IS_DIRECTORY ${entry})
+      if(EXISTS ${entry}/CMakeLists.txt)
+        continue()
+      endif()
+    elseif(NOT entry MATCHES "\\.(h|hpp|inl)$")
+      continue()
+    endif()
+    get_filename_component(entry_name ${entry} NAME)
+    file(CREATE_LINK ${entry} ${root}/${folder}/${entry_name} SYMBOLIC)
+  endforeach()
+  set(${out_var} ${root} PARENT_SCOPE)
+endfunction()
+
 # dc_add_module(NAME DEPS... [EXCLUDE files...]) builds library NAME from the *.cpp files of the
 # current folder (not *_test.cpp, *_fuzz.cpp or *_main.cpp) and, when tests are on,
 # a test binary NAME_tests from its *_test.cpp files. Globbing keeps the file lists
@@ -21,16 +47,17 @@ function(dc_add_module name)
   foreach(excluded ${ARG_EXCLUDE})
     list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${excluded})
   endforeach()
+  dc_module_include_root(${name} include_root)
   if(sources)
     add_library(${name} STATIC ${sources})
     target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE depthcue_warnings)
     # Headers are included by their path from the repository root: "volume/volume.h".
-    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_include_directories(${name} PUBLIC ${include_root})
   else()
     # A module whose code is still to come: keep the target so the graph stays whole.
     add_library(${name} INTERFACE)
     target_link_libraries(${name} INTERFACE ${ARG_DEPS})
-    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_include_directories(${name} INTERFACE ${include_root})
   endif()
   if(DEPTHCUE_BUILD_TESTS AND tests)
     add_executable(${name}_tests ${tests})

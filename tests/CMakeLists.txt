@@ -7,6 +7,9 @@ if(integration_tests)
     DEPTHCUE_SHARED_DIR="${DEPTHCUE_SHARED_DIR}"
     DEPTHCUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DEPTHCUE_EXE="$<TARGET_FILE:depthcue>")
+  # tests/ may include anything: what dc_study_run links, plus its own "tests/..." headers.
+  dc_module_include_root(integration_tests tests_include_root)
+  target_include_directories(integration_tests PRIVATE ${tests_include_root})
   add_dependencies(integration_tests depthcue)
   gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
