@@ -13,3 +13,7 @@ if(integration_tests)
   add_dependencies(integration_tests depthcue)
   gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
+
+# The layering check of CI (.ci/check-layers) tried on small trees of its own.
+add_test(NAME check_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh)
+set_tests_properties(check_layers PROPERTIES LABELS lint)
