@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "volume/base/enum_names.h"
+
 namespace dc::viewer {
 
 enum class OutputMode {
@@ -24,6 +26,22 @@ enum class OutputMode {
   kMonoLeft,
   kMonoRight,
 };
+
+inline constexpr EnumNames<OutputMode, 13> kOutputModeNames{{
+    {OutputMode::kQuadBuffer, "quad-buffer"},
+    {OutputMode::kSideBySideFull, "side-by-side"},
+    {OutputMode::kSideBySideHalf, "side-by-side-half"},
+    {OutputMode::kTopBottom, "top-bottom"},
+    {OutputMode::kAnaglyphGrey, "anaglyph-grey"},
+    {OutputMode::kAnaglyphHalfColour, "anaglyph-half-colour"},
+    {OutputMode::kAnaglyphDubois, "anaglyph-dubois"},
+    {OutputMode::kAnaglyphGreenMagenta, "anaglyph-green-magenta"},
+    {OutputMode::kRowInterlaced, "row-interlaced"},
+    {OutputMode::kColumnInterlaced, "column-interlaced"},
+    {OutputMode::kCheckerboard, "checkerboard"},
+    {OutputMode::kMonoLeft, "mono-left"},
+    {OutputMode::kMonoRight, "mono-right"},
+}};
 
 [[nodiscard]] std::string_view toString(OutputMode m);
 [[nodiscard]] std::optional<OutputMode> parseOutputMode(std::string_view name);

@@ -23,22 +23,11 @@ std::array<glm::dvec3, 8> corners(const std::array<glm::dvec3, 2>& b) {
 }  // namespace
 
 std::string_view toString(CameraModel m) {
-  switch (m) {
-    case CameraModel::kOffAxis:
-      return "off-axis";
-    case CameraModel::kOnAxis:
-      return "on-axis";
-    case CameraModel::kToeIn:
-      break;
-  }
-  return "toe-in";
+  return toName(kCameraModelNames, m);
 }
 
 std::optional<CameraModel> parseCameraModel(std::string_view s) {
-  if (s == "off-axis") return CameraModel::kOffAxis;
-  if (s == "on-axis") return CameraModel::kOnAxis;
-  if (s == "toe-in") return CameraModel::kToeIn;
-  return std::nullopt;
+  return parseName(kCameraModelNames, s);
 }
 
 std::string ParallaxReport::summary() const {

@@ -12,13 +12,19 @@
 
 #include "viewer/display_profile.h"
 #include "viewer/parallax.h"
+#include "volume/base/enum_names.h"
 #include "volume/base/result.h"
 #include "volume/camera.h"
 
 namespace dc::viewer {
 
 enum class CameraModel { kOffAxis, kOnAxis, kToeIn };
-[[nodiscard]] std::string_view toString(CameraModel m);  // "off-axis", "on-axis", "toe-in"
+inline constexpr EnumNames<CameraModel, 3> kCameraModelNames{{
+    {CameraModel::kOffAxis, "off-axis"},
+    {CameraModel::kOnAxis, "on-axis"},
+    {CameraModel::kToeIn, "toe-in"},
+}};
+[[nodiscard]] std::string_view toString(CameraModel m);
 [[nodiscard]] std::optional<CameraModel> parseCameraModel(std::string_view s);
 
 inline constexpr double kDefaultParallaxBudgetDeg = 1.5;  // seed 004 §4.2, β

@@ -10,13 +10,11 @@ namespace dc::viewer {
 using namespace dc::volume;
 
 std::string_view toString(PairStrategy s) {
-  return s == PairStrategy::kExact ? "exact" : "shared";
+  return toName(kPairStrategyNames, s);
 }
 
 std::optional<PairStrategy> parsePairStrategy(std::string_view s) {
-  if (s == "exact") return PairStrategy::kExact;
-  if (s == "shared") return PairStrategy::kShared;
-  return std::nullopt;
+  return parseName(kPairStrategyNames, s);
 }
 
 Result<Image> renderEye(const EyeRenderer& renderer, const StereoRig& rig, Eye eye) {

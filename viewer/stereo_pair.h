@@ -11,13 +11,18 @@
 
 #include "viewer/eye_renderer.h"
 #include "viewer/stereo_camera.h"
+#include "volume/base/enum_names.h"
 #include "volume/base/result.h"
 #include "volume/image.h"
 
 namespace dc::viewer {
 
 enum class PairStrategy { kExact, kShared };
-[[nodiscard]] std::string_view toString(PairStrategy s);  // "exact", "shared"
+inline constexpr EnumNames<PairStrategy, 2> kPairStrategyNames{{
+    {PairStrategy::kExact, "exact"},
+    {PairStrategy::kShared, "shared"},
+}};
+[[nodiscard]] std::string_view toString(PairStrategy s);
 [[nodiscard]] std::optional<PairStrategy> parsePairStrategy(std::string_view s);
 
 struct StereoPair {

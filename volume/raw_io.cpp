@@ -53,7 +53,9 @@ Result<void> parseLayout(const json& j, const std::string& path, RawSidecar& s) 
   auto type = text(j, "type", path);
   if (!type) return std::unexpected(type.error());
   auto t = parseTypeName(*type);
-  if (!t) return badInput(path, "unsupported \"type\" \"" + *type + "\" (u8, i16, u16, f32)");
+  if (!t)
+    return badInput(path,
+                    "unsupported \"type\" \"" + *type + "\" (" + nameList(kScalarTypeNames) + ")");
   s.type = *t;
   if (j.contains("endian")) {
     auto e = text(j, "endian", path);

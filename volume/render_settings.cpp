@@ -19,54 +19,27 @@ glm::dvec3 depthCueSpectrum(double t) {
 }
 
 std::string_view toString(CompositeMode m) {
-  switch (m) {
-    case CompositeMode::kDvr:
-      return "dvr";
-    case CompositeMode::kMip:
-      return "mip";
-    case CompositeMode::kMinip:
-      return "minip";
-    case CompositeMode::kAdditive:
-      break;
-  }
-  return "additive";
+  return toName(kCompositeModeNames, m);
 }
 
 std::string_view toString(Classification c) {
-  return c == Classification::kPre ? "pre" : "post";
+  return toName(kClassificationNames, c);
 }
 
 std::string_view toString(DepthCue d) {
-  switch (d) {
-    case DepthCue::kNone:
-      return "none";
-    case DepthCue::kChromo:
-      return "chromo";
-    case DepthCue::kAtmos:
-      break;
-  }
-  return "atmos";
+  return toName(kDepthCueNames, d);
 }
 
 std::optional<CompositeMode> parseCompositeMode(std::string_view s) {
-  for (auto m : {CompositeMode::kDvr, CompositeMode::kMip, CompositeMode::kMinip,
-                 CompositeMode::kAdditive}) {
-    if (s == toString(m)) return m;
-  }
-  return std::nullopt;
+  return parseName(kCompositeModeNames, s);
 }
 
 std::optional<Classification> parseClassification(std::string_view s) {
-  if (s == "pre") return Classification::kPre;
-  if (s == "post") return Classification::kPost;
-  return std::nullopt;
+  return parseName(kClassificationNames, s);
 }
 
 std::optional<DepthCue> parseDepthCue(std::string_view s) {
-  for (auto d : {DepthCue::kNone, DepthCue::kChromo, DepthCue::kAtmos}) {
-    if (s == toString(d)) return d;
-  }
-  return std::nullopt;
+  return parseName(kDepthCueNames, s);
 }
 
 }  // namespace dc::volume

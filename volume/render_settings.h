@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "volume/base/enum_names.h"
+
 namespace dc::volume {
 
 // How the samples along a ray become one pixel (seed 004 §5.2.1, eq. 3–4 and Listing 4).
@@ -42,6 +44,7 @@ struct PhongParams {
   double specular = 0.2;
   double shininess = 24.0;
   double gradientEpsilon = 1e-6;
+  bool operator==(const PhongParams&) const = default;
 };
 
 // Depth cues applied to each sample's colour before compositing, so they work with every
@@ -58,6 +61,7 @@ struct DepthCueSettings {
   double strength = 1.0;            // [0, 1]; chromo default 1, atmos commonly 0.6–0.8
   std::optional<double> nearDepth;  // camera-space depth, overrides the bounding box
   std::optional<double> farDepth;
+  bool operator==(const DepthCueSettings&) const = default;
 };
 
 struct RenderSettings {
@@ -76,15 +80,32 @@ struct RenderSettings {
   double terminationOpacity = 0.99;
   bool emptySpaceSkipping = true;
   int threads = 0;  // CPU renderers: 0 = all hardware threads
+  bool operator==(const RenderSettings&) const = default;
 };
 
 // The chromostereopsis ramp: t = 0 red, 0.2 yellow, 0.4 green, 0.6 cyan, 0.8 blue,
 // 1 violet (0.5, 0, 1), linear between.
 [[nodiscard]] glm::dvec3 depthCueSpectrum(double t);
 
-[[nodiscard]] std::string_view toString(CompositeMode m);   // "dvr", "mip", "minip", "additive"
-[[nodiscard]] std::string_view toString(Classification c);  // "pre", "post"
-[[nodiscard]] std::string_view toString(DepthCue d);        // "none", "chromo", "atmos"
+inline constexpr EnumNames<CompositeMode, 4> kCompositeModeNames{{
+    {CompositeMode::kDvr, "dvr"},
+    {CompositeMode::kMip, "mip"},
+    {CompositeMode::kMinip, "minip"},
+    {CompositeMode::kAdditive, "additive"},
+}};
+inline constexpr EnumNames<Classification, 2> kClassificationNames{{
+    {Classification::kPre, "pre"},
+    {Classification::kPost, "post"},
+}};
+inline constexpr EnumNames<DepthCue, 3> kDepthCueNames{{
+    {DepthCue::kNone, "none"},
+    {DepthCue::kChromo, "chromo"},
+    {DepthCue::kAtmos, "atmos"},
+}};
+
+[[nodiscard]] std::string_view toString(CompositeMode m);
+[[nodiscard]] std::string_view toString(Classification c);
+[[nodiscard]] std::string_view toString(DepthCue d);
 [[nodiscard]] std::optional<CompositeMode> parseCompositeMode(std::string_view s);
 [[nodiscard]] std::optional<Classification> parseClassification(std::string_view s);
 [[nodiscard]] std::optional<DepthCue> parseDepthCue(std::string_view s);

@@ -28,25 +28,11 @@ std::size_t bytesPerVoxel(ScalarType type) {
 }
 
 std::string_view toString(ScalarType type) {
-  switch (type) {
-    case ScalarType::kU8:
-      return "u8";
-    case ScalarType::kI16:
-      return "i16";
-    case ScalarType::kU16:
-      return "u16";
-    case ScalarType::kF32:
-      return "f32";
-  }
-  return "?";
+  return toName(kScalarTypeNames, type);
 }
 
 std::optional<ScalarType> parseScalarType(std::string_view name) {
-  if (name == "u8") return ScalarType::kU8;
-  if (name == "i16") return ScalarType::kI16;
-  if (name == "u16") return ScalarType::kU16;
-  if (name == "f32") return ScalarType::kF32;
-  return std::nullopt;
+  return parseName(kScalarTypeNames, name);
 }
 
 void assertScalarType(bool ok, ScalarType have, std::string_view want) {

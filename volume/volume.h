@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "volume/base/enum_names.h"
 #include "volume/base/result.h"
 
 namespace dc::volume {
@@ -18,7 +19,13 @@ namespace dc::volume {
 enum class ScalarType : std::uint8_t { kU8, kI16, kU16, kF32 };
 
 [[nodiscard]] std::size_t bytesPerVoxel(ScalarType type);
-[[nodiscard]] std::string_view toString(ScalarType type);  // "u8", "i16", "u16", "f32"
+inline constexpr EnumNames<ScalarType, 4> kScalarTypeNames{{
+    {ScalarType::kU8, "u8"},
+    {ScalarType::kI16, "i16"},
+    {ScalarType::kU16, "u16"},
+    {ScalarType::kF32, "f32"},
+}};
+[[nodiscard]] std::string_view toString(ScalarType type);
 [[nodiscard]] std::optional<ScalarType> parseScalarType(std::string_view name);
 
 using Dims = std::array<std::int64_t, 3>;

@@ -24,13 +24,14 @@ void addViewOptions(CLI::App* sub, RenderOptions& o) {
   sub->add_option("--fov", o.fov, "vertical field of view, degrees")->capture_default_str();
   sub->add_option("--width", o.width, "image width, pixels")->capture_default_str();
   sub->add_option("--height", o.height, "image height, pixels")->capture_default_str();
-  sub->add_option("--mode", o.mode, "dvr|mip|minip|additive")->capture_default_str();
+  sub->add_option("--mode", o.mode, nameList(kCompositeModeNames, "|"))->capture_default_str();
   sub->add_option("--tf", o.tf, "transfer function preset or JSON file (auto: from the data)")
       ->capture_default_str();
   sub->add_flag("--shading", o.shading, "Phong shading from the gradient");
-  sub->add_option("--classification", o.classification, "pre|post")->capture_default_str();
+  sub->add_option("--classification", o.classification, nameList(kClassificationNames, "|"))
+      ->capture_default_str();
   sub->add_option("--step", o.step, "sample step in voxels")->capture_default_str();
-  sub->add_option("--depth-cue", o.depthCue, "none|chromo|atmos")->capture_default_str();
+  sub->add_option("--depth-cue", o.depthCue, nameList(kDepthCueNames, "|"))->capture_default_str();
   sub->add_option("--cue-strength", o.cueStrength, "depth cue strength in [0, 1]");
   sub->add_option("--threads", o.threads, "worker threads (0: all)")->capture_default_str();
 }

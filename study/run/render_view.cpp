@@ -42,11 +42,15 @@ Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume)
   if (!tf) return std::unexpected(tf.error());
   v.tf = std::move(*tf);
   auto mode = parseCompositeMode(o.mode);
-  if (!mode) return badUsage("--mode must be dvr, mip, minip or additive, not \"" + o.mode + "\"");
+  if (!mode) {
+    return badUsage("--mode must be " + nameList(kCompositeModeNames, ", ", " or ") + ", not \"" +
+                    o.mode + "\"");
+  }
   auto cls = parseClassification(o.classification);
-  if (!cls) return badUsage("--classification must be pre or post");
+  if (!cls)
+    return badUsage("--classification must be " + nameList(kClassificationNames, ", ", " or "));
   auto cue = parseDepthCue(o.depthCue);
-  if (!cue) return badUsage("--depth-cue must be none, chromo or atmos");
+  if (!cue) return badUsage("--depth-cue must be " + nameList(kDepthCueNames, ", ", " or "));
   v.settings.mode = *mode;
   v.settings.classification = *cls;
   v.settings.shading = o.shading;
