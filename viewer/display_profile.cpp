@@ -38,7 +38,7 @@ Result<void> checkKeys(const json& j, std::string_view file) {
   return {};
 }
 
-Result<void> readOptional(const json& j, std::string_view file, StereoDisplay& p) {
+Result<void> readOptional(const json& j, std::string_view file, DisplayProfile& p) {
   if (j.contains("name")) {
     if (!j["name"].is_string()) return badInput(file, "\"name\" must be a string");
     p.name = j["name"].get<std::string>();
@@ -61,7 +61,7 @@ Result<void> readOptional(const json& j, std::string_view file, StereoDisplay& p
 
 }  // namespace
 
-EyeViewport eyeViewport(const StereoDisplay& p, OutputMode mode, int eyeWidthPx, int eyeHeightPx) {
+EyeViewport eyeViewport(const DisplayProfile& p, OutputMode mode, int eyeWidthPx, int eyeHeightPx) {
   EyeViewport v;
   v.widthPx = p.widthPx;
   v.heightPx = p.heightPx;
@@ -74,7 +74,7 @@ EyeViewport eyeViewport(const StereoDisplay& p, OutputMode mode, int eyeWidthPx,
   return v;
 }
 
-Result<StereoDisplay> displayProfileFromJson(std::string_view text, std::string_view file) {
+Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string_view file) {
   json j;
   try {
     j = json::parse(text);
@@ -83,7 +83,7 @@ Result<StereoDisplay> displayProfileFromJson(std::string_view text, std::string_
   }
   if (!j.is_object()) return badInput(file, "a display profile must be a JSON object");
   if (auto ok = checkKeys(j, file); !ok) return std::unexpected(ok.error());
-  StereoDisplay p;
+  DisplayProfile p;
   p.name = file.empty() ? "custom" : std::string(file);
   auto mm = pair(j, "screen_mm", file);
   if (!mm) return std::unexpected(mm.error());
@@ -106,7 +106,7 @@ Result<StereoDisplay> displayProfileFromJson(std::string_view text, std::string_
   return p;
 }
 
-Result<StereoDisplay> loadDisplayProfile(const std::string& path) {
+Result<DisplayProfile> loadDisplayProfile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return badInput(path, "cannot open display profile");
   std::stringstream ss;
@@ -114,7 +114,7 @@ Result<StereoDisplay> loadDisplayProfile(const std::string& path) {
   return displayProfileFromJson(ss.str(), path);
 }
 
-std::string toJson(const StereoDisplay& p) {
+std::string toJson(const DisplayProfile& p) {
   json j;
   j["name"] = p.name;
   j["screen_mm"] = {p.screenWidthMm, p.screenHeightMm};
@@ -129,22 +129,22 @@ std::vector<std::string> builtinDisplayProfileNames() {
   return {"desktop", "3dtv", "stereoscope"};
 }
 
-Result<StereoDisplay> builtinDisplayProfile(std::string_view name) {
+Result<DisplayProfile> builtinDisplayProfile(std::string_view name) {
   // A 24-inch 16:9 monitor at arm's length, red-cyan glasses.
   if (name == "desktop") {
-    return StereoDisplay{"desktop", 531.0, 299.0, 1920,
-                         1080,      600.0, 63.0,  OutputMode::kAnaglyphDubois};
+    return DisplayProfile{"desktop", 531.0, 299.0, 1920,
+                          1080,      600.0, 63.0,  OutputMode::kAnaglyphDubois};
   }
   // A 55-inch 3D TV from the sofa; its half side-by-side input is stretched back per eye.
   if (name == "3dtv") {
-    return StereoDisplay{"3dtv", 1210.0, 680.0, 1920,
-                         1080,   2500.0, 63.0,  OutputMode::kSideBySideHalf};
+    return DisplayProfile{"3dtv", 1210.0, 680.0, 1920,
+                          1080,   2500.0, 63.0,  OutputMode::kSideBySideHalf};
   }
   // A Wheatstone-style mirror stereoscope: each eye sees one half of a 24-inch monitor at the
   // optical path length of the mirrors.
   if (name == "stereoscope") {
-    return StereoDisplay{"stereoscope", 531.0, 299.0, 1920,
-                         1080,          500.0, 63.0,  OutputMode::kSideBySideFull};
+    return DisplayProfile{"stereoscope", 531.0, 299.0, 1920,
+                          1080,          500.0, 63.0,  OutputMode::kSideBySideFull};
   }
   std::string names;
   for (const auto& n : builtinDisplayProfileNames()) names += (names.empty() ? "" : ", ") + n;
@@ -152,7 +152,7 @@ Result<StereoDisplay> builtinDisplayProfile(std::string_view name) {
       name, "no such built-in display profile (built-ins: " + names + "; or give a JSON file)");
 }
 
-Result<StereoDisplay> resolveDisplayProfile(const std::string& nameOrPath) {
+Result<DisplayProfile> resolveDisplayProfile(const std::string& nameOrPath) {
   for (const auto& n : builtinDisplayProfileNames()) {
     if (n == nameOrPath) return builtinDisplayProfile(n);
   }

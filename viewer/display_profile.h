@@ -1,6 +1,6 @@
-// The physical display a stereo pair is shown on (named StereoDisplay: study/data has its own
-// DisplayProfile, the protocol's display block): what turns screen parallax in pixels into
+// The physical display a stereo pair is shown on: what turns screen parallax in pixels into
 // millimetres and degrees of visual angle (seed 004 §4.2, eq. 19–21 need d and the screen).
+// A protocol's display block (study/data's DisplayProfile) becomes one in study/run.
 #pragma once
 
 #include <string>
@@ -12,7 +12,7 @@
 
 namespace dc::viewer {
 
-struct StereoDisplay {
+struct DisplayProfile {
   std::string name;
   double screenWidthMm = 0;  // the visible image area
   double screenHeightMm = 0;
@@ -24,6 +24,7 @@ struct StereoDisplay {
 
   [[nodiscard]] double mmPerPixelX() const { return screenWidthMm / widthPx; }
   [[nodiscard]] double mmPerPixelY() const { return screenHeightMm / heightPx; }
+  bool operator==(const DisplayProfile&) const = default;
 };
 
 // One eye's image as rendered (pixels) and as seen on the screen (millimetres).
@@ -39,21 +40,21 @@ struct EyeViewport {
 // other modes give each eye the whole screen (side-by-side-half renders full width and the
 // TV stretches the squeezed half back). eyeWidthPx/eyeHeightPx > 0 override the pixel size;
 // the millimetres follow from the profile's pixel pitch.
-[[nodiscard]] EyeViewport eyeViewport(const StereoDisplay& p, OutputMode mode, int eyeWidthPx = 0,
+[[nodiscard]] EyeViewport eyeViewport(const DisplayProfile& p, OutputMode mode, int eyeWidthPx = 0,
                                       int eyeHeightPx = 0);
 
 // JSON: {"name", "screen_mm": [w, h], "resolution_px": [w, h], "viewing_distance_mm",
 // "interpupillary_mm" (optional, 63), "output_mode" (optional)}; unknown keys are refused.
-[[nodiscard]] Result<StereoDisplay> displayProfileFromJson(std::string_view text,
-                                                           std::string_view file = {});
-[[nodiscard]] Result<StereoDisplay> loadDisplayProfile(const std::string& path);
-[[nodiscard]] std::string toJson(const StereoDisplay& p);
+[[nodiscard]] Result<DisplayProfile> displayProfileFromJson(std::string_view text,
+                                                            std::string_view file = {});
+[[nodiscard]] Result<DisplayProfile> loadDisplayProfile(const std::string& path);
+[[nodiscard]] std::string toJson(const DisplayProfile& p);
 
 // "desktop" (24-inch monitor, anaglyph), "3dtv" (55-inch TV, half side-by-side),
 // "stereoscope" (mirror stereoscope on one 24-inch monitor, full side-by-side).
-[[nodiscard]] Result<StereoDisplay> builtinDisplayProfile(std::string_view name);
+[[nodiscard]] Result<DisplayProfile> builtinDisplayProfile(std::string_view name);
 [[nodiscard]] std::vector<std::string> builtinDisplayProfileNames();
 // A built-in name, else a JSON file.
-[[nodiscard]] Result<StereoDisplay> resolveDisplayProfile(const std::string& nameOrPath);
+[[nodiscard]] Result<DisplayProfile> resolveDisplayProfile(const std::string& nameOrPath);
 
 }  // namespace dc::viewer

@@ -8,7 +8,7 @@ namespace dc::viewer {
 namespace {
 
 // The built-in profiles exist, are physically plausible and pick their documented modes.
-TEST(StereoDisplay, BuiltinsHaveTheirModes) {
+TEST(DisplayProfile, BuiltinsHaveTheirModes) {
   for (const auto& name : builtinDisplayProfileNames()) {
     auto p = builtinDisplayProfile(name);
     ASSERT_TRUE(p) << name;
@@ -23,7 +23,7 @@ TEST(StereoDisplay, BuiltinsHaveTheirModes) {
 }
 
 // A JSON profile round-trips and its pixel pitch turns pixels into millimetres.
-TEST(StereoDisplay, JsonRoundTripAndViewport) {
+TEST(DisplayProfile, JsonRoundTripAndViewport) {
   auto p = displayProfileFromJson(
       R"({"name": "lab", "screen_mm": [400, 300], "resolution_px": [1600, 1200],
           "viewing_distance_mm": 700, "output_mode": "row-interlaced"})",
@@ -46,7 +46,7 @@ TEST(StereoDisplay, JsonRoundTripAndViewport) {
 }
 
 // Malformed profiles are refused with the file named and the problem stated.
-TEST(StereoDisplay, ValidationErrorsNameTheFile) {
+TEST(DisplayProfile, ValidationErrorsNameTheFile) {
   const char* cases[] = {
       "not json",
       "[1, 2]",

@@ -8,42 +8,12 @@
 
 namespace dc::viewer {
 
-std::string_view toString(Cue c) {
-  switch (c) {
-    case Cue::kStereo:
-      return "stereo";
-    case Cue::kMotion:
-      return "motion";
-    case Cue::kStereoMotion:
-      break;
-  }
-  return "stereo_motion";
-}
-
-std::optional<Cue> parseCueCondition(std::string_view s) {
-  if (s == "stereo") return Cue::kStereo;
-  if (s == "motion") return Cue::kMotion;
-  if (s == "stereo_motion") return Cue::kStereoMotion;
-  return std::nullopt;
-}
-
 std::string_view toString(MotionKind k) {
-  switch (k) {
-    case MotionKind::kRocking:
-      return "rocking";
-    case MotionKind::kContinuous:
-      return "continuous";
-    case MotionKind::kInteractive:
-      break;
-  }
-  return "interactive";
+  return toName(kMotionKindNames, k);
 }
 
 std::optional<MotionKind> parseMotionKind(std::string_view s) {
-  if (s == "rocking") return MotionKind::kRocking;
-  if (s == "continuous") return MotionKind::kContinuous;
-  if (s == "interactive") return MotionKind::kInteractive;
-  return std::nullopt;
+  return parseName(kMotionKindNames, s);
 }
 
 Result<void> validate(const MotionParams& m) {

@@ -10,22 +10,20 @@
 #include <string_view>
 #include <vector>
 
+#include "volume/base/conditions.h"
+#include "volume/base/enum_names.h"
 #include "volume/base/result.h"
 
 namespace dc::viewer {
 
-enum class Cue { kStereo, kMotion, kStereoMotion };
-[[nodiscard]] std::string_view toString(Cue c);  // "stereo", "motion", "stereo_motion"
-[[nodiscard]] std::optional<Cue> parseCueCondition(std::string_view s);
-[[nodiscard]] constexpr bool needsSecondEye(Cue c) {
-  return c != Cue::kMotion;
-}
-[[nodiscard]] constexpr bool needsSequence(Cue c) {
-  return c != Cue::kStereo;
-}
-
+// The cue conditions (dc::Cue, with needsSecondEye and needsSequence) are the study's factor.
 enum class MotionKind { kRocking, kContinuous, kInteractive };
-[[nodiscard]] std::string_view toString(MotionKind k);  // "rocking", "continuous", "interactive"
+inline constexpr EnumNames<MotionKind, 3> kMotionKindNames{{
+    {MotionKind::kRocking, "rocking"},
+    {MotionKind::kContinuous, "continuous"},
+    {MotionKind::kInteractive, "interactive"},
+}};
+[[nodiscard]] std::string_view toString(MotionKind k);
 [[nodiscard]] std::optional<MotionKind> parseMotionKind(std::string_view s);
 
 struct MotionParams {
@@ -33,6 +31,7 @@ struct MotionParams {
   double amplitudeDeg = 10;  // A
   double periodS = 2;        // T (rocking) or one revolution (continuous)
   int frames = 60;           // frames per period precomputed
+  bool operator==(const MotionParams&) const = default;
 };
 // Amplitude in (0, 90], period > 0, frames in [2, 1000].
 [[nodiscard]] Result<void> validate(const MotionParams& m);

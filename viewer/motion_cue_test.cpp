@@ -57,8 +57,8 @@ TEST(MotionCue, Validation) {
   m.frames = 60;
   m.periodS = 0;
   EXPECT_FALSE(validate(m));
-  EXPECT_EQ(parseCueCondition("stereo_motion"), Cue::kStereoMotion);
-  EXPECT_FALSE(parseCueCondition("stereo-motion"));
+  EXPECT_EQ(parseCue("stereo_motion"), Cue::kStereoMotion);
+  EXPECT_FALSE(parseCue("stereo-motion"));
   EXPECT_EQ(parseMotionKind("continuous"), MotionKind::kContinuous);
   EXPECT_FALSE(needsSecondEye(Cue::kMotion));
   EXPECT_FALSE(needsSequence(Cue::kStereo));

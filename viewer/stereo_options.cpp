@@ -8,7 +8,7 @@ namespace dc::viewer {
 using namespace dc::volume;
 
 std::string cameraModelList() {
-  return "off-axis, on-axis, toe-in";
+  return nameList(kCameraModelNames);
 }
 
 Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath) {
@@ -31,18 +31,21 @@ Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o) {
       return badUsage("unknown output mode \"" + o.mode + "\" (one of " + outputModeList() + ")");
     p.mode = *m;
   }
-  auto cue = parseCueCondition(o.cue);
-  if (!cue) return badUsage("unknown cue \"" + o.cue + "\" (stereo, motion, stereo_motion)");
+  auto cue = parseCue(o.cue);
+  if (!cue) return badUsage("unknown cue \"" + o.cue + "\" (" + nameList(kCueNames) + ")");
   p.cue = *cue;
   auto cam = parseCameraModel(o.camera);
   if (!cam) return badUsage("unknown camera \"" + o.camera + "\" (" + cameraModelList() + ")");
   p.model = *cam;
   auto strategy = parsePairStrategy(o.strategy);
-  if (!strategy) return badUsage("unknown pair strategy \"" + o.strategy + "\" (exact, shared)");
+  if (!strategy) {
+    return badUsage("unknown pair strategy \"" + o.strategy + "\" (" +
+                    nameList(kPairStrategyNames) + ")");
+  }
   p.strategy = *strategy;
   auto motion = parseMotionKind(o.motion);
   if (!motion) {
-    return badUsage("unknown motion \"" + o.motion + "\" (rocking, continuous, interactive)");
+    return badUsage("unknown motion \"" + o.motion + "\" (" + nameList(kMotionKindNames) + ")");
   }
   p.motion.kind = *motion;
   p.motion.amplitudeDeg = o.amplitudeDeg;

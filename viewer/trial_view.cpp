@@ -22,38 +22,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string dashed(std::string s) {
-  for (char& c : s) c = c == '_' ? '-' : c;
-  return s;
-}
-
-// The protocol's display block and volume settings as the viewer's scene parameters.
-Result<VolumeSceneParams> sceneParams(const TrialViewParams& t) {
-  StereoOptions o;
-  o.mode = t.stereoOutput == "anaglyph"     ? "anaglyph-dubois"
-           : t.stereoOutput == "interlaced" ? "row-interlaced"
-                                            : dashed(t.stereoOutput);
-  o.camera = dashed(t.stereoCamera);
-  o.cue = t.cue;
-  o.budgetDeg = t.budgetDeg;
-  o.size = t.imageSize;
-  o.amplitudeDeg = t.amplitudeDeg;
-  o.periodS = t.periodS;
-  auto params = sceneParamsFromOptions(o);
-  if (!params) return params;
-  params->display = StereoDisplay{"protocol", t.screenWidthMm, t.screenHeightMm,
-                                  t.widthPx,  t.heightPx,      t.viewingDistanceMm,
-                                  63.0,       params->mode};
-  const std::string mode = t.compositing == "wap" ? "additive" : t.compositing;
-  if (auto m = parseCompositeMode(mode)) params->render.mode = *m;
-  return params;
-}
-
-Result<TransferFunction> trialTransferFunction(const TrialViewParams& t) {
-  if (t.source.rfind("phantom:", 0) == 0) return TransferFunction::preset("phantom-beads");
-  const std::string& n = t.transferFunction;
-  if (n == "bone" || n == "soft-tissue" || n == "skin") return TransferFunction::preset("ct-" + n);
-  return resolveTransferFunction(n);
+// The trial's settings as the volume scene's parameters.
+VolumeSceneParams sceneParams(const TrialViewParams& t) {
+  VolumeSceneParams p;
+  p.display = t.display;
+  p.mode = t.mode;
+  p.model = t.camera;
+  p.cue = t.cue;
+  p.budgetDeg = t.budgetDeg;
+  p.eyeWidthPx = p.eyeHeightPx = t.imageSize;
+  p.motion = t.motion;
+  p.render = t.render;
+  return p;
 }
 
 // The X-ray scene of a trial: radiographs of the data set in a detector fitted to it, the pair
@@ -63,26 +43,24 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), t.imageSize);
   if (!g) return std::unexpected(g.error());
   XraySceneParams p;
-  auto cue = parseCueCondition(t.cue);
-  if (!cue) return badUsage("unknown cue '" + t.cue + "'");
-  p.cue = *cue;
+  p.cue = t.cue;
   p.mode = mode;
   p.thetaLeftDeg = 0;
-  p.thetaRightDeg = t.xrayStereoAngleDeg;
-  if (t.xrayStereoAngleAuto && needsSecondEye(p.cue)) {
+  p.thetaRightDeg = t.xray.stereoAngleDeg;
+  if (t.xray.stereoAngleAuto && needsSecondEye(p.cue)) {
     // The pair's largest parallax on this display meets the protocol's budget: the radiograph
     // is shown one image pixel per screen pixel.
     const auto b =
-        ParallaxBudget::onScreen(t.budgetDeg, t.viewingDistanceMm, t.screenWidthMm / t.widthPx);
+        ParallaxBudget::onScreen(t.budgetDeg, t.display.viewingDistanceMm, t.display.mmPerPixelX());
     auto plan = planPairForVolume(volume, *g, p.drr, p.thetaLeftDeg, b);
     if (!plan) return std::unexpected(plan.error());
     p.thetaRightDeg = plan->secondThetaDeg;
     std::fprintf(stderr, "[study] X-ray pair planned: %s\n", plan->summary().c_str());
   }
-  p.rockAmplitudeDeg = 0.5 * t.xrayMotionRangeDeg;
-  p.rockFrames = t.xrayMotionFrames;
-  p.rockPeriodS = t.periodS;
-  if (t.xrayWindow) p.displayWindow = glm::dvec2((*t.xrayWindow)[0], (*t.xrayWindow)[1]);
+  p.rockAmplitudeDeg = 0.5 * t.xray.motionRangeDeg;
+  p.rockFrames = t.xray.motionFrames;
+  p.rockPeriodS = t.motion.periodS;
+  if (t.xray.window) p.displayWindow = glm::dvec2((*t.xray.window)[0], (*t.xray.window)[1]);
   p.cursorRadiusPx = std::max(3.0, t.imageSize / 96.0);
   return XrayScene::fromVolume(volume, *g, p);
 }
@@ -192,21 +170,23 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
     it = s.volumes.emplace(p.source, std::make_unique<Volume>(std::move(*v))).first;
   }
   s.volume = it->second.get();
-  auto params = sceneParams(p);
-  if (!params) return std::unexpected(params.error());
-  if (p.system == "xray") {
-    auto x = xrayScene(*s.volume, p, params->mode);
-    if (!x) return std::unexpected(x.error());
-    s.scene = makeXrayLoopScene(std::move(*x), nullptr, stderr);
-  } else if (p.system == "volume") {
-    auto tf = trialTransferFunction(p);
-    if (!tf) return std::unexpected(tf.error());
-    auto scene = VolumeScene::create(*s.volume, *tf, *params);
-    if (!scene) return std::unexpected(scene.error());
-    s.volumeScene = std::move(*scene);
-    s.scene = makeVolumeLoopScene(*s.volumeScene, stderr);
-  } else {
-    return badUsage("unknown system '" + p.system + "'");
+  const VolumeSceneParams params = sceneParams(p);
+  switch (p.system) {
+    case StudySystem::kXray: {
+      auto x = xrayScene(*s.volume, p, params.mode);
+      if (!x) return std::unexpected(x.error());
+      s.scene = makeXrayLoopScene(std::move(*x), nullptr, stderr);
+      break;
+    }
+    case StudySystem::kVolume: {
+      auto tf = resolveTransferFunction(p.transferFunction);
+      if (!tf) return std::unexpected(tf.error());
+      auto scene = VolumeScene::create(*s.volume, *tf, params);
+      if (!scene) return std::unexpected(scene.error());
+      s.volumeScene = std::move(*scene);
+      s.scene = makeVolumeLoopScene(*s.volumeScene, stderr);
+      break;
+    }
   }
   if (auto ok = s.openWindow(p.title); !ok) return ok;
   return s.scene->prepare(*s.presenter);

@@ -1,6 +1,6 @@
-// One study trial in the viewer's window, behind a header free of rendering types (so that
-// study/run can include it beside study/data, whose DepthCue differs from volume's): the
-// protocol's settings in plain words, the cursor in unit-cube coordinates of the data set.
+// One study trial in the viewer's window: the trial's settings in the viewer's own types
+// (study/run maps a protocol's onto them; nothing here reads the protocol's words), the cursor
+// in unit-cube coordinates of the data set.
 #pragma once
 
 #include <array>
@@ -10,29 +10,43 @@
 #include <string>
 #include <vector>
 
+#include "viewer/display_profile.h"
+#include "viewer/motion_cue.h"
+#include "viewer/output_mode.h"
+#include "viewer/stereo_camera.h"
+#include "volume/base/conditions.h"
 #include "volume/base/result.h"
+#include "volume/render_settings.h"
 
 namespace dc::viewer {
 
+// The X-ray system: the pair's scan-angle difference, the gantry sweep and frames of the motion
+// cue (radiographs synthesised from the data set).
+struct XrayTrialParams {
+  double stereoAngleDeg = 0;
+  bool stereoAngleAuto = false;  // plan the pair for the parallax budget instead
+  double motionRangeDeg = 0;
+  int motionFrames = 0;
+  std::optional<std::array<double, 2>> window;  // radiograph display window; auto if absent
+
+  bool operator==(const XrayTrialParams&) const = default;
+};
+
+// Every member is set by the caller: the defaults of a study are the protocol's.
 struct TrialViewParams {
-  std::string source;             // data set: file or phantom:head[:N]
-  std::string system = "volume";  // volume | xray (radiographs synthesised from the data set)
-  std::string cue;                // stereo | motion | stereo_motion
-  double screenWidthMm = 520, screenHeightMm = 325, viewingDistanceMm = 700;
-  int widthPx = 1920, heightPx = 1200;
-  double budgetDeg = 1.5;
-  std::string stereoOutput = "anaglyph";  // anaglyph | quad_buffer | side_by_side | interlaced
-  std::string stereoCamera = "off_axis";
-  std::string compositing = "dvr";
-  std::string transferFunction = "bone";
-  int imageSize = 512;
-  double amplitudeDeg = 15, periodS = 4;
-  // X-ray: the pair's scan-angle difference, the gantry sweep and frames of the motion cue.
-  double xrayStereoAngleDeg = 4, xrayMotionRangeDeg = 20;
-  bool xrayStereoAngleAuto = false;  // plan the pair for the parallax budget instead
-  int xrayMotionFrames = 24;
-  std::optional<std::array<double, 2>> xrayWindow;  // radiograph display window; auto if absent
-  std::string title = "DepthCue study";             // the window's, set once the trial is ready
+  std::string source;  // data set: file or phantom:head[:N]
+  StudySystem system = StudySystem::kVolume;
+  Cue cue = Cue::kStereo;
+  DisplayProfile display;  // the screen, its pixels and the viewing distance
+  double budgetDeg = 0;    // parallax budget β (seed 004 §4.2)
+  OutputMode mode = OutputMode::kAnaglyphDubois;
+  CameraModel camera = CameraModel::kOffAxis;
+  int imageSize = 0;              // pixels per eye side; the X-ray detector is fitted to it
+  MotionParams motion;            // the volume's rocking; its period is the X-ray sweep's too
+  volume::RenderSettings render;  // the volume system's
+  std::string transferFunction;   // a preset name (TransferFunction::presetNames) or a JSON file
+  XrayTrialParams xray;
+  std::string title;  // the window's, set once the trial is ready
 
   bool operator==(const TrialViewParams&) const = default;
 };

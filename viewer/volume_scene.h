@@ -21,7 +21,7 @@
 namespace dc::viewer {
 
 struct VolumeSceneParams {
-  StereoDisplay display;
+  DisplayProfile display;
   OutputMode mode = OutputMode::kAnaglyphDubois;
   CameraModel model = CameraModel::kOffAxis;
   std::optional<double> eyeSeparationMm;

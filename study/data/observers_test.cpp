@@ -10,7 +10,7 @@
 namespace dc::study {
 namespace {
 
-PlannedTrial plannedTrial(int index, StudySystem s, CueCondition c) {
+PlannedTrial plannedTrial(int index, StudySystem s, Cue c) {
   return PlannedTrial{index, s, c, false, "d", "f", {0.4, 0.5, 0.6}};
 }
 
@@ -24,7 +24,7 @@ TEST(CursorScript, ParsesBlocksAndFeedback) {
   ASSERT_EQ(s->trials.size(), 2u);
   EXPECT_EQ(s->feedback, "Stereo was easy; motion \"wobbly\"");
   ScriptedObserver o(*s);
-  ASSERT_TRUE(o.beginTrial(plannedTrial(1, StudySystem::kXray, CueCondition::kStereo), {}));
+  ASSERT_TRUE(o.beginTrial(plannedTrial(1, StudySystem::kXray, Cue::kStereo), {}));
   EXPECT_TRUE(o.actionsUntil(0.2).empty());
   auto a = o.actionsUntil(1.0);
   ASSERT_EQ(a.size(), 2u);
@@ -32,7 +32,7 @@ TEST(CursorScript, ParsesBlocksAndFeedback) {
   EXPECT_DOUBLE_EQ(a[0].value[0], 0.41);
   EXPECT_EQ(a[1].kind, CursorAction::Kind::kConfirm);
   EXPECT_TRUE(o.actionsUntil(5.0).empty());
-  EXPECT_FALSE(o.beginTrial(plannedTrial(2, StudySystem::kXray, CueCondition::kStereo), {}));
+  EXPECT_FALSE(o.beginTrial(plannedTrial(2, StudySystem::kXray, Cue::kStereo), {}));
 }
 
 TEST(CursorScript, EveryErrorHasItsLine) {
@@ -53,8 +53,8 @@ TEST(SimulatedObserver, IsDeterministicPerSeedAndTrial) {
   // The same seed and trial give the same actions; another seed does not.
   auto run = [](std::uint64_t seed, int index) {
     SimulatedObserver o(seed);
-    EXPECT_TRUE(o.beginTrial(plannedTrial(index, StudySystem::kVolume, CueCondition::kMotion),
-                             {0.5, 0.5, 0.5}));
+    EXPECT_TRUE(
+        o.beginTrial(plannedTrial(index, StudySystem::kVolume, Cue::kMotion), {0.5, 0.5, 0.5}));
     return o.actionsUntil(1e9);
   };
   const auto a = run(7, 3), b = run(7, 3), c = run(8, 3);
@@ -71,7 +71,7 @@ struct CaseStats {
   double meanDistance = 0, meanDepthError = 0, meanTime = 0;
 };
 
-CaseStats simulate(StudySystem sys, CueCondition cue, int n) {
+CaseStats simulate(StudySystem sys, Cue cue, int n) {
   CaseStats st;
   for (int i = 0; i < n; ++i) {
     SimulatedObserver o(1000 + i);
@@ -94,9 +94,9 @@ TEST(SimulatedObserver, StereoHelpsDepthMostAndBothCuesBest) {
   // Mean depth error: stereo+motion < stereo < motion, in both systems; distances and times
   // lie in the range of seed 004's Table 4 (X-ray less accurate than volume).
   for (StudySystem sys : {StudySystem::kXray, StudySystem::kVolume}) {
-    const auto s = simulate(sys, CueCondition::kStereo, 2000);
-    const auto m = simulate(sys, CueCondition::kMotion, 2000);
-    const auto b = simulate(sys, CueCondition::kStereoMotion, 2000);
+    const auto s = simulate(sys, Cue::kStereo, 2000);
+    const auto m = simulate(sys, Cue::kMotion, 2000);
+    const auto b = simulate(sys, Cue::kStereoMotion, 2000);
     EXPECT_LT(b.meanDepthError, s.meanDepthError);
     EXPECT_LT(s.meanDepthError, m.meanDepthError);
     for (const auto& c : {s, m, b}) {
@@ -106,8 +106,8 @@ TEST(SimulatedObserver, StereoHelpsDepthMostAndBothCuesBest) {
       EXPECT_LT(c.meanTime, 100.0);
     }
   }
-  EXPECT_GT(simulate(StudySystem::kXray, CueCondition::kStereo, 2000).meanDistance,
-            simulate(StudySystem::kVolume, CueCondition::kStereo, 2000).meanDistance);
+  EXPECT_GT(simulate(StudySystem::kXray, Cue::kStereo, 2000).meanDistance,
+            simulate(StudySystem::kVolume, Cue::kStereo, 2000).meanDistance);
 }
 
 }  // namespace

@@ -26,8 +26,7 @@ void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayPro
   c.number(j, p, "viewing_distance_mm", d.viewingDistanceMm, 1.0, 1e5);
   c.number(j, p, "refresh_hz", d.refreshHz, 1.0, 1000.0);
   c.number(j, p, "parallax_budget_deg", d.parallaxBudgetDeg, 0.01, 10.0);
-  c.choice(j, p, "stereo_output", d.stereoOutput,
-           {"anaglyph", "quad_buffer", "side_by_side", "interlaced"});
+  c.choice(j, p, "stereo_output", d.stereoOutput, kStereoOutputNames);
   if (const json* r = c.member(j, p, "resolution", false)) {
     std::array<double, 2> px{};
     if (c.numbers(*r, childPointer(p, "resolution"), px, 1, 16384)) {
@@ -61,9 +60,14 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
                 {"compositing", "transfer_function", "stereo_camera", "motion_amplitude_deg",
                  "motion_period_s", "image_size"}))
     return;
-  c.choice(j, p, "compositing", v.compositing, {"dvr", "mip", "minip", "wap"});
-  c.text(j, p, "transfer_function", v.transferFunction);
-  c.choice(j, p, "stereo_camera", v.stereoCamera, {"off_axis", "on_axis", "toe_in"});
+  c.choice(j, p, "compositing", v.compositing, kCompositingNames);
+  std::string tf;
+  c.text(j, p, "transfer_function", tf);
+  if (!tf.empty()) {
+    v.transferFunction.tissue = parseName(kTissuePresetNames, tf);
+    v.transferFunction.nameOrPath = v.transferFunction.tissue ? "" : tf;
+  }
+  c.choice(j, p, "stereo_camera", v.stereoCamera, kStereoCameraNames);
   c.number(j, p, "motion_amplitude_deg", v.motionAmplitudeDeg, 0.0, 90.0);
   c.number(j, p, "motion_period_s", v.motionPeriodS, 0.1, 600.0);
   c.integer(j, p, "image_size", v.imageSize, 16, 8192);
@@ -75,19 +79,16 @@ void readSystems(JsonChecker& c, const json& j, Protocol& pr) {
     c.error(p, "systems must be a non-empty array of {\"system\", \"dataset\", \"settings\"}");
     return;
   }
-  std::set<std::string> seen;
+  std::set<StudySystem> seen;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string sp = childPointer(p, i);
     if (!c.object(j[i], sp, {"system", "dataset", "settings"})) continue;
     SystemSpec s;
-    std::string name;
-    c.choice(j[i], sp, "system", name, {"xray", "volume"}, true);
-    if (!name.empty()) {
-      s.system = *parseSystem(name);
-      if (!seen.insert(name).second) c.error(sp, "system \"" + name + "\" is listed twice");
-    }
+    const bool known = c.choice(j[i], sp, "system", s.system, kStudySystemNames, true);
+    if (known && !seen.insert(s.system).second)
+      c.error(sp, "system \"" + std::string(toString(s.system)) + "\" is listed twice");
     c.text(j[i], sp, "dataset", s.dataset, true);
-    if (const json* st = c.member(j[i], sp, "settings", false); st && !name.empty()) {
+    if (const json* st = c.member(j[i], sp, "settings", false); st && known) {
       if (s.system == StudySystem::kXray)
         readXray(c, *st, childPointer(sp, "settings"), s.xray);
       else
@@ -100,7 +101,7 @@ void readSystems(JsonChecker& c, const json& j, Protocol& pr) {
 void readCues(JsonChecker& c, const json& j, Protocol& pr) {
   const std::string p = "/cues";
   if (!j.is_array() || j.empty()) {
-    c.error(p, "cues must be a non-empty array of \"stereo\", \"motion\", \"stereo_motion\"");
+    c.error(p, "cues must be a non-empty array of \"" + nameList(kCueNames, "\", \"") + "\"");
     return;
   }
   for (std::size_t i = 0; i < j.size(); ++i) {
@@ -108,7 +109,7 @@ void readCues(JsonChecker& c, const json& j, Protocol& pr) {
     auto cue = j[i].is_string() ? parseCue(j[i].get<std::string>()) : std::nullopt;
     if (!cue) {
       c.error(cp, JsonChecker::name(cp) + " = " + j[i].dump() +
-                      " is not one of: stereo, motion, stereo_motion");
+                      " is not one of: " + nameList(kCueNames));
     } else if (std::find(pr.cues.begin(), pr.cues.end(), *cue) != pr.cues.end()) {
       c.error(cp, "cue \"" + j[i].get<std::string>() + "\" is listed twice");
     } else {
@@ -122,7 +123,7 @@ void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSp
   if (j.is_string()) {
     if (j.get<std::string>() != "phantom") {
       c.error(p, JsonChecker::name(p) + " must be \"phantom\" or an array of feature points");
-    } else if (!d.source.starts_with("phantom:")) {
+    } else if (!d.isPhantom()) {
       c.error(p, "features \"phantom\" needs a phantom source, not \"" + d.source + "\"");
     } else {
       d.phantomFeatures = true;
@@ -177,7 +178,7 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
     c.text(j[i], dp, "id", d.id, true);
     if (!d.id.empty() && pr.dataset(d.id)) c.error(dp, "data set \"" + d.id + "\" twice");
     c.text(j[i], dp, "source", d.source, true);
-    if (!d.source.empty() && !d.source.starts_with("phantom:")) {
+    if (!d.source.empty() && !d.isPhantom()) {
       namespace fs = std::filesystem;
       fs::path sp(d.source);
       if (sp.is_relative()) sp = fs::path(baseDir) / sp;
@@ -214,8 +215,8 @@ void readTrials(JsonChecker& c, const json& j, TrialSettings& t) {
 void readCounterbalancing(JsonChecker& c, const json& j, Counterbalancing& cb) {
   const std::string p = "/counterbalancing";
   if (!c.object(j, p, {"cue_order", "system_order", "shuffle_features", "seed"})) return;
-  c.choice(j, p, "cue_order", cb.cueOrder, {"latin_square", "fixed"});
-  c.choice(j, p, "system_order", cb.systemOrder, {"alternate", "fixed"});
+  c.choice(j, p, "cue_order", cb.cueOrder, kCueOrderNames);
+  c.choice(j, p, "system_order", cb.systemOrder, kSystemOrderNames);
   c.boolean(j, p, "shuffle_features", cb.shuffleFeatures);
   if (const json* s = c.member(j, p, "seed", false)) {
     if (!s->is_number_unsigned())
@@ -304,35 +305,6 @@ std::string textDigest(std::string_view text) {
     h *= 1099511628211ull;
   }
   return strf("%016llx", static_cast<unsigned long long>(h));
-}
-
-std::string_view toString(StudySystem s) {
-  return s == StudySystem::kXray ? "xray" : "volume";
-}
-
-std::string_view toString(CueCondition c) {
-  switch (c) {
-    case CueCondition::kStereo:
-      return "stereo";
-    case CueCondition::kMotion:
-      return "motion";
-    case CueCondition::kStereoMotion:
-      return "stereo_motion";
-  }
-  return "?";
-}
-
-std::optional<StudySystem> parseSystem(std::string_view s) {
-  if (s == "xray") return StudySystem::kXray;
-  if (s == "volume") return StudySystem::kVolume;
-  return std::nullopt;
-}
-
-std::optional<CueCondition> parseCue(std::string_view s) {
-  if (s == "stereo") return CueCondition::kStereo;
-  if (s == "motion") return CueCondition::kMotion;
-  if (s == "stereo_motion") return CueCondition::kStereoMotion;
-  return std::nullopt;
 }
 
 }  // namespace dc::study

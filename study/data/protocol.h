@@ -1,6 +1,8 @@
 // A study protocol (JSON, protocols/*.json): systems, cue conditions, data sets with their
 // feature points, trials, display profile, rendering settings and counterbalancing. Loading
-// validates everything and reports every mistake at once, each with its file and line.
+// validates everything and reports every mistake at once, each with its file and line, and
+// turns every setting into its enum or number: nothing downstream parses the file's words.
+// Each enum's table below holds the file's spellings; study/run maps them to the viewer's.
 #pragma once
 
 #include <array>
@@ -11,17 +13,65 @@
 #include <string_view>
 #include <vector>
 
+#include "volume/base/conditions.h"
+#include "volume/base/enum_names.h"
 #include "volume/base/result.h"
 
 namespace dc::study {
 
-enum class StudySystem { kXray, kVolume };
-enum class CueCondition { kStereo, kMotion, kStereoMotion };
+// The systems and cues ("systems"[].system, "cues") are dc::StudySystem and dc::Cue.
 
-[[nodiscard]] std::string_view toString(StudySystem s);   // "xray" | "volume"
-[[nodiscard]] std::string_view toString(CueCondition c);  // "stereo" | "motion" | "stereo_motion"
-[[nodiscard]] std::optional<StudySystem> parseSystem(std::string_view s);
-[[nodiscard]] std::optional<CueCondition> parseCue(std::string_view s);
+// display.stereo_output: how the pair reaches the eyes.
+enum class StereoOutput { kAnaglyph, kQuadBuffer, kSideBySide, kInterlaced };
+inline constexpr EnumNames<StereoOutput, 4> kStereoOutputNames{{
+    {StereoOutput::kAnaglyph, "anaglyph"},
+    {StereoOutput::kQuadBuffer, "quad_buffer"},
+    {StereoOutput::kSideBySide, "side_by_side"},
+    {StereoOutput::kInterlaced, "interlaced"},
+}};
+
+// settings.compositing of the volume system (seed 004 §5.2.1; wap: weighted additive).
+enum class Compositing { kDvr, kMip, kMinip, kWap };
+inline constexpr EnumNames<Compositing, 4> kCompositingNames{{
+    {Compositing::kDvr, "dvr"},
+    {Compositing::kMip, "mip"},
+    {Compositing::kMinip, "minip"},
+    {Compositing::kWap, "wap"},
+}};
+
+// settings.stereo_camera of the volume system (seed 004 eq. 8–21).
+enum class StereoCamera { kOffAxis, kOnAxis, kToeIn };
+inline constexpr EnumNames<StereoCamera, 3> kStereoCameraNames{{
+    {StereoCamera::kOffAxis, "off_axis"},
+    {StereoCamera::kOnAxis, "on_axis"},
+    {StereoCamera::kToeIn, "toe_in"},
+}};
+
+// settings.transfer_function of the volume system: one of the CT tissue presets, or else the
+// name of another preset or a JSON file (`TransferFunctionSetting::nameOrPath`).
+enum class TissuePreset { kBone, kSoftTissue, kSkin };
+inline constexpr EnumNames<TissuePreset, 3> kTissuePresetNames{{
+    {TissuePreset::kBone, "bone"},
+    {TissuePreset::kSoftTissue, "soft-tissue"},
+    {TissuePreset::kSkin, "skin"},
+}};
+struct TransferFunctionSetting {
+  std::optional<TissuePreset> tissue = TissuePreset::kBone;
+  std::string nameOrPath;  // when tissue is empty
+  bool operator==(const TransferFunctionSetting&) const = default;
+};
+
+// counterbalancing.cue_order and .system_order.
+enum class CueOrder { kLatinSquare, kFixed };
+inline constexpr EnumNames<CueOrder, 2> kCueOrderNames{{
+    {CueOrder::kLatinSquare, "latin_square"},
+    {CueOrder::kFixed, "fixed"},
+}};
+enum class SystemOrder { kAlternate, kFixed };
+inline constexpr EnumNames<SystemOrder, 2> kSystemOrderNames{{
+    {SystemOrder::kAlternate, "alternate"},
+    {SystemOrder::kFixed, "fixed"},
+}};
 
 struct FeaturePoint {
   std::string id;
@@ -31,6 +81,7 @@ struct FeaturePoint {
 struct DatasetSpec {
   std::string id;
   std::string source;  // "phantom:head[:N]" or a path (resolved against the protocol's folder)
+  [[nodiscard]] bool isPhantom() const { return source.starts_with("phantom:"); }
   bool phantomFeatures = false;        // "features": "phantom": the phantom's beads, resolved later
   std::vector<FeaturePoint> features;  // empty until resolved when phantomFeatures
 };
@@ -41,8 +92,8 @@ struct DisplayProfile {
   double viewingDistanceMm = 700.0;
   std::array<int, 2> resolutionPx{1920, 1200};
   double refreshHz = 60.0;
-  double parallaxBudgetDeg = 1.5;         // seed 004: eye separation from a parallax budget
-  std::string stereoOutput = "anaglyph";  // anaglyph | quad_buffer | side_by_side | interlaced
+  double parallaxBudgetDeg = 1.5;  // seed 004: eye separation from a parallax budget
+  StereoOutput stereoOutput = StereoOutput::kAnaglyph;
 };
 
 struct XraySettings {
@@ -54,10 +105,10 @@ struct XraySettings {
 };
 
 struct VolumeSettings {
-  std::string compositing = "dvr";  // dvr | mip | minip | wap
-  std::string transferFunction = "bone";
-  std::string stereoCamera = "off_axis";  // off_axis | on_axis | toe_in (seed 004 eq. 8–21)
-  double motionAmplitudeDeg = 15.0;       // kinetic depth effect: rocking amplitude
+  Compositing compositing = Compositing::kDvr;
+  TransferFunctionSetting transferFunction;
+  StereoCamera stereoCamera = StereoCamera::kOffAxis;
+  double motionAmplitudeDeg = 15.0;  // kinetic depth effect: rocking amplitude
   double motionPeriodS = 4.0;
   int imageSize = 512;
 };
@@ -77,8 +128,8 @@ struct TrialSettings {
 };
 
 struct Counterbalancing {
-  std::string cueOrder = "latin_square";  // latin_square | fixed
-  std::string systemOrder = "alternate";  // alternate | fixed
+  CueOrder cueOrder = CueOrder::kLatinSquare;
+  SystemOrder systemOrder = SystemOrder::kAlternate;
   bool shuffleFeatures = true;
   std::uint64_t seed = 1;
 };
@@ -88,7 +139,7 @@ struct Protocol {
   std::string name;
   std::string description;
   std::vector<SystemSpec> systems;  // in the listed order
-  std::vector<CueCondition> cues;
+  std::vector<Cue> cues;
   std::vector<DatasetSpec> datasets;
   TrialSettings trials;
   DisplayProfile display;

@@ -124,18 +124,25 @@ void JsonChecker::text(const nlohmann::json& obj, const std::string& pointer, st
 void JsonChecker::choice(const nlohmann::json& obj, const std::string& pointer,
                          std::string_view key, std::string& out,
                          std::initializer_list<std::string_view> options, bool required) {
+  (void)choiceText(obj, pointer, key, out, std::span(options.begin(), options.size()), required);
+}
+
+bool JsonChecker::choiceText(const nlohmann::json& obj, const std::string& pointer,
+                             std::string_view key, std::string& out,
+                             std::span<const std::string_view> options, bool required) {
   std::string s;
   const std::size_t before = errors_.size();
   text(obj, pointer, key, s, required);
-  if (errors_.size() != before || s.empty()) return;
+  if (errors_.size() != before || s.empty()) return false;
   if (std::find(options.begin(), options.end(), s) != options.end()) {
     out = s;
-    return;
+    return true;
   }
   std::string known;
   for (auto o : options) known += (known.empty() ? "" : ", ") + std::string(o);
   const std::string p = childPointer(pointer, key);
   error(p, name(p) + " = \"" + s + "\" is not one of: " + known);
+  return false;
 }
 
 void JsonChecker::boolean(const nlohmann::json& obj, const std::string& pointer,

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/data/json_lines.h"
+#include "volume/base/enum_names.h"
 #include "volume/base/result.h"
 
 namespace dc::study {
@@ -42,6 +44,17 @@ class JsonChecker {
   void choice(const nlohmann::json& obj, const std::string& pointer, std::string_view key,
               std::string& out, std::initializer_list<std::string_view> options,
               bool required = false);
+  // One of the table's names, read into its enum value; true when it was.
+  template <class E, std::size_t N>
+  bool choice(const nlohmann::json& obj, const std::string& pointer, std::string_view key, E& out,
+              const EnumNames<E, N>& table, bool required = false) {
+    std::array<std::string_view, N> options;
+    for (std::size_t i = 0; i < N; ++i) options[i] = table[i].name;
+    std::string s;
+    if (!choiceText(obj, pointer, key, s, options, required)) return false;
+    out = *parseName(table, s);
+    return true;
+  }
   void boolean(const nlohmann::json& obj, const std::string& pointer, std::string_view key,
                bool& out);
   // A JSON array of exactly N numbers in [lo, hi].
@@ -72,6 +85,10 @@ class JsonChecker {
   [[nodiscard]] static std::string rangeText(double lo, double hi);
 
  private:
+  // true when obj[key] is present and one of options (then in out); reported otherwise.
+  bool choiceText(const nlohmann::json& obj, const std::string& pointer, std::string_view key,
+                  std::string& out, std::span<const std::string_view> options, bool required);
+
   const JsonLines& lines_;
   std::string file_;
   std::vector<Error> errors_;

@@ -32,7 +32,7 @@ TEST(Protocol, ShippedProtocolsLoad) {
   auto rep = loadProtocol(kSource + "/protocols/replication.json");
   ASSERT_TRUE(rep);
   EXPECT_EQ(rep->trials.perCondition, 6);
-  EXPECT_EQ(rep->systems[1].volume.stereoCamera, "off_axis");
+  EXPECT_EQ(rep->systems[1].volume.stereoCamera, StereoCamera::kOffAxis);
 }
 
 TEST(Protocol, EveryMistakeIsListedWithItsLine) {
@@ -158,6 +158,66 @@ TEST(Protocol, XrayStereoAngleMayBePlanned) {
   ASSERT_FALSE(bad);
   EXPECT_NE(messages(bad.error()).find("stereo_angle_deg must be a number"), std::string::npos)
       << messages(bad.error());
+}
+
+TEST(Protocol, SettingsAreTypedWhenRead) {
+  // Every word of the file becomes its enum when the file is read, in the file's spellings; a
+  // transfer function that is no tissue preset is kept as a name or path; bad words are
+  // reported with their line.
+  auto parse = [](const std::string& display, const std::string& volume,
+                  const std::string& counterbalancing) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "t",
+      "datasets": [{"id": "d", "source": "phantom:head:10", "features": "phantom"}],
+      "systems": [{"system": "volume", "dataset": "d", "settings": )" +
+                             volume + R"(}],
+      "cues": ["stereo_motion", "motion"], "trials": {"per_condition": 1},
+      "display": )" + display +
+                             R"(,
+      "counterbalancing": )" +
+                             counterbalancing + "}",
+                         "t.json", ".");
+  };
+  auto p = parse(R"({"stereo_output": "side_by_side"})",
+                 R"({"compositing": "wap", "stereo_camera": "toe_in",
+                     "transfer_function": "soft-tissue"})",
+                 R"({"cue_order": "fixed", "system_order": "fixed"})");
+  ASSERT_TRUE(p) << messages(p.error());
+  EXPECT_EQ(p->display.stereoOutput, StereoOutput::kSideBySide);
+  const VolumeSettings& v = p->systems[0].volume;
+  EXPECT_EQ(v.compositing, Compositing::kWap);
+  EXPECT_EQ(v.stereoCamera, StereoCamera::kToeIn);
+  EXPECT_EQ(v.transferFunction.tissue, TissuePreset::kSoftTissue);
+  EXPECT_EQ(p->counterbalancing.cueOrder, CueOrder::kFixed);
+  EXPECT_EQ(p->counterbalancing.systemOrder, SystemOrder::kFixed);
+  EXPECT_EQ(p->cues, (std::vector<Cue>{Cue::kStereoMotion, Cue::kMotion}));
+
+  auto defaults = parse("{}", "{}", "{}");
+  ASSERT_TRUE(defaults) << messages(defaults.error());
+  EXPECT_EQ(defaults->display.stereoOutput, StereoOutput::kAnaglyph);
+  EXPECT_EQ(defaults->systems[0].volume.compositing, Compositing::kDvr);
+  EXPECT_EQ(defaults->systems[0].volume.transferFunction.tissue, TissuePreset::kBone);
+  EXPECT_EQ(defaults->counterbalancing.cueOrder, CueOrder::kLatinSquare);
+
+  auto named = parse("{}", R"({"transfer_function": "tf/lungs.json"})", "{}");
+  ASSERT_TRUE(named) << messages(named.error());
+  EXPECT_FALSE(named->systems[0].volume.transferFunction.tissue);
+  EXPECT_EQ(named->systems[0].volume.transferFunction.nameOrPath, "tf/lungs.json");
+
+  auto bad = parse(R"({"stereo_output": "anaglyph-dubois"})", R"({"compositing": "additive"})",
+                   R"({"cue_order": "random"})");
+  ASSERT_FALSE(bad);
+  const std::string m = messages(bad.error());
+  EXPECT_NE(m.find("t.json:3: systems[0].settings.compositing = \"additive\" is not one of: "
+                   "dvr, mip, minip, wap"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("t.json:5: display.stereo_output = \"anaglyph-dubois\" is not one of: "
+                   "anaglyph, quad_buffer, side_by_side, interlaced"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("counterbalancing.cue_order = \"random\" is not one of: latin_square, fixed"),
+            std::string::npos)
+      << m;
 }
 
 TEST(Protocol, DigestChangesWithTheText) {

@@ -42,13 +42,13 @@ Result<SessionPlan> makeSessionPlan(const Protocol& pr, int participantNumber) {
   for (const auto& s : pr.systems) plan.systemOrder.push_back(s.system);
   std::vector<const SystemSpec*> systems;
   for (const auto& s : pr.systems) systems.push_back(&s);
-  if (pr.counterbalancing.systemOrder == "alternate" && participantNumber % 2 == 0) {
+  if (pr.counterbalancing.systemOrder == SystemOrder::kAlternate && participantNumber % 2 == 0) {
     std::reverse(systems.begin(), systems.end());
     std::reverse(plan.systemOrder.begin(), plan.systemOrder.end());
   }
   std::vector<int> order(pr.cues.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  if (pr.counterbalancing.cueOrder == "latin_square") {
+  if (pr.counterbalancing.cueOrder == CueOrder::kLatinSquare) {
     order = conditionOrder(static_cast<int>(pr.cues.size()), participantNumber);
   }
   for (int c : order) plan.cueOrder.push_back(pr.cues[c]);
@@ -60,7 +60,7 @@ Result<SessionPlan> makeSessionPlan(const Protocol& pr, int participantNumber) {
     if (!ds || ds->features.empty()) {
       return badInput(pr.file, "data set \"" + sys->dataset + "\" has no feature points");
     }
-    for (CueCondition cue : plan.cueOrder) {
+    for (Cue cue : plan.cueOrder) {
       const int practice = pr.trials.practicePerCondition;
       const int total = practice + pr.trials.perCondition;
       const auto seq =

@@ -14,7 +14,7 @@ namespace dc::study {
 struct PlannedTrial {
   int index = 0;  // position in the session, 0-based: the trial_index stored
   StudySystem system = StudySystem::kVolume;
-  CueCondition cue = CueCondition::kStereo;
+  Cue cue = Cue::kStereo;
   bool isPractice = false;
   std::string dataset;
   std::string feature;
@@ -24,7 +24,7 @@ struct PlannedTrial {
 struct SessionPlan {
   int participantNumber = 0;
   std::vector<StudySystem> systemOrder;
-  std::vector<CueCondition> cueOrder;  // from the balanced Latin square row of the participant
+  std::vector<Cue> cueOrder;  // from the balanced Latin square row of the participant
   std::vector<PlannedTrial> trials;
 };
 

@@ -35,9 +35,9 @@ std::string freshPath(const std::string& name) {
   return p.string();
 }
 
-TrialResult resultFor(const ActiveSession& s, int index) {
+TrialRecord resultFor(const ActiveSession& s, int index) {
   const auto& t = s.plan.trials[index];
-  TrialResult r;
+  TrialRecord r;
   r.sessionId = s.info.sessionId;
   r.trialIndex = index;
   r.system = std::string(toString(t.system));
@@ -53,7 +53,7 @@ TEST(SessionPlan, FollowsTheProtocolAndTheLatinSquare) {
   // 2 systems × 3 cues × (1 practice + 3) trials; cue order is the participant's square row;
   // each condition's features are all used once before any repeats.
   const Protocol p = testProtocol();
-  std::set<std::vector<CueCondition>> orders;
+  std::set<std::vector<Cue>> orders;
   for (int n = 1; n <= 6; ++n) {
     auto plan = makeSessionPlan(p, n);
     ASSERT_TRUE(plan);

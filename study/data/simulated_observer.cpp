@@ -29,23 +29,23 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
 
 }  // namespace
 
-CueModel simulatedCueModel(StudySystem system, CueCondition cue) {
+CueModel simulatedCueModel(StudySystem system, Cue cue) {
   if (system == StudySystem::kXray) {
     switch (cue) {
-      case CueCondition::kStereo:
+      case Cue::kStereo:
         return {0.020, 0.050, 55.0};
-      case CueCondition::kMotion:
+      case Cue::kMotion:
         return {0.020, 0.068, 70.0};
-      case CueCondition::kStereoMotion:
+      case Cue::kStereoMotion:
         return {0.018, 0.040, 45.0};
     }
   }
   switch (cue) {
-    case CueCondition::kStereo:
+    case Cue::kStereo:
       return {0.009, 0.022, 86.0};
-    case CueCondition::kMotion:
+    case Cue::kMotion:
       return {0.009, 0.030, 79.0};
-    case CueCondition::kStereoMotion:
+    case Cue::kStereoMotion:
       return {0.008, 0.016, 68.0};
   }
   return {};

@@ -18,7 +18,7 @@ struct CueModel {
 
 // Stereo narrows the depth error most, motion less, both together most; the volume system is
 // more accurate than X-ray but slower (seed 004 Table 4: distances 0.03–0.10, times 44–87 s).
-[[nodiscard]] CueModel simulatedCueModel(StudySystem system, CueCondition cue);
+[[nodiscard]] CueModel simulatedCueModel(StudySystem system, Cue cue);
 
 class SimulatedObserver final : public Observer {
  public:

@@ -59,7 +59,7 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
   if (options.readOnly) {
     auto v = store.schemaVersion();
     if (!v) return std::unexpected(v.error());
-    if (*v < 1) return badInput(path, "not a CueCondition study database (no schema_version)");
+    if (*v < 1) return badInput(path, "not a DepthCue study database (no schema_version)");
     if (*v > kStudySchemaVersion) {
       return badInput(path, strf("database schema version %d is newer than this DepthCue (%d)", *v,
                                  kStudySchemaVersion));
@@ -235,7 +235,7 @@ Result<void> StudyStore::noteResumed(std::int64_t sessionId) {
   return {};
 }
 
-Result<void> StudyStore::recordTrial(const TrialResult& t, const FrameTiming& timing) {
+Result<void> StudyStore::recordTrial(const TrialRecord& t, const FrameTiming& timing) {
   auto tx = db::Transaction::begin(db_);
   if (!tx) return std::unexpected(fail(tx.error()));
   auto st = db_.prepare(
@@ -299,8 +299,8 @@ Result<std::optional<std::string>> StudyStore::feedback(std::int64_t sessionId) 
 Result<std::vector<TrialRecord>> StudyStore::trialResults() {
   auto st = db_.prepare(
       "SELECT participant_id, session_id, system, cue, trial_index, is_practice, target_x, "
-      "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at "
-      "FROM trial_results ORDER BY session_id, trial_index");
+      "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at, "
+      "dataset, feature, timed_out FROM trial_results ORDER BY session_id, trial_index");
   if (!st) return std::unexpected(fail(st.error()));
   std::vector<TrialRecord> out;
   for (;;) {
@@ -322,6 +322,9 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
     r.timeS = st->getDouble(13);
     r.source = st->getText(14);
     r.completedAt = st->getText(15);
+    r.dataset = st->getText(16);
+    r.feature = st->getText(17);
+    r.timedOut = st->getInt64(18) != 0;
     out.push_back(std::move(r));
   }
   return out;

@@ -48,18 +48,6 @@ struct NewSession {
   std::function<Result<std::string>(int participantNumber)> makePlan;
 };
 
-struct TrialResult {
-  std::int64_t sessionId = 0;
-  int trialIndex = 0;
-  std::string system, cue;
-  bool isPractice = false;
-  std::string dataset, feature;
-  std::array<double, 3> target{}, placed{};  // unit cube
-  double distance = 0.0;
-  double timeS = 0.0;
-  bool timedOut = false;
-};
-
 struct FrameTiming {
   std::vector<float> intervalsMs;  // between consecutive presented frames
   int droppedFrames = 0;
@@ -80,8 +68,9 @@ class StudyStore {
   [[nodiscard]] Result<std::vector<int>> completedTrials(std::int64_t sessionId);
   [[nodiscard]] Result<void> noteResumed(std::int64_t sessionId);
 
-  // One trial and its frame timing in one transaction, committed (durably) on return.
-  [[nodiscard]] Result<void> recordTrial(const TrialResult& trial, const FrameTiming& timing);
+  // One trial and its frame timing in one transaction, committed (durably) on return
+  // (participantId, source and completedAt of the record are not read: the database has them).
+  [[nodiscard]] Result<void> recordTrial(const TrialRecord& trial, const FrameTiming& timing);
   [[nodiscard]] Result<void> finishSession(std::int64_t sessionId, const std::string& feedback);
   [[nodiscard]] Result<std::optional<std::string>> feedback(std::int64_t sessionId);
 

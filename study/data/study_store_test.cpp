@@ -30,8 +30,8 @@ NewSession newSession(const std::string& id, const std::string& source = "script
   return n;
 }
 
-TrialResult trial(std::int64_t session, int index) {
-  TrialResult t;
+TrialRecord trial(std::int64_t session, int index) {
+  TrialRecord t;
   t.sessionId = session;
   t.trialIndex = index;
   t.system = index % 2 ? "xray" : "volume";
@@ -157,6 +157,38 @@ TEST(StudyStore, ParticipantNumbersFollowEnrolment) {
     EXPECT_EQ(ses->participantNumber, i);
     EXPECT_EQ(ses->plan, strf("{\"participant_number\":%d}", i));
   }
+}
+
+TEST(StudyStore, RecordedTrialReadsBackAsTheSameRecord) {
+  // What recordTrial stores comes back from the trial_results view field for field, with the
+  // participant, source and completion time filled in by the database.
+  auto s = StudyStore::open(freshPath("roundtrip"));
+  ASSERT_TRUE(s);
+  auto ses = s->startSession(newSession("rt"));
+  ASSERT_TRUE(ses);
+  TrialRecord in = trial(ses->sessionId, 1);
+  in.isPractice = true;
+  in.timedOut = true;
+  ASSERT_TRUE(s->recordTrial(in, timing(2)));
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 1u);
+  const TrialRecord& out = (*rows)[0];
+  EXPECT_EQ(out.participantId, "rt");
+  EXPECT_EQ(out.sessionId, in.sessionId);
+  EXPECT_EQ(out.trialIndex, 1);
+  EXPECT_EQ(out.system, "xray");
+  EXPECT_EQ(out.cue, "stereo");
+  EXPECT_TRUE(out.isPractice);
+  EXPECT_EQ(out.dataset, "head");
+  EXPECT_EQ(out.feature, "bead1");
+  EXPECT_EQ(out.target, in.target);
+  EXPECT_EQ(out.placed, in.placed);
+  EXPECT_EQ(out.distance, in.distance);
+  EXPECT_EQ(out.timeS, in.timeS);
+  EXPECT_TRUE(out.timedOut);
+  EXPECT_EQ(out.source, "scripted");
+  EXPECT_FALSE(out.completedAt.empty());
 }
 
 TEST(StudyStore, DuplicateTrialIsRefused) {

@@ -1,4 +1,5 @@
-// One completed trial as the analysis sees it: a row of the trial_results view (DESIGN.md).
+// One completed trial: what the runner records (StudyStore::recordTrial) and what the analysis
+// reads back, a row of the trial_results view (DESIGN.md).
 #pragma once
 
 #include <array>
@@ -8,18 +9,20 @@
 namespace dc::study {
 
 struct TrialRecord {
-  std::string participantId;
+  std::string participantId;  // read back; recordTrial takes it from the session
   std::int64_t sessionId = 0;
   std::string system;  // "xray" | "volume"
   std::string cue;     // "stereo" | "motion" | "stereo_motion"
   int trialIndex = 0;
   bool isPractice = false;
+  std::string dataset, feature;    // the protocol's ids
   std::array<double, 3> target{};  // unit-cube coordinates of the data set
   std::array<double, 3> placed{};  // unit-cube coordinates
   double distance = 0.0;           // Euclidean, unit cube (seed 004 Table 4)
   double timeS = 0.0;
-  std::string source;       // "human" | "scripted"
-  std::string completedAt;  // ISO 8601 UTC
+  bool timedOut = false;
+  std::string source;       // "human" | "scripted"; read back, from the participant
+  std::string completedAt;  // ISO 8601 UTC; read back, stamped when recorded
 };
 
 }  // namespace dc::study

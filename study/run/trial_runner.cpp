@@ -97,7 +97,7 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
                        summary.trialsTotal};
     auto outcome = runTrial(presenter, stim, protocol.trials.timeLimitS);
     if (!outcome) return std::unexpected(outcome.error());
-    TrialResult r;
+    TrialRecord r;
     r.sessionId = session.info.sessionId;
     r.trialIndex = trial.index;
     r.system = std::string(toString(trial.system));

@@ -81,7 +81,7 @@ TEST(TrialRunner, ClockStartsAtTheFirstFrameAndCountsDroppedFrames) {
   // Time runs from the first shown frame (not from beginTrial) to the confirming frame; an
   // interval of 3 refresh periods drops 2 frames.
   const Protocol p = testProtocol(1);
-  PlannedTrial t{0, StudySystem::kXray, CueCondition::kStereo, false, "d", "f1", {0.1, 0.2, 0.3}};
+  PlannedTrial t{0, StudySystem::kXray, Cue::kStereo, false, "d", "f1", {0.1, 0.2, 0.3}};
   FakePresenter fp;
   fp.frameTimes = {5.00, 5.01, 5.02, 5.05, 5.06};
   fp.actions = {{1, {CursorAction::Kind::kMoveTo, {0.2, 0.2, 0.3}, 0}},
@@ -104,7 +104,7 @@ TEST(TrialRunner, ClockStartsAtTheFirstFrameAndCountsDroppedFrames) {
 TEST(TrialRunner, TimeLimitEndsTheTrialWhereTheCursorIs) {
   // With no confirm, the trial ends at the limit, marked timed out.
   const Protocol p = testProtocol(1);
-  PlannedTrial t{0, StudySystem::kVolume, CueCondition::kMotion, false, "d", "f1", {0.1, 0.2, 0.3}};
+  PlannedTrial t{0, StudySystem::kVolume, Cue::kMotion, false, "d", "f1", {0.1, 0.2, 0.3}};
   FakePresenter fp;
   fp.frameTimes = {0.0};
   fp.actions = {{3, {CursorAction::Kind::kMoveTo, {0.3, 0.3, 0.3}, 0}}};

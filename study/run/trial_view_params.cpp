@@ -1,0 +1,99 @@
+#include "study/run/trial_view_params.h"
+
+#include "volume/base/format.h"
+
+namespace dc::study {
+using namespace dc::volume;
+using namespace dc::viewer;
+namespace {
+
+OutputMode outputMode(StereoOutput o) {
+  switch (o) {
+    case StereoOutput::kAnaglyph:
+      return OutputMode::kAnaglyphDubois;
+    case StereoOutput::kQuadBuffer:
+      return OutputMode::kQuadBuffer;
+    case StereoOutput::kSideBySide:
+      return OutputMode::kSideBySideFull;
+    case StereoOutput::kInterlaced:
+      break;
+  }
+  return OutputMode::kRowInterlaced;
+}
+
+CameraModel cameraModel(StereoCamera c) {
+  switch (c) {
+    case StereoCamera::kOffAxis:
+      return CameraModel::kOffAxis;
+    case StereoCamera::kOnAxis:
+      return CameraModel::kOnAxis;
+    case StereoCamera::kToeIn:
+      break;
+  }
+  return CameraModel::kToeIn;
+}
+
+CompositeMode compositeMode(Compositing c) {
+  switch (c) {
+    case Compositing::kDvr:
+      return CompositeMode::kDvr;
+    case Compositing::kMip:
+      return CompositeMode::kMip;
+    case Compositing::kMinip:
+      return CompositeMode::kMinip;
+    case Compositing::kWap:  // weighted additive projection
+      break;
+  }
+  return CompositeMode::kAdditive;
+}
+
+std::string tissuePresetName(TissuePreset t) {
+  switch (t) {
+    case TissuePreset::kBone:
+      return "ct-bone";
+    case TissuePreset::kSoftTissue:
+      return "ct-soft-tissue";
+    case TissuePreset::kSkin:
+      break;
+  }
+  return "ct-skin";
+}
+
+}  // namespace
+
+std::string transferFunctionName(const DatasetSpec& dataset,
+                                 const TransferFunctionSetting& setting) {
+  if (dataset.isPhantom()) return "phantom-beads";
+  return setting.tissue ? tissuePresetName(*setting.tissue) : setting.nameOrPath;
+}
+
+TrialViewParams trialViewParams(const TrialStimulus& st) {
+  const study::DisplayProfile& d = st.protocol.display;
+  const VolumeSettings& v = st.system.volume;
+  const XraySettings& x = st.system.xray;
+  TrialViewParams p;
+  p.source = st.dataset.source;
+  p.system = st.system.system;
+  p.cue = st.trial.cue;
+  p.mode = outputMode(d.stereoOutput);
+  p.display.name = "protocol";
+  p.display.screenWidthMm = d.screenWidthMm;
+  p.display.screenHeightMm = d.screenHeightMm;
+  p.display.widthPx = d.resolutionPx[0];
+  p.display.heightPx = d.resolutionPx[1];
+  p.display.viewingDistanceMm = d.viewingDistanceMm;
+  p.display.defaultMode = p.mode;
+  p.budgetDeg = d.parallaxBudgetDeg;
+  p.camera = cameraModel(v.stereoCamera);
+  p.imageSize = v.imageSize;
+  p.motion.amplitudeDeg = v.motionAmplitudeDeg;
+  p.motion.periodS = v.motionPeriodS;
+  p.render.mode = compositeMode(v.compositing);
+  p.transferFunction = transferFunctionName(st.dataset, v.transferFunction);
+  p.xray = {x.stereoAngleDeg, x.stereoAngleAuto, x.motionRangeDeg, x.motionFrames, x.window};
+  p.title = strf("DepthCue study: %s - trial %d of %d%s", st.protocol.name.c_str(), st.number,
+                 st.count, st.trial.isPractice ? " (practice)" : "");
+  return p;
+}
+
+}  // namespace dc::study

@@ -1,0 +1,18 @@
+// A protocol's settings for one trial as the viewer's (viewer/trial_view.h): the one place where
+// study settings meet viewer types, one exhaustive switch per protocol enum, so a setting added
+// to the protocol reader is mapped here and nowhere else.
+#pragma once
+
+#include "study/run/stimulus_presenter.h"
+#include "viewer/trial_view.h"
+
+namespace dc::study {
+
+[[nodiscard]] viewer::TrialViewParams trialViewParams(const TrialStimulus& stimulus);
+
+// The transfer function a volume trial shows: the phantom's beads for a phantom data set, else
+// the protocol's setting as a preset name (TransferFunction::presetNames) or a JSON file.
+[[nodiscard]] std::string transferFunctionName(const DatasetSpec& dataset,
+                                               const TransferFunctionSetting& setting);
+
+}  // namespace dc::study
