@@ -43,8 +43,7 @@ struct ViewOpts {
 void addStereoOptions(CLI::App* sub, StereoOptions& s) {
   sub->add_option("--mode", s.mode,
                   "output mode: " + outputModeList() + " (default: the display's)");
-  sub->add_option("--cue", s.cue, "depth cue: stereo, motion, stereo_motion")
-      ->capture_default_str();
+  sub->add_option("--cue", s.cue, "depth cue: " + nameList(kCueNames))->capture_default_str();
   sub->add_option("--display", s.display,
                   "display profile: desktop, 3dtv, stereoscope or a JSON file")
       ->capture_default_str();
@@ -57,7 +56,7 @@ void addStereoOptions(CLI::App* sub, StereoOptions& s) {
       ->capture_default_str();
   sub->add_option("--azimuth", s.azimuthDeg, "view azimuth, degrees")->capture_default_str();
   sub->add_option("--elevation", s.elevationDeg, "view elevation, degrees")->capture_default_str();
-  sub->add_option("--motion", s.motion, "rocking, continuous, interactive")->capture_default_str();
+  sub->add_option("--motion", s.motion, nameList(kMotionKindNames))->capture_default_str();
   sub->add_option("--amplitude", s.amplitudeDeg, "rocking amplitude, degrees")
       ->capture_default_str();
   sub->add_option("--period", s.periodS, "rocking period (or one turn), seconds")
