@@ -6,77 +6,80 @@
 
 namespace dc::volume::gl {
 
-void Object::release() {
-  if (id_ == 0) return;
-  switch (kind_) {
-    case ObjectKind::kTexture:
-      glDeleteTextures(1, &id_);
-      break;
-    case ObjectKind::kFramebuffer:
-      glDeleteFramebuffers(1, &id_);
-      break;
-    case ObjectKind::kVertexArray:
-      glDeleteVertexArrays(1, &id_);
-      break;
-    case ObjectKind::kProgram:
-      glDeleteProgram(id_);
-      break;
-  }
-  id_ = 0;
+namespace detail {
+void deleteTexture(unsigned id) {
+  glDeleteTextures(1, &id);
 }
+void deleteBuffer(unsigned id) {
+  glDeleteBuffers(1, &id);
+}
+void deleteFramebuffer(unsigned id) {
+  glDeleteFramebuffers(1, &id);
+}
+void deleteVertexArray(unsigned id) {
+  glDeleteVertexArrays(1, &id);
+}
+void deleteShader(unsigned id) {
+  glDeleteShader(id);
+}
+void deleteProgram(unsigned id) {
+  glDeleteProgram(id);
+}
+}  // namespace detail
 
-Object makeTexture(unsigned target) {
+Texture makeTexture(unsigned target) {
   GLuint id = 0;
   glCreateTextures(target, 1, &id);
-  return {ObjectKind::kTexture, id};
+  return Texture(id);
 }
 
-Object makeFramebuffer() {
+Buffer makeBuffer() {
+  GLuint id = 0;
+  glCreateBuffers(1, &id);
+  return Buffer(id);
+}
+
+Framebuffer makeFramebuffer() {
   GLuint id = 0;
   glCreateFramebuffers(1, &id);
-  return {ObjectKind::kFramebuffer, id};
+  return Framebuffer(id);
 }
 
-Object makeVertexArray() {
+VertexArray makeVertexArray() {
   GLuint id = 0;
   glCreateVertexArrays(1, &id);
-  return {ObjectKind::kVertexArray, id};
+  return VertexArray(id);
 }
 
-namespace {
-Result<GLuint> compile(GLenum type, std::string_view source) {
-  GLuint s = glCreateShader(type);
+Result<Shader> compileShader(unsigned type, std::string_view source) {
+  Shader s(glCreateShader(type));
   const char* text = source.data();
   const auto len = static_cast<GLint>(source.size());
-  glShaderSource(s, 1, &text, &len);
-  glCompileShader(s);
+  glShaderSource(s.id(), 1, &text, &len);
+  glCompileShader(s.id());
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  glGetShaderiv(s.id(), GL_COMPILE_STATUS, &ok);
   if (ok == GL_TRUE) return s;
   std::string log(4096, '\0');
   GLsizei n = 0;
-  glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), &n, log.data());
+  glGetShaderInfoLog(s.id(), static_cast<GLsizei>(log.size()), &n, log.data());
   log.resize(n);
-  glDeleteShader(s);
   return makeError(ErrorCode::kGl, std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") +
                                        " shader does not compile: " + log);
 }
-}  // namespace
 
-Result<Object> makeProgram(std::string_view vertexSource, std::string_view fragmentSource) {
-  auto vs = compile(GL_VERTEX_SHADER, vertexSource);
+Result<Program> makeProgram(std::string_view vertexSource, std::string_view fragmentSource) {
+  auto vs = compileShader(GL_VERTEX_SHADER, vertexSource);
   if (!vs) return std::unexpected(vs.error());
-  auto fs = compile(GL_FRAGMENT_SHADER, fragmentSource);
-  if (!fs) {
-    glDeleteShader(*vs);
-    return std::unexpected(fs.error());
-  }
-  Object program(ObjectKind::kProgram, glCreateProgram());
-  glAttachShader(program.id(), *vs);
-  glAttachShader(program.id(), *fs);
+  auto fs = compileShader(GL_FRAGMENT_SHADER, fragmentSource);
+  if (!fs) return std::unexpected(fs.error());
+  Program program(glCreateProgram());
+  glAttachShader(program.id(), vs->id());
+  glAttachShader(program.id(), fs->id());
   glLinkProgram(program.id());
-  glDeleteShader(*vs);
-  glDeleteShader(*fs);
+  // Detached, the shaders go with their handles below; the program keeps what it linked.
+  glDetachShader(program.id(), vs->id());
+  glDetachShader(program.id(), fs->id());
   GLint ok = 0;
   glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
   if (ok != GL_TRUE) {

@@ -23,7 +23,7 @@ enum class Content { kScalar = 0, kClassified = 1, kGradient = 2 };
 
 struct Brick {
   BrickBox box;
-  Object texture;
+  Texture texture;
 };
 
 // One stack: bricks indexed [layer span][v span][u span].
@@ -37,7 +37,8 @@ struct Stack {
 };
 
 struct Target {
-  Object fbo, colour, depth;
+  Framebuffer fbo;
+  Texture colour, depth;
   int width = 0, height = 0;
 };
 
@@ -72,8 +73,10 @@ struct TextureStackRenderer::State {
   double lo = 0.0, hi = 1.0;
   int brickLimit = 2;
   std::vector<glm::vec4> table;  // straight rgb, reference α over [lo, hi]
-  Object tfTexture, resolveProgram, vao;
-  std::map<int, Object> slicePrograms;  // by variant, compiled when first needed
+  Texture tfTexture;
+  Program resolveProgram;
+  VertexArray vao;
+  std::map<int, Program> slicePrograms;  // by variant, compiled when first needed
   std::array<std::array<std::optional<Stack>, 3>, 3> stacks;  // [content][axis]
   Target accum, out;
   int lastAxis = -1;
@@ -91,9 +94,9 @@ struct TextureStackRenderer::State {
 
 namespace {
 
-Object makeArrayTexture(const BrickBox& b, Content content, const Volume& vol, double lo, double hi,
-                        const std::vector<glm::vec4>& table, std::size_t& bytes) {
-  Object tex = makeTexture(GL_TEXTURE_2D_ARRAY);
+Texture makeArrayTexture(const BrickBox& b, Content content, const Volume& vol, double lo,
+                         double hi, const std::vector<glm::vec4>& table, std::size_t& bytes) {
+  Texture tex = makeTexture(GL_TEXTURE_2D_ARRAY);
   const GLuint id = tex.id();
   const int w = b.u.size(), h = b.v.size(), n = b.layers.size();
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
