@@ -1,1 +1,1 @@
-dc_add_module(dc_viewer DEPS dc_xray dc_volume_gl dc_volume PkgConfig::GLFW)
+dc_add_module(dc_viewer DEPS dc_viewer_gl dc_xray dc_volume)

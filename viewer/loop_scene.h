@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "viewer/gl_presenter.h"
-#include "viewer/render_context.h"
+#include "viewer/gl/gl_presenter.h"
+#include "viewer/gl/render_context.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/view_loop.h"
 #include "viewer/volume_scene.h"

@@ -9,9 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include "viewer/stereo_options.h"
 #include "volume/phantom.h"
 
@@ -135,7 +132,7 @@ TEST(ScriptedInput, ParsesEventsAndNamesTheBadLine) {
   ASSERT_EQ(ok->size(), 5u);
   EXPECT_EQ((*ok)[0].kind, ScriptedInput::Kind::kMouseMove);
   EXPECT_DOUBLE_EQ((*ok)[0].x, 10.5);
-  EXPECT_EQ((*ok)[1].key, GLFW_KEY_ENTER);
+  EXPECT_EQ((*ok)[1].key, Key::kEnter);
   EXPECT_EQ((*ok)[2].kind, ScriptedInput::Kind::kClick);
   EXPECT_DOUBLE_EQ((*ok)[3].x, -1.5);
   EXPECT_EQ((*ok)[4].frame, 7);

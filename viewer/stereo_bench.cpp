@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "viewer/gl_presenter.h"
-#include "viewer/render_context.h"
+#include "viewer/gl/gl_presenter.h"
+#include "viewer/gl/render_context.h"
 #include "viewer/stereo_compose.h"
 #include "volume/base/format.h"
 

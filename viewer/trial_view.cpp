@@ -4,11 +4,8 @@
 #include <map>
 #include <optional>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
-#include "viewer/gl_presenter.h"
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/gl_presenter.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
@@ -137,8 +134,8 @@ struct TrialView::Impl {
                      ctx->width(), ctx->height(), size.x, size.y);
       return {};
     }
-    auto c =
-        makeWindowContext({size.x, size.y, title, mode == OutputMode::kQuadBuffer, true, true});
+    auto c = makeWindowContext({size.x, size.y, title, mode == OutputMode::kQuadBuffer, true, true,
+                                outputModeList(false)});
     if (!c) return std::unexpected(c.error());
     ctx = std::move(*c);
     InputHandlers h;
@@ -147,13 +144,13 @@ struct TrialView::Impl {
       input.mouseMoved = true;
     };
     h.scroll = [this](double dy) { input.depthMm += 2.0 * dy; };
-    h.key = [this](int key, int) {
-      if (key == GLFW_KEY_UP || key == GLFW_KEY_PAGE_UP) input.depthMm += 2.0;
-      if (key == GLFW_KEY_DOWN || key == GLFW_KEY_PAGE_DOWN) input.depthMm -= 2.0;
-      if (key == GLFW_KEY_ENTER || key == GLFW_KEY_SPACE) input.confirm = true;
+    h.key = [this](Key key, KeyMods) {
+      if (key == Key::kUp || key == Key::kPageUp) input.depthMm += 2.0;
+      if (key == Key::kDown || key == Key::kPageDown) input.depthMm -= 2.0;
+      if (key == Key::kEnter || key == Key::kSpace) input.confirm = true;
     };
-    h.mouseDown = [this](int button, double, double) {
-      if (button == GLFW_MOUSE_BUTTON_LEFT) input.confirm = true;
+    h.mouseDown = [this](MouseButton button, double, double) {
+      if (button == MouseButton::kLeft) input.confirm = true;
     };
     ctx->setInputHandlers(std::move(h));
     auto p = GlPresenter::create();

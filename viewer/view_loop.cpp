@@ -8,10 +8,7 @@
 #include <sstream>
 #include <vector>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
-#include "viewer/gl_presenter.h"
+#include "viewer/gl/gl_presenter.h"
 #include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "volume/base/format.h"
@@ -56,37 +53,36 @@ struct LoopState {
 
 InputHandlers makeInput(LoopScene& scene, LoopState& s) {
   InputHandlers h;
-  h.key = [&scene, &s](int key, int mods) {
+  h.key = [&scene, &s](Key key, KeyMods mods) {
     switch (key) {
-      case GLFW_KEY_M:
-      case GLFW_KEY_N:
-        scene.setMode(
-            stepMode(scene.mode(), key == GLFW_KEY_N || (mods & GLFW_MOD_SHIFT) ? -1 : 1));
+      case Key::kM:
+      case Key::kN:
+        scene.setMode(stepMode(scene.mode(), key == Key::kN || mods.shift ? -1 : 1));
         s.dirty = true;
         break;
-      case GLFW_KEY_C:
+      case Key::kC:
         s.cueWanted = nextCue(s.cueWanted.value_or(scene.cue()));
         s.dirty = true;
         break;
-      case GLFW_KEY_UP:
-      case GLFW_KEY_PAGE_UP:
+      case Key::kUp:
+      case Key::kPageUp:
         s.depthMm += 2.0;
         break;
-      case GLFW_KEY_DOWN:
-      case GLFW_KEY_PAGE_DOWN:
+      case Key::kDown:
+      case Key::kPageDown:
         s.depthMm -= 2.0;
         break;
-      case GLFW_KEY_ENTER:
-      case GLFW_KEY_SPACE:
+      case Key::kEnter:
+      case Key::kSpace:
         s.confirm = true;
         break;
-      case GLFW_KEY_BACKSPACE:
+      case Key::kBackspace:
         s.cursor.clearMarkers();
         break;
-      case GLFW_KEY_R:
+      case Key::kR:
         s.paused = !s.paused;
         break;
-      case GLFW_KEY_ESCAPE:
+      case Key::kEscape:
         s.close = true;
         break;
       default:
@@ -97,8 +93,8 @@ InputHandlers makeInput(LoopScene& scene, LoopState& s) {
     s.mouse = {x, y};
     s.mouseMoved = true;
   };
-  h.mouseDown = [&s](int button, double, double) {
-    if (button == GLFW_MOUSE_BUTTON_LEFT) s.confirm = true;
+  h.mouseDown = [&s](MouseButton button, double, double) {
+    if (button == MouseButton::kLeft) s.confirm = true;
   };
   h.scroll = [&s](double dy) { s.depthMm += 2.0 * dy; };
   return h;
@@ -107,13 +103,13 @@ InputHandlers makeInput(LoopScene& scene, LoopState& s) {
 void deliver(const InputHandlers& h, const ScriptedInput& e) {
   switch (e.kind) {
     case ScriptedInput::Kind::kKey:
-      h.key(e.key, 0);
+      h.key(e.key, {});
       break;
     case ScriptedInput::Kind::kMouseMove:
       h.mouseMove(e.x, e.y);
       break;
     case ScriptedInput::Kind::kClick:
-      h.mouseDown(GLFW_MOUSE_BUTTON_LEFT, e.x, e.y);
+      h.mouseDown(MouseButton::kLeft, e.x, e.y);
       break;
     case ScriptedInput::Kind::kScroll:
       h.scroll(e.x);
@@ -210,18 +206,18 @@ Result<void> runViewLoop(RenderContext& ctx, std::unique_ptr<XrayScene> scene,
 Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
   std::ifstream in(path);
   if (!in) return badInput(path, "cannot open the input script");
-  static const std::map<std::string, int> keys = {{"up", GLFW_KEY_UP},
-                                                  {"down", GLFW_KEY_DOWN},
-                                                  {"pageup", GLFW_KEY_PAGE_UP},
-                                                  {"pagedown", GLFW_KEY_PAGE_DOWN},
-                                                  {"enter", GLFW_KEY_ENTER},
-                                                  {"space", GLFW_KEY_SPACE},
-                                                  {"backspace", GLFW_KEY_BACKSPACE},
-                                                  {"m", GLFW_KEY_M},
-                                                  {"n", GLFW_KEY_N},
-                                                  {"c", GLFW_KEY_C},
-                                                  {"r", GLFW_KEY_R},
-                                                  {"escape", GLFW_KEY_ESCAPE}};
+  static const std::map<std::string, Key> keys = {{"up", Key::kUp},
+                                                  {"down", Key::kDown},
+                                                  {"pageup", Key::kPageUp},
+                                                  {"pagedown", Key::kPageDown},
+                                                  {"enter", Key::kEnter},
+                                                  {"space", Key::kSpace},
+                                                  {"backspace", Key::kBackspace},
+                                                  {"m", Key::kM},
+                                                  {"n", Key::kN},
+                                                  {"c", Key::kC},
+                                                  {"r", Key::kR},
+                                                  {"escape", Key::kEscape}};
   std::vector<ScriptedInput> out;
   std::string line;
   for (int lineNo = 1; std::getline(in, line); ++lineNo) {

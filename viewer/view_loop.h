@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "viewer/render_context.h"
+#include "viewer/gl/render_context.h"
 #include "viewer/volume_scene.h"
 #include "viewer/xray_scene.h"
 
@@ -20,7 +20,7 @@ namespace dc::viewer {
 struct ScriptedInput {
   int frame = 0;
   enum class Kind { kKey, kMouseMove, kClick, kScroll } kind = Kind::kKey;
-  int key = 0;          // GLFW key code
+  Key key = Key::kOther;
   double x = 0, y = 0;  // window pixels (mouse), or dy (scroll, in x)
 };
 

@@ -10,6 +10,7 @@
 #include "viewer/cursor.h"
 #include "viewer/display_profile.h"
 #include "viewer/eye_renderer.h"
+#include "viewer/gl/image_patch.h"
 #include "viewer/motion_cue.h"
 #include "viewer/stereo_camera.h"
 #include "viewer/stereo_pair.h"
@@ -37,11 +38,7 @@ struct VolumeSceneParams {
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
 };
 
-// A rectangle of a composed image that replaces what lies there (the cursor's window).
-struct ImagePatch {
-  glm::ivec2 origin{0};
-  volume::Image image;
-};
+// Lays the patches over the composed image.
 void applyPatches(const std::vector<ImagePatch>& patches, volume::Image& composed);
 
 // One presented moment: the eyes a condition needs (motion-only: `left` holds the centre eye).

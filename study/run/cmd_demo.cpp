@@ -26,7 +26,7 @@
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "volume/base/format.h"
 #include "volume/phantom.h"
 #include "volume/slices.h"

@@ -7,7 +7,7 @@
 
 #include "study/run/commands.h"
 #include "study/run/view_xray.h"
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "viewer/stereo_bench.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
@@ -92,7 +92,8 @@ Result<Loaded> loadScene(const std::string& source, const std::string& tfName,
 
 Result<std::unique_ptr<RenderContext>> openContext(const ViewOpts& o, int w, int h, bool quad) {
   if (o.headless) return makeOffscreenContext(w, h);
-  return makeWindowContext({w, h, "DepthCue: " + o.source, quad, !o.noVsync, true});
+  return makeWindowContext(
+      {w, h, "DepthCue: " + o.source, quad, !o.noVsync, true, outputModeList(false)});
 }
 
 // The input script, and a display when a window will be needed: both checked before any work.

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <string>
 
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "viewer/trial_view.h"
 #include "volume/base/format.h"
 

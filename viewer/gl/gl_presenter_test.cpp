@@ -1,10 +1,10 @@
-#include "viewer/gl_presenter.h"
+#include "viewer/gl/gl_presenter.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "viewer/render_context.h"
+#include "viewer/gl/render_context.h"
 #include "volume/phantom.h"
 
 namespace dc::viewer {

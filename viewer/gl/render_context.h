@@ -12,11 +12,35 @@
 
 namespace dc::viewer {
 
+// The keys the viewer and the study act on; a window context translates its own codes into
+// these (any other key is kOther).
+enum class Key {
+  kOther,
+  kEnter,
+  kSpace,
+  kBackspace,
+  kEscape,
+  kUp,
+  kDown,
+  kPageUp,
+  kPageDown,
+  kC,
+  kM,
+  kN,
+  kR,
+};
+
+struct KeyMods {
+  bool shift = false;
+};
+
+enum class MouseButton { kLeft, kRight, kMiddle, kOther };
+
 // Input events of a window, in window pixels (top-left origin).
 struct InputHandlers {
-  std::function<void(int key, int mods)> key;  // GLFW key codes, on press and repeat
+  std::function<void(Key key, KeyMods mods)> key;  // on press and repeat
   std::function<void(double x, double y)> mouseMove;
-  std::function<void(int button, double x, double y)> mouseDown;
+  std::function<void(MouseButton button, double x, double y)> mouseDown;  // on press
   std::function<void(double dy)> scroll;
 };
 

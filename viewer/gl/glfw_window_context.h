@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "viewer/render_context.h"
+#include "viewer/gl/render_context.h"
 
 namespace dc::viewer {
 
@@ -18,12 +18,20 @@ struct WindowOptions {
   bool quadBuffer = false;
   bool vsync = true;
   bool visible = true;
+  // Named in the error when the driver refuses quad-buffer stereo (the caller's output modes).
+  std::string otherModes;
 };
 
 [[nodiscard]] Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o);
 
 // Whether windows can be opened at all (a display is there), without opening one: callers
-// check before they record anything that a window will follow.
+// check before they record anything that a window will follow. GLFW is initialised once per
+// process, on the first success here or in makeWindowContext, and terminated at exit.
 [[nodiscard]] Result<void> checkWindowSystem();
+
+// GLFW's key and mouse-button codes as the interface's (Key::kOther, MouseButton::kOther for
+// those the viewer does not use).
+[[nodiscard]] Key keyFromGlfw(int glfwKey);
+[[nodiscard]] MouseButton mouseButtonFromGlfw(int glfwButton);
 
 }  // namespace dc::viewer

@@ -1,5 +1,5 @@
 // RenderContext over volume/gl's OSMesa offscreen context.
-#include "viewer/render_context.h"
+#include "viewer/gl/render_context.h"
 #include "volume/gl/gl.h"
 #include "volume/gl/offscreen_context.h"
 

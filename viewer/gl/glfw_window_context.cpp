@@ -1,11 +1,10 @@
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/glfw_window_context.h"
 
 // glad before GLFW so that GLFW does not pull in <GL/gl.h>.
 #include "volume/gl/gl.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "viewer/output_mode.h"
 #include "volume/gl/gl_loader.h"
 #include "volume/gl/read_back.h"
 
@@ -22,13 +21,43 @@ void onGlfwError(int, const char* description) {
   lastGlfwError() = description;
 }
 
+// GLFW for the whole process: initialised on the first success, terminated once at exit (after
+// main returns), so that windows can be closed and opened again without tearing GLFW down.
+class GlfwLibrary {
+ public:
+  static Result<void> acquire() {
+    static GlfwLibrary library;
+    if (library.initialised_) return {};
+    glfwSetErrorCallback(onGlfwError);
+    lastGlfwError().clear();
+    // A missing display is the user's set-up, not a fault: exit status 2, one line. A later
+    // call tries again.
+    if (glfwInit() != GLFW_TRUE) {
+      return badUsage("cannot open a window (" + lastGlfwError() +
+                      "); without a display use `depthcue render --stereo` or --headless");
+    }
+    library.initialised_ = true;
+    return {};
+  }
+  GlfwLibrary(const GlfwLibrary&) = delete;
+  GlfwLibrary& operator=(const GlfwLibrary&) = delete;
+
+ private:
+  GlfwLibrary() = default;
+  ~GlfwLibrary() {
+    if (initialised_) glfwTerminate();
+  }
+  bool initialised_ = false;
+};
+
 class GlfwWindowContext final : public RenderContext {
  public:
   explicit GlfwWindowContext(GLFWwindow* w) : window_(w) {
     glfwSetWindowUserPointer(window_, this);
     glfwSetKeyCallback(window_, [](GLFWwindow* win, int key, int, int action, int mods) {
       auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
-      if (action != GLFW_RELEASE && self->input_.key) self->input_.key(key, mods);
+      if (action != GLFW_RELEASE && self->input_.key)
+        self->input_.key(keyFromGlfw(key), KeyMods{(mods & GLFW_MOD_SHIFT) != 0});
     });
     glfwSetCursorPosCallback(window_, [](GLFWwindow* win, double x, double y) {
       auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
@@ -38,17 +67,15 @@ class GlfwWindowContext final : public RenderContext {
       auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
       double x = 0, y = 0;
       glfwGetCursorPos(win, &x, &y);
-      if (action == GLFW_PRESS && self->input_.mouseDown) self->input_.mouseDown(button, x, y);
+      if (action == GLFW_PRESS && self->input_.mouseDown)
+        self->input_.mouseDown(mouseButtonFromGlfw(button), x, y);
     });
     glfwSetScrollCallback(window_, [](GLFWwindow* win, double, double dy) {
       auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
       if (self->input_.scroll) self->input_.scroll(dy);
     });
   }
-  ~GlfwWindowContext() override {
-    glfwDestroyWindow(window_);
-    glfwTerminate();
-  }
+  ~GlfwWindowContext() override { glfwDestroyWindow(window_); }
 
   Result<void> makeCurrent() override {
     glfwMakeContextCurrent(window_);
@@ -99,27 +126,58 @@ class GlfwWindowContext final : public RenderContext {
   InputHandlers input_;
 };
 
-// A missing display is the user's set-up, not a fault: exit status 2, one line.
-Result<void> initGlfw() {
-  glfwSetErrorCallback(onGlfwError);
-  lastGlfwError().clear();
-  if (glfwInit() != GLFW_TRUE) {
-    return badUsage("cannot open a window (" + lastGlfwError() +
-                    "); without a display use `depthcue render --stereo` or --headless");
-  }
-  return {};
-}
-
 }  // namespace
 
+Key keyFromGlfw(int glfwKey) {
+  switch (glfwKey) {
+    case GLFW_KEY_ENTER:
+      return Key::kEnter;
+    case GLFW_KEY_SPACE:
+      return Key::kSpace;
+    case GLFW_KEY_BACKSPACE:
+      return Key::kBackspace;
+    case GLFW_KEY_ESCAPE:
+      return Key::kEscape;
+    case GLFW_KEY_UP:
+      return Key::kUp;
+    case GLFW_KEY_DOWN:
+      return Key::kDown;
+    case GLFW_KEY_PAGE_UP:
+      return Key::kPageUp;
+    case GLFW_KEY_PAGE_DOWN:
+      return Key::kPageDown;
+    case GLFW_KEY_C:
+      return Key::kC;
+    case GLFW_KEY_M:
+      return Key::kM;
+    case GLFW_KEY_N:
+      return Key::kN;
+    case GLFW_KEY_R:
+      return Key::kR;
+    default:
+      return Key::kOther;
+  }
+}
+
+MouseButton mouseButtonFromGlfw(int glfwButton) {
+  switch (glfwButton) {
+    case GLFW_MOUSE_BUTTON_LEFT:
+      return MouseButton::kLeft;
+    case GLFW_MOUSE_BUTTON_RIGHT:
+      return MouseButton::kRight;
+    case GLFW_MOUSE_BUTTON_MIDDLE:
+      return MouseButton::kMiddle;
+    default:
+      return MouseButton::kOther;
+  }
+}
+
 Result<void> checkWindowSystem() {
-  if (auto ok = initGlfw(); !ok) return ok;
-  glfwTerminate();
-  return {};
+  return GlfwLibrary::acquire();
 }
 
 Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o) {
-  if (auto ok = initGlfw(); !ok) return std::unexpected(ok.error());
+  if (auto ok = GlfwLibrary::acquire(); !ok) return std::unexpected(ok.error());
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -127,13 +185,13 @@ Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o)
   glfwWindowHint(GLFW_STEREO, o.quadBuffer ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_VISIBLE, o.visible ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  lastGlfwError().clear();
   GLFWwindow* w = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
   if (w == nullptr) {
     const std::string why = lastGlfwError();
-    glfwTerminate();
     if (o.quadBuffer) {
       return badUsage("quad-buffer stereo (GL_STEREO) is not offered by this driver (" + why +
-                      "); choose another output mode: " + outputModeList(false));
+                      "); choose another output mode: " + o.otherModes);
     }
     return makeError(ErrorCode::kGl, "cannot create a GL 4.5 core window: " + why);
   }
@@ -147,7 +205,7 @@ Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o)
     return badUsage(
         "quad-buffer stereo (GL_STEREO) is not offered by this driver; choose "
         "another output mode: " +
-        outputModeList(false));
+        o.otherModes);
   }
   return ctx;
 }

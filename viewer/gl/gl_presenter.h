@@ -8,8 +8,9 @@
 
 #include <glm/glm.hpp>
 
-#include "viewer/volume_scene.h"
+#include "viewer/gl/image_patch.h"
 #include "volume/base/result.h"
+#include "volume/gl/gl_objects.h"
 #include "volume/image.h"
 
 namespace dc::viewer {
@@ -18,9 +19,6 @@ class GlPresenter {
  public:
   // Needs a current GL 4.5 core context; compiles its shader.
   [[nodiscard]] static Result<GlPresenter> create();
-  GlPresenter(GlPresenter&&) noexcept;
-  GlPresenter& operator=(GlPresenter&&) noexcept;
-  ~GlPresenter();
 
   // Clears the framebuffer of fbWidth × fbHeight and draws `image` centred, scaled to fit.
   [[nodiscard]] Result<void> draw(const volume::Image& image, int fbWidth, int fbHeight);
@@ -46,11 +44,13 @@ class GlPresenter {
   void toStaging(const volume::Image& image);
   void drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight, bool clear);
   void releaseCache();
-  unsigned program_ = 0, vao_ = 0, texture_ = 0;
+  volume::gl::Program program_;
+  volume::gl::VertexArray vao_;
+  volume::gl::Texture texture_;
   int texW_ = 0, texH_ = 0;
   std::vector<std::uint8_t> staging_;
-  std::vector<unsigned> cached_;
-  unsigned patchTexture_ = 0;
+  std::vector<volume::gl::Texture> cached_;
+  volume::gl::Texture patchTexture_;
   int cachedW_ = 0, cachedH_ = 0;
   glm::dvec4 rect_{0};
 };

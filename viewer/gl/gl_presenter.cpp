@@ -1,4 +1,4 @@
-#include "viewer/gl_presenter.h"
+#include "viewer/gl/gl_presenter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,72 +27,29 @@ uniform sampler2D image;
 void main() { colour = texture(image, uv); }
 )";
 
-Result<unsigned> compile(unsigned type, const char* source) {
-  const unsigned s = glCreateShader(type);
-  glShaderSource(s, 1, &source, nullptr);
-  glCompileShader(s);
-  int ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[1024] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    return makeError(ErrorCode::kGl, std::string("presenter shader: ") + log);
-  }
-  return s;
+// A texture the presenter shows pixel for pixel (nearest filtering).
+gl::Texture makeImageTexture() {
+  gl::Texture t = gl::makeTexture(GL_TEXTURE_2D);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
 }
 
 }  // namespace
 
 Result<GlPresenter> GlPresenter::create() {
   GlPresenter p;
-  auto vs = compile(GL_VERTEX_SHADER, kVertex);
-  if (!vs) return std::unexpected(vs.error());
-  auto fs = compile(GL_FRAGMENT_SHADER, kFragment);
-  if (!fs) return std::unexpected(fs.error());
-  p.program_ = glCreateProgram();
-  glAttachShader(p.program_, *vs);
-  glAttachShader(p.program_, *fs);
-  glLinkProgram(p.program_);
-  glDeleteShader(*vs);
-  glDeleteShader(*fs);
-  int linked = 0;
-  glGetProgramiv(p.program_, GL_LINK_STATUS, &linked);
-  if (!linked) return makeError(ErrorCode::kGl, "presenter shader does not link");
-  glCreateVertexArrays(1, &p.vao_);
-  glCreateTextures(GL_TEXTURE_2D, 1, &p.texture_);
-  glTextureParameteri(p.texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(p.texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTextureParameteri(p.texture_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(p.texture_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  auto program = gl::makeProgram(kVertex, kFragment);
+  if (!program) {
+    return makeError(ErrorCode::kGl, "presenter shader: " + program.error().message);
+  }
+  p.program_ = std::move(*program);
+  p.vao_ = gl::makeVertexArray();
+  p.texture_ = makeImageTexture();
+  glTextureParameteri(p.texture_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(p.texture_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   if (auto ok = gl::checkGl("presenter setup"); !ok) return std::unexpected(ok.error());
   return p;
-}
-
-GlPresenter::GlPresenter(GlPresenter&& o) noexcept {
-  *this = std::move(o);
-}
-
-GlPresenter& GlPresenter::operator=(GlPresenter&& o) noexcept {
-  std::swap(program_, o.program_);
-  std::swap(vao_, o.vao_);
-  std::swap(texture_, o.texture_);
-  std::swap(texW_, o.texW_);
-  std::swap(texH_, o.texH_);
-  std::swap(staging_, o.staging_);
-  std::swap(rect_, o.rect_);
-  std::swap(cached_, o.cached_);
-  std::swap(patchTexture_, o.patchTexture_);
-  std::swap(cachedW_, o.cachedW_);
-  std::swap(cachedH_, o.cachedH_);
-  return *this;
-}
-
-GlPresenter::~GlPresenter() {
-  releaseCache();
-  if (program_ != 0) glDeleteProgram(program_);
-  if (vao_ != 0) glDeleteVertexArrays(1, &vao_);
-  if (texture_ != 0) glDeleteTextures(1, &texture_);
 }
 
 void GlPresenter::toStaging(const Image& image) {
@@ -120,18 +77,14 @@ void GlPresenter::toStaging(const Image& image) {
 void GlPresenter::upload(const Image& image) {
   toStaging(image);
   if (image.width != texW_ || image.height != texH_) {
-    if (texW_ != 0) {
-      glDeleteTextures(1, &texture_);
-      glCreateTextures(GL_TEXTURE_2D, 1, &texture_);
-      glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    }
-    glTextureStorage2D(texture_, 1, GL_RGBA8, image.width, image.height);
+    // Immutable storage: a new size needs a new texture.
+    if (texW_ != 0) texture_ = makeImageTexture();
+    glTextureStorage2D(texture_.id(), 1, GL_RGBA8, image.width, image.height);
     texW_ = image.width;
     texH_ = image.height;
   }
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(texture_, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE,
+  glTextureSubImage2D(texture_.id(), 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE,
                       staging_.data());
 }
 
@@ -149,24 +102,22 @@ void GlPresenter::drawTexture(unsigned texture, int imageW, int imageH, int fbWi
     glClear(GL_COLOR_BUFFER_BIT);
   }
   glViewport(x, fbHeight - y - h, w, h);
-  glUseProgram(program_);
+  glUseProgram(program_.id());
   glBindTextureUnit(0, texture);
-  glBindVertexArray(vao_);
+  glBindVertexArray(vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
 Result<void> GlPresenter::draw(const Image& image, int fbWidth, int fbHeight) {
   if (image.width < 1 || image.height < 1) return badInput("presenter", "empty image");
   upload(image);
-  drawTexture(texture_, image.width, image.height, fbWidth, fbHeight, true);
+  drawTexture(texture_.id(), image.width, image.height, fbWidth, fbHeight, true);
   return gl::checkGl("presenter draw");
 }
 
 void GlPresenter::releaseCache() {
-  if (!cached_.empty()) glDeleteTextures(static_cast<int>(cached_.size()), cached_.data());
   cached_.clear();
-  if (patchTexture_ != 0) glDeleteTextures(1, &patchTexture_);
-  patchTexture_ = 0;
+  patchTexture_.reset();
 }
 
 Result<void> GlPresenter::cacheFrames(const std::vector<const Image*>& frames) {
@@ -175,11 +126,8 @@ Result<void> GlPresenter::cacheFrames(const std::vector<const Image*>& frames) {
   cachedW_ = frames[0]->width;
   cachedH_ = frames[0]->height;
   auto make = [&] {
-    unsigned t = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &t);
-    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTextureStorage2D(t, 1, GL_RGBA8, cachedW_, cachedH_);
+    gl::Texture t = makeImageTexture();
+    glTextureStorage2D(t.id(), 1, GL_RGBA8, cachedW_, cachedH_);
     return t;
   };
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -190,7 +138,7 @@ Result<void> GlPresenter::cacheFrames(const std::vector<const Image*>& frames) {
     }
     toStaging(*f);
     cached_.push_back(make());
-    glTextureSubImage2D(cached_.back(), 0, 0, 0, cachedW_, cachedH_, GL_RGBA, GL_UNSIGNED_BYTE,
+    glTextureSubImage2D(cached_.back().id(), 0, 0, 0, cachedW_, cachedH_, GL_RGBA, GL_UNSIGNED_BYTE,
                         staging_.data());
   }
   patchTexture_ = make();
@@ -200,13 +148,13 @@ Result<void> GlPresenter::cacheFrames(const std::vector<const Image*>& frames) {
 Result<void> GlPresenter::drawCached(int index, const std::vector<ImagePatch>& patches, int fbWidth,
                                      int fbHeight) {
   if (index < 0 || index >= cachedFrames()) return badInput("presenter", "no such cached frame");
-  drawTexture(cached_[index], cachedW_, cachedH_, fbWidth, fbHeight, true);
+  drawTexture(cached_[index].id(), cachedW_, cachedH_, fbWidth, fbHeight, true);
   // Each patch: its pixels into the patch texture at their place, drawn scissored to them.
   glEnable(GL_SCISSOR_TEST);
   for (const auto& p : patches) {
     toStaging(p.image);
-    glTextureSubImage2D(patchTexture_, 0, p.origin.x, p.origin.y, p.image.width, p.image.height,
-                        GL_RGBA, GL_UNSIGNED_BYTE, staging_.data());
+    glTextureSubImage2D(patchTexture_.id(), 0, p.origin.x, p.origin.y, p.image.width,
+                        p.image.height, GL_RGBA, GL_UNSIGNED_BYTE, staging_.data());
     const double sx = rect_.z / cachedW_, sy = rect_.w / cachedH_;
     const int x0 = static_cast<int>(std::ceil(rect_.x + p.origin.x * sx));
     const int x1 = static_cast<int>(std::floor(rect_.x + (p.origin.x + p.image.width) * sx));
@@ -214,7 +162,7 @@ Result<void> GlPresenter::drawCached(int index, const std::vector<ImagePatch>& p
     const int y1 = static_cast<int>(std::floor(rect_.y + (p.origin.y + p.image.height) * sy));
     if (x1 <= x0 || y1 <= y0) continue;
     glScissor(x0, fbHeight - y1, x1 - x0, y1 - y0);
-    drawTexture(patchTexture_, cachedW_, cachedH_, fbWidth, fbHeight, false);
+    drawTexture(patchTexture_.id(), cachedW_, cachedH_, fbWidth, fbHeight, false);
   }
   glDisable(GL_SCISSOR_TEST);
   return gl::checkGl("presenter draw cached");
