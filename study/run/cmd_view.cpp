@@ -8,7 +8,7 @@
 #include "study/run/commands.h"
 #include "study/run/view_xray.h"
 #include "study/run/volume_scene_loader.h"
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/view_loop.h"
@@ -67,7 +67,8 @@ void addStereoOptions(CLI::App* sub, StereoOptions& s) {
 
 Result<std::unique_ptr<RenderContext>> openContext(const ViewOpts& o, int w, int h, bool quad) {
   if (o.headless) return makeOffscreenContext(w, h);
-  return makeWindowContext({w, h, "DepthCue: " + o.source, quad, !o.noVsync, true});
+  return makeWindowContext(
+      {w, h, "DepthCue: " + o.source, quad, !o.noVsync, true, outputModeList(false)});
 }
 
 // The input script, and a display when a window will be needed: both checked before any work.

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "study/run/trial_view_params.h"
-#include "viewer/glfw_window_context.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "viewer/trial_view.h"
 
 namespace dc::study {

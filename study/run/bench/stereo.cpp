@@ -9,8 +9,8 @@
 
 #include "study/run/bench/bench.h"
 #include "study/run/volume_scene_loader.h"
-#include "viewer/gl_presenter.h"
-#include "viewer/render_context.h"
+#include "viewer/gl/gl_presenter.h"
+#include "viewer/gl/render_context.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/volume_scene.h"
