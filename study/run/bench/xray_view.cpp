@@ -8,9 +8,9 @@
 #include <memory>
 
 #include "study/run/bench/bench.h"
-#include "viewer/gl_presenter.h"
+#include "viewer/gl/gl_presenter.h"
+#include "viewer/gl/render_context.h"
 #include "viewer/loop_scene.h"
-#include "viewer/render_context.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/xray_scene.h"
 #include "volume/base/format.h"
