@@ -146,10 +146,8 @@ void sphericity(const std::vector<std::vector<double>>& t, std::size_t subjects,
   rm.mauchlyP = pr1.belowFloor() && pr2.belowFloor() ? pr1 : PValue{std::clamp(pv, 0.0, 1.0), 0.0};
 }
 
-}  // namespace
-
-Result<OneWayAnova> oneWayAnova(std::span<const std::vector<double>> groups) {
-  if (auto ok = checkGroups(groups); !ok) return std::unexpected(ok.error());
+// The one-way ANOVA of finite groups already scaled to magnitudes near 1.
+Result<OneWayAnova> oneWayScaled(std::span<const std::vector<double>> groups) {
   OneWayAnova a;
   a.groups = groups.size();
   for (const auto& g : groups) a.n += g.size();
@@ -202,8 +200,25 @@ Result<OneWayAnova> oneWayAnova(std::span<const std::vector<double>> groups) {
   return a;
 }
 
-Result<WelchAnova> welchAnova(std::span<const std::vector<double>> groups) {
+}  // namespace
+
+Result<OneWayAnova> oneWayAnova(std::span<const std::vector<double>> groups) {
   if (auto ok = checkGroups(groups); !ok) return std::unexpected(ok.error());
+  // Squares of values beyond ~1e154 overflow and below ~1e-154 underflow: work on the values
+  // times 2^-e (exact), where F, p and the effect sizes are the same, and scale the sums back.
+  const int e = magnitudeExponent(groups);
+  auto a = oneWayScaled(scaledByPowerOfTwo(groups, e));
+  if (!a) return a;
+  for (double* ss : {&a->ssBetween, &a->ssWithin, &a->ssTotal, &a->msBetween, &a->msWithin})
+    *ss = std::ldexp(*ss, 2 * e);
+  return a;
+}
+
+Result<WelchAnova> welchAnova(std::span<const std::vector<double>> input) {
+  if (auto ok = checkGroups(input); !ok) return std::unexpected(ok.error());
+  // Scale-free; on the values times 2^-e the variances neither overflow nor underflow.
+  const auto scaled = scaledByPowerOfTwo(input, magnitudeExponent(input));
+  const std::span<const std::vector<double>> groups = scaled;
   const double k = static_cast<double>(groups.size());
   std::vector<double> w(groups.size()), m(groups.size());
   double sumW = 0.0;
@@ -239,7 +254,9 @@ Result<WelchAnova> welchAnova(std::span<const std::vector<double>> groups) {
   return out;
 }
 
-Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<double>> data) {
+Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<double>> input,
+                                               bool errorExactlyZero) {
+  std::span<const std::vector<double>> data = input;
   RepeatedMeasures rm;
   rm.subjects = data.size();
   rm.conditions = data.empty() ? 0 : data[0].size();
@@ -255,6 +272,10 @@ Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<doubl
       if (!std::isfinite(v))
         return makeError(ErrorCode::kBadInput, strf("subject %zu has a non-finite value", i + 1));
   }
+  // As in oneWayAnova: sums of squares of the values times 2^-e, scaled back at the end.
+  const int scaleExponent = magnitudeExponent(input);
+  const auto scaled = scaledByPowerOfTwo(input, scaleExponent);
+  data = scaled;
   const std::size_t n = rm.subjects, k = rm.conditions;
   const double grand = grandMean(data, n * k);
   std::vector<double> condMeans(k, 0.0), subjMeans(n);
@@ -275,7 +296,8 @@ Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<doubl
       ssError.add(e * e);
       ssTotal.add((data[i][c] - grand) * (data[i][c] - grand));
     }
-  rm.ssError = ssError.value();
+  // Exact input whose residuals all vanish has no error term; rounding residue is not one.
+  rm.ssError = errorExactlyZero ? 0.0 : ssError.value();
   rm.ssTotal = ssTotal.value();
   rm.dfConditions = static_cast<double>(k - 1);
   rm.dfError = static_cast<double>((n - 1) * (k - 1));
@@ -283,12 +305,21 @@ Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<doubl
   rm.msError = rm.ssError / rm.dfError;
   rm.partialEtaSquared = rm.ssConditions / (rm.ssConditions + rm.ssError);
   rm.generalizedEtaSquared = rm.ssConditions / (rm.ssConditions + rm.ssSubjects + rm.ssError);
-  sphericity(contrastCovariance(data, condMeans), n, rm);
+  auto contrasts = contrastCovariance(data, condMeans);
+  if (errorExactlyZero)  // the contrast scores are exactly zero too: sphericity is undefined
+    for (auto& row : contrasts) std::fill(row.begin(), row.end(), 0.0);
+  sphericity(contrasts, n, rm);
+  auto unscaled = [&] {
+    for (double* ss : {&rm.ssConditions, &rm.ssSubjects, &rm.ssError, &rm.ssTotal, &rm.msConditions,
+                       &rm.msError})
+      *ss = std::ldexp(*ss, 2 * scaleExponent);
+    return rm;
+  };
   if (rm.ssError == 0.0 && rm.ssConditions == 0.0) {
     rm.f = kNaN;
     rm.p = rm.pGG = rm.pHF = {kNaN, 0.0};
     rm.note += "no variation between conditions or in the error term: F is undefined (NaN)";
-    return rm;
+    return unscaled();
   }
   rm.f = rm.ssError == 0.0 ? std::numeric_limits<double>::infinity() : rm.msConditions / rm.msError;
   if (rm.ssError == 0.0) rm.note += "the error term is zero: F is infinite";
@@ -298,7 +329,7 @@ Result<RepeatedMeasures> repeatedMeasuresAnova(std::span<const std::vector<doubl
   };
   rm.pGG = corrected(rm.epsilonGG);
   rm.pHF = corrected(rm.epsilonHF);
-  return rm;
+  return unscaled();
 }
 
 }  // namespace dc::study

@@ -26,7 +26,9 @@ struct OneWayAnova {
 };
 
 // Errors: fewer than two groups, an empty group, a non-finite value, or no within-group
-// degrees of freedom (every group of size 1).
+// degrees of freedom (every group of size 1). Any finite magnitude (1e-300 to 1e300): the
+// squares are formed on the values times 2^-e; the sums are scaled back (and may overflow,
+// while F, p and the effect sizes stay exact).
 [[nodiscard]] Result<OneWayAnova> oneWayAnova(std::span<const std::vector<double>> groups);
 
 struct WelchAnova {
@@ -55,7 +57,11 @@ struct RepeatedMeasures {
 
 // data[subject][condition]: one value per subject and condition (average replicates first,
 // see subjectMatrix). Errors: < 2 subjects, < 2 conditions, ragged rows, non-finite values.
+// errorExactlyZero: the caller has decided from exact input (decimal text, see
+// SubjectMatrix::exactlyAdditive) that every residual is zero, so the error term is exactly
+// 0 and F is +inf (or NaN without condition effects) instead of a ratio of rounding residue.
+// Values of any magnitude: the sums of squares are formed on the values times 2^-e.
 [[nodiscard]] Result<RepeatedMeasures> repeatedMeasuresAnova(
-    std::span<const std::vector<double>> data);
+    std::span<const std::vector<double>> data, bool errorExactlyZero = false);
 
 }  // namespace dc::study

@@ -2,6 +2,10 @@
 #include "study/data/anova.h"
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -242,6 +246,83 @@ TEST(RepeatedMeasures, DegenerateInputs) {
   auto few = repeatedMeasuresAnova(std::vector<std::vector<double>>{{1, 2, 4}, {2, 5, 3}});
   ASSERT_TRUE(few);
   EXPECT_TRUE(std::isnan(few->mauchlyP.p));
+}
+
+// Every value times `scale` (rounded once per value for a power of ten).
+std::vector<std::vector<double>> scaled(std::vector<std::vector<double>> d, double scale) {
+  for (auto& row : d)
+    for (double& v : row) v *= scale;
+  return d;
+}
+
+void expectRelative(double got, double want, double tol, const std::string& what) {
+  EXPECT_NEAR(got, want, tol * std::fabs(want)) << what;
+}
+
+TEST(OneWay, ScaleFreeFromTenToTheMinus300ToThePlus300) {
+  // Values times 2^k and 10^k, |k| up to 300 (and 2^±1000): F, p, eta² and omega² equal the
+  // unscaled ones to 1e-12 relative; squares of 1e300 would overflow and of 1e-300 underflow.
+  const std::vector<std::vector<double>> g{
+      {1.1, 2.3, 1.9, 2.8}, {3.2, 2.9, 4.1}, {1.5, 0.7, 1.2, 2.2, 1.8}};
+  auto ref = oneWayAnova(g);
+  ASSERT_TRUE(ref);
+  std::vector<std::pair<std::string, double>> scales;
+  for (int k : {-1000, -300, -200, -160, -100, 100, 155, 200, 300, 1000})
+    scales.emplace_back("2^" + std::to_string(k), std::ldexp(1.0, k));
+  for (int k : {-300, -250, -200, -160, -155, -100, 100, 155, 200, 250, 300})
+    scales.emplace_back("10^" + std::to_string(k), std::pow(10.0, k));
+  for (const auto& [name, scale] : scales) {
+    auto a = oneWayAnova(scaled(g, scale));
+    ASSERT_TRUE(a) << name;
+    expectRelative(a->f, ref->f, 1e-12, name);
+    expectRelative(a->p.p, ref->p.p, 1e-12, name);
+    expectRelative(a->etaSquared, ref->etaSquared, 1e-12, name);
+    expectRelative(a->omegaSquared, ref->omegaSquared, 1e-12, name);
+    if (std::fabs(std::log2(scale)) < 480)  // the sums themselves are representable
+      expectRelative(a->ssWithin / scale / scale, ref->ssWithin, 1e-12, name);
+    auto w = welchAnova(scaled(g, scale));
+    ASSERT_TRUE(w) << name;
+    expectRelative(w->f, welchAnova(g)->f, 1e-12, name);
+  }
+}
+
+TEST(RepeatedMeasures, ScaleFreeFromTenToTheMinus300ToThePlus300) {
+  // The same for repeated measures: F, p, GG/HF epsilon and their p, and Mauchly's W.
+  const std::vector<std::vector<double>> d{{10, 12, 15.5}, {8, 9.25, 14}, {11, 15, 14},
+                                           {9, 11, 17},    {12, 12, 13},  {7, 10.5, 16}};
+  auto ref = repeatedMeasuresAnova(d);
+  ASSERT_TRUE(ref);
+  std::vector<std::pair<std::string, double>> scales;
+  for (int k : {-1000, -300, -160, 155, 300, 1000})
+    scales.emplace_back("2^" + std::to_string(k), std::ldexp(1.0, k));
+  for (int k : {-300, -250, -200, -160, -155, 155, 200, 250, 300})
+    scales.emplace_back("10^" + std::to_string(k), std::pow(10.0, k));
+  for (const auto& [name, scale] : scales) {
+    auto rm = repeatedMeasuresAnova(scaled(d, scale));
+    ASSERT_TRUE(rm) << name;
+    expectRelative(rm->f, ref->f, 1e-12, name);
+    expectRelative(rm->p.p, ref->p.p, 1e-12, name);
+    expectRelative(rm->epsilonGG, ref->epsilonGG, 1e-12, name);
+    expectRelative(rm->epsilonHF, ref->epsilonHF, 1e-12, name);
+    expectRelative(rm->pGG.p, ref->pGG.p, 1e-12, name);
+    expectRelative(rm->mauchlyW, ref->mauchlyW, 1e-12, name);
+    expectRelative(rm->partialEtaSquared, ref->partialEtaSquared, 1e-12, name);
+  }
+}
+
+TEST(RepeatedMeasures, ExactlyZeroErrorGivesInfiniteF) {
+  // When the caller knows the residuals vanish exactly, F = +inf and p = 0 (a bound), the
+  // sphericity statistics are undefined, instead of a ratio of rounding residue.
+  const std::vector<std::vector<double>> d{{0.1, 0.4, 0.75}, {0.25, 0.55, 0.9}, {0.7, 1.0, 1.35}};
+  auto rm = repeatedMeasuresAnova(d, true);
+  ASSERT_TRUE(rm);
+  EXPECT_EQ(rm->ssError, 0.0);
+  EXPECT_EQ(rm->f, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(rm->p.p, 0.0);
+  EXPECT_TRUE(rm->p.belowFloor());
+  EXPECT_EQ(rm->pGG.p, 0.0);
+  EXPECT_TRUE(std::isnan(rm->epsilonGG));
+  EXPECT_NE(rm->note.find("infinite"), std::string::npos);
 }
 
 }  // namespace

@@ -45,6 +45,14 @@ class CompensatedSum {
 // Sum of squared deviations from m.
 [[nodiscard]] double centredSumSquares(std::span<const double> x, double m);
 
+// Power-of-two scaling for data at any magnitude: the exponent e of the largest |x| (0 when
+// every value is zero), and the samples times 2^-e. The scaling is exact, so every statistic
+// computed on the scaled values equals the unscaled one bit for bit wherever the unscaled
+// arithmetic neither overflows nor underflows, and squares of values near 1e±300 stay finite.
+[[nodiscard]] int magnitudeExponent(std::span<const std::vector<double>> samples);
+[[nodiscard]] std::vector<std::vector<double>> scaledByPowerOfTwo(
+    std::span<const std::vector<double>> samples, int exponent);
+
 // Quantile of sorted data, type 7: h = (n - 1) p, linear between neighbours.
 [[nodiscard]] double quantileSorted(std::span<const double> sorted, double p);
 

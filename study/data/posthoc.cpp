@@ -48,8 +48,12 @@ void adjustPValues(std::vector<PairComparison>& pairs, Adjustment adjustment) {
   }
 }
 
-Result<std::vector<PairComparison>> tukeyHsd(std::span<const std::vector<double>> groups,
+Result<std::vector<PairComparison>> tukeyHsd(std::span<const std::vector<double>> input,
                                              double confidence) {
+  // q is scale-free: compute on the values times 2^-e, scale differences and limits back.
+  const int e = magnitudeExponent(input);
+  const auto scaled = scaledByPowerOfTwo(input, e);
+  const std::span<const std::vector<double>> groups = scaled;
   auto anova = oneWayAnova(groups);
   if (!anova) return std::unexpected(anova.error());
   const int k = static_cast<int>(groups.size());
@@ -68,13 +72,21 @@ Result<std::vector<PairComparison>> tukeyHsd(std::span<const std::vector<double>
       const double se = std::sqrt(0.5 * ms *
                                   (1.0 / static_cast<double>(groups[a].size()) +
                                    1.0 / static_cast<double>(groups[b].size())));
-      c.statistic = se > 0.0 ? std::fabs(c.diff) / se : kNaN;
-      const double sf = studentizedRangeSf(c.statistic, k, df);
-      c.p = std::isnan(sf) ? PValue{kNaN, 0.0}
-                           : (sf < kPFloor ? PValue{0.0, kPFloor} : PValue{sf, 0.0});
+      // No spread within groups: a difference is infinitely many standard errors (p = 0,
+      // reported as below the floor, as fUpper does for F = inf); no difference is 0/0.
+      c.statistic = se > 0.0 ? std::fabs(c.diff) / se
+                             : (c.diff == 0.0 ? kNaN : std::numeric_limits<double>::infinity());
+      if (std::isinf(c.statistic)) {
+        c.p = {0.0, kPFloor};
+      } else {
+        const double sf = studentizedRangeSf(c.statistic, k, df);
+        c.p = std::isnan(sf) ? PValue{kNaN, 0.0}
+                             : (sf < kPFloor ? PValue{0.0, kPFloor} : PValue{sf, 0.0});
+      }
       c.pAdjusted = c.p;
-      c.ciLow = c.diff - qCrit * se;
-      c.ciHigh = c.diff + qCrit * se;
+      c.ciLow = std::ldexp(c.diff - qCrit * se, e);
+      c.ciHigh = std::ldexp(c.diff + qCrit * se, e);
+      c.diff = std::ldexp(c.diff, e);
       out.push_back(c);
     }
   return out;
@@ -93,10 +105,13 @@ Result<std::vector<PairComparison>> pairedTTests(std::span<const std::vector<dou
   }
   std::vector<PairComparison> out;
   const double n = static_cast<double>(data.size());
+  // On the values times 2^-e, so differences and their squares stay finite at any magnitude.
+  const int e = magnitudeExponent(data);
+  const auto scaled = scaledByPowerOfTwo(data, e);
   for (std::size_t a = 0; a < k; ++a)
     for (std::size_t b = a + 1; b < k; ++b) {
       std::vector<double> d(data.size());
-      for (std::size_t i = 0; i < data.size(); ++i) d[i] = data[i][a] - data[i][b];
+      for (std::size_t i = 0; i < data.size(); ++i) d[i] = scaled[i][a] - scaled[i][b];
       PairComparison c;
       c.a = a;
       c.b = b;
@@ -111,8 +126,9 @@ Result<std::vector<PairComparison>> pairedTTests(std::span<const std::vector<dou
                                : std::copysign(std::numeric_limits<double>::infinity(), c.diff));
       c.p = tTwoSided(c.statistic, c.df);
       const double tc = tUpperQuantile(0.025, c.df);
-      c.ciLow = c.diff - tc * se;
-      c.ciHigh = c.diff + tc * se;
+      c.ciLow = std::ldexp(c.diff - tc * se, e);
+      c.ciHigh = std::ldexp(c.diff + tc * se, e);
+      c.diff = std::ldexp(c.diff, e);
       out.push_back(c);
     }
   adjustPValues(out, adjustment);

@@ -22,7 +22,8 @@ struct PairComparison {
 };
 
 // Tukey HSD from the one-way ANOVA's pooled MS_within; q = |diff| / sqrt(MS_w/2·(1/n_a+1/n_b)).
-// Errors as oneWayAnova; NaN statistics (documented) when MS_within is 0.
+// Errors as oneWayAnova. When MS_within is 0 a pair that differs has q = +inf and p = 0
+// (below the floor, as fUpper reports F = inf); a pair with equal means has q = NaN.
 [[nodiscard]] Result<std::vector<PairComparison>> tukeyHsd(
     std::span<const std::vector<double>> groups, double confidence = 0.95);
 

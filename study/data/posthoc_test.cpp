@@ -78,6 +78,45 @@ TEST(Tukey, ThreeGroupsAgainstScaledMeans) {
   EXPECT_FALSE(tukeyHsd(std::vector<std::vector<double>>{{1, 2}}));
 }
 
+TEST(Tukey, ZeroWithinGroupVarianceIsInfiniteQ) {
+  // Constant groups with different means: q = +inf and p = 0 (below the floor, like F = inf);
+  // two constant groups with the same mean: q = NaN (0/0); the CI collapses onto diff.
+  std::vector<std::vector<double>> g{{2, 2, 2}, {5, 5, 5}, {5, 5}};
+  auto t = tukeyHsd(g);
+  ASSERT_TRUE(t) << t.error().str();
+  ASSERT_EQ(t->size(), 3u);
+  const auto& c01 = (*t)[0];
+  EXPECT_EQ(c01.statistic, kInf);
+  EXPECT_EQ(c01.p.p, 0.0);
+  EXPECT_TRUE(c01.p.belowFloor());
+  EXPECT_EQ(c01.pAdjusted.p, 0.0);
+  EXPECT_EQ(c01.diff, -3.0);
+  EXPECT_EQ(c01.ciLow, -3.0);
+  EXPECT_EQ(c01.ciHigh, -3.0);
+  const auto& c12 = (*t)[2];
+  EXPECT_TRUE(std::isnan(c12.statistic));
+  EXPECT_TRUE(std::isnan(c12.p.p));
+}
+
+TEST(Tukey, ScaleFreeAtAnyMagnitude) {
+  // Values times 10^±300 give the same q and p (relative 1e-12) and diff scaled alike.
+  const std::vector<std::vector<double>> g{{1.1, 2.3, 1.9, 2.8}, {3.2, 2.9, 4.1}, {1.5, 0.7, 1.2}};
+  auto ref = tukeyHsd(g);
+  ASSERT_TRUE(ref);
+  for (double scale : {1e300, 1e-300, 1e155, 1e-160}) {
+    auto s = g;
+    for (auto& v : s)
+      for (double& x : v) x *= scale;
+    auto t = tukeyHsd(s);
+    ASSERT_TRUE(t) << scale;
+    for (std::size_t i = 0; i < t->size(); ++i) {
+      EXPECT_NEAR((*t)[i].statistic, (*ref)[i].statistic, 1e-12 * (*ref)[i].statistic) << scale;
+      EXPECT_NEAR((*t)[i].p.p, (*ref)[i].p.p, 1e-12 * (*ref)[i].p.p) << scale;
+      EXPECT_NEAR((*t)[i].diff / scale, (*ref)[i].diff, 1e-12 * std::fabs((*ref)[i].diff));
+    }
+  }
+}
+
 TEST(PostHoc, HolmAndBonferroni) {
   // Bonferroni multiplies by m; Holm steps down and stays monotone; both cap at 1.
   std::vector<PairComparison> p(3);
