@@ -1,6 +1,7 @@
 #include "study/data/csv.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -113,12 +114,16 @@ Result<void> CsvTable::parseRows(std::size_t column, bool allowNonFinite, std::s
   for (std::size_t r = begin; r < end; ++r) {
     const std::string_view text = cell(r, column);
     auto d = parseDecimal(text);
-    if (d && (allowNonFinite || d->kind == Decimal::Kind::kFinite)) {
+    // Finite text beyond the double range (1e400) would become inf further on, far from here.
+    const bool outOfRange = d && d->kind == Decimal::Kind::kFinite && !std::isfinite(d->approx);
+    if (d && !outOfRange && (allowNonFinite || d->kind == Decimal::Kind::kFinite)) {
       out[r] = *d;
       continue;
     }
     const std::string shown(text.substr(0, 40));
-    const char* what = d ? "value '%s' is not finite" : "'%s' is not a number";
+    const char* what = outOfRange ? "value '%s' is beyond the range of a double (+-1.8e308)"
+                       : d        ? "value '%s' is not finite"
+                                  : "'%s' is not a number";
     return badInput(
         file_, strf("column '%s': ", header_[column].c_str()) + strf(what, shown.c_str()), line(r));
   }

@@ -20,6 +20,31 @@ TEST(Csv, QuotedFieldsAndCrlf) {
   EXPECT_EQ(*t->column("c"), 2u);
 }
 
+TEST(Csv, OutOfRangeCellsNameLineAndColumn) {
+  // 1e400 and -1e400 are refused at their file:line and column; 1e308 and -1.5e308 are
+  // finite values and read as such, and a 37-digit decimal is a number.
+  auto t = parseCsv("g,v\nA,1\nB,1e400\nC,-1e400\n", "big.csv");
+  ASSERT_TRUE(t);
+  auto d = t->decimals(1);
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().str(),
+            "big.csv:3: column 'v': value '1e400' is beyond the range of a double (+-1.8e308)");
+  EXPECT_EQ(d.error().exitStatus(), 2);
+  auto neg = parseCsv("g,v\nA,1\nC,-1e400\n", "neg.csv");
+  ASSERT_TRUE(neg);
+  auto n = neg->decimals(1);
+  ASSERT_FALSE(n);
+  EXPECT_EQ(n.error().str(),
+            "neg.csv:3: column 'v': value '-1e400' is beyond the range of a double (+-1.8e308)");
+  auto ok = parseCsv("v\n1e308\n-1.5e308\n1234567890123456789012345678901234567\n", "ok.csv");
+  ASSERT_TRUE(ok);
+  auto v = ok->decimals(0);
+  ASSERT_TRUE(v) << v.error().str();
+  EXPECT_EQ((*v)[0].approx, 1e308);
+  EXPECT_EQ((*v)[1].approx, -1.5e308);
+  EXPECT_EQ((*v)[2].approx, 1234567890123456789012345678901234567.0);
+}
+
 TEST(Csv, BlankLinesNoTrailingNewlineAndBom) {
   // A BOM, blank lines and a missing final newline are tolerated.
   auto t = parseCsv("\xEF\xBB\xBFg,v\n\nA,1\n\nB,2", "t.csv");

@@ -77,6 +77,18 @@ double toDouble(Int128 m, int e) {
   return v;
 }
 
+// The correctly rounded double of already validated decimal text (for more digits than a
+// mantissa holds).
+double fullTextToDouble(std::string_view text, bool negative, bool huge) {
+  std::string_view s = trim(text);
+  if (!s.empty() && (s.front() == '+' || s.front() == '-')) s.remove_prefix(1);
+  double v = 0.0;
+  auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (res.ec == std::errc::result_out_of_range)
+    v = huge ? std::numeric_limits<double>::infinity() : 0.0;
+  return negative ? -v : v;
+}
+
 // m * 10^s without overflow, or false.
 bool scaleUp(Int128 m, int s, Int128& out) {
   out = m;
@@ -107,21 +119,31 @@ std::optional<Decimal> parseDecimal(std::string_view text) {
     return d;
   }
   // Significant digits accumulate into m; zeros after them wait in `pending` so that
-  // trailing zeros become exponent instead of mantissa digits.
+  // trailing zeros become exponent instead of mantissa digits. Digits beyond kMaxDigits are
+  // dropped into the exponent with the mantissa rounded half up (a relative 1e-36, far below
+  // a double's resolution); `approx` is then converted from the full text.
   Int128 m = 0;
   int digits = 0, pending = 0, exponent = 0;
-  bool any = false, tooLong = false;
+  bool any = false, dropping = false, roundUp = false;
   auto digit = [&](char c) {
     any = true;
+    if (dropping) {
+      ++exponent;
+      return;
+    }
     if (c == '0') {
       if (digits > 0) ++pending;
       return;
     }
-    if (digits + pending + 1 > kMaxDigits) {
-      tooLong = true;
+    for (; pending > 0 && digits < kMaxDigits; --pending, ++digits) m *= 10;
+    if (digits == kMaxDigits) {
+      // This digit and any zeros still pending are the first dropped ones.
+      dropping = true;
+      roundUp = pending == 0 && c >= '5';
+      exponent += pending + 1;
+      pending = 0;
       return;
     }
-    for (; pending > 0; --pending, ++digits) m *= 10;
     m = m * 10 + (c - '0');
     ++digits;
   };
@@ -133,7 +155,8 @@ std::optional<Decimal> parseDecimal(std::string_view text) {
       --exponent;
     }
   }
-  if (!any || tooLong) return std::nullopt;
+  if (!any) return std::nullopt;
+  if (roundUp) ++m;  // at most 10^36: still fits
   if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
     ++i;
     int expSign = 1;
@@ -149,7 +172,8 @@ std::optional<Decimal> parseDecimal(std::string_view text) {
   if (std::abs(exponent) > kMaxExponent) exponent = exponent > 0 ? kMaxExponent : -kMaxExponent;
   d.mantissa = negative ? -m : m;
   d.exponent = exponent;
-  d.approx = toDouble(d.mantissa, d.exponent);
+  d.approx =
+      dropping ? fullTextToDouble(text, negative, exponent > 0) : toDouble(d.mantissa, d.exponent);
   if (negative && m == 0) d.approx = -0.0;
   return d;
 }
@@ -205,6 +229,15 @@ ShiftedValues shiftDecimals(std::span<const Decimal> decimals) {
       out.values[i] = d.approx - offset.approx;
     }
   }
+  // Near the double maximum a difference can overflow (1e308 - -1.5e308) although every value
+  // is finite; such data are not stiff, so they go unshifted (the statistics scale them).
+  for (std::size_t i : finite)
+    if (!std::isfinite(out.values[i])) {
+      out.offset = 0.0;
+      out.offsetText = "0";
+      for (std::size_t j = 0; j < decimals.size(); ++j) out.values[j] = decimals[j].approx;
+      break;
+    }
   return out;
 }
 

@@ -29,8 +29,9 @@ struct Decimal {
 };
 
 // Parses "[+-]digits[.digits][(e|E)[+-]digits]", "nan", "inf", "infinity" (case-insensitive),
-// with surrounding blanks allowed. Returns nullopt for anything else (including empty text)
-// or when the mantissa has more than 36 significant digits.
+// with surrounding blanks allowed. Returns nullopt for anything else (including empty text).
+// Beyond 36 significant digits the mantissa keeps the first 36, rounded (relative 1e-36);
+// approx is still the correctly rounded double of the whole text.
 [[nodiscard]] std::optional<Decimal> parseDecimal(std::string_view text);
 
 // Values shifted by a common exact decimal offset: value[i] = x[i] - offset, each rounded once.
@@ -44,7 +45,8 @@ struct ShiftedValues {
 // Chooses the offset as the median finite value (so differences stay small), subtracts it
 // exactly and converts. Non-finite values pass through as NaN/±inf. When a difference cannot
 // be formed exactly (exponents more than ~36 decades apart) it falls back to
-// approx - offset, which only happens for data that is not stiff.
+// approx - offset, which only happens for data that is not stiff. When a difference would
+// overflow (values near ±1.8e308 of both signs) the offset is 0 and the values are unshifted.
 [[nodiscard]] ShiftedValues shiftDecimals(std::span<const Decimal> decimals);
 
 // Exact decimal text of m * 10^e (no exponent notation for modest e).
