@@ -25,6 +25,9 @@ struct SubjectMatrix {
   std::vector<std::string> conditions;
   std::vector<std::vector<double>> cells;  // [subject][condition]: the mean of its replicates
   std::size_t replicatedCells = 0;         // cells that averaged more than one value
+  // Set by callers that hold the exact input (decimal text, csv_analysis.h): the cell means
+  // are exactly additive (subject + condition), so the repeated-measures error is exactly 0.
+  bool exactlyAdditive = false;
 };
 
 // Averages the replicates of each subject × condition. A subject missing a condition is an

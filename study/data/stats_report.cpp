@@ -93,7 +93,13 @@ Result<SubjectMatrix> alignConditions(const SubjectMatrix& m,
 }  // namespace
 
 nlohmann::json jsonNumber(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return nullptr;
+  return v > 0.0 ? "inf" : "-inf";
+}
+
+std::string dumpJson(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string formatP(const PValue& p) {
@@ -125,7 +131,7 @@ Result<AnovaReport> analyseGroups(const Groups& groups, double offset,
   if (subjects) {
     auto ordered = alignConditions(*subjects, groups.names);
     if (!ordered) return std::unexpected(ordered.error());
-    auto rm = repeatedMeasuresAnova(ordered->cells);
+    auto rm = repeatedMeasuresAnova(ordered->cells, ordered->exactlyAdditive);
     if (!rm) return std::unexpected(rm.error());
     if (auto h = pairedTTests(ordered->cells, Adjustment::kHolm)) r.pairedHolm = *h;
     if (auto b = pairedTTests(ordered->cells, Adjustment::kBonferroni)) r.pairedBonferroni = *b;
@@ -142,10 +148,10 @@ nlohmann::json toJson(const AnovaReport& r) {
                       {"df_within", a.dfWithin},
                       {"p", pJson(a.p)},
                       {"p_bound", boundJson(a.p)},
-                      {"ss_between", a.ssBetween},
-                      {"ss_within", a.ssWithin},
-                      {"ms_between", a.msBetween},
-                      {"ms_within", a.msWithin},
+                      {"ss_between", jsonNumber(a.ssBetween)},
+                      {"ss_within", jsonNumber(a.ssWithin)},
+                      {"ms_between", jsonNumber(a.msBetween)},
+                      {"ms_within", jsonNumber(a.msWithin)},
                       {"eta_squared", jsonNumber(a.etaSquared)},
                       {"omega_squared", jsonNumber(a.omegaSquared)},
                       {"n", a.n},

@@ -39,7 +39,8 @@ struct AnovaReport {
 // DESIGN.md keys: F, df_between, df_within, p, ss_between, ss_within, eta_squared; plus
 // p_bound (null, or the bound when p underflowed: p < p_bound), and with subjects rm_F,
 // rm_df_conditions, rm_df_error, rm_p, epsilon_gg, p_gg, epsilon_hf, p_hf, mauchly_*,
-// partial/generalized eta squared. Non-finite numbers are written as null (JSON has no inf).
+// partial/generalized eta squared. JSON has no inf or NaN: NaN (undefined) is written as
+// null, +inf and -inf as the strings "inf" and "-inf" (see jsonNumber).
 [[nodiscard]] nlohmann::json toJson(const AnovaReport& report);
 [[nodiscard]] std::string toText(const AnovaReport& report);
 
@@ -49,7 +50,11 @@ struct AnovaReport {
 
 // "p = 0.0123" or "p < 1e-300".
 [[nodiscard]] std::string formatP(const PValue& p);
-// A finite number as a JSON number, anything else as null.
+// A finite number as a JSON number, NaN as null, ±inf as the string "inf" / "-inf" (so an
+// infinite F of groups without spread reads differently from the undefined F of equal values).
 [[nodiscard]] nlohmann::json jsonNumber(double v);
+// j.dump(2) that never throws: bytes of the input (CSV labels) that are not UTF-8 are written
+// as U+FFFD, the replacement character, as the JSON text must be UTF-8.
+[[nodiscard]] std::string dumpJson(const nlohmann::json& j);
 
 }  // namespace dc::study

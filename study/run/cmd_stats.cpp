@@ -28,7 +28,9 @@ void registerAnova(CLI::App& stats, Action& selected) {
   sub->add_option("--subject", o->subject,
                   "column naming the subject, for the within-subject analysis (replicates "
                   "of a subject and condition are averaged)");
-  sub->add_flag("--json", o->json, "print JSON (keys as in DESIGN.md) instead of text");
+  sub->add_flag("--json", o->json,
+                "print JSON (keys as in DESIGN.md; inf as \"inf\", NaN as null; labels that "
+                "are not UTF-8 get U+FFFD) instead of text");
   sub->callback([o, &selected] {
     selected = [o] {
       auto table = readCsv(o->csv);
@@ -38,7 +40,7 @@ void registerAnova(CLI::App& stats, Action& selected) {
       auto r = anovaFromCsv(*table, o->group, o->value, subject);
       if (!r) return report(r.error());
       if (o->json)
-        std::printf("%s\n", toJson(*r).dump(2).c_str());
+        std::printf("%s\n", dumpJson(toJson(*r)).c_str());
       else
         std::printf("%s", toText(*r).c_str());
       return 0;
@@ -65,7 +67,7 @@ void registerPearson(CLI::App& stats, Action& selected) {
       auto p = pearsonFromCsv(*table, o->x, o->y);
       if (!p) return report(p.error());
       if (o->json)
-        std::printf("%s\n", toJson(*p).dump(2).c_str());
+        std::printf("%s\n", dumpJson(toJson(*p)).c_str());
       else
         std::printf("%s", toText(*p).c_str());
       return 0;
