@@ -124,12 +124,16 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
   text.reserve(n * 40);
   std::vector<double> dist(n), time(n);
   std::vector<int> cueOf(n);
+  // Every participant sees every cue: below 120 trials fewer than 40 participants, and the
+  // trials past the last full triple go to participant 0 (an incomplete one has no RM ANOVA).
+  const std::size_t participants = std::min<std::size_t>(40, n / 3);
   char line[128];
   for (std::size_t i = 0; i < n; ++i) {
     const int c = static_cast<int>(i % 3);
     const double d = std::fabs(0.05 + 0.002 * c + 0.02 * noise(rng));
     const double t = 40.0 + 5.0 * c + 10.0 * noise(rng) - 100.0 * d;
-    std::snprintf(line, sizeof line, "p%02zu,%s,%.6f,%.3f\n", (i / 3) % 40, cues[c], d, t);
+    std::snprintf(line, sizeof line, "p%02zu,%s,%.6f,%.3f\n", (i / 3) % participants, cues[c], d,
+                  t);
     text += line;
     std::sscanf(line + std::string_view(line).find(',', 4) + 1, "%lf,%lf", &dist[i], &time[i]);
     cueOf[i] = c;
