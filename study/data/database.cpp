@@ -27,11 +27,38 @@ Database::~Database() {
   if (db_) sqlite3_close_v2(db_);
 }
 
+namespace {
+
+// file: URI of a path, with the characters that URIs give a meaning percent-encoded.
+std::string fileUri(const std::string& path) {
+  // An absolute path gets an empty authority ("file:///..."), so "//x" cannot read as a host.
+  std::string uri = !path.empty() && path.front() == '/' ? "file://" : "file:";
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      static const char* kHex = "0123456789ABCDEF";
+      const auto u = static_cast<unsigned char>(c);
+      uri += '%';
+      uri += kHex[u >> 4];
+      uri += kHex[u & 15];
+    } else {
+      uri += c;
+    }
+  }
+  return uri;
+}
+
+}  // namespace
+
 DbResult<Database> Database::open(const std::string& path, OpenMode mode) {
   int flags = SQLITE_OPEN_NOMUTEX;
+  std::string name = path;
   switch (mode) {
     case OpenMode::kReadOnly:
       flags |= SQLITE_OPEN_READONLY;
+      break;
+    case OpenMode::kReadOnlyImmutable:
+      flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+      name = fileUri(path) + "?immutable=1";
       break;
     case OpenMode::kReadWrite:
       flags |= SQLITE_OPEN_READWRITE;
@@ -42,7 +69,7 @@ DbResult<Database> Database::open(const std::string& path, OpenMode mode) {
   }
   Database d;
   d.path_ = path;
-  const int rc = sqlite3_open_v2(path.c_str(), &d.db_, flags, nullptr);
+  const int rc = sqlite3_open_v2(name.c_str(), &d.db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     DbError e{rc, "cannot open database"};
     if (d.db_) e = d.lastError("cannot open database");

@@ -26,7 +26,9 @@ struct DbError {
 template <class T>
 using DbResult = std::expected<T, DbError>;
 
-enum class OpenMode { kReadOnly, kReadWrite, kReadWriteCreate };
+// kReadOnlyImmutable: read-only through the URI parameter immutable=1: no locks and no -wal
+// or -shm files (so it works on a read-only mount), for a file that no process is writing.
+enum class OpenMode { kReadOnly, kReadOnlyImmutable, kReadWrite, kReadWriteCreate };
 
 class Statement;
 

@@ -3,6 +3,8 @@
 // unfinished trial of the same protocol and the same kind of participant.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,16 +21,40 @@ struct SessionRequest {
   bool resume = false;
 };
 
+// Holds a session for one process: an open-file-description lock (F_OFD_SETLK) on one byte of
+// the database file far above SQLite's own lock bytes, so other processes that try the same
+// session are refused at once. The system drops it when the process ends however it ends, so
+// an interrupted session can be resumed straight away. Within a process the lock is shared.
+class SessionLock {
+ public:
+  // Null for ":memory:" (no other process can see it); a bad-input error naming the file
+  // when another process holds the session.
+  [[nodiscard]] static Result<std::shared_ptr<const SessionLock>> acquire(
+      const std::string& dbPath, std::int64_t sessionId, const std::string& participantId);
+  SessionLock(const SessionLock&) = delete;
+  SessionLock& operator=(const SessionLock&) = delete;
+  ~SessionLock();
+
+ private:
+  explicit SessionLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
 struct ActiveSession {
   SessionInfo info;
   SessionPlan plan;
   std::vector<int> remaining;  // trial indices still to run, ascending
   bool resumed = false;
+  // Keep it until the database is closed: closing its descriptor drops the process's POSIX
+  // locks on the file, SQLite's included.
+  std::shared_ptr<const SessionLock> lock;
 };
 
 // Refuses an empty ID or one with control characters (they would corrupt exports and logs).
 [[nodiscard]] Result<void> checkParticipantId(const std::string& id);
 
+// Takes the session's lock (SessionLock) before a resume writes anything, and right after a
+// new session is recorded.
 [[nodiscard]] Result<ActiveSession> openSession(StudyStore& store, const Protocol& protocol,
                                                 const SessionRequest& request);
 

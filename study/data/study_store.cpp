@@ -45,12 +45,26 @@ Error StudyStore::fail(const db::DbError& e) const {
 Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const bool exists = path == ":memory:" || fs::exists(path, ec);
-  if (options.readOnly && !exists) return ioError(path, "database does not exist");
-  const auto mode = options.readOnly ? db::OpenMode::kReadOnly : db::OpenMode::kReadWriteCreate;
+  const bool memory = path == ":memory:";
+  const bool exists = memory || fs::exists(path, ec);
+  if (!memory && fs::is_directory(path, ec))
+    return badInput(path, "is a folder, not a study database file");
+  if (options.readOnly && !exists) return badInput(path, "database does not exist");
+  const fs::path folder = fs::path(path).parent_path();
+  if (!exists && !folder.empty() && !fs::is_directory(folder, ec))
+    return badInput(path, "folder '" + folder.string() + "' does not exist");
+  // Without a -wal file every committed trial is in the main file, and no process has the
+  // database open for writing: read it immutable, which needs no -shm (none can be made on a
+  // read-only mount) and leaves the folder untouched. With one, read it through the WAL.
+  const bool immutable = options.readOnly && !memory && !fs::exists(path + "-wal", ec);
+  const auto mode = !options.readOnly ? db::OpenMode::kReadWriteCreate
+                    : immutable       ? db::OpenMode::kReadOnlyImmutable
+                                      : db::OpenMode::kReadOnly;
   auto d = db::Database::open(path, mode);
   if (!d) return std::unexpected(Error{ErrorCode::kDatabase, d.error().str(), path, 0});
   StudyStore store(std::move(*d), path);
+  // Before anything writes (even the switch to WAL): a damaged file is never written to.
+  if (auto r = store.checkSound(); !r) return std::unexpected(r.error());
   if (!options.readOnly && store.db_.readOnly()) {
     return std::unexpected(
         Error{ErrorCode::kDatabase, "database is read-only; no trial can be recorded", path, 0});
@@ -68,6 +82,23 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
   }
   if (auto r = store.migrate(); !r) return std::unexpected(r.error());
   return store;
+}
+
+Result<void> StudyStore::checkSound() {
+  auto r = db_.queryText("PRAGMA quick_check");
+  if (!r) {
+    const int code = r.error().primaryCode();
+    if (code == SQLITE_NOTADB) return badInput(path_, "is not an SQLite database");
+    if (code == SQLITE_CORRUPT)
+      return badInput(path_, "database is corrupt (" + r.error().message +
+                                 "); nothing was written to it: restore it from a backup");
+    return std::unexpected(fail(r.error()));
+  }
+  const std::string result = r->value_or("");
+  if (result == "ok") return {};
+  const std::string first = result.substr(0, result.find('\n'));
+  return badInput(path_, "database is corrupt (PRAGMA quick_check: " + first +
+                             "); nothing was written to it: restore it from a backup");
 }
 
 Result<void> StudyStore::configure(const StoreOptions& options) {

@@ -70,6 +70,10 @@ class StudyStore {
  public:
   // Opens (creating when writable) and migrates to kStudySchemaVersion; a database from a
   // newer DepthCue, or one that cannot be written when writing was asked, is refused here.
+  // Bad input (exit 2, naming the file): a folder, a missing folder (or a missing file when
+  // reading), a file that is not SQLite, and a database that fails PRAGMA quick_check, which
+  // runs before anything is written. Read-only opens of a database without a -wal file are
+  // immutable (no -shm, no locks: they work on a read-only mount and change nothing).
   [[nodiscard]] static Result<StudyStore> open(const std::string& path,
                                                const StoreOptions& options = {});
 
@@ -96,6 +100,7 @@ class StudyStore {
  private:
   StudyStore(db::Database db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
   [[nodiscard]] Error fail(const db::DbError& e) const;
+  [[nodiscard]] Result<void> checkSound();
   [[nodiscard]] Result<void> configure(const StoreOptions& options);
   [[nodiscard]] Result<void> migrate();
   [[nodiscard]] Result<SessionInfo> readSession(db::Statement& st);
