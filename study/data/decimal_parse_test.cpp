@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -29,13 +31,50 @@ TEST(DecimalParse, MantissaAndExponent) {
   EXPECT_EQ(z->approx, 0.0);
 }
 
-TEST(DecimalParse, RejectsJunkAndTooManyDigits) {
+TEST(DecimalParse, RejectsJunk) {
   // Anything that is not a whole number token is refused rather than half-read.
   for (const char* bad : {"", " ", "1.2.3", "12abc", "e5", "1e", "--1", "0x10", "1,5", "."})
     EXPECT_FALSE(parseDecimal(bad)) << bad;
-  EXPECT_FALSE(parseDecimal("1234567890123456789012345678901234567"));          // 37 digits
   EXPECT_TRUE(parseDecimal("123456789012345678901234567890123456"));            // 36 digits
   EXPECT_TRUE(parseDecimal("1000000000000000000000000000000000000000000000"));  // zeros
+}
+
+TEST(DecimalParse, MoreThan36DigitsAreRoundedNotRefused) {
+  // 37 and more significant digits parse: the mantissa keeps 36 (rounded half up, carries
+  // included) and the double is the correctly rounded value of the whole text.
+  auto d = parseDecimal("1234567890123456789012345678901234567");
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->approx, 1234567890123456789012345678901234567.0);
+  EXPECT_EQ(decimalText(d->mantissa, d->exponent), "1234567890123456789012345678901234570");
+  auto up = parseDecimal("-1000000000000000000000000000000000005");
+  ASSERT_TRUE(up);
+  EXPECT_EQ(decimalText(up->mantissa, up->exponent), "-1000000000000000000000000000000000010");
+  auto carry = parseDecimal("9.9999999999999999999999999999999999999");  // 38 nines
+  ASSERT_TRUE(carry);
+  EXPECT_EQ(decimalText(carry->mantissa, carry->exponent), "10." + std::string(35, '0'));
+  EXPECT_EQ(carry->approx, 10.0);
+  auto zeros = parseDecimal("1000000000000000000000000000000000000.0000000000000000000000000001");
+  ASSERT_TRUE(zeros);
+  EXPECT_EQ(decimalText(zeros->mantissa, zeros->exponent), "1" + std::string(36, '0'));
+  EXPECT_EQ(zeros->approx, 1e36);
+  auto small = parseDecimal("0.12345678901234567890123456789012345678e-5");
+  ASSERT_TRUE(small);
+  EXPECT_EQ(small->approx, 0.12345678901234567890123456789012345678e-5);
+  auto big = parseDecimal("12345678901234567890123456789012345678e400");
+  ASSERT_TRUE(big);
+  EXPECT_TRUE(std::isinf(big->approx));
+}
+
+TEST(DecimalParse, ShiftNearTheDoubleMaximumStaysFinite) {
+  // 1e308 - (-1.5e308) overflows: such a column goes unshifted instead of turning into inf.
+  std::vector<Decimal> d;
+  for (const char* t : {"1e308", "-1.5e308", "0.9e308", "-1.4e308"}) d.push_back(*parseDecimal(t));
+  const ShiftedValues s = shiftDecimals(d);
+  EXPECT_EQ(s.offset, 0.0);
+  EXPECT_EQ(s.offsetText, "0");
+  ASSERT_EQ(s.values.size(), 4u);
+  EXPECT_EQ(s.values[0], 1e308);
+  EXPECT_EQ(s.values[1], -1.5e308);
 }
 
 TEST(DecimalParse, SpecialValues) {
