@@ -63,12 +63,12 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
   auto d = db::Database::open(path, mode);
   if (!d) return std::unexpected(Error{ErrorCode::kDatabase, d.error().str(), path, 0});
   StudyStore store(std::move(*d), path);
-  // Before anything writes (even the switch to WAL): a damaged file is never written to.
-  if (auto r = store.checkSound(); !r) return std::unexpected(r.error());
   if (!options.readOnly && store.db_.readOnly()) {
     return std::unexpected(
         Error{ErrorCode::kDatabase, "database is read-only; no trial can be recorded", path, 0});
   }
+  // Before anything writes (even the switch to WAL): a damaged file is never written to.
+  if (auto r = store.checkSound(); !r) return std::unexpected(r.error());
   if (auto r = store.configure(options); !r) return std::unexpected(r.error());
   if (options.readOnly) {
     auto v = store.schemaVersion();
