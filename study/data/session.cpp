@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <tuple>
+#include <utility>
 
 #include "volume/base/format.h"
 
@@ -32,47 +33,66 @@ namespace {
 // above them, one byte each.
 constexpr off_t kSessionLockBase = off_t{1} << 60;
 
+std::mutex lockMutex;
+
+struct flock sessionByte(short type, std::int64_t sessionId) {
+  struct flock fl {};
+  fl.l_type = type;
+  fl.l_whence = SEEK_SET;
+  fl.l_start = kSessionLockBase + static_cast<off_t>(sessionId);
+  fl.l_len = 1;
+  return fl;
+}
+
 }  // namespace
 
 SessionLock::~SessionLock() {
-  if (fd_ >= 0) ::close(fd_);
+  // Unlock only: the descriptor stays open (see acquire). A forked child's copy is not its.
+  if (::getpid() != pid_) return;
+  const std::lock_guard guard(lockMutex);
+  struct flock fl = sessionByte(F_UNLCK, sessionId_);
+  (void)::fcntl(fd_, F_OFD_SETLK, &fl);
 }
 
 Result<std::shared_ptr<const SessionLock>> SessionLock::acquire(const std::string& dbPath,
                                                                 std::int64_t sessionId,
                                                                 const std::string& participantId) {
   if (dbPath == ":memory:") return std::shared_ptr<const SessionLock>();
-  // One lock per file and session in this process; OFD locks would refuse a second one.
-  using Key = std::tuple<dev_t, ino_t, std::int64_t>;
-  static std::mutex mutex;
-  static std::map<Key, std::weak_ptr<const SessionLock>> held;
-  // Any close() of a descriptor of the file drops this process's POSIX locks on it, SQLite's
-  // included: look the file up by name and open a descriptor only to keep it.
+  // Any close() of a descriptor of the file would drop this process's POSIX locks on it,
+  // SQLite's included; so each database file gets one descriptor, opened on first use and
+  // kept until the process ends (an open descriptor also keeps its inode number unique).
+  // Within the process a session's lock is shared: OFD locks would refuse a second one.
+  // Keyed by process too: a forked child inherits these maps and descriptors, but a lock
+  // taken through an inherited descriptor would be its parent's.
+  using File = std::tuple<pid_t, dev_t, ino_t>;
+  static std::map<File, int> descriptors;
+  static std::map<std::pair<File, std::int64_t>, std::weak_ptr<const SessionLock>> held;
   struct stat st {};
   if (::stat(dbPath.c_str(), &st) != 0)
     return ioError(dbPath, strf("cannot lock the session: %s", std::strerror(errno)));
-  const std::lock_guard guard(mutex);
-  const Key key{st.st_dev, st.st_ino, sessionId};
-  if (auto existing = held[key].lock()) return existing;
-  const int fd = ::open(dbPath.c_str(), O_RDWR | O_CLOEXEC);  // a write lock needs it
-  if (fd < 0)
-    return ioError(dbPath, strf("cannot open to lock the session: %s", std::strerror(errno)));
-  struct flock fl {};
-  fl.l_type = F_WRLCK;
-  fl.l_whence = SEEK_SET;
-  fl.l_start = kSessionLockBase + static_cast<off_t>(sessionId);
-  fl.l_len = 1;
-  if (::fcntl(fd, F_OFD_SETLK, &fl) != 0) {
+  const std::lock_guard guard(lockMutex);
+  const File file{::getpid(), st.st_dev, st.st_ino};
+  if (auto existing = held[{file, sessionId}].lock()) return existing;
+  auto [it, fresh] = descriptors.try_emplace(file, -1);
+  if (fresh) {
+    it->second = ::open(dbPath.c_str(), O_RDWR | O_CLOEXEC);  // a write lock needs it
+    if (it->second < 0) {
+      const int err = errno;
+      descriptors.erase(it);
+      return ioError(dbPath, strf("cannot open to lock the session: %s", std::strerror(err)));
+    }
+  }
+  struct flock fl = sessionByte(F_WRLCK, sessionId);
+  if (::fcntl(it->second, F_OFD_SETLK, &fl) != 0) {
     const int err = errno;
-    ::close(fd);
     if (err == EAGAIN || err == EACCES)
       return badInput(dbPath, "the session of participant \"" + participantId +
                                   "\" is being run by another process; a session runs in one "
                                   "process at a time (wait for it to end, then --resume)");
     return ioError(dbPath, strf("cannot lock the session: %s", std::strerror(err)));
   }
-  std::shared_ptr<const SessionLock> lock(new SessionLock(fd));
-  held[key] = lock;
+  std::shared_ptr<const SessionLock> lock(new SessionLock(it->second, sessionId, ::getpid()));
+  held[{file, sessionId}] = lock;
   return lock;
 }
 

@@ -24,7 +24,8 @@ struct SessionRequest {
 // Holds a session for one process: an open-file-description lock (F_OFD_SETLK) on one byte of
 // the database file far above SQLite's own lock bytes, so other processes that try the same
 // session are refused at once. The system drops it when the process ends however it ends, so
-// an interrupted session can be resumed straight away. Within a process the lock is shared.
+// an interrupted session can be resumed straight away. Within a process the lock is shared,
+// and releasing it unlocks the byte but keeps the file's descriptor open (one per file).
 class SessionLock {
  public:
   // Null for ":memory:" (no other process can see it); a bad-input error naming the file
@@ -36,8 +37,11 @@ class SessionLock {
   ~SessionLock();
 
  private:
-  explicit SessionLock(int fd) : fd_(fd) {}
-  int fd_ = -1;
+  SessionLock(int fd, std::int64_t sessionId, int pid)
+      : fd_(fd), sessionId_(sessionId), pid_(pid) {}
+  int fd_ = -1;  // not owned: kept open until the process ends
+  std::int64_t sessionId_ = 0;
+  int pid_ = 0;  // the process that took it
 };
 
 struct ActiveSession {
@@ -45,9 +49,7 @@ struct ActiveSession {
   SessionPlan plan;
   std::vector<int> remaining;  // trial indices still to run, ascending
   bool resumed = false;
-  // Keep it until the database is closed: closing its descriptor drops the process's POSIX
-  // locks on the file, SQLite's included.
-  std::shared_ptr<const SessionLock> lock;
+  std::shared_ptr<const SessionLock> lock;  // null for ":memory:"
 };
 
 // Refuses an empty ID or one with control characters (they would corrupt exports and logs).

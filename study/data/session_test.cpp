@@ -2,6 +2,7 @@
 // continues at the first unfinished trial of the same protocol and source, and only then.
 #include "study/data/session.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -127,6 +128,37 @@ TEST(Session, ResumeRefusesAnotherSourceOrProtocol) {
   auto nobody = openSession(*store, p, {"p2", "human", "viewer", true});
   ASSERT_FALSE(nobody);
   EXPECT_NE(nobody.error().message.find("no session to resume"), std::string::npos);
+}
+
+// In a forked child: 0 when it gets the session's lock, 2 when refused as in use, 1 else.
+int lockInChild(const std::string& path, std::int64_t sessionId) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    auto l = SessionLock::acquire(path, sessionId, "p1");
+    _exit(l ? 0 : (l.error().message.find("another process") != std::string::npos ? 2 : 1));
+  }
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+TEST(Session, OneProcessHoldsASession) {
+  // While this process holds a session (openSession took its lock), another process cannot
+  // take it, but can take another session; this process shares it; once released it is free.
+  auto store = StudyStore::open(freshPath("lock"));
+  ASSERT_TRUE(store);
+  const Protocol p = testProtocol();
+  auto s = openSession(*store, p, {"p1", "scripted", "simulated:seed=1", false});
+  ASSERT_TRUE(s) << s.error().str();
+  ASSERT_TRUE(s->lock);
+  EXPECT_EQ(lockInChild(store->path(), s->info.sessionId), 2);
+  EXPECT_EQ(lockInChild(store->path(), s->info.sessionId + 1), 0);
+  auto again = SessionLock::acquire(store->path(), s->info.sessionId, "p1");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->get(), s->lock.get());
+  again->reset();
+  s->lock.reset();
+  EXPECT_EQ(lockInChild(store->path(), s->info.sessionId), 0);
 }
 
 TEST(Session, RejectsControlCharactersInIds) {

@@ -72,13 +72,11 @@ int runStudy(const RunOpts& o) {
 
   StoreOptions so;
   if (o.dbMaxPages > 0) so.maxPageCount = o.dbMaxPages;
-  std::shared_ptr<const SessionLock> lock;  // declared first: released after the store closes
   auto store = StudyStore::open(o.db, so);
   if (!store) return report(store.error());
   SessionRequest req{o.participant, presenter->source(), presenter->observer(), o.resume};
   auto session = openSession(*store, *protocol, req);
   if (!session) return report(session.error());
-  lock = session->lock;
   if (!o.quiet) {
     std::printf(
         "[study] participant \"%s\" (number %d, %s), session %lld%s: %zu of %zu trials to run\n",
