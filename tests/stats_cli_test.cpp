@@ -113,6 +113,10 @@ TEST_F(StatsCli, BadCsvExitsTwoWithFileAndLine) {
       {"inf.csv", "cue,value\nA,1\nA,-inf\nB,2\nB,3\n",
        ":3: column 'value': value '-inf' is not finite"},
       {"nocol.csv", "cue,val\nA,1\n", ":1: no column 'value' (columns: cue, val)"},
+      {"huge.csv", "cue,value\nA,1\nA,2\nB,1e400\nB,3\n",
+       ":4: column 'value': value '1e400' is beyond the range of a double (+-1.8e308)"},
+      {"nhuge.csv", "cue,value\nA,-1e400\nA,2\nB,1\nB,3\n",
+       ":2: column 'value': value '-1e400' is beyond the range of a double (+-1.8e308)"},
   };
   for (const auto& c : cases) {
     const std::string f = write(c.name, c.text);
@@ -162,7 +166,7 @@ TEST_F(StatsCli, AllEqualAndPerfectCases) {
   ASSERT_EQ(r.status, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["r"].get<double>(), 1.0);
-  EXPECT_TRUE(j["t"].is_null());  // +inf has no JSON form
+  EXPECT_EQ(j["t"], "inf");  // JSON has no inf: the string, so it differs from NaN's null
   EXPECT_EQ(j["p_bound"].get<double>(), 1e-300);
 }
 
@@ -203,6 +207,55 @@ TEST_F(StatsCli, NistSmLs09ThroughTheCommandLine) {
   ASSERT_GT(certified, 0.0);
   const double f = j["F"].get<double>();
   EXPECT_GE(-std::log10(std::fabs(f - certified) / certified), 10.0) << f;
+}
+
+TEST_F(StatsCli, ExtremeButFiniteValuesAndLongDecimals) {
+  // 1e308 and -1.5e308 are analysed, not refused; a 37-digit decimal is a number; F = inf
+  // (constant groups) is "inf" in JSON and the F of values near the maximum is the unit one.
+  auto r = run("stats anova --csv " +
+               write("max.csv", "g,v\nA,1e308\nA,0.9e308\nB,-1.5e308\nB,-1.4e308\n") +
+               " --group g --value v --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto big = nlohmann::json::parse(r.out);
+  r = run("stats anova --csv " + write("unit.csv", "g,v\nA,1\nA,0.9\nB,-1.5\nB,-1.4\n") +
+          " --group g --value v --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto unit = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(big["F"].get<double>(), unit["F"].get<double>(), 1e-12 * unit["F"].get<double>());
+  r = run("stats anova --csv " +
+          write("long.csv", "g,v\nA,1234567890123456789012345678901234567\nA,2\nB,3\nB,4.5\n") +
+          " --group g --value v");
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = run("stats anova --csv " + write("flat.csv", "g,v\nA,1\nA,1\nB,2\nB,2\n") +
+          " --group g --value v --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["F"], "inf");
+}
+
+TEST_F(StatsCli, LabelsThatAreNotUtf8) {
+  // A Latin-1 group label with --json: exit 0 and valid JSON, the bad byte as U+FFFD (the
+  // text form prints the label's bytes as they are).
+  const std::string f = write("latin1.csv", "g,v\ncaf\xE9,1\ncaf\xE9,2\nB,3\nB,5\n");
+  auto r = run("stats anova --csv " + f + " --group g --value v --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["groups"][0]["name"], "caf\xEF\xBF\xBD");
+  r = run("stats anova --csv " + f + " --group g --value v");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("caf\xE9: n = 2"), std::string::npos);
+}
+
+TEST_F(StatsCli, BenchStatsAnyTrialCount) {
+  // --trials 100, 101, 110 and 119 (an incomplete last participant before) run to the end.
+  for (int n : {100, 101, 110, 119}) {
+    auto r = run("bench stats --json --data " + (dir_ / "none").string() + " --trials " +
+                 std::to_string(n));
+    ASSERT_EQ(r.status, 0) << n << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    bool saw = false;
+    for (const auto& row : j) saw = saw || row["case"] == std::to_string(n) + " trials";
+    EXPECT_TRUE(saw) << n;
+  }
 }
 
 TEST_F(StatsCli, BenchStatsJson) {

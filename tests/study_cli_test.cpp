@@ -1,13 +1,16 @@
 // depthcue study run/export driven as a user (and a crash) would: SIGKILL at random moments
 // never loses or duplicates a committed trial and --resume completes the session; two
 // processes share one database; a full or read-only database stops before the next trial;
-// hostile participant IDs are stored verbatim; a bad protocol lists all its errors.
+// hostile participant IDs are stored verbatim; a bad protocol lists all its errors; a corrupt
+// database or a bad --db is refused untouched; a session runs in one process at a time; export
+// reads a read-only copy without writing.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +24,7 @@
 
 #include <gtest/gtest.h>
 
+#include "study/data/database.h"
 #include "study/data/session.h"
 #include "study/data/simulated_observer.h"
 #include "study/data/study_store.h"
@@ -430,6 +434,156 @@ TEST_F(StudyCli, ReadOnlyDatabaseIsRefusedBeforeAnyTrial) {
   EXPECT_TRUE(announced(f.out).empty());
   EXPECT_FALSE(hasSession(path, "second"));
   EXPECT_EQ(trialRows(path, "first").size(), static_cast<std::size_t>(kTrials));
+}
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+timespec modified(const std::string& path) {
+  struct stat st {};
+  EXPECT_EQ(stat(path.c_str(), &st), 0) << path;
+  return st.st_mtim;
+}
+
+bool sameTime(timespec a, timespec b) {
+  return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec;
+}
+
+int lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+TEST_F(StudyCli, CorruptDatabaseIsRefusedAndNeverWritten) {
+  // A session database with bytes overwritten mid-file (its own integrity check fails): a
+  // new session and an export are refused with exit 2 and one line naming the file, and the
+  // file's bytes and modification time stay as they were.
+  const auto path = db();
+  ASSERT_EQ(run(runArgs("first", path, 1, false)).status, 0);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const auto size = static_cast<std::streamoff>(f.tellg());
+    ASSERT_GT(size, 3 * 4096);
+    f.seekp(size / 2 - 2048);
+    const std::string junk(4096, '\xA5');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  {
+    auto d = db::Database::open(path, db::OpenMode::kReadOnlyImmutable);
+    ASSERT_TRUE(d);
+    auto check = d->queryText("PRAGMA integrity_check");
+    EXPECT_TRUE(!check || check->value_or("") != "ok") << "the damage went unnoticed";
+  }
+  const std::string before = fileBytes(path);
+  const timespec mtime = modified(path);
+  const Finished f = run(runArgs("second", path, 2, false));
+  EXPECT_EQ(f.status, 2) << f.out << f.err;
+  EXPECT_EQ(f.err.find("depthcue: " + path + ": database is corrupt"), 0u) << f.err;
+  EXPECT_EQ(lines(f.err), 1) << f.err;
+  EXPECT_TRUE(announced(f.out).empty());
+  const Finished r = run(runArgs("first", path, 1, true));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("database is corrupt"), std::string::npos) << r.err;
+  const Finished e = run({"study", "export", "--db", path, "--out", db("export")});
+  EXPECT_EQ(e.status, 2) << e.err;
+  EXPECT_EQ(e.err.find("depthcue: " + path + ": database is corrupt"), 0u) << e.err;
+  EXPECT_EQ(fileBytes(path), before);
+  EXPECT_TRUE(sameTime(modified(path), mtime));
+}
+
+TEST_F(StudyCli, ASessionRunsInOneProcessAtATime) {
+  // While one process runs a session, a --resume of it is refused at once (exit 2, one line)
+  // and the first goes on; a lock held by another process (here the test) refuses it too;
+  // after the holder is killed the session resumes and completes.
+  const auto path = db();
+  Child a = spawn(runArgs("p", path, 1, false, 1000));
+  ASSERT_NE(readFirstLine(a.out).find("[study] participant"), std::string::npos);
+  const Finished b = run(runArgs("p", path, 1, true));
+  int st = 0;
+  EXPECT_EQ(waitpid(a.pid, &st, WNOHANG), 0) << "the first run ended before the second";
+  EXPECT_EQ(b.status, 2) << b.out << b.err;
+  EXPECT_NE(b.err.find(path + ": the session of participant \"p\" is being run by another "
+                              "process"),
+            std::string::npos)
+      << b.err;
+  EXPECT_EQ(lines(b.err), 1) << b.err;
+  EXPECT_TRUE(announced(b.out).empty());
+  EXPECT_EQ(finish(a, true).status, 128 + SIGKILL);
+  const auto session = sessionOf(path, "p");
+  ASSERT_TRUE(session);
+  {
+    auto held = SessionLock::acquire(path, session->sessionId, "p");
+    ASSERT_TRUE(held) << held.error().str();
+    const Finished c = run(runArgs("p", path, 1, true));
+    EXPECT_EQ(c.status, 2) << c.err;
+    EXPECT_NE(c.err.find("is being run by another process"), std::string::npos) << c.err;
+  }
+  const Finished d = run(runArgs("p", path, 1, true));
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_EQ(trialRows(path, "p").size(), static_cast<std::size_t>(kTrials));
+}
+
+TEST_F(StudyCli, ExportReadsAReadOnlyCopyWithoutTouchingIt) {
+  // A database without write permission in a folder without it exports: the open is
+  // immutable and read-only, so the file's bytes and mtime stay and no -wal or -shm appears
+  // (as root, where permissions do not stop writes, and as nobody, where they do).
+  const auto original = db();
+  ASSERT_EQ(run(runArgs("first", original, 1, false)).status, 0);
+  const fs::path roDir = dir_ / "ro";
+  fs::create_directories(roDir);
+  const std::string path = (roDir / "study.sqlite").string();
+  fs::copy_file(original, path);
+  const fs::path outDir = dir_ / "out";
+  fs::create_directories(outDir);
+  chmod(outDir.c_str(), 0777);
+  chmod(path.c_str(), 0444);
+  chmod(roDir.c_str(), 0555);
+  const std::string before = fileBytes(path);
+  const timespec mtime = modified(path);
+  const Finished e = run({"study", "export", "--db", path, "--out", (outDir / "root").string()});
+  const Finished n =
+      finish(spawn({"study", "export", "--db", path, "--out", (outDir / "nobody").string()},
+                   geteuid() == 0 ? 65534 : -1));
+  const bool wal = fs::exists(path + "-wal"), shm = fs::exists(path + "-shm");
+  chmod(roDir.c_str(), 0755);
+  chmod(path.c_str(), 0644);
+  EXPECT_EQ(e.status, 0) << e.err;
+  EXPECT_TRUE(fs::exists(outDir / "root" / "trials.csv"));
+  EXPECT_FALSE(wal);
+  EXPECT_FALSE(shm);
+  EXPECT_EQ(fileBytes(path), before);
+  EXPECT_TRUE(sameTime(modified(path), mtime));
+  if (n.status != 126) {
+    EXPECT_EQ(n.status, 0) << n.err;
+    EXPECT_TRUE(fs::exists(outDir / "nobody" / "trials.csv"));
+  }
+}
+
+TEST_F(StudyCli, DbThatIsNotADatabaseFileIsBadInput) {
+  // --db naming a text file, a folder or a file in a missing folder: exit 2 and one line
+  // naming it, for study run and study export; the text file is left as it was.
+  const std::string text = (dir_ / "notes.txt").string();
+  std::ofstream(text) << "not a database, just some notes that are long enough to read\n";
+  const std::string before = fileBytes(text);
+  const std::string missing = (dir_ / "nowhere" / "study.sqlite").string();
+  struct Case {
+    std::string path, expect;
+  } cases[] = {
+      {text, text + ": is not an SQLite database"},
+      {dir_.string(), dir_.string() + ": is a folder, not a study database file"},
+      {missing, missing + ": folder '" + (dir_ / "nowhere").string() + "' does not exist"}};
+  for (const auto& c : cases) {
+    const Finished r = run(runArgs("p", c.path, 1, false));
+    EXPECT_EQ(r.status, 2) << c.path << r.err;
+    EXPECT_EQ(r.err, "depthcue: " + c.expect + "\n") << c.path;
+    const Finished e = run({"study", "export", "--db", c.path, "--out", db("o")});
+    EXPECT_EQ(e.status, 2) << c.path << e.err;
+    EXPECT_EQ(lines(e.err), 1) << e.err;
+  }
+  EXPECT_EQ(fileBytes(text), before);
+  EXPECT_FALSE(fs::exists(dir_ / "nowhere"));
 }
 
 TEST_F(StudyCli, HostileParticipantIdsAreStoredVerbatim) {
