@@ -85,18 +85,23 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
 }
 
 Result<void> StudyStore::checkSound() {
-  auto r = db_.queryText("PRAGMA quick_check");
-  if (!r) {
-    const int code = r.error().primaryCode();
+  // One row "ok", or rows saying what is wrong (after a "*** in database main ***" heading).
+  std::string first;
+  auto st = db_.prepare("PRAGMA quick_check");
+  auto row = st ? st->step() : db::DbResult<bool>(std::unexpected(st.error()));
+  for (; row && *row; row = st->step()) {
+    first = st->getText(0);
+    if (!first.starts_with("***")) break;
+  }
+  if (!row) {
+    const int code = row.error().primaryCode();
     if (code == SQLITE_NOTADB) return badInput(path_, "is not an SQLite database");
     if (code == SQLITE_CORRUPT)
-      return badInput(path_, "database is corrupt (" + r.error().message +
+      return badInput(path_, "database is corrupt (" + row.error().message +
                                  "); nothing was written to it: restore it from a backup");
-    return std::unexpected(fail(r.error()));
+    return std::unexpected(fail(row.error()));
   }
-  const std::string result = r->value_or("");
-  if (result == "ok") return {};
-  const std::string first = result.substr(0, result.find('\n'));
+  if (first == "ok") return {};
   return badInput(path_, "database is corrupt (PRAGMA quick_check: " + first +
                              "); nothing was written to it: restore it from a backup");
 }
