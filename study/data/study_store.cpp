@@ -68,6 +68,8 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
         Error{ErrorCode::kDatabase, "database is read-only; no trial can be recorded", path, 0});
   }
   // Before anything writes (even the switch to WAL): a damaged file is never written to.
+  // The check reads, so it waits for another process's write lock like everything else.
+  sqlite3_busy_timeout(store.db_.handle(), options.busyTimeoutMs);
   if (auto r = store.checkSound(); !r) return std::unexpected(r.error());
   if (auto r = store.configure(options); !r) return std::unexpected(r.error());
   if (options.readOnly) {
