@@ -234,7 +234,7 @@ ShiftedValues shiftDecimals(std::span<const Decimal> decimals) {
   for (std::size_t i : finite)
     if (!std::isfinite(out.values[i])) {
       out.offset = 0.0;
-      out.offsetText = "0";
+      out.offsetText.assign(1, '0');  // not = "0": GCC 12 warns a false -Wrestrict there
       for (std::size_t j = 0; j < decimals.size(); ++j) out.values[j] = decimals[j].approx;
       break;
     }
