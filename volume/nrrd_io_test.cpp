@@ -2,8 +2,6 @@
 // every kind of malformed header refused with the file and line.
 #include "volume/nrrd_io.h"
 
-#include <zlib.h>
-
 #include <string>
 #include <string_view>
 
@@ -51,21 +49,6 @@ TEST(Nrrd, ReadsDetachedGzipLittleEndianAndLps) {
   EXPECT_EQ(v->worldFromVoxel()[0][0], -0.5);
 }
 
-// gzip of `data` at `level` (0: stored blocks, whose size grows byte for byte with the data).
-std::string gzipAt(std::string_view data, int level) {
-  z_stream z{};
-  deflateInit2(&z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&z, data.size()) + 64, '\0');
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = static_cast<uInt>(data.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = static_cast<uInt>(out.size());
-  deflate(&z, Z_FINISH);
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  return out;
-}
-
 TEST(Nrrd, GzipOfExactlyTheReadBufferSizeIsWhole) {
   // A valid gzip stream whose compressed size is an exact multiple of the 256 KiB read buffer
   // (262 144 and 524 288 bytes) reads whole: it was refused as "truncated".
@@ -74,7 +57,7 @@ TEST(Nrrd, GzipOfExactlyTheReadBufferSizeIsWhole) {
     for (std::size_t n = target; n > target - 4096 && gz.size() != target; --n) {
       raw.assign(n, '\0');
       for (std::size_t i = 0; i < n; ++i) raw[i] = static_cast<char>((i * 2654435761u) >> 13);
-      gz = gzipAt(raw, 0);
+      gz = gzipped(raw, 0);
     }
     ASSERT_EQ(gz.size(), target) << "no payload gives a stream of that size";
     const auto dir = freshDir("nrrd_gz_exact");
