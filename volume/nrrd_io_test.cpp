@@ -172,7 +172,7 @@ TEST(Nrrd, MalformedInputsFailWithFileAndLine) {
       {"toolong", ok + "\n", d8 + "yy", "disagrees", 0},
       {"datafile", ok + "data file: nowhere.raw\n", "", "does not exist", 0},
       {"gzipcorrupt", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n",
-       "\x1f\x8b\x08\x00garbagegarbage", "gzip", 0},
+       std::string("\x1f\x8b\x08\x00garbagegarbage", 18), "gzip", 0},  // the NUL kept
       {"gziptrunc", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 64 64 64\nencoding: gzip\n\n",
        gzipped(std::string(262144, 'a')).substr(0, 100), "gzip", 0},
       {"gzipratio",
