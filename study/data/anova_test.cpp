@@ -2,6 +2,7 @@
 #include "study/data/anova.h"
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <utility>
@@ -259,6 +260,15 @@ void expectRelative(double got, double want, double tol, const std::string& what
   EXPECT_NEAR(got, want, tol * std::fabs(want)) << what;
 }
 
+// Scale factors 2^k and 10^k, each with its name for the failure message.
+std::vector<std::pair<std::string, double>> namedScales(std::initializer_list<int> twoPowers,
+                                                        std::initializer_list<int> tenPowers) {
+  std::vector<std::pair<std::string, double>> scales;
+  for (int k : twoPowers) scales.emplace_back("2^" + std::to_string(k), std::ldexp(1.0, k));
+  for (int k : tenPowers) scales.emplace_back("10^" + std::to_string(k), std::pow(10.0, k));
+  return scales;
+}
+
 TEST(OneWay, ScaleFreeFromTenToTheMinus300ToThePlus300) {
   // Values times 2^k and 10^k, |k| up to 300 (and 2^±1000): F, p, eta² and omega² equal the
   // unscaled ones to 1e-12 relative; squares of 1e300 would overflow and of 1e-300 underflow.
@@ -266,12 +276,9 @@ TEST(OneWay, ScaleFreeFromTenToTheMinus300ToThePlus300) {
       {1.1, 2.3, 1.9, 2.8}, {3.2, 2.9, 4.1}, {1.5, 0.7, 1.2, 2.2, 1.8}};
   auto ref = oneWayAnova(g);
   ASSERT_TRUE(ref);
-  std::vector<std::pair<std::string, double>> scales;
-  for (int k : {-1000, -300, -200, -160, -100, 100, 155, 200, 300, 1000})
-    scales.emplace_back("2^" + std::to_string(k), std::ldexp(1.0, k));
-  for (int k : {-300, -250, -200, -160, -155, -100, 100, 155, 200, 250, 300})
-    scales.emplace_back("10^" + std::to_string(k), std::pow(10.0, k));
-  for (const auto& [name, scale] : scales) {
+  for (const auto& [name, scale] :
+       namedScales({-1000, -300, -200, -160, -100, 100, 155, 200, 300, 1000},
+                   {-300, -250, -200, -160, -155, -100, 100, 155, 200, 250, 300})) {
     auto a = oneWayAnova(scaled(g, scale));
     ASSERT_TRUE(a) << name;
     expectRelative(a->f, ref->f, 1e-12, name);
@@ -292,12 +299,9 @@ TEST(RepeatedMeasures, ScaleFreeFromTenToTheMinus300ToThePlus300) {
                                            {9, 11, 17},    {12, 12, 13},  {7, 10.5, 16}};
   auto ref = repeatedMeasuresAnova(d);
   ASSERT_TRUE(ref);
-  std::vector<std::pair<std::string, double>> scales;
-  for (int k : {-1000, -300, -160, 155, 300, 1000})
-    scales.emplace_back("2^" + std::to_string(k), std::ldexp(1.0, k));
-  for (int k : {-300, -250, -200, -160, -155, 155, 200, 250, 300})
-    scales.emplace_back("10^" + std::to_string(k), std::pow(10.0, k));
-  for (const auto& [name, scale] : scales) {
+  for (const auto& [name, scale] :
+       namedScales({-1000, -300, -160, 155, 300, 1000},
+                   {-300, -250, -200, -160, -155, 155, 200, 250, 300})) {
     auto rm = repeatedMeasuresAnova(scaled(d, scale));
     ASSERT_TRUE(rm) << name;
     expectRelative(rm->f, ref->f, 1e-12, name);
