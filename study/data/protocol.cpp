@@ -63,6 +63,7 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
     return;
   c.choice(j, p, "compositing", v.compositing, {"dvr", "mip", "minip", "wap"});
   c.text(j, p, "transfer_function", v.transferFunction);
+  v.transferFunctionLine = c.lineOf(childPointer(p, "transfer_function"));
   c.choice(j, p, "stereo_camera", v.stereoCamera, {"off_axis", "on_axis", "toe_in"});
   c.number(j, p, "motion_amplitude_deg", v.motionAmplitudeDeg, 0.0, 90.0);
   c.number(j, p, "motion_period_s", v.motionPeriodS, 0.1, 600.0);
@@ -136,9 +137,12 @@ void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSp
   std::set<std::string> ids;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string fp = childPointer(p, i);
-    if (!c.object(j[i], fp, {"id", "unit", "voxel"})) continue;
+    if (!c.object(j[i], fp, {"id", "name", "instruction", "unit", "voxel"})) continue;
     FeaturePoint f;
     c.text(j[i], fp, "id", f.id, true);
+    c.text(j[i], fp, "name", f.name);
+    c.text(j[i], fp, "instruction", f.instruction);
+    if (f.name.empty()) f.name = f.id;
     if (!f.id.empty() && !ids.insert(f.id).second) c.error(fp, "feature \"" + f.id + "\" twice");
     const json* unit = c.member(j[i], fp, "unit", false);
     const json* voxel = c.member(j[i], fp, "voxel", false);
@@ -146,17 +150,22 @@ void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSp
       c.error(fp, JsonChecker::name(fp) + " needs exactly one of \"unit\" or \"voxel\"");
       continue;
     }
+    f.line = c.lineOf(fp);
     if (unit) {
       c.numbers(*unit, childPointer(fp, "unit"), f.unit, 0.0, 1.0);
-    } else if (!dims) {
-      c.error(childPointer(fp, "voxel"), "voxel coordinates need the data set's \"dims\"");
     } else {
       std::array<double, 3> v{};
       if (c.numbers(*voxel, childPointer(fp, "voxel"), v, -0.5, kBig)) {
-        // The cell box [−½, n−½] maps to [0, 1], as Volume::unitFromVoxel does.
-        for (int a = 0; a < 3; ++a) f.unit[a] = (v[a] + 0.5) / (*dims)[a];
-        for (int a = 0; a < 3; ++a) {
-          if (f.unit[a] > 1.0) c.error(childPointer(fp, "voxel"), "voxel lies outside dims");
+        f.voxel = v;
+        f.line = c.lineOf(childPointer(fp, "voxel"));
+        // Without "dims" the file's are used once it is read (study run and study check).
+        f.unitKnown = dims.has_value();
+        if (dims) {
+          // The cell box [−½, n−½] maps to [0, 1], as Volume::unitFromVoxel does.
+          for (int a = 0; a < 3; ++a) f.unit[a] = (v[a] + 0.5) / (*dims)[a];
+          for (int a = 0; a < 3; ++a) {
+            if (f.unit[a] > 1.0) c.error(childPointer(fp, "voxel"), "voxel lies outside dims");
+          }
         }
       }
     }
@@ -174,6 +183,8 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
     const std::string dp = childPointer(p, i);
     if (!c.object(j[i], dp, {"id", "source", "features", "dims"})) continue;
     DatasetSpec d;
+    d.line = c.lineOf(dp);
+    d.sourceLine = c.lineOf(childPointer(dp, "source"));
     c.text(j[i], dp, "id", d.id, true);
     if (!d.id.empty() && pr.dataset(d.id)) c.error(dp, "data set \"" + d.id + "\" twice");
     c.text(j[i], dp, "source", d.source, true);
@@ -191,6 +202,8 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
     if (const json* dj = c.member(j[i], dp, "dims", false)) {
       std::array<double, 3> v{};
       if (c.numbers(*dj, childPointer(dp, "dims"), v, 1.0, 1e6)) dims = v;
+      d.dims = dims;
+      d.dimsLine = c.lineOf(childPointer(dp, "dims"));
     }
     if (const json* f = c.member(j[i], dp, "features", true)) {
       readFeatures(c, *f, childPointer(dp, "features"), d, dims);
@@ -201,8 +214,13 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
 
 void readTrials(JsonChecker& c, const json& j, TrialSettings& t) {
   const std::string p = "/trials";
-  if (!c.object(j, p, {"per_condition", "practice_per_condition", "time_limit_s", "cursor_start"}))
+  if (!c.object(j, p,
+                {"per_condition", "practice_per_condition", "time_limit_s", "cursor_start",
+                 "target_cue"}))
     return;
+  std::string cue;
+  c.choice(j, p, "target_cue", cue, {"highlight", "text"});
+  if (!cue.empty()) t.targetCue = *parseTargetCue(cue);
   c.integer(j, p, "per_condition", t.perCondition, 1, 1000, true);
   c.integer(j, p, "practice_per_condition", t.practicePerCondition, 0, 100);
   c.number(j, p, "time_limit_s", t.timeLimitS, 1.0, 86400.0);
@@ -227,6 +245,16 @@ void readCounterbalancing(JsonChecker& c, const json& j, Counterbalancing& cb) {
 
 // Checks that need the whole document: references between sections.
 void crossCheck(JsonChecker& c, const Protocol& pr) {
+  if (pr.trials.targetCue == TargetCue::kHighlight) {
+    // Highlighting draws the feature itself distinct, so it must know the feature's extent.
+    for (std::size_t i = 0; i < pr.datasets.size(); ++i) {
+      if (pr.datasets[i].phantomFeatures) continue;
+      c.error(childPointer(childPointer("/datasets", i), "features"),
+              "target_cue \"highlight\" needs features with a known extent (\"features\": "
+              "\"phantom\"); data set \"" +
+                  pr.datasets[i].id + "\" lists points: use target_cue \"text\"");
+    }
+  }
   for (std::size_t i = 0; i < pr.systems.size(); ++i) {
     const auto& s = pr.systems[i];
     if (!s.dataset.empty() && !pr.datasets.empty() && !pr.dataset(s.dataset)) {
@@ -320,6 +348,16 @@ std::string_view toString(CueCondition c) {
       return "stereo_motion";
   }
   return "?";
+}
+
+std::string_view toString(TargetCue c) {
+  return c == TargetCue::kHighlight ? "highlight" : "text";
+}
+
+std::optional<TargetCue> parseTargetCue(std::string_view s) {
+  if (s == "highlight") return TargetCue::kHighlight;
+  if (s == "text") return TargetCue::kText;
+  return std::nullopt;
 }
 
 std::optional<StudySystem> parseSystem(std::string_view s) {

@@ -17,15 +17,27 @@ namespace dc::study {
 
 enum class StudySystem { kXray, kVolume };
 enum class CueCondition { kStereo, kMotion, kStereoMotion };
+// How the participant is told which feature to mark: the target drawn distinct in the stimulus
+// (both eyes, every motion frame), or the feature's instruction text alone.
+enum class TargetCue { kHighlight, kText };
 
 [[nodiscard]] std::string_view toString(StudySystem s);   // "xray" | "volume"
 [[nodiscard]] std::string_view toString(CueCondition c);  // "stereo" | "motion" | "stereo_motion"
 [[nodiscard]] std::optional<StudySystem> parseSystem(std::string_view s);
 [[nodiscard]] std::optional<CueCondition> parseCue(std::string_view s);
+[[nodiscard]] std::string_view toString(TargetCue c);  // "highlight" | "text"
+[[nodiscard]] std::optional<TargetCue> parseTargetCue(std::string_view s);
 
 struct FeaturePoint {
   std::string id;
   std::array<double, 3> unit{};  // unit-cube coordinates of the data set (seed 004 Table 4)
+  std::string name;              // shown to the researcher (defaults to the id)
+  std::string instruction;       // shown to the participant: "the tip of the nasal bone"
+  double radiusUnit = 0.0;       // the feature's extent (phantom beads); 0: a point
+  // Given as "voxel": unit is filled from the data set's dims (the file's, once it is read).
+  std::optional<std::array<double, 3>> voxel;
+  bool unitKnown = true;  // false: voxel given, the data set's dims not yet known
+  int line = 0;           // in the protocol file
 };
 
 struct DatasetSpec {
@@ -33,6 +45,8 @@ struct DatasetSpec {
   std::string source;  // "phantom:head[:N]" or a path (resolved against the protocol's folder)
   bool phantomFeatures = false;        // "features": "phantom": the phantom's beads, resolved later
   std::vector<FeaturePoint> features;  // empty until resolved when phantomFeatures
+  std::optional<std::array<double, 3>> dims;   // as given; checked against the file's
+  int line = 0, sourceLine = 0, dimsLine = 0;  // in the protocol file
 };
 
 struct DisplayProfile {
@@ -56,6 +70,7 @@ struct XraySettings {
 struct VolumeSettings {
   std::string compositing = "dvr";  // dvr | mip | minip | wap
   std::string transferFunction = "bone";
+  int transferFunctionLine = 0;           // in the protocol file
   std::string stereoCamera = "off_axis";  // off_axis | on_axis | toe_in (seed 004 eq. 8–21)
   double motionAmplitudeDeg = 15.0;       // kinetic depth effect: rocking amplitude
   double motionPeriodS = 4.0;
@@ -74,6 +89,7 @@ struct TrialSettings {
   int practicePerCondition = 1;
   double timeLimitS = 300.0;  // a trial still open then ends with the cursor where it is
   std::array<double, 3> cursorStart{0.5, 0.5, 0.5};
+  TargetCue targetCue = TargetCue::kText;  // "target_cue"
 };
 
 struct Counterbalancing {

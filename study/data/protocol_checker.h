@@ -21,6 +21,7 @@ class JsonChecker {
   void error(const std::string& pointer, const std::string& message);
   [[nodiscard]] std::vector<Error> takeErrors();
   [[nodiscard]] bool ok() const { return errors_.empty(); }
+  [[nodiscard]] int lineOf(const std::string& pointer) const { return lines_.lineOf(pointer); }
 
   // "/display/refresh_hz" → "display.refresh_hz", "/datasets/0/id" → "datasets[0].id".
   [[nodiscard]] static std::string name(const std::string& pointer);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "study/data/json_lines.h"
+#include "study/data/session_plan.h"
 
 namespace dc::study {
 namespace {
@@ -33,6 +34,11 @@ TEST(Protocol, ShippedProtocolsLoad) {
   ASSERT_TRUE(rep);
   EXPECT_EQ(rep->trials.perCondition, 6);
   EXPECT_EQ(rep->systems[1].volume.stereoCamera, "off_axis");
+  // Both shipped protocols make the target unambiguous: the bead is drawn distinct.
+  for (const char* name : {"replication.json", "demo.json"}) {
+    EXPECT_EQ(loadProtocol(kSource + "/protocols/" + name)->trials.targetCue, TargetCue::kHighlight)
+        << name;
+  }
 }
 
 TEST(Protocol, EveryMistakeIsListedWithItsLine) {
@@ -137,6 +143,28 @@ TEST(Protocol, VoxelFeaturesAreNormalisedToTheUnitCube) {
   EXPECT_DOUBLE_EQ(u[2], 1.0);
 }
 
+TEST(Protocol, VoxelFeaturesWithoutDimsWaitForTheFile) {
+  // Without "dims" a voxel feature is kept, with its line, for the file's dims to place it;
+  // until then no session can be planned from it.
+  const std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "v",
+    "datasets": [{"id": "d", "source": "phantom:head:10",
+                  "features": [
+                    {"id": "f", "voxel": [4.5, 1, 2]}]}],
+    "systems": [{"system": "volume", "dataset": "d"}],
+    "cues": ["motion"], "trials": {"per_condition": 1}})";
+  auto p = parseProtocol(text, "v.json", ".");
+  ASSERT_TRUE(p) << messages(p.error());
+  const FeaturePoint& f = p->datasets[0].features[0];
+  EXPECT_FALSE(f.unitKnown);
+  ASSERT_TRUE(f.voxel);
+  EXPECT_EQ((*f.voxel)[0], 4.5);
+  EXPECT_EQ(f.line, 4);
+  EXPECT_FALSE(p->datasets[0].dims);
+  auto plan = makeSessionPlan(*p, 1);
+  ASSERT_FALSE(plan);
+  EXPECT_NE(plan.error().message.find("not yet placed"), std::string::npos) << plan.error().str();
+}
+
 TEST(Protocol, XrayStereoAngleMayBePlanned) {
   // "auto": the pair's angle is planned for the display's parallax budget; a number is kept;
   // any other string is an error naming the key.
@@ -158,6 +186,57 @@ TEST(Protocol, XrayStereoAngleMayBePlanned) {
   ASSERT_FALSE(bad);
   EXPECT_NE(messages(bad.error()).find("stereo_angle_deg must be a number"), std::string::npos)
       << messages(bad.error());
+}
+
+TEST(Protocol, FeaturesCarryNamesAndInstructionsAndTheTargetCue) {
+  // A feature's name and instruction are read (the name defaults to the id); target_cue is
+  // "text" unless the protocol chooses "highlight"; anything else is an error on its line.
+  const std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "n",
+    "datasets": [{"id": "ct", "source": "phantom:head:10", "features": [
+      {"id": "nasal", "name": "nasal bone", "instruction": "the tip of the nasal bone",
+       "unit": [0.5, 0.2, 0.5]},
+      {"id": "sella", "unit": [0.5, 0.5, 0.5]}]}],
+    "systems": [{"system": "volume", "dataset": "ct"}],
+    "cues": ["stereo"], "trials": {"per_condition": 1}})";
+  auto p = parseProtocol(text, "n.json", ".");
+  ASSERT_TRUE(p) << messages(p.error());
+  EXPECT_EQ(p->trials.targetCue, TargetCue::kText);
+  const auto& f = p->datasets[0].features;
+  EXPECT_EQ(f[0].name, "nasal bone");
+  EXPECT_EQ(f[0].instruction, "the tip of the nasal bone");
+  EXPECT_EQ(f[1].name, "sella");
+  EXPECT_EQ(f[1].instruction, "");
+  std::string glow = text;
+  glow.replace(glow.find(R"("per_condition": 1})"), 19,
+               "\"per_condition\": 1,\n \"target_cue\": \"glow\"}");
+  auto bad = parseProtocol(glow, "n.json", ".");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error()[0].str(),
+            "n.json:8: trials.target_cue = \"glow\" is not one of: highlight, text");
+}
+
+TEST(Protocol, HighlightNeedsFeaturesWithAnExtent) {
+  // target_cue "highlight" is accepted for the phantom's beads and refused, on the features'
+  // line, for a data set that lists bare points.
+  auto parse = [](const std::string& features) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "h",
+      "datasets": [{"id": "d", "source": "phantom:head:10",
+        "features": )" + features +
+                             R"(}],
+      "systems": [{"system": "xray", "dataset": "d"}], "cues": ["stereo"],
+      "trials": {"per_condition": 1, "target_cue": "highlight"}})",
+                         "h.json", ".");
+  };
+  auto beads = parse("\"phantom\"");
+  ASSERT_TRUE(beads) << messages(beads.error());
+  EXPECT_EQ(beads->trials.targetCue, TargetCue::kHighlight);
+  auto points = parse(R"([{"id": "a", "unit": [0.5, 0.5, 0.5]}])");
+  ASSERT_FALSE(points);
+  EXPECT_EQ(points.error()[0].file, "h.json");
+  EXPECT_EQ(points.error()[0].line, 3);
+  EXPECT_NE(points.error()[0].message.find("target_cue \"highlight\" needs features"),
+            std::string::npos)
+      << messages(points.error());
 }
 
 TEST(Protocol, DigestChangesWithTheText) {

@@ -60,6 +60,11 @@ Result<SessionPlan> makeSessionPlan(const Protocol& pr, int participantNumber) {
     if (!ds || ds->features.empty()) {
       return badInput(pr.file, "data set \"" + sys->dataset + "\" has no feature points");
     }
+    for (const FeaturePoint& f : ds->features) {
+      if (!f.unitKnown)
+        return badInput(pr.file, "feature \"" + f.id + "\" of data set \"" + ds->id +
+                                     "\": voxel coordinates not yet placed in the data set");
+    }
     for (CueCondition cue : plan.cueOrder) {
       const int practice = pr.trials.practicePerCondition;
       const int total = practice + pr.trials.perCondition;

@@ -83,7 +83,24 @@ CREATE VIEW trial_results AS
   LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
 )sql";
 
-constexpr std::array<Migration, 2> kMigrations{{{1, kV1}, {2, kV2}}};
+// Version 3: the target cue each trial was run with (how the participant was told which
+// feature to mark); trials stored before it were told nothing but the window title: 'none'.
+constexpr const char* kV3 = R"sql(
+ALTER TABLE trials ADD COLUMN target_cue TEXT NOT NULL DEFAULT 'none'
+  CHECK (target_cue IN ('none', 'reference', 'highlight', 'text'));
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+  SELECT p.participant_id, t.session_id, t.system, t.cue, t.trial_index, t.is_practice,
+         t.target_x, t.target_y, t.target_z, t.placed_x, t.placed_y, t.placed_z,
+         t.distance, t.time_s, p.source, t.completed_at,
+         t.dataset, t.feature, t.timed_out, f.frame_count, f.dropped_frames, t.target_cue
+  FROM trials t
+  JOIN sessions s ON s.session_id = t.session_id
+  JOIN participants p ON p.number = s.participant_number
+  LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
+)sql";
+
+constexpr std::array<Migration, 3> kMigrations{{{1, kV1}, {2, kV2}, {3, kV3}}};
 
 }  // namespace
 

@@ -241,11 +241,12 @@ Result<void> StudyStore::recordTrial(const TrialResult& t, const FrameTiming& ti
   auto st = db_.prepare(
       "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature, "
       "target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, timed_out, "
-      "completed_at) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "completed_at, target_cue) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return std::unexpected(fail(st.error()));
   DC_DB_TRY(st->bindAll(t.sessionId, t.trialIndex, t.system, t.cue, t.isPractice ? 1 : 0, t.dataset,
                         t.feature, t.target[0], t.target[1], t.target[2], t.placed[0], t.placed[1],
-                        t.placed[2], t.distance, t.timeS, t.timedOut ? 1 : 0, utcNowIso()));
+                        t.placed[2], t.distance, t.timeS, t.timedOut ? 1 : 0, utcNowIso(),
+                        t.targetCue));
   DC_DB_TRY(st->run());
   double sum = 0.0, mx = 0.0;
   for (float v : timing.intervalsMs) {
@@ -297,10 +298,14 @@ Result<std::optional<std::string>> StudyStore::feedback(std::int64_t sessionId) 
 }
 
 Result<std::vector<TrialRecord>> StudyStore::trialResults() {
+  // A read-only store is not migrated: a version-2 file has no target cue (none was shown).
+  auto version = schemaVersion();
+  if (!version) return std::unexpected(version.error());
+  const std::string targetCue = *version >= 3 ? "target_cue" : "'none'";
   auto st = db_.prepare(
       "SELECT participant_id, session_id, system, cue, trial_index, is_practice, target_x, "
-      "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at "
-      "FROM trial_results ORDER BY session_id, trial_index");
+      "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at, " +
+      targetCue + " FROM trial_results ORDER BY session_id, trial_index");
   if (!st) return std::unexpected(fail(st.error()));
   std::vector<TrialRecord> out;
   for (;;) {
@@ -322,6 +327,7 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
     r.timeS = st->getDouble(13);
     r.source = st->getText(14);
     r.completedAt = st->getText(15);
+    r.targetCue = st->getText(16);
     out.push_back(std::move(r));
   }
   return out;

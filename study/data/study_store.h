@@ -16,7 +16,7 @@
 
 namespace dc::study {
 
-inline constexpr int kStudySchemaVersion = 2;
+inline constexpr int kStudySchemaVersion = 3;
 
 struct StoreOptions {
   bool readOnly = false;                     // analysis opens the database read-only
@@ -58,6 +58,7 @@ struct TrialResult {
   double distance = 0.0;
   double timeS = 0.0;
   bool timedOut = false;
+  std::string targetCue = "text";  // "highlight" | "text"
 };
 
 struct FrameTiming {

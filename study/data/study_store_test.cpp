@@ -98,13 +98,62 @@ TEST(StudyStore, MigratesVersionOneKeepingData) {
   }
   auto s = StudyStore::open(path);
   ASSERT_TRUE(s) << s.error().str();
-  EXPECT_EQ(s->schemaVersion().value(), 2);
+  EXPECT_EQ(s->schemaVersion().value(), kStudySchemaVersion);
   auto rows = s->trialResults();
   ASSERT_TRUE(rows);
   ASSERT_EQ(rows->size(), 1u);
   EXPECT_EQ((*rows)[0].participantId, "old");
   EXPECT_EQ((*rows)[0].source, "human");
+  EXPECT_EQ((*rows)[0].targetCue, "none");  // stored before target cues: none was shown
   EXPECT_TRUE(s->database().exec("SELECT frame_count, dropped_frames FROM trial_results"));
+}
+
+TEST(StudyStore, EachTrialKeepsItsTargetCue) {
+  // The target cue a trial ran with is stored with it and read back; an unknown one is refused.
+  auto s = StudyStore::open(freshPath("target-cue"));
+  ASSERT_TRUE(s);
+  auto ses = s->startSession(newSession("p1"));
+  ASSERT_TRUE(ses) << ses.error().str();
+  TrialResult a = trial(ses->sessionId, 0), b = trial(ses->sessionId, 1);
+  a.targetCue = "highlight";
+  b.targetCue = "text";
+  ASSERT_TRUE(s->recordTrial(a, timing(3)));
+  ASSERT_TRUE(s->recordTrial(b, timing(3)));
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[0].targetCue, "highlight");
+  EXPECT_EQ((*rows)[1].targetCue, "text");
+  TrialResult c = trial(ses->sessionId, 2);
+  c.targetCue = "glow";
+  EXPECT_FALSE(s->recordTrial(c, timing(3)));
+}
+
+TEST(StudyStore, ReadOnlyVersionTwoFileReadsWithoutTargetCue) {
+  // Analysis opens an unmigrated version-2 file read-only: its trials read back with cue 'none'.
+  const std::string path = freshPath("v2-readonly");
+  {
+    auto d = db::Database::open(path, db::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(d);
+    ASSERT_TRUE(d->exec(studyMigrations()[0].sql));
+    ASSERT_TRUE(d->exec(studyMigrations()[1].sql));
+    ASSERT_TRUE(d->exec("UPDATE schema_version SET version = 2"));
+    ASSERT_TRUE(d->exec(
+        "INSERT INTO participants VALUES (1, 'old', 'human', 't');"
+        "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text,"
+        " plan, observer, started_at) VALUES (1, 'p', 'd', '{}', '{}', 'viewer', 't');"
+        "INSERT INTO trials VALUES (1, 0, 'xray', 'motion', 0, 'head', 'bead1', 0.1, 0.1, 0.1,"
+        " 0.2, 0.1, 0.1, 0.1, 30.0, 0, 't')"));
+  }
+  StoreOptions ro;
+  ro.readOnly = true;
+  auto s = StudyStore::open(path, ro);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ(s->schemaVersion().value(), 2);
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows) << rows.error().str();
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_EQ((*rows)[0].targetCue, "none");
 }
 
 TEST(StudyStore, RefusesANewerSchema) {

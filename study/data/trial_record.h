@@ -20,6 +20,7 @@ struct TrialRecord {
   double timeS = 0.0;
   std::string source;       // "human" | "scripted"
   std::string completedAt;  // ISO 8601 UTC
+  std::string targetCue;    // "highlight" | "text" | "none" (stored before target cues)
 };
 
 }  // namespace dc::study
