@@ -497,6 +497,56 @@ TEST_F(StudyCli, BadProtocolListsAllItsErrors) {
   EXPECT_FALSE(fs::exists(db()));
 }
 
+TEST_F(StudyCli, ProtocolDataIsCheckedBeforeAnySession) {
+  // An unknown transfer function, dims that disagree with the file (both values given) and a
+  // voxel feature outside the file's dims are each reported on their line, by study run
+  // (exit 2, no database) and by study check; without dims the file's place the voxels.
+  const auto bad = (dir_ / "data.json").string();
+  std::ofstream(bad) << R"({
+  "format": "depthcue-protocol", "version": 1, "name": "data",
+  "datasets": [
+    {"id": "a", "source": "phantom:head:16", "dims": [16, 16, 20], "features": "phantom"},
+    {"id": "b", "source": "phantom:head:16", "features": [
+      {"id": "in", "voxel": [7.5, 7.5, 7.5]},
+      {"id": "out", "voxel": [3, 40, 3]}]}],
+  "systems": [{"system": "volume", "dataset": "a", "settings": {"transfer_function": "bony"}},
+              {"system": "xray", "dataset": "b"}],
+  "cues": ["stereo"], "trials": {"per_condition": 1}
+})";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"study", "run", bad, "--participant", "p", "--db", db(),
+                                 "--simulated"},
+        std::vector<std::string>{"study", "check", bad}}) {
+    const Finished f = run(args);
+    EXPECT_EQ(f.status, 2) << args[1];
+    for (const char* want :
+         {":4: data set \"a\": dims [16, 16, 20] given, but the file has [16, 16, 16]",
+          ":7: feature \"out\" at voxel [3, 40, 3] lies outside data set \"b\"",
+          ":8: systems[0].settings.transfer_function \"bony\" is neither a preset"}) {
+      EXPECT_NE(f.err.find("depthcue: " + bad + want), std::string::npos)
+          << args[1] << ": " << want << "\n"
+          << f.err;
+    }
+    EXPECT_NE(f.err.find("3 problems in the protocol"), std::string::npos) << f.err;
+  }
+  EXPECT_FALSE(fs::exists(db()));
+}
+
+TEST_F(StudyCli, StudyCheckPrintsThePlan) {
+  // study check on the demo: its data set as read, the six conditions, each participant's
+  // orders and trial count, the preparation; exit 0.
+  const Finished f =
+      run({"study", "check", std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/demo.json"});
+  ASSERT_EQ(f.status, 0) << f.err;
+  for (const char* want :
+       {"target cue highlight", "data set \"head\": phantom:head:64, 64 x 64 x 64 voxels",
+        "conditions (6): xray stereo, xray motion, xray stereo_motion, volume stereo",
+        "participant 1: systems xray, volume; cues ", "participant 2: systems volume, xray",
+        "participant 6: ", "12 trials (0 practice)", "preparation per session: ", "protocol OK"}) {
+    EXPECT_NE(f.out.find(want), std::string::npos) << want << "\n" << f.out;
+  }
+}
+
 TEST_F(StudyCli, UsageErrors) {
   // Wrong option combinations, unknown resume and a missing script are clear usage errors.
   EXPECT_EQ(

@@ -1,6 +1,8 @@
 #include "viewer/trial_view.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <optional>
 
@@ -12,7 +14,9 @@
 #include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
+#include "viewer/trial_stimulus.h"
 #include "viewer/xray_scene.h"
+#include "volume/phantom.h"
 #include "volume/volume_io.h"
 
 namespace dc::viewer {
@@ -56,6 +60,32 @@ Result<TransferFunction> trialTransferFunction(const TrialViewParams& t) {
   return resolveTransferFunction(n);
 }
 
+// The trial's transfer function with the target bead's value (kPhantomTargetBeadHu, below
+// air) opaque red; what it shows at or above air is unchanged.
+TransferFunction withTargetColour(const TransferFunction& tf) {
+  const glm::dvec3 red(1.0, 0.1, 0.08);
+  std::vector<ColourPoint> colour{{kPhantomTargetBeadHu, red}, {-1100.0, red}};
+  std::vector<OpacityPoint> opacity{{kPhantomTargetBeadHu, 1.0}, {-2000.0, 1.0}};
+  for (const ColourPoint& c : tf.colourPoints())
+    if (c.value > -1100.0) colour.push_back(c);
+  for (const OpacityPoint& o : tf.opacityPoints())
+    if (o.value > -2000.0) opacity.push_back(o);
+  return TransferFunction(std::move(colour), std::move(opacity), tf.referenceSpacing());
+}
+
+// The highlighted target in the volume's world (mm): its radius is a fraction of the largest
+// side of the volume's box, as the phantom's featureRadiiUnit.
+XrayHighlight xrayHighlight(const Volume& volume, const TrialViewParams& t) {
+  const auto& u = *t.highlightUnit;
+  const glm::dvec3 voxel = volume.voxelFromUnit({u[0], u[1], u[2]});
+  const auto box = volume.worldBounds();
+  const glm::dvec3 side = box[1] - box[0];
+  XrayHighlight h;
+  h.centreWorld = glm::dvec3(volume.worldFromVoxel() * glm::dvec4(voxel, 1.0));
+  h.radiusWorld = t.highlightRadiusUnit * std::max({side.x, side.y, side.z});
+  return h;
+}
+
 // The X-ray scene of a trial: radiographs of the data set in a detector fitted to it, the pair
 // at 0° and the stereo angle, the motion cue rocking over the gantry sweep.
 Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialViewParams& t,
@@ -84,6 +114,7 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   p.rockPeriodS = t.periodS;
   if (t.xrayWindow) p.displayWindow = glm::dvec2((*t.xrayWindow)[0], (*t.xrayWindow)[1]);
   p.cursorRadiusPx = std::max(3.0, t.imageSize / 96.0);
+  if (t.highlightUnit) p.highlight = xrayHighlight(volume, t);
   return XrayScene::fromVolume(volume, *g, p);
 }
 
@@ -99,6 +130,7 @@ struct Input {
 struct TrialView::Impl {
   std::map<std::string, std::unique_ptr<Volume>> volumes;
   const Volume* volume = nullptr;
+  std::unique_ptr<Volume> highlighted;       // the volume with the trial's target drawn distinct
   std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
   std::unique_ptr<LoopScene> scene;          // the trial's scene, either system
   std::optional<TrialViewParams> sceneOf;    // what `scene` was built for (title cleared)
@@ -170,6 +202,7 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   Impl& s = *impl_;
   TrialViewParams key = p;
   key.title.clear();
+  key.instruction.clear();             // words only; a highlighted target does change the scene
   if (!(s.scene && s.sceneOf == key))  // else the same condition again: its frames are on the GPU
     if (auto ok = s.buildScene(p); !ok) return ok;
   s.sceneOf = key;
@@ -201,7 +234,15 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
   } else if (p.system == "volume") {
     auto tf = trialTransferFunction(p);
     if (!tf) return std::unexpected(tf.error());
-    auto scene = VolumeScene::create(*s.volume, *tf, *params);
+    s.highlighted.reset();
+    if (p.highlightUnit) {  // the target bead repainted, which the phantom's colours show red
+      const auto& u = *p.highlightUnit;
+      auto h = withTargetBead(*s.volume, {u[0], u[1], u[2]}, p.highlightRadiusUnit);
+      if (!h) return std::unexpected(h.error());
+      s.highlighted = std::make_unique<Volume>(std::move(*h));
+      *tf = withTargetColour(*tf);
+    }
+    auto scene = VolumeScene::create(s.highlighted ? *s.highlighted : *s.volume, *tf, *params);
     if (!scene) return std::unexpected(scene.error());
     s.volumeScene = std::move(*scene);
     s.scene = makeVolumeLoopScene(*s.volumeScene, stderr);
@@ -244,6 +285,168 @@ std::vector<TrialViewAction> TrialView::poll() {
   if (moved) out.push_back({false, s.unitFromWorld(s.cursor.world()), t});
   if (s.input.confirm) out.push_back({true, {}, t});
   s.input = {};
+  return out;
+}
+
+namespace {
+
+// Indices of up to n of `count` frames, evenly spread, the first and the last included.
+std::vector<int> spreadFrames(int count, int n) {
+  std::vector<int> out;
+  n = std::clamp(n, 1, std::max(count, 1));
+  for (int i = 0; i < n; ++i)
+    out.push_back(n == 1 ? 0 : static_cast<int>(std::lround(i * (count - 1.0) / (n - 1.0))));
+  return out;
+}
+
+}  // namespace
+
+Result<TransferFunction> resolveTrialTransferFunction(const std::string& source,
+                                                      const std::string& name) {
+  TrialViewParams t;          // no source: resolved by its name, which must be valid even for the
+  t.transferFunction = name;  // phantoms, whose own colours are used
+  auto byName = trialTransferFunction(t);
+  if (!byName || source.rfind("phantom:", 0) != 0) return byName;
+  t.source = source;
+  return trialTransferFunction(t);
+}
+
+Result<std::vector<StimulusEyes>> renderStimulusEyes(
+    const TrialViewParams& p, std::span<const std::array<double, 3>> pointsUnit, int maxFrames) {
+  auto volume = openVolume(p.source);
+  if (!volume) return std::unexpected(volume.error());
+  auto params = sceneParams(p);
+  if (!params) return std::unexpected(params.error());
+  auto world = [&](const std::array<double, 3>& u) {
+    const glm::dvec3 voxel = volume->voxelFromUnit({u[0], u[1], u[2]});
+    return glm::dvec3(volume->worldFromVoxel() * glm::dvec4(voxel, 1.0));
+  };
+  std::vector<StimulusEyes> out;
+  if (p.system == "xray") {
+    auto scene = xrayScene(*volume, p, params->mode);
+    if (!scene) return std::unexpected(scene.error());
+    for (int i : spreadFrames((*scene)->frameCount(), maxFrames)) {
+      StimulusEyes e{(*scene)->frame(i).left, (*scene)->frame(i).right, {}};
+      for (const auto& u : pointsUnit) {
+        auto pr = (*scene)->project(i, world(u));
+        if (!pr) return std::unexpected(pr.error());
+        e.pointsPx.push_back({pr->views[0].pixel, pr->views[1].pixel});
+      }
+      out.push_back(std::move(e));
+    }
+    return out;
+  }
+  auto tf = trialTransferFunction(p);
+  if (!tf) return std::unexpected(tf.error());
+  std::optional<Volume> highlighted;
+  if (p.highlightUnit) {
+    const auto& u = *p.highlightUnit;
+    auto h = withTargetBead(*volume, {u[0], u[1], u[2]}, p.highlightRadiusUnit);
+    if (!h) return std::unexpected(h.error());
+    highlighted = std::move(*h);
+    *tf = withTargetColour(*tf);
+  }
+  auto scene = VolumeScene::create(highlighted ? *highlighted : *volume, *tf, *params);
+  if (!scene) return std::unexpected(scene.error());
+  std::vector<double> angles{0.0};
+  if (needsSequence(params->cue) && params->motion.kind != MotionKind::kInteractive)
+    angles = sequenceAngles(params->motion);
+  const bool twoEyes = (*scene)->effectiveMode() != OutputMode::kMonoLeft;
+  for (int i : spreadFrames(static_cast<int>(angles.size()), maxFrames)) {
+    auto f = (*scene)->renderFrame(angles[i]);
+    if (!f) return std::unexpected(f.error());
+    auto rig = (*scene)->rigAt(angles[i]);
+    if (!rig) return std::unexpected(rig.error());
+    StimulusEyes e{std::move(f->left), std::move(f->right), {}};
+    for (const auto& u : pointsUnit) {
+      const glm::dvec3 w = world(u);
+      const glm::dvec3 l = rig->project(twoEyes ? Eye::kLeft : Eye::kCentre, w);
+      const glm::dvec3 r = rig->project(Eye::kRight, w);
+      e.pointsPx.push_back({glm::dvec2(l), glm::dvec2(r)});
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+void drawRing(Image& image, const glm::dvec2& centre, double radiusPx, const glm::vec3& colour) {
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x - radiusPx - 2)));
+  const int x1 = std::min(image.width, static_cast<int>(std::ceil(centre.x + radiusPx + 2)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y - radiusPx - 2)));
+  const int y1 = std::min(image.height, static_cast<int>(std::ceil(centre.y + radiusPx + 2)));
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const double d = std::hypot(x + 0.5 - centre.x, y + 0.5 - centre.y);
+      const float a = static_cast<float>(std::clamp(1.5 - std::abs(d - radiusPx), 0.0, 1.0));
+      if (a <= 0) continue;
+      for (int c = 0; c < 3; ++c)
+        image.at(x, y, c) = image.at(x, y, c) * (1.0f - a) + colour[c] * a;
+    }
+  }
+}
+
+Result<ReferenceView> renderReferenceView(const TrialViewParams& trial,
+                                          const std::array<double, 3>& targetUnit,
+                                          double targetRadiusUnit) {
+  TrialViewParams p = trial;
+  p.cue = "motion";  // one image, no second eye
+  p.xrayMotionFrames = 1;
+  p.highlightUnit.reset();
+  auto volume = openVolume(p.source);
+  if (!volume) return std::unexpected(volume.error());
+  auto params = sceneParams(p);
+  if (!params) return std::unexpected(params.error());
+  const glm::dvec3 voxel = volume->voxelFromUnit({targetUnit[0], targetUnit[1], targetUnit[2]});
+  const glm::dvec3 centre(volume->worldFromVoxel() * glm::dvec4(voxel, 1.0));
+  const auto box = volume->worldBounds();
+  const glm::dvec3 side = box[1] - box[0];
+  const double radiusWorld = targetRadiusUnit * std::max({side.x, side.y, side.z});
+  ReferenceView out;
+  std::function<Result<glm::dvec2>(const glm::dvec3&)> project;
+  std::unique_ptr<XrayScene> xray;
+  std::unique_ptr<VolumeScene> vscene;
+  std::optional<StereoRig> rig;
+  if (p.system == "xray") {
+    auto scene = xrayScene(*volume, p, params->mode);
+    if (!scene) return std::unexpected(scene.error());
+    xray = std::move(*scene);
+    out.plain = xray->frame(0).left;
+    project = [&](const glm::dvec3& w) -> Result<glm::dvec2> {
+      auto pr = xray->project(0, w);
+      if (!pr) return std::unexpected(pr.error());
+      return pr->views[0].pixel;
+    };
+  } else {
+    auto tf = trialTransferFunction(p);
+    if (!tf) return std::unexpected(tf.error());
+    auto scene = VolumeScene::create(*volume, *tf, *params);
+    if (!scene) return std::unexpected(scene.error());
+    vscene = std::move(*scene);
+    auto f = vscene->renderFrame(0.0);
+    if (!f) return std::unexpected(f.error());
+    out.plain = std::move(f->left);
+    auto r = vscene->rigAt(0.0);
+    if (!r) return std::unexpected(r.error());
+    rig = std::move(*r);
+    project = [&](const glm::dvec3& w) -> Result<glm::dvec2> {
+      return glm::dvec2(rig->project(Eye::kCentre, w));
+    };
+  }
+  auto c = project(centre);
+  if (!c) return std::unexpected(c.error());
+  out.targetPx = *c;
+  // The ring clears the target's outline (its six axis points' projections) by half again.
+  double extentPx = 0;
+  for (int a = 0; a < 3; ++a) {
+    glm::dvec3 q = centre;
+    q[a] += radiusWorld;
+    auto e = project(q);
+    if (!e) return std::unexpected(e.error());
+    extentPx = std::max(extentPx, glm::length(*e - *c));
+  }
+  out.ringRadiusPx = std::max(6.0, 1.5 * extentPx + 3.0);
+  out.image = out.plain;
+  drawRing(out.image, out.targetPx, out.ringRadiusPx, {0.1f, 1.0f, 0.2f});
   return out;
 }
 

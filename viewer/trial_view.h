@@ -33,6 +33,12 @@ struct TrialViewParams {
   int xrayMotionFrames = 24;
   std::optional<std::array<double, 2>> xrayWindow;  // radiograph display window; auto if absent
   std::string title = "DepthCue study";             // the window's, set once the trial is ready
+  // The target cue (issue 12): the feature's instruction shown to the participant, and with
+  // "highlight" the target itself drawn distinct (both eyes, every motion frame).
+  std::string instruction;                             // "the red bead"
+  std::string targetCue = "text";                      // highlight | text
+  std::optional<std::array<double, 3>> highlightUnit;  // the target's centre (unit cube)
+  double highlightRadiusUnit = 0;                      // its radius (unit cube)
 
   bool operator==(const TrialViewParams&) const = default;
 };
@@ -48,8 +54,8 @@ class TrialView {
   TrialView();
   ~TrialView();
   // Loads (and caches) the data set, builds the condition's scene, opens the window once. A
-  // trial whose parameters equal the last one's (title aside: consecutive trials of one
-  // condition) keeps its scene: the radiographs and precomputed frames are not made again.
+  // trial whose parameters equal the last one's (title and instruction aside: consecutive
+  // trials of one condition, unless each highlights its own target) keeps its scene: the radiographs and precomputed frames are not made again.
   [[nodiscard]] Result<void> begin(const TrialViewParams& p);
   // Presents one frame with the cursor; returns when the buffers were swapped.
   [[nodiscard]] Result<std::chrono::steady_clock::time_point> present(

@@ -136,6 +136,7 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromVolume(const Volume& volume,
     s->frames_.push_back(std::move(f));
   }
   s->finishFrames();
+  if (auto ok = s->drawHighlight(); !ok) return std::unexpected(ok.error());
   return s;
 }
 
@@ -179,6 +180,7 @@ Result<std::unique_ptr<XrayScene>> XrayScene::fromImages(std::vector<Image> imag
     if (needsSecondEye(p.cue) && f.thetaLeftDeg == f.thetaRightDeg)
       return badInput("images", "the two images of a stereo pair share one gantry angle");
   s->finishFrames();
+  if (auto ok = s->drawHighlight(); !ok) return std::unexpected(ok.error());
   return s;
 }
 
@@ -207,6 +209,50 @@ void XrayScene::finishFrames() {
   for (XrayFrame& f : frames_) {
     f.left = rgbWindowed(f.left, window_.x, window_.y);
     if (!f.right.pixels.empty()) f.right = rgbWindowed(f.right, window_.x, window_.y);
+  }
+}
+
+Result<void> XrayScene::drawHighlight() {
+  if (!p_.highlight) return {};
+  const XrayHighlight& h = *p_.highlight;
+  for (XrayFrame& f : frames_) {
+    auto centre =
+        projectToPair(geometry_, f.thetaLeftDeg, f.thetaRightDeg, scannerFromWorld(h.centreWorld));
+    if (!centre) return std::unexpected(centre.error());
+    // The sphere's outline in each eye: across the fan it is magnified by the fan (seed 004
+    // eq. 24), along the scan not (eq. 25); the extremes of its six axis points bound both.
+    std::array<glm::dvec2, 2> radii{glm::dvec2(0.5), glm::dvec2(0.5)};
+    for (int a = 0; a < 3; ++a) {
+      for (double sign : {-1.0, 1.0}) {
+        glm::dvec3 q = h.centreWorld;
+        q[a] += sign * h.radiusWorld;
+        auto pr = projectToPair(geometry_, f.thetaLeftDeg, f.thetaRightDeg, scannerFromWorld(q));
+        if (!pr) return std::unexpected(pr.error());
+        for (int e = 0; e < 2; ++e)
+          radii[e] = glm::max(radii[e], glm::abs(pr->views[e].pixel - centre->views[e].pixel));
+      }
+    }
+    tintEllipse(f.left, centre->views[0].pixel, radii[0], h.colour);
+    if (!f.right.pixels.empty()) tintEllipse(f.right, centre->views[1].pixel, radii[1], h.colour);
+  }
+  return {};
+}
+
+void tintEllipse(Image& image, const glm::dvec2& centre, const glm::dvec2& radiiPx,
+                 const glm::vec3& colour) {
+  if (image.channels < 3 || !(radiiPx.x > 0 && radiiPx.y > 0)) return;
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x - radiiPx.x)));
+  const int x1 = std::min(image.width - 1, static_cast<int>(std::ceil(centre.x + radiiPx.x)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y - radiiPx.y)));
+  const int y1 = std::min(image.height - 1, static_cast<int>(std::ceil(centre.y + radiiPx.y)));
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const glm::dvec2 d = (glm::dvec2(x + 0.5, y + 0.5) - centre) / radiiPx;
+      if (glm::dot(d, d) > 1.0) continue;
+      float* px = &image.pixels[(static_cast<std::size_t>(y) * image.width + x) * image.channels];
+      const float grey = std::clamp((px[0] + px[1] + px[2]) / 3.0f, 0.0f, 1.0f);
+      for (int c = 0; c < 3; ++c) px[c] = colour[c] * (0.4f + 0.6f * grey);
+    }
   }
 }
 

@@ -23,6 +23,14 @@
 
 namespace dc::viewer {
 
+// The trial's target drawn distinct (issue 12's "highlight" cue): the projected disc of a
+// sphere tinted in a colour no other feature has, in both eyes of every frame.
+struct XrayHighlight {
+  glm::dvec3 centreWorld{0};
+  double radiusWorld = 1.0;
+  glm::vec3 colour{1.0f, 0.1f, 0.08f};
+};
+
 struct XraySceneParams {
   double thetaLeftDeg = 0.0, thetaRightDeg = 6.0;
   OutputMode mode = OutputMode::kAnaglyphGrey;
@@ -40,6 +48,7 @@ struct XraySceneParams {
   double cursorRadiusPx = 4.0;
   glm::vec3 cursorColour{1.0f, 0.85f, 0.1f};
   glm::vec3 markerColour{0.1f, 0.9f, 1.0f};
+  std::optional<XrayHighlight> highlight;
 };
 
 // One presented moment: the gantry angles of its eyes and their radiographs (RGB grey).
@@ -121,6 +130,8 @@ class XrayScene {
   glm::dvec2 window_{0, 1};
   // The frames' radiographs (as made or loaded) to RGB eyes through the display window.
   void finishFrames();
+  // Tints p_.highlight's projection into every eye of every frame.
+  [[nodiscard]] Result<void> drawHighlight();
   // The eye rectangle (x0, y0, x1, y1) the sprites of a frame may change, clamped.
   [[nodiscard]] Result<glm::ivec4> spriteRegion(const XrayFrame& f, const Cursor3D& cursor) const;
 
@@ -147,6 +158,11 @@ class XrayScene {
 // colours whose red and blue bracket the grey (the cursor's and the markers'). nullopt: none.
 [[nodiscard]] std::optional<glm::dvec2> spriteCentre(const volume::Image& drawn,
                                                      const volume::Image& plain);
+
+// Tints, in an RGB image, the pixels whose centres lie in the ellipse at `centre` with
+// half-axes `radiiPx`: colour × (0.4 + 0.6 × the pixel's grey), so the shadow keeps its shading.
+void tintEllipse(volume::Image& image, const glm::dvec2& centre, const glm::dvec2& radiiPx,
+                 const glm::vec3& colour);
 
 // Draws a ring with a cross at continuous pixel position (u, v) (pixel i spans [i, i+1)),
 // antialiased, into an RGB image.

@@ -111,4 +111,40 @@ Result<Phantom> makeBeadsPhantom(const Dims& dims, const glm::dvec3& spacing,
   return ph;
 }
 
+Result<Volume> withTargetBead(const Volume& phantom, const glm::dvec3& centreUnit,
+                              double radiusUnit) {
+  if (phantom.type() != ScalarType::kI16)
+    return badInput("target bead", "only the built-in (i16) phantoms can show a target bead");
+  if (!(radiusUnit > 0)) return badInput("target bead", "the bead radius must be positive");
+  Volume out = phantom.clone();
+  out.setScaling(out.scaling());  // drops the value range cached by the clone: it grows here
+  const Dims& dims = out.dims();
+  const double h = 1.0 / static_cast<double>(std::min({dims[0], dims[1], dims[2]}));
+  auto v = out.voxels<std::int16_t>();
+  // Only the voxels of the bead's box (and one voxel of edge) can change.
+  std::array<std::int64_t, 3> lo{}, hi{};
+  for (int a = 0; a < 3; ++a) {
+    const double n = static_cast<double>(dims[a]);
+    lo[a] = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(std::floor((centreUnit[a] - radiusUnit - h) * n)) - 1, 0,
+        dims[a] - 1);
+    hi[a] = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(std::ceil((centreUnit[a] + radiusUnit + h) * n)) + 1, 0,
+        dims[a] - 1);
+  }
+  for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
+    for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
+      for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+        const glm::dvec3 p = out.unitFromVoxel(glm::dvec3(i, j, k));
+        const double m = coverage(glm::length(p - centreUnit) - radiusUnit, h);
+        if (m <= 0) continue;
+        auto& cell = v[out.index(i, j, k)];
+        const double value = cell + m * (kPhantomTargetBeadHu - cell);
+        cell = static_cast<std::int16_t>(std::lround(value));
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace dc::volume

@@ -16,6 +16,10 @@ inline constexpr double kPhantomBoneHu = 1200.0;
 inline constexpr double kPhantomBrainHu = 40.0;
 inline constexpr double kPhantomVentricleHu = 5.0;
 inline constexpr double kPhantomBeadHu = 2500.0;
+// A bead drawn distinct as a trial's target: a value below air that no tissue has, so that a
+// transfer function can colour it alone (its edge blends only with the all but clear tissues
+// below 40, never through the bone and bead values whose colours others have).
+inline constexpr double kPhantomTargetBeadHu = -3000.0;
 
 struct Phantom {
   Volume volume;
@@ -38,5 +42,10 @@ struct Bead {
 // Spheres on an empty (0) background, i16, with the given voxel spacing; origin at voxel 0.
 [[nodiscard]] Result<Phantom> makeBeadsPhantom(const Dims& dims, const glm::dvec3& spacing,
                                                const std::vector<Bead>& beads);
+
+// A copy of an i16 phantom with the bead at centreUnit (radius in unit-cube coordinates, as
+// Phantom::featureRadiiUnit) repainted at kPhantomTargetBeadHu with the same anti-aliased edge.
+[[nodiscard]] Result<Volume> withTargetBead(const Volume& phantom, const glm::dvec3& centreUnit,
+                                            double radiusUnit);
 
 }  // namespace dc::volume

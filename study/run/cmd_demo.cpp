@@ -23,6 +23,7 @@
 #include "study/run/dataset_features.h"
 #include "study/run/demo_images.h"
 #include "study/run/headless_presenter.h"
+#include "study/run/protocol_resources.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
@@ -89,6 +90,7 @@ std::expected<Protocol, ProtocolErrors> demoProtocol(const DemoOpts& o) {
   auto p = loadProtocol(path);
   if (!p) return p;
   if (auto r = resolvePhantomFeatures(*p); !r) return std::unexpected(ProtocolErrors{r.error()});
+  if (auto errors = checkProtocolResources(*p); !errors.empty()) return std::unexpected(errors);
   return p;
 }
 
@@ -158,6 +160,8 @@ Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
   auto protocol = loadProtocol(path);
   if (!protocol) return std::unexpected(protocol.error().front());
   if (auto r = resolvePhantomFeatures(*protocol); !r) return std::unexpected(r.error());
+  if (auto errors = checkProtocolResources(*protocol); !errors.empty())
+    return std::unexpected(errors.front());
   auto presenter = makeViewerPresenter(*protocol);
   if (!presenter) return std::unexpected(presenter.error());
   const std::string db = (fs::path(o.out) / "your_session.sqlite").string();

@@ -1,5 +1,7 @@
 // depthcue study run PROTOCOL --participant ID --db FILE [--headless --script FILE |
-//   --simulated --seed N] [--resume];  depthcue study export --db FILE --out DIR
+//   --simulated --seed N] [--resume];  depthcue study export --db FILE --out DIR;
+// depthcue study check PROTOCOL [--participants N]
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,9 +13,11 @@
 #include "study/run/commands.h"
 #include "study/run/dataset_features.h"
 #include "study/run/headless_presenter.h"
+#include "study/run/protocol_resources.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
+#include "viewer/stereo_options.h"
 #include "volume/base/format.h"
 
 namespace dc::study::cli {
@@ -46,6 +50,9 @@ int runStudy(const RunOpts& o) {
   auto protocol = loadProtocol(o.protocol);
   if (!protocol) return reportAll(protocol.error(), "protocol");
   if (auto r = resolvePhantomFeatures(*protocol); !r) return report(r.error());
+  // Everything that needs the data, before any session record exists.
+  if (auto errors = checkProtocolResources(*protocol); !errors.empty())
+    return reportAll(errors, "protocol");
 
   std::unique_ptr<Observer> observer;
   std::unique_ptr<StimulusPresenter> presenter;
@@ -105,6 +112,84 @@ int runStudy(const RunOpts& o) {
   return 0;
 }
 
+std::string joined(const std::vector<std::string>& parts) {
+  std::string s;
+  for (const auto& p : parts) s += (s.empty() ? "" : ", ") + p;
+  return s;
+}
+
+// Images one session prepares and keeps per condition, and their pixels (an estimate: eyes of
+// image_size² RGB floats; X-ray radiographs are image_size wide and usually less high).
+struct Preparation {
+  int images = 0;
+  double bytes = 0;
+};
+
+Preparation preparation(const Protocol& p) {
+  Preparation out;
+  const int volumeFrames = viewer::StereoOptions{}.frames;
+  for (const SystemSpec& s : p.systems) {
+    const double eye = 3.0 * 4.0 * s.volume.imageSize * s.volume.imageSize;
+    for (CueCondition c : p.cues) {
+      const bool two = c != CueCondition::kMotion, motion = c != CueCondition::kStereo;
+      const int frames = !motion                          ? 1
+                         : s.system == StudySystem::kXray ? s.xray.motionFrames
+                                                          : volumeFrames;
+      const int n = frames * (two ? 2 : 1);
+      out.images += n;
+      out.bytes += n * eye;
+    }
+  }
+  return out;
+}
+
+int runCheck(const std::string& path, int participants) {
+  auto protocol = loadProtocol(path);
+  if (!protocol) return reportAll(protocol.error(), "protocol");
+  std::vector<Error> errors;
+  if (auto r = resolvePhantomFeatures(*protocol); !r) errors.push_back(r.error());
+  std::vector<DatasetFacts> facts;
+  for (Error& e : checkProtocolResources(*protocol, &facts)) errors.push_back(std::move(e));
+  if (!errors.empty()) return reportAll(errors, "protocol");
+  const Protocol& p = *protocol;
+  std::printf("protocol \"%s\" (%s): target cue %s\n", p.name.c_str(), path.c_str(),
+              std::string(toString(p.trials.targetCue)).c_str());
+  for (const DatasetFacts& f : facts) {
+    const DatasetSpec* d = p.dataset(f.id);
+    std::printf(
+        "data set \"%s\": %s, %lld x %lld x %lld voxels, spacing %g x %g x %g mm, %zu "
+        "features\n",
+        f.id.c_str(), d->source.c_str(), static_cast<long long>(f.dims[0]),
+        static_cast<long long>(f.dims[1]), static_cast<long long>(f.dims[2]), f.spacingMm[0],
+        f.spacingMm[1], f.spacingMm[2], d->features.size());
+  }
+  std::vector<std::string> conditions;
+  for (const SystemSpec& s : p.systems)
+    for (CueCondition c : p.cues)
+      conditions.push_back(std::string(toString(s.system)) + " " + std::string(toString(c)));
+  std::printf("conditions (%zu): %s\n", conditions.size(), joined(conditions).c_str());
+  // By default one full Latin square of cue orders, in both system orders.
+  if (participants == 0) participants = std::max(2, 2 * static_cast<int>(p.cues.size()));
+  for (int n = 1; n <= participants; ++n) {
+    auto plan = makeSessionPlan(p, n);
+    if (!plan) return report(plan.error());
+    std::vector<std::string> systems, cues;
+    for (StudySystem s : plan->systemOrder) systems.push_back(std::string(toString(s)));
+    for (CueCondition c : plan->cueOrder) cues.push_back(std::string(toString(c)));
+    int practice = 0;
+    for (const PlannedTrial& t : plan->trials) practice += t.isPractice ? 1 : 0;
+    std::printf("participant %d: systems %s; cues %s; %zu trials (%d practice)\n", n,
+                joined(systems).c_str(), joined(cues).c_str(), plan->trials.size(), practice);
+  }
+  const Preparation prep = preparation(p);
+  std::printf(
+      "preparation per session: %d images (radiographs and renderings), about %.0f MiB "
+      "if all are kept; time not estimated (it depends on this machine)\n",
+      prep.images, prep.bytes / (1024.0 * 1024.0));
+  std::printf("protocol OK\n");
+  return 0;
+}
+
 int runExport(const std::string& dbPath, const std::string& outDir, const std::string& source) {
   auto trials = readStudyTrials(dbPath, source);
   if (!trials) return report(trials.error());
@@ -147,6 +232,20 @@ void registerStudy(Registry& r) {
   CLI::App* study = r.app.add_subcommand("study", "run and export depth-perception studies");
   study->require_subcommand(1);
   registerRun(*study, r.selected);
+  struct CheckOpts {
+    std::string protocol;
+    int participants = 0;
+  };
+  auto c = std::make_shared<CheckOpts>();
+  CLI::App* check = study->add_subcommand(
+      "check", "validate a protocol with its data and print the plan (exit 2 on errors)");
+  check->add_option("protocol", c->protocol, "protocol file (JSON)")->required();
+  check
+      ->add_option("--participants", c->participants,
+                   "participant numbers whose orders are printed (default: one Latin square)")
+      ->check(CLI::Range(1, 1000));
+  check->callback(
+      [c, &sel = r.selected] { sel = [c] { return runCheck(c->protocol, c->participants); }; });
   struct ExportOpts {
     std::string db, out, source;
   };

@@ -17,10 +17,24 @@ Result<void> resolvePhantomFeatures(Protocol& protocol) {
     if (!ph) return std::unexpected(ph.error());
     for (std::size_t i = 0; i < ph->featuresUnit.size(); ++i) {
       const glm::dvec3& u = ph->featuresUnit[i];
-      d.features.push_back(FeaturePoint{"bead" + std::to_string(i + 1), {u.x, u.y, u.z}});
+      FeaturePoint f;
+      f.id = "bead" + std::to_string(i + 1);
+      f.unit = {u.x, u.y, u.z};
+      f.name = "bead " + std::to_string(i + 1);
+      // With the highlight cue the target is the one red bead; as text only its number.
+      f.instruction = protocol.trials.targetCue == TargetCue::kHighlight ? "the red bead" : f.name;
+      f.radiusUnit = ph->featureRadiiUnit[i];
+      d.features.push_back(std::move(f));
     }
   }
   return {};
+}
+
+const FeaturePoint* findFeature(const DatasetSpec& dataset, std::string_view id) {
+  for (const FeaturePoint& f : dataset.features) {
+    if (f.id == id) return &f;
+  }
+  return nullptr;
 }
 
 }  // namespace dc::study

@@ -6,7 +6,11 @@
 namespace dc::study {
 
 // For each data set with "features": "phantom", builds the phantom and copies its beads
-// (ids bead1, bead2, ...). Other data sets are left as declared.
+// (ids bead1, bead2, ..., their radii, and the instruction the protocol's target cue calls
+// for: "the red bead" when highlighted). Other data sets are left as declared.
 [[nodiscard]] Result<void> resolvePhantomFeatures(Protocol& protocol);
+
+// The feature of a data set with this id, or null.
+[[nodiscard]] const FeaturePoint* findFeature(const DatasetSpec& dataset, std::string_view id);
 
 }  // namespace dc::study

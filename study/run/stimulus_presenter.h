@@ -19,7 +19,7 @@ struct TrialStimulus {
   const Protocol& protocol;
   const SystemSpec& system;    // the settings of the system being tested
   const DatasetSpec& dataset;  // what to show
-  const PlannedTrial& trial;   // cue condition, target (never drawn), practice flag
+  const PlannedTrial& trial;   // cue condition, target (drawn only to highlight it), practice
   std::array<double, 3> cursorStart{};
   int number = 0;  // 1-based, of `count` in the session
   int count = 0;

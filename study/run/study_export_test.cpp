@@ -41,7 +41,8 @@ TEST(StudyExport, WritesAllFiles) {
   auto csv = readCsv((dir / "trials.csv").string());
   ASSERT_TRUE(csv) << csv.error().str();
   EXPECT_EQ(csv->rows(), trials.size());
-  EXPECT_EQ(csv->header().size(), 16u);
+  EXPECT_EQ(csv->header().size(), 17u);
+  EXPECT_EQ(csv->header().back(), "target_cue");
   auto j = nlohmann::json::parse(slurp(dir / "anova.json"));
   ASSERT_EQ(j["anovas"].size(), 4u);
   EXPECT_EQ(j["anovas"][0]["anova"]["df_between"], 2.0);

@@ -110,6 +110,7 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
     r.distance = unitCubeDistance(r.target, r.placed);
     r.timeS = outcome->timeS;
     r.timedOut = outcome->timedOut;
+    r.targetCue = std::string(toString(protocol.trials.targetCue));
     // Committed before the next trial is shown; on failure nothing more is shown.
     if (auto saved = store.recordTrial(r, outcome->timing); !saved) {
       Error e = saved.error();

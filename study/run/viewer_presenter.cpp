@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "study/run/trial_view_params.h"
 #include "viewer/glfw_window_context.h"
 #include "viewer/trial_view.h"
 #include "volume/base/format.h"
@@ -24,32 +25,7 @@ class ViewerPresenter final : public StimulusPresenter {
   double refreshHz() const override { return protocol_.display.refreshHz; }
 
   Result<void> beginTrial(const TrialStimulus& st) override {
-    const auto& d = protocol_.display;
-    const auto& v = st.system.volume;
-    TrialViewParams p;
-    p.source = st.dataset.source;
-    p.system = std::string(toString(st.system.system));
-    p.xrayStereoAngleDeg = st.system.xray.stereoAngleDeg;
-    p.xrayStereoAngleAuto = st.system.xray.stereoAngleAuto;
-    p.xrayMotionRangeDeg = st.system.xray.motionRangeDeg;
-    p.xrayMotionFrames = st.system.xray.motionFrames;
-    p.xrayWindow = st.system.xray.window;
-    p.cue = std::string(toString(st.trial.cue));
-    p.screenWidthMm = d.screenWidthMm;
-    p.screenHeightMm = d.screenHeightMm;
-    p.viewingDistanceMm = d.viewingDistanceMm;
-    p.widthPx = d.resolutionPx[0];
-    p.heightPx = d.resolutionPx[1];
-    p.budgetDeg = d.parallaxBudgetDeg;
-    p.stereoOutput = d.stereoOutput;
-    p.stereoCamera = v.stereoCamera;
-    p.compositing = v.compositing;
-    p.transferFunction = v.transferFunction;
-    p.imageSize = v.imageSize;
-    p.amplitudeDeg = v.motionAmplitudeDeg;
-    p.periodS = v.motionPeriodS;
-    p.title = strf("DepthCue study: %s - trial %d of %d%s", protocol_.name.c_str(), st.number,
-                   st.count, st.trial.isPractice ? " (practice)" : "");
+    TrialViewParams p = trialViewParams(st);
     return view_.begin(p);
   }
 

@@ -1,0 +1,95 @@
+#include "study/run/protocol_resources.h"
+
+#include "viewer/trial_stimulus.h"
+#include "volume/base/format.h"
+#include "volume/transfer_function.h"
+#include "volume/volume_io.h"
+
+namespace dc::study {
+using namespace dc::volume;
+namespace {
+
+std::string triple(const std::array<double, 3>& v) {
+  return strf("[%g, %g, %g]", v[0], v[1], v[2]);
+}
+
+std::string presetList() {
+  std::string s = "bone, soft-tissue, skin";
+  for (const std::string& n : TransferFunction::presetNames()) s += ", " + n;
+  return s;
+}
+
+bool usedBySystem(const Protocol& p, const DatasetSpec& d) {
+  for (const SystemSpec& s : p.systems)
+    if (s.dataset == d.id) return true;
+  return false;
+}
+
+// The data set opened: dims against the given ones, voxel features placed and inside.
+void checkDataset(const Protocol& p, DatasetSpec& d, std::vector<Error>& errors,
+                  std::vector<DatasetFacts>* facts) {
+  auto vol = openVolume(d.source);
+  if (!vol) {
+    errors.push_back(Error{ErrorCode::kBadInput,
+                           "data set \"" + d.id + "\" cannot be read: " + vol.error().str(), p.file,
+                           d.sourceLine});
+    return;
+  }
+  const Dims& n = vol->dims();
+  const std::array<double, 3> fileDims{static_cast<double>(n[0]), static_cast<double>(n[1]),
+                                       static_cast<double>(n[2])};
+  if (facts) {
+    const glm::dvec3 s = vol->spacing();
+    facts->push_back({d.id, {n[0], n[1], n[2]}, {s.x, s.y, s.z}});
+  }
+  if (d.dims && *d.dims != fileDims) {
+    errors.push_back(Error{ErrorCode::kBadInput,
+                           "data set \"" + d.id + "\": dims " + triple(*d.dims) +
+                               " given, but the file has " + triple(fileDims) +
+                               " (leave dims out to use the file's)",
+                           p.file, d.dimsLine});
+    return;  // its voxel features were placed with the wrong dims
+  }
+  for (FeaturePoint& f : d.features) {
+    if (!f.voxel) continue;
+    for (int a = 0; a < 3; ++a) f.unit[a] = ((*f.voxel)[a] + 0.5) / fileDims[a];
+    f.unitKnown = true;
+    for (int a = 0; a < 3; ++a) {
+      if (f.unit[a] > 1.0) {
+        errors.push_back(Error{ErrorCode::kBadInput,
+                               "feature \"" + f.id + "\" at voxel " + triple(*f.voxel) +
+                                   " lies outside data set \"" + d.id + "\" of dims " +
+                                   triple(fileDims),
+                               p.file, f.line});
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Error> checkProtocolResources(Protocol& protocol, std::vector<DatasetFacts>* facts) {
+  std::vector<Error> errors;
+  for (DatasetSpec& d : protocol.datasets) {
+    if (usedBySystem(protocol, d)) checkDataset(protocol, d, errors, facts);
+  }
+  for (std::size_t i = 0; i < protocol.systems.size(); ++i) {
+    const SystemSpec& s = protocol.systems[i];
+    const DatasetSpec* d = protocol.dataset(s.dataset);
+    if (s.system != StudySystem::kVolume || !d) continue;
+    auto tf = viewer::resolveTrialTransferFunction(d->source, s.volume.transferFunction);
+    if (!tf) {
+      errors.push_back(Error{
+          ErrorCode::kBadInput,
+          strf("systems[%zu].settings.transfer_function \"%s\" is neither a preset (%s) nor a "
+               "readable transfer function file (%s)",
+               i, s.volume.transferFunction.c_str(), presetList().c_str(),
+               tf.error().str().c_str()),
+          protocol.file, s.volume.transferFunctionLine});
+    }
+  }
+  return errors;
+}
+
+}  // namespace dc::study

@@ -1,0 +1,162 @@
+// The demo protocol's target cue: in every trial of a session the target bead is drawn in a
+// colour no other bead has, in both eyes and every motion frame, through the trial window's
+// own parameters and scene construction (rendered headless).
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+
+#include <gtest/gtest.h>
+
+#include "study/data/session_plan.h"
+#include "study/run/dataset_features.h"
+#include "study/run/trial_view_params.h"
+#include "viewer/trial_stimulus.h"
+#include "volume/base/format.h"
+
+namespace dc::study {
+namespace {
+
+const std::string kSource = DEPTHCUE_SOURCE_DIR;
+
+// How red a pixel is: red over the larger of green and blue (yellow beads ≈ 1.2, the target's
+// red ≫ 2, grey 1).
+double redness(const volume::Image& im, const glm::dvec2& px) {
+  const int x = std::clamp(static_cast<int>(std::floor(px.x)), 0, im.width - 1);
+  const int y = std::clamp(static_cast<int>(std::floor(px.y)), 0, im.height - 1);
+  const float* p = &im.pixels[(static_cast<std::size_t>(y) * im.width + x) * im.channels];
+  return p[0] / std::max({p[1], p[2], 1e-3f});
+}
+
+TEST(TargetCue, EveryDemoTrialShowsItsTargetBeadAloneInRed) {
+  // In each trial of participant 1's demo session, every eye of every (sampled) frame shows
+  // the target bead's centre red and every other bead's centre not red.
+  auto protocol = loadProtocol(kSource + "/protocols/demo.json");
+  ASSERT_TRUE(protocol);
+  ASSERT_TRUE(resolvePhantomFeatures(*protocol));
+  ASSERT_EQ(protocol->trials.targetCue, TargetCue::kHighlight);
+  auto plan = makeSessionPlan(*protocol, 1);
+  ASSERT_TRUE(plan) << plan.error().str();
+  const char* shots = std::getenv("DEPTHCUE_TARGET_CUE_SHOTS");  // optional: the stimuli as PNG
+  const int n = static_cast<int>(plan->trials.size());
+  for (const PlannedTrial& trial : plan->trials) {
+    const SystemSpec* sys = nullptr;
+    for (const auto& s : protocol->systems)
+      if (s.system == trial.system) sys = &s;
+    const DatasetSpec* ds = protocol->dataset(trial.dataset);
+    ASSERT_TRUE(sys && ds);
+    TrialStimulus st{*protocol, *sys, *ds, trial, protocol->trials.cursorStart, trial.index + 1, n};
+    const viewer::TrialViewParams p = trialViewParams(st);
+    ASSERT_TRUE(p.highlightUnit);
+    EXPECT_EQ(p.instruction, "the red bead");
+    EXPECT_EQ(p.targetCue, "highlight");
+    std::vector<std::array<double, 3>> beads;
+    int target = -1;
+    for (const FeaturePoint& f : ds->features) {
+      if (f.id == trial.feature) target = static_cast<int>(beads.size());
+      beads.push_back(f.unit);
+    }
+    ASSERT_GE(target, 0);
+    auto eyes = viewer::renderStimulusEyes(p, beads, 3);
+    ASSERT_TRUE(eyes) << eyes.error().str();
+    const std::string what =
+        strf("trial %d (%s %s, %s)", trial.index, std::string(toString(trial.system)).c_str(),
+             std::string(toString(trial.cue)).c_str(), trial.feature.c_str());
+    for (std::size_t f = 0; f < eyes->size(); ++f) {
+      const viewer::StimulusEyes& e = (*eyes)[f];
+      for (int eye = 0; eye < 2; ++eye) {
+        const volume::Image& im = eye == 0 ? e.left : e.right;
+        if (im.pixels.empty()) continue;  // one-eye condition
+        for (std::size_t b = 0; b < beads.size(); ++b) {
+          const double r = redness(im, e.pointsPx[b][eye]);
+          if (static_cast<int>(b) == target)
+            EXPECT_GT(r, 2.0) << what << " frame " << f << " eye " << eye << ": target";
+          else
+            EXPECT_LT(r, 1.6) << what << " frame " << f << " eye " << eye << ": bead " << b + 1;
+        }
+        if (shots && f == 0) {
+          std::filesystem::create_directories(shots);
+          const std::string path =
+              strf("%s/trial%02d-%s-%s-%s.png", shots, trial.index,
+                   std::string(toString(trial.system)).c_str(),
+                   std::string(toString(trial.cue)).c_str(), eye == 0 ? "left" : "right");
+          EXPECT_TRUE(volume::writeImage(path, im));
+        }
+      }
+    }
+  }
+}
+
+// The centroid of pixels selected by `pick` (pixel i spans [i, i + 1)), weighted by it.
+template <class Pick>
+std::optional<glm::dvec2> centroid(const volume::Image& im, Pick pick) {
+  glm::dvec2 sum(0);
+  double w = 0;
+  for (int y = 0; y < im.height; ++y) {
+    for (int x = 0; x < im.width; ++x) {
+      const double v = pick(x, y);
+      sum += v * glm::dvec2(x + 0.5, y + 0.5);
+      w += v;
+    }
+  }
+  if (w <= 0) return std::nullopt;
+  return sum / w;
+}
+
+TEST(TargetCue, ReferenceRingIsCentredOnTheTargetWithinOnePixel) {
+  // For each trial of the demo the reference view's ring (what it adds to the plain image) is
+  // centred within 1 px on the target bead as the same mono view shows it red when highlighted.
+  auto protocol = loadProtocol(kSource + "/protocols/demo.json");
+  ASSERT_TRUE(protocol);
+  ASSERT_TRUE(resolvePhantomFeatures(*protocol));
+  auto plan = makeSessionPlan(*protocol, 1);
+  ASSERT_TRUE(plan) << plan.error().str();
+  const char* shots = std::getenv("DEPTHCUE_TARGET_CUE_SHOTS");
+  for (const PlannedTrial& trial : plan->trials) {
+    const SystemSpec* sys = nullptr;
+    for (const auto& s : protocol->systems)
+      if (s.system == trial.system) sys = &s;
+    const DatasetSpec* ds = protocol->dataset(trial.dataset);
+    ASSERT_TRUE(sys && ds);
+    TrialStimulus st{*protocol, *sys, *ds, trial, protocol->trials.cursorStart, 1, 1};
+    viewer::TrialViewParams p = trialViewParams(st);
+    ASSERT_TRUE(p.highlightUnit);
+    auto ref = viewer::renderReferenceView(p, trial.targetUnit, p.highlightRadiusUnit);
+    ASSERT_TRUE(ref) << ref.error().str();
+    const volume::Image& a = ref->image;
+    const volume::Image& b = ref->plain;
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    auto ring = centroid(a, [&](int x, int y) {
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::abs(a.at(x, y, c) - b.at(x, y, c));
+      return d;
+    });
+    ASSERT_TRUE(ring);
+    p.cue = "motion";  // the reference's one view, now with the target drawn red
+    p.xrayMotionFrames = 1;
+    const std::array<double, 3> target[] = {trial.targetUnit};
+    auto mono = viewer::renderStimulusEyes(p, target, 1);
+    ASSERT_TRUE(mono) << mono.error().str();
+    const volume::Image& h = mono->front().left;
+    ASSERT_EQ(h.width, a.width);
+    auto red = centroid(h, [&](int x, int y) {
+      return redness(h, {x + 0.5, y + 0.5}) > 2.0 &&
+                     glm::length(glm::dvec2(x + 0.5, y + 0.5) - ref->targetPx) < ref->ringRadiusPx
+                 ? 1.0
+                 : 0.0;
+    });
+    ASSERT_TRUE(red) << "trial " << trial.index;
+    EXPECT_LT(glm::length(*ring - *red), 1.0)
+        << "trial " << trial.index << " ring (" << ring->x << ", " << ring->y << ") target ("
+        << red->x << ", " << red->y << ")";
+    if (shots) {
+      std::filesystem::create_directories(shots);
+      EXPECT_TRUE(volume::writeImage(strf("%s/reference-trial%02d-%s.png", shots, trial.index,
+                                          std::string(toString(trial.system)).c_str()),
+                                     a));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dc::study

@@ -1,0 +1,53 @@
+// A trial's stimulus rendered headless, through the same scene construction as the trial
+// window (viewer/trial_view.h): what each eye of each frame shows, and where given points of
+// the data set land in it. Tests and screenshots check the target cue with it.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "viewer/trial_view.h"
+#include "volume/image.h"
+#include "volume/transfer_function.h"
+
+namespace dc::viewer {
+
+struct StimulusEyes {
+  volume::Image left, right;  // RGB eyes as drawn (no cursor); right empty for one-eye cues
+  // Each requested point's pixel position (pixel i spans [i, i + 1)) in the left and right eye.
+  std::vector<std::array<glm::dvec2, 2>> pointsPx;
+};
+
+// The transfer function a volume trial of this data set uses: the phantom's own for the
+// built-in phantoms, else the protocol's name (bone, soft-tissue, skin: the CT presets; any
+// other preset name; or a JSON file). The name must resolve for a phantom too. Errors name
+// what was not found.
+[[nodiscard]] Result<volume::TransferFunction> resolveTrialTransferFunction(
+    const std::string& source, const std::string& name);
+
+// Up to maxFrames frames (≥ 1) spread evenly over the condition's frames, first and last kept.
+[[nodiscard]] Result<std::vector<StimulusEyes>> renderStimulusEyes(
+    const TrialViewParams& p, std::span<const std::array<double, 3>> pointsUnit, int maxFrames);
+
+// The reference view of a trial's target (issue 12's "reference" cue): one mono image, a
+// radiograph at the pair's mid angle for X-ray or a centre-eye rendering for the volume, with
+// a ring drawn round the target. The image shows where the target is, not its depth.
+struct ReferenceView {
+  volume::Image image;     // RGB, ring drawn
+  volume::Image plain;     // the same without the ring
+  glm::dvec2 targetPx{0};  // the ring's centre: the target's projection
+  double ringRadiusPx = 0;
+};
+[[nodiscard]] Result<ReferenceView> renderReferenceView(const TrialViewParams& p,
+                                                        const std::array<double, 3>& targetUnit,
+                                                        double targetRadiusUnit);
+
+// An antialiased ring of width 2 px (pixel i spans [i, i + 1)) into an RGB image.
+void drawRing(volume::Image& image, const glm::dvec2& centre, double radiusPx,
+              const glm::vec3& colour);
+
+}  // namespace dc::viewer
