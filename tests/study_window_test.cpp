@@ -119,14 +119,15 @@ TEST(StudyWindow, InteractiveDemo) {
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("[demo 6/6] your session"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("xray stereo_motion"), std::string::npos) << r.err;
-  // Two trials per condition, one after the other: each condition's scene is built once.
+  // The demo highlights each trial's own target bead, so each of the 6 X-ray and 6 volume
+  // trials has its own scene (a condition's trials no longer share theirs).
   auto count = [&](const std::string& what) {
     std::size_t n = 0;
     for (auto at = r.err.find(what); at != std::string::npos; at = r.err.find(what, at + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("[view] X-ray, mode"), 3u) << r.err;
-  EXPECT_EQ(count("frame(s) precomputed in"), 3u) << r.err;
+  EXPECT_EQ(count("[view] X-ray, mode"), 6u) << r.err;
+  EXPECT_EQ(count("frame(s) precomputed in"), 6u) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "trials.csv"));
   EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "table4.md"));
   {
@@ -134,7 +135,10 @@ TEST(StudyWindow, InteractiveDemo) {
     ASSERT_TRUE(store) << store.error().str();
     auto rows = store->trialResults().value();
     ASSERT_EQ(rows.size(), 12u);
-    for (const TrialRecord& t : rows) EXPECT_EQ(t.source, "human");
+    for (const TrialRecord& t : rows) {
+      EXPECT_EQ(t.source, "human");
+      EXPECT_EQ(t.targetCue, "highlight");
+    }
     auto sims = StudyStore::open((dir / "out" / "study.sqlite").string());
     ASSERT_TRUE(sims) << sims.error().str();
     const std::vector<TrialRecord> simRows = sims->trialResults().value();
