@@ -55,7 +55,8 @@ class TrialView {
   ~TrialView();
   // Loads (and caches) the data set, builds the condition's scene, opens the window once. A
   // trial whose parameters equal the last one's (title and instruction aside: consecutive
-  // trials of one condition, unless each highlights its own target) keeps its scene: the radiographs and precomputed frames are not made again.
+  // trials of one condition, unless each highlights its own target) keeps its scene: the
+  // radiographs and precomputed frames are not made again.
   [[nodiscard]] Result<void> begin(const TrialViewParams& p);
   // Presents one frame with the cursor; returns when the buffers were swapped.
   [[nodiscard]] Result<std::chrono::steady_clock::time_point> present(
