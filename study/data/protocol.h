@@ -73,9 +73,27 @@ inline constexpr EnumNames<SystemOrder, 2> kSystemOrderNames{{
     {SystemOrder::kFixed, "fixed"},
 }};
 
+// trials.target_cue: how the participant is told which feature to mark: the target drawn
+// distinct in the stimulus (both eyes, every motion frame), or the feature's instruction alone.
+enum class TargetCue { kHighlight, kText };
+inline constexpr EnumNames<TargetCue, 2> kTargetCueNames{{
+    {TargetCue::kHighlight, "highlight"},
+    {TargetCue::kText, "text"},
+}};
+[[nodiscard]] constexpr std::string_view toString(TargetCue c) {
+  return toName(kTargetCueNames, c);
+}
+
 struct FeaturePoint {
   std::string id;
   std::array<double, 3> unit{};  // unit-cube coordinates of the data set (seed 004 Table 4)
+  std::string name;              // shown to the researcher (defaults to the id)
+  std::string instruction;       // shown to the participant: "the tip of the nasal bone"
+  double radiusUnit = 0.0;       // the feature's extent (phantom beads); 0: a point
+  // Given as "voxel": unit is filled from the data set's dims (the file's, once it is read).
+  std::optional<std::array<double, 3>> voxel;
+  bool unitKnown = true;  // false: voxel given, the data set's dims not yet known
+  int line = 0;           // in the protocol file
 };
 
 struct DatasetSpec {
@@ -84,6 +102,8 @@ struct DatasetSpec {
   [[nodiscard]] bool isPhantom() const { return source.starts_with("phantom:"); }
   bool phantomFeatures = false;        // "features": "phantom": the phantom's beads, resolved later
   std::vector<FeaturePoint> features;  // empty until resolved when phantomFeatures
+  std::optional<std::array<double, 3>> dims;   // as given; checked against the file's
+  int line = 0, sourceLine = 0, dimsLine = 0;  // in the protocol file
 };
 
 struct DisplayProfile {
@@ -107,6 +127,7 @@ struct XraySettings {
 struct VolumeSettings {
   Compositing compositing = Compositing::kDvr;
   TransferFunctionSetting transferFunction;
+  int transferFunctionLine = 0;  // in the protocol file
   StereoCamera stereoCamera = StereoCamera::kOffAxis;
   double motionAmplitudeDeg = 15.0;  // kinetic depth effect: rocking amplitude
   double motionPeriodS = 4.0;
@@ -125,6 +146,7 @@ struct TrialSettings {
   int practicePerCondition = 1;
   double timeLimitS = 300.0;  // a trial still open then ends with the cursor where it is
   std::array<double, 3> cursorStart{0.5, 0.5, 0.5};
+  TargetCue targetCue = TargetCue::kText;  // "target_cue"
 };
 
 struct Counterbalancing {

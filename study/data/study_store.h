@@ -16,7 +16,7 @@
 
 namespace dc::study {
 
-inline constexpr int kStudySchemaVersion = 2;
+inline constexpr int kStudySchemaVersion = 3;
 
 struct StoreOptions {
   bool readOnly = false;                     // analysis opens the database read-only

@@ -21,8 +21,9 @@ struct TrialRecord {
   double distance = 0.0;           // Euclidean, unit cube (seed 004 Table 4)
   double timeS = 0.0;
   bool timedOut = false;
-  std::string source;       // "human" | "scripted"; read back, from the participant
-  std::string completedAt;  // ISO 8601 UTC; read back, stamped when recorded
+  std::string source;              // "human" | "scripted"; read back, from the participant
+  std::string completedAt;         // ISO 8601 UTC; read back, stamped when recorded
+  std::string targetCue = "text";  // "highlight" | "text" | "none" (stored before target cues)
 };
 
 }  // namespace dc::study

@@ -1,5 +1,6 @@
 #include "study/run/trial_view_params.h"
 
+#include "study/run/dataset_features.h"
 #include "volume/base/format.h"
 
 namespace dc::study {
@@ -93,7 +94,22 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
   p.xray = {x.stereoAngleDeg, x.stereoAngleAuto, x.motionRangeDeg, x.motionFrames, x.window};
   p.title = strf("DepthCue study: %s - trial %d of %d%s", st.protocol.name.c_str(), st.number,
                  st.count, st.trial.isPractice ? " (practice)" : "");
+  setTargetCue(st, p);
   return p;
+}
+
+void setTargetCue(const TrialStimulus& stimulus, viewer::TrialViewParams& p) {
+  const FeaturePoint* f = findFeature(stimulus.dataset, stimulus.trial.feature);
+  p.instruction = f && !f->instruction.empty() ? f->instruction
+                  : f                          ? f->name
+                                               : stimulus.trial.feature;
+  const TargetCue cue = stimulus.protocol.trials.targetCue;
+  p.highlightUnit.reset();
+  p.highlightRadiusUnit = 0;
+  if (cue == TargetCue::kHighlight && f && f->radiusUnit > 0) {
+    p.highlightUnit = stimulus.trial.targetUnit;
+    p.highlightRadiusUnit = f->radiusUnit;
+  }
 }
 
 }  // namespace dc::study
