@@ -44,7 +44,9 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   "trials": { "per_condition": 1, "practice_per_condition": 0, "time_limit_s": 30 },
   "counterbalancing": { "cue_order": "latin_square", "system_order": "alternate", "seed": 1 }
 })";
-  const std::string comment = "stereo helped; motion was \"dizzying\" — 深さ";
+  // Typed into the window's text box as X key events (xdotool under Xvfb sends no non-ASCII
+  // characters to GLFW here, so the comment is ASCII; UTF-8 storage is tested in study/data).
+  const std::string comment = "stereo helped; motion was \"dizzying\" (50% of the time)";
   std::ofstream(dir / "feedback.txt") << comment << "\n";
   const std::string db = (dir / "s.sqlite").string();
   auto r = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kDriver + " 4 " +
@@ -52,6 +54,12 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
                       (dir / "p.json").string() + " --participant 'p-01' --db " + db);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("session complete: 4 trials run now"), std::string::npos) << r.out;
+  // Every condition was made before the first trial, with progress on stderr.
+  EXPECT_NE(r.err.find("[study] preparing 4 of 4 (volume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[study] prepared 4 condition(s)"), std::string::npos) << r.err;
+  // The driver clicked and pressed Return while the window said "preparing": none of it may
+  // become an answer (each answer comes a second after its trial's first frame, below).
+  EXPECT_EQ(r.err.find("window_session: 0 inputs while preparing"), std::string::npos) << r.err;
   // The protocol's X-ray display window reaches the scene (auto would be the radiographs' range).
   EXPECT_NE(r.err.find("window 0..0.8,"), std::string::npos) << r.err;
   // "auto": the stereo pair's angle planned for the display's 1.5° budget.
@@ -67,7 +75,8 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
     EXPECT_EQ(t.source, "human");
     EXPECT_EQ(t.participantId, "p-01");
     (t.system == "xray" ? xray : volume)++;
-    // The driver waits a second after the trial's window appears before it acts.
+    // The driver waits a second after the trial's window appears before it acts: an answer
+    // from input before the first frame would be near 0.
     EXPECT_GT(t.timeS, 0.9) << t.system << " " << t.cue;
     EXPECT_LT(t.timeS, 25.0) << t.system << " " << t.cue << ": timed out, the input was lost";
     // The mouse moved the cursor away from the start (0.5, 0.5, 0.5) before the confirm.
@@ -101,6 +110,85 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   auto human = runCommand(kExe + " study export --db " + db + " --out " + out + " --source human");
   ASSERT_EQ(human.status, 0) << human.err;
   EXPECT_NE(human.out.find("4 human trials"), std::string::npos) << human.out;
+}
+
+// Esc in a trial asks first (another key goes on), a second Esc ends the session: the trials
+// before it are kept, the session is marked aborted and unfinished, and --resume runs the rest.
+TEST(StudyWindow, EscEndsTheSessionCleanlyAndItResumes) {
+  if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
+  const fs::path dir = fs::temp_directory_path() / "depthcue_study_window_esc";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "p.json") << R"({
+  "format": "depthcue-protocol", "version": 1, "name": "esc-test",
+  "datasets": [ { "id": "head", "source": "phantom:head:32", "features": "phantom" } ],
+  "systems": [ { "system": "xray", "dataset": "head", "settings": { "motion_frames": 4 } } ],
+  "cues": ["stereo", "motion"],
+  "trials": { "per_condition": 1, "practice_per_condition": 1, "time_limit_s": 30 },
+  "display": { "window": [800, 600] },
+  "counterbalancing": { "cue_order": "latin_square", "system_order": "alternate", "seed": 1 }
+})";
+  std::ofstream(dir / "feedback.txt") << "fine\n";
+  const std::string db = (dir / "s.sqlite").string();
+  const std::string run =
+      " -- " + kExe + " study run " + (dir / "p.json").string() + " --participant e1 --db " + db;
+  const std::string xvfb = "xvfb-run -a -s '-screen 0 1280x1024x24' ";
+  auto r =
+      runCommand(xvfb + "env ESC_AT=3 " + kDriver + " 4 " + (dir / "feedback.txt").string() + run);
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("session ended early (Esc) after 2 of 4 trials"), std::string::npos)
+      << r.err;
+  {
+    auto store = StudyStore::open(db);
+    ASSERT_TRUE(store) << store.error().str();
+    EXPECT_EQ(store->trialResults().value().size(), 2u);
+    auto s = store->findSession("e1").value().value();
+    EXPECT_TRUE(s.abortedAt.has_value());
+    EXPECT_FALSE(s.finishedAt.has_value());
+  }
+  auto again = runCommand(xvfb + "env FIRST=3 " + kDriver + " 4 " +
+                          (dir / "feedback.txt").string() + run + " --resume");
+  ASSERT_EQ(again.status, 0) << again.out << again.err;
+  auto store = StudyStore::open(db);
+  ASSERT_TRUE(store);
+  const auto rows = store->trialResults().value();
+  ASSERT_EQ(rows.size(), 4u);
+  for (const TrialRecord& t : rows) EXPECT_GT(t.timeS, 0.9);
+  auto s = store->findSession("e1").value().value();
+  EXPECT_TRUE(s.finishedAt.has_value());
+  EXPECT_EQ(store->feedback(s.sessionId).value().value(), "fine");
+}
+
+// SIGINT and SIGTERM end a session as Esc does: committed trials kept, marked aborted, exit
+// status 1 with one line naming the signal, and --resume completes it.
+TEST(StudyWindow, SignalsEndTheSessionCleanly) {
+  const fs::path dir = fs::temp_directory_path() / "depthcue_study_signals";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string protocol = std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/demo.json";
+  const std::string db = (dir / "s.sqlite").string();
+  for (const std::string sig : {"INT", "TERM"}) {
+    const std::string id = "sig-" + sig;
+    const std::string run =
+        kExe + " study run " + protocol + " --participant " + id + " --simulated --db " + db;
+    auto r =
+        runCommand("timeout --preserve-status -s " + sig + " 2 " + run + " --trial-delay-ms 300");
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("session ended early (SIG" + sig + ")"), std::string::npos) << r.err;
+    {
+      auto store = StudyStore::open(db);
+      ASSERT_TRUE(store);
+      auto s = store->findSession(id).value().value();
+      EXPECT_TRUE(s.abortedAt.has_value());
+      EXPECT_FALSE(s.finishedAt.has_value());
+    }
+    auto resumed = runCommand(run + " --resume --quiet");
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+  }
+  auto store = StudyStore::open(db);
+  ASSERT_TRUE(store);
+  EXPECT_EQ(store->trialResults().value().size(), 24u);
+  EXPECT_EQ(store->integrityCheck().value(), "ok");
 }
 
 // `depthcue demo --interactive`: the simulated study, then a person's session of the short

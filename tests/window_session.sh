@@ -2,28 +2,78 @@
 # Plays a participant at the study window, through the X server as a person's mouse and keys
 # would arrive (xdotool's XTEST events). Run inside xvfb-run:
 #   window_session.sh TRIALS FEEDBACK_FILE -- COMMAND...
-# For trial k it waits for the window titled "... trial k of TRIALS", waits a second, moves the
-# pointer to (30 + 7k, 40 + 5k) in the window, presses Up k times and Return. COMMAND's stdin is
-# FEEDBACK_FILE (the end-of-session comments); its exit status is this script's.
+# It follows the window's title: while it says "preparing" it clicks and presses Return (input
+# that must never become an answer); on a block or practice screen it waits half a second and
+# presses Return; for trial k (title "... trial k of TRIALS") it waits a second, moves the
+# pointer to (-40 + 7k, -20 + 5k) from the window's centre, presses Up k times and Return; at
+# the comments box it types FEEDBACK_FILE's first line and Return. With ESC_AT=k it instead
+# presses Esc in trial k, then another key (the session goes on), then Esc twice (it ends).
+# FIRST=k starts at trial k (a resumed session). With SHOTS=DIR it saves the screen (import) at the first preparing screen and trial 1.
+# It reports "window_session: N inputs while preparing" on stderr; COMMAND's exit status is
+# its own.
 set -u
 trials=$1
 feedback=$2
 shift 3
-"$@" <"$feedback" &
+"$@" </dev/null &
 pid=$!
-for ((k = 1; k <= trials; k++)); do
-  w=$(timeout 120 xdotool search --sync --name "trial $k of $trials( |$)" | head -n 1)
-  if [ -z "$w" ]; then
-    echo "window_session: no window for trial $k" >&2
-    kill "$pid" 2>/dev/null
-    wait "$pid"
-    exit 3
-  fi
-  sleep 1
-  xdotool mousemove --window "$w" $((30 + 7 * k)) $((40 + 5 * k))
-  sleep 0.2
-  for ((i = 0; i < k; i++)); do xdotool key Up; done
-  sleep 0.2
-  xdotool key Return
+shot() { [ -n "${SHOTS:-}" ] && [ ! -e "$SHOTS/$1.png" ] && import -window root "$SHOTS/$1.png" 2>/dev/null; }
+w=$(timeout 120 xdotool search --sync --name "DepthCue study" | head -n 1)
+if [ -z "$w" ]; then
+  echo "window_session: no study window" >&2
+  kill "$pid" 2>/dev/null
+  wait "$pid"
+  exit 3
+fi
+k=${FIRST:-1}
+noise=0
+deadline=$((SECONDS + 300))
+while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do
+  title=$(xdotool getwindowname "$w" 2>/dev/null) || break
+  case "$title" in
+  *preparing*)
+    shot preparing
+    xdotool mousemove --window "$w" 20 20 click 1 key Return
+    noise=$((noise + 2))
+    sleep 0.1
+    ;;
+  *"when ready"* | *"target is shown"*)
+    sleep 0.5
+    shot break
+    xdotool key Return
+    sleep 0.5
+    ;;
+  *comments*)
+    sleep 0.5
+    xdotool type --delay 20 "$(head -n 1 "$feedback")"
+    sleep 0.3
+    xdotool key Return
+    sleep 1
+    ;;
+  *"trial $k of $trials"*)
+    sleep 1
+    shot trial
+    eval "$(xdotool getwindowgeometry --shell "$w")"
+    xdotool mousemove --window "$w" $((WIDTH / 2 - 40 + 7 * k)) $((HEIGHT / 2 - 20 + 5 * k))
+    sleep 0.2
+    for ((i = 0; i < k; i++)); do xdotool key Up; done
+    sleep 0.2
+    if [ "${ESC_AT:-0}" = "$k" ]; then
+      xdotool key Escape
+      sleep 0.5
+      xdotool key a
+      sleep 0.5
+      xdotool key Escape
+      sleep 0.5
+      xdotool key Escape
+    else
+      xdotool key Return
+    fi
+    k=$((k + 1))
+    sleep 0.3
+    ;;
+  *) sleep 0.1 ;;
+  esac
 done
+echo "window_session: $noise inputs while preparing" >&2
 wait "$pid"

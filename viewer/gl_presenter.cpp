@@ -137,8 +137,9 @@ void GlPresenter::upload(const Image& image) {
 
 void GlPresenter::drawTexture(unsigned texture, int imageW, int imageH, int fbWidth, int fbHeight,
                               bool clear) {
-  const double scale =
+  const double fit =
       std::min(static_cast<double>(fbWidth) / imageW, static_cast<double>(fbHeight) / imageH);
+  const double scale = fixedScale_ > 0 && fixedScale_ <= fit ? fixedScale_ : fit;
   const int w = static_cast<int>(std::lround(imageW * scale));
   const int h = static_cast<int>(std::lround(imageH * scale));
   const int x = (fbWidth - w) / 2, y = (fbHeight - h) / 2;
@@ -160,6 +161,17 @@ Result<void> GlPresenter::draw(const Image& image, int fbWidth, int fbHeight) {
   upload(image);
   drawTexture(texture_, image.width, image.height, fbWidth, fbHeight, true);
   return gl::checkGl("presenter draw");
+}
+
+Result<void> GlPresenter::drawOverlay(const Image& image, int x, int y, int fbHeight) {
+  if (image.width < 1 || image.height < 1) return badInput("presenter", "empty overlay");
+  upload(image);
+  glViewport(x, fbHeight - y - image.height, image.width, image.height);
+  glUseProgram(program_);
+  glBindTextureUnit(0, texture_);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  return gl::checkGl("presenter overlay");
 }
 
 void GlPresenter::releaseCache() {

@@ -40,6 +40,13 @@ class GlPresenter {
   [[nodiscard]] glm::dvec2 imageFromWindow(const glm::dvec2& window,
                                            const glm::ivec2& imageSize) const;
 
+  // Screen pixels per image pixel for the images drawn from here on, kept when the image fits
+  // the framebuffer at it (a physical size on screen); 0 (the default) scales to fit.
+  void setFixedScale(double scale) { fixedScale_ = scale; }
+  // Draws `image` one pixel per framebuffer pixel, top-left at (x, y), over what is there
+  // (labels beside the stimulus); imageRect() is left as it was.
+  [[nodiscard]] Result<void> drawOverlay(const volume::Image& image, int x, int y, int fbHeight);
+
  private:
   GlPresenter() = default;
   void upload(const volume::Image& image);
@@ -53,6 +60,7 @@ class GlPresenter {
   unsigned patchTexture_ = 0;
   int cachedW_ = 0, cachedH_ = 0;
   glm::dvec4 rect_{0};
+  double fixedScale_ = 0;
 };
 
 }  // namespace dc::viewer

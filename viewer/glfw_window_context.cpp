@@ -44,6 +44,10 @@ class GlfwWindowContext final : public RenderContext {
       auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
       if (self->input_.scroll) self->input_.scroll(dy);
     });
+    glfwSetCharCallback(window_, [](GLFWwindow* win, unsigned codepoint) {
+      auto* self = static_cast<GlfwWindowContext*>(glfwGetWindowUserPointer(win));
+      if (self->input_.text) self->input_.text(codepoint);
+    });
   }
   ~GlfwWindowContext() override {
     glfwDestroyWindow(window_);
@@ -118,8 +122,40 @@ Result<void> checkWindowSystem() {
   return {};
 }
 
+Result<MonitorInfo> monitorInfo(int index) {
+  int count = 0;
+  GLFWmonitor** monitors = glfwGetMonitors(&count);
+  if (index < 0 || index >= count || monitors == nullptr)
+    return badUsage("no monitor " + std::to_string(index) + ": this display has " +
+                    std::to_string(count) + " (numbered from 0)");
+  MonitorInfo m;
+  if (const GLFWvidmode* mode = glfwGetVideoMode(monitors[index])) {
+    m.widthPx = mode->width;
+    m.heightPx = mode->height;
+  }
+  glfwGetMonitorPhysicalSize(monitors[index], &m.widthMm, &m.heightMm);
+  if (const char* name = glfwGetMonitorName(monitors[index])) m.name = name;
+  return m;
+}
+
 Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o) {
   if (auto ok = initGlfw(); !ok) return std::unexpected(ok.error());
+  GLFWmonitor* monitor = nullptr;
+  int width = o.width, height = o.height;
+  if (o.fullscreen) {
+    int count = 0;
+    GLFWmonitor** monitors = glfwGetMonitors(&count);
+    if (o.monitor < 0 || o.monitor >= count || monitors == nullptr) {
+      glfwTerminate();
+      return badUsage("no monitor " + std::to_string(o.monitor) + ": this display has " +
+                      std::to_string(count) + " (numbered from 0)");
+    }
+    monitor = monitors[o.monitor];
+    if (const GLFWvidmode* mode = glfwGetVideoMode(monitor)) {
+      width = mode->width;
+      height = mode->height;
+    }
+  }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -127,7 +163,7 @@ Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o)
   glfwWindowHint(GLFW_STEREO, o.quadBuffer ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_VISIBLE, o.visible ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
-  GLFWwindow* w = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
+  GLFWwindow* w = glfwCreateWindow(width, height, o.title.c_str(), monitor, nullptr);
   if (w == nullptr) {
     const std::string why = lastGlfwError();
     glfwTerminate();

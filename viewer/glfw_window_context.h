@@ -18,7 +18,19 @@ struct WindowOptions {
   bool quadBuffer = false;
   bool vsync = true;
   bool visible = true;
+  int monitor = 0;          // the monitor a full-screen window covers (glfwGetMonitors order)
+  bool fullscreen = false;  // at that monitor's current video mode
 };
+
+// A monitor as GLFW reports it; the physical size is 0 where the system does not know it.
+struct MonitorInfo {
+  int widthPx = 0, heightPx = 0;
+  int widthMm = 0, heightMm = 0;
+  std::string name;
+};
+// The monitor at `index` (needs GLFW initialised: call with a window open); fails naming how
+// many monitors there are.
+[[nodiscard]] Result<MonitorInfo> monitorInfo(int index);
 
 [[nodiscard]] Result<std::unique_ptr<RenderContext>> makeWindowContext(const WindowOptions& o);
 

@@ -1,6 +1,9 @@
 #include "viewer/loop_scene.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cstdint>
 
 #include "volume/base/format.h"
 
@@ -11,6 +14,36 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// An image as 8-bit channels (values clamped to [0, 1]): a quarter of the float image's bytes.
+struct PackedImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::uint8_t> bytes;
+};
+
+PackedImage pack(Image& image) {
+  PackedImage p{image.width, image.height, image.channels, {}};
+  p.bytes.resize(image.pixels.size());
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    p.bytes[i] = static_cast<std::uint8_t>(std::clamp(image.pixels[i], 0.0f, 1.0f) * 255.0f + 0.5f);
+  image = Image();
+  return p;
+}
+
+Image unpack(PackedImage& p) {
+  Image out;
+  out.width = p.width;
+  out.height = p.height;
+  out.channels = p.channels;
+  out.pixels.resize(p.bytes.size());
+  for (std::size_t i = 0; i < p.bytes.size(); ++i) out.pixels[i] = p.bytes[i] * (1.0f / 255.0f);
+  p = PackedImage();
+  return out;
+}
+
+std::size_t bytesOf(const Image& i) {
+  return i.pixels.size() * sizeof(float);
+}
+
 class VolumeLoopScene final : public LoopScene {
  public:
   VolumeLoopScene(VolumeScene& s, std::FILE* log) : s_(s), log_(log) {}
@@ -20,6 +53,15 @@ class VolumeLoopScene final : public LoopScene {
     auto frames = s_.precompute(&ms);
     if (!frames) return std::unexpected(frames.error());
     frames_ = std::move(*frames);
+    packed_.clear();
+    if (auto ok = upload(presenter); !ok) return ok;
+    std::fprintf(log_, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
+                 std::string(toString(s_.params().mode)).c_str(),
+                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
+    return {};
+  }
+  Result<void> upload(GlPresenter& presenter) override {
+    resume();
     std::vector<const Image*> composed;
     for (const auto& f : frames_) {
       if (f.composedMode) composed.push_back(&f.composed);
@@ -27,10 +69,29 @@ class VolumeLoopScene final : public LoopScene {
     if (composed.size() == frames_.size()) {
       if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
     }
-    std::fprintf(log_, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
-                 std::string(toString(s_.params().mode)).c_str(),
-                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
     return {};
+  }
+  void suspend() override {
+    if (!packed_.empty()) return;
+    for (SceneFrame& f : frames_)
+      packed_.push_back({pack(f.left), pack(f.right), pack(f.composed)});
+  }
+  void resume() override {
+    if (packed_.empty()) return;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      frames_[i].left = unpack(packed_[i][0]);
+      frames_[i].right = unpack(packed_[i][1]);
+      frames_[i].composed = unpack(packed_[i][2]);
+    }
+    packed_.clear();
+  }
+  std::size_t frameBytes() const override {
+    std::size_t n = 0;
+    for (const SceneFrame& f : frames_)
+      n += bytesOf(f.left) + bytesOf(f.right) + bytesOf(f.composed);
+    for (const auto& p : packed_)
+      for (const PackedImage& i : p) n += i.bytes.size();
+    return n;
   }
   int frameAt(double tS) const override {
     const int n = static_cast<int>(frames_.size());
@@ -72,6 +133,7 @@ class VolumeLoopScene final : public LoopScene {
   VolumeScene& s_;
   std::FILE* log_;
   std::vector<SceneFrame> frames_;
+  std::vector<std::array<PackedImage, 3>> packed_;  // left, right, composed while suspended
 };
 
 class XrayLoopScene final : public LoopScene {
@@ -81,13 +143,7 @@ class XrayLoopScene final : public LoopScene {
 
   Result<void> prepare(GlPresenter& presenter) override {
     const auto t0 = Clock::now();
-    if (s_->effectiveMode() != OutputMode::kQuadBuffer) {
-      auto composed = s_->composedFrames();
-      if (!composed) return std::unexpected(composed.error());
-      std::vector<const Image*> ptrs;
-      for (const Image& f : *composed) ptrs.push_back(&f);
-      if (auto ok = presenter.cacheFrames(ptrs); !ok) return ok;
-    }
+    if (auto ok = upload(presenter); !ok) return ok;
     const XrayFrame& f = s_->frame(0);
     std::fprintf(log_,
                  "[view] X-ray, mode %s, cue %s: %d frame(s), gantry %.2f° / %.2f°, window "
@@ -97,6 +153,20 @@ class XrayLoopScene final : public LoopScene {
                  f.thetaRightDeg, s_->displayWindow().x, s_->displayWindow().y,
                  std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     return {};
+  }
+  Result<void> upload(GlPresenter& presenter) override {
+    if (s_->effectiveMode() == OutputMode::kQuadBuffer) return {};
+    auto composed = s_->composedFrames();
+    if (!composed) return std::unexpected(composed.error());
+    std::vector<const Image*> ptrs;
+    for (const Image& f : *composed) ptrs.push_back(&f);
+    return presenter.cacheFrames(ptrs);
+  }
+  std::size_t frameBytes() const override {
+    std::size_t n = 0;
+    for (int i = 0; i < s_->frameCount(); ++i)
+      n += bytesOf(s_->frame(i).left) + bytesOf(s_->frame(i).right);
+    return n;
   }
   int frameAt(double tS) const override { return s_->frameAt(tS); }
   OutputMode mode() const override { return s_->params().mode; }

@@ -25,6 +25,13 @@ class LoopScene {
   virtual ~LoopScene() = default;
   // Precomputes the frames of the current mode and cue and uploads them.
   [[nodiscard]] virtual Result<void> prepare(GlPresenter& presenter) = 0;
+  // Uploads the frames prepare() made, again (another scene's frames were on the GPU).
+  [[nodiscard]] virtual Result<void> upload(GlPresenter& presenter) { return prepare(presenter); }
+  // While the scene is not shown its frames may be kept compactly (8-bit); resume() restores
+  // them before the next upload. Bytes held in memory for the frames, either way.
+  virtual void suspend() {}
+  virtual void resume() {}
+  [[nodiscard]] virtual std::size_t frameBytes() const { return 0; }
   [[nodiscard]] virtual int frameAt(double tS) const = 0;
   [[nodiscard]] virtual OutputMode mode() const = 0;       // as asked
   [[nodiscard]] virtual OutputMode shownMode() const = 0;  // motion-only: one eye

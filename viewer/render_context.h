@@ -18,6 +18,7 @@ struct InputHandlers {
   std::function<void(double x, double y)> mouseMove;
   std::function<void(int button, double x, double y)> mouseDown;
   std::function<void(double dy)> scroll;
+  std::function<void(unsigned codepoint)> text;  // typed characters (Unicode), for text boxes
 };
 
 class RenderContext {

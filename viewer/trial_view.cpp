@@ -1,8 +1,13 @@
 #include "viewer/trial_view.h"
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <thread>
+#include <utility>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -13,6 +18,7 @@
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/xray_scene.h"
+#include "volume/base/format.h"
 #include "volume/volume_io.h"
 
 namespace dc::viewer {
@@ -92,16 +98,78 @@ struct Input {
   bool mouseMoved = false;
   double depthMm = 0;
   bool confirm = false;
+  bool enter = false;  // the Enter key itself (a text box ends on it, not on Space)
+  bool escape = false;
+  int otherKeys = 0;  // keys that are neither Enter nor Esc (screens: "any other key")
+  std::string typed;  // characters, for a text box
+  int backspaces = 0;
+};
+
+// The parameters a scene depends on: the window title does not.
+TrialViewParams sceneKey(TrialViewParams p) {
+  p.title.clear();
+  return p;
+}
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // kilobytes on Linux
+}
+
+void appendUtf8(std::string& s, unsigned c) {
+  if (c < 0x80) {
+    s += static_cast<char>(c);
+  } else if (c < 0x800) {
+    s += static_cast<char>(0xC0 | (c >> 6));
+    s += static_cast<char>(0x80 | (c & 0x3F));
+  } else if (c < 0x10000) {
+    s += static_cast<char>(0xE0 | (c >> 12));
+    s += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (c & 0x3F));
+  } else {
+    s += static_cast<char>(0xF0 | (c >> 18));
+    s += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
+    s += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (c & 0x3F));
+  }
+}
+
+void popUtf8(std::string& s) {
+  while (!s.empty() && (static_cast<unsigned char>(s.back()) & 0xC0) == 0x80) s.pop_back();
+  if (!s.empty()) s.pop_back();
+}
+
+// What the font can draw of UTF-8 text: other characters as '?'.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s)
+    if (c < 0x80)
+      out += static_cast<char>(c);
+    else if ((c & 0xC0) != 0x80)
+      out += '?';
+  return out;
+}
+
+// A scene made for one condition, kept for the session.
+struct Prepared {
+  TrialViewParams key;
+  const Volume* volume = nullptr;
+  std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
+  std::unique_ptr<LoopScene> scene;
 };
 
 }  // namespace
 
 struct TrialView::Impl {
   std::map<std::string, std::unique_ptr<Volume>> volumes;
+  std::vector<std::unique_ptr<Prepared>> prepared;  // every condition made so far
+  Prepared* current = nullptr;                      // the one on the GPU
   const Volume* volume = nullptr;
-  std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
-  std::unique_ptr<LoopScene> scene;          // the trial's scene, either system
-  std::optional<TrialViewParams> sceneOf;    // what `scene` was built for (title cleared)
+  LoopScene* scene = nullptr;  // the trial's scene, either system
+  std::optional<TrialWindowOptions> windowOptions;
+  std::function<bool()> stop;
+  std::string label;
   std::unique_ptr<RenderContext> ctx;
   std::unique_ptr<GlPresenter> presenter;
   FrameScratch scratch;
@@ -121,24 +189,42 @@ struct TrialView::Impl {
     return {u.x, u.y, u.z};
   }
 
-  // The trial's scene: the data set (loaded once), the scene of its system and cue, the window
-  // sized for it, the frames precomputed and uploaded.
+  // Makes the scene of one condition: the data set (loaded once), the scene of its system and
+  // cue, the frames precomputed and uploaded; it becomes the current scene.
   [[nodiscard]] Result<void> buildScene(const TrialViewParams& p);
+  // Makes `prep` the scene on the GPU; the one shown before keeps its frames compactly.
+  [[nodiscard]] Result<void> activate(Prepared& prep);
 
-  // Opens the window at the trial's composed size, or resizes it for a trial of another size
-  // (a window manager may refuse; the image is then letterboxed, and the log says so).
-  Result<void> openWindow(const std::string& title) {
-    const OutputMode mode = scene->mode();
-    const glm::ivec2 eye = scene->eyeSize();
-    const glm::ivec2 size = composedSize(mode, eye.x, eye.y);
+  Input takeInput() { return std::exchange(input, Input{}); }
+  // Handles pending events and forgets them: nothing that arrived before now is an answer.
+  bool dropPendingInput() {
+    const bool open = ctx->pollEvents();
+    input = {};
+    return open;
+  }
+
+  // Opens the window at the trial's composed size (or as the session's options say), or
+  // resizes it for a trial of another size (a window manager may refuse; the image is then
+  // letterboxed, and the log says so).
+  Result<void> openWindow(const std::string& title, glm::ivec2 size) {
     if (ctx) {
+      if (windowOptions && (windowOptions->fullscreen || windowOptions->sizePx)) return {};
       if (!ctx->resize(size.x, size.y))
         std::fprintf(stderr, "[study] the window stays %d × %d (the trial is %d × %d): scaled\n",
                      ctx->width(), ctx->height(), size.x, size.y);
       return {};
     }
-    auto c =
-        makeWindowContext({size.x, size.y, title, mode == OutputMode::kQuadBuffer, true, true});
+    WindowOptions w{size.x, size.y, title, false, true, true};
+    if (scene) w.quadBuffer = scene->mode() == OutputMode::kQuadBuffer;
+    if (windowOptions) {
+      w.monitor = windowOptions->monitor;
+      w.fullscreen = windowOptions->fullscreen;
+      if (windowOptions->sizePx) {
+        w.width = (*windowOptions->sizePx)[0];
+        w.height = (*windowOptions->sizePx)[1];
+      }
+    }
+    auto c = makeWindowContext(w);
     if (!c) return std::unexpected(c.error());
     ctx = std::move(*c);
     InputHandlers h;
@@ -150,8 +236,17 @@ struct TrialView::Impl {
     h.key = [this](int key, int) {
       if (key == GLFW_KEY_UP || key == GLFW_KEY_PAGE_UP) input.depthMm += 2.0;
       if (key == GLFW_KEY_DOWN || key == GLFW_KEY_PAGE_DOWN) input.depthMm -= 2.0;
-      if (key == GLFW_KEY_ENTER || key == GLFW_KEY_SPACE) input.confirm = true;
+      input.enter = input.enter || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER;
+      if (key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER || key == GLFW_KEY_SPACE)
+        input.confirm = true;
+      else if (key == GLFW_KEY_ESCAPE)
+        input.escape = true;
+      else if (key == GLFW_KEY_BACKSPACE)
+        ++input.backspaces;
+      else
+        ++input.otherKeys;
     };
+    h.text = [this](unsigned c) { appendUtf8(input.typed, c); };
     h.mouseDown = [this](int button, double, double) {
       if (button == GLFW_MOUSE_BUTTON_LEFT) input.confirm = true;
     };
@@ -159,20 +254,79 @@ struct TrialView::Impl {
     auto p = GlPresenter::create();
     if (!p) return std::unexpected(p.error());
     presenter = std::make_unique<GlPresenter>(std::move(*p));
+    setPhysicalScale();
     return {};
+  }
+
+  // An image pixel covers the display profile's pixel pitch on this monitor, where the monitor
+  // says its physical size; else one image pixel per screen pixel.
+  void setPhysicalScale() {
+    if (!windowOptions || windowOptions->profileWidthMm <= 0 || windowOptions->profileWidthPx <= 0)
+      return;
+    double scale = 1.0;
+    auto m = monitorInfo(windowOptions->monitor);
+    if (m && m->widthMm > 0 && m->widthPx > 0) {
+      const double screenPxPerMm = m->widthPx / static_cast<double>(m->widthMm);
+      const double profilePxPerMm = windowOptions->profileWidthPx / windowOptions->profileWidthMm;
+      scale = screenPxPerMm / profilePxPerMm;
+    }
+    presenter->setFixedScale(scale);
+    std::fprintf(stderr,
+                 "[study] stimulus at the display profile's size: 1 image pixel = %.3f screen "
+                 "pixels (monitor %d: %d × %d px, %d × %d mm)\n",
+                 scale, windowOptions->monitor, m ? m->widthPx : 0, m ? m->heightPx : 0,
+                 m ? m->widthMm : 0, m ? m->heightMm : 0);
+  }
+
+  // The label beside the stimulus: above the image where there is room, else over its top.
+  Result<void> drawLabel() {
+    if (label.empty()) return {};
+    const int scale = std::clamp(ctx->height() / 300, 2, 4);
+    const Image l = textLabel(label, scale);
+    const glm::dvec4 r = presenter->imageRect();
+    const int x = std::max(0, static_cast<int>(r.x));
+    const int y = std::max(0, static_cast<int>(r.y) - l.height - 4);
+    return presenter->drawOverlay(l, x, y, ctx->height());
+  }
+
+  Result<void> drawScreen(const ScreenText& t) {
+    const Image im = composeScreen(t, ctx->width(), ctx->height());
+    if (auto ok = presenter->draw(im, ctx->width(), ctx->height()); !ok) return ok;
+    return ctx->present();
   }
 };
 
 TrialView::TrialView() : impl_(std::make_unique<Impl>()) {}
 TrialView::~TrialView() = default;
 
+void TrialView::setStopCheck(std::function<bool()> stop) {
+  impl_->stop = std::move(stop);
+}
+void TrialView::setLabel(const std::string& text) {
+  impl_->label = text;
+}
+void TrialView::setTitle(const std::string& title) {
+  if (impl_->ctx) impl_->ctx->setTitle(title);
+}
+
+Result<void> TrialView::open(const TrialWindowOptions& o) {
+  Impl& s = *impl_;
+  s.windowOptions = o;
+  const int w = o.sizePx ? (*o.sizePx)[0] : 1024, h = o.sizePx ? (*o.sizePx)[1] : 640;
+  return s.openWindow(o.title, {w, h});
+}
+
 Result<void> TrialView::begin(const TrialViewParams& p) {
   Impl& s = *impl_;
-  TrialViewParams key = p;
-  key.title.clear();
-  if (!(s.scene && s.sceneOf == key))  // else the same condition again: its frames are on the GPU
-    if (auto ok = s.buildScene(p); !ok) return ok;
-  s.sceneOf = key;
+  const TrialViewParams key = sceneKey(p);
+  Prepared* found = nullptr;
+  for (auto& q : s.prepared)
+    if (q->key == key) found = q.get();
+  if (found) {
+    if (auto ok = s.activate(*found); !ok) return ok;
+  } else if (auto ok = s.buildScene(p); !ok) {  // not prepared ahead: made now
+    return ok;
+  }
   s.started = false;
   s.frame = 0;
   s.input = {};
@@ -180,47 +334,115 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   return {};
 }
 
+Result<void> TrialView::prepare(const std::vector<TrialViewParams>& trials) {
+  Impl& s = *impl_;
+  std::vector<TrialViewParams> todo;
+  for (const TrialViewParams& t : trials) {
+    const TrialViewParams key = sceneKey(t);
+    bool known = std::find(todo.begin(), todo.end(), key) != todo.end();
+    for (const auto& q : s.prepared) known = known || q->key == key;
+    if (!known) todo.push_back(key);
+  }
+  const auto t0 = Clock::now();
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::string eta = "estimating the time left";
+    if (i > 0) eta = strf("about %.0f s left", elapsed / i * (todo.size() - i));
+    const std::string what = todo[i].system + " " + todo[i].cue;
+    std::fprintf(stderr, "[study] preparing %zu of %zu (%s): %.0f s so far, %s\n", i + 1,
+                 todo.size(), what.c_str(), elapsed, eta.c_str());
+    if (s.ctx) {
+      ScreenText t;
+      t.heading = "Preparing the session...";
+      t.lines = {strf("Making the pictures of condition %zu of %zu (%s).", i + 1, todo.size(),
+                      what.c_str()),
+                 eta + ". Please wait."};
+      t.progress = static_cast<double>(i) / todo.size();
+      s.ctx->setTitle("DepthCue study: preparing");
+      (void)s.dropPendingInput();
+      if (auto ok = s.drawScreen(t); !ok) return ok;
+    }
+    if (s.stop && s.stop()) return {};
+    if (auto ok = s.buildScene(todo[i]); !ok) return ok;
+  }
+  std::size_t bytes = 0;
+  for (auto& q : s.prepared) {
+    if (q.get() != s.current) q->scene->suspend();
+    bytes += q->scene->frameBytes();
+  }
+  std::fprintf(stderr,
+               "[study] prepared %zu condition(s) in %.1f s: frames %.0f MB held (8-bit when not "
+               "shown), peak memory %.0f MB\n",
+               todo.size(), std::chrono::duration<double>(Clock::now() - t0).count(), bytes / 1e6,
+               peakRssMb());
+  return {};
+}
+
+Result<void> TrialView::Impl::activate(Prepared& prep) {
+  if (current == &prep) return {};
+  if (current) current->scene->suspend();
+  current = &prep;
+  scene = prep.scene.get();
+  volume = prep.volume;
+  const glm::ivec2 eye = scene->eyeSize();
+  if (auto ok = openWindow(prep.key.title, composedSize(scene->mode(), eye.x, eye.y)); !ok)
+    return ok;
+  return scene->upload(*presenter);
+}
+
 Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
   Impl& s = *this;
-  s.scene.reset();
-  s.sceneOf.reset();
-  s.volumeScene.reset();
   auto it = s.volumes.find(p.source);
   if (it == s.volumes.end()) {
     auto v = openVolume(p.source);
     if (!v) return std::unexpected(v.error());
     it = s.volumes.emplace(p.source, std::make_unique<Volume>(std::move(*v))).first;
   }
-  s.volume = it->second.get();
+  Prepared prep;
+  prep.key = sceneKey(p);
+  prep.volume = it->second.get();
   auto params = sceneParams(p);
   if (!params) return std::unexpected(params.error());
   if (p.system == "xray") {
-    auto x = xrayScene(*s.volume, p, params->mode);
+    auto x = xrayScene(*prep.volume, p, params->mode);
     if (!x) return std::unexpected(x.error());
-    s.scene = makeXrayLoopScene(std::move(*x), nullptr, stderr);
+    prep.scene = makeXrayLoopScene(std::move(*x), nullptr, stderr);
   } else if (p.system == "volume") {
     auto tf = trialTransferFunction(p);
     if (!tf) return std::unexpected(tf.error());
-    auto scene = VolumeScene::create(*s.volume, *tf, *params);
+    auto scene = VolumeScene::create(*prep.volume, *tf, *params);
     if (!scene) return std::unexpected(scene.error());
-    s.volumeScene = std::move(*scene);
-    s.scene = makeVolumeLoopScene(*s.volumeScene, stderr);
+    prep.volumeScene = std::move(*scene);
+    prep.scene = makeVolumeLoopScene(*prep.volumeScene, stderr);
   } else {
     return badUsage("unknown system '" + p.system + "'");
   }
-  if (auto ok = s.openWindow(p.title); !ok) return ok;
+  if (s.current) s.current->scene->suspend();
+  s.prepared.push_back(std::make_unique<Prepared>(std::move(prep)));
+  s.current = s.prepared.back().get();
+  s.scene = s.current->scene.get();
+  s.volume = s.current->volume;
+  const glm::ivec2 eye = s.scene->eyeSize();
+  if (auto ok = s.openWindow(p.title, composedSize(s.scene->mode(), eye.x, eye.y)); !ok) return ok;
   return s.scene->prepare(*s.presenter);
 }
 
 Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursorUnit) {
   Impl& s = *impl_;
   if (!s.scene) return makeError(ErrorCode::kInternal, "no trial has begun");
-  if (!s.ctx->pollEvents()) return makeError(ErrorCode::kIo, "the participant closed the window");
+  if (!s.started) {
+    // Whatever arrived before the trial's first frame is discarded, not an answer.
+    if (!s.dropPendingInput())
+      return makeError(ErrorCode::kIo, "the participant closed the window");
+  } else if (!s.ctx->pollEvents()) {
+    return makeError(ErrorCode::kIo, "the participant closed the window");
+  }
   const double t = s.started ? std::chrono::duration<double>(Clock::now() - s.first).count() : 0.0;
   s.cursor.setWorld(s.worldFromUnit(cursorUnit));
   s.frame = s.scene->frameAt(t);
   if (auto ok = drawFrame(*s.scene, *s.presenter, *s.ctx, s.frame, s.cursor, s.scratch); !ok)
     return std::unexpected(ok.error());
+  if (auto ok = s.drawLabel(); !ok) return std::unexpected(ok.error());
   if (auto ok = s.ctx->present(); !ok) return std::unexpected(ok.error());
   const auto shown = Clock::now();  // the swap returned
   if (!s.started) s.first = shown;
@@ -235,16 +457,97 @@ Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursor
 std::vector<TrialViewAction> TrialView::poll() {
   Impl& s = *impl_;
   std::vector<TrialViewAction> out;
-  if (!s.scene) return out;
+  if (!s.scene || !s.started) return out;
   const double t = std::chrono::duration<double>(Clock::now() - s.first).count();
   const bool moved = s.input.mouseMoved || s.input.depthMm != 0;
   if (s.input.mouseMoved)
     (void)pointCursorAt(*s.scene, *s.presenter, s.frame, s.input.mouse, s.cursor);
   if (s.input.depthMm != 0) (void)s.scene->moveDepth(s.frame, s.input.depthMm, s.cursor);
   if (moved) out.push_back({false, s.unitFromWorld(s.cursor.world()), t});
-  if (s.input.confirm) out.push_back({true, {}, t});
+  if (s.input.escape) {
+    TrialViewAction esc{false, s.unitFromWorld(s.cursor.world()), t};
+    esc.escape = true;
+    out.push_back(esc);
+  } else if (s.input.confirm) {
+    out.push_back({true, {}, t});
+  }
   s.input = {};
   return out;
+}
+
+Result<ScreenKey> TrialView::showScreen(const ScreenText& text, bool wait, std::string* typed) {
+  Impl& s = *impl_;
+  if (!s.ctx) {
+    if (auto ok = s.openWindow("DepthCue study", {1024, 640}); !ok)
+      return std::unexpected(ok.error());
+  }
+  if (!s.dropPendingInput()) return makeError(ErrorCode::kIo, "the participant closed the window");
+  ScreenText t = text;
+  if (typed) t.entry = printable(*typed);
+  if (auto ok = s.drawScreen(t); !ok) return std::unexpected(ok.error());
+  if (!wait) return ScreenKey::kOther;
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    if (s.stop && s.stop()) return ScreenKey::kStopped;
+    if (!s.ctx->pollEvents()) return makeError(ErrorCode::kIo, "the participant closed the window");
+    Input in = s.takeInput();
+    if (typed) {
+      if (in.escape) return ScreenKey::kEscape;
+      const bool changed = !in.typed.empty() || in.backspaces > 0;
+      for (int i = 0; i < in.backspaces; ++i) popUtf8(*typed);
+      *typed += in.typed;
+      // Space confirms elsewhere; in a text box it is a character, and only Enter ends it.
+      if (in.enter) return ScreenKey::kEnter;
+      if (changed) {
+        t.entry = printable(*typed);
+        if (auto ok = s.drawScreen(t); !ok) return std::unexpected(ok.error());
+      }
+      continue;
+    }
+    if (in.escape) return ScreenKey::kEscape;
+    if (in.confirm) return ScreenKey::kEnter;
+    if (in.otherKeys > 0) return ScreenKey::kOther;
+  }
+}
+
+Result<ScreenKey> TrialView::showTarget(const std::array<double, 3>& targetUnit,
+                                        const std::array<double, 3>& placedUnit,
+                                        const std::string& text) {
+  Impl& s = *impl_;
+  if (!s.scene) return makeError(ErrorCode::kInternal, "no trial has begun");
+  const std::string kept = std::exchange(s.label, text);
+  Cursor3D shown;
+  shown.setWorld(s.worldFromUnit(placedUnit));
+  (void)shown.confirm();
+  shown.setWorld(s.worldFromUnit(targetUnit));
+  (void)s.dropPendingInput();
+  const auto t0 = Clock::now();
+  Result<ScreenKey> result = ScreenKey::kOther;
+  for (;;) {
+    if (s.stop && s.stop()) {
+      result = ScreenKey::kStopped;
+      break;
+    }
+    if (!s.ctx->pollEvents()) {
+      result = makeError(ErrorCode::kIo, "the participant closed the window");
+      break;
+    }
+    const Input in = s.takeInput();
+    if (in.confirm || in.escape) {
+      result = in.escape ? ScreenKey::kEscape : ScreenKey::kEnter;
+      break;
+    }
+    const int frame = s.scene->frameAt(std::chrono::duration<double>(Clock::now() - t0).count());
+    auto ok = drawFrame(*s.scene, *s.presenter, *s.ctx, frame, shown, s.scratch);
+    if (ok) ok = s.drawLabel();
+    if (ok) ok = s.ctx->present();
+    if (!ok) {
+      result = std::unexpected(ok.error());
+      break;
+    }
+  }
+  s.label = kept;
+  return result;
 }
 
 }  // namespace dc::viewer

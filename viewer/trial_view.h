@@ -5,11 +5,13 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "viewer/screen_text.h"
 #include "volume/base/result.h"
 
 namespace dc::viewer {
@@ -40,8 +42,23 @@ struct TrialViewParams {
 struct TrialViewAction {
   bool confirm = false;  // else: the cursor moved to `unit`
   std::array<double, 3> unit{};
-  double atS = 0;  // seconds after the trial's first frame
+  double atS = 0;       // seconds after the trial's first frame
+  bool escape = false;  // Esc: the participant or researcher wants to end the session
 };
+
+// The session's window: full screen on a monitor, or a fixed size (else each trial's size),
+// and the display profile the stimuli are made for, so that an image pixel covers the
+// profile's pixel pitch on this monitor (the parallax budget in mm holds).
+struct TrialWindowOptions {
+  int monitor = 0;
+  bool fullscreen = false;
+  std::optional<std::array<int, 2>> sizePx;
+  double profileWidthMm = 520;
+  int profileWidthPx = 1920;
+  std::string title = "DepthCue study";
+};
+
+enum class ScreenKey { kEnter, kEscape, kOther, kStopped };
 
 class TrialView {
  public:
@@ -56,6 +73,28 @@ class TrialView {
       const std::array<double, 3>& cursorUnit);
   // Mouse (x/y through the layout), wheel and Up/Down (depth), Enter/click (confirm).
   [[nodiscard]] std::vector<TrialViewAction> poll();
+
+  // Opens the session's window before anything is prepared (without it, begin opens one).
+  [[nodiscard]] Result<void> open(const TrialWindowOptions& o);
+  // Makes the scenes of all the given trials now, one per distinct condition, with progress
+  // and an estimate on screen and on stderr; begin() then only switches between them. Scenes
+  // not on screen keep their frames as 8-bit RGBA.
+  [[nodiscard]] Result<void> prepare(const std::vector<TrialViewParams>& trials);
+  // A text screen. wait = false: drawn once. Else until a key: with `typed`, a text box whose
+  // Enter ends it (the text in *typed), else Enter, Esc or any other key; kStopped once the
+  // stop check says so. Input that arrived before the screen was drawn is dropped.
+  [[nodiscard]] Result<ScreenKey> showScreen(const ScreenText& s, bool wait,
+                                             std::string* typed = nullptr);
+  // The current trial's stimulus with the cursor at `targetUnit` and a marker at `placedUnit`,
+  // `text` beside it, until Enter (or the stop check).
+  [[nodiscard]] Result<ScreenKey> showTarget(const std::array<double, 3>& targetUnit,
+                                             const std::array<double, 3>& placedUnit,
+                                             const std::string& text);
+  // Drawn beside the stimulus in every frame of the trials that follow ("trial 3 of 12").
+  void setLabel(const std::string& text);
+  void setTitle(const std::string& title);
+  // Polled while waiting on screens: true ends the wait (a signal asked to stop).
+  void setStopCheck(std::function<bool()> stop);
 
  private:
   struct Impl;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "study/data/bitmap_font.h"
+#include "volume/base/bitmap_font.h"
 #include "volume/base/format.h"
 
 namespace dc::study {

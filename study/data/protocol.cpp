@@ -19,7 +19,7 @@ constexpr double kBig = std::numeric_limits<double>::max();
 void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayProfile& d) {
   if (!c.object(j, p,
                 {"screen_width_mm", "screen_height_mm", "viewing_distance_mm", "resolution",
-                 "refresh_hz", "parallax_budget_deg", "stereo_output"}))
+                 "refresh_hz", "parallax_budget_deg", "stereo_output", "monitor", "window"}))
     return;
   c.number(j, p, "screen_width_mm", d.screenWidthMm, 1.0, 1e5);
   c.number(j, p, "screen_height_mm", d.screenHeightMm, 1.0, 1e5);
@@ -32,6 +32,18 @@ void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayPro
     std::array<double, 2> px{};
     if (c.numbers(*r, childPointer(p, "resolution"), px, 1, 16384)) {
       d.resolutionPx = {static_cast<int>(px[0]), static_cast<int>(px[1])};
+    }
+  }
+  double monitor = d.monitor;
+  c.number(j, p, "monitor", monitor, 0.0, 63.0);
+  d.monitor = static_cast<int>(monitor);
+  if (const json* w = c.member(j, p, "window", false)) {
+    std::array<double, 2> px{};
+    if (w->is_string()) {
+      if (*w != "fullscreen")
+        c.error(childPointer(p, "window"), "window must be \"fullscreen\" or [width, height]");
+    } else if (c.numbers(*w, childPointer(p, "window"), px, 64, 16384)) {
+      d.windowPx = std::array<int, 2>{static_cast<int>(px[0]), static_cast<int>(px[1])};
     }
   }
 }

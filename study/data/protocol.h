@@ -41,8 +41,10 @@ struct DisplayProfile {
   double viewingDistanceMm = 700.0;
   std::array<int, 2> resolutionPx{1920, 1200};
   double refreshHz = 60.0;
-  double parallaxBudgetDeg = 1.5;         // seed 004: eye separation from a parallax budget
-  std::string stereoOutput = "anaglyph";  // anaglyph | quad_buffer | side_by_side | interlaced
+  double parallaxBudgetDeg = 1.5;              // seed 004: eye separation from a parallax budget
+  std::string stereoOutput = "anaglyph";       // anaglyph | quad_buffer | side_by_side | interlaced
+  int monitor = 0;                             // the study window's monitor (0: the primary)
+  std::optional<std::array<int, 2>> windowPx;  // "window": [w, h]; absent: "fullscreen"
 };
 
 struct XraySettings {

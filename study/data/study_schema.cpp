@@ -83,7 +83,14 @@ CREATE VIEW trial_results AS
   LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
 )sql";
 
-constexpr std::array<Migration, 2> kMigrations{{{1, kV1}, {2, kV2}}};
+// Version 3: sessions ended early (Esc, SIGINT, SIGTERM) are marked aborted; they stay
+// unfinished, so --resume continues them.
+constexpr const char* kV3 = R"sql(
+ALTER TABLE sessions ADD COLUMN aborted_at TEXT;
+ALTER TABLE sessions ADD COLUMN aborted_count INTEGER NOT NULL DEFAULT 0;
+)sql";
+
+constexpr std::array<Migration, 3> kMigrations{{{1, kV1}, {2, kV2}, {3, kV3}}};
 
 }  // namespace
 

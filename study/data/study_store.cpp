@@ -193,13 +193,14 @@ Result<SessionInfo> StudyStore::readSession(db::Statement& st) {
   s.observer = st.getText(7);
   s.startedAt = st.getText(8);
   if (!st.isNull(9)) s.finishedAt = st.getText(9);
+  if (!st.isNull(10)) s.abortedAt = st.getText(10);
   return s;
 }
 
 Result<std::optional<SessionInfo>> StudyStore::findSession(const std::string& participantId) {
   auto st = db_.prepare(
       "SELECT s.session_id, p.number, p.participant_id, p.source, s.protocol_name, "
-      "s.protocol_digest, s.plan, s.observer, s.started_at, s.finished_at "
+      "s.protocol_digest, s.plan, s.observer, s.started_at, s.finished_at, s.aborted_at "
       "FROM sessions s JOIN participants p ON p.number = s.participant_number "
       "WHERE p.participant_id = ?");
   if (!st) return std::unexpected(fail(st.error()));
@@ -231,6 +232,15 @@ Result<void> StudyStore::noteResumed(std::int64_t sessionId) {
       db_.prepare("UPDATE sessions SET resumed_count = resumed_count + 1 WHERE session_id = ?");
   if (!st) return std::unexpected(fail(st.error()));
   DC_DB_TRY(st->bindAll(sessionId));
+  DC_DB_TRY(st->run());
+  return {};
+}
+
+Result<void> StudyStore::markAborted(std::int64_t sessionId) {
+  auto st = db_.prepare(
+      "UPDATE sessions SET aborted_at = ?, aborted_count = aborted_count + 1 WHERE session_id = ?");
+  if (!st) return std::unexpected(fail(st.error()));
+  DC_DB_TRY(st->bindAll(utcNowIso(), sessionId));
   DC_DB_TRY(st->run());
   return {};
 }

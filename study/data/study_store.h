@@ -16,7 +16,7 @@
 
 namespace dc::study {
 
-inline constexpr int kStudySchemaVersion = 2;
+inline constexpr int kStudySchemaVersion = 3;
 
 struct StoreOptions {
   bool readOnly = false;                     // analysis opens the database read-only
@@ -35,6 +35,7 @@ struct SessionInfo {
   std::string observer;  // who answered: "viewer", "script:FILE", "simulated:seed=N"
   std::string startedAt;
   std::optional<std::string> finishedAt;
+  std::optional<std::string> abortedAt;  // the last time it was ended early
 };
 
 // What startSession needs; the plan is made once the participant number is known.
@@ -79,6 +80,8 @@ class StudyStore {
   [[nodiscard]] Result<std::optional<SessionInfo>> findSession(const std::string& participantId);
   [[nodiscard]] Result<std::vector<int>> completedTrials(std::int64_t sessionId);
   [[nodiscard]] Result<void> noteResumed(std::int64_t sessionId);
+  // The session was ended early on purpose (it stays unfinished: --resume continues it).
+  [[nodiscard]] Result<void> markAborted(std::int64_t sessionId);
 
   // One trial and its frame timing in one transaction, committed (durably) on return.
   [[nodiscard]] Result<void> recordTrial(const TrialResult& trial, const FrameTiming& timing);

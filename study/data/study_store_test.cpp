@@ -98,7 +98,7 @@ TEST(StudyStore, MigratesVersionOneKeepingData) {
   }
   auto s = StudyStore::open(path);
   ASSERT_TRUE(s) << s.error().str();
-  EXPECT_EQ(s->schemaVersion().value(), 2);
+  EXPECT_EQ(s->schemaVersion().value(), kStudySchemaVersion);
   auto rows = s->trialResults();
   ASSERT_TRUE(rows);
   ASSERT_EQ(rows->size(), 1u);

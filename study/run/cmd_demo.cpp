@@ -23,6 +23,7 @@
 #include "study/run/dataset_features.h"
 #include "study/run/demo_images.h"
 #include "study/run/headless_presenter.h"
+#include "study/run/session_stop.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
@@ -185,8 +186,13 @@ Result<void> interactivePart(const DemoOpts& o, const std::string& simDb) {
                  p.total, std::string(toString(p.trial.system)).c_str(),
                  std::string(toString(p.trial.cue)).c_str(), p.distance, p.outcome.timeS);
   };
+  installStopSignals();
   auto summary = runSession(*store, *session, *protocol, **presenter, ro);
   if (!summary) return std::unexpected(summary.error());
+  if (summary->aborted) {
+    return makeError(ErrorCode::kIo, "your session was ended early; every trial done is kept in " +
+                                         db + ": run the same command again to continue it");
+  }
   auto yours = readStudyTrials(db, "human");
   if (!yours) return std::unexpected(yours.error());
   const std::string dir = (fs::path(o.out) / "your_export").string();

@@ -11,6 +11,7 @@
 #include "study/run/commands.h"
 #include "study/run/dataset_features.h"
 #include "study/run/headless_presenter.h"
+#include "study/run/session_stop.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
@@ -96,8 +97,23 @@ int runStudy(const RunOpts& o) {
     (void)o;
   };
   if (o.quiet) ro.committed = nullptr;
+  // From here Ctrl+C and SIGTERM end the session after its last committed trial.
+  installStopSignals();
   auto summary = runSession(*store, *session, *protocol, *presenter, ro);
   if (!summary) return report(summary.error());
+  if (summary->aborted) {
+    const int sig = stopSignal();
+    std::fprintf(
+        stderr,
+        "depthcue: session ended early (%s) after %d of %d trials; every committed "
+        "trial is kept: continue with --resume\n",
+        sig == 0   ? "Esc"
+        : sig == 2 ? "SIGINT"
+                   : "SIGTERM",
+        summary->trialsTotal - static_cast<int>(session->remaining.size()) + summary->trialsRun,
+        summary->trialsTotal);
+    return 1;
+  }
   if (!o.quiet) {
     std::printf("[study] session complete: %d trials run now, %d in all\n", summary->trialsRun,
                 summary->trialsTotal);

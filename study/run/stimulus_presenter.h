@@ -25,6 +25,15 @@ struct TrialStimulus {
   int count = 0;
 };
 
+// A run of consecutive trials of one system and cue (the participant is told before it starts).
+struct BlockInfo {
+  int number = 0;  // 1-based, of `count` in the session
+  int count = 0;
+  StudySystem system = StudySystem::kXray;
+  CueCondition cue = CueCondition::kStereo;
+  bool first = false;  // the first block shown in this run (instructions come with it)
+};
+
 class StimulusPresenter {
  public:
   virtual ~StimulusPresenter() = default;
@@ -46,6 +55,21 @@ class StimulusPresenter {
 
   // The end-of-session comments (a person types them; scripts carry theirs).
   [[nodiscard]] virtual std::string collectFeedback(const std::string& prompt) = 0;
+
+  // Makes what the trials will show before the first of them (the viewer: every condition's
+  // scene, with progress on screen); presenters that draw nothing make nothing.
+  [[nodiscard]] virtual Result<void> prepareSession(const std::vector<TrialStimulus>&) {
+    return {};
+  }
+  // Before a block's first trial: a screen naming the block, until the participant is ready.
+  [[nodiscard]] virtual Result<void> startBlock(const BlockInfo&) { return {}; }
+  // After a practice trial: the true target shown, until the participant goes on.
+  [[nodiscard]] virtual Result<void> showPracticeTarget(const TrialStimulus&,
+                                                        const std::array<double, 3>&) {
+    return {};
+  }
+  // Whether the session should end now (Esc confirmed in the window).
+  [[nodiscard]] virtual bool endRequested() const { return false; }
 };
 
 }  // namespace dc::study

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "study/run/session_stop.h"
 #include "volume/base/format.h"
 
 namespace dc::study {
@@ -37,6 +38,7 @@ Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus&
   out.timing.refreshHz = presenter.refreshHz();
   std::array<double, 3> cursor = stimulus.cursorStart;
   clock::time_point first, last;
+  bool confirmPending = false;
   // Guards against a presenter whose clock does not advance.
   const double maxFrames = timeLimitS * std::max(presenter.refreshHz(), 1.0) * 8.0 + 1000.0;
   for (std::int64_t frame = 0;; ++frame) {
@@ -54,13 +56,23 @@ Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus&
     }
     last = *shown;
     const double elapsed = std::chrono::duration<double>(last - first).count();
-    bool confirmed = false;
+    bool confirmed = confirmPending;
     for (const CursorAction& a : presenter.pollInput()) {
+      if (confirmed) break;
       if (a.kind == CursorAction::Kind::kConfirm) {
         confirmed = true;
         break;
       }
       apply(a, cursor);
+    }
+    if (stopRequested() || presenter.endRequested()) {
+      presenter.endTrial();
+      out.aborted = true;
+      return out;
+    }
+    if (confirmed && frame == 0) {  // never in the poll of the first frame: at the next one
+      confirmPending = true;
+      confirmed = false;
     }
     if (confirmed || elapsed >= timeLimitS) {
       out.timedOut = !confirmed;
@@ -77,11 +89,34 @@ Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus&
   return out;
 }
 
+std::vector<BlockInfo> blocksOf(const SessionPlan& plan) {
+  std::vector<BlockInfo> out;
+  int count = 0;
+  for (std::size_t i = 0; i < plan.trials.size(); ++i) {
+    const PlannedTrial& t = plan.trials[i];
+    if (i == 0 || t.system != plan.trials[i - 1].system || t.cue != plan.trials[i - 1].cue) ++count;
+    out.push_back({count, 0, t.system, t.cue, false});
+  }
+  for (BlockInfo& b : out) b.count = count;
+  return out;
+}
+
+namespace {
+
+Result<RunSummary> aborted(StudyStore& store, const ActiveSession& session, RunSummary summary) {
+  if (auto ok = store.markAborted(session.info.sessionId); !ok) return std::unexpected(ok.error());
+  summary.aborted = true;
+  return summary;
+}
+
+}  // namespace
+
 Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const Protocol& protocol,
                               StimulusPresenter& presenter, const RunOptions& options) {
   RunSummary summary;
   summary.trialsTotal = static_cast<int>(session.plan.trials.size());
   int done = summary.trialsTotal - static_cast<int>(session.remaining.size());
+  std::vector<TrialStimulus> stimuli;
   for (int index : session.remaining) {
     const PlannedTrial& trial = session.plan.trials.at(index);
     const SystemSpec* sys = nullptr;
@@ -93,10 +128,26 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
       return badInput(protocol.file, "the session's trial " + std::to_string(index) +
                                          " needs a system or data set this protocol lacks");
     }
-    TrialStimulus stim{protocol,           *sys, *ds, trial, protocol.trials.cursorStart, index + 1,
-                       summary.trialsTotal};
+    stimuli.push_back(
+        {protocol, *sys, *ds, trial, protocol.trials.cursorStart, index + 1, summary.trialsTotal});
+  }
+  if (auto ok = presenter.prepareSession(stimuli); !ok) return std::unexpected(ok.error());
+  const std::vector<BlockInfo> blocks = blocksOf(session.plan);
+  int shownBlock = 0;
+  for (const TrialStimulus& stim : stimuli) {
+    if (stopRequested() || presenter.endRequested()) return aborted(store, session, summary);
+    const PlannedTrial& trial = stim.trial;
+    const int index = stim.number - 1;
+    BlockInfo block = blocks.at(index);
+    if (block.number != shownBlock) {
+      block.first = shownBlock == 0;
+      shownBlock = block.number;
+      if (auto ok = presenter.startBlock(block); !ok) return std::unexpected(ok.error());
+      if (stopRequested() || presenter.endRequested()) return aborted(store, session, summary);
+    }
     auto outcome = runTrial(presenter, stim, protocol.trials.timeLimitS);
     if (!outcome) return std::unexpected(outcome.error());
+    if (outcome->aborted) return aborted(store, session, summary);
     TrialResult r;
     r.sessionId = session.info.sessionId;
     r.trialIndex = trial.index;
@@ -122,7 +173,12 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
     ++summary.trialsRun;
     if (options.committed)
       options.committed({trial, *outcome, r.distance, done, summary.trialsTotal});
+    if (trial.isPractice) {
+      if (auto ok = presenter.showPracticeTarget(stim, r.placed); !ok)
+        return std::unexpected(ok.error());
+    }
   }
+  if (stopRequested() || presenter.endRequested()) return aborted(store, session, summary);
   summary.feedback = presenter.collectFeedback(protocol.feedbackPrompt);
   if (auto f = finishSession(store, session, summary.feedback); !f)
     return std::unexpected(f.error());

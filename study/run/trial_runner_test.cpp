@@ -117,6 +117,40 @@ TEST(TrialRunner, TimeLimitEndsTheTrialWhereTheCursorIs) {
   EXPECT_EQ(out->placedUnit, (std::array<double, 3>{0.3, 0.3, 0.3}));
 }
 
+TEST(TrialRunner, ConfirmWithTheFirstFrameCountsAtTheNext) {
+  // A confirm polled with the first frame is never accepted there: the trial ends at the
+  // second frame, so no stored time is 0.
+  const Protocol p = testProtocol(1);
+  PlannedTrial t{0, StudySystem::kXray, CueCondition::kStereo, false, "d", "f1", {0.1, 0.2, 0.3}};
+  FakePresenter fp;
+  fp.frameTimes = {1.00, 1.02, 1.04};
+  fp.actions = {{0, {CursorAction::Kind::kConfirm, {}, 0}}};
+  TrialStimulus stim{p, p.systems[0], p.datasets[0], t, {0.5, 0.5, 0.5}, 1, 1};
+  auto out = runTrial(fp, stim, 10.0);
+  ASSERT_TRUE(out) << out.error().str();
+  EXPECT_FALSE(out->timedOut);
+  EXPECT_NEAR(out->timeS, 0.02, 1e-6);
+}
+
+TEST(TrialRunner, BlocksAreRunsOfOneSystemAndCue) {
+  // Consecutive trials of one system and cue form a block; blocks are numbered in order.
+  SessionPlan plan;
+  const auto X = StudySystem::kXray, V = StudySystem::kVolume;
+  const auto S = CueCondition::kStereo, M = CueCondition::kMotion;
+  for (auto [sys, cue] : {std::pair{X, S}, {X, S}, {X, M}, {V, M}, {V, M}})
+    plan.trials.push_back({0, sys, cue, false, "d", "f", {}});
+  const auto b = blocksOf(plan);
+  ASSERT_EQ(b.size(), 5u);
+  EXPECT_EQ(b[0].number, 1);
+  EXPECT_EQ(b[1].number, 1);
+  EXPECT_EQ(b[2].number, 2);
+  EXPECT_EQ(b[3].number, 3);
+  EXPECT_EQ(b[4].number, 3);
+  for (const BlockInfo& i : b) EXPECT_EQ(i.count, 3);
+  EXPECT_EQ(b[3].system, V);
+  EXPECT_TRUE(blocksOf(SessionPlan{}).empty());
+}
+
 TEST(TrialRunner, DroppedFrameEdges) {
   // Zero, negative and NaN intervals drop nothing; 1.49 periods none; 1.5 one; huge is capped.
   EXPECT_EQ(droppedFrames(0.0, 60), 0);

@@ -3,9 +3,10 @@
 // into both eyes at its depth, and the participant's mouse, wheel and keys as cursor actions.
 #include "study/run/viewer_presenter.h"
 
-#include <iostream>
+#include <cstdio>
 #include <string>
 
+#include "study/run/session_stop.h"
 #include "viewer/glfw_window_context.h"
 #include "viewer/trial_view.h"
 #include "volume/base/format.h"
@@ -17,13 +18,66 @@ namespace {
 
 class ViewerPresenter final : public StimulusPresenter {
  public:
-  explicit ViewerPresenter(const Protocol& p) : protocol_(p) {}
+  explicit ViewerPresenter(const Protocol& p) : protocol_(p) {
+    view_.setStopCheck([] { return stopRequested(); });
+  }
 
   std::string source() const override { return "human"; }
   std::string observer() const override { return "viewer"; }
   double refreshHz() const override { return protocol_.display.refreshHz; }
 
   Result<void> beginTrial(const TrialStimulus& st) override {
+    if (auto ok = openWindow(); !ok) return ok;
+    view_.setLabel(
+        strf("trial %d of %d%s", st.number, st.count, st.trial.isPractice ? " (practice)" : ""));
+    return view_.begin(paramsFor(st));
+  }
+
+  Result<void> prepareSession(const std::vector<TrialStimulus>& trials) override {
+    if (auto ok = openWindow(); !ok) return ok;
+    std::vector<TrialViewParams> all;
+    for (const TrialStimulus& st : trials) all.push_back(paramsFor(st));
+    return view_.prepare(all);
+  }
+
+  Result<void> startBlock(const BlockInfo& b) override {
+    if (auto ok = openWindow(); !ok) return ok;
+    ScreenText t;
+    t.heading =
+        strf("Block %d of %d: %s, %s", b.number, b.count, systemName(b.system), cueName(b.cue));
+    if (b.first) {
+      t.lines.push_back(
+          "In each trial, place the 3D cursor on the target and confirm. Move the cursor with "
+          "the mouse; move it in depth with the wheel or the Up and Down keys; confirm with "
+          "Enter or a click.");
+      t.lines.push_back("Esc ends the session (you will be asked to confirm).");
+    }
+    t.lines.push_back("Press Enter when ready.");
+    return waitForEnter(
+        t, strf("DepthCue study: block %d of %d, press Enter when ready", b.number, b.count));
+  }
+
+  Result<void> showPracticeTarget(const TrialStimulus& st,
+                                  const std::array<double, 3>& placed) override {
+    view_.setTitle("DepthCue study: practice, the target is shown; press Enter");
+    for (;;) {
+      auto k = view_.showTarget(st.trial.targetUnit, placed,
+                                "Practice: the cursor shows the true target; the small marker "
+                                "is yours. Press Enter to go on.");
+      if (!k) return std::unexpected(k.error());
+      if (*k != ScreenKey::kEscape) return {};
+      if (confirmEnd()) return {};
+    }
+  }
+
+  bool endRequested() const override { return ended_; }
+
+  Result<std::chrono::steady_clock::time_point> presentFrame(
+      const std::array<double, 3>& cursorUnit) override {
+    return view_.present(cursorUnit);
+  }
+
+  TrialViewParams paramsFor(const TrialStimulus& st) const {
     const auto& d = protocol_.display;
     const auto& v = st.system.volume;
     TrialViewParams p;
@@ -50,17 +104,17 @@ class ViewerPresenter final : public StimulusPresenter {
     p.periodS = v.motionPeriodS;
     p.title = strf("DepthCue study: %s - trial %d of %d%s", protocol_.name.c_str(), st.number,
                    st.count, st.trial.isPractice ? " (practice)" : "");
-    return view_.begin(p);
-  }
-
-  Result<std::chrono::steady_clock::time_point> presentFrame(
-      const std::array<double, 3>& cursorUnit) override {
-    return view_.present(cursorUnit);
+    return p;
   }
 
   std::vector<CursorAction> pollInput() override {
     std::vector<CursorAction> out;
     for (const TrialViewAction& a : view_.poll()) {
+      if (a.escape) {
+        // The trial's clock keeps running while the question is up; its frames resume after.
+        if (confirmEnd()) return {};
+        continue;
+      }
       out.push_back(
           {a.confirm ? CursorAction::Kind::kConfirm : CursorAction::Kind::kMoveTo, a.unit, a.atS});
     }
@@ -69,14 +123,70 @@ class ViewerPresenter final : public StimulusPresenter {
 
   void endTrial() override {}
 
+  // Typed into a text box in the window; Enter finishes (an empty box saves no comment).
   std::string collectFeedback(const std::string& prompt) override {
-    std::cout << prompt << "\n" << std::flush;
-    std::string line;
-    std::getline(std::cin, line);
-    return line;
+    if (!openWindow()) return {};
+    view_.setTitle("DepthCue study: comments, press Enter to finish");
+    ScreenText t;
+    t.heading = "The session is complete. Thank you!";
+    t.lines = {prompt, "Type your comments, then press Enter."};
+    std::string typed;
+    auto k = view_.showScreen(t, true, &typed);
+    if (!k) std::fprintf(stderr, "[study] comments: %s\n", k.error().message.c_str());
+    return typed;
   }
 
  private:
+  Result<void> openWindow() {
+    if (opened_) return {};
+    const auto& d = protocol_.display;
+    TrialWindowOptions w;
+    w.monitor = d.monitor;
+    w.fullscreen = !d.windowPx;
+    w.sizePx = d.windowPx;
+    w.profileWidthMm = d.screenWidthMm;
+    w.profileWidthPx = d.resolutionPx[0];
+    w.title = "DepthCue study: " + protocol_.name;
+    if (auto ok = view_.open(w); !ok) return ok;
+    opened_ = true;
+    return {};
+  }
+
+  // Until Enter; Esc there asks whether to end the session.
+  Result<void> waitForEnter(const ScreenText& t, const std::string& title) {
+    for (;;) {
+      view_.setTitle(title);
+      auto k = view_.showScreen(t, true);
+      if (!k) return std::unexpected(k.error());
+      if (*k == ScreenKey::kEnter || *k == ScreenKey::kStopped) return {};
+      if (*k == ScreenKey::kEscape && confirmEnd()) return {};
+    }
+  }
+
+  // "Press Esc again to end the session": true (and the session ends) on a second Esc.
+  bool confirmEnd() {
+    ScreenText t;
+    t.heading = "End the session?";
+    t.lines = {"Press Esc again to end the session, any other key to continue.",
+               "Every trial completed so far is kept; the session can be resumed later."};
+    view_.setTitle("DepthCue study: end the session? Esc again ends it");
+    auto k = view_.showScreen(t, true);
+    ended_ = !k || *k == ScreenKey::kEscape || *k == ScreenKey::kStopped;
+    if (ended_) requestStop();
+    return ended_;
+  }
+
+  static const char* systemName(StudySystem s) {
+    return s == StudySystem::kXray ? "stereo X-ray" : "volume rendering";
+  }
+  static const char* cueName(CueCondition c) {
+    return c == CueCondition::kStereo   ? "stereo"
+           : c == CueCondition::kMotion ? "motion"
+                                        : "stereo + motion";
+  }
+
+  bool opened_ = false;
+  bool ended_ = false;
   const Protocol& protocol_;
   TrialView view_;
 };

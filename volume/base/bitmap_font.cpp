@@ -1,6 +1,6 @@
-#include "study/data/bitmap_font.h"
+#include "volume/base/bitmap_font.h"
 
-namespace dc::study {
+namespace dc {
 namespace {
 
 // ASCII 32..126, the classic 5×7 LCD font.
@@ -63,4 +63,4 @@ std::array<std::uint8_t, 5> glyph(char c) {
   return {g[0], g[1], g[2], g[3], g[4]};
 }
 
-}  // namespace dc::study
+}  // namespace dc
