@@ -3,9 +3,11 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 #include <utility>
 
@@ -170,6 +172,8 @@ struct TrialView::Impl {
   std::optional<TrialWindowOptions> windowOptions;
   std::function<bool()> stop;
   std::string label;
+  std::string shotDir;
+  int trialsBegun = 0;
   std::unique_ptr<RenderContext> ctx;
   std::unique_ptr<GlPresenter> presenter;
   FrameScratch scratch;
@@ -278,20 +282,38 @@ struct TrialView::Impl {
                  m ? m->widthMm : 0, m ? m->heightMm : 0);
   }
 
-  // The label beside the stimulus: above the image where there is room, else over its top.
+  // The label beside the stimulus: centred above the image where there is room, else over its
+  // top; smaller where a long one would not fit the window.
   Result<void> drawLabel() {
     if (label.empty()) return {};
-    const int scale = std::clamp(ctx->height() / 300, 2, 4);
+    const int fitScale = (ctx->width() - 8) / std::max(1, textWidthPx(label, 1) + 4);
+    const int scale = std::clamp(std::min(ctx->height() / 300, fitScale), 1, 4);
     const Image l = textLabel(label, scale);
     const glm::dvec4 r = presenter->imageRect();
-    const int x = std::max(0, static_cast<int>(r.x));
+    const int x = std::clamp(static_cast<int>(r.x + r.z / 2) - l.width / 2, 0,
+                             std::max(0, ctx->width() - l.width));
     const int y = std::max(0, static_cast<int>(r.y) - l.height - 4);
     return presenter->drawOverlay(l, x, y, ctx->height());
   }
 
+  // The frame drawn so far, as shotDir/kind.png, once per kind (before the swap).
+  void screenshot(const std::string& kind) {
+    if (shotDir.empty()) return;
+    const std::string path = shotDir + "/" + kind + ".png";
+    if (!shotsTaken.insert(kind).second) return;
+    if (auto ok = writeImage(path, ctx->readPixels()); !ok)
+      std::fprintf(stderr, "[study] screenshot: %s\n", ok.error().message.c_str());
+  }
+  std::set<std::string> shotsTaken;
+
   Result<void> drawScreen(const ScreenText& t) {
     const Image im = composeScreen(t, ctx->width(), ctx->height());
     if (auto ok = presenter->draw(im, ctx->width(), ctx->height()); !ok) return ok;
+    std::string kind;
+    for (char c : t.heading.substr(0, t.heading.find_first_of(".:!?")))
+      kind +=
+          std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '-';
+    screenshot(kind);
     return ctx->present();
   }
 };
@@ -304,6 +326,9 @@ void TrialView::setStopCheck(std::function<bool()> stop) {
 }
 void TrialView::setLabel(const std::string& text) {
   impl_->label = text;
+}
+void TrialView::setScreenshotDir(const std::string& dir) {
+  impl_->shotDir = dir;
 }
 void TrialView::setTitle(const std::string& title) {
   if (impl_->ctx) impl_->ctx->setTitle(title);
@@ -330,6 +355,7 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   s.started = false;
   s.frame = 0;
   s.input = {};
+  ++s.trialsBegun;
   s.ctx->setTitle(p.title);  // last: what the window shows from here belongs to this trial
   return {};
 }
@@ -443,6 +469,7 @@ Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursor
   if (auto ok = drawFrame(*s.scene, *s.presenter, *s.ctx, s.frame, s.cursor, s.scratch); !ok)
     return std::unexpected(ok.error());
   if (auto ok = s.drawLabel(); !ok) return std::unexpected(ok.error());
+  if (!s.started && s.trialsBegun <= 2) s.screenshot(strf("trial-%d", s.trialsBegun));
   if (auto ok = s.ctx->present(); !ok) return std::unexpected(ok.error());
   const auto shown = Clock::now();  // the swap returned
   if (!s.started) s.first = shown;
@@ -540,6 +567,7 @@ Result<ScreenKey> TrialView::showTarget(const std::array<double, 3>& targetUnit,
     const int frame = s.scene->frameAt(std::chrono::duration<double>(Clock::now() - t0).count());
     auto ok = drawFrame(*s.scene, *s.presenter, *s.ctx, frame, shown, s.scratch);
     if (ok) ok = s.drawLabel();
+    if (ok) s.screenshot("practice-target");
     if (ok) ok = s.ctx->present();
     if (!ok) {
       result = std::unexpected(ok.error());

@@ -93,6 +93,9 @@ class TrialView {
   // Drawn beside the stimulus in every frame of the trials that follow ("trial 3 of 12").
   void setLabel(const std::string& text);
   void setTitle(const std::string& title);
+  // Saves the first frame of each kind of screen (preparing, a block, a practice target, the
+  // comments box, the first frames of trials 1 and 2) as DIR/KIND.png: documentation and tests.
+  void setScreenshotDir(const std::string& dir);
   // Polled while waiting on screens: true ends the wait (a signal asked to stop).
   void setStopCheck(std::function<bool()> stop);
 

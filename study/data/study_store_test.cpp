@@ -147,6 +147,25 @@ TEST(StudyStore, ParticipantIdsAreStoredVerbatimAndNeverReused) {
   EXPECT_EQ(s->integrityCheck().value(), "ok");
 }
 
+TEST(StudyStore, AbortedSessionStaysUnfinishedAndKeepsItsTrials) {
+  // An aborted session is marked so but not finished (resumable); its trials stay; finishing
+  // it later stores UTF-8 comments byte for byte.
+  auto s = StudyStore::open(freshPath("aborted"));
+  ASSERT_TRUE(s);
+  auto ses = s->startSession(newSession("a1"));
+  ASSERT_TRUE(ses);
+  ASSERT_TRUE(s->recordTrial(trial(ses->sessionId, 0), timing(3)));
+  ASSERT_TRUE(s->markAborted(ses->sessionId));
+  auto found = s->findSession("a1").value().value();
+  EXPECT_TRUE(found.abortedAt.has_value());
+  EXPECT_FALSE(found.finishedAt.has_value());
+  EXPECT_EQ(s->completedTrials(ses->sessionId).value(), std::vector<int>{0});
+  const std::string comment = "motion was \"dizzying\" — 深さ";
+  ASSERT_TRUE(s->finishSession(ses->sessionId, comment));
+  EXPECT_EQ(s->feedback(ses->sessionId).value().value(), comment);
+  EXPECT_TRUE(s->findSession("a1").value().value().finishedAt.has_value());
+}
+
 TEST(StudyStore, ParticipantNumbersFollowEnrolment) {
   // Numbers (the Latin-square row) are 1, 2, 3 in enrolment order and reach the plan.
   auto s = StudyStore::open(freshPath("numbers"));

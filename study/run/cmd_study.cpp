@@ -21,7 +21,7 @@ namespace dc::study::cli {
 namespace {
 
 struct RunOpts {
-  std::string protocol, participant, db, script, feedback;
+  std::string protocol, participant, db, script, feedback, screenshots;
   bool headless = false, simulated = false, resume = false, quiet = false;
   std::uint64_t seed = 1;
   int trialDelayMs = 0;
@@ -66,7 +66,7 @@ int runStudy(const RunOpts& o) {
     h.feedback = o.feedback;
     presenter = std::make_unique<HeadlessPresenter>(*observer, h);
   } else {
-    auto p = makeViewerPresenter(*protocol);
+    auto p = makeViewerPresenter(*protocol, o.screenshots);
     if (!p) return report(p.error());
     presenter = std::move(*p);
   }
@@ -144,6 +144,9 @@ void registerRun(CLI::App& study, Action& selected) {
   run->add_flag("--resume", o->resume, "continue this participant's interrupted session");
   run->add_option("--feedback", o->feedback, "end-of-session comments (scripted runs)");
   run->add_flag("--quiet", o->quiet, "no progress lines");
+  run->add_option("--screenshots", o->screenshots,
+                  "the window saves the first frame of each kind of screen as DIR/KIND.png")
+      ->group("Testing");
   run->add_option("--trial-delay-ms", o->trialDelayMs, "testing: real pause before each trial")
       ->check(CLI::Range(0, 60000))
       ->group("Testing");

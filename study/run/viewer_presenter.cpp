@@ -18,8 +18,9 @@ namespace {
 
 class ViewerPresenter final : public StimulusPresenter {
  public:
-  explicit ViewerPresenter(const Protocol& p) : protocol_(p) {
+  ViewerPresenter(const Protocol& p, const std::string& screenshotDir) : protocol_(p) {
     view_.setStopCheck([] { return stopRequested(); });
+    view_.setScreenshotDir(screenshotDir);
   }
 
   std::string source() const override { return "human"; }
@@ -61,9 +62,9 @@ class ViewerPresenter final : public StimulusPresenter {
                                   const std::array<double, 3>& placed) override {
     view_.setTitle("DepthCue study: practice, the target is shown; press Enter");
     for (;;) {
-      auto k = view_.showTarget(st.trial.targetUnit, placed,
-                                "Practice: the cursor shows the true target; the small marker "
-                                "is yours. Press Enter to go on.");
+      auto k = view_.showTarget(
+          st.trial.targetUnit, placed,
+          "Practice: the cursor shows the true target, the blue dot your mark. Press Enter.");
       if (!k) return std::unexpected(k.error());
       if (*k != ScreenKey::kEscape) return {};
       if (confirmEnd()) return {};
@@ -193,10 +194,11 @@ class ViewerPresenter final : public StimulusPresenter {
 
 }  // namespace
 
-Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol& protocol) {
+Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol& protocol,
+                                                               const std::string& screenshotDir) {
   // Before any session is recorded: no display means no session, not an empty one to resume.
   if (auto ok = checkWindowSystem(); !ok) return std::unexpected(ok.error());
-  return std::make_unique<ViewerPresenter>(protocol);
+  return std::make_unique<ViewerPresenter>(protocol, screenshotDir);
 }
 
 }  // namespace dc::study

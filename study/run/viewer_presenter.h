@@ -4,13 +4,15 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "study/data/protocol.h"
 #include "study/run/stimulus_presenter.h"
 
 namespace dc::study {
 
+// screenshotDir: where the window saves the first frame of each kind of screen (empty: none).
 [[nodiscard]] Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(
-    const Protocol& protocol);
+    const Protocol& protocol, const std::string& screenshotDir = "");
 
 }  // namespace dc::study
