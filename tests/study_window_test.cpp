@@ -57,6 +57,10 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   // Every condition was made before the first trial, with progress on stderr.
   EXPECT_NE(r.err.find("[study] preparing 4 of 4 (volume"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("[study] prepared 4 condition(s)"), std::string::npos) << r.err;
+  // Prepared ahead, a trial's stimulus follows its turn within a second.
+  const auto wait = r.err.find("[study] longest wait for a trial's stimulus after its turn: ");
+  ASSERT_NE(wait, std::string::npos) << r.err;
+  EXPECT_LT(std::stod(r.err.substr(wait + 60)), 1000.0) << r.err.substr(wait);
   // The driver clicked and pressed Return while the window said "preparing": none of it may
   // become an answer (each answer comes a second after its trial's first frame, below).
   EXPECT_EQ(r.err.find("window_session: 0 inputs while preparing"), std::string::npos) << r.err;

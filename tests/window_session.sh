@@ -27,9 +27,11 @@ if [ -z "$w" ]; then
 fi
 k=${FIRST:-1}
 noise=0
-deadline=$((SECONDS + 300))
+deadline=$((SECONDS + 180))  # moved on whenever the window asks for something
 while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do
   title=$(xdotool getwindowname "$w" 2>/dev/null) || break
+  [ "$title" != "${last:-}" ] && deadline=$((SECONDS + 180))
+  last=$title
   case "$title" in
   *preparing*)
     shot preparing
@@ -76,4 +78,8 @@ while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do
   esac
 done
 echo "window_session: $noise inputs while preparing" >&2
+if kill -0 "$pid" 2>/dev/null && [ $SECONDS -ge $deadline ]; then
+  echo "window_session: the window stayed at \"$title\" for 180 s" >&2
+  kill "$pid"
+fi
 wait "$pid"

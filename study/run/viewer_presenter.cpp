@@ -3,6 +3,8 @@
 // into both eyes at its depth, and the participant's mouse, wheel and keys as cursor actions.
 #include "study/run/viewer_presenter.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <string>
 
@@ -126,6 +128,8 @@ class ViewerPresenter final : public StimulusPresenter {
 
   // Typed into a text box in the window; Enter finishes (an empty box saves no comment).
   std::string collectFeedback(const std::string& prompt) override {
+    std::fprintf(stderr, "[study] longest wait for a trial's stimulus after its turn: %.0f ms\n",
+                 longestBeginS_ * 1000.0);
     if (!openWindow()) return {};
     view_.setTitle("DepthCue study: comments, press Enter to finish");
     ScreenText t;
@@ -188,6 +192,7 @@ class ViewerPresenter final : public StimulusPresenter {
 
   bool opened_ = false;
   bool ended_ = false;
+  double longestBeginS_ = 0;  // the longest TrialView::begin (switching scenes)
   const Protocol& protocol_;
   TrialView view_;
 };
