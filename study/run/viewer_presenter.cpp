@@ -33,7 +33,12 @@ class ViewerPresenter final : public StimulusPresenter {
     if (auto ok = openWindow(); !ok) return ok;
     view_.setLabel(
         strf("trial %d of %d%s", st.number, st.count, st.trial.isPractice ? " (practice)" : ""));
-    return view_.begin(paramsFor(st));
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ok = view_.begin(paramsFor(st));
+    longestBeginS_ =
+        std::max(longestBeginS_,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return ok;
   }
 
   Result<void> prepareSession(const std::vector<TrialStimulus>& trials) override {
