@@ -114,6 +114,8 @@ struct DisplayProfile {
   double refreshHz = 60.0;
   double parallaxBudgetDeg = 1.5;  // seed 004: eye separation from a parallax budget
   StereoOutput stereoOutput = StereoOutput::kAnaglyph;
+  int monitor = 0;                             // the study window's monitor (0: the primary)
+  std::optional<std::array<int, 2>> windowPx;  // "window": [w, h]; absent: "fullscreen"
 };
 
 struct XraySettings {

@@ -14,6 +14,7 @@
 #include "study/run/dataset_features.h"
 #include "study/run/headless_presenter.h"
 #include "study/run/protocol_resources.h"
+#include "study/run/session_stop.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
@@ -24,7 +25,7 @@ namespace dc::study::cli {
 namespace {
 
 struct RunOpts {
-  std::string protocol, participant, db, script, feedback;
+  std::string protocol, participant, db, script, feedback, screenshots;
   bool headless = false, simulated = false, resume = false, quiet = false;
   std::uint64_t seed = 1;
   int trialDelayMs = 0;
@@ -72,7 +73,7 @@ int runStudy(const RunOpts& o) {
     h.feedback = o.feedback;
     presenter = std::make_unique<HeadlessPresenter>(*observer, h);
   } else {
-    auto p = makeViewerPresenter(*protocol);
+    auto p = makeViewerPresenter(*protocol, o.screenshots);
     if (!p) return report(p.error());
     presenter = std::move(*p);
   }
@@ -103,8 +104,23 @@ int runStudy(const RunOpts& o) {
     (void)o;
   };
   if (o.quiet) ro.committed = nullptr;
+  // From here Ctrl+C and SIGTERM end the session after its last committed trial.
+  installStopSignals();
   auto summary = runSession(*store, *session, *protocol, *presenter, ro);
   if (!summary) return report(summary.error());
+  if (summary->aborted) {
+    const int sig = stopSignal();
+    std::fprintf(
+        stderr,
+        "depthcue: session ended early (%s) after %d of %d trials; every committed "
+        "trial is kept: continue with --resume\n",
+        sig == 0   ? "Esc"
+        : sig == 2 ? "SIGINT"
+                   : "SIGTERM",
+        summary->trialsTotal - static_cast<int>(session->remaining.size()) + summary->trialsRun,
+        summary->trialsTotal);
+    return 1;
+  }
   if (!o.quiet) {
     std::printf("[study] session complete: %d trials run now, %d in all\n", summary->trialsRun,
                 summary->trialsTotal);
@@ -213,6 +229,9 @@ void registerRun(CLI::App& study, Action& selected) {
   run->add_flag("--resume", o->resume, "continue this participant's interrupted session");
   run->add_option("--feedback", o->feedback, "end-of-session comments (scripted runs)");
   run->add_flag("--quiet", o->quiet, "no progress lines");
+  run->add_option("--screenshots", o->screenshots,
+                  "the window saves the first frame of each kind of screen as DIR/KIND.png")
+      ->group("Testing");
   run->add_option("--trial-delay-ms", o->trialDelayMs, "testing: real pause before each trial")
       ->check(CLI::Range(0, 60000))
       ->group("Testing");

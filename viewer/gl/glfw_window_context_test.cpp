@@ -14,7 +14,8 @@ namespace dc::viewer {
 using namespace dc::volume;
 namespace {
 
-// Every key the viewer and the study act on maps to its own code; other keys to kOther.
+// Every key the viewer and the study act on maps to its own code (both Enters to kEnter);
+// other keys to kOther.
 TEST(GlfwWindowContext, TranslatesTheKeysTheViewerUses) {
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_ENTER), Key::kEnter);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_SPACE), Key::kSpace);
@@ -28,7 +29,7 @@ TEST(GlfwWindowContext, TranslatesTheKeysTheViewerUses) {
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_M), Key::kM);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_N), Key::kN);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_R), Key::kR);
-  EXPECT_EQ(keyFromGlfw(GLFW_KEY_KP_ENTER), Key::kOther);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_KP_ENTER), Key::kEnter);  // the keypad's Enter confirms too
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_A), Key::kOther);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_UNKNOWN), Key::kOther);
 }

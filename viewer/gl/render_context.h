@@ -42,6 +42,7 @@ struct InputHandlers {
   std::function<void(double x, double y)> mouseMove;
   std::function<void(MouseButton button, double x, double y)> mouseDown;  // on press
   std::function<void(double dy)> scroll;
+  std::function<void(unsigned codepoint)> text;  // typed characters (Unicode), for text boxes
 };
 
 class RenderContext {
