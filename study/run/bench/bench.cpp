@@ -65,12 +65,15 @@ std::string formatJson(const ViewerBenchResult& r) {
   j["parallax"] = r.parallax;
   j["peak_rss_mb"] = r.peakRssMb;
   for (const auto& row : r.rows) {
-    j["rows"].push_back({{"case", row.what},
-                         {"median_ms", row.medianMs},
-                         {"total_ms", row.totalMs},
-                         {"ratio_to_mono", row.ratio},
-                         {"fps", row.fps},
-                         {"error", row.error}});
+    nlohmann::json jr = {{"case", row.what},        {"median_ms", row.medianMs},
+                         {"total_ms", row.totalMs}, {"ratio_to_mono", row.ratio},
+                         {"fps", row.fps},          {"error", row.error}};
+    if (!row.checks.empty()) {
+      nlohmann::json checks = nlohmann::json::object();
+      for (const BenchCheck& c : row.checks) checks[c.name] = c.value;
+      jr["checks"] = std::move(checks);
+    }
+    j["rows"].push_back(std::move(jr));
   }
   return j.dump(2);
 }

@@ -32,6 +32,12 @@ using Clock = std::chrono::steady_clock;
 // Peak resident memory of this process, MiB (ru_maxrss).
 [[nodiscard]] double peakRssMiB();
 
+// A number behind a row's error text, by name (snake_case): what scripts read from the JSON.
+struct BenchCheck {
+  std::string name;
+  double value = 0;
+};
+
 // The viewer benches' table: one row per case, time beside error.
 struct ViewerBenchRow {
   std::string what;
@@ -40,6 +46,8 @@ struct ViewerBenchRow {
   double ratio = 0;     // against the reference case (0: not applicable)
   double fps = 0;       // presented frames per second (0: not applicable)
   std::string error;    // RMSE/max against the exact render, or what was checked
+  // The error's numbers, in the JSON only (the table shows `error`).
+  std::vector<BenchCheck> checks{};
 };
 
 struct ViewerBenchResult {

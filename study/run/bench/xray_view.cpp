@@ -31,14 +31,17 @@ struct XrayViewBenchParams {
 };
 
 // RMSE and max over the first channel of two one-channel images.
-std::string imageError(const Image& a, const Image& ref) {
+struct ImageError {
+  double rmse = 0, maxAbs = 0;
+};
+ImageError imageError(const Image& a, const Image& ref) {
   double se = 0, mx = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
     const double d = a.pixels[i] - ref.pixels[i];
     se += d * d;
     mx = std::max(mx, std::abs(d));
   }
-  return strf("RMSE %.2e, max %.2e vs step/4", std::sqrt(se / a.pixels.size()), mx);
+  return {std::sqrt(se / a.pixels.size()), mx};
 }
 
 Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewBenchParams& p) {
@@ -70,8 +73,14 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
     if (i > 0) ms.push_back(msSince(t));  // the first is a warm-up
   }
   const double drrMs = upperMedian(ms);
-  out.rows.push_back({strf("radiograph, step %.2g voxels", p.scene.drr.stepVoxels), drrMs, 0, 1.0,
-                      0, imageError(one, refImage)});
+  const ImageError e = imageError(one, refImage);
+  out.rows.push_back({strf("radiograph, step %.2g voxels", p.scene.drr.stepVoxels),
+                      drrMs,
+                      0,
+                      1.0,
+                      0,
+                      strf("RMSE %.2e, max %.2e vs step/4", e.rmse, e.maxAbs),
+                      {{"rmse_vs_quarter_step", e.rmse}, {"max_vs_quarter_step", e.maxAbs}}});
 
   // The scenes a trial builds: the pair, and the rocking sequence of the motion cues.
   XraySceneParams sp = p.scene;
@@ -80,8 +89,14 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   auto pair = XrayScene::fromVolume(volume, *g, sp);
   if (!pair) return std::unexpected(pair.error());
   double total = msSince(t0);
-  out.rows.push_back({"stereo pair scene (2 radiographs)", total / 2, total, total / drrMs, 0,
-                      strf("%lld radiographs", static_cast<long long>((*pair)->drrRenders()))});
+  const auto pairRenders = (*pair)->drrRenders();
+  out.rows.push_back({"stereo pair scene (2 radiographs)",
+                      total / 2,
+                      total,
+                      total / drrMs,
+                      0,
+                      strf("%lld radiographs", static_cast<long long>(pairRenders)),
+                      {{"radiographs", static_cast<double>(pairRenders)}}});
   sp.cue = Cue::kStereoMotion;
   sp.rockFrames = p.frames;
   t0 = Clock::now();
@@ -90,8 +105,12 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   total = msSince(t0);
   const auto renders = (*seq)->drrRenders();
   out.rows.push_back({strf("rocking sequence, %d frames x 2 eyes", p.frames),
-                      total / static_cast<double>(renders), total, total / drrMs, 0,
-                      strf("%lld radiographs", static_cast<long long>(renders))});
+                      total / static_cast<double>(renders),
+                      total,
+                      total / drrMs,
+                      0,
+                      strf("%lld radiographs", static_cast<long long>(renders)),
+                      {{"radiographs", static_cast<double>(renders)}}});
   t0 = Clock::now();
   auto composed = (*seq)->composedFrames();
   if (!composed) return std::unexpected(composed.error());
@@ -115,6 +134,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   const glm::dvec3 centre = 0.5 * (lo + hi), half = 0.3 * (hi - lo);
   std::vector<ImagePatch> patches;
   double worstPatch = 0, worstCentre = 0;
+  int patchChecks = 0, centreChecks = 0;  // frames compared (the centre: where the sprite shows)
   Image full, left, right;
   t0 = Clock::now();
   for (int i = 0; i < p.presentFrames; ++i) {
@@ -129,6 +149,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
     if (i % 60 == 0) {  // checks, outside the rate's meaning but inside its time
       Image patched = (*composed)[f];
       applyPatches(patches, patched);
+      ++patchChecks;
       if (auto ok = scene.present(f, &cursor, full); !ok) return std::unexpected(ok.error());
       for (std::size_t k = 0; k < full.pixels.size(); ++k)
         worstPatch =
@@ -137,16 +158,25 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
         return std::unexpected(ok.error());
       auto pr = scene.project(f, cursor.world());
       auto drawn = spriteCentre(left, scene.frame(f).left);
-      if (pr && drawn)
+      if (pr && drawn) {
         worstCentre = std::max(worstCentre, glm::length(*drawn - pr->views[0].pixel));
+        ++centreChecks;
+      }
     }
   }
   total = msSince(t0);
   out.rows.push_back(
-      {strf("present %d frames, moving cursor", p.presentFrames), total / p.presentFrames, total, 0,
+      {strf("present %d frames, moving cursor", p.presentFrames),
+       total / p.presentFrames,
+       total,
+       0,
        1000.0 * p.presentFrames / total,
        strf("patched = full redraw (max %.1e); cursor drawn %.3f px from its projection",
-            worstPatch, worstCentre)});
+            worstPatch, worstCentre),
+       {{"patched_frames_checked", static_cast<double>(patchChecks)},
+        {"patched_max_vs_full_redraw", worstPatch},
+        {"cursor_frames_checked", static_cast<double>(centreChecks)},
+        {"cursor_px_from_projection", worstCentre}}});
   out.peakRssMb = peakRssMiB();
   return out;
 }
