@@ -1,7 +1,8 @@
 // The X-ray scene in `depthcue view --system xray`: radiographs of a volume or a sequence from
 // files in every output mode, the cursor moved by scripted input and confirmed as markers that
 // `xray project` puts on the same pixels, sequence markers triangulated through the LODOX model,
-// a real window under Xvfb, and the refusals.
+// a real window under Xvfb, and the refusals. What a scene holds (frames, angles, the planned
+// pair) is read from the markers `depthcue view` prints and from makeXrayView's result.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,7 +15,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "study/run/view_xray.h"
 #include "tests/run_command.h"
+#include "viewer/stereo_options.h"
 #include "volume/image.h"
 
 namespace dc {
@@ -43,6 +46,26 @@ std::vector<nlohmann::json> jsonLines(const std::string& text) {
   for (std::string line; std::getline(in, line);)
     if (!line.empty() && line[0] == '{') out.push_back(nlohmann::json::parse(line));
   return out;
+}
+
+// A script that confirms the cursor where it starts (the volume's centre, or the centre of
+// rotation) on the first frame: the marker's line names the gantry angles of the frame shown.
+std::string confirmAtStart(const fs::path& dir) {
+  std::ofstream(dir / "enter.txt") << "0 key enter\n";
+  return " --input " + (dir / "enter.txt").string();
+}
+
+// The one marker line a run printed.
+nlohmann::json onlyMarker(const CommandResult& r) {
+  auto markers = jsonLines(r.out);
+  EXPECT_EQ(markers.size(), 1u) << r.out << r.err;
+  return markers.empty() ? nlohmann::json::object() : markers[0];
+}
+
+// The scene `depthcue view --system xray` builds for a request, with a fresh source cache.
+Result<study::XrayView> viewFor(const study::XrayViewRequest& r) {
+  study::XraySourceCache cache;
+  return study::makeXrayView(r, cache);
 }
 
 // `xray project` of a scanner point at a gantry angle: its pixel.
@@ -79,10 +102,14 @@ TEST(XrayViewCli, EveryOutputModeShowsThePair) {
                                          {"checkerboard", 800, 320},
                                          {"mono-left", 800, 320}}) {
     const fs::path shot = dir / (c.mode + ".png");
-    auto r = runCommand(kXview + "--mode " + c.mode + " --screenshot " + shot.string());
+    auto r = runCommand(kXview + "--mode " + c.mode + " --screenshot " + shot.string() +
+                        confirmAtStart(dir));
     ASSERT_EQ(r.status, 0) << c.mode << ": " << r.err;
-    EXPECT_NE(r.err.find("cue stereo: 1 frame(s), gantry 0.00° / 4.00°, window"), std::string::npos)
-        << r.err;
+    // The default pair: the left image at 0°, the right at 0° + 4°.
+    const auto m = onlyMarker(r);
+    ASSERT_TRUE(m.contains("left") && m.contains("right")) << c.mode << ": " << m.dump();
+    EXPECT_NEAR(m["left"]["theta_deg"].get<double>(), 0.0, 1e-9) << c.mode;
+    EXPECT_NEAR(m["right"]["theta_deg"].get<double>(), 4.0, 1e-9) << c.mode;
     auto im = readImage(shot.string());
     ASSERT_TRUE(im) << im.error().str();
     EXPECT_EQ(im->width, c.w) << c.mode;
@@ -153,42 +180,101 @@ TEST(XrayViewCli, PreparedSequenceWithTriangulatedMarkers) {
   const std::string index = (dir / "out" / "sequence.json").string();
   const std::string view =
       kExe + " view " + index + " --system xray --headless --geometry " + kGeometry + " ";
-  std::ofstream(dir / "c.txt") << "1 key c\n";  // the next cue from the same loaded sequence
+  // On the motion cue a marker names one image, at one of the sequence's angles; after C (the
+  // next cue, from the same loaded sequence) it names a pair one frame (10°) apart.
+  std::ofstream(dir / "c.txt") << "0 key enter\n1 key c\n2 key enter\n";
   auto motion =
       runCommand(view + "--cue motion --quit-after 3 --input " + (dir / "c.txt").string());
   ASSERT_EQ(motion.status, 0) << motion.err;
-  EXPECT_NE(motion.err.find("cue motion: 3 frame(s)"), std::string::npos) << motion.err;
-  EXPECT_NE(motion.err.find("cue stereo_motion: 2 frame(s), gantry 0.00° / 10.00°"),
-            std::string::npos)
-      << motion.err;
-  EXPECT_NE(motion.err.find("marker p at (5.00, -10.00, 790.00) mm"), std::string::npos)
-      << motion.err;
-  auto pairs = runCommand(view + "--cue stereo_motion --frames-apart 2 --mode side-by-side");
+  const auto marks = jsonLines(motion.out);
+  ASSERT_EQ(marks.size(), 2u) << motion.out;
+  ASSERT_TRUE(marks[0].contains("left")) << marks[0].dump();
+  EXPECT_FALSE(marks[0].contains("right")) << marks[0].dump();
+  const double shown = marks[0]["left"]["theta_deg"].get<double>();
+  EXPECT_NEAR(shown, 10.0 * std::round(shown / 10.0), 1e-9) << shown;
+  EXPECT_TRUE(shown >= 0.0 && shown <= 20.0) << shown;
+  ASSERT_TRUE(marks[1].contains("left") && marks[1].contains("right")) << marks[1].dump();
+  EXPECT_NEAR(
+      marks[1]["right"]["theta_deg"].get<double>() - marks[1]["left"]["theta_deg"].get<double>(),
+      10.0, 1e-9);
+  // Pairs 2 frames apart: the first and the last frame.
+  auto pairs = runCommand(view + "--cue stereo_motion --frames-apart 2 --mode side-by-side" +
+                          confirmAtStart(dir));
   ASSERT_EQ(pairs.status, 0) << pairs.err;
-  EXPECT_NE(pairs.err.find("1 frame(s), gantry 0.00° / 20.00°"), std::string::npos) << pairs.err;
+  const auto pair = onlyMarker(pairs);
+  ASSERT_TRUE(pair.contains("left") && pair.contains("right")) << pair.dump();
+  EXPECT_NEAR(pair["left"]["theta_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(pair["right"]["theta_deg"].get<double>(), 20.0, 1e-9);
   // The index `xray drr` prints carries its geometry: no --geometry needed.
   std::ofstream(dir / "in" / "index.json") << drr.out;
   auto own = runCommand(kExe + " view " + (dir / "in" / "index.json").string() +
-                        " --system xray --headless --frames-apart 1");
+                        " --system xray --headless --frames-apart 1" + confirmAtStart(dir));
   ASSERT_EQ(own.status, 0) << own.err;
-  EXPECT_NE(own.err.find("gantry 0.00° / 10.00°"), std::string::npos) << own.err;
+  const auto first = onlyMarker(own);
+  ASSERT_TRUE(first.contains("left") && first.contains("right")) << first.dump();
+  EXPECT_NEAR(first["left"]["theta_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(first["right"]["theta_deg"].get<double>(), 10.0, 1e-9);
+
+  // The scenes behind those runs: one frame per image on the motion cue, one per pair of
+  // neighbours on stereo-motion, and the sequence's marker triangulated back to its point.
+  study::XrayViewRequest req;
+  req.source = index;
+  req.geometry = kGeometry;
+  req.scene.cue = Cue::kMotion;
+  auto m = viewFor(req);
+  ASSERT_TRUE(m) << m.error().str();
+  EXPECT_EQ(m->scene->frameCount(), 3);
+  ASSERT_EQ(m->markers.size(), 1u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(m->markers[0][i], point[i].get<double>(), 5e-3) << i;
+  req.scene.cue = Cue::kStereoMotion;
+  auto sm = viewFor(req);
+  ASSERT_TRUE(sm) << sm.error().str();
+  ASSERT_EQ(sm->scene->frameCount(), 2);
+  for (int f = 0; f < 2; ++f) {
+    EXPECT_NEAR(sm->scene->frame(f).thetaLeftDeg, 10.0 * f, 1e-9) << f;
+    EXPECT_NEAR(sm->scene->frame(f).thetaRightDeg, 10.0 * f + 10.0, 1e-9) << f;
+  }
+  req.framesApart = 2;
+  auto apart = viewFor(req);
+  ASSERT_TRUE(apart) << apart.error().str();
+  ASSERT_EQ(apart->scene->frameCount(), 1);
+  EXPECT_NEAR(apart->scene->frame(0).thetaLeftDeg, 0.0, 1e-9);
+  EXPECT_NEAR(apart->scene->frame(0).thetaRightDeg, 20.0, 1e-9);
 }
 
 // --stereo-angle auto: the right image's angle planned so the pair's largest parallax meets
-// the display's budget; the bigger the budget, the wider the pair.
+// the display's budget; the bigger the budget, the wider the pair; the pair shown is the plan.
 TEST(XrayViewCli, StereoAnglePlannedForTheBudget) {
+  const fs::path dir = tempDir("depthcue_xview_plan");
   double angles[2] = {0, 0};
   for (int i = 0; i < 2; ++i) {
-    auto r = runCommand(kXview + "--stereo-angle auto --budget " + (i == 0 ? "0.5" : "1.0"));
+    const double budgetDeg = i == 0 ? 0.5 : 1.0;
+    auto r = runCommand(kXview + "--stereo-angle auto --budget " + std::to_string(budgetDeg) +
+                        confirmAtStart(dir));
     ASSERT_EQ(r.status, 0) << r.err;
-    const auto at = r.err.find("pair planned: 0.000° / ");
-    ASSERT_NE(at, std::string::npos) << r.err;
-    double largest = 0, target = 0;
-    ASSERT_EQ(std::sscanf(r.err.c_str() + at + std::string("pair planned: 0.000° / ").size(),
-                          "%lf°, largest parallax %lf of %lf px", &angles[i], &largest, &target),
-              3)
-        << r.err;
-    EXPECT_NEAR(largest, target, 0.1) << r.err;
+    const auto shown = onlyMarker(r);
+    ASSERT_TRUE(shown.contains("left") && shown.contains("right")) << shown.dump();
+    EXPECT_NEAR(shown["left"]["theta_deg"].get<double>(), 0.0, 1e-9);
+    angles[i] = shown["right"]["theta_deg"].get<double>();
+
+    // The same request in process: the budget on the default (desktop) display, as `view` makes it.
+    viewer::StereoOptions so;
+    so.budgetDeg = budgetDeg;
+    auto display = viewer::sceneParamsFromOptions(so);
+    ASSERT_TRUE(display) << display.error().str();
+    study::XrayViewRequest req;
+    req.source = "phantom:head:64";
+    req.geometry = kGeometry;
+    req.planBudget = xray::ParallaxBudget::onScreen(budgetDeg, display->display.viewingDistanceMm,
+                                                    display->display.mmPerPixelX());
+    auto v = viewFor(req);
+    ASSERT_TRUE(v) << v.error().str();
+    ASSERT_TRUE(v->plan.has_value());
+    EXPECT_TRUE(v->plan->met) << v->plan->message;
+    EXPECT_NEAR(v->plan->targetPx, req.planBudget->imagePx(), 1e-9);
+    EXPECT_NEAR(v->plan->maxParallaxPx, v->plan->targetPx, 0.1);
+    EXPECT_NEAR(v->scene->frame(0).thetaRightDeg, v->plan->secondThetaDeg, 1e-12);
+    EXPECT_NEAR(angles[i], v->plan->secondThetaDeg, 1e-4) << "the window shows another pair";
   }
   EXPECT_GT(angles[0], 0.0);
   EXPECT_GT(angles[1], angles[0]);
@@ -256,12 +342,17 @@ TEST(XrayViewCli, WindowMatchesHeadless) {
       for (int c = 0; c < 3; ++c)
         worst = std::max(worst, static_cast<double>(std::abs(a->at(x, y, c) - b->at(x, y, c))));
   EXPECT_LT(worst, 2.0 / 255.0);
-  std::ofstream(dir / "in.txt") << "1 key c\n";
+  // A marker on the pair, C, a marker on the motion cue: one image, one of the rocking angles.
+  std::ofstream(dir / "in.txt") << "0 key enter\n1 key c\n2 key enter\n";
   auto cue = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kExe +
                         " view phantom:head:32 --system xray --frames 5 --quit-after 4 --input " +
                         (dir / "in.txt").string());
   ASSERT_EQ(cue.status, 0) << cue.err;
-  EXPECT_NE(cue.err.find("cue motion: 5 frame(s)"), std::string::npos) << cue.err;
+  const auto marks = jsonLines(cue.out);
+  ASSERT_EQ(marks.size(), 2u) << cue.out << cue.err;
+  EXPECT_TRUE(marks[0].contains("right")) << marks[0].dump();
+  ASSERT_TRUE(marks[1].contains("left")) << marks[1].dump();
+  EXPECT_FALSE(marks[1].contains("right")) << marks[1].dump();
   // Quad-buffer needs a stereo framebuffer, which Mesa does not offer: one line, the other modes.
   auto quad = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kExe +
                          " view phantom:head:32 --system xray --mode quad-buffer --quit-after 1");
@@ -271,8 +362,9 @@ TEST(XrayViewCli, WindowMatchesHeadless) {
   EXPECT_NE(quad.err.find("side-by-side"), std::string::npos) << quad.err;
 }
 
-// bench xray-view prints error beside time for every row: the radiograph against a finer step,
-// patched frames against a full redraw (exactly equal), the cursor against its projection.
+// bench xray-view prints error beside time for every row, and the numbers behind the error:
+// the radiograph against a finer step, the radiographs each scene synthesised, patched frames
+// against a full redraw (exactly equal), the cursor against its projection.
 TEST(XrayViewCli, BenchPrintsErrorBesideTime) {
   auto r = runCommand(kExe +
                       " bench xray-view --source phantom:head:32 --width-px 64 --frames 4 "
@@ -285,13 +377,20 @@ TEST(XrayViewCli, BenchPrintsErrorBesideTime) {
     EXPECT_GT(row["median_ms"].get<double>(), 0.0) << row.dump();
     EXPECT_FALSE(row["error"].get<std::string>().empty()) << row.dump();
   }
-  EXPECT_NE(j["rows"][0]["error"].get<std::string>().find("vs step/4"), std::string::npos);
-  EXPECT_NE(j["rows"][2]["error"].get<std::string>().find("8 radiographs"), std::string::npos);
-  const std::string present = j["rows"][4]["error"];
-  EXPECT_NE(present.find("patched = full redraw (max 0.0e+00)"), std::string::npos) << present;
-  double px = 99;
-  ASSERT_EQ(std::sscanf(present.c_str() + present.find("cursor drawn") + 13, "%lf", &px), 1);
-  EXPECT_LT(px, 0.1) << present;
+  const auto& drr = j["rows"][0]["checks"];
+  ASSERT_TRUE(drr.contains("rmse_vs_quarter_step") && drr.contains("max_vs_quarter_step"))
+      << j["rows"][0].dump();
+  EXPECT_GT(drr["rmse_vs_quarter_step"].get<double>(), 0.0) << drr.dump();
+  EXPECT_GE(drr["max_vs_quarter_step"].get<double>(), drr["rmse_vs_quarter_step"].get<double>());
+  EXPECT_LT(drr["max_vs_quarter_step"].get<double>(), 0.01) << drr.dump();
+  EXPECT_EQ(j["rows"][1]["checks"]["radiographs"].get<double>(), 2.0) << j["rows"][1].dump();
+  EXPECT_EQ(j["rows"][2]["checks"]["radiographs"].get<double>(), 8.0) << j["rows"][2].dump();
+  const auto& present = j["rows"][4]["checks"];
+  ASSERT_TRUE(present.is_object()) << j["rows"][4].dump();
+  EXPECT_GE(present["patched_frames_checked"].get<double>(), 1.0) << present.dump();
+  EXPECT_EQ(present["patched_max_vs_full_redraw"].get<double>(), 0.0) << present.dump();
+  EXPECT_GE(present["cursor_frames_checked"].get<double>(), 1.0) << present.dump();
+  EXPECT_LT(present["cursor_px_from_projection"].get<double>(), 0.1) << present.dump();
   EXPECT_GT(j["rows"][4]["fps"].get<double>(), 0.0);
 }
 

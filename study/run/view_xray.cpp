@@ -147,6 +147,7 @@ Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache) 
     if (!plan) return std::unexpected(plan.error());
     params.thetaRightDeg = plan->secondThetaDeg;
     v.log.push_back("pair planned: " + plan->summary());
+    v.plan = *plan;
   }
   auto scene = XrayScene::fromVolume(*vol, *g, params);
   if (!scene) return std::unexpected(scene.error());

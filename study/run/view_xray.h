@@ -13,6 +13,7 @@
 #include "viewer/xray_scene.h"
 #include "volume/base/result.h"
 #include "volume/volume.h"
+#include "xray/stereo_plan.h"
 
 namespace dc::study {
 
@@ -30,6 +31,8 @@ struct XrayView {
   std::unique_ptr<viewer::XrayScene> scene;
   glm::dvec3 cursorStart{0};        // world: the volume's centre, or the centre of rotation
   std::vector<glm::dvec3> markers;  // a sequence's markers, triangulated (world)
+  // Set when the request's planBudget planned the right image's angle.
+  std::optional<xray::StereoPlan> plan;
   std::vector<std::string> log;  // the planned pair, the triangulated markers (residual, condition)
 };
 
