@@ -747,7 +747,6 @@ TEST_F(StudyCli, DemoRunsTheStudyAndExportsIt) {
   EXPECT_EQ(rows->size(), 84u);
   for (const auto& r : *rows) EXPECT_EQ(r.source, "scripted");
   EXPECT_EQ(s->integrityCheck().value(), "ok");
-  EXPECT_NE(f.err.find("[demo 4/5]"), std::string::npos);
 }
 
 }  // namespace

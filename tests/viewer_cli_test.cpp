@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "study/run/volume_scene_loader.h"
 #include "tests/run_command.h"
+#include "viewer/stereo_options.h"
 #include "volume/image.h"
 
 namespace dc {
@@ -125,14 +127,30 @@ TEST(ViewerCli, BadOptionsExitTwo) {
   EXPECT_EQ(period.status, 2);
 }
 
-// The motion cue runs headless and toe-in cameras render too.
+// The motion cue runs headless and toe-in cameras render too; the scene `view` loads for those
+// options holds the 3 frames asked for, from a toe-in rig (vertical parallax) 63 mm apart.
 TEST(ViewerCli, MotionAndToeIn) {
   auto r =
       runCommand(kView +
                  "--headless --cue stereo_motion --frames 3 --camera toe-in --eye-separation 63 "
                  "--mode anaglyph-grey --quit-after 4");
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("3 frame(s) precomputed"), std::string::npos) << r.err;
+  viewer::StereoOptions so;
+  so.size = 96;
+  so.cue = "stereo_motion";
+  so.frames = 3;
+  so.camera = "toe-in";
+  so.eyeSeparationMm = 63;
+  so.mode = "anaglyph-grey";
+  auto loaded = study::cli::loadVolumeScene("phantom:head:48", "", so);
+  ASSERT_TRUE(loaded) << loaded.error().str();
+  auto frames = loaded->scene->precompute();
+  ASSERT_TRUE(frames) << frames.error().str();
+  EXPECT_EQ(frames->size(), 3u);
+  auto rig = loaded->scene->rigAt(0);
+  ASSERT_TRUE(rig) << rig.error().str();
+  EXPECT_NEAR(rig->eyeSeparationMm(), 63.0, 1e-9);
+  EXPECT_GT(rig->parallaxReport().maxVerticalMm, 0.0) << "toe-in shows vertical parallax";
 }
 
 // render --stereo writes the composed pair headless at the layout's size, with its report.
