@@ -101,13 +101,19 @@ TEST(ParallelFor, OneThreadRunsInline) {
   for (const auto& id : ran) EXPECT_EQ(id, caller);
 }
 
-// The calling thread takes part in the work.
+// The calling thread takes part in the work: helpers hold their first item until the caller
+// has run one (10 s at most), so however the threads are scheduled, work is left for it.
 TEST(ParallelFor, CallerTakesPart) {
   const auto caller = std::this_thread::get_id();
   std::atomic<bool> callerRan{false};
   parallelFor(64, 4, [&](std::int64_t) {
-    if (std::this_thread::get_id() == caller) callerRan = true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (std::this_thread::get_id() == caller) {
+      callerRan = true;
+      return;
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!callerRan.load() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
   });
   EXPECT_TRUE(callerRan);
 }
