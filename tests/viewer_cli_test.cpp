@@ -15,6 +15,7 @@
 #include "study/run/volume_scene_loader.h"
 #include "tests/run_command.h"
 #include "viewer/stereo_options.h"
+#include "volume/base/format.h"
 #include "volume/image.h"
 
 namespace dc {
@@ -68,11 +69,12 @@ TEST(ViewerCli, WindowScreenshotMatchesHeadless) {
     const fs::path win = temp("depthcue_view_window_" + mode + ".png");
     const fs::path head = temp("depthcue_view_head_" + mode + ".png");
     fs::remove(win);
-    auto w =
-        runCommand(xvfb(kView + "--mode " + mode + " --quit-after 3 --screenshot " + win.string()));
+    auto w = runCommand(xvfb(strf("%s--mode %s --quit-after 3 --screenshot %s", kView.c_str(),
+                                  mode.c_str(), win.string().c_str())));
     ASSERT_EQ(w.status, 0) << w.err;
     EXPECT_NE(w.err.find("GLFW window"), std::string::npos) << w.err;
-    auto h = runCommand(kView + "--headless --mode " + mode + " --screenshot " + head.string());
+    auto h = runCommand(strf("%s--headless --mode %s --screenshot %s", kView.c_str(), mode.c_str(),
+                             head.string().c_str()));
     ASSERT_EQ(h.status, 0) << h.err;
     auto a = readImage(win.string());
     auto b = readImage(head.string());

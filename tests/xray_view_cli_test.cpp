@@ -34,7 +34,7 @@ const std::string kXview =
     kExe + " view phantom:head:64 --system xray --headless --geometry " + kGeometry + " ";
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / name;
+  fs::path d = fs::temp_directory_path() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
