@@ -220,7 +220,7 @@ Finished killAtRandom(Child c, std::mt19937& rng, int startupMs, bool startupToo
 std::map<int, Row> checkAfterRun(const std::string& path, const std::string& id,
                                  const std::vector<int>& announcedNow,
                                  const std::map<int, Row>& before) {
-  const auto rows = trialRows(path, id);
+  auto rows = trialRows(path, id);
   for (int i : announcedNow) {
     EXPECT_EQ(rows.count(i), 1u) << "announced trial " << i << " lost (" << id << ")";
   }
