@@ -12,7 +12,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "study/run/volume_scene_loader.h"
 #include "tests/run_command.h"
+#include "viewer/stereo_options.h"
+#include "volume/base/format.h"
 #include "volume/image.h"
 
 namespace dc {
@@ -66,11 +69,12 @@ TEST(ViewerCli, WindowScreenshotMatchesHeadless) {
     const fs::path win = temp("depthcue_view_window_" + mode + ".png");
     const fs::path head = temp("depthcue_view_head_" + mode + ".png");
     fs::remove(win);
-    auto w =
-        runCommand(xvfb(kView + "--mode " + mode + " --quit-after 3 --screenshot " + win.string()));
+    auto w = runCommand(xvfb(strf("%s--mode %s --quit-after 3 --screenshot %s", kView.c_str(),
+                                  mode.c_str(), win.string().c_str())));
     ASSERT_EQ(w.status, 0) << w.err;
     EXPECT_NE(w.err.find("GLFW window"), std::string::npos) << w.err;
-    auto h = runCommand(kView + "--headless --mode " + mode + " --screenshot " + head.string());
+    auto h = runCommand(strf("%s--headless --mode %s --screenshot %s", kView.c_str(), mode.c_str(),
+                             head.string().c_str()));
     ASSERT_EQ(h.status, 0) << h.err;
     auto a = readImage(win.string());
     auto b = readImage(head.string());
@@ -125,14 +129,30 @@ TEST(ViewerCli, BadOptionsExitTwo) {
   EXPECT_EQ(period.status, 2);
 }
 
-// The motion cue runs headless and toe-in cameras render too.
+// The motion cue runs headless and toe-in cameras render too; the scene `view` loads for those
+// options holds the 3 frames asked for, from a toe-in rig (vertical parallax) 63 mm apart.
 TEST(ViewerCli, MotionAndToeIn) {
   auto r =
       runCommand(kView +
                  "--headless --cue stereo_motion --frames 3 --camera toe-in --eye-separation 63 "
                  "--mode anaglyph-grey --quit-after 4");
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("3 frame(s) precomputed"), std::string::npos) << r.err;
+  viewer::StereoOptions so;
+  so.size = 96;
+  so.cue = "stereo_motion";
+  so.frames = 3;
+  so.camera = "toe-in";
+  so.eyeSeparationMm = 63;
+  so.mode = "anaglyph-grey";
+  auto loaded = study::cli::loadVolumeScene("phantom:head:48", "", so);
+  ASSERT_TRUE(loaded) << loaded.error().str();
+  auto frames = loaded->scene->precompute();
+  ASSERT_TRUE(frames) << frames.error().str();
+  EXPECT_EQ(frames->size(), 3u);
+  auto rig = loaded->scene->rigAt(0);
+  ASSERT_TRUE(rig) << rig.error().str();
+  EXPECT_NEAR(rig->eyeSeparationMm(), 63.0, 1e-9);
+  EXPECT_GT(rig->parallaxReport().maxVerticalMm, 0.0) << "toe-in shows vertical parallax";
 }
 
 // render --stereo writes the composed pair headless at the layout's size, with its report.
