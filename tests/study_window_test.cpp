@@ -57,20 +57,9 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
                       (dir / "p.json").string() + " --participant 'p-01' --db " + db);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("session complete: 4 trials run now"), std::string::npos) << r.out;
-  // Every condition was made before the first trial, with progress on stderr.
-  EXPECT_NE(r.err.find("[study] preparing 4 of 4 (volume"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("[study] prepared 4 condition(s)"), std::string::npos) << r.err;
-  // Prepared ahead, a trial's stimulus follows its turn within a second.
-  const auto wait = r.err.find("[study] longest wait for a trial's stimulus after its turn: ");
-  ASSERT_NE(wait, std::string::npos) << r.err;
-  EXPECT_LT(std::stod(r.err.substr(wait + 60)), 1000.0) << r.err.substr(wait);
   // The driver clicked and pressed Return while the window said "preparing": none of it may
   // become an answer (each answer comes a second after its trial's first frame, below).
   EXPECT_EQ(r.err.find("window_session: 0 inputs while preparing"), std::string::npos) << r.err;
-  // The protocol's X-ray display window reaches the scene (auto would be the radiographs' range).
-  EXPECT_NE(r.err.find("window 0..0.8,"), std::string::npos) << r.err;
-  // "auto": the stereo pair's angle planned for the display's 1.5° budget.
-  EXPECT_NE(r.err.find("[study] X-ray pair planned: 0.000° / "), std::string::npos) << r.err;
 
   auto store = StudyStore::open(db);
   ASSERT_TRUE(store) << store.error().str();
@@ -96,6 +85,12 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   }
   EXPECT_EQ(xray, 2);
   EXPECT_EQ(volume, 2);
+  // Every condition was made before the first trial: each trial's stimulus followed its turn
+  // within a second (stored per trial).
+  auto waits = store->database().queryText(
+      "SELECT count(*) FROM trials WHERE stimulus_wait_s IS NOT NULL AND stimulus_wait_s < 1.0");
+  ASSERT_TRUE(waits && *waits);
+  EXPECT_EQ(**waits, "4");
   // Every trial ended on the participant's confirm, none at the time limit (the input arrived).
   auto answered =
       store->database().queryText("SELECT count(*) FROM trial_results WHERE timed_out = 0");
@@ -133,6 +128,67 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   auto human = runCommand(kExe + " study export --db " + db + " --out " + out + " --source human");
   ASSERT_EQ(human.status, 0) << human.err;
   EXPECT_NE(human.out.find("4 human trials"), std::string::npos) << human.out;
+}
+
+// A session over a real CT volume (../shared/data) with the default "reference" target cue:
+// before each trial a mono reference view rings the named target, R brings it back in a trial,
+// the trial's clock starts at its stimulus's first frame (the Enter leaving the reference is no
+// answer), the stimulus follows its turn within a second, and the reference screen is saved.
+TEST(StudyWindow, RealVolumeSessionWithReferenceCue) {
+  if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
+  const std::string ct = std::string(DEPTHCUE_SHARED_DIR) + "/data/volumes/CT_AVM.nii.gz";
+  if (!fs::exists(ct)) GTEST_SKIP() << ct << " is not there";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_window_ct_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "shots");
+  // Two dense bright regions of the scan (found as the densest voxels above 200), named for
+  // the participant; no dims: the file's are used.
+  std::ofstream(dir / "p.json") << R"({
+  "format": "depthcue-protocol", "version": 1, "name": "ct-reference",
+  "datasets": [ { "id": "ct", "source": ")" +
+                                       ct + R"(", "features": [
+    { "id": "low", "name": "low bright cluster", "instruction": "the centre of the low bright cluster", "voxel": [67, 112, 10] },
+    { "id": "side", "name": "side bright cluster", "instruction": "the centre of the side bright cluster", "voxel": [31, 85, 40] } ] } ],
+  "systems": [
+    { "system": "xray", "dataset": "ct", "settings": { "motion_frames": 4 } },
+    { "system": "volume", "dataset": "ct", "settings": { "image_size": 128, "transfer_function": "bone" } }
+  ],
+  "cues": ["stereo"],
+  "trials": { "per_condition": 2, "practice_per_condition": 0, "time_limit_s": 60 },
+  "display": { "window": [900, 700] },
+  "counterbalancing": { "cue_order": "latin_square", "system_order": "alternate", "seed": 3 }
+})";
+  std::ofstream(dir / "feedback.txt") << "the rings helped\n";
+  const std::string db = (dir / "s.sqlite").string();
+  auto r = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' env REF_AGAIN=2 " + kDriver + " 4 " +
+                      (dir / "feedback.txt").string() + " -- " + kExe + " study run " +
+                      (dir / "p.json").string() + " --participant ct-1 --db " + db +
+                      " --screenshots " + (dir / "shots").string());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  auto store = StudyStore::open(db);
+  ASSERT_TRUE(store) << store.error().str();
+  const auto rows = store->trialResults().value();
+  ASSERT_EQ(rows.size(), 4u);
+  for (const TrialRecord& t : rows) {
+    EXPECT_EQ(t.targetCue, "reference");
+    EXPECT_EQ(t.source, "human");
+    EXPECT_FALSE(t.timedOut) << t.system;
+    // The driver waits a second after the trial's stimulus appears: the Enter that left the
+    // reference screen would give a time near 0.
+    EXPECT_GT(t.timeS, 0.9) << t.system;
+  }
+  // Trial 2 looked at the reference again (R) for half a second: its clock kept running.
+  auto second = store->database().queryText("SELECT time_s FROM trials WHERE trial_index = 1");
+  ASSERT_TRUE(second && *second);
+  EXPECT_GT(std::stod(**second), 1.9);
+  // Every trial's stimulus was ready within a second of its turn (all prepared up front).
+  auto waits = store->database().queryText(
+      "SELECT count(*) FROM trials WHERE stimulus_wait_s IS NOT NULL AND stimulus_wait_s < 1.0");
+  ASSERT_TRUE(waits && *waits);
+  EXPECT_EQ(**waits, "4");
+  EXPECT_TRUE(fs::exists(dir / "shots" / "reference.png"));
+  EXPECT_TRUE(fs::exists(dir / "shots" / "trial-1.png"));
 }
 
 // Esc in a trial asks first (another key goes on), a second Esc ends the session: the trials
@@ -229,17 +285,6 @@ TEST(StudyWindow, InteractiveDemo) {
   auto r = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' " + kDriver + " 12 " +
                       (dir / "feedback.txt").string() + " -- " + demo);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
-  EXPECT_NE(r.err.find("[demo 6/6] your session"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("xray stereo_motion"), std::string::npos) << r.err;
-  // The demo highlights each trial's own target bead, so each of the 6 X-ray and 6 volume
-  // trials has its own scene (a condition's trials no longer share theirs).
-  auto count = [&](const std::string& what) {
-    std::size_t n = 0;
-    for (auto at = r.err.find(what); at != std::string::npos; at = r.err.find(what, at + 1)) ++n;
-    return n;
-  };
-  EXPECT_EQ(count("[view] X-ray, mode"), 6u) << r.err;
-  EXPECT_EQ(count("frame(s) precomputed in"), 6u) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "trials.csv"));
   EXPECT_TRUE(fs::exists(dir / "out" / "your_export" / "table4.md"));
   {

@@ -8,6 +8,9 @@
 # pointer to (-40 + 7k, -20 + 5k) from the window's centre, presses Up k times and Return; at
 # the comments box it types FEEDBACK_FILE's first line and Return. With ESC_AT=k it instead
 # presses Esc in trial k, then another key (the session goes on), then Esc twice (it ends).
+# A trial's reference screen (title "... the target; press Enter") gets Return after half a
+# second; with REF_AGAIN=k the participant presses R in trial k, looks for half a second, and
+# presses Return to go back before answering.
 # FIRST=k starts at trial k (a resumed session). With SHOTS=DIR it saves the screen (import) at the first preparing screen and trial 1.
 # It reports "window_session: N inputs while preparing" on stderr; COMMAND's exit status is
 # its own.
@@ -45,6 +48,12 @@ while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do
     xdotool key Return
     sleep 0.5
     ;;
+  *"the target; press Enter"*)
+    sleep 0.5
+    shot reference
+    xdotool key Return
+    sleep 0.3
+    ;;
   *comments*)
     sleep 0.5
     xdotool type --delay 20 "$(head -n 1 "$feedback")"
@@ -60,6 +69,13 @@ while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do
     sleep 0.2
     for ((i = 0; i < k; i++)); do xdotool key Up; done
     sleep 0.2
+    if [ "${REF_AGAIN:-0}" = "$k" ]; then
+      xdotool key r
+      sleep 0.5
+      shot reference-again
+      xdotool key Return
+      sleep 0.5
+    fi
     if [ "${ESC_AT:-0}" = "$k" ]; then
       xdotool key Escape
       sleep 0.5

@@ -73,6 +73,39 @@ std::vector<std::string> wrapText(std::string_view text, int maxChars) {
   return out;
 }
 
+int pictureScale(int w, int h, int maxW, int maxH) {
+  if (w < 1 || h < 1 || maxW < 1 || maxH < 1) return 1;
+  const int up = std::min(maxW / w, maxH / h);
+  if (up >= 1) return up;
+  int k = 2;
+  while (w / k > maxW || h / k > maxH) ++k;
+  return -k;
+}
+
+namespace {
+
+// The picture drawn with its top-left at (x0, y0), each output pixel the nearest source pixel.
+void drawPicture(Image& out, const Image& pic, int x0, int y0, int scale) {
+  const int w = scale > 0 ? pic.width * scale : pic.width / -scale;
+  const int h = scale > 0 ? pic.height * scale : pic.height / -scale;
+  for (int y = 0; y < h; ++y) {
+    const int oy = y0 + y;
+    if (oy < 0 || oy >= out.height) continue;
+    const int sy = scale > 0 ? y / scale : y * -scale;
+    for (int x = 0; x < w; ++x) {
+      const int ox = x0 + x;
+      if (ox < 0 || ox >= out.width) continue;
+      const int sx = scale > 0 ? x / scale : x * -scale;
+      for (int c = 0; c < 3; ++c) {
+        const int sc = pic.channels >= 3 ? c : 0;
+        out.at(ox, oy, c) = std::clamp(pic.at(sx, sy, sc), 0.0f, 1.0f);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 Image composeScreen(const ScreenText& s, int width, int height) {
   Image out = blank(std::max(1, width), std::max(1, height));
   const int scale = std::clamp(height / 240, 2, 6);
@@ -89,11 +122,28 @@ Image composeScreen(const ScreenText& s, int width, int height) {
   if (s.entry) entry = wrapText(*s.entry + "_", maxChars - 2);
   const int barH = s.progress ? 3 * lineH : 0;
   const int boxH = s.entry ? (static_cast<int>(entry.size()) + 1) * lineH : 0;
-  int y = (height - static_cast<int>(rows.size()) * lineH - barH - boxH) / 2;
+  int picScale = 1, picW = 0, picH = 0;
+  if (s.picture && s.picture->width > 0 && s.picture->height > 0) {
+    picScale = pictureScale(s.picture->width, s.picture->height, width * 8 / 10, height * 6 / 10);
+    picW = picScale > 0 ? s.picture->width * picScale : s.picture->width / -picScale;
+    picH = picScale > 0 ? s.picture->height * picScale : s.picture->height / -picScale;
+  }
+  const int picSpace = picH > 0 ? picH + lineH : 0;
+  int y = (height - static_cast<int>(rows.size()) * lineH - barH - boxH - picSpace) / 2;
+  bool pictureDrawn = picH == 0;
   for (const auto& [text, heading] : rows) {
+    if (!pictureDrawn && !heading) {
+      drawPicture(out, *s.picture, (width - picW) / 2, y, picScale);
+      y += picSpace;
+      pictureDrawn = true;
+    }
     drawText(out, (width - textWidthPx(text, scale)) / 2, y, text, scale,
              heading ? kAccent : kText);
     y += lineH;
+  }
+  if (!pictureDrawn) {
+    drawPicture(out, *s.picture, (width - picW) / 2, y, picScale);
+    y += picSpace;
   }
   const int left = width / 10, span = width - 2 * left;
   if (s.progress) {

@@ -27,7 +27,15 @@ struct ScreenText {
   std::vector<std::string> lines;    // paragraphs, wrapped to the screen
   std::optional<double> progress;    // 0..1: a progress bar under the text
   std::optional<std::string> entry;  // a text box holding what was typed so far
+  // A picture (grey, RGB or RGBA) between the heading and the paragraphs, scaled by a whole
+  // factor (up to fit, or down) into at most 60 % of the height and 80 % of the width.
+  const volume::Image* picture = nullptr;
+  std::string shotName;  // the screenshot's name (TrialView::setScreenshotDir); else the heading's
 };
+
+// The whole scale factor composeScreen draws a w × h picture with into at most maxW × maxH:
+// an integer ≥ 1 when it fits enlarged, else 1/k for the smallest k that fits (as a negative −k).
+[[nodiscard]] int pictureScale(int w, int h, int maxW, int maxH);
 
 // The screen as an RGBA image of width × height: text centred, large enough to read at a
 // viewing distance (the font scale follows the height), white on dark grey.

@@ -53,5 +53,34 @@ TEST(ScreenText, ProgressBarFillsByFraction) {
   EXPECT_NEAR(static_cast<double>(full - filled(0.0)) / (quarter - filled(0.0)), 4.0, 0.2);
 }
 
+TEST(ScreenText, PictureIsScaledByAWholeFactorAndCentred) {
+  // A picture is enlarged by the largest whole factor that fits 80 % × 60 % of the screen (or
+  // shrunk by the smallest that does), drawn centred across, each pixel its source's colour.
+  EXPECT_EQ(pictureScale(100, 50, 800, 600), 8);
+  EXPECT_EQ(pictureScale(100, 100, 800, 360), 3);
+  EXPECT_EQ(pictureScale(1000, 100, 800, 600), -2);
+  EXPECT_EQ(pictureScale(2401, 10, 800, 600), -3);
+  EXPECT_EQ(pictureScale(2403, 10, 800, 600), -4);
+  volume::Image pic(10, 10, 3, 0.0f);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) pic.at(x, y, 0) = x < 5 ? 1.0f : 0.5f;
+  ScreenText t;
+  t.heading = "Find it";
+  t.lines = {"Press Enter."};
+  t.picture = &pic;
+  const volume::Image out = composeScreen(t, 1000, 500);  // picture ×30: 300 px
+  int x0 = out.width, x1 = -1, bright = 0;
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      if (out.at(x, y, 0) < 0.99f || out.at(x, y, 1) > 0.01f) continue;
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      ++bright;
+    }
+  EXPECT_EQ(bright, 150 * 300);  // the left half: 150 × 300 pixels of pure red
+  EXPECT_EQ(x0, (1000 - 300) / 2);
+  EXPECT_EQ(x1, x0 + 149);
+}
+
 }  // namespace
 }  // namespace dc::viewer

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "viewer/trial_view.h"
 #include "volume/image.h"
 #include "volume/transfer_function.h"
+#include "volume/volume.h"
 
 namespace dc::viewer {
 
@@ -35,6 +37,26 @@ struct ReferenceView {
   glm::dvec2 targetPx{0};  // the ring's centre: the target's projection
   double ringRadiusPx = 0;
 };
+// The reference view's plain image and projection for one trial's settings, made once and
+// ringed per target: a session's trials over one system and data set share it.
+class ReferenceRenderer {
+ public:
+  ~ReferenceRenderer();
+  // The volume must outlive the renderer.
+  [[nodiscard]] static Result<std::unique_ptr<ReferenceRenderer>> create(
+      const volume::Volume& volume, const TrialViewParams& p);
+  // The settings the reference depends on: two trials with equal keys share a renderer.
+  [[nodiscard]] static TrialViewParams key(const TrialViewParams& p);
+  [[nodiscard]] Result<ReferenceView> view(const std::array<double, 3>& targetUnit,
+                                           double targetRadiusUnit) const;
+  [[nodiscard]] const volume::Image& plain() const;
+
+ private:
+  ReferenceRenderer();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 [[nodiscard]] Result<ReferenceView> renderReferenceView(const TrialViewParams& p,
                                                         const std::array<double, 3>& targetUnit,
                                                         double targetRadiusUnit);

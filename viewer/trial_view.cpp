@@ -110,12 +110,15 @@ struct Input {
   int otherKeys = 0;  // keys that are neither Enter nor Esc (screens: "any other key")
   std::string typed;  // characters, for a text box
   int backspaces = 0;
+  bool reference = false;  // R
 };
 
 // The parameters a scene depends on: the window title does not.
 TrialViewParams sceneKey(TrialViewParams p) {
   p.title.clear();
-  p.instruction.clear();  // words only; a highlighted target does change the scene
+  p.instruction.clear();    // words only; a highlighted target does change the scene
+  p.referenceUnit.reset();  // the reference view is drawn apart from the stimulus
+  p.referenceRadiusUnit = 0;
   return p;
 }
 
@@ -177,6 +180,9 @@ struct TrialView::Impl {
   const Volume* volume = nullptr;
   LoopScene* scene = nullptr;  // the trial's scene, either system
   std::optional<TrialWindowOptions> windowOptions;
+  // Reference views' renderers, one per ReferenceRenderer::key, and the current trial's.
+  std::vector<std::pair<TrialViewParams, std::unique_ptr<ReferenceRenderer>>> references;
+  std::optional<TrialViewParams> currentTrial;
   std::function<bool()> stop;
   std::string label;
   std::string shotDir;
@@ -205,6 +211,9 @@ struct TrialView::Impl {
   [[nodiscard]] Result<void> buildScene(const TrialViewParams& p);
   // Makes `prep` the scene on the GPU; the one shown before keeps its frames compactly.
   [[nodiscard]] Result<void> activate(Prepared& prep);
+  // The reference renderer for a trial's settings, made (and kept) on first use.
+  [[nodiscard]] Result<const ReferenceRenderer*> reference(const TrialViewParams& p);
+  [[nodiscard]] Result<const Volume*> loadVolume(const std::string& source);
 
   Input takeInput() { return std::exchange(input, Input{}); }
   // Handles pending events and forgets them: nothing that arrived before now is an answer.
@@ -258,7 +267,10 @@ struct TrialView::Impl {
         input.escape = true;
       else if (key == Key::kBackspace)
         ++input.backspaces;
-      else
+      else if (key == Key::kR) {
+        input.reference = true;
+        ++input.otherKeys;
+      } else
         ++input.otherKeys;
     };
     h.text = [this](unsigned c) { appendUtf8(input.typed, c); };
@@ -320,10 +332,11 @@ struct TrialView::Impl {
   Result<void> drawScreen(const ScreenText& t) {
     const Image im = composeScreen(t, ctx->width(), ctx->height());
     if (auto ok = presenter->draw(im, ctx->width(), ctx->height()); !ok) return ok;
-    std::string kind;
-    for (char c : t.heading.substr(0, t.heading.find_first_of(".:!?")))
-      kind +=
-          std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '-';
+    std::string kind = t.shotName;
+    if (kind.empty())
+      for (char c : t.heading.substr(0, t.heading.find_first_of(".:!?")))
+        kind +=
+            std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '-';
     screenshot(kind);
     return ctx->present();
   }
@@ -363,6 +376,7 @@ Result<void> TrialView::begin(const TrialViewParams& p) {
   } else if (auto ok = s.buildScene(p); !ok) {  // not prepared ahead: made now
     return ok;
   }
+  s.currentTrial = p;
   s.started = false;
   s.frame = 0;
   s.input = {};
@@ -380,28 +394,43 @@ Result<void> TrialView::prepare(const std::vector<TrialViewParams>& trials) {
     for (const auto& q : s.prepared) known = known || q->key == key;
     if (!known) todo.push_back(key);
   }
+  // Each system and data set with a reference target needs its reference view's image once.
+  std::vector<TrialViewParams> refs;
+  for (const TrialViewParams& t : trials) {
+    if (!t.referenceUnit) continue;
+    const TrialViewParams key = ReferenceRenderer::key(t);
+    bool known = std::find(refs.begin(), refs.end(), key) != refs.end();
+    for (const auto& r : s.references) known = known || r.first == key;
+    if (!known) refs.push_back(key);
+  }
+  const std::size_t total = todo.size() + refs.size();
   const auto t0 = Clock::now();
-  for (std::size_t i = 0; i < todo.size(); ++i) {
+  for (std::size_t i = 0; i < total; ++i) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     std::string eta = "estimating the time left";
-    if (i > 0) eta = strf("about %.0f s left", elapsed / i * (todo.size() - i));
+    if (i > 0) eta = strf("about %.0f s left", elapsed / i * (total - i));
+    const TrialViewParams& item = i < todo.size() ? todo[i] : refs[i - todo.size()];
     const std::string what =
-        std::string(toString(todo[i].system)) + " " + std::string(toString(todo[i].cue));
-    std::fprintf(stderr, "[study] preparing %zu of %zu (%s): %.0f s so far, %s\n", i + 1,
-                 todo.size(), what.c_str(), elapsed, eta.c_str());
+        i < todo.size() ? std::string(toString(item.system)) + " " + std::string(toString(item.cue))
+                        : std::string(toString(item.system)) + " reference";
+    std::fprintf(stderr, "[study] preparing %zu of %zu (%s): %.0f s so far, %s\n", i + 1, total,
+                 what.c_str(), elapsed, eta.c_str());
     if (s.ctx) {
       ScreenText t;
       t.heading = "Preparing the session...";
-      t.lines = {strf("Making the pictures of condition %zu of %zu (%s).", i + 1, todo.size(),
-                      what.c_str()),
+      t.lines = {strf("Making the pictures %zu of %zu (%s).", i + 1, total, what.c_str()),
                  eta + ". Please wait."};
-      t.progress = static_cast<double>(i) / todo.size();
+      t.progress = static_cast<double>(i) / total;
       s.ctx->setTitle("DepthCue study: preparing");
       (void)s.dropPendingInput();
       if (auto ok = s.drawScreen(t); !ok) return ok;
     }
     if (s.stop && s.stop()) return {};
-    if (auto ok = s.buildScene(todo[i]); !ok) return ok;
+    if (i < todo.size()) {
+      if (auto ok = s.buildScene(item); !ok) return ok;
+    } else if (auto r = s.reference(item); !r) {
+      return std::unexpected(r.error());
+    }
   }
   std::size_t bytes = 0;
   for (auto& q : s.prepared) {
@@ -409,10 +438,10 @@ Result<void> TrialView::prepare(const std::vector<TrialViewParams>& trials) {
     bytes += q->scene->frameBytes();
   }
   std::fprintf(stderr,
-               "[study] prepared %zu condition(s) in %.1f s: frames %.0f MB held (8-bit when not "
-               "shown), peak memory %.0f MB\n",
-               todo.size(), std::chrono::duration<double>(Clock::now() - t0).count(), bytes / 1e6,
-               peakRssMb());
+               "[study] prepared %zu condition(s) and %zu reference view(s) in %.1f s: frames %.0f "
+               "MB held (8-bit when not shown), peak memory %.0f MB\n",
+               todo.size(), refs.size(), std::chrono::duration<double>(Clock::now() - t0).count(),
+               bytes / 1e6, peakRssMb());
   return {};
 }
 
@@ -430,15 +459,11 @@ Result<void> TrialView::Impl::activate(Prepared& prep) {
 
 Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
   Impl& s = *this;
-  auto it = s.volumes.find(p.source);
-  if (it == s.volumes.end()) {
-    auto v = openVolume(p.source);
-    if (!v) return std::unexpected(v.error());
-    it = s.volumes.emplace(p.source, std::make_unique<Volume>(std::move(*v))).first;
-  }
+  auto volume = s.loadVolume(p.source);
+  if (!volume) return std::unexpected(volume.error());
   Prepared prep;
   prep.key = sceneKey(p);
-  prep.volume = it->second.get();
+  prep.volume = *volume;
   const VolumeSceneParams params = sceneParams(p);
   switch (p.system) {
     case StudySystem::kXray: {
@@ -517,6 +542,10 @@ std::vector<TrialViewAction> TrialView::poll() {
     TrialViewAction esc{false, s.unitFromWorld(s.cursor.world()), t};
     esc.escape = true;
     out.push_back(esc);
+  } else if (s.input.reference && s.currentTrial && s.currentTrial->referenceUnit) {
+    TrialViewAction ref{false, s.unitFromWorld(s.cursor.world()), t};
+    ref.reference = true;
+    out.push_back(ref);
   } else if (s.input.confirm) {
     out.push_back({true, {}, t});
   }
@@ -610,53 +639,79 @@ void drawRing(Image& image, const glm::dvec2& centre, double radiusPx, const glm
   }
 }
 
-Result<ReferenceView> renderReferenceView(const TrialViewParams& trial,
-                                          const std::array<double, 3>& targetUnit,
-                                          double targetRadiusUnit) {
-  TrialViewParams p = trial;
-  p.cue = Cue::kMotion;  // one image, no second eye
-  p.xray.motionFrames = 1;
-  p.highlightUnit.reset();
-  auto volume = openVolume(p.source);
-  if (!volume) return std::unexpected(volume.error());
-  const VolumeSceneParams params = sceneParams(p);
-  const glm::dvec3 voxel = volume->voxelFromUnit({targetUnit[0], targetUnit[1], targetUnit[2]});
-  const glm::dvec3 centre(volume->worldFromVoxel() * glm::dvec4(voxel, 1.0));
-  const auto box = volume->worldBounds();
-  const glm::dvec3 side = box[1] - box[0];
-  const double radiusWorld = targetRadiusUnit * std::max({side.x, side.y, side.z});
-  ReferenceView out;
-  std::function<Result<glm::dvec2>(const glm::dvec3&)> project;
+struct ReferenceRenderer::Impl {
+  const Volume* volume = nullptr;
   std::unique_ptr<XrayScene> xray;
   std::unique_ptr<VolumeScene> vscene;
   std::optional<StereoRig> rig;
-  if (p.system == StudySystem::kXray) {
-    auto scene = xrayScene(*volume, p, params.mode);
-    if (!scene) return std::unexpected(scene.error());
-    xray = std::move(*scene);
-    out.plain = xray->frame(0).left;
-    project = [&](const glm::dvec3& w) -> Result<glm::dvec2> {
+  Image plain;
+
+  Result<glm::dvec2> project(const glm::dvec3& w) const {
+    if (xray) {
       auto pr = xray->project(0, w);
       if (!pr) return std::unexpected(pr.error());
       return pr->views[0].pixel;
-    };
+    }
+    return glm::dvec2(rig->project(Eye::kCentre, w));
+  }
+};
+
+ReferenceRenderer::ReferenceRenderer() : impl_(std::make_unique<Impl>()) {}
+ReferenceRenderer::~ReferenceRenderer() = default;
+
+TrialViewParams ReferenceRenderer::key(const TrialViewParams& trial) {
+  TrialViewParams p = sceneKey(trial);
+  p.cue = Cue::kMotion;  // one image, no second eye
+  p.xray.motionFrames = 1;
+  p.highlightUnit.reset();
+  p.highlightRadiusUnit = 0;
+  return p;
+}
+
+Result<std::unique_ptr<ReferenceRenderer>> ReferenceRenderer::create(const Volume& volume,
+                                                                     const TrialViewParams& trial) {
+  const TrialViewParams p = key(trial);
+  const VolumeSceneParams params = sceneParams(p);
+  std::unique_ptr<ReferenceRenderer> out(new ReferenceRenderer());
+  Impl& r = *out->impl_;
+  r.volume = &volume;
+  if (p.system == StudySystem::kXray) {
+    auto scene = xrayScene(volume, p, params.mode);
+    if (!scene) return std::unexpected(scene.error());
+    r.xray = std::move(*scene);
+    r.plain = r.xray->frame(0).left;
   } else {
     auto tf = resolveTransferFunction(p.transferFunction);
     if (!tf) return std::unexpected(tf.error());
-    auto scene = VolumeScene::create(*volume, *tf, params);
+    auto scene = VolumeScene::create(volume, *tf, params);
     if (!scene) return std::unexpected(scene.error());
-    vscene = std::move(*scene);
-    auto f = vscene->renderFrame(0.0);
+    r.vscene = std::move(*scene);
+    auto f = r.vscene->renderFrame(0.0);
     if (!f) return std::unexpected(f.error());
-    out.plain = std::move(f->left);
-    auto r = vscene->rigAt(0.0);
-    if (!r) return std::unexpected(r.error());
-    rig = std::move(*r);
-    project = [&](const glm::dvec3& w) -> Result<glm::dvec2> {
-      return glm::dvec2(rig->project(Eye::kCentre, w));
-    };
+    r.plain = std::move(f->left);
+    auto rig = r.vscene->rigAt(0.0);
+    if (!rig) return std::unexpected(rig.error());
+    r.rig = std::move(*rig);
   }
-  auto c = project(centre);
+  return out;
+}
+
+const Image& ReferenceRenderer::plain() const {
+  return impl_->plain;
+}
+
+Result<ReferenceView> ReferenceRenderer::view(const std::array<double, 3>& targetUnit,
+                                              double targetRadiusUnit) const {
+  const Impl& r = *impl_;
+  const Volume& volume = *r.volume;
+  const glm::dvec3 voxel = volume.voxelFromUnit({targetUnit[0], targetUnit[1], targetUnit[2]});
+  const glm::dvec3 centre(volume.worldFromVoxel() * glm::dvec4(voxel, 1.0));
+  const auto box = volume.worldBounds();
+  const glm::dvec3 side = box[1] - box[0];
+  const double radiusWorld = targetRadiusUnit * std::max({side.x, side.y, side.z});
+  ReferenceView out;
+  out.plain = r.plain;
+  auto c = r.project(centre);
   if (!c) return std::unexpected(c.error());
   out.targetPx = *c;
   // The ring clears the target's outline (its six axis points' projections) by half again.
@@ -664,7 +719,7 @@ Result<ReferenceView> renderReferenceView(const TrialViewParams& trial,
   for (int a = 0; a < 3; ++a) {
     glm::dvec3 q = centre;
     q[a] += radiusWorld;
-    auto e = project(q);
+    auto e = r.project(q);
     if (!e) return std::unexpected(e.error());
     extentPx = std::max(extentPx, glm::length(*e - *c));
   }
@@ -672,6 +727,56 @@ Result<ReferenceView> renderReferenceView(const TrialViewParams& trial,
   out.image = out.plain;
   drawRing(out.image, out.targetPx, out.ringRadiusPx, {0.1f, 1.0f, 0.2f});
   return out;
+}
+
+Result<ReferenceView> renderReferenceView(const TrialViewParams& trial,
+                                          const std::array<double, 3>& targetUnit,
+                                          double targetRadiusUnit) {
+  auto volume = openVolume(trial.source);
+  if (!volume) return std::unexpected(volume.error());
+  auto renderer = ReferenceRenderer::create(*volume, trial);
+  if (!renderer) return std::unexpected(renderer.error());
+  return (*renderer)->view(targetUnit, targetRadiusUnit);
+}
+
+Result<const Volume*> TrialView::Impl::loadVolume(const std::string& source) {
+  auto it = volumes.find(source);
+  if (it == volumes.end()) {
+    auto v = openVolume(source);
+    if (!v) return std::unexpected(v.error());
+    it = volumes.emplace(source, std::make_unique<Volume>(std::move(*v))).first;
+  }
+  return it->second.get();
+}
+
+Result<const ReferenceRenderer*> TrialView::Impl::reference(const TrialViewParams& p) {
+  const TrialViewParams key = ReferenceRenderer::key(p);
+  for (const auto& [k, r] : references)
+    if (k == key) return r.get();
+  auto v = loadVolume(p.source);
+  if (!v) return std::unexpected(v.error());
+  auto r = ReferenceRenderer::create(**v, key);
+  if (!r) return std::unexpected(r.error());
+  references.emplace_back(key, std::move(*r));
+  return references.back().second.get();
+}
+
+bool TrialView::hasReference() const {
+  return impl_->currentTrial && impl_->currentTrial->referenceUnit;
+}
+
+Result<ScreenKey> TrialView::showReference(const ScreenText& text) {
+  Impl& s = *impl_;
+  if (!hasReference()) return ScreenKey::kEnter;
+  const TrialViewParams& p = *s.currentTrial;
+  auto r = s.reference(p);
+  if (!r) return std::unexpected(r.error());
+  auto view = (*r)->view(*p.referenceUnit, p.referenceRadiusUnit);
+  if (!view) return std::unexpected(view.error());
+  ScreenText t = text;
+  t.picture = &view->image;
+  if (t.shotName.empty()) t.shotName = "reference";
+  return showScreen(t, true);
 }
 
 Result<ScreenKey> TrialView::showScreen(const ScreenText& text, bool wait, std::string* typed) {

@@ -54,6 +54,10 @@ struct TrialViewParams {
   std::string instruction;                             // "the red bead"
   std::optional<std::array<double, 3>> highlightUnit;  // the target's centre (unit cube)
   double highlightRadiusUnit = 0;                      // its radius (unit cube)
+  // With the "reference" cue: the target shown ringed in a mono reference view before the
+  // trial and on request (R) during it; the stimulus itself is unchanged.
+  std::optional<std::array<double, 3>> referenceUnit;  // the target's centre (unit cube)
+  double referenceRadiusUnit = 0;                      // its radius (unit cube); 0: a point
 
   bool operator==(const TrialViewParams&) const = default;
 };
@@ -61,8 +65,9 @@ struct TrialViewParams {
 struct TrialViewAction {
   bool confirm = false;  // else: the cursor moved to `unit`
   std::array<double, 3> unit{};
-  double atS = 0;       // seconds after the trial's first frame
-  bool escape = false;  // Esc: the participant or researcher wants to end the session
+  double atS = 0;          // seconds after the trial's first frame
+  bool escape = false;     // Esc: the participant or researcher wants to end the session
+  bool reference = false;  // R: the participant asks to see the reference view again
 };
 
 // The session's window: full screen on a monitor, or a fixed size (else each trial's size),
@@ -110,6 +115,12 @@ class TrialView {
   [[nodiscard]] Result<ScreenKey> showTarget(const std::array<double, 3>& targetUnit,
                                              const std::array<double, 3>& placedUnit,
                                              const std::string& text);
+  // The current trial's reference view (its referenceUnit ringed; made in prepare, else now)
+  // on a screen with `text`, until Enter, Esc or the stop check. Nothing to show (the trial
+  // has no reference target): kEnter at once.
+  [[nodiscard]] Result<ScreenKey> showReference(const ScreenText& text);
+  // Whether the current trial has a reference view.
+  [[nodiscard]] bool hasReference() const;
   // Drawn beside the stimulus in every frame of the trials that follow ("trial 3 of 12").
   void setLabel(const std::string& text);
   void setTitle(const std::string& title);

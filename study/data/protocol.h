@@ -73,10 +73,12 @@ inline constexpr EnumNames<SystemOrder, 2> kSystemOrderNames{{
     {SystemOrder::kFixed, "fixed"},
 }};
 
-// trials.target_cue: how the participant is told which feature to mark: the target drawn
-// distinct in the stimulus (both eyes, every motion frame), or the feature's instruction alone.
-enum class TargetCue { kHighlight, kText };
-inline constexpr EnumNames<TargetCue, 2> kTargetCueNames{{
+// trials.target_cue: how the participant is told which feature to mark: before the trial (and
+// on request during it) a mono reference view with the target ringed; the target drawn distinct
+// in the stimulus (both eyes, every motion frame); or the feature's instruction alone.
+enum class TargetCue { kReference, kHighlight, kText };
+inline constexpr EnumNames<TargetCue, 3> kTargetCueNames{{
+    {TargetCue::kReference, "reference"},
     {TargetCue::kHighlight, "highlight"},
     {TargetCue::kText, "text"},
 }};
@@ -148,7 +150,7 @@ struct TrialSettings {
   int practicePerCondition = 1;
   double timeLimitS = 300.0;  // a trial still open then ends with the cursor where it is
   std::array<double, 3> cursorStart{0.5, 0.5, 0.5};
-  TargetCue targetCue = TargetCue::kText;  // "target_cue"
+  TargetCue targetCue = TargetCue::kReference;  // "target_cue"
 };
 
 struct Counterbalancing {

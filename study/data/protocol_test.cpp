@@ -250,7 +250,8 @@ TEST(Protocol, SettingsAreTypedWhenRead) {
 
 TEST(Protocol, FeaturesCarryNamesAndInstructionsAndTheTargetCue) {
   // A feature's name and instruction are read (the name defaults to the id); target_cue is
-  // "text" unless the protocol chooses "highlight"; anything else is an error on its line.
+  // "reference" unless the protocol chooses "highlight" or "text"; anything else is an error on
+  // its line.
   const std::string text = R"({"format": "depthcue-protocol", "version": 1, "name": "n",
     "datasets": [{"id": "ct", "source": "phantom:head:10", "features": [
       {"id": "nasal", "name": "nasal bone", "instruction": "the tip of the nasal bone",
@@ -260,7 +261,7 @@ TEST(Protocol, FeaturesCarryNamesAndInstructionsAndTheTargetCue) {
     "cues": ["stereo"], "trials": {"per_condition": 1}})";
   auto p = parseProtocol(text, "n.json", ".");
   ASSERT_TRUE(p) << messages(p.error());
-  EXPECT_EQ(p->trials.targetCue, TargetCue::kText);
+  EXPECT_EQ(p->trials.targetCue, TargetCue::kReference);
   const auto& f = p->datasets[0].features;
   EXPECT_EQ(f[0].name, "nasal bone");
   EXPECT_EQ(f[0].instruction, "the tip of the nasal bone");
@@ -272,7 +273,7 @@ TEST(Protocol, FeaturesCarryNamesAndInstructionsAndTheTargetCue) {
   auto bad = parseProtocol(glow, "n.json", ".");
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error()[0].str(),
-            "n.json:8: trials.target_cue = \"glow\" is not one of: highlight, text");
+            "n.json:8: trials.target_cue = \"glow\" is not one of: reference, highlight, text");
 }
 
 TEST(Protocol, HighlightNeedsFeaturesWithAnExtent) {

@@ -101,10 +101,13 @@ CREATE VIEW trial_results AS
 )sql";
 
 // Version 4: sessions ended early (Esc, SIGINT, SIGTERM) are marked aborted; they stay
-// unfinished, so --resume continues them.
+// unfinished, so --resume continues them. trials.stimulus_wait_s: how long the participant
+// waited, after the trial's turn came, for its stimulus to be ready (a window's scene switch;
+// NULL where no window showed it).
 constexpr const char* kV4 = R"sql(
 ALTER TABLE sessions ADD COLUMN aborted_at TEXT;
 ALTER TABLE sessions ADD COLUMN aborted_count INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN stimulus_wait_s REAL;
 )sql";
 
 constexpr std::array<Migration, 4> kMigrations{{{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}}};

@@ -289,12 +289,12 @@ Result<void> StudyStore::recordTrial(const TrialRecord& t, const FrameTiming& ti
   auto st = db_.prepare(
       "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature, "
       "target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, timed_out, "
-      "completed_at, target_cue) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "completed_at, target_cue, stimulus_wait_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return std::unexpected(fail(st.error()));
   DC_DB_TRY(st->bindAll(t.sessionId, t.trialIndex, t.system, t.cue, t.isPractice ? 1 : 0, t.dataset,
                         t.feature, t.target[0], t.target[1], t.target[2], t.placed[0], t.placed[1],
                         t.placed[2], t.distance, t.timeS, t.timedOut ? 1 : 0, utcNowIso(),
-                        t.targetCue));
+                        t.targetCue, t.stimulusWaitS));
   DC_DB_TRY(st->run());
   double sum = 0.0, mx = 0.0;
   for (float v : timing.intervalsMs) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace dc::study {
@@ -21,9 +22,10 @@ struct TrialRecord {
   double distance = 0.0;           // Euclidean, unit cube (seed 004 Table 4)
   double timeS = 0.0;
   bool timedOut = false;
-  std::string source;              // "human" | "scripted"; read back, from the participant
-  std::string completedAt;         // ISO 8601 UTC; read back, stamped when recorded
-  std::string targetCue = "text";  // "highlight" | "text" | "none" (stored before target cues)
+  std::string source;                   // "human" | "scripted"; read back, from the participant
+  std::string completedAt;              // ISO 8601 UTC; read back, stamped when recorded
+  std::optional<double> stimulusWaitS;  // the window's wait for the stimulus; none: headless
+  std::string targetCue = "text";       // "highlight" | "text" | "none" (stored before target cues)
 };
 
 }  // namespace dc::study

@@ -21,8 +21,19 @@ Result<void> resolvePhantomFeatures(Protocol& protocol) {
       f.id = "bead" + std::to_string(i + 1);
       f.unit = {u.x, u.y, u.z};
       f.name = "bead " + std::to_string(i + 1);
-      // With the highlight cue the target is the one red bead; as text only its number.
-      f.instruction = protocol.trials.targetCue == TargetCue::kHighlight ? "the red bead" : f.name;
+      // With the highlight cue the target is the one red bead, with the reference cue the
+      // ringed one; as text only its number.
+      switch (protocol.trials.targetCue) {
+        case TargetCue::kHighlight:
+          f.instruction = "the red bead";
+          break;
+        case TargetCue::kReference:
+          f.instruction = "the ringed bead";
+          break;
+        case TargetCue::kText:
+          f.instruction = f.name;
+          break;
+      }
       f.radiusUnit = ph->featureRadiiUnit[i];
       d.features.push_back(std::move(f));
     }

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,9 @@ class StimulusPresenter {
   }
   // Whether the session should end now (Esc confirmed in the window).
   [[nodiscard]] virtual bool endRequested() const { return false; }
+  // How long the last beginTrial kept the participant waiting for the stimulus (a screen's
+  // prompt not counted); none where no person waits (headless, simulated).
+  [[nodiscard]] virtual std::optional<double> lastStimulusWaitS() const { return std::nullopt; }
 };
 
 }  // namespace dc::study

@@ -2,8 +2,10 @@
 // colour no other bead has, in both eyes and every motion frame, through the trial window's
 // own parameters and scene construction (rendered headless).
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 
 #include <gtest/gtest.h>
@@ -153,6 +155,89 @@ TEST(TargetCue, ReferenceRingIsCentredOnTheTargetWithinOnePixel) {
       EXPECT_TRUE(volume::writeImage(strf("%s/reference-trial%02d-%s.png", shots, trial.index,
                                           std::string(toString(trial.system)).c_str()),
                                      a));
+    }
+  }
+}
+
+// One X-ray trial of a small protocol over the phantom, with the given X-ray settings.
+viewer::TrialViewParams xrayTrial(const std::string& settings, const Protocol*& out,
+                                  std::optional<Protocol>& keep) {
+  auto p = parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "x",
+    "datasets": [{"id": "d", "source": "phantom:head:32", "features": "phantom"}],
+    "systems": [{"system": "xray", "dataset": "d", "settings": )" +
+                             settings + R"(}],
+    "cues": ["stereo"], "trials": {"per_condition": 1, "practice_per_condition": 0}})",
+                         "x.json", ".");
+  EXPECT_TRUE(p);
+  keep = std::move(*p);
+  EXPECT_TRUE(resolvePhantomFeatures(*keep));
+  out = &*keep;
+  auto plan = makeSessionPlan(*keep, 1);
+  EXPECT_TRUE(plan);
+  TrialStimulus st{
+      *keep, keep->systems[0], keep->datasets[0], plan->trials[0], keep->trials.cursorStart, 1, 1};
+  return trialViewParams(st);
+}
+
+TEST(TargetCue, ProtocolXraySettingsReachTheStimulus) {
+  // The protocol's radiograph display window and "stereo_angle_deg": "auto" change what the
+  // trial window shows: a narrower window brightens the radiograph, and the planned pair's
+  // bead parallax stays within the display's 1.5° budget (in screen pixels) but is not 0.
+  const Protocol* pr = nullptr;
+  std::optional<Protocol> keep;
+  const auto plain = xrayTrial(R"({"window": [0.0, 1.0]})", pr, keep);
+  const auto narrow = xrayTrial(R"({"window": [0.0, 0.5]})", pr, keep);
+  ASSERT_TRUE(narrow.xray.window);
+  EXPECT_EQ((*narrow.xray.window)[1], 0.5);
+  const std::array<double, 3> centre[] = {{0.5, 0.5, 0.5}};
+  auto a = viewer::renderStimulusEyes(plain, centre, 1);
+  auto b = viewer::renderStimulusEyes(narrow, centre, 1);
+  ASSERT_TRUE(a && b);
+  double sumA = 0, sumB = 0;
+  for (float v : a->front().left.pixels) sumA += v;
+  for (float v : b->front().left.pixels) sumB += v;
+  EXPECT_GT(sumB, 1.2 * sumA) << "the window did not reach the radiographs";
+
+  const auto autoPair = xrayTrial(R"({"stereo_angle_deg": "auto"})", pr, keep);
+  ASSERT_TRUE(autoPair.xray.stereoAngleAuto);
+  std::vector<std::array<double, 3>> beads;
+  for (const FeaturePoint& f : pr->datasets[0].features) beads.push_back(f.unit);
+  auto eyes = viewer::renderStimulusEyes(autoPair, beads, 1);
+  ASSERT_TRUE(eyes) << eyes.error().str();
+  const viewer::DisplayProfile& d = autoPair.display;
+  const double budgetPx = 2.0 * d.viewingDistanceMm *
+                          std::tan(0.5 * autoPair.budgetDeg * std::numbers::pi / 180.0) /
+                          d.mmPerPixelX();
+  double largest = 0;
+  for (const auto& pts : eyes->front().pointsPx)
+    largest = std::max(largest, std::abs(pts[1].x - pts[0].x));
+  EXPECT_GT(largest, 0.5);
+  EXPECT_LE(largest, budgetPx + 0.5);
+}
+
+TEST(TargetCue, ReferenceCueRingsTheTargetWithoutChangingTheStimulus) {
+  // target_cue "reference" (the default) gives the trial a reference target and no highlight,
+  // so the stimulus scene is the one without a cue; "text" gives neither.
+  for (const char* cue : {"reference", "text"}) {
+    auto p = parseProtocol(std::string(R"({"format": "depthcue-protocol", "version": 1,
+      "name": "r", "datasets": [{"id": "d", "source": "phantom:head:16", "features": "phantom"}],
+      "systems": [{"system": "volume", "dataset": "d"}], "cues": ["stereo"],
+      "trials": {"per_condition": 1, "target_cue": ")") +
+                               cue + R"("}})",
+                           "r.json", ".");
+    ASSERT_TRUE(p);
+    ASSERT_TRUE(resolvePhantomFeatures(*p));
+    auto plan = makeSessionPlan(*p, 1);
+    ASSERT_TRUE(plan);
+    TrialStimulus st{*p, p->systems[0], p->datasets[0], plan->trials[0], p->trials.cursorStart, 1,
+                     1};
+    const viewer::TrialViewParams v = trialViewParams(st);
+    EXPECT_FALSE(v.highlightUnit) << cue;
+    EXPECT_EQ(v.referenceUnit.has_value(), std::string(cue) == "reference") << cue;
+    if (v.referenceUnit) {
+      EXPECT_EQ(*v.referenceUnit, plan->trials[0].targetUnit);
+      EXPECT_GT(v.referenceRadiusUnit, 0.0);
+      EXPECT_EQ(v.instruction, "the ringed bead");
     }
   }
 }

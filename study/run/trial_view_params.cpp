@@ -106,9 +106,21 @@ void setTargetCue(const TrialStimulus& stimulus, viewer::TrialViewParams& p) {
   const TargetCue cue = stimulus.protocol.trials.targetCue;
   p.highlightUnit.reset();
   p.highlightRadiusUnit = 0;
-  if (cue == TargetCue::kHighlight && f && f->radiusUnit > 0) {
-    p.highlightUnit = stimulus.trial.targetUnit;
-    p.highlightRadiusUnit = f->radiusUnit;
+  p.referenceUnit.reset();
+  p.referenceRadiusUnit = 0;
+  switch (cue) {
+    case TargetCue::kHighlight:
+      if (f && f->radiusUnit > 0) {
+        p.highlightUnit = stimulus.trial.targetUnit;
+        p.highlightRadiusUnit = f->radiusUnit;
+      }
+      break;
+    case TargetCue::kReference:
+      p.referenceUnit = stimulus.trial.targetUnit;
+      p.referenceRadiusUnit = f ? f->radiusUnit : 0.0;
+      break;
+    case TargetCue::kText:
+      break;
   }
 }
 

@@ -15,8 +15,9 @@ namespace dc::study {
 [[nodiscard]] std::string transferFunctionName(const DatasetSpec& dataset,
                                                const TransferFunctionSetting& setting);
 
-// Sets p's instruction (the feature's, else its name) and, for target_cue "highlight", the
-// target's centre and radius (unit cube) that the window's scene draws distinct.
+// Sets p's instruction (the feature's, else its name) and the target's centre and radius (unit
+// cube): for target_cue "highlight" the ones the window's scene draws distinct, for "reference"
+// the ones its reference view rings.
 void setTargetCue(const TrialStimulus& stimulus, viewer::TrialViewParams& p);
 
 }  // namespace dc::study

@@ -35,10 +35,16 @@ class ViewerPresenter final : public StimulusPresenter {
     view_.setLabel(
         strf("trial %d of %d%s", st.number, st.count, st.trial.isPractice ? " (practice)" : ""));
     const auto t0 = std::chrono::steady_clock::now();
-    auto ok = view_.begin(paramsFor(st));
-    longestBeginS_ =
-        std::max(longestBeginS_,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const TrialViewParams p = paramsFor(st);
+    auto ok = view_.begin(p);
+    lastBeginS_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    longestBeginS_ = std::max(longestBeginS_, lastBeginS_);
+    if (!ok) return ok;
+    current_ = &st;
+    currentParams_ = p;
+    // The reference cue: where the target is, before its trial's clock starts (which is at the
+    // stimulus's first frame: the Enter that leaves this screen is not an answer).
+    if (view_.hasReference()) return showReference(st, p, true);
     return ok;
   }
 
@@ -80,6 +86,7 @@ class ViewerPresenter final : public StimulusPresenter {
   }
 
   bool endRequested() const override { return ended_; }
+  std::optional<double> lastStimulusWaitS() const override { return lastBeginS_; }
 
   Result<std::chrono::steady_clock::time_point> presentFrame(
       const std::array<double, 3>& cursorUnit) override {
@@ -94,6 +101,11 @@ class ViewerPresenter final : public StimulusPresenter {
       if (a.escape) {
         // The trial's clock keeps running while the question is up; its frames resume after.
         if (confirmEnd()) return {};
+        continue;
+      }
+      if (a.reference && current_) {
+        // Looking again is part of the trial: its clock keeps running.
+        (void)showReference(*current_, currentParams_, false);
         continue;
       }
       out.push_back(
@@ -146,6 +158,31 @@ class ViewerPresenter final : public StimulusPresenter {
     }
   }
 
+  // The trial's reference view: the target ringed, the instruction beside it, until Enter (Esc
+  // asks to end the session).
+  Result<void> showReference(const TrialStimulus& st, const TrialViewParams& p, bool before) {
+    current_ = &st;
+    currentParams_ = p;
+    ScreenText t;
+    t.heading = strf("Trial %d of %d%s: find %s", st.number, st.count,
+                     st.trial.isPractice ? " (practice)" : "", p.instruction.c_str());
+    t.lines = {
+        "The green ring shows where the target is. It does not show its depth: judge "
+        "that in the trial's picture, then place the cursor on the target.",
+        before ? "Press Enter to start the trial. In the trial, R shows this picture again."
+               : "Press Enter to go back to the trial (its clock has kept running)."};
+    for (;;) {
+      view_.setTitle(
+          strf("DepthCue study: trial %d of %d, the target; press Enter", st.number, st.count));
+      auto k = view_.showReference(t);
+      if (!k) return std::unexpected(k.error());
+      if (*k == ScreenKey::kEnter || *k == ScreenKey::kStopped) break;
+      if (*k == ScreenKey::kEscape && confirmEnd()) break;
+    }
+    view_.setTitle(p.title);
+    return {};
+  }
+
   // "Press Esc again to end the session": true (and the session ends) on a second Esc.
   bool confirmEnd() {
     ScreenText t;
@@ -174,8 +211,11 @@ class ViewerPresenter final : public StimulusPresenter {
     return "stereo + motion";
   }
 
+  const TrialStimulus* current_ = nullptr;  // the trial begun last (its reference view)
+  TrialViewParams currentParams_;
   bool opened_ = false;
   bool ended_ = false;
+  double lastBeginS_ = 0;     // the last TrialView::begin
   double longestBeginS_ = 0;  // the longest TrialView::begin (switching scenes)
   const Protocol& protocol_;
   TrialView view_;
