@@ -15,6 +15,7 @@
 
 #include "study/data/study_store.h"
 #include "tests/run_command.h"
+#include "volume/base/format.h"
 
 namespace dc {
 using namespace dc::study;
@@ -248,10 +249,10 @@ TEST(StudyWindow, SignalsEndTheSessionCleanly) {
   const std::string db = (dir / "s.sqlite").string();
   for (const std::string sig : {"INT", "TERM"}) {
     const std::string id = "sig-" + sig;
-    const std::string run =
-        kExe + " study run " + protocol + " --participant " + id + " --simulated --db " + db;
-    auto r =
-        runCommand("timeout --preserve-status -s " + sig + " 2 " + run + " --trial-delay-ms 300");
+    const std::string run = strf("%s study run %s --participant %s --simulated --db %s",
+                                 kExe.c_str(), protocol.c_str(), id.c_str(), db.c_str());
+    auto r = runCommand(strf("timeout --preserve-status -s %s 2 %s --trial-delay-ms 300",
+                             sig.c_str(), run.c_str()));
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("session ended early (SIG" + sig + ")"), std::string::npos) << r.err;
     {
@@ -322,8 +323,9 @@ TEST(StudyWindow, NoDisplayRecordsNothing) {
   const std::string protocol = std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/demo.json";
   const std::string db = (dir / "s.sqlite").string();
   for (int i = 0; i < 2; ++i) {
-    auto r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + kExe + " study run " + protocol +
-                        " --participant p1 --db " + db);
+    auto r = runCommand(
+        strf("env -u DISPLAY -u WAYLAND_DISPLAY %s study run %s --participant p1 --db %s",
+             kExe.c_str(), protocol.c_str(), db.c_str()));
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("cannot open a window"), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("already has a session"), std::string::npos) << r.err;

@@ -691,7 +691,7 @@ Result<std::unique_ptr<ReferenceRenderer>> ReferenceRenderer::create(const Volum
     r.plain = std::move(f->left);
     auto rig = r.vscene->rigAt(0.0);
     if (!rig) return std::unexpected(rig.error());
-    r.rig = std::move(*rig);
+    r.rig = *rig;
   }
   return out;
 }

@@ -62,7 +62,8 @@ bool JsonChecker::object(const nlohmann::json& j, const std::string& pointer,
     std::string known;
     for (auto a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
     const std::string p = childPointer(pointer, key);
-    error(p, "unknown key \"" + key + "\" in " + name(pointer) + " (known: " + known + ")");
+    error(p, strf("unknown key \"%s\" in %s (known: %s)", key.c_str(), name(pointer).c_str(),
+                  known.c_str()));
   }
   return true;
 }
