@@ -313,6 +313,40 @@ TEST(StudyWindow, InteractiveDemo) {
   EXPECT_NE(headless.err.find("needs a display"), std::string::npos) << headless.err;
 }
 
+// A protocol asking for quad-buffer stereo on a display without it (Xvfb) is refused by
+// `study check` and by `study run` before any session is recorded: one line naming the protocol
+// and the modes left, exit status 2.
+TEST(StudyWindow, QuadBufferRefusedBeforeAnythingIsRecorded) {
+  if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_quad_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string protocol = (dir / "p.json").string();
+  std::ofstream(protocol) << R"({"format": "depthcue-protocol", "version": 1, "name": "qb",
+ "datasets": [{"id": "d", "source": "phantom:head:16", "features": "phantom"}],
+ "systems": [{"system": "volume", "dataset": "d", "settings": {"image_size": 64}}],
+ "cues": ["stereo"], "trials": {"per_condition": 1, "practice_per_condition": 0},
+ "display": {"stereo_output": "quad_buffer"}})";
+  const std::string db = (dir / "s.sqlite").string();
+  const std::string xvfb = "xvfb-run -a ";
+  for (const std::string& cmd : {strf("%s study check %s", kExe.c_str(), protocol.c_str()),
+                                 strf("%s study run %s --participant q1 --db %s", kExe.c_str(),
+                                      protocol.c_str(), db.c_str())}) {
+    auto r = runCommand(xvfb + cmd);
+    EXPECT_EQ(r.status, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find(protocol + ": display.stereo_output \"quad_buffer\" is not available"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("anaglyph, side_by_side or interlaced"), std::string::npos) << r.err;
+  }
+  if (fs::exists(db)) {
+    auto store = StudyStore::open(db);
+    ASSERT_TRUE(store);
+    EXPECT_FALSE(store->findSession("q1").value()) << "a session was recorded";
+  }
+}
+
 // Without a display a human session is refused before anything is recorded: one line, exit
 // status 2, and the same ID can start once a display is there (no empty session to resume).
 TEST(StudyWindow, NoDisplayRecordsNothing) {

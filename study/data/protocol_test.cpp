@@ -34,11 +34,12 @@ TEST(Protocol, ShippedProtocolsLoad) {
   ASSERT_TRUE(rep);
   EXPECT_EQ(rep->trials.perCondition, 6);
   EXPECT_EQ(rep->systems[1].volume.stereoCamera, StereoCamera::kOffAxis);
-  // Both shipped protocols make the target unambiguous: the bead is drawn distinct.
-  for (const char* name : {"replication.json", "demo.json"}) {
-    EXPECT_EQ(loadProtocol(kSource + "/protocols/" + name)->trials.targetCue, TargetCue::kHighlight)
-        << name;
-  }
+  // Both shipped protocols make the target unambiguous: the demo draws the target bead red in
+  // the stimulus; the replication (36 highlighted scenes would hold 1.5 GB of frames) rings it
+  // in a reference view before each trial.
+  EXPECT_EQ(loadProtocol(kSource + "/protocols/demo.json")->trials.targetCue,
+            TargetCue::kHighlight);
+  EXPECT_EQ(rep->trials.targetCue, TargetCue::kReference);
 }
 
 TEST(Protocol, EveryMistakeIsListedWithItsLine) {

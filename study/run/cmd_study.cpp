@@ -2,9 +2,12 @@
 //   --simulated --seed N] [--resume];  depthcue study export --db FILE --out DIR;
 // depthcue study check PROTOCOL [--participants N]
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <set>
+#include <utility>
 
 #include "study/data/cursor_script.h"
 #include "study/data/session.h"
@@ -17,9 +20,13 @@
 #include "study/run/session_stop.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
+#include "study/run/trial_view_params.h"
 #include "study/run/viewer_presenter.h"
+#include "viewer/gl/glfw_window_context.h"
 #include "viewer/stereo_options.h"
+#include "viewer/trial_stimulus.h"
 #include "volume/base/format.h"
+#include "volume/volume_io.h"
 
 namespace dc::study::cli {
 namespace {
@@ -134,27 +141,60 @@ std::string joined(const std::vector<std::string>& parts) {
   return s;
 }
 
-// Images one session prepares and keeps per condition, and their pixels (an estimate: eyes of
-// image_size² RGB floats; X-ray radiographs are image_size wide and usually less high).
+// What one session prepares before its first trial (participant 1's plan): the scenes (one per
+// condition, or per target where the target is highlighted in the stimulus), their images, the
+// reference views, the memory they hold (8-bit RGBA while not shown; a radiograph is at most
+// image_size² pixels) and the time, from one image of each system made and timed here.
 struct Preparation {
-  int images = 0;
-  double bytes = 0;
+  int scenes = 0, images = 0;
+  double bytes = 0, seconds = 0;
+  std::vector<std::string> timings;  // "xray: 120 ms an image, read in 30 ms"
 };
 
-Preparation preparation(const Protocol& p) {
+Result<Preparation> preparation(const Protocol& p, const SessionPlan& plan) {
   Preparation out;
   const int volumeFrames = viewer::StereoOptions{}.frames;
   for (const SystemSpec& s : p.systems) {
-    const double eye = 3.0 * 4.0 * s.volume.imageSize * s.volume.imageSize;
-    for (Cue c : p.cues) {
-      const bool two = needsSecondEye(c), motion = needsSequence(c);
-      const int frames = !motion                          ? 1
+    std::set<std::pair<Cue, std::string>> scenes;
+    const PlannedTrial* first = nullptr;
+    for (const PlannedTrial& t : plan.trials) {
+      if (t.system != s.system) continue;
+      if (!first) first = &t;
+      scenes.insert({t.cue, p.trials.targetCue == TargetCue::kHighlight ? t.feature : ""});
+    }
+    if (!first) continue;
+    int images = p.trials.targetCue == TargetCue::kReference ? 1 : 0;
+    for (const auto& [c, feature] : scenes) {
+      const int frames = !needsSequence(c)                ? 1
                          : s.system == StudySystem::kXray ? s.xray.motionFrames
                                                           : volumeFrames;
-      const int n = frames * (two ? 2 : 1);
-      out.images += n;
-      out.bytes += n * eye;
+      images += frames * (needsSecondEye(c) ? 2 : 1);
     }
+    out.scenes += static_cast<int>(scenes.size());
+    out.images += images;
+    out.bytes += 4.0 * images * s.volume.imageSize * s.volume.imageSize;
+    // One stereo frame of this system's first trial, through the window's own construction.
+    const DatasetSpec* ds = p.dataset(first->dataset);
+    if (!ds) continue;
+    PlannedTrial probe = *first;
+    probe.cue = Cue::kStereo;
+    TrialStimulus st{p, s, *ds, probe, p.trials.cursorStart, 1, 1};
+    viewer::TrialViewParams v = trialViewParams(st);
+    v.highlightUnit.reset();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto volume = volume::openVolume(ds->source);
+    if (!volume) return std::unexpected(volume.error());
+    const auto t1 = std::chrono::steady_clock::now();
+    auto eyes = viewer::renderStimulusEyes(v, {}, 1);
+    if (!eyes) return std::unexpected(eyes.error());
+    const auto t2 = std::chrono::steady_clock::now();
+    const double readS = std::chrono::duration<double>(t1 - t0).count();
+    // The probe read the data set again: an image costs what is left, shared by its two eyes.
+    const double imageS =
+        std::max(0.0, std::chrono::duration<double>(t2 - t1).count() - readS) / 2.0;
+    out.seconds += readS + images * imageS;
+    out.timings.push_back(strf("%s %.0f ms an image, data read in %.0f ms",
+                               std::string(toString(s.system)).c_str(), imageS * 1e3, readS * 1e3));
   }
   return out;
 }
@@ -197,11 +237,25 @@ int runCheck(const std::string& path, int participants) {
     std::printf("participant %d: systems %s; cues %s; %zu trials (%d practice)\n", n,
                 joined(systems).c_str(), joined(cues).c_str(), plan->trials.size(), practice);
   }
-  const Preparation prep = preparation(p);
+  auto plan1 = makeSessionPlan(p, 1);
+  if (!plan1) return report(plan1.error());
+  auto prep = preparation(p, *plan1);
+  if (!prep) return report(prep.error());
   std::printf(
-      "preparation per session: %d images (radiographs and renderings), about %.0f MiB "
-      "if all are kept; time not estimated (it depends on this machine)\n",
-      prep.images, prep.bytes / (1024.0 * 1024.0));
+      "preparation per session: %d scene(s), %d images (radiographs, renderings, reference "
+      "views), about %.0f MiB held; about %.0f s on this machine (%s)\n",
+      prep->scenes, prep->images, prep->bytes / (1024.0 * 1024.0), prep->seconds,
+      joined(prep->timings).c_str());
+  if (p.display.stereoOutput == StereoOutput::kQuadBuffer) {
+    if (!viewer::checkWindowSystem()) {
+      std::printf(
+          "stereo output quad_buffer: not checked (no display here; study run checks it)\n");
+    } else if (auto ok = checkStereoOutput(p); !ok) {
+      return report(ok.error());
+    } else {
+      std::printf("stereo output quad_buffer: offered by this display\n");
+    }
+  }
   std::printf("protocol OK\n");
   return 0;
 }

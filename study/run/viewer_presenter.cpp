@@ -223,10 +223,21 @@ class ViewerPresenter final : public StimulusPresenter {
 
 }  // namespace
 
+Result<void> checkStereoOutput(const Protocol& protocol) {
+  if (protocol.display.stereoOutput != StereoOutput::kQuadBuffer) return {};
+  auto ok = checkQuadBufferStereo("anaglyph, side_by_side or interlaced");
+  if (!ok) {
+    return badInput(protocol.file, "display.stereo_output \"quad_buffer\" is not available here: " +
+                                       ok.error().message);
+  }
+  return {};
+}
+
 Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(const Protocol& protocol,
                                                                const std::string& screenshotDir) {
   // Before any session is recorded: no display means no session, not an empty one to resume.
   if (auto ok = checkWindowSystem(); !ok) return std::unexpected(ok.error());
+  if (auto ok = checkStereoOutput(protocol); !ok) return std::unexpected(ok.error());
   return std::make_unique<ViewerPresenter>(protocol, screenshotDir);
 }
 

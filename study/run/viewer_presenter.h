@@ -11,6 +11,11 @@
 
 namespace dc::study {
 
+// Whether the protocol's display.stereo_output can be shown on this display (quad-buffer stereo
+// needs a driver that offers it); an error names the protocol file and the modes left. Needs a
+// display (checkWindowSystem).
+[[nodiscard]] Result<void> checkStereoOutput(const Protocol& protocol);
+
 // screenshotDir: where the window saves the first frame of each kind of screen (empty: none).
 [[nodiscard]] Result<std::unique_ptr<StimulusPresenter>> makeViewerPresenter(
     const Protocol& protocol, const std::string& screenshotDir = "");

@@ -181,6 +181,19 @@ Result<void> checkWindowSystem() {
   return GlfwLibrary::acquire();
 }
 
+Result<void> checkQuadBufferStereo(const std::string& otherModes) {
+  WindowOptions o;
+  o.width = o.height = 16;
+  o.title = "DepthCue stereo check";
+  o.quadBuffer = true;
+  o.vsync = false;
+  o.visible = false;
+  o.otherModes = otherModes;
+  auto ctx = makeWindowContext(o);
+  if (!ctx) return std::unexpected(ctx.error());
+  return {};
+}
+
 Result<MonitorInfo> monitorInfo(int index) {
   int count = 0;
   GLFWmonitor** monitors = glfwGetMonitors(&count);

@@ -40,6 +40,9 @@ struct MonitorInfo {
 // check before they record anything that a window will follow. GLFW is initialised once per
 // process, on the first success here or in makeWindowContext, and terminated at exit.
 [[nodiscard]] Result<void> checkWindowSystem();
+// Whether this display offers quad-buffer stereo (GL_STEREO): a hidden window asks for it and
+// is closed again. The error names `otherModes` as the choices left.
+[[nodiscard]] Result<void> checkQuadBufferStereo(const std::string& otherModes);
 
 // GLFW's key and mouse-button codes as the interface's (Key::kOther, MouseButton::kOther for
 // those the viewer does not use).
