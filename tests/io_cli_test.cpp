@@ -1,7 +1,11 @@
 // `depthcue info` as a user runs it: every real volume is read with the right dims, type and
 // spacing; every malformed input gives exit 2 and exactly one stderr line naming the file.
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -86,6 +90,69 @@ TEST(IoCli, BadSpacingOptionIsUsageError) {
   // --spacing 1,0,1 is refused before anything is read.
   auto r = info("phantom:head:8", " --spacing 1,0,1");
   EXPECT_EQ(r.status, 2) << r.err;
+}
+
+// A 4×4×4 float NRRD whose voxel n is values[n % values.size()].
+fs::path floatNrrd(const std::string& name, const std::vector<float>& values) {
+  const fs::path p = fs::temp_directory_path() / ("depthcue_io_" + name + ".nrrd");
+  std::ofstream f(p, std::ios::binary);
+  f << "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nendian: little\nencoding: raw\n\n";
+  for (int n = 0; n < 64; ++n)
+    f.write(reinterpret_cast<const char*>(&values[n % values.size()]), 4);
+  return p;
+}
+
+TEST(IoCli, InfoCountsNonFiniteVoxels) {
+  // NaN and ±inf voxels are counted and left out of the range and histogram (README, "Volumes").
+  const fs::path p =
+      floatNrrd("some_nan", {1.0f, NAN, 3.0f, INFINITY, 2.0f, -INFINITY, 2.5f, 1.5f});
+  auto r = info(p.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["non_finite_voxels"], 24);
+  EXPECT_EQ(j["value_range"], nlohmann::json({1.0, 3.0}));
+  EXPECT_EQ(j["histogram"]["counts"].get<std::vector<int>>().size(), 64u);
+  EXPECT_NE(r.err.find("24 of 64 voxels are NaN or infinite"), std::string::npos) << r.err;
+  fs::remove(p);
+}
+
+TEST(IoCli, AllNaNVolumeIsReportedAndRefusedByRenderers) {
+  // info says there is no finite voxel (exit 0, no ±3.4e38 range); render and drr refuse it
+  // with one line naming the file.
+  const fs::path p = floatNrrd("all_nan", {NAN});
+  auto r = info(p.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["non_finite_voxels"], 64);
+  EXPECT_TRUE(j["value_range"].is_null());
+  EXPECT_TRUE(j["histogram"]["lo"].is_null());
+  EXPECT_NE(r.err.find("no finite voxel"), std::string::npos) << r.err;
+  const std::string out = (fs::temp_directory_path() / "depthcue_io_all_nan.png").string();
+  for (const std::string& cmd : {" render '" + p.string() + "' --out " + out,
+                                 " xray drr '" + p.string() + "' --out " + out}) {
+    auto c = runCommand(std::string(DEPTHCUE_EXE) + cmd);
+    EXPECT_EQ(c.status, 2) << cmd << ": " << c.err;
+    EXPECT_EQ(c.err.find('\n'), c.err.size() - 1) << c.err;
+    EXPECT_NE(c.err.find(p.filename().string() + ": no finite voxel"), std::string::npos) << c.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(p);
+}
+
+TEST(IoCli, VolumeWithNaNRendersInEveryMode) {
+  // A float volume with NaN/inf voxels renders in every mode (no signal), shaded too.
+  const fs::path p = floatNrrd("render_nan", {100.0f, NAN, 300.0f, INFINITY, 200.0f, -INFINITY});
+  const std::string out = (fs::temp_directory_path() / "depthcue_io_render_nan.png").string();
+  for (const char* mode : {"dvr", "mip", "minip", "additive"}) {
+    auto c = runCommand(std::string(DEPTHCUE_EXE) + " render '" + p.string() + "' --out " + out +
+                        " --width 32 --height 32 --shading --mode " + mode);
+    EXPECT_EQ(c.status, 0) << mode << ": " << c.err;
+  }
+  auto d = runCommand(std::string(DEPTHCUE_EXE) + " xray drr '" + p.string() + "' --out " + out +
+                      " --width-px 32");
+  EXPECT_EQ(d.status, 0) << d.err;
+  fs::remove(out);
+  fs::remove(p);
 }
 
 }  // namespace

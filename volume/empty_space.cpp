@@ -1,7 +1,9 @@
 #include "volume/empty_space.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "volume/base/parallel_for.h"
 
@@ -23,6 +25,9 @@ void cellRange(std::span<const T> vox, const Dims& d, int a, int b, int c, float
     for (std::int64_t j = j0; j <= j1; ++j) {
       const T* row = vox.data() + d[0] * (j + d[1] * k);
       for (std::int64_t i = i0; i <= i1; ++i) {
+        if constexpr (std::is_floating_point_v<T>) {
+          if (!std::isfinite(row[i])) continue;  // outside the data: no sample sees it
+        }
         mn = std::min(mn, row[i]);
         mx = std::max(mx, row[i]);
       }
@@ -57,7 +62,9 @@ MinMaxGrid::MinMaxGrid(const Volume& volume, int threads) {
 
 std::vector<std::uint8_t> MinMaxGrid::visibleCells(const TfTable& table) const {
   std::vector<std::uint8_t> v(min_.size());
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = table.anyVisible(min_[i], max_[i]) ? 1 : 0;
+  // A cell without a finite voxel keeps min > max: nothing in it can be seen.
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = min_[i] <= max_[i] && table.anyVisible(min_[i], max_[i]) ? 1 : 0;
   return v;
 }
 

@@ -19,8 +19,9 @@ class MinMaxGrid {
 
   MinMaxGrid() = default;
   // Cell (a, b, c) covers voxel positions [a·8, (a+1)·8] on x (likewise y, z), the outer
-  // cells reaching to the volume's edge; its range includes every voxel a sample inside
-  // it interpolates from (both ends, so neighbouring cells overlap by one voxel).
+  // cells reaching to the volume's edge; its range includes every finite voxel a sample
+  // inside it interpolates from (both ends, so neighbouring cells overlap by one voxel).
+  // A cell with no finite voxel has min > max.
   explicit MinMaxGrid(const Volume& volume, int threads = 0);
 
   [[nodiscard]] const glm::ivec3& cells() const { return cells_; }

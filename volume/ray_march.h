@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include <glm/glm.hpp>
 
@@ -63,6 +64,18 @@ DC_HOT_INLINE glm::vec4 scaleSegment(const glm::vec4& rgba, float w) {
   if (rgba.a >= 1.0f) return w > 0.0f ? rgba : glm::vec4(0.0f);
   const float a = -std::expm1(w * std::log1p(-rgba.a));
   return rgba * (a / rgba.a);
+}
+
+// Whether a sample interpolated from stored values is inside the data: a non-finite voxel
+// (float volumes) poisons every sample that reads it (NaN propagates through the blend even
+// at weight 0; inf − inf is NaN), and such samples contribute nothing (README, "Volumes").
+template <class T>
+DC_HOT_INLINE bool finiteSample(float stored) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return std::isfinite(stored);
+  } else {
+    return true;
+  }
 }
 
 template <class T, CompositeMode kMode, bool kHooked>
@@ -156,6 +169,7 @@ class RayMarch {
   DC_HOT_INLINE glm::vec4 classify(const glm::vec3& p, float& stored) const {
     const auto c = kInterior ? v_.cornersInterior(p) : v_.corners(p);
     stored = VoxelSampler<T>::blend(c);
+    if (!finiteSample<T>(stored)) return glm::vec4(0.0f);  // never index the table with NaN
     constexpr bool kDvr = kMode == CompositeMode::kDvr;
     if (!s_.pre) {
       const float i = s_.table->indexOfStored(stored);
@@ -232,6 +246,7 @@ class RayMarch {
       float stored;
       glm::vec4 rgba = classify<kIn>(p, stored);
       ++n.samples;
+      if (!finiteSample<T>(stored)) return false;
       if (frac != 1.0f) rgba = kDvr ? scaleSegment(rgba, frac) : rgba * frac;
       if (!kHooked && !(rgba.a > 0.0f)) return false;
       rgba = finish<kIn>(r, p, t, stored, frac, 1.0f - acc.a, rgba);
@@ -290,6 +305,7 @@ class RayMarch {
     auto take = [&](float t) DC_HOT_INLINE_LAMBDA {
       const float s = v_.sample(r.originVoxel + r.dirVoxel * t);
       ++n.samples;
+      if (!finiteSample<T>(s)) return;
       if (kMax ? s > best : s < best) {
         best = s;
         bestT = t;

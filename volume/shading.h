@@ -32,7 +32,8 @@ struct PhongTerms {
   [[nodiscard]] glm::vec4 apply(const glm::vec4& rgba, const glm::vec3& gradient,
                                 const glm::vec3& toEye) const {
     const float len = glm::length(gradient);
-    if (!(len > epsilon)) return rgba;  // zero (or NaN) gradient: no normal, unshaded
+    // Zero, NaN or infinite gradient (a non-finite voxel in the stencil): no normal, unshaded.
+    if (!(len > epsilon) || !std::isfinite(len)) return rgba;
     const float ndl = std::abs(glm::dot(gradient, toEye)) / len;
     const float x = std::min(ndl, 1.0f) * kLut;
     const int i = static_cast<int>(x);

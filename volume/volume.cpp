@@ -91,6 +91,7 @@ Volume Volume::clone() const {
   v.worldFromVoxel_ = worldFromVoxel_;
   v.scaling_ = scaling_;
   v.range_ = range_;
+  v.nonFinite_ = nonFinite_;
   if (data_) {
     v.data_ = std::make_unique_for_overwrite<std::byte[]>(byteSize());
     std::memcpy(v.data_.get(), data_.get(), byteSize());
@@ -114,22 +115,45 @@ double Volume::storedAt(std::int64_t i, std::int64_t j, std::int64_t k) const {
 
 std::array<double, 2> Volume::valueRange() const {
   if (!range_) {
-    auto [lo, hi] = visitVoxels(*this, [](auto voxels) {
+    struct Pass {
+      double lo, hi;
+      std::int64_t nonFinite;
+    };
+    const Pass p = visitVoxels(*this, [](auto voxels) {
       using T = typename decltype(voxels)::value_type;
       T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
+      std::int64_t bad = 0;
       for (T x : voxels) {
         if constexpr (std::is_floating_point_v<T>) {
-          if (!std::isfinite(x)) continue;
+          if (!std::isfinite(x)) {
+            ++bad;
+            continue;
+          }
         }
         mn = std::min(mn, x);
         mx = std::max(mx, x);
       }
-      return std::array<double, 2>{static_cast<double>(mn), static_cast<double>(mx)};
+      if (static_cast<std::size_t>(bad) == voxels.size()) return Pass{0.0, 0.0, bad};
+      return Pass{static_cast<double>(mn), static_cast<double>(mx), bad};
     });
-    double a = scaling_.apply(lo), b = scaling_.apply(hi);
+    double a = scaling_.apply(p.lo), b = scaling_.apply(p.hi);
     range_ = std::array<double, 2>{std::min(a, b), std::max(a, b)};
+    nonFinite_ = p.nonFinite;
   }
   return *range_;
+}
+
+std::int64_t Volume::nonFiniteCount() const {
+  if (!range_) (void)valueRange();
+  return nonFinite_;
+}
+
+Result<void> requireFiniteVoxel(const Volume& v, std::string_view source) {
+  if (!v.empty() && v.nonFiniteCount() == v.voxelCount())
+    return badInput(source.empty() ? "volume" : source,
+                    strf("no finite voxel (all %lld are NaN or infinite): nothing to show",
+                         static_cast<long long>(v.voxelCount())));
+  return {};
 }
 
 std::array<glm::dvec3, 2> Volume::worldBounds() const {

@@ -94,8 +94,13 @@ class Volume {
     return scaling_.apply(storedAt(i, j, k));
   }
 
-  // Min and max of the scaled values (one pass over the data; cached).
+  // Min and max of the scaled values of the finite voxels (one pass over the data; cached);
+  // {0, 0} when no voxel is finite.
   [[nodiscard]] std::array<double, 2> valueRange() const;
+  // Voxels whose stored value is NaN or ±infinite (float volumes only). Policy: such a voxel
+  // lies outside the data; every sample that interpolates from it contributes nothing
+  // (README, "Volumes"). Computed in valueRange()'s pass and cached with it.
+  [[nodiscard]] std::int64_t nonFiniteCount() const;
 
   // The world box covered by the voxel cells: voxel centres ± half a voxel, transformed.
   [[nodiscard]] std::array<glm::dvec3, 2> worldBounds() const;
@@ -110,7 +115,11 @@ class Volume {
   ValueScaling scaling_;
   std::unique_ptr<std::byte[]> data_;
   mutable std::optional<std::array<double, 2>> range_;
+  mutable std::int64_t nonFinite_ = 0;  // valid while range_ is set
 };
+
+// Bad input naming `source` when no voxel of v is finite: nothing to render or project.
+[[nodiscard]] Result<void> requireFiniteVoxel(const Volume& v, std::string_view source);
 
 template <class T>
 constexpr bool matchesScalar(ScalarType t) {

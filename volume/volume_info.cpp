@@ -17,7 +17,12 @@ nlohmann::json volumeInfo(const Volume& volume) {
   j["scalar_type"] = std::string(toString(volume.type()));
   j["scaling"] = {{"slope", volume.scaling().slope}, {"intercept", volume.scaling().intercept}};
   auto [lo, hi] = volume.valueRange();
-  j["value_range"] = {lo, hi};
+  // Non-finite voxels lie outside the data (README, "Volumes"): counted, never in a range.
+  const std::int64_t nonFinite = volume.nonFiniteCount();
+  const bool anyFinite = nonFinite < volume.voxelCount();
+  j["value_range"] = anyFinite ? nlohmann::json{lo, hi} : nlohmann::json(nullptr);
+  j["non_finite_voxels"] = nonFinite;
+  if (!anyFinite) j["note"] = "no finite voxel: every voxel is NaN or infinite";
   auto [bmin, bmax] = volume.worldBounds();
   j["world_bounds"] = {{"min", {bmin.x, bmin.y, bmin.z}}, {"max", {bmax.x, bmax.y, bmax.z}}};
   nlohmann::json m = nlohmann::json::array();
@@ -28,8 +33,8 @@ nlohmann::json volumeInfo(const Volume& volume) {
   const Histogram h = computeHistogram(volume, 64);
   nlohmann::json hj;
   hj["bins"] = h.counts.size();
-  hj["lo"] = h.lo;
-  hj["hi"] = h.hi;
+  hj["lo"] = anyFinite ? nlohmann::json(h.lo) : nlohmann::json(nullptr);
+  hj["hi"] = anyFinite ? nlohmann::json(h.hi) : nlohmann::json(nullptr);
   hj["mean"] = h.mean();
   // Exact (numpy.percentile's default), not read off the 64 bins: a volume that is mostly
   // background would otherwise report a median inside the first bin.

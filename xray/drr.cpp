@@ -109,7 +109,10 @@ Result<DrrRenderer> DrrRenderer::create(const Volume& v, const ScannerGeometry& 
     for (std::int64_t k = 0, n = 0; k < r.dims_[2]; ++k)
       for (std::int64_t j = 0; j < r.dims_[1]; ++j)
         for (std::int64_t i = 0; i < r.dims_[0]; ++i, ++n) {
-          const float mu = static_cast<float>(o.attenuation.muPerMm(s.apply(voxels[n])));
+          // A non-finite voxel lies outside the data: no attenuation (README, "Volumes").
+          const double value = s.apply(static_cast<double>(voxels[n]));
+          const float mu =
+              std::isfinite(value) ? static_cast<float>(o.attenuation.muPerMm(value)) : 0.0f;
           r.mu_[n] = mu;
           if (mu > 0) {
             lo = glm::min(lo, glm::dvec3(i, j, k));

@@ -190,6 +190,34 @@ TEST(Drr, FittedGeometryKeepsTheVolumeInViewAtEveryAngle) {
   EXPECT_FALSE(fitGeometryToVolume(ph->volume, tight, 64));
 }
 
+TEST(Drr, NonFiniteVoxelsAttenuateNothing) {
+  // NaN and ±inf voxels lie outside the data (README, "Volumes"): the radiograph equals that
+  // of the volume with those voxels set to air, and stays finite.
+  auto ph = makeHeadPhantom({24, 24, 24});
+  ASSERT_TRUE(ph);
+  Volume bad = *Volume::allocate(ph->volume.dims(), ScalarType::kF32);
+  Volume air = *Volume::allocate(ph->volume.dims(), ScalarType::kF32);
+  bad.setWorldFromVoxel(ph->volume.worldFromVoxel());
+  air.setWorldFromVoxel(ph->volume.worldFromVoxel());
+  const float special[3] = {NAN, INFINITY, -INFINITY};
+  for (std::int64_t n = 0; n < bad.voxelCount(); ++n) {
+    const float hu = static_cast<float>(
+        ph->volume.scaling().apply(static_cast<double>(ph->volume.voxels<std::int16_t>()[n])));
+    const bool outside = n % 7 == 0;
+    bad.voxels<float>()[n] = outside ? special[n % 3] : hu;
+    air.voxels<float>()[n] = outside ? -1000.0f : hu;
+  }
+  ASSERT_GT(bad.nonFiniteCount(), 0);
+  auto g = fitGeometryToVolume(bad, ScannerGeometry::statscan(), 64);
+  ASSERT_TRUE(g);
+  const Image a = DrrRenderer::create(bad, *g, DrrOptions{})->render(20);
+  const Image b = DrrRenderer::create(air, *g, DrrOptions{})->render(20);
+  EXPECT_EQ(a.pixels, b.pixels);
+  float mx = 0;
+  for (float p : a.pixels) mx = std::max(mx, p);
+  EXPECT_GT(mx, 0.1f);
+}
+
 TEST(Drr, RefusesBadOptionsAndHugeImages) {
   // Step sizes out of range and radiographs too big to hold are usage errors, not crashes.
   Volume v = constantBox({4, 4, 4}, glm::dvec3(1), 0);

@@ -32,6 +32,12 @@ void registerInfo(Registry& r) {
       auto vol = openVolume(o->source, opts);
       if (!vol) return report(vol.error());
       std::printf("%s\n", volumeInfo(*vol).dump(2).c_str());
+      if (vol->nonFiniteCount() > 0)
+        std::fprintf(stderr, "[info] %s: %lld of %lld voxels are NaN or infinite%s\n",
+                     o->source.c_str(), static_cast<long long>(vol->nonFiniteCount()),
+                     static_cast<long long>(vol->voxelCount()),
+                     vol->nonFiniteCount() == vol->voxelCount() ? " (no finite voxel)"
+                                                                : " (outside the data)");
       return 0;
     };
   });

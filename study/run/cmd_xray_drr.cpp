@@ -54,6 +54,7 @@ std::string frameFile(const std::string& out, std::size_t i, std::size_t n) {
 int runDrr(const DrrOpts& o) {
   auto vol = openVolume(o.source);
   if (!vol) return report(vol.error());
+  if (auto ok = requireFiniteVoxel(*vol, o.source); !ok) return report(ok.error());
   Result<ScannerGeometry> g =
       o.geometry.empty() ? fitGeometryToVolume(*vol, ScannerGeometry::statscan(), o.widthPx)
                          : loadGeometry(o.geometry);

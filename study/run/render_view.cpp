@@ -37,6 +37,7 @@ Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume)
     return badUsage("--width and --height must lie in 1..16384");
   if (!(o.fov > 0.0 && o.fov < 180.0)) return badUsage("--fov must lie in (0, 180) degrees");
   if (!(o.step > 0.0) || !std::isfinite(o.step)) return badUsage("--step must be positive");
+  if (auto ok = requireFiniteVoxel(volume, o.source); !ok) return std::unexpected(ok.error());
   RenderView v;
   auto tf = chooseTransferFunction(o.tf, o.source, volume);
   if (!tf) return std::unexpected(tf.error());

@@ -134,6 +134,7 @@ Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache) 
   if (!cache.volume) {
     auto loaded = openVolume(r.source);
     if (!loaded) return std::unexpected(loaded.error());
+    if (auto ok = requireFiniteVoxel(*loaded, r.source); !ok) return std::unexpected(ok.error());
     cache.volume = std::make_shared<const Volume>(std::move(*loaded));
   }
   const Volume* vol = cache.volume.get();

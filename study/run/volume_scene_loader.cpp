@@ -12,6 +12,7 @@ Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string
   if (!params) return std::unexpected(params.error());
   auto vol = openVolume(source);
   if (!vol) return std::unexpected(vol.error());
+  if (auto ok = requireFiniteVoxel(*vol, source); !ok) return std::unexpected(ok.error());
   const std::string name =
       !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "ct-bone");
   auto tf = resolveTransferFunction(name);

@@ -132,20 +132,29 @@ void forEachTexel(const Volume& vol, const BrickBox& b, double lo, double hi, F&
   });
 }
 
+// NaN maps to 0 in both (lround of NaN is undefined).
 std::uint16_t unorm16(float x) {
-  return static_cast<std::uint16_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 65535.0f));
+  return std::isfinite(x)
+             ? static_cast<std::uint16_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 65535.0f))
+             : 0;
 }
 std::int16_t snorm16(float x) {
-  return static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f));
+  return std::isfinite(x)
+             ? static_cast<std::int16_t>(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767.0f))
+             : 0;
 }
 
 }  // namespace
 
-std::vector<std::uint16_t> scalarTexels(const Volume& vol, const BrickBox& b, double lo,
-                                        double hi) {
-  std::vector<std::uint16_t> out(b.texels());
+std::vector<std::uint16_t> scalarTexels(const Volume& vol, const BrickBox& b, double lo, double hi,
+                                        bool validity) {
+  const std::size_t channels = validity ? 2 : 1;
+  std::vector<std::uint16_t> out(b.texels() * channels);
   forEachTexel(vol, b, lo, hi, [&](const auto& fetch, auto i, auto j, auto k, std::size_t t) {
-    out[t] = unorm16(fetch.at(i, j, k));
+    const float x = fetch.at(i, j, k);
+    const bool finite = std::isfinite(x);
+    out[channels * t] = finite ? unorm16(x) : 0;
+    if (validity) out[channels * t + 1] = finite ? 65535 : 0;
   });
   return out;
 }
@@ -155,7 +164,9 @@ std::vector<std::uint16_t> classifiedTexels(const Volume& vol, const BrickBox& b
   std::vector<std::uint16_t> out(b.texels() * 4);
   const float last = static_cast<float>(table.size() - 1);
   forEachTexel(vol, b, lo, hi, [&](const auto& fetch, auto i, auto j, auto k, std::size_t t) {
-    const float x = std::clamp(fetch.at(i, j, k), 0.0f, 1.0f) * last;
+    const float value = fetch.at(i, j, k);
+    if (!std::isfinite(value)) return;  // outside the data: stays transparent black
+    const float x = std::clamp(value, 0.0f, 1.0f) * last;
     const auto i0 = static_cast<std::size_t>(x);
     const std::size_t i1 = std::min(i0 + 1, table.size() - 1);
     const glm::vec4 c = glm::mix(table[i0], table[i1], x - static_cast<float>(i0));

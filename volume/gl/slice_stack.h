@@ -71,16 +71,21 @@ struct BrickBox {
 };
 
 // Texels of a brick, u fastest, then v, then layer. Values are normalised to [lo, hi] → [0, 1].
-// Scalar: one unorm16 per texel.
+// Non-finite voxels lie outside the data (README, "Volumes").
+// Scalar: one unorm16 per texel; with `validity`, two (value, then 65535 for a finite voxel and
+// 0 for a non-finite one, whose value is 0), so that filtering marks every sample that reads
+// a non-finite voxel with a validity below 1.
 [[nodiscard]] std::vector<std::uint16_t> scalarTexels(const Volume& vol, const BrickBox& b,
-                                                      double lo, double hi);
+                                                      double lo, double hi, bool validity = false);
 // Pre-classified: unorm16 RGBA, opacity-weighted colour (α·rgb, α) at the reference spacing,
-// looked up in `table` (straight rgb, α) spanning [lo, hi] linearly.
+// looked up in `table` (straight rgb, α) spanning [lo, hi] linearly; a non-finite voxel is
+// transparent black.
 [[nodiscard]] std::vector<std::uint16_t> classifiedTexels(const Volume& vol, const BrickBox& b,
                                                           double lo, double hi,
                                                           const std::vector<glm::vec4>& table);
 // Gradient: snorm16 RGB, central differences of the normalised value per voxel along the voxel
-// axes x, y, z (clamped at the edge), each in [−½, ½].
+// axes x, y, z (clamped at the edge), each in [−½, ½]; a difference that reads a non-finite
+// voxel is 0.
 [[nodiscard]] std::vector<std::int16_t> gradientTexels(const Volume& vol, const BrickBox& b,
                                                        double lo, double hi);
 

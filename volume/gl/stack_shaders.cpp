@@ -27,7 +27,7 @@ void main() {
 const char* const kSliceFragmentShader = R"(
 in vec2 vTex;
 in vec3 vWorld;
-layout(binding = 0) uniform sampler2DArray uData;  // scalar (r) or pre-classified (α·rgb, α)
+layout(binding = 0) uniform sampler2DArray uData;  // scalar (r, validity g) or pre-classified (α·rgb, α)
 layout(binding = 1) uniform sampler2DArray uGrad;  // normalised-value gradient per voxel
 layout(binding = 2) uniform sampler1D uTf;         // straight rgb, reference α
 uniform float uTfSize;
@@ -77,7 +77,11 @@ void main() {
   if (uPre) {
     c = fetch(uData);
   } else {
-    value = clamp(fetch(uData).r, 0.0, 1.0);
+    vec2 texel = fetch(uData).rg;
+    // Green is the validity: below 1 where the sample reads a non-finite voxel, which lies
+    // outside the data and contributes nothing (README, "Volumes").
+    if (texel.g < 0.999) discard;
+    value = clamp(texel.r, 0.0, 1.0);
     vec4 t = texture(uTf, (value * (uTfSize - 1.0) + 0.5) / uTfSize);
     c = vec4(t.rgb * t.a, t.a);
   }

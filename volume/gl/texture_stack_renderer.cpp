@@ -101,9 +101,14 @@ Texture makeArrayTexture(const BrickBox& b, Content content, const Volume& vol, 
   const int w = b.u.size(), h = b.v.size(), n = b.layers.size();
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (content == Content::kScalar) {
-    glTextureStorage3D(id, 1, GL_R16, w, h, n);
-    auto t = scalarTexels(vol, b, lo, hi);
-    glTextureSubImage3D(id, 0, 0, 0, 0, w, h, n, GL_RED, GL_UNSIGNED_SHORT, t.data());
+    // The shader reads validity from green: a second channel only where some voxel is not
+    // finite, otherwise green is swizzled to 1.
+    const bool validity = vol.nonFiniteCount() > 0;
+    glTextureStorage3D(id, 1, validity ? GL_RG16 : GL_R16, w, h, n);
+    auto t = scalarTexels(vol, b, lo, hi, validity);
+    glTextureSubImage3D(id, 0, 0, 0, 0, w, h, n, validity ? GL_RG : GL_RED, GL_UNSIGNED_SHORT,
+                        t.data());
+    if (!validity) glTextureParameteri(id, GL_TEXTURE_SWIZZLE_G, GL_ONE);
     bytes += t.size() * 2;
   } else if (content == Content::kClassified) {
     glTextureStorage3D(id, 1, GL_RGBA16, w, h, n);
