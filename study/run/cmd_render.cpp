@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "study/run/commands.h"
+#include "study/run/option_checks.h"
 #include "study/run/render_view.h"
 #include "viewer/stereo_options.h"
 #include "volume/image.h"
@@ -16,23 +17,39 @@ using namespace dc::viewer;
 namespace {
 
 void addViewOptions(CLI::App* sub, RenderOptions& o) {
-  sub->add_option("--azimuth", o.azimuth, "degrees about +y from +z")->capture_default_str();
-  sub->add_option("--elevation", o.elevation, "degrees towards +y")->capture_default_str();
-  sub->add_option("--distance", o.distance, "eye to volume centre (world units; 0: fit)")
+  sub->add_option("--azimuth", o.azimuth, "degrees about +y from +z")
+      ->check(realIn(-360, 360))
       ->capture_default_str();
-  sub->add_option("--fov", o.fov, "vertical field of view, degrees")->capture_default_str();
-  sub->add_option("--width", o.width, "image width, pixels")->capture_default_str();
-  sub->add_option("--height", o.height, "image height, pixels")->capture_default_str();
+  sub->add_option("--elevation", o.elevation, "degrees towards +y")
+      ->check(realIn(-90, 90))
+      ->capture_default_str();
+  sub->add_option("--distance", o.distance, "eye to volume centre (world units; 0: fit)")
+      ->check(realIn(0, 1e6))
+      ->capture_default_str();
+  sub->add_option("--fov", o.fov, "vertical field of view, degrees")
+      ->check(realIn(0, 180, Ends::kOpen))
+      ->capture_default_str();
+  sub->add_option("--width", o.width, "image width, pixels")
+      ->check(integerIn(1, 16384))
+      ->capture_default_str();
+  sub->add_option("--height", o.height, "image height, pixels")
+      ->check(integerIn(1, 16384))
+      ->capture_default_str();
   sub->add_option("--mode", o.mode, nameList(kCompositeModeNames, "|"))->capture_default_str();
   sub->add_option("--tf", o.tf, "transfer function preset or JSON file (auto: from the data)")
       ->capture_default_str();
   sub->add_flag("--shading", o.shading, "Phong shading from the gradient");
   sub->add_option("--classification", o.classification, nameList(kClassificationNames, "|"))
       ->capture_default_str();
-  sub->add_option("--step", o.step, "sample step in voxels")->capture_default_str();
+  sub->add_option("--step", o.step, "sample step in voxels")
+      ->check(realIn(0.001, 16))
+      ->capture_default_str();
   sub->add_option("--depth-cue", o.depthCue, nameList(kDepthCueNames, "|"))->capture_default_str();
-  sub->add_option("--cue-strength", o.cueStrength, "depth cue strength in [0, 1]");
-  sub->add_option("--threads", o.threads, "worker threads (0: all)")->capture_default_str();
+  sub->add_option("--cue-strength", o.cueStrength, "depth cue strength (default: 1, atmos 0.7)")
+      ->check(realIn(0, 1));
+  sub->add_option("--threads", o.threads, "worker threads (0: all)")
+      ->check(integerIn(0, 1024))
+      ->capture_default_str();
 }
 
 // --stereo: the composed stereo pair for a display profile (viewer/stereo_options.h).
@@ -100,8 +117,10 @@ void registerRender(Registry& r) {
   sub->add_option("--camera", st->camera, "stereo: off-axis, on-axis or toe-in")
       ->capture_default_str();
   sub->add_option("--eye-separation", st->eyeSeparation,
-                  "stereo: camera separation in mm (default: from the parallax budget)");
+                  "stereo: camera separation in mm (default: from the parallax budget)")
+      ->check(realIn(0, 1000));
   sub->add_option("--budget", st->budget, "stereo: parallax budget in degrees")
+      ->check(realIn(0, 10))
       ->capture_default_str();
   sub->callback([o, st, &sel = r.selected] { sel = [o, st] { return runRender(*o, *st); }; });
 }

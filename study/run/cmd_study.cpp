@@ -11,6 +11,7 @@
 #include "study/run/commands.h"
 #include "study/run/dataset_features.h"
 #include "study/run/headless_presenter.h"
+#include "study/run/option_checks.h"
 #include "study/run/study_export.h"
 #include "study/run/trial_runner.h"
 #include "study/run/viewer_presenter.h"
@@ -124,7 +125,9 @@ void registerRun(CLI::App& study, Action& selected) {
   run->add_flag("--headless", o->headless, "no window: replay a cursor script (--script)");
   run->add_option("--script", o->script, "cursor replay file (with --headless)");
   run->add_flag("--simulated", o->simulated, "no window: a simulated observer answers");
-  run->add_option("--seed", o->seed, "simulated observer's seed")->capture_default_str();
+  run->add_option("--seed", o->seed, "simulated observer's seed")
+      ->check(unsignedInteger())
+      ->capture_default_str();
   run->add_flag("--resume", o->resume, "continue this participant's interrupted session");
   run->add_option("--feedback", o->feedback, "end-of-session comments (scripted runs)");
   run->add_flag("--quiet", o->quiet, "no progress lines");
@@ -136,7 +139,7 @@ void registerRun(CLI::App& study, Action& selected) {
       ->group("Testing");
   run->add_option("--stall-probability", o->stallProbability,
                   "testing: headless frames that stall and drop frames")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(realIn(0, 1))
       ->group("Testing");
   run->callback([o, &selected] { selected = [o] { return runStudy(*o); }; });
 }

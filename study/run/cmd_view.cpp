@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "study/run/commands.h"
+#include "study/run/option_checks.h"
 #include "study/run/view_xray.h"
 #include "study/run/volume_scene_loader.h"
 #include "viewer/gl/glfw_window_context.h"
@@ -49,18 +50,30 @@ void addStereoOptions(CLI::App* sub, StereoOptions& s) {
   sub->add_option("--camera", s.camera, "stereo camera: " + cameraModelList())
       ->capture_default_str();
   sub->add_option("--eye-separation", s.eyeSeparationMm,
-                  "camera separation in mm (default: from the parallax budget)");
-  sub->add_option("--budget", s.budgetDeg, "parallax budget in degrees")->capture_default_str();
-  sub->add_option("--size", s.size, "pixels per eye side (0: from the display)")
+                  "camera separation in mm (default: from the parallax budget)")
+      ->check(realIn(0, 1000));
+  sub->add_option("--budget", s.budgetDeg, "parallax budget in degrees")
+      ->check(realIn(0, 10))
       ->capture_default_str();
-  sub->add_option("--azimuth", s.azimuthDeg, "view azimuth, degrees")->capture_default_str();
-  sub->add_option("--elevation", s.elevationDeg, "view elevation, degrees")->capture_default_str();
+  sub->add_option("--size", s.size, "pixels per eye side (0: from the display)")
+      ->check(integerIn(0, 16384))
+      ->capture_default_str();
+  sub->add_option("--azimuth", s.azimuthDeg, "view azimuth, degrees")
+      ->check(realIn(-360, 360))
+      ->capture_default_str();
+  sub->add_option("--elevation", s.elevationDeg, "view elevation, degrees")
+      ->check(realIn(-90, 90))
+      ->capture_default_str();
   sub->add_option("--motion", s.motion, nameList(kMotionKindNames))->capture_default_str();
   sub->add_option("--amplitude", s.amplitudeDeg, "rocking amplitude, degrees")
+      ->check(realIn(0, 180))
       ->capture_default_str();
   sub->add_option("--period", s.periodS, "rocking period (or one turn), seconds")
+      ->check(realIn(0, 3600))
       ->capture_default_str();
-  sub->add_option("--frames", s.frames, "frames per period precomputed")->capture_default_str();
+  sub->add_option("--frames", s.frames, "frames per period precomputed")
+      ->check(integerIn(1, 10000))
+      ->capture_default_str();
   sub->add_option("--strategy", s.strategy, "stereo pair: exact (two renders) or shared (warp)")
       ->capture_default_str();
 }
@@ -200,6 +213,7 @@ void registerView(Registry& r) {
       ->check(CLI::Range(8, 4096))
       ->capture_default_str();
   sub->add_option("--theta", o->thetaDeg, "X-ray: gantry angle of the left image, degrees")
+      ->check(realIn(-180, 180))
       ->capture_default_str();
   sub->add_option("--stereo-angle", o->stereoAngle,
                   "X-ray: gantry angle of the right image minus the left, degrees, or auto "
@@ -207,15 +221,18 @@ void registerView(Registry& r) {
       ->capture_default_str();
   sub->add_option("--window", o->window,
                   "X-ray: radiograph values LO,HI shown black to white (default: their range)")
+      ->check(realIn(-1e30, 1e30))
       ->delimiter(',')
       ->expected(2);
   sub->add_option("--frames-apart", o->framesApart,
                   "X-ray sequence: stereo pairs of frames i and i + N")
+      ->check(integerIn(1, 100000))
       ->capture_default_str();
   sub->add_option("--input", o->input,
                   "scripted input events: FRAME key NAME | move X Y | click | scroll DY");
   sub->add_flag("--headless", o->headless, "draw offscreen (OSMesa) instead of a window");
-  sub->add_option("--quit-after", o->quitAfter, "close after this many presented frames");
+  sub->add_option("--quit-after", o->quitAfter, "close after this many presented frames")
+      ->check(integerIn(0, 100000000));
   sub->add_option("--screenshot", o->screenshot, "write the last presented frame to this image");
   sub->add_flag("--no-vsync", o->noVsync, "present as fast as possible");
   sub->callback([o, sub, &sel = r.selected] {

@@ -1,6 +1,7 @@
 // depthcue xray project|triangulate|plan|drr: the LODOX tools.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
+#include "study/run/option_checks.h"
 #include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
@@ -40,6 +42,9 @@ Result<View> parseView(const std::string& text) {
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf:%lf,%lf%c", &v.thetaDeg, &v.pixel.x, &v.pixel.y, &tail) != 3)
     return badUsage("--view must be THETA:U,V (degrees, then image pixels), not \"" + text + "\"");
+  if (!std::isfinite(v.pixel.x) || !std::isfinite(v.pixel.y) || std::abs(v.pixel.x) > 1e7 ||
+      std::abs(v.pixel.y) > 1e7)
+    return badUsage("--view " + text + ": the pixel position must be finite, within ±1e7");
   return v;
 }
 
@@ -58,10 +63,13 @@ void registerProject(CLI::App& xray, Action& selected) {
                                       "project a scanner-frame point at a gantry "
                                       "angle (seed 004 eq. 24-25); prints JSON");
   sub->add_option("--geometry", o->geometry, "scanner geometry JSON (default: Statscan-like)");
-  sub->add_option("--theta", o->theta, "gantry angle in degrees")->required();
+  sub->add_option("--theta", o->theta, "gantry angle in degrees (within the geometry's range)")
+      ->check(realIn(-180, 180))
+      ->required();
   sub->add_option("--point", o->point, "X,Y,Z in the scanner frame")
       ->delimiter(',')
       ->expected(3)
+      ->check(realIn(-1e7, 1e7))
       ->required();
   sub->add_option("--units", o->units, "units of --point: mm or px")
       ->check(CLI::IsMember({"mm", "px"}));
@@ -69,6 +77,8 @@ void registerProject(CLI::App& xray, Action& selected) {
     selected = [o] {
       auto g = geometryOrDefault(o->geometry);
       if (!g) return report(g.error());
+      if (auto ok = checkGantryAngle(o->theta, g->gantryMinDeg, g->gantryMaxDeg, "--theta"); !ok)
+        return report(ok.error());
       glm::dvec3 p(o->point[0], o->point[1], o->point[2]);
       if (o->units == "px") p = g->mmFromPixel(p);
       auto pr = projectPoint(*g, o->theta, p);
@@ -103,6 +113,10 @@ void registerTriangulate(CLI::App& xray, Action& selected) {
       for (const auto& text : o->views) {
         auto v = parseView(text);
         if (!v) return report(v.error());
+        if (auto ok =
+                checkGantryAngle(v->thetaDeg, g->gantryMinDeg, g->gantryMaxDeg, "--view " + text);
+            !ok)
+          return report(ok.error());
         views.push_back(*v);
       }
       auto t = triangulate(*g, views);
@@ -175,23 +189,31 @@ void registerPlan(CLI::App& xray, Action& selected) {
   CLI::App* sub = xray.add_subcommand(
       "plan", "the second scan angle whose largest parallax over a region meets a budget");
   sub->add_option("--geometry", o->geometry, "scanner geometry JSON (default: Statscan-like)");
-  sub->add_option("--theta", o->theta, "first gantry angle in degrees")->required();
+  sub->add_option("--theta", o->theta, "first gantry angle in degrees")
+      ->check(realIn(-180, 180))
+      ->required();
   auto* region = sub->add_option("--region", o->region, "X0,Y0,Z0,X1,Y1,Z1 scanner mm box")
                      ->delimiter(',')
-                     ->expected(6);
+                     ->expected(6)
+                     ->check(realIn(-1e7, 1e7));
   sub->add_option("--volume", o->volume,
                   "or: the box of a volume centred on the centre of "
                   "rotation (file or phantom:head[:N])")
       ->excludes(region);
-  auto* px = sub->add_option("--parallax-px", o->parallaxPx, "budget in radiograph pixels");
+  auto* px = sub->add_option("--parallax-px", o->parallaxPx, "budget in radiograph pixels")
+                 ->check(realIn(0, 1e9, Ends::kOpenLow));
   sub->add_option("--parallax-deg", o->parallaxDeg, "budget as visual angle (default 1.5)")
+      ->check(realIn(0, 90, Ends::kOpenLow))
       ->excludes(px);
   sub->add_option("--viewing-distance-mm", o->budget.viewingDistanceMm,
-                  "eye to screen (default 700)");
+                  "eye to screen (default 700)")
+      ->check(realIn(0, 1e5, Ends::kOpenLow));
   sub->add_option("--screen-pixel-mm", o->budget.screenPixelMm,
-                  "size of a screen pixel (default 0.28)");
+                  "size of a screen pixel (default 0.28)")
+      ->check(realIn(0, 100, Ends::kOpenLow));
   sub->add_option("--display-scale", o->budget.screenPxPerImagePx,
-                  "screen pixels per radiograph pixel (default 1)");
+                  "screen pixels per radiograph pixel (default 1)")
+      ->check(realIn(0, 1000, Ends::kOpenLow));
   sub->add_option("--direction", o->direction, "+, - or auto")
       ->check(CLI::IsMember({"+", "-", "auto"}));
   sub->callback([o, &selected] { selected = [o] { return runPlan(*o); }; });
@@ -222,15 +244,21 @@ Result<std::optional<AlignReport>> prepareSequence(ImageSequence& seq, const Pre
 }
 
 int runPrepare(const PrepareOpts& o) {
-  auto seq = ImageSequence::load(o.files);
-  if (!seq) return report(seq.error());
+  // The angles are checked before any file is read.
+  double from = 0, step = 0;
   if (!o.angles.empty()) {
-    double from = 0, step = 0;
     char tail = 0;
     if (std::sscanf(o.angles.c_str(), "%lf:%lf%c", &from, &step, &tail) != 2)
       return report(badUsage("--angles must be FROM:STEP degrees").error());
-    seq->setAngles(from, step);
+    if (!std::isfinite(from) || !std::isfinite(step) || std::abs(from) > 180 ||
+        std::abs(step) > 360)
+      return report(badUsage("--angles " + o.angles +
+                             ": FROM must lie in [-180, 180] and STEP in [-360, 360] degrees")
+                        .error());
   }
+  auto seq = ImageSequence::load(o.files);
+  if (!seq) return report(seq.error());
+  if (!o.angles.empty()) seq->setAngles(from, step);
   auto aligned = prepareSequence(*seq, o);
   if (!aligned) return report(aligned.error());
   std::error_code ec;
@@ -272,12 +300,15 @@ void registerPrepare(CLI::App& xray, Action& selected) {
   sub->add_option("--markers", o->markers,
                   "marker JSON: {\"markers\": {NAME: [u,v] | [[u,v],...]}}");
   sub->add_option("--crop", o->crop, "X,Y,W,H pixels")->delimiter(',')->expected(4);
-  sub->add_option("--median", o->median, "median denoise radius (1 = 3x3)");
+  sub->add_option("--median", o->median, "median denoise radius (1 = 3x3)")
+      ->check(integerIn(0, 64));
   sub->add_option("--align", o->align, "translation or similarity (needs --markers)")
       ->check(CLI::IsMember({"translation", "similarity"}));
   sub->add_option("--reference", o->reference, "frame the others are aligned to");
-  sub->add_option("--pairs", o->pairs, "stereo pairs N frames apart");
-  sub->add_option("--angles", o->angles, "FROM:STEP gantry angles of the frames");
+  sub->add_option("--pairs", o->pairs, "stereo pairs N frames apart")->check(integerIn(0, 100000));
+  sub->add_option("--angles", o->angles,
+                  "FROM:STEP gantry angles of the frames (FROM in [-180, 180], STEP in "
+                  "[-360, 360] degrees)");
   sub->add_flag("--ping-pong", o->pingPong, "animation runs forward then back");
   sub->callback([o, &selected] { selected = [o] { return runPrepare(*o); }; });
 }

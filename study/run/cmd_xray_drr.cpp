@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
+#include "study/run/option_checks.h"
 #include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
@@ -75,6 +76,12 @@ int runDrr(const DrrOpts& o) {
   auto angles = o.sequence.empty() ? Result<std::vector<double>>(std::vector<double>{o.theta})
                                    : parseSequence(o.sequence);
   if (!angles) return report(angles.error());
+  for (double theta : *angles) {
+    if (auto ok = checkGantryAngle(theta, geometry.gantryMinDeg, geometry.gantryMaxDeg,
+                                   o.sequence.empty() ? "--theta" : "--sequence");
+        !ok)
+      return report(ok.error());
+  }
   auto renderer = DrrRenderer::create(*vol, geometry, opts);
   if (!renderer) return report(renderer.error());
   const auto dir = std::filesystem::path(o.out).parent_path();
@@ -115,23 +122,29 @@ void registerXrayDrr(CLI::App& xray, Action& selected) {
                   "the volume)");
   sub->add_option("--width-px", o->widthPx, "columns of the fitted detector (no --geometry)")
       ->check(CLI::Range(1, 16384));
-  sub->add_option("--theta", o->theta, "gantry angle in degrees");
+  sub->add_option("--theta", o->theta, "gantry angle in degrees (within the geometry's range)")
+      ->check(realIn(-180, 180));
   sub->add_option("--sequence", o->sequence, "FROM:TO:STEP degrees: one file per angle");
   sub->add_option("--out", o->out, "image file (.png/.tif: 16-bit, .exr: float)")->required();
-  sub->add_option("--step", o->step, "sample spacing along rays, in voxels");
+  sub->add_option("--step", o->step, "sample spacing along rays, in voxels")
+      ->check(realIn(0.01, 16));
   sub->add_option("--attenuation", o->attenuation,
                   "hu[:MU_WATER_PER_MM] (mu = mu_w(1 + HU/1000), default 0.02) or "
                   "linear[:SCALE_PER_MM]");
   sub->add_option("--mode", o->mode, "attenuation (1-exp(-L)), transmission or line-integral");
-  sub->add_option("--scale", o->scale, "line-integral mode: file value = scale * integral");
+  sub->add_option("--scale", o->scale, "line-integral mode: file value = scale * integral")
+      ->check(realIn(0, 1e6, Ends::kOpenLow));
   sub->add_option("--depth", o->depth, "8, 16 or float (default: 16, float for .exr)");
-  sub->add_option("--binning", o->binning, "bin NxN detector pixels into one");
+  sub->add_option("--binning", o->binning, "bin NxN detector pixels into one")
+      ->check(integerIn(1, 64));
   sub->add_option("--place", o->place,
                   "X,Y,Z mm: the volume centre in the scanner frame "
                   "(default: the centre of rotation)")
       ->delimiter(',')
-      ->expected(3);
-  sub->add_option("--threads", o->threads, "worker threads (0: all cores)");
+      ->expected(3)
+      ->check(realIn(-1e5, 1e5));
+  sub->add_option("--threads", o->threads, "worker threads (0: all cores)")
+      ->check(integerIn(0, 1024));
   sub->callback([o, &selected] { selected = [o] { return runDrr(*o); }; });
 }
 
