@@ -92,5 +92,39 @@ TEST(BadInputCorpus, RangesAreInTheHelp) {
   EXPECT_NE(r.out.find("--threads INT:integer in [0, 1024]"), std::string::npos) << r.out;
 }
 
+TEST(BadInputCorpus, BadVolumesThroughEveryCommandThatReadsThem) {
+  // Absurd spacings and origins, a device as a data file, a FIFO or a device as the volume:
+  // info, render, drr, plan and view refuse them naming the file, and never block on a FIFO.
+  const fs::path bad = fs::path(DEPTHCUE_SOURCE_DIR) / "tests" / "data" / "bad";
+  const fs::path fifo = fs::temp_directory_path() / "depthcue_corpus_fifo.nrrd";
+  fs::remove(fifo);
+  ASSERT_EQ(runCommand("mkfifo '" + fifo.string() + "'").status, 0);
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {(bad / "nrrd_spacing_huge.nrrd").string(), "nrrd_spacing_huge.nrrd:5: spacings"},
+      {(bad / "nrrd_spacing_tiny.nrrd").string(), "nrrd_spacing_tiny.nrrd:5: spacings"},
+      {(bad / "nrrd_origin_huge.nrrd").string(), "nrrd_origin_huge.nrrd:6: "},
+      {(bad / "nrrd_data_dev_zero.nhdr").string(), "/dev/zero is not a regular file"},
+      {fifo.string(), fifo.filename().string() + ": is not a regular file"},
+      {"/dev/zero", "/dev/zero: is not a regular file"},
+  };
+  std::vector<Case> cases;
+  for (const auto& [file, named] : files) {
+    const std::string q = "'" + file + "'";
+    cases.push_back({"info " + q, named});
+    cases.push_back({"render " + q + " --out " + tmpOut(), named});
+    cases.push_back({"render " + q + " --out " + tmpOut() + " --stereo side-by-side", named});
+    cases.push_back({"xray drr " + q + " --out " + tmpOut(), named});
+    cases.push_back({"xray plan --theta 0 --parallax-px 10 --volume " + q, named});
+    cases.push_back({"view " + q + " --headless --quit-after 1", named});
+  }
+  cases.push_back(
+      {"xray prepare '" + fifo.string() + "' --out /tmp/never", fifo.filename().string()});
+  cases.push_back({"render phantom:head:16 --out " + tmpOut() + " --tf '" + fifo.string() + "'",
+                   fifo.filename().string()});
+  expectRefused(cases);
+  fs::remove(fifo);
+  EXPECT_FALSE(fs::exists(tmpOut()));
+}
+
 }  // namespace
 }  // namespace dc

@@ -1,10 +1,10 @@
 #include "viewer/display_profile.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "volume/byte_stream.h"
 
 namespace dc::viewer {
 namespace {
@@ -107,11 +107,10 @@ Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string
 }
 
 Result<DisplayProfile> loadDisplayProfile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return badInput(path, "cannot open display profile");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return displayProfileFromJson(ss.str(), path);
+  // Through readTextFile: a device or a FIFO is bad input, never a read that blocks.
+  auto text = volume::readTextFile(path, std::uint64_t{16} << 20);
+  if (!text) return std::unexpected(text.error());
+  return displayProfileFromJson(*text, path);
 }
 
 std::string toJson(const DisplayProfile& p) {

@@ -59,6 +59,9 @@ Result<std::uint64_t> fileSize(const std::string& path) {
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st)) return badInput(path, "file does not exist");
   if (std::filesystem::is_directory(st)) return badInput(path, "is a folder, not a file");
+  // A device (/dev/zero), FIFO or socket has no size to check and may never end or block.
+  if (!std::filesystem::is_regular_file(st))
+    return badInput(path, "is not a regular file (a device, FIFO or socket)");
   const auto n = std::filesystem::file_size(path, ec);
   if (ec) return ioError(path, "cannot read the file size: " + ec.message());
   return static_cast<std::uint64_t>(n);
@@ -82,8 +85,12 @@ Result<std::string> resolveDataFile(const std::string& headerPath, const std::st
   const std::string data =
       p.is_absolute() ? p.string() : (std::filesystem::path(headerPath).parent_path() / p).string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(data, ec))
+  const auto st = std::filesystem::status(data, ec);
+  if (ec || !std::filesystem::exists(st))
     return badInput(headerPath, what + " " + name + " does not exist");
+  if (!std::filesystem::is_regular_file(st))
+    return badInput(headerPath, what + " " + name +
+                                    " is not a regular file (a folder, device, FIFO or socket)");
   return data;
 }
 

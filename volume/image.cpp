@@ -45,7 +45,10 @@ Result<void> writeImage(const std::string& path, const Image& image, PixelDepth 
 }
 
 Result<Image> readImage(const std::string& path) {
-  if (!std::filesystem::exists(path)) return badInput(path, "image file does not exist");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return badInput(path, "image file does not exist");
+  if (!std::filesystem::is_regular_file(path, ec))
+    return badInput(path, "is not a regular file (a folder, device, FIFO or socket)");
   auto in = OIIO::ImageInput::open(path);
   if (!in) return badInput(path, "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();

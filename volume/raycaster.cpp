@@ -199,7 +199,7 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
   const glm::dvec3 spacing = volume_.spacing();
   const double minSpacing = std::min({spacing.x, spacing.y, spacing.z});
   if (!(minSpacing > 0.0) || !std::isfinite(minSpacing))
-    return badInput("", "the volume's voxel spacing must be positive");
+    return badInput("", "the volume's voxel spacing must be positive and finite");
   const double dt = settings.sampleStep * minSpacing;
   const auto box = volume_.worldBounds();
   if (glm::length(box[1] - box[0]) / dt > 1e8)

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "volume/byte_stream.h"
 
 namespace dc::volume {
 namespace {
@@ -139,11 +139,11 @@ Result<TransferFunction> TransferFunction::fromJson(std::string_view text, std::
 }
 
 Result<TransferFunction> TransferFunction::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return ioError(path, "cannot open transfer function file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return fromJson(ss.str(), path);
+  // Through readTextFile: a missing file, a folder, a device or a FIFO is bad input, never a
+  // read that blocks.
+  auto text = readTextFile(path, std::uint64_t{16} << 20);
+  if (!text) return std::unexpected(text.error());
+  return fromJson(*text, path);
 }
 
 std::vector<std::string> TransferFunction::presetNames() {

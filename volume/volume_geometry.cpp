@@ -15,6 +15,12 @@ Result<void> checkSpacing(const glm::dvec3& s, std::string_view file, std::strin
                            field.data(), s.x, s.y, s.z),
                       line);
     }
+    if (s[a] < kMinSpacing || s[a] > kMaxSpacing) {
+      return badInput(file,
+                      strf("%.*s %g %g %g is outside [%g, %g] per axis", (int)field.size(),
+                           field.data(), s.x, s.y, s.z, kMinSpacing, kMaxSpacing),
+                      line);
+    }
   }
   return {};
 }
@@ -35,6 +41,22 @@ Result<void> checkWorldFromVoxel(const glm::dmat4& m, std::string_view file, std
     return badInput(file,
                     strf("%.*s gives a voxel axis of zero length", (int)field.size(), field.data()),
                     line);
+  }
+  for (double l : {la, lb, lc}) {
+    if (l < kMinSpacing || l > kMaxSpacing) {
+      return badInput(file,
+                      strf("%.*s gives a voxel axis of length %g, outside [%g, %g]",
+                           (int)field.size(), field.data(), l, kMinSpacing, kMaxSpacing),
+                      line);
+    }
+  }
+  for (int r = 0; r < 3; ++r) {
+    if (std::fabs(m[3][r]) > kMaxOriginMagnitude) {
+      return badInput(file,
+                      strf("%.*s puts the origin at %g %g %g, beyond ±%g", (int)field.size(),
+                           field.data(), m[3][0], m[3][1], m[3][2], kMaxOriginMagnitude),
+                      line);
+    }
   }
   const double det = glm::dot(a, glm::cross(b, c)) / (la * lb * lc);
   if (!(std::fabs(det) > 1e-6)) {

@@ -10,10 +10,18 @@
 
 namespace dc::volume {
 
-// Every component finite and > 0 (the message names the field and the file's line).
+// Voxel sizes outside [kMinSpacing, kMaxSpacing] (mm) and origins farther than
+// kMaxOriginMagnitude from 0 are refused as bad input: no scanner makes them, and downstream
+// arithmetic (bounds, camera fits, ray steps) would overflow or underflow.
+inline constexpr double kMinSpacing = 1e-6, kMaxSpacing = 1e6;
+inline constexpr double kMaxOriginMagnitude = 1e9;
+
+// Every component finite and in [kMinSpacing, kMaxSpacing] (the message names the field and
+// the file's line).
 [[nodiscard]] Result<void> checkSpacing(const glm::dvec3& spacing, std::string_view file,
                                         std::string_view field, int line = 0);
-// Finite, with non-zero, non-coplanar axis columns (|det| relative to column lengths).
+// Finite, with non-coplanar axis columns (|det| relative to column lengths) of lengths in
+// [kMinSpacing, kMaxSpacing] and an origin within ±kMaxOriginMagnitude.
 [[nodiscard]] Result<void> checkWorldFromVoxel(const glm::dmat4& worldFromVoxel,
                                                std::string_view file, std::string_view field,
                                                int line = 0);

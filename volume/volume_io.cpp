@@ -130,6 +130,8 @@ Result<Volume> readByFormat(const std::string& path, const LoadOptions& options)
   }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return badInput(path, "file does not exist");
+  if (!std::filesystem::is_regular_file(path, ec))
+    return badInput(path, "is not a regular file (a device, FIFO or socket)");
   Format f = formatFromName(path);
   if (f == Format::kUnknown) f = formatFromContent(path);
   switch (f) {
@@ -164,6 +166,11 @@ Result<Volume> readVolumeFile(const std::string& path, const LoadOptions& option
   auto vol = readByFormat(path, options);
   if (vol && options.spacing) {
     vol->setWorldFromVoxel(withSpacing(vol->worldFromVoxel(), *options.spacing));
+  }
+  // Every reader's geometry, whichever fields it came from (spacing, origin, directions).
+  if (vol) {
+    if (auto ok = checkWorldFromVoxel(vol->worldFromVoxel(), path, "the voxel geometry"); !ok)
+      return std::unexpected(ok.error());
   }
   return vol;
 }

@@ -1,14 +1,13 @@
 #include "xray/scanner_geometry.h"
 
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
+#include "volume/byte_stream.h"
 
 namespace dc::xray {
 namespace {
@@ -140,11 +139,10 @@ Result<ScannerGeometry> geometryFromJson(const nlohmann::json& j, const std::str
 }
 
 Result<ScannerGeometry> loadGeometry(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return badInput(path, "cannot open scanner geometry file");
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  // Through readTextFile: a device or a FIFO is bad input, never a read that blocks.
+  auto text = volume::readTextFile(path, std::uint64_t{16} << 20);
+  if (!text) return std::unexpected(text.error());
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded()) return badInput(path, "not valid JSON");
   return geometryFromJson(j, path);
 }

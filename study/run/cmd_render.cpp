@@ -52,6 +52,12 @@ void addViewOptions(CLI::App* sub, RenderOptions& o) {
       ->capture_default_str();
 }
 
+// A bad-input error about the volume that names no file names the source it came from.
+Error namingSource(Error e, const std::string& source) {
+  if (e.code == ErrorCode::kBadInput && e.file.empty()) e.file = source;
+  return e;
+}
+
 // --stereo: the composed stereo pair for a display profile (viewer/stereo_options.h).
 struct StereoRenderOptions {
   std::string mode, display = "desktop", camera = "off-axis";
@@ -74,7 +80,7 @@ int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const
   params->eyeHeightPx = o.height;
   params->render = view.settings;
   auto stereo = renderStereoImage(vol, view.tf, *params);
-  if (!stereo) return report(stereo.error());
+  if (!stereo) return report(namingSource(stereo.error(), o.source));
   if (auto w = writeImage(o.out, stereo->image); !w) return report(w.error());
   std::fprintf(stderr, "[render] %s: %dx%d stereo %s\n", o.out.c_str(), stereo->image.width,
                stereo->image.height, stereo->summary.c_str());
@@ -90,7 +96,7 @@ int runRender(const RenderOptions& o, const StereoRenderOptions& st) {
   RenderStats stats;
   const RayCaster caster(*vol, view->tf, o.threads);
   auto image = caster.render(view->camera, view->settings, {}, &stats);
-  if (!image) return report(image.error());
+  if (!image) return report(namingSource(image.error(), o.source));
   if (auto w = writeImage(o.out, *image); !w) return report(w.error());
   std::fprintf(stderr, "[render] %s: %dx%d %s in %.1f ms (%.1f ms CPU, %lld samples)\n",
                o.out.c_str(), o.width, o.height, std::string(toString(view->settings.mode)).c_str(),
