@@ -80,6 +80,15 @@ Result<StereoRig> StereoRig::create(const StereoRigParams& p) {
     if (!phi) return std::unexpected(phi.error());
     rig.phi_ = *phi;
   }
+  if (p.model == CameraModel::kOnAxis) {
+    const int pan = std::abs(rig.panPixels(Eye::kRight));
+    if (static_cast<double>(v.widthPx) + 2.0 * pan > kMaxRenderWidthPx) {
+      return badUsage(strf(
+          "on-axis camera: the pan of %d px (t/2 = %.4g mm) needs a %.0f px wide render per eye, "
+          "over %d; use --camera off-axis or a smaller eye separation",
+          pan, rig.t_ / 2, static_cast<double>(v.widthPx) + 2.0 * pan, kMaxRenderWidthPx));
+    }
+  }
   rig.near_ = std::max(1e-3 * d, 0.5 * (d + rig.zNear_));
   rig.far_ = std::max(rig.near_ * 2, 2 * (d + rig.zFar_) + 1);
   return rig;
@@ -125,6 +134,26 @@ Camera StereoRig::eyeCamera(Eye eye) const {
   cam.clipFromCamera = Camera::frustum((-halfW - shift) * k, (halfW - shift) * k, -halfH * k,
                                        halfH * k, near_, far_);
   return cam;
+}
+
+Camera StereoRig::renderCamera(Eye eye) const {
+  const int margin = std::abs(panPixels(eye));
+  if (p_.model != CameraModel::kOnAxis || margin == 0) return eyeCamera(eye);
+  Camera cam = eyeCamera(eye);
+  cam.width += 2 * margin;
+  // The same symmetric frustum and pixel size, |pan| pixels wider on each side.
+  const double d = p_.viewingDistanceMm, k = near_ / d;
+  const double halfW = p_.viewport.widthMm / 2 + margin / p_.viewport.pixelsPerMm();
+  const double halfH = p_.viewport.heightMm / 2;
+  cam.clipFromCamera = Camera::frustum(-halfW * k, halfW * k, -halfH * k, halfH * k, near_, far_);
+  return cam;
+}
+
+int StereoRig::renderMarginPixels(Eye eye) const {
+  if (p_.model != CameraModel::kOnAxis) return 0;
+  // Eye pixel x shows the symmetric image at x − pan, which is render column x − pan + |pan|.
+  const int pan = panPixels(eye);
+  return std::abs(pan) - pan;
 }
 
 double StereoRig::exactPanPixels(Eye eye) const {

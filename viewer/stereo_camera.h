@@ -57,6 +57,15 @@ class StereoRig {
   [[nodiscard]] static Result<StereoRig> create(const StereoRigParams& p);
 
   [[nodiscard]] volume::Camera eyeCamera(Eye eye) const;
+  // The camera an eye's image is rendered with: eyeCamera(eye), except on-axis, where the
+  // symmetric frustum is widened by |pan| pixels on each side so that panning loses nothing;
+  // the eye's image is then columns [renderMarginPixels, + width) of that render, which equals
+  // the off-axis eye's image up to the pan's rounding to whole pixels.
+  [[nodiscard]] volume::Camera renderCamera(Eye eye) const;
+  [[nodiscard]] int renderMarginPixels(Eye eye) const;
+  // The widest on-axis render (eye width + 2·|pan|) a rig may ask for; a pan needing more is
+  // refused when the rig is created.
+  static constexpr int kMaxRenderWidthPx = 16384;
   // On-axis: the whole-pixel pan (α·t/2 on screen) applied to the eye's image; 0 otherwise.
   [[nodiscard]] int panPixels(Eye eye) const;
   [[nodiscard]] double exactPanPixels(Eye eye) const;

@@ -1,5 +1,6 @@
 #include "viewer/stereo_pair.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -17,11 +18,29 @@ std::optional<PairStrategy> parsePairStrategy(std::string_view s) {
   return parseName(kPairStrategyNames, s);
 }
 
+namespace {
+
+// Columns [x0, x0 + width) of an image.
+Image cropColumns(const Image& image, int x0, int width) {
+  Image out(width, image.height, image.channels);
+  const std::size_t c = image.channels;
+  for (int y = 0; y < image.height; ++y) {
+    const float* s = &image.pixels[(static_cast<std::size_t>(y) * image.width + x0) * c];
+    std::copy(s, s + width * c, &out.pixels[static_cast<std::size_t>(y) * width * c]);
+  }
+  return out;
+}
+
+}  // namespace
+
 Result<Image> renderEye(const EyeRenderer& renderer, const StereoRig& rig, Eye eye) {
-  auto image = renderer.render(rig.eyeCamera(eye));
+  const Camera cam = rig.renderCamera(eye);
+  auto image = renderer.render(cam);
   if (!image) return image;
-  const int pan = rig.panPixels(eye);
-  return pan == 0 ? std::move(*image) : shiftImage(*image, pan);
+  const int width = rig.params().viewport.widthPx;
+  // On-axis: the pan of seed 004 eq. 17 cuts the eye's image out of the widened render.
+  if (cam.width != width) return cropColumns(*image, rig.renderMarginPixels(eye), width);
+  return image;
 }
 
 Image warpLeftToRight(const EyeImage& left, const StereoRig& rig, std::int64_t* patched) {
@@ -97,7 +116,8 @@ Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig
                                     PairStrategy strategy, int depthScale) {
   const auto start = std::chrono::steady_clock::now();
   StereoPair pair;
-  if (strategy == PairStrategy::kExact || rig.params().model == CameraModel::kToeIn) {
+  // The warp works on off-axis images (on-axis ones would need the widened render too).
+  if (strategy == PairStrategy::kExact || rig.params().model != CameraModel::kOffAxis) {
     auto l = renderEye(renderer, rig, Eye::kLeft);
     if (!l) return std::unexpected(l.error());
     auto r = renderEye(renderer, rig, Eye::kRight);
@@ -108,9 +128,8 @@ Result<StereoPair> renderStereoPair(const EyeRenderer& renderer, const StereoRig
     auto l = renderer.renderWithDepth(rig.eyeCamera(Eye::kLeft), depthScale);
     if (!l) return std::unexpected(l.error());
     Image right = warpLeftToRight(*l, rig, &pair.patchedPixels);
-    const int panL = rig.panPixels(Eye::kLeft), panR = rig.panPixels(Eye::kRight);
-    pair.left = panL == 0 ? std::move(l->rgba) : shiftImage(l->rgba, panL);
-    pair.right = panR == 0 ? std::move(right) : shiftImage(right, panR);
+    pair.left = std::move(l->rgba);
+    pair.right = std::move(right);
   }
   pair.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
