@@ -110,7 +110,9 @@ struct Fetch {
 template <class F>
 void forEachTexel(const Volume& vol, const BrickBox& b, double lo, double hi, F&& f) {
   const double span = hi > lo ? hi - lo : 1.0;
-  const auto [ua, va] = planeAxes(b.axis);
+  // Not a structured binding: the lambda below captures them (clang-tidy's clang 14 refuses).
+  const std::array<int, 2> axes = planeAxes(b.axis);
+  const int ua = axes[0], va = axes[1];
   const ValueScaling s = vol.scaling();
   visitVoxels(vol, [&](auto voxels) {
     using T = typename decltype(voxels)::element_type;
