@@ -59,9 +59,13 @@ void runUnderXvfb() {
   const fs::path report =
       fs::temp_directory_path() / ("dc_glfw_window_" + std::to_string(getpid()) + ".json");
   fs::remove(report);
-  // Unsharded, so that the child's one test is not left to another shard.
+  // Unsharded, so that the child's one test is not left to another shard. Under
+  // AddressSanitizer the child does not check leaks at exit: Mesa's GLX driver, unloaded by
+  // then, leaves two 56-byte blocks that LeakSanitizer can only attribute to "<unknown
+  // module>" (the offscreen tests cover our own GL objects' lifetimes).
   const std::string command =
-      "env -u GTEST_SHARD_INDEX -u GTEST_TOTAL_SHARDS xvfb-run -a -s '-screen 0 640x480x24' '" +
+      "env -u GTEST_SHARD_INDEX -u GTEST_TOTAL_SHARDS ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s "
+      "'-screen 0 640x480x24' '" +
       fs::read_symlink("/proc/self/exe").string() + "' --gtest_filter=" + name +
       " --gtest_output=json:'" + report.string() + "'";
   const int status = std::system(command.c_str());
