@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <optional>
 
 #include "volume/base/format.h"
 
@@ -116,6 +117,29 @@ int lineOfOffset(std::string_view text, std::size_t offset) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
 }
 
+// The byte offset where the nesting of arrays and objects first exceeds maxDepth (strings
+// skipped), if it does: checked before parsing, whose line bookkeeping grows with the depth.
+std::optional<std::size_t> tooDeep(std::string_view text, int maxDepth) {
+  int depth = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > maxDepth) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int JsonLines::lineOf(const std::string& pointer) const {
@@ -146,6 +170,10 @@ std::string childPointer(const std::string& parent, std::size_t index) {
 
 Result<ParsedJson> parseJsonWithLines(std::string_view text, const std::string& file) {
   ParsedJson out;
+  if (auto at = tooDeep(text, kMaxJsonDepth)) {
+    return badInput(file, strf("arrays and objects nested deeper than %d levels", kMaxJsonDepth),
+                    lineOfOffset(text, *at));
+  }
   try {
     out.value = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {

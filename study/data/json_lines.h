@@ -30,7 +30,11 @@ struct ParsedJson {
   JsonLines lines;
 };
 
-// Parses `text` (named `file` in errors); a syntax error names its line.
+// Deeper nesting of arrays and objects is refused before parsing (a protocol needs 5 levels).
+inline constexpr int kMaxJsonDepth = 64;
+
+// Parses `text` (named `file` in errors); a syntax error, or nesting deeper than
+// kMaxJsonDepth, names its line.
 [[nodiscard]] Result<ParsedJson> parseJsonWithLines(std::string_view text, const std::string& file);
 
 // "/a/b" + "c" → "/a/b/c", escaping '~' and '/' as RFC 6901 does.

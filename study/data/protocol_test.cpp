@@ -320,5 +320,20 @@ TEST(JsonLines, PointersMapToLines) {
   EXPECT_EQ(j->lines.lineOf(""), 1);
 }
 
+TEST(Protocol, NestingDepthIsCapped) {
+  // 20 000 nested arrays (a 40 kB file) are refused at once, on the line where the nesting
+  // passes the cap, before any parsing; 64 levels still parse (and fail for what they say).
+  std::string deep = "{\"format\":\n";
+  deep += std::string(20000, '[') + std::string(20000, ']') + "}";
+  auto bad = parseProtocol(deep, "deep.json", ".");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error()[0].str(), "deep.json:2: arrays and objects nested deeper than 64 levels");
+  std::string ok = "{\"format\": " + std::string(63, '[') + std::string(63, ']') + "}";
+  auto shallow = parseProtocol(ok, "ok.json", ".");
+  ASSERT_FALSE(shallow);
+  EXPECT_EQ(messages(shallow.error()).find("nested deeper"), std::string::npos)
+      << messages(shallow.error());
+}
+
 }  // namespace
 }  // namespace dc::study
