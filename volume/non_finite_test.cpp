@@ -19,32 +19,16 @@
 namespace dc::volume {
 namespace {
 
+using testing::colourSum;
 using testing::kInf;
 using testing::kNaN;
+using testing::maxAbsDiff;
 using testing::shellVolume;
 using testing::tentTf;
 
 Camera obliqueCamera(const Volume& v) {
   const auto box = v.worldBounds();
   return orbitCamera(0.5 * (box[0] + box[1]), 70.0, 27.0, 18.0, 40.0, 48, 40);
-}
-
-double maxAbsDiff(const Image& a, const Image& b) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    if (!std::isfinite(a.pixels[i])) return std::numeric_limits<double>::infinity();
-    m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
-  }
-  return m;
-}
-
-// Sum of the colour channels (the default background is opaque black).
-double colourSum(const Image& im) {
-  double s = 0.0;
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x)
-      for (int c = 0; c < 3; ++c) s += im.at(x, y, c);
-  return s;
 }
 
 // Every compositing mode, with and without shading, pre- and post-classification and a depth

@@ -2,9 +2,11 @@
 // non-finite voxel policy's tests (README, "Volumes"); see volume/non_finite_test.cpp.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "volume/image.h"
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
@@ -44,6 +46,26 @@ inline Volume shellVolume(float background, bool nonFinite) {
 inline TransferFunction tentTf() {
   return TransferFunction({{0, glm::dvec3(0.2, 0.4, 1.0)}, {1, glm::dvec3(1.0, 0.6, 0.1)}},
                           {{0, 0}, {0.1, 0}, {0.5, 0.6}, {0.9, 0}, {1, 0}});
+}
+
+// The largest per-channel difference of two images of one size; infinite when a holds a
+// non-finite value.
+inline double maxAbsDiff(const Image& a, const Image& b) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    if (!std::isfinite(a.pixels[i])) return std::numeric_limits<double>::infinity();
+    m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
+  }
+  return m;
+}
+
+// Sum of the colour channels (the default background is opaque black).
+inline double colourSum(const Image& im) {
+  double s = 0.0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      for (int c = 0; c < 3; ++c) s += im.at(x, y, c);
+  return s;
 }
 
 }  // namespace dc::volume::testing

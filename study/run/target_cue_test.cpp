@@ -30,6 +30,17 @@ double redness(const volume::Image& im, const glm::dvec2& px) {
   return p[0] / std::max({p[1], p[2], 1e-3f});
 }
 
+// The trial as the window's presenter is given it: its system's settings and data set.
+std::optional<TrialStimulus> stimulusOf(const Protocol& protocol, const PlannedTrial& trial,
+                                        int number, int count) {
+  const SystemSpec* sys = nullptr;
+  for (const auto& s : protocol.systems)
+    if (s.system == trial.system) sys = &s;
+  const DatasetSpec* ds = protocol.dataset(trial.dataset);
+  if (!sys || !ds) return std::nullopt;
+  return TrialStimulus{protocol, *sys, *ds, trial, protocol.trials.cursorStart, number, count};
+}
+
 TEST(TargetCue, EveryDemoTrialShowsItsTargetBeadAloneInRed) {
   // In each trial of participant 1's demo session, every eye of every (sampled) frame shows
   // the target bead's centre red and every other bead's centre not red.
@@ -42,18 +53,14 @@ TEST(TargetCue, EveryDemoTrialShowsItsTargetBeadAloneInRed) {
   const char* shots = std::getenv("DEPTHCUE_TARGET_CUE_SHOTS");  // optional: the stimuli as PNG
   const int n = static_cast<int>(plan->trials.size());
   for (const PlannedTrial& trial : plan->trials) {
-    const SystemSpec* sys = nullptr;
-    for (const auto& s : protocol->systems)
-      if (s.system == trial.system) sys = &s;
-    const DatasetSpec* ds = protocol->dataset(trial.dataset);
-    ASSERT_TRUE(sys && ds);
-    TrialStimulus st{*protocol, *sys, *ds, trial, protocol->trials.cursorStart, trial.index + 1, n};
-    const viewer::TrialViewParams p = trialViewParams(st);
+    auto st = stimulusOf(*protocol, trial, trial.index + 1, n);
+    ASSERT_TRUE(st);
+    const viewer::TrialViewParams p = trialViewParams(*st);
     ASSERT_TRUE(p.highlightUnit);
     EXPECT_EQ(p.instruction, "the red bead");
     std::vector<std::array<double, 3>> beads;
     int target = -1;
-    for (const FeaturePoint& f : ds->features) {
+    for (const FeaturePoint& f : st->dataset.features) {
       if (f.id == trial.feature) target = static_cast<int>(beads.size());
       beads.push_back(f.unit);
     }
@@ -114,13 +121,9 @@ TEST(TargetCue, ReferenceRingIsCentredOnTheTargetWithinOnePixel) {
   ASSERT_TRUE(plan) << plan.error().str();
   const char* shots = std::getenv("DEPTHCUE_TARGET_CUE_SHOTS");
   for (const PlannedTrial& trial : plan->trials) {
-    const SystemSpec* sys = nullptr;
-    for (const auto& s : protocol->systems)
-      if (s.system == trial.system) sys = &s;
-    const DatasetSpec* ds = protocol->dataset(trial.dataset);
-    ASSERT_TRUE(sys && ds);
-    TrialStimulus st{*protocol, *sys, *ds, trial, protocol->trials.cursorStart, 1, 1};
-    viewer::TrialViewParams p = trialViewParams(st);
+    auto st = stimulusOf(*protocol, trial, 1, 1);
+    ASSERT_TRUE(st);
+    viewer::TrialViewParams p = trialViewParams(*st);
     ASSERT_TRUE(p.highlightUnit);
     auto ref = viewer::renderReferenceView(p, trial.targetUnit, p.highlightRadiusUnit);
     ASSERT_TRUE(ref) << ref.error().str();

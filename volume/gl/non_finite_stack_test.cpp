@@ -14,22 +14,8 @@
 namespace dc::volume::gl {
 namespace {
 
-double maxAbsDiff(const Image& a, const Image& b) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    if (!std::isfinite(a.pixels[i])) return INFINITY;
-    m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
-  }
-  return m;
-}
-
-double colourSum(const Image& im) {
-  double s = 0.0;
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x)
-      for (int c = 0; c < 3; ++c) s += im.at(x, y, c);
-  return s;
-}
+using volume::testing::colourSum;
+using volume::testing::maxAbsDiff;
 
 // Every mode, shaded and pre-classified too, renders NaN/±inf voxels as transparent
 // background, with finite output.
