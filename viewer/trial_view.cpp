@@ -433,10 +433,12 @@ Result<void> TrialView::prepare(const std::vector<TrialViewParams>& trials) {
     }
   }
   std::size_t bytes = 0;
+  // All held as 8-bit until their trial: the first begin() uploads its scene again.
   for (auto& q : s.prepared) {
-    if (q.get() != s.current) q->scene->suspend();
+    q->scene->suspend();
     bytes += q->scene->frameBytes();
   }
+  s.current = nullptr;
   std::fprintf(stderr,
                "[study] prepared %zu condition(s) and %zu reference view(s) in %.1f s: frames %.0f "
                "MB held (8-bit when not shown), peak memory %.0f MB\n",

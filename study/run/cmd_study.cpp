@@ -149,6 +149,7 @@ std::string joined(const std::vector<std::string>& parts) {
 struct Preparation {
   int scenes = 0, images = 0;
   double bytes = 0, seconds = 0;
+  double largestSceneBytes = 0;      // the one scene in float while it is made
   std::vector<std::string> timings;  // "xray: 120 ms an image, read in 30 ms"
 };
 
@@ -170,10 +171,17 @@ Result<Preparation> preparation(const Protocol& p, const SessionPlan& plan) {
                          : s.system == StudySystem::kXray ? s.xray.motionFrames
                                                           : volumeFrames;
       images += frames * (needsSecondEye(c) ? 2 : 1);
+      // Held: each frame's eyes and its composed picture, 8-bit RGBA; while a scene is made,
+      // the same in float (16 bytes a pixel).
+      const double px = static_cast<double>(s.volume.imageSize) * s.volume.imageSize;
+      const double held = frames * (needsSecondEye(c) ? 3.0 : 2.0) * px;
+      out.bytes += 4.0 * held;
+      out.largestSceneBytes = std::max(out.largestSceneBytes, 16.0 * held);
     }
     out.scenes += static_cast<int>(scenes.size());
     out.images += images;
-    out.bytes += 4.0 * images * s.volume.imageSize * s.volume.imageSize;
+    if (p.trials.targetCue == TargetCue::kReference)
+      out.bytes += 4.0 * s.volume.imageSize * s.volume.imageSize;
     // One stereo frame of this system's first trial, through the window's own construction.
     const DatasetSpec* ds = p.dataset(first->dataset);
     if (!ds) continue;
@@ -244,9 +252,10 @@ int runCheck(const std::string& path, int participants) {
   if (!prep) return report(prep.error());
   std::printf(
       "preparation per session: %d scene(s), %d images (radiographs, renderings, reference "
-      "views), about %.0f MiB held; about %.0f s on this machine (%s)\n",
-      prep->scenes, prep->images, prep->bytes / (1024.0 * 1024.0), prep->seconds,
-      joined(prep->timings).c_str());
+      "views), about %.0f MiB held (peak while preparing about %.0f MiB more); about %.0f s on "
+      "this machine (%s)\n",
+      prep->scenes, prep->images, prep->bytes / (1024.0 * 1024.0),
+      prep->largestSceneBytes / (1024.0 * 1024.0), prep->seconds, joined(prep->timings).c_str());
   if (p.display.stereoOutput == StereoOutput::kQuadBuffer) {
     if (!viewer::checkWindowSystem()) {
       std::printf(
