@@ -38,8 +38,11 @@ if(DEPTHCUE_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# DepthCue's own dlopen modules (the image module) are built here and found here first.
+set(DEPTHCUE_MODULE_DIR ${PROJECT_BINARY_DIR}/modules)
 add_subdirectory(volume/base)
 add_subdirectory(volume)
+add_subdirectory(volume/image_module)
 add_subdirectory(volume/gl)
 add_subdirectory(xray)
 add_subdirectory(viewer/gl)

@@ -35,5 +35,35 @@ TEST(Cli, DemoWritesItsOutputs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "phantom_slices.png"));
 }
 
+// The libraries a command loads, as the dynamic loader reports them (LD_DEBUG=files).
+std::string loadedLibraries(const std::string& args) {
+  const auto r = runCommand("LD_DEBUG=files " + std::string(DEPTHCUE_EXE) + " " + args);
+  EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+  return r.err;
+}
+
+TEST(Cli, CommandsLoadOpenImageIoAndOsMesaOnlyWhereTheyUseThem) {
+  // Statistics and PNG output start without OpenImageIO (~260 libraries) or OSMesa (LLVM);
+  // a TIFF output loads the image module, and so OpenImageIO, on demand.
+  const auto dir = std::filesystem::temp_directory_path() / "depthcue_cli_startup";
+  std::filesystem::create_directories(dir);
+  const std::string csv = (dir / "xy.csv").string();
+  std::FILE* f = std::fopen(csv.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("x,y\n1,2\n2,3\n3,5\n4,4\n5,6\n", f);
+  std::fclose(f);
+  for (const std::string& args :
+       {"stats pearson --csv " + csv + " --x x --y y",
+        "render phantom:head:16 --width 32 --height 32 --out " + (dir / "a.png").string()}) {
+    const std::string loaded = loadedLibraries(args);
+    EXPECT_EQ(loaded.find("libOpenImageIO"), std::string::npos) << args;
+    EXPECT_EQ(loaded.find("libOSMesa"), std::string::npos) << args;
+  }
+  const std::string tiff = loadedLibraries("render phantom:head:16 --width 32 --height 32 --out " +
+                                           (dir / "a.tif").string());
+  EXPECT_NE(tiff.find("dc_image_oiio"), std::string::npos);
+  EXPECT_NE(tiff.find("libOpenImageIO"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace dc

@@ -1,2 +1,6 @@
 dc_add_module(dc_volume
-  DEPS dc_base glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
+  DEPS dc_base glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
+target_link_libraries(dc_volume PRIVATE ${CMAKE_DL_LIBS})
+# OpenImageIO is loaded with dlopen from the image module (volume/image_module/).
+target_compile_definitions(dc_volume PRIVATE DC_MODULE_DIR="${DEPTHCUE_MODULE_DIR}")
+add_dependencies(dc_volume dc_image_oiio)

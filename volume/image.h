@@ -1,4 +1,5 @@
-// A float image in memory and its I/O through OpenImageIO (PNG, TIFF, EXR, DICOM, ...).
+// A float image in memory and its I/O: PNG written here, everything else (and PNG reading)
+// through OpenImageIO in the image module, loaded on first use (volume/image_module_abi.h).
 #pragma once
 
 #include <string>

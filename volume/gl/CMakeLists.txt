@@ -25,6 +25,8 @@ add_custom_command(
   VERBATIM)
 set_source_files_properties(${dc_glad_dir}/src/gl.c PROPERTIES COMPILE_OPTIONS "-w")
 
-dc_add_module(dc_volume_gl DEPS dc_volume PkgConfig::OSMESA)
+# OSMesa is loaded with dlopen on the first offscreen context: only its header is used here.
+dc_add_module(dc_volume_gl DEPS dc_volume)
+target_include_directories(dc_volume_gl PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_sources(dc_volume_gl PRIVATE ${dc_glad_outputs})
 target_include_directories(dc_volume_gl PUBLIC ${dc_glad_dir}/include)

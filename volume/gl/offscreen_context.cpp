@@ -1,10 +1,14 @@
 #include "volume/gl/offscreen_context.h"
 
+#include <array>
 #include <cstdint>
+#include <mutex>
+#include <type_traits>
 #include <vector>
 
 // glad first: it defines the GL types osmesa.h needs and keeps <GL/gl.h> out.
 #include "volume/base/format.h"
+#include "volume/dynamic_library.h"
 #include "volume/gl/gl.h"
 #include "volume/gl/gl_loader.h"
 #include "volume/gl/read_back.h"
@@ -18,16 +22,62 @@
 #include <GL/osmesa.h>
 
 namespace dc::volume::gl {
+namespace {
+
+// OSMesa (and the LLVM it brings, ~50 MB) is loaded on the first offscreen context, not at
+// start-up: most commands never make one.
+struct OsMesa {
+  decltype(&OSMesaCreateContextAttribs) createContextAttribs = nullptr;
+  decltype(&OSMesaDestroyContext) destroyContext = nullptr;
+  decltype(&OSMesaGetCurrentContext) getCurrentContext = nullptr;
+  decltype(&OSMesaMakeCurrent) makeCurrent = nullptr;
+  decltype(&OSMesaPixelStore) pixelStore = nullptr;
+  decltype(&OSMesaGetProcAddress) getProcAddress = nullptr;
+};
+
+Result<OsMesa> loadOsMesa() {
+  constexpr std::string_view kWhat = "OSMesa (install Debian's libosmesa6)";
+  const std::array<std::string, 3> names = {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"};
+  const auto library = loadLibrary(names, kWhat);
+  if (!library) return makeError(ErrorCode::kGl, library.error().message);
+  OsMesa api;
+  auto bind = [&](auto& fn, const char* name) -> Result<void> {
+    const auto symbol = librarySymbol(*library, name, kWhat);
+    if (!symbol) return std::unexpected(symbol.error());
+    fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(*symbol);
+    return {};
+  };
+  for (const auto& ok :
+       {bind(api.createContextAttribs, "OSMesaCreateContextAttribs"),
+        bind(api.destroyContext, "OSMesaDestroyContext"),
+        bind(api.getCurrentContext, "OSMesaGetCurrentContext"),
+        bind(api.makeCurrent, "OSMesaMakeCurrent"), bind(api.pixelStore, "OSMesaPixelStore"),
+        bind(api.getProcAddress, "OSMesaGetProcAddress")}) {
+    if (!ok) return std::unexpected(ok.error());
+  }
+  return api;
+}
+
+Result<const OsMesa*> osMesa() {
+  static std::once_flag once;
+  static Result<OsMesa> api = makeError(ErrorCode::kInternal, "not loaded");
+  std::call_once(once, [] { api = loadOsMesa(); });
+  if (!api) return std::unexpected(api.error());
+  return &*api;
+}
+
+}  // namespace
 
 struct OffscreenContext::State {
+  const OsMesa* api = nullptr;
   OSMesaContext context = nullptr;
   std::vector<std::uint8_t> buffer;
   int width = 0;
   int height = 0;
   ~State() {
     if (context != nullptr) {
-      if (OSMesaGetCurrentContext() == context) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-      OSMesaDestroyContext(context);
+      if (api->getCurrentContext() == context) api->makeCurrent(nullptr, nullptr, 0, 0, 0);
+      api->destroyContext(context);
     }
   }
 };
@@ -65,25 +115,29 @@ Result<OffscreenContext> OffscreenContext::create(int width, int height) {
                          OSMESA_CONTEXT_MINOR_VERSION,
                          5,
                          0};
+  const auto api = osMesa();
+  if (!api) return std::unexpected(api.error());
   auto s = std::make_unique<State>();
-  s->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  s->api = *api;
+  s->context = s->api->createContextAttribs(attribs, nullptr);
   if (s->context == nullptr) {
     return makeError(ErrorCode::kGl, "OSMesa cannot create a GL 4.5 core context");
   }
   OffscreenContext ctx(std::move(s));
   if (auto ok = ctx.resize(width, height); !ok) return std::unexpected(ok.error());
-  if (auto ok = loadGl(reinterpret_cast<GetProcFn>(OSMesaGetProcAddress)); !ok) {
+  if (auto ok = loadGl(reinterpret_cast<GetProcFn>((*api)->getProcAddress)); !ok) {
     return std::unexpected(ok.error());
   }
   return ctx;
 }
 
 Result<void> OffscreenContext::makeCurrent() {
-  if (!OSMesaMakeCurrent(s_->context, s_->buffer.data(), GL_UNSIGNED_BYTE, s_->width, s_->height)) {
+  if (!s_->api->makeCurrent(s_->context, s_->buffer.data(), GL_UNSIGNED_BYTE, s_->width,
+                            s_->height)) {
     return makeError(ErrorCode::kGl, "OSMesaMakeCurrent failed");
   }
   // Row 0 of our buffer is the bottom row, as glReadPixels returns it.
-  OSMesaPixelStore(OSMESA_Y_UP, 1);
+  s_->api->pixelStore(OSMESA_Y_UP, 1);
   return {};
 }
 
