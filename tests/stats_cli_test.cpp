@@ -2,6 +2,7 @@
 // and bad CSVs exiting 2 with file:line.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,90 @@ TEST_F(StatsCli, BenchStatsJson) {
     if (row["case"] == "3000 trials") sawTrials = true;
   }
   EXPECT_TRUE(sawTrials);
+}
+
+// kData of study/data/anova_two_way_test.cpp as a tidy CSV, with a second station's rows
+// that --where leaves out.
+std::string twoWayCsv() {
+  const double y[7][6] = {
+      {12.1, 14.3, 15.2, 11.0, 13.9, 18.4}, {10.4, 13.1, 13.8, 10.2, 12.5, 15.9},
+      {13.3, 15.0, 17.9, 12.4, 14.1, 19.6}, {9.8, 12.2, 12.0, 9.1, 12.8, 14.0},
+      {11.5, 13.9, 16.6, 11.8, 13.0, 17.7}, {12.9, 14.8, 15.1, 12.0, 15.2, 18.9},
+      {10.9, 12.7, 14.4, 10.0, 11.9, 16.3}};
+  const char* systems[] = {"xray", "volume"};
+  const char* cues[] = {"stereo", "motion", "stereo_motion"};
+  std::string csv = "station,participant,system,cue,error\n";
+  for (int i = 0; i < 7; ++i)
+    for (int k = 0; k < 6; ++k) {
+      csv += strf("a,p%d,%s,%s,%.1f\n", i + 1, systems[k / 3], cues[k % 3], y[i][k]);
+      csv += strf("b,q%d,%s,%s,99\n", i + 1, systems[k / 3], cues[k % 3]);
+    }
+  return csv;
+}
+
+TEST_F(StatsCli, TwoWayRepeatedMeasuresWithWhere) {
+  // --within system,cue --subject gives the two-way RM ANOVA of the selected rows (the
+  // values the library test checks against a classical computation), in JSON and in text,
+  // where the two-level factor's sphericity reads "not applicable".
+  const std::string csv = write("two_way.csv", twoWayCsv());
+  const std::string args = "stats anova --csv " + csv +
+                           " --within system,cue --subject participant --value error "
+                           "--where station=a";
+  auto r = run(args + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["subjects"], 7);
+  ASSERT_EQ(j["effects"].size(), 3u);
+  EXPECT_EQ(j["effects"][0]["effect"], "system");
+  EXPECT_NEAR(j["effects"][0]["F"].get<double>(), 7.9807626245276975, 1e-9);
+  EXPECT_FALSE(j["effects"][0]["sphericity_applicable"].get<bool>());
+  EXPECT_EQ(j["effects"][1]["effect"], "cue");
+  EXPECT_NEAR(j["effects"][1]["F"].get<double>(), 106.48295368452946, 1e-7);
+  EXPECT_NEAR(j["effects"][1]["epsilon_gg"].get<double>(), 0.5239512220463406, 1e-10);
+  EXPECT_EQ(j["effects"][2]["effect"], "system x cue");
+  EXPECT_NEAR(j["effects"][2]["F"].get<double>(), 34.592034445638376, 1e-7);
+  auto text = run(args);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("system: F(1, 6) = 7.98076"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("sphericity: not applicable (two levels)"), std::string::npos);
+  EXPECT_EQ(text.out.find("nan"), std::string::npos) << text.out;
+  // Without --where the second station's subjects (all 99) join: a different answer.
+  auto all = run("stats anova --csv " + csv +
+                 " --within system,cue --subject participant --value error --json");
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(nlohmann::json::parse(all.out)["subjects"], 14);
+}
+
+TEST_F(StatsCli, WhereAndWithinMistakesAreOneLine) {
+  // Bad filters and designs exit 2 with one line naming the option or the file.
+  const std::string csv = write("two_way.csv", twoWayCsv());
+  const std::string base = "stats anova --csv " + csv + " --value error ";
+  const std::pair<std::string, std::string> cases[] = {
+      {base + "--group cue --where station", "expected COLUMN=VALUE"},
+      {base + "--group cue --where station=z", "no rows match --where station=z"},
+      {base + "--group cue --where room=1", "no column 'room'"},
+      {base + "--within system,cue", "--within needs --subject"},
+      {base + "--within system,system --subject participant", "twice"},
+      {base + "--within system,cue --subject participant --where cue=motion", "one level"},
+      {base, "--group or --within is required"},
+      {"stats pearson --csv " + csv + " --x error --y error --where station=", "no rows match"}};
+  for (const auto& [args, expected] : cases) {
+    auto r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  }
+}
+
+TEST_F(StatsCli, TwoConditionRepeatedMeasuresSaysSphericityIsNotApplicable) {
+  // With two conditions the one-factor output says sphericity does not apply, never
+  // "chi^2(nan) = nan".
+  std::string csv = "s,cue,v\n";
+  for (int i = 0; i < 5; ++i) csv += strf("s%d,A,%d\ns%d,B,%d\n", i, i, i, i * i + 3);
+  auto r = run("stats anova --csv " + write("two.csv", csv) + " --group cue --value v --subject s");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("sphericity: not applicable (two conditions)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
 }
 
 }  // namespace

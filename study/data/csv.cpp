@@ -109,6 +109,50 @@ Result<std::size_t> CsvTable::column(std::string_view name) const {
                   1);
 }
 
+Result<RowFilter> parseRowFilter(std::string_view text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0)
+    return badUsage(
+        strf("--where '%.*s': expected COLUMN=VALUE", static_cast<int>(text.size()), text.data()));
+  return RowFilter{std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
+}
+
+Result<CsvTable> CsvTable::where(std::span<const RowFilter> filters) const {
+  if (filters.empty()) return *this;
+  // Group the filters by column: one column's values are alternatives.
+  std::vector<std::pair<std::size_t, std::vector<std::string_view>>> byColumn;
+  for (const RowFilter& f : filters) {
+    auto c = column(f.column);
+    if (!c) return std::unexpected(c.error());
+    auto it = std::find_if(byColumn.begin(), byColumn.end(),
+                           [&](const auto& e) { return e.first == *c; });
+    if (it == byColumn.end()) it = byColumn.insert(byColumn.end(), {*c, {}});
+    it->second.push_back(f.value);
+  }
+  CsvTable out;
+  out.file_ = file_;
+  out.header_ = header_;
+  out.start_.push_back(0);
+  for (std::size_t r = 0; r < rows(); ++r) {
+    const bool keep = std::all_of(byColumn.begin(), byColumn.end(), [&](const auto& e) {
+      return std::find(e.second.begin(), e.second.end(), cell(r, e.first)) != e.second.end();
+    });
+    if (!keep) continue;
+    for (std::size_t c = 0; c < columns(); ++c) {
+      out.text_ += cell(r, c);
+      out.start_.push_back(out.text_.size());
+    }
+    out.lines_.push_back(lines_[r]);
+  }
+  if (out.rows() == 0) {
+    std::string what;
+    for (const RowFilter& f : filters)
+      what += (what.empty() ? "" : ", ") + f.column + "=" + f.value;
+    return badInput(file_, "no rows match --where " + what);
+  }
+  return out;
+}
+
 Result<void> CsvTable::parseRows(std::size_t column, bool allowNonFinite, std::size_t begin,
                                  std::size_t end, Decimal* out) const {
   for (std::size_t r = begin; r < end; ++r) {

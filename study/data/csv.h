@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,14 @@
 namespace dc::study {
 
 // Cells live in one buffer; a table of 10^6 rows costs a few bytes per cell beyond its text.
+// One `--where COL=VALUE`: keep the rows whose cell in COL is VALUE (exact text).
+struct RowFilter {
+  std::string column, value;
+};
+// "COL=VALUE" (the first '=' splits; VALUE may be empty); a missing '=' or an empty column
+// name is a usage error quoting the text.
+[[nodiscard]] Result<RowFilter> parseRowFilter(std::string_view text);
+
 class CsvTable {
  public:
   [[nodiscard]] const std::vector<std::string>& header() const { return header_; }
@@ -27,6 +36,11 @@ class CsvTable {
   // naming file:line. Non-finite text (nan, inf) is rejected too unless allowNonFinite.
   [[nodiscard]] Result<std::vector<Decimal>> decimals(std::size_t column,
                                                       bool allowNonFinite = false) const;
+
+  // The rows that pass every filter (filters on one column are alternatives, on different
+  // columns all must hold), lines kept for messages. Errors: an unknown column, or no row
+  // left (naming the filters).
+  [[nodiscard]] Result<CsvTable> where(std::span<const RowFilter> filters) const;
 
   friend Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName);
 

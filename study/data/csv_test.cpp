@@ -131,5 +131,53 @@ TEST(Csv, MissingFileIsInputError) {
   EXPECT_EQ(t.error().exitStatus(), 2);
 }
 
+TEST(Csv, WhereKeepsTheMatchingRowsAndTheirLines) {
+  // --where filters: values of one column are alternatives, different columns must all
+  // match; the kept rows keep their file lines for later messages.
+  auto t = parseCsv(
+      "system,cue,v\nxray,stereo,1\nvolume,stereo,2\nxray,motion,3\n"
+      "xray,stereo,x\n",
+      "w.csv");
+  ASSERT_TRUE(t) << t.error().str();
+  const std::vector<RowFilter> one = {{"system", "xray"}, {"cue", "stereo"}};
+  auto a = t->where(one);
+  ASSERT_TRUE(a) << a.error().str();
+  ASSERT_EQ(a->rows(), 2u);
+  EXPECT_EQ(a->cell(0, 2), "1");
+  EXPECT_EQ(a->line(1), 5);
+  const auto bad = a->decimals(2);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().str().find("w.csv:5"), std::string::npos) << bad.error().str();
+  const std::vector<RowFilter> either = {{"cue", "stereo"}, {"cue", "motion"}};
+  auto b = t->where(either);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->rows(), 4u);
+  const std::vector<RowFilter> none = {{"system", "ct"}};
+  auto c = t->where(none);
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().str().find("no rows match --where system=ct"), std::string::npos);
+  const std::vector<RowFilter> unknown = {{"station", "a"}};
+  auto d = t->where(unknown);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().str().find("no column 'station'"), std::string::npos);
+}
+
+TEST(Csv, RowFilterSyntax) {
+  // COLUMN=VALUE splits at the first '='; an empty value is allowed, a missing '=' or
+  // column is a usage error quoting the text.
+  auto f = parseRowFilter("label=a=b");
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->column, "label");
+  EXPECT_EQ(f->value, "a=b");
+  auto empty = parseRowFilter("note=");
+  ASSERT_TRUE(empty);
+  EXPECT_EQ(empty->value, "");
+  for (const char* bad : {"system", "=xray", ""}) {
+    auto r = parseRowFilter(bad);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().code, ErrorCode::kBadUsage);
+  }
+}
+
 }  // namespace
 }  // namespace dc::study

@@ -56,6 +56,7 @@ void addRepeated(nlohmann::json& j, const AnovaReport& r) {
   j["ss_error"] = jsonNumber(rm.ssError);
   j["partial_eta_squared"] = jsonNumber(rm.partialEtaSquared);
   j["generalized_eta_squared"] = jsonNumber(rm.generalizedEtaSquared);
+  j["sphericity_applicable"] = rm.conditions > 2;
   j["mauchly_w"] = jsonNumber(rm.mauchlyW);
   j["mauchly_chi2"] = jsonNumber(rm.mauchlyChi2);
   j["mauchly_df"] = jsonNumber(rm.mauchlyDf);
@@ -206,10 +207,17 @@ std::string toText(const AnovaReport& r) {
               rm.dfConditions, rm.dfError, rm.f, formatP(rm.p).c_str());
     s += strf("  partial eta^2 = %.4g, generalized eta^2 = %.4g\n", rm.partialEtaSquared,
               rm.generalizedEtaSquared);
-    s += strf("  Mauchly W = %.6g, chi^2(%g) = %.6g, %s\n", rm.mauchlyW, rm.mauchlyDf,
-              rm.mauchlyChi2, formatP(rm.mauchlyP).c_str());
-    s += strf("  Greenhouse-Geisser epsilon = %.6g, %s; Huynh-Feldt epsilon = %.6g, %s\n",
-              rm.epsilonGG, formatP(rm.pGG).c_str(), rm.epsilonHF, formatP(rm.pHF).c_str());
+    if (rm.conditions == 2) {
+      s += "  sphericity: not applicable (two conditions); no correction needed\n";
+    } else {
+      if (std::isnan(rm.mauchlyChi2))
+        s += strf("  Mauchly W = %.6g (test not available)\n", rm.mauchlyW);
+      else
+        s += strf("  Mauchly W = %.6g, chi^2(%g) = %.6g, %s\n", rm.mauchlyW, rm.mauchlyDf,
+                  rm.mauchlyChi2, formatP(rm.mauchlyP).c_str());
+      s += strf("  Greenhouse-Geisser epsilon = %.6g, %s; Huynh-Feldt epsilon = %.6g, %s\n",
+                rm.epsilonGG, formatP(rm.pGG).c_str(), rm.epsilonHF, formatP(rm.pHF).c_str());
+    }
     if (!rm.note.empty()) s += "  note: " + rm.note + "\n";
     s += "paired t-tests (Holm):\n" + pairsText(r.pairedHolm, r.groupNames, "t", true);
     s += "paired t-tests (Bonferroni):\n" + pairsText(r.pairedBonferroni, r.groupNames, "t", true);

@@ -1,7 +1,9 @@
 #include "study/run/study_export.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +12,7 @@
 #include "study/data/study_summary.h"
 #include "study/data/tables.h"
 #include "study/data/trial_csv.h"
+#include "study/data/two_way_analysis.h"
 #include "volume/base/format.h"
 #include "volume/image.h"
 
@@ -26,6 +29,55 @@ Result<void> writeText(const fs::path& path, const std::string& text) {
   out.close();
   if (!out) return ioError(path.string(), "write failed");
   return {};
+}
+
+// The system × cue two-way repeated-measures ANOVA of one metric over the counted trials
+// (no practice, finite values), as `stats anova --within system,cue` computes it.
+struct TwoWayResult {
+  std::string metric;
+  std::optional<TwoWayReport> report;
+  std::string skipped;
+};
+
+std::vector<TwoWayResult> systemByCue(const std::vector<TrialRecord>& trials) {
+  std::vector<TwoWayResult> out;
+  for (const auto& [metric, column] : {std::pair{"accuracy", 0}, std::pair{"time", 1}}) {
+    std::string csv = "participant,system,cue,value\n";
+    for (const TrialRecord& t : trials) {
+      if (t.isPractice || !std::isfinite(t.distance) || !std::isfinite(t.timeS)) continue;
+      csv += csvField(t.participantId) + "," + csvField(t.system) + "," + csvField(t.cue) + "," +
+             strf("%.17g", column == 0 ? t.distance : t.timeS) + "\n";
+    }
+    TwoWayResult r{metric, std::nullopt, ""};
+    auto table = parseCsv(csv, "trials");
+    auto report = table ? twoWayFromCsv(*table, "system", "cue", "participant", "value")
+                        : Result<TwoWayReport>(std::unexpected(table.error()));
+    if (report)
+      r.report = std::move(*report);
+    else
+      r.skipped = report.error().message;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+nlohmann::json twoWayJson(const std::vector<TwoWayResult>& results) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const TwoWayResult& r : results)
+    out.push_back({{"metric", r.metric},
+                   {"anova", r.report ? toJson(*r.report) : nlohmann::json(nullptr)},
+                   {"note", r.skipped}});
+  return out;
+}
+
+std::string twoWayText(const std::vector<TwoWayResult>& results) {
+  std::string t;
+  for (const TwoWayResult& r : results) {
+    t += "== system x cue, " + r.metric + " ==\n";
+    t += r.report ? toText(*r.report) : "skipped: " + r.skipped + "\n";
+    t += "\n";
+  }
+  return t;
 }
 
 nlohmann::json resultsJson(const StudySummary& s) {
@@ -125,13 +177,16 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
   // The tidy per-trial CSV is the storage side's format (trial_csv.h), so both agree.
   if (auto ok = writeTrialCsvFile((dir / "trials.csv").string(), trials); !ok) return ok;
   const StudySummary s = summarizeTrials(trials);
+  const std::vector<TwoWayResult> twoWay = systemByCue(trials);
+  nlohmann::json results = resultsJson(s);
+  results["system_by_cue"] = twoWayJson(twoWay);
   const std::pair<const char*, std::string> files[] = {
       {"table4.md", table4Markdown(s)},
       {"table4.tex", table4Latex(s)},
       {"table5.md", table5Markdown(s)},
       {"table5.tex", table5Latex(s)},
-      {"anova.json", resultsJson(s).dump(2) + "\n"},
-      {"anova.txt", resultsText(s)}};
+      {"anova.json", dumpJson(results) + "\n"},
+      {"anova.txt", resultsText(s) + "\n" + twoWayText(twoWay)}};
   for (const auto& [name, text] : files)
     if (auto ok = writeText(dir / name, text); !ok) return ok;
   if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s)); !ok) return ok;

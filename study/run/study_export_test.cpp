@@ -1,6 +1,7 @@
 // exportStudy writes every file a paper needs, and they read back.
 #include "study/run/study_export.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 
 #include "study/data/csv.h"
 #include "study/data/study_test_data.h"
+#include "study/data/two_way_analysis.h"
 #include "volume/image.h"
 
 namespace dc::study {
@@ -54,6 +56,36 @@ TEST(StudyExport, WritesAllFiles) {
   EXPECT_EQ(png->channels, 3);
   EXPECT_NE(slurp(dir / "table4.md").find("Stereo & Motion"), std::string::npos);
   EXPECT_NE(slurp(dir / "anova.txt").find("Greenhouse-Geisser"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(StudyExport, SystemByCueTwoWayAnovaMatchesTheCommandLineAnalysis) {
+  // anova.json and anova.txt carry the system x cue two-way repeated-measures ANOVA of
+  // accuracy and time over the counted trials, equal to `stats anova --within system,cue`
+  // on trials.csv without the practice rows.
+  const fs::path dir = fs::temp_directory_path() / ("dc_export2_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const auto trials = test::syntheticTrials(5, 4);
+  ASSERT_TRUE(exportStudy(trials, dir.string()));
+  auto j = nlohmann::json::parse(slurp(dir / "anova.json"));
+  ASSERT_EQ(j["system_by_cue"].size(), 2u);
+  const auto& accuracy = j["system_by_cue"][0];
+  EXPECT_EQ(accuracy["metric"], "accuracy");
+  ASSERT_FALSE(accuracy["anova"].is_null()) << accuracy["note"];
+  ASSERT_EQ(accuracy["anova"]["effects"].size(), 3u);
+  EXPECT_EQ(accuracy["anova"]["effects"][2]["effect"], "system x cue");
+  auto csv = readCsv((dir / "trials.csv").string());
+  ASSERT_TRUE(csv);
+  const std::vector<RowFilter> counted = {{"is_practice", "0"}};
+  auto table = csv->where(counted);
+  ASSERT_TRUE(table) << table.error().str();
+  auto direct = twoWayFromCsv(*table, "system", "cue", "participant_id", "distance");
+  ASSERT_TRUE(direct) << direct.error().str();
+  for (std::size_t e = 0; e < 3; ++e) {
+    const double f = accuracy["anova"]["effects"][e]["F"].get<double>();
+    EXPECT_NEAR(f, direct->anova.effects[e].f, 1e-12 * std::fabs(f)) << e;
+  }
+  EXPECT_NE(slurp(dir / "anova.txt").find("== system x cue, time =="), std::string::npos);
   fs::remove_all(dir);
 }
 
