@@ -189,7 +189,7 @@ class RayMarch {
   }
 
   SampleContext context(const RayInput& r, const glm::vec3& p, float t, float stored, float frac,
-                        float transmittance) const {
+                        float transmittance, int index) const {
     return {p,
             r.originWorld + r.dirWorld * t,
             t,
@@ -199,16 +199,17 @@ class RayMarch {
             transmittance,
             r.px,
             r.py,
-            r.thread};
+            r.thread,
+            index};
   }
 
   // Classification hooks, shading and the depth cue on one classified sample.
   template <bool kInterior = false>
   DC_HOT_INLINE glm::vec4 finish(const RayInput& r, const glm::vec3& p, float t, float stored,
-                                 float frac, float transmittance, glm::vec4 rgba) const {
+                                 float frac, float transmittance, glm::vec4 rgba, int index) const {
     [[maybe_unused]] SampleContext ctx{};
     if constexpr (kHooked) {
-      ctx = context(r, p, t, stored, frac, transmittance);
+      ctx = context(r, p, t, stored, frac, transmittance, index);
       if (s_.hooks->classify) s_.hooks->classify(ctx, rgba);
       if (s_.hooks->weight) {
         const float w = std::max(0.0f, s_.hooks->weight(ctx));
@@ -241,15 +242,26 @@ class RayMarch {
     const float lastFrac = std::clamp((len - static_cast<float>(full) * dt) / dt, 0.0f, 1.0f);
     glm::vec4 acc(0.0f);
     bool done = false;
+    int first = 0, last = count;  // the samples taken (SampleHooks::samples)
+    if constexpr (kHooked) {
+      if (s_.hooks->samples) {
+        const auto span = s_.hooks->samples(
+            {r.originWorld, r.dirWorld, r.tEnter, r.tExit, dt, count, r.px, r.py, r.thread});
+        first = std::clamp(span.first, 0, count);
+        last = std::clamp(span.second, first, count);
+        if (first == last) return acc;
+      }
+    }
+    [[maybe_unused]] const bool stopEarly = !(kHooked && s_.hooks->wholeRay);
     // One sample at parameter t whose segment is frac of a step; returns true to stop.
-    auto step = [&]<bool kIn>(const glm::vec3& p, float t, float frac) DC_HOT_INLINE_LAMBDA {
+    auto step = [&]<bool kIn>(const glm::vec3& p, float t, float frac, int k) DC_HOT_INLINE_LAMBDA {
       float stored;
       glm::vec4 rgba = classify<kIn>(p, stored);
       ++n.samples;
       if (!finiteSample<T>(stored)) return false;
       if (frac != 1.0f) rgba = kDvr ? scaleSegment(rgba, frac) : rgba * frac;
       if (!kHooked && !(rgba.a > 0.0f)) return false;
-      rgba = finish<kIn>(r, p, t, stored, frac, 1.0f - acc.a, rgba);
+      rgba = finish<kIn>(r, p, t, stored, frac, 1.0f - acc.a, rgba, k);
       if constexpr (kDvr) {
         acc += (1.0f - acc.a) * rgba;
       } else {
@@ -257,9 +269,9 @@ class RayMarch {
       }
       if constexpr (kHooked) {
         if (s_.hooks->composited)
-          s_.hooks->composited(context(r, p, t, stored, frac, 1.0f - acc.a), rgba, acc);
+          s_.hooks->composited(context(r, p, t, stored, frac, 1.0f - acc.a, k), rgba, acc);
       }
-      return kDvr && acc.a >= s_.termination;
+      return kDvr && stopEarly && acc.a >= s_.termination;
     };
     // Samples [kBegin, kEnd): the position is stepped, re-anchored at each cell.
     const auto run = [&]<bool kIn>(int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
@@ -267,7 +279,7 @@ class RayMarch {
       glm::vec3 p = r.originVoxel + r.dirVoxel * t;
       const glm::vec3 dp = r.dirVoxel * dt;
       for (int k = kBegin; k < kEnd; ++k, t += dt, p += dp) {
-        if (step.template operator()<kIn>(p, t, 1.0f)) return true;
+        if (step.template operator()<kIn>(p, t, 1.0f, k)) return true;
       }
       return false;
     };
@@ -281,12 +293,18 @@ class RayMarch {
           return empty;
         },
         [&](int, int kBegin, int kEnd, bool interior) DC_HOT_INLINE_LAMBDA {
+          if constexpr (kHooked) {
+            if (kBegin >= last) return true;  // past the span: nothing more to take
+            kBegin = std::max(kBegin, first);
+            kEnd = std::min(kEnd, last);
+            if (kBegin >= kEnd) return false;
+          }
           return done = interior ? run.template operator()<true>(kBegin, kEnd)
                                  : run.template operator()<false>(kBegin, kEnd);
         });
-    if (!done && lastFrac > 0.0f) {
+    if (!done && lastFrac > 0.0f && full >= first && full < last) {
       const float t = r.tEnter + (static_cast<float>(full) + 0.5f * lastFrac) * dt;
-      step.template operator()<false>(r.originVoxel + r.dirVoxel * t, t, lastFrac);
+      step.template operator()<false>(r.originVoxel + r.dirVoxel * t, t, lastFrac, full);
     }
     if constexpr (!kDvr) acc = glm::min(acc * s_.additiveNorm, glm::vec4(1.0f));
     return acc;
@@ -332,10 +350,10 @@ class RayMarch {
     const glm::vec3 p = r.originVoxel + r.dirVoxel * bestT;
     float stored;
     glm::vec4 rgba = classify(p, stored);
-    rgba = finish(r, p, bestT, stored, 1.0f, 1.0f, rgba);
+    rgba = finish(r, p, bestT, stored, 1.0f, 1.0f, rgba, -1);
     if constexpr (kHooked) {
       if (s_.hooks->composited)
-        s_.hooks->composited(context(r, p, bestT, stored, 1.0f, 1.0f), rgba, rgba);
+        s_.hooks->composited(context(r, p, bestT, stored, 1.0f, 1.0f, -1), rgba, rgba);
     }
     return rgba;
   }

@@ -6,9 +6,11 @@
 // hooks an inlined fast path runs.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 
 #include <glm/glm.hpp>
 
@@ -33,6 +35,23 @@ struct SampleContext {
   float transmittance;  // DVR: transmittance in front of this sample (1 for other modes)
   int px, py;           // pixel
   int thread;           // worker index in [0, threads): for per-thread accumulators
+  int index;            // sample index along the ray from 0 at the entry; −1 for MIP/MinIP
+};
+
+// A DVR or additive ray before its first sample: count samples, sample k (k < count − 1) at
+// t = tEnter + (k + ½)·dt, the last (partial) one halfway between its start and tExit.
+struct RaySamples {
+  glm::vec3 originWorld, dirWorld;  // world position = originWorld + t·dirWorld
+  float tEnter, tExit, dt;
+  int count;
+  int px, py, thread;
+  [[nodiscard]] float sampleT(int k) const {
+    if (k < count - 1) return tEnter + (static_cast<float>(k) + 0.5f) * dt;
+    const float full = static_cast<float>(count - 1);
+    const float frac = std::clamp((tExit - tEnter - full * dt) / dt, 0.0f, 1.0f);
+    return tEnter + (full + 0.5f * frac) * dt;
+  }
+  [[nodiscard]] glm::vec3 world(int k) const { return originWorld + dirWorld * sampleT(k); }
 };
 
 // Per-sample callables; each is optional. They run concurrently on several threads.
@@ -56,12 +75,18 @@ struct SampleHooks {
   // Before the first and after the last sample of each pixel's ray (result before background).
   std::function<void(int px, int py, int thread)> beginRay;
   std::function<void(int px, int py, int thread, const glm::vec4& result)> endRay;
+  // DVR/additive: the samples [first, last) of the ray to take, others are left out (seed
+  // 000's supplemental pass marches only the ROI's stretch; its base pass learns the count).
+  // Unset: the whole ray. Called after beginRay, only for rays that meet the volume.
+  std::function<std::pair<int, int>(const RaySamples&)> samples;
   // Hooks that can make a transparent sample visible must turn off empty-space skipping.
   bool mayRaiseOpacity = false;
   bool needsGradient = false;  // call shade with a gradient even when shading is off
+  // Never stop a ray early (seed 000's base pass stores what lies behind opaque samples).
+  bool wholeRay = false;
   // Whether any callable is set (the fast path runs otherwise).
   [[nodiscard]] bool any() const {
-    return classify || weight || shade || composited || beginRay || endRay;
+    return classify || weight || shade || composited || beginRay || endRay || samples;
   }
 };
 
