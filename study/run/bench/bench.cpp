@@ -19,6 +19,7 @@ void registerBenches(Registry& r) {
   bench::registerXrayView(bench, r.selected);
   bench::registerDrr(bench, r.selected);
   bench::registerStats(bench, r.selected);
+  bench::registerTwoStage(bench, r.selected);
 }
 
 namespace bench {

@@ -19,6 +19,7 @@ void registerStereo(CLI::App& bench, Action& selected);    // stereo.cpp
 void registerXrayView(CLI::App& bench, Action& selected);  // xray_view.cpp
 void registerDrr(CLI::App& bench, Action& selected);       // drr.cpp
 void registerStats(CLI::App& bench, Action& selected);     // stats.cpp
+void registerTwoStage(CLI::App& bench, Action& selected);  // twostage.cpp
 
 using Clock = std::chrono::steady_clock;
 
