@@ -39,19 +39,24 @@ EyeRenderer::EyeRenderer(const RayCaster& caster, const RenderSettings& settings
   settings_.background.a = 1.0;  // the cursor composite assumes an opaque background
 }
 
+SampleHooks EyeRenderer::hooksFor(const Camera& camera) const {
+  SampleHooks h;
+  if (technique_) technique_(camera, h);
+  return h;
+}
+
 Result<Image> EyeRenderer::render(const Camera& camera) const {
-  return caster_.render(camera, settings_);
+  return caster_.render(camera, settings_, hooksFor(camera));
 }
 
 namespace {
 
 // Opacity-weighted mean depth per pixel of a render with hooks.
 Result<std::vector<float>> depthPass(const RayCaster& caster, const RenderSettings& settings,
-                                     const Camera& camera, Image* colour) {
+                                     const Camera& camera, Image* colour, SampleHooks hooks) {
   const std::size_t n = static_cast<std::size_t>(camera.width) * camera.height;
   // Each pixel's ray runs on one thread, so per-pixel slots need no locking.
   std::vector<float> depthSum(n, 0.0f), weight(n, 0.0f), lastAlpha(n, 0.0f);
-  SampleHooks hooks;
   hooks.composited = [&](const SampleContext& s, const glm::vec4&, const glm::vec4& acc) {
     const std::size_t i = static_cast<std::size_t>(s.py) * camera.width + s.px;
     const float w = acc.a - lastAlpha[i];  // this sample's share of the pixel's opacity
@@ -103,17 +108,17 @@ Result<EyeImage> EyeRenderer::renderWithDepth(const Camera& camera, int depthSca
   const auto start = std::chrono::steady_clock::now();
   EyeImage out;
   if (depthScale <= 1) {
-    auto depth = depthPass(caster_, settings_, camera, &out.rgba);
+    auto depth = depthPass(caster_, settings_, camera, &out.rgba, hooksFor(camera));
     if (!depth) return std::unexpected(depth.error());
     out.depth = std::move(*depth);
   } else {
-    auto image = caster_.render(camera, settings_);
+    auto image = caster_.render(camera, settings_, hooksFor(camera));
     if (!image) return std::unexpected(image.error());
     out.rgba = std::move(*image);
     Camera coarse = camera;
     coarse.width = std::max(1, (camera.width + depthScale - 1) / depthScale);
     coarse.height = std::max(1, (camera.height + depthScale - 1) / depthScale);
-    auto depth = depthPass(caster_, settings_, coarse, nullptr);
+    auto depth = depthPass(caster_, settings_, coarse, nullptr, hooksFor(coarse));
     if (!depth) return std::unexpected(depth.error());
     out.depth = upsampleDepth(*depth, coarse.width, coarse.height, camera.width, camera.height);
   }
@@ -134,7 +139,7 @@ Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 orig
   // A handful of rays: threads would cost more than they save; a large cursor has enough.
   if (layer.size.x * layer.size.y < 512) s.threads = 1;
   const float limit = static_cast<float>(depthLimit);
-  SampleHooks hooks;
+  SampleHooks hooks = hooksFor(camera);
   hooks.composited = [&](const SampleContext& c, const glm::vec4&, const glm::vec4& acc) {
     if (c.depth < limit) layer.accum[static_cast<std::size_t>(c.py) * layer.size.x + c.px] = acc;
   };

@@ -4,6 +4,8 @@
 // cursor is composited into the volume without re-rendering it).
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <vector>
 
@@ -56,10 +58,17 @@ class EyeRenderer {
   [[nodiscard]] Result<FrontLayer> frontLayer(const volume::Camera& camera, glm::ivec2 origin,
                                               glm::ivec2 size, double depthLimit) const;
   [[nodiscard]] const volume::RenderSettings& settings() const { return settings_; }
+  // A focus+context technique (seed 000): sets classification hooks for each camera it renders
+  // (every eye, depth pass and front layer), so the region's axis follows that camera's eye.
+  using TechniqueHooks = std::function<void(const volume::Camera&, volume::SampleHooks&)>;
+  void setTechnique(TechniqueHooks technique) { technique_ = std::move(technique); }
 
  private:
+  [[nodiscard]] volume::SampleHooks hooksFor(const volume::Camera& camera) const;
+
   const volume::RayCaster& caster_;
   volume::RenderSettings settings_;
+  TechniqueHooks technique_;
 };
 
 }  // namespace dc::viewer

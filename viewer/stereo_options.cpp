@@ -57,6 +57,7 @@ Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o) {
   p.eyeWidthPx = p.eyeHeightPx = o.size;
   p.azimuthDeg = o.azimuthDeg;
   p.elevationDeg = o.elevationDeg;
+  p.technique = o.technique;
   return p;
 }
 

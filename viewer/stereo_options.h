@@ -22,6 +22,7 @@ struct StereoOptions {
   double azimuthDeg = 0, elevationDeg = 0;
   double amplitudeDeg = 10, periodS = 2;
   int frames = 60;
+  volume::TechniqueParams technique;  // plain or region (seed 000), checked by the scene
 };
 
 [[nodiscard]] Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o);

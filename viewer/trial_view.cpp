@@ -41,6 +41,7 @@ VolumeSceneParams sceneParams(const TrialViewParams& t) {
   p.eyeWidthPx = p.eyeHeightPx = t.imageSize;
   p.motion = t.motion;
   p.render = t.render;
+  p.technique = t.technique;
   return p;
 }
 

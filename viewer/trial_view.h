@@ -18,6 +18,7 @@
 #include "viewer/stereo_camera.h"
 #include "volume/base/conditions.h"
 #include "volume/base/result.h"
+#include "volume/focus_context.h"
 #include "volume/render_settings.h"
 
 namespace dc::viewer {
@@ -46,7 +47,9 @@ struct TrialViewParams {
   int imageSize = 0;              // pixels per eye side; the X-ray detector is fitted to it
   MotionParams motion;            // the volume's rocking; its period is the X-ray sweep's too
   volume::RenderSettings render;  // the volume system's
-  std::string transferFunction;   // a preset name (TransferFunction::presetNames) or a JSON file
+  // The volume system's focus+context technique (seed 000 region enhancement).
+  volume::TechniqueParams technique;
+  std::string transferFunction;  // a preset name (TransferFunction::presetNames) or a JSON file
   XrayTrialParams xray;
   std::string title;  // the window's, set once the trial is ready
   // The target cue (issue 12): the feature's instruction shown to the participant, and with

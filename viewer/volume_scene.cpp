@@ -10,13 +10,27 @@ using namespace dc::volume;
 VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p)
     : volume_(v), p_(p) {
   viewport_ = eyeViewport(p.display, p.mode, p.eyeWidthPx, p.eyeHeightPx);
+  if (p.technique.technique == Technique::kRegion)
+    technique_ =
+        std::make_unique<FocusContext>(v, tf, raisedOpacity(tf), p.technique.contextThreshold);
   caster_ = std::make_unique<RayCaster>(v, std::move(tf), p.render.threads);
   renderer_ = std::make_unique<EyeRenderer>(*caster_, p.render);
+  if (technique_) {
+    // Each camera (eye) gets the region with its axis towards that eye (seed 000 Figure 1).
+    renderer_->setTechnique([this](const Camera& camera, SampleHooks& hooks) {
+      const auto roi = DoubleConeRoi::forCamera(p_.technique.roi, volume_, camera);
+      hooks.classify = technique_->hooks(roi, true, renderer_->settings()).classify;
+      hooks.mayRaiseOpacity = true;
+    });
+  }
 }
 
 Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, TransferFunction tf,
                                                          const VolumeSceneParams& p) {
   if (volume.empty()) return badInput("volume scene", "the volume is empty");
+  if (p.technique.technique == Technique::kDual)
+    return badUsage("the volume scene renders plain and region techniques (dual: depthcue render)");
+  if (auto ok = checkTechnique(p.technique); !ok) return std::unexpected(ok.error());
   if (needsSequence(p.cue)) {
     if (auto ok = validate(p.motion); !ok) return std::unexpected(ok.error());
   }

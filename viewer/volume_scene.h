@@ -14,6 +14,7 @@
 #include "viewer/motion_cue.h"
 #include "viewer/stereo_camera.h"
 #include "viewer/stereo_pair.h"
+#include "volume/focus_context.h"
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
 #include "volume/transfer_function.h"
@@ -34,6 +35,9 @@ struct VolumeSceneParams {
   MotionParams motion;
   PairStrategy strategy = PairStrategy::kExact;
   volume::RenderSettings render;
+  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI);
+  // "dual" needs a second volume and is not a scene technique yet.
+  volume::TechniqueParams technique;
   CursorStyle cursorStyle;
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
 };
@@ -99,6 +103,7 @@ class VolumeScene {
   EyeViewport viewport_;
   std::unique_ptr<volume::RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;
+  std::unique_ptr<volume::FocusContext> technique_;  // region enhancement, when set
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 

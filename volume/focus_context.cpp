@@ -35,6 +35,12 @@ std::optional<Technique> parseTechnique(std::string_view s) {
   return parseName(kTechniqueNames, s);
 }
 
+TransferFunction raisedOpacity(const TransferFunction& context, double factor) {
+  std::vector<OpacityPoint> raised = context.opacityPoints();
+  for (auto& q : raised) q.alpha = std::clamp(factor * q.alpha, 0.0, 1.0);
+  return TransferFunction(context.colourPoints(), raised, context.referenceSpacing());
+}
+
 Result<void> checkTechnique(const TechniqueParams& p) {
   if (auto ok = checkRoi(p.roi); !ok) return ok;
   if (!(p.contextThreshold >= 0.0 && p.contextThreshold <= 1.0))

@@ -42,6 +42,10 @@ struct TechniqueParams {
 // Ranges of every parameter (bad ones named as their command-line options).
 [[nodiscard]] Result<void> checkTechnique(const TechniqueParams& p);
 
+// Region enhancement's default focus function: the context one with opacities ×factor
+// (clamped to 1), so the region shows more of the same structures.
+[[nodiscard]] TransferFunction raisedOpacity(const TransferFunction& context, double factor = 4.0);
+
 class FocusContext {
  public:
   // Region enhancement: both transfer functions classify the one volume's values.

@@ -6,6 +6,7 @@
 #include "study/run/commands.h"
 #include "study/run/option_checks.h"
 #include "study/run/render_view.h"
+#include "study/run/technique_options.h"
 #include "viewer/stereo_options.h"
 #include "volume/image.h"
 #include "volume/raycaster.h"
@@ -65,7 +66,7 @@ struct StereoRenderOptions {
 };
 
 int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const Volume& vol,
-                    const RenderView& view) {
+                    const RenderView& view, const TechniqueParams& technique) {
   StereoOptions so;
   so.mode = st.mode;
   so.display = st.display;
@@ -74,6 +75,7 @@ int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const
   so.budgetDeg = st.budget;
   so.azimuthDeg = o.azimuth;
   so.elevationDeg = o.elevation;
+  so.technique = technique;
   auto params = sceneParamsFromOptions(so);
   if (!params) return report(params.error());
   params->eyeWidthPx = o.width;
@@ -87,12 +89,28 @@ int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const
   return 0;
 }
 
-int runRender(const RenderOptions& o, const StereoRenderOptions& st) {
+int runRender(const RenderOptions& o, const StereoRenderOptions& st, const TechniqueOptions& to) {
+  auto technique = techniqueParams(to);
+  if (!technique) return report(technique.error());
+  std::optional<TechniqueParams> sceneTechniqueParams;
+  if (!st.mode.empty()) {
+    auto t = sceneTechnique(to);
+    if (!t) return report(t.error());
+    sceneTechniqueParams = *t;
+  }
   auto vol = openVolume(o.source);
   if (!vol) return report(vol.error());
   auto view = buildRenderView(o, *vol);
   if (!view) return report(view.error());
-  if (!st.mode.empty()) return runStereoRender(o, st, *vol, *view);
+  if (sceneTechniqueParams) return runStereoRender(o, st, *vol, *view, *sceneTechniqueParams);
+  if (technique->technique != Technique::kPlain) {
+    auto im = renderTechnique(to, *technique, *vol, o.source, *view, o.threads);
+    if (!im) return report(namingSource(im.error(), o.source));
+    if (auto w = writeImage(o.out, im->image); !w) return report(w.error());
+    std::fprintf(stderr, "[render] %s: %dx%d %s\n", o.out.c_str(), o.width, o.height,
+                 im->summary.c_str());
+    return 0;
+  }
   RenderStats stats;
   const RayCaster caster(*vol, view->tf, o.threads);
   auto image = caster.render(view->camera, view->settings, {}, &stats);
@@ -128,7 +146,10 @@ void registerRender(Registry& r) {
   sub->add_option("--budget", st->budget, "stereo: parallax budget in degrees")
       ->check(realIn(0, 10))
       ->capture_default_str();
-  sub->callback([o, st, &sel = r.selected] { sel = [o, st] { return runRender(*o, *st); }; });
+  auto to = std::make_shared<TechniqueOptions>();
+  addTechniqueOptions(sub, *to);
+  sub->callback(
+      [o, st, to, &sel = r.selected] { sel = [o, st, to] { return runRender(*o, *st, *to); }; });
 }
 
 }  // namespace dc::study::cli

@@ -7,6 +7,7 @@
 
 #include "study/run/commands.h"
 #include "study/run/option_checks.h"
+#include "study/run/technique_options.h"
 #include "study/run/view_xray.h"
 #include "study/run/volume_scene_loader.h"
 #include "viewer/gl/glfw_window_context.h"
@@ -38,6 +39,7 @@ struct ViewOpts {
   int framesApart = 1;
   std::vector<double> window;  // X-ray display window LO,HI
   bool framesGiven = false, amplitudeGiven = false;
+  TechniqueOptions technique;  // seed 000's region enhancement (volume system)
 };
 
 void addStereoOptions(CLI::App* sub, StereoOptions& s) {
@@ -164,7 +166,11 @@ int runView(const ViewOpts& o) {
   if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
   auto lo = loopOptions(o);
   if (!lo) return report(lo.error());
-  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo);
+  auto technique = sceneTechnique(o.technique);
+  if (!technique) return report(technique.error());
+  StereoOptions stereo = o.stereo;
+  stereo.technique = *technique;
+  auto loaded = loadVolumeScene(o.source, o.tf, stereo);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
   auto rig = scene.rigAt(0);
@@ -235,6 +241,7 @@ void registerView(Registry& r) {
       ->check(integerIn(0, 100000000));
   sub->add_option("--screenshot", o->screenshot, "write the last presented frame to this image");
   sub->add_flag("--no-vsync", o->noVsync, "present as fast as possible");
+  addTechniqueOptions(sub, o->technique);
   sub->callback([o, sub, &sel = r.selected] {
     o->framesGiven = sub->count("--frames") > 0;
     o->amplitudeGiven = sub->count("--amplitude") > 0;

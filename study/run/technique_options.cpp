@@ -1,0 +1,169 @@
+#include "study/run/technique_options.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include "study/run/option_checks.h"
+#include "volume/base/format.h"
+#include "volume/raycaster.h"
+#include "volume/two_stage.h"
+#include "volume/volume_io.h"
+#include "volume/volume_pair.h"
+
+namespace dc::study::cli {
+using namespace dc::volume;
+
+void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o) {
+  sub->add_option("--technique", o.technique,
+                  "volume technique: " + nameList(kTechniqueNames, "|") + " (seed 000)")
+      ->capture_default_str();
+  sub->add_option("--roi", o.roi, "region centre X,Y,Z in the volume's unit cube")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(realIn(-1e6, 1e6));
+  sub->add_option("--r0", o.r0, "region radius, fraction of the largest edge")
+      ->check(realIn(0, 1e6))
+      ->capture_default_str();
+  sub->add_option("--a0", o.a0, "region axial half-length, fraction of the largest edge")
+      ->check(realIn(0, 1e6))
+      ->capture_default_str();
+  sub->add_option("--l", o.l, "lowest weight w' (outside the region)")
+      ->check(realIn(0, 1))
+      ->capture_default_str();
+  sub->add_option("--h", o.h, "highest weight w' (at the region's centre)")
+      ->check(realIn(0, 1))
+      ->capture_default_str();
+  sub->add_option("--context-threshold", o.contextThreshold,
+                  "s_t: weighted context opacities below it are dropped")
+      ->check(realIn(0, 1))
+      ->capture_default_str();
+  sub->add_option("--partial-storage", o.partialStorage,
+                  "two-stage rendering with partial storage factor n (0: one pass)")
+      ->check(integerIn(0, 1000000))
+      ->capture_default_str();
+  sub->add_option("--second", o.second, "dual: the second modality (co-registered volume)");
+  sub->add_option("--focus-tf", o.focusTf,
+                  "region: the focus transfer function (auto: --tf "
+                  "with opacities raised)")
+      ->capture_default_str();
+  sub->add_option("--second-tf", o.secondTf,
+                  "dual: the second volume's transfer function (auto: a hot ramp)")
+      ->capture_default_str();
+  sub->add_flag("--swap", o.swap, "dual: the first volume is the focus modality");
+}
+
+Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
+  TechniqueParams p;
+  const auto t = parseTechnique(o.technique);
+  if (!t)
+    return badUsage("--technique must be " + nameList(kTechniqueNames, ", ", " or ") + ", not \"" +
+                    o.technique + "\"");
+  p.technique = *t;
+  if (o.roi.size() != 3) return badUsage("--roi needs three numbers X,Y,Z");
+  p.roi.centre = {o.roi[0], o.roi[1], o.roi[2]};
+  p.roi.r0 = o.r0;
+  p.roi.a0 = o.a0;
+  p.roi.l = o.l;
+  p.roi.h = o.h;
+  p.contextThreshold = o.contextThreshold;
+  p.focusIsFirst = o.swap;
+  p.partialStorage = std::max(1, o.partialStorage);
+  if (auto ok = checkTechnique(p); !ok) return std::unexpected(ok.error());
+  if (p.technique != Technique::kDual && !o.second.empty())
+    return badUsage("--second is used only with --technique dual");
+  if (p.technique == Technique::kDual && o.second.empty())
+    return badUsage("--technique dual needs --second SOURCE (the second modality)");
+  if (p.technique != Technique::kDual && (o.swap || o.secondTf != "auto"))
+    return badUsage("--swap and --second-tf are used only with --technique dual");
+  if (p.technique != Technique::kRegion && o.focusTf != "auto")
+    return badUsage("--focus-tf is used only with --technique region");
+  return p;
+}
+
+Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o) {
+  auto p = techniqueParams(o);
+  if (!p) return p;
+  if (p->technique == Technique::kDual)
+    return badUsage("--technique dual renders mono views only (depthcue render without --stereo)");
+  if (o.partialStorage != 0)
+    return badUsage("--partial-storage: stereo scenes render the region in one pass");
+  if (o.focusTf != "auto")
+    return badUsage("--focus-tf: stereo scenes raise --tf's opacities for the focus");
+  return p;
+}
+
+TransferFunction hotRamp(const Volume& v) {
+  const auto r = v.valueRange();
+  const double lo = r[0], hi = r[1] > r[0] ? r[1] : r[0] + 1.0, w = hi - lo;
+  return TransferFunction(
+      {{lo, {0.5, 0.0, 0.0}}, {lo + 0.5 * w, {1.0, 0.3, 0.0}}, {hi, {1.0, 1.0, 0.3}}},
+      {{lo, 0.0}, {lo + 0.35 * w, 0.0}, {lo + 0.6 * w, 0.3}, {hi, 0.8}});
+}
+
+Result<TechniqueImage> renderTechnique(const TechniqueOptions& o, const TechniqueParams& p,
+                                       const Volume& first, const std::string& source,
+                                       const RenderView& view, int threads) {
+  std::optional<Volume> second;
+  std::optional<VolumePair> pair;
+  std::optional<FocusContext> fc;
+  if (p.technique == Technique::kRegion) {
+    TransferFunction focus = raisedOpacity(view.tf);
+    if (o.focusTf != "auto") {
+      auto tf = chooseTransferFunction(o.focusTf, source, first);
+      if (!tf) return std::unexpected(tf.error());
+      focus = std::move(*tf);
+    }
+    fc.emplace(first, view.tf, focus, p.contextThreshold);
+  } else {
+    auto v = openVolume(o.second);
+    if (!v) return std::unexpected(v.error());
+    if (auto ok = requireFiniteVoxel(*v, o.second); !ok) return std::unexpected(ok.error());
+    second.emplace(std::move(*v));
+    auto made = VolumePair::make(first, *second, source, o.second);
+    if (!made) return std::unexpected(made.error());
+    pair.emplace(std::move(*made));
+    TransferFunction secondTf = hotRamp(*second);
+    if (o.secondTf != "auto") {
+      auto tf = chooseTransferFunction(o.secondTf, o.second, *second);
+      if (!tf) return std::unexpected(tf.error());
+      secondTf = std::move(*tf);
+    }
+    // The context modality is the first volume unless --swap.
+    const TransferFunction& context = p.focusIsFirst ? secondTf : view.tf;
+    const TransferFunction& focus = p.focusIsFirst ? view.tf : secondTf;
+    fc.emplace(*pair, context, focus, p.contextThreshold, p.focusIsFirst);
+  }
+  RenderSettings s = view.settings;
+  if (s.mode != CompositeMode::kDvr)
+    return badUsage("--technique region and dual render with --mode dvr only");
+  const RayCaster caster(first, view.tf, threads);
+  const auto roi = DoubleConeRoi::forCamera(p.roi, first, view.camera);
+  const std::string what =
+      strf("%s r0 %g a0 %g [l, h] = [%g, %g]%s", std::string(toString(p.technique)).c_str(),
+           p.roi.r0, p.roi.a0, p.roi.l, p.roi.h,
+           pair ? (pair->grid() == PairGrid::kSame ? ", one grid" : ", resampled grid") : "");
+  if (o.partialStorage == 0) {
+    RenderStats st;
+    SampleHooks h = fc->hooks(roi, true, s);
+    auto im = caster.render(view.camera, s, h, &st);
+    if (!im) return std::unexpected(im.error());
+    return TechniqueImage{std::move(*im),
+                          strf("%s in %.1f ms (%lld samples)", what.c_str(), st.milliseconds,
+                               static_cast<long long>(st.samples))};
+  }
+  const TwoStageRenderer r(caster, *fc, s);
+  RenderStats bst;
+  auto base = r.base(view.camera, p.partialStorage, static_cast<float>(p.roi.l), &bst);
+  if (!base) return std::unexpected(base.error());
+  SupplementalStats st;
+  auto im = r.supplemental(*base, view.camera, roi, &st);
+  if (!im) return std::unexpected(im.error());
+  return TechniqueImage{
+      std::move(*im),
+      strf("%s, two-stage n %d: base %.1f ms (%.1f MiB), update %.1f ms (%.2f%% of the samples)",
+           what.c_str(), p.partialStorage, bst.milliseconds, base->bytes() / 1048576.0,
+           st.milliseconds, 100.0 * st.samples / std::max<std::int64_t>(1, st.totalSamples))};
+}
+
+}  // namespace dc::study::cli

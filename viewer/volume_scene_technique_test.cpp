@@ -1,0 +1,63 @@
+// The volume scene with seed 000's region enhancement: both eyes show the enhanced region,
+// each with its own cone axis, and nothing changes away from it; dual is refused here.
+#include <gtest/gtest.h>
+
+#include "viewer/volume_scene.h"
+#include "volume/phantom.h"
+
+namespace dc::viewer {
+using namespace dc::volume;
+namespace {
+
+// Faint context: a low-opacity ramp over the phantom's values.
+TransferFunction faintTf() {
+  return TransferFunction({{-1000, {0.8, 0.8, 0.8}}, {3000, {1, 1, 1}}},
+                          {{-1000, 0.0}, {-300, 0.0}, {200, 0.02}, {3000, 0.06}});
+}
+
+VolumeSceneParams pairParams() {
+  VolumeSceneParams p;
+  p.display = *builtinDisplayProfile("stereoscope");
+  p.mode = OutputMode::kSideBySideFull;
+  p.eyeWidthPx = p.eyeHeightPx = 64;
+  p.render.sampleStep = 1.0;
+  p.render.threads = 2;
+  return p;
+}
+
+double diffSum(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+  double s = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) s += std::abs(a.at(x, y, c) - b.at(x, y, c));
+  return s;
+}
+
+TEST(VolumeSceneTechnique, RegionEnhancesBothEyesLocally) {
+  // Region enhancement brightens the centre of each eye and leaves the corners as plain DVR.
+  auto ph = makeHeadPhantom({48, 48, 48});
+  ASSERT_TRUE(ph);
+  VolumeSceneParams plainP = pairParams(), regionP = pairParams();
+  regionP.technique.technique = Technique::kRegion;
+  regionP.technique.roi.r0 = regionP.technique.roi.a0 = 0.3;
+  auto plain = VolumeScene::create(ph->volume, faintTf(), plainP);
+  auto region = VolumeScene::create(ph->volume, faintTf(), regionP);
+  ASSERT_TRUE(plain && region) << (plain ? region.error().str() : plain.error().str());
+  auto a = (*plain)->renderFrame(0), b = (*region)->renderFrame(0);
+  ASSERT_TRUE(a && b);
+  for (const auto* eyes : {&a->left, &a->right}) ASSERT_GT(eyes->width, 0);
+  const int w = a->left.width, h = a->left.height;
+  EXPECT_GT(diffSum(a->left, b->left, w / 2 - 4, h / 2 - 4, w / 2 + 4, h / 2 + 4), 0.5);
+  EXPECT_GT(diffSum(a->right, b->right, w / 2 - 4, h / 2 - 4, w / 2 + 4, h / 2 + 4), 0.5);
+  EXPECT_LT(diffSum(a->left, b->left, 0, 0, 3, 3), 1e-4);
+  EXPECT_GT(diffSum(b->left, b->right, 0, 0, w, h), 0.0);  // the eyes see the cone differently
+  VolumeSceneParams dual = pairParams();
+  dual.technique.technique = Technique::kDual;
+  EXPECT_FALSE(VolumeScene::create(ph->volume, faintTf(), dual));
+  VolumeSceneParams bad = regionP;
+  bad.technique.roi.l = 2.0;
+  EXPECT_FALSE(VolumeScene::create(ph->volume, faintTf(), bad));
+}
+
+}  // namespace
+}  // namespace dc::viewer
