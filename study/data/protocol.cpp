@@ -70,8 +70,25 @@ void readXray(JsonChecker& c, const json& j, const std::string& p, XraySettings&
 void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSettings& v) {
   if (!c.object(j, p,
                 {"compositing", "transfer_function", "stereo_camera", "motion_amplitude_deg",
-                 "motion_period_s", "image_size"}))
+                 "motion_period_s", "image_size", "technique"}))
     return;
+  if (const json* t = c.member(j, p, "technique", false)) {
+    const std::string tp = childPointer(p, "technique");
+    TechniqueSetting& s = v.technique;
+    if (c.object(*t, tp,
+                 {"name", "roi", "r0", "a0", "l", "h", "context_threshold", "partial_storage"})) {
+      c.choice(*t, tp, "name", s.name, kVolumeTechniqueNames, true);
+      if (const json* r = c.member(*t, tp, "roi", false))
+        c.numbers(*r, childPointer(tp, "roi"), s.roi, -10.0, 10.0);
+      c.number(*t, tp, "r0", s.r0, 0.0, 100.0);
+      c.number(*t, tp, "a0", s.a0, 0.0, 100.0);
+      c.number(*t, tp, "l", s.l, 0.0, 1.0);
+      c.number(*t, tp, "h", s.h, 0.0, 1.0);
+      if (s.l > s.h) c.error(childPointer(tp, "l"), "technique l must not exceed h");
+      c.number(*t, tp, "context_threshold", s.contextThreshold, 0.0, 1.0);
+      c.integer(*t, tp, "partial_storage", s.partialStorage, 1, 1000000);
+    }
+  }
   c.choice(j, p, "compositing", v.compositing, kCompositingNames);
   std::string tf;
   c.text(j, p, "transfer_function", tf);
@@ -334,6 +351,18 @@ std::expected<Protocol, ProtocolErrors> loadProtocol(const std::string& path) {
   }
   const std::string base = fs::path(path).parent_path().string();
   return parseProtocol(ss.str(), path, base.empty() ? "." : base);
+}
+
+std::string TechniqueSetting::paramsJson() const {
+  if (name == VolumeTechnique::kPlain) return "";
+  return json{{"roi", roi},
+              {"r0", r0},
+              {"a0", a0},
+              {"l", l},
+              {"h", h},
+              {"context_threshold", contextThreshold},
+              {"partial_storage", partialStorage}}
+      .dump();
 }
 
 std::string textDigest(std::string_view text) {

@@ -128,8 +128,29 @@ struct XraySettings {
   std::optional<std::array<double, 2>> window;  // display window (lo, hi); auto when absent
 };
 
+// volume.settings.technique: the volume renderer's focus+context technique (seed 000's region
+// enhancement; "dual" and the later seeds' "probe" and "visibility" are refused until the
+// study viewer renders them). Parameters as `depthcue render --technique`: the ROI centre in
+// the data set's unit cube, r0 and a0 as fractions of its largest edge, ω' in [l, h].
+enum class VolumeTechnique { kPlain, kRegion };
+inline constexpr EnumNames<VolumeTechnique, 2> kVolumeTechniqueNames{{
+    {VolumeTechnique::kPlain, "plain"},
+    {VolumeTechnique::kRegion, "region"},
+}};
+struct TechniqueSetting {
+  VolumeTechnique name = VolumeTechnique::kPlain;
+  std::array<double, 3> roi{0.5, 0.5, 0.5};
+  double r0 = 0.25, a0 = 0.25, l = 0.0, h = 1.0;
+  double contextThreshold = 0.0;
+  int partialStorage = 4;
+  bool operator==(const TechniqueSetting&) const = default;
+  // The parameters as stored with each trial (trials.technique_params); empty for plain.
+  [[nodiscard]] std::string paramsJson() const;
+};
+
 struct VolumeSettings {
   Compositing compositing = Compositing::kDvr;
+  TechniqueSetting technique;  // "technique": {"name": "region", "roi": [x, y, z], ...}
   TransferFunctionSetting transferFunction;
   int transferFunctionLine = 0;  // in the protocol file
   StereoCamera stereoCamera = StereoCamera::kOffAxis;

@@ -249,6 +249,45 @@ TEST(Protocol, SettingsAreTypedWhenRead) {
       << m;
 }
 
+TEST(Protocol, VolumeTechniqueIsReadAndChecked) {
+  // volume.settings.technique: plain by default; region with its ROI parameters; bad names,
+  // ranges and l > h reported on their line; parameters stored as JSON for each trial.
+  auto parse = [](const std::string& technique) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "t",
+      "datasets": [{"id": "d", "source": "phantom:head:10", "features": "phantom"}],
+      "systems": [{"system": "volume", "dataset": "d", "settings": {"technique": )" +
+                             technique + R"(}}],
+      "cues": ["stereo"], "trials": {"per_condition": 1}})",
+                         "t.json", ".");
+  };
+  auto plain = parse(R"({"name": "plain"})");
+  ASSERT_TRUE(plain) << messages(plain.error());
+  EXPECT_EQ(plain->systems[0].volume.technique, TechniqueSetting{});
+  EXPECT_EQ(plain->systems[0].volume.technique.paramsJson(), "");
+  auto region = parse(R"({"name": "region", "roi": [0.4, 0.5, 0.6], "r0": 0.2, "a0": 0.15,
+                          "l": 0.016, "h": 0.5, "context_threshold": 0.01, "partial_storage": 8})");
+  ASSERT_TRUE(region) << messages(region.error());
+  const TechniqueSetting& t = region->systems[0].volume.technique;
+  EXPECT_EQ(t.name, VolumeTechnique::kRegion);
+  EXPECT_EQ(t.roi, (std::array<double, 3>{0.4, 0.5, 0.6}));
+  EXPECT_DOUBLE_EQ(t.a0, 0.15);
+  EXPECT_DOUBLE_EQ(t.l, 0.016);
+  EXPECT_EQ(t.partialStorage, 8);
+  EXPECT_NE(t.paramsJson().find("\"r0\":0.2"), std::string::npos) << t.paramsJson();
+  for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"name": "blur"})", "is not one of: plain, region"},
+           {R"({"name": "region", "r0": -1})", "r0"},
+           {R"({"name": "region", "l": 0.8, "h": 0.2})", "l must not exceed h"},
+           {R"({"name": "region", "radius": 3})", "radius"},
+           {R"({"r0": 0.3})", "name"}}) {
+    auto p = parse(bad);
+    ASSERT_FALSE(p) << bad;
+    const std::string m = messages(p.error());
+    EXPECT_NE(m.find("t.json:"), std::string::npos) << m;
+    EXPECT_NE(m.find(says), std::string::npos) << bad << ": " << m;
+  }
+}
+
 TEST(Protocol, FeaturesCarryNamesAndInstructionsAndTheTargetCue) {
   // A feature's name and instruction are read (the name defaults to the id); target_cue is
   // "reference" unless the protocol chooses "highlight" or "text"; anything else is an error on

@@ -110,7 +110,27 @@ ALTER TABLE sessions ADD COLUMN aborted_count INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE trials ADD COLUMN stimulus_wait_s REAL;
 )sql";
 
-constexpr std::array<Migration, 4> kMigrations{{{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}}};
+// Version 5: the volume technique each trial was rendered with (seed 000's focus+context
+// conditions) and its parameters as JSON (NULL for plain); trials before it were plain DVR.
+// The names the later seeds add ('probe', 'visibility') are allowed already.
+constexpr const char* kV5 = R"sql(
+ALTER TABLE trials ADD COLUMN technique TEXT NOT NULL DEFAULT 'plain'
+  CHECK (technique IN ('plain', 'region', 'dual', 'probe', 'visibility'));
+ALTER TABLE trials ADD COLUMN technique_params TEXT;
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+  SELECT p.participant_id, t.session_id, t.system, t.cue, t.trial_index, t.is_practice,
+         t.target_x, t.target_y, t.target_z, t.placed_x, t.placed_y, t.placed_z,
+         t.distance, t.time_s, p.source, t.completed_at,
+         t.dataset, t.feature, t.timed_out, f.frame_count, f.dropped_frames, t.target_cue,
+         t.technique, t.technique_params
+  FROM trials t
+  JOIN sessions s ON s.session_id = t.session_id
+  JOIN participants p ON p.number = s.participant_number
+  LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
+)sql";
+
+constexpr std::array<Migration, 5> kMigrations{{{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}}};
 
 }  // namespace
 

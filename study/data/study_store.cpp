@@ -289,12 +289,14 @@ Result<void> StudyStore::recordTrial(const TrialRecord& t, const FrameTiming& ti
   auto st = db_.prepare(
       "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature, "
       "target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, timed_out, "
-      "completed_at, target_cue, stimulus_wait_s) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "completed_at, target_cue, stimulus_wait_s, technique, technique_params) "
+      "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return std::unexpected(fail(st.error()));
   DC_DB_TRY(st->bindAll(t.sessionId, t.trialIndex, t.system, t.cue, t.isPractice ? 1 : 0, t.dataset,
                         t.feature, t.target[0], t.target[1], t.target[2], t.placed[0], t.placed[1],
                         t.placed[2], t.distance, t.timeS, t.timedOut ? 1 : 0, utcNowIso(),
-                        t.targetCue, t.stimulusWaitS));
+                        t.targetCue, t.stimulusWaitS, t.technique));
+  DC_DB_TRY(t.techniqueParams.empty() ? st->bindNull(21) : st->bind(21, t.techniqueParams));
   DC_DB_TRY(st->run());
   double sum = 0.0, mx = 0.0;
   for (float v : timing.intervalsMs) {
@@ -350,11 +352,13 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
   auto version = schemaVersion();
   if (!version) return std::unexpected(version.error());
   const std::string targetCue = *version >= 3 ? "target_cue" : "'none'";
+  const std::string technique =
+      *version >= 5 ? "technique, technique_params" : "'plain', NULL";  // plain DVR before
   auto st = db_.prepare(
       "SELECT participant_id, session_id, system, cue, trial_index, is_practice, target_x, "
       "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at, "
       "dataset, feature, timed_out, " +
-      targetCue + " FROM trial_results ORDER BY session_id, trial_index");
+      targetCue + ", " + technique + " FROM trial_results ORDER BY session_id, trial_index");
   if (!st) return std::unexpected(fail(st.error()));
   std::vector<TrialRecord> out;
   for (;;) {
@@ -380,6 +384,8 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
     r.feature = st->getText(17);
     r.timedOut = st->getInt64(18) != 0;
     r.targetCue = st->getText(19);
+    r.technique = st->getText(20);
+    r.techniqueParams = st->isNull(21) ? "" : st->getText(21);
     out.push_back(std::move(r));
   }
   return out;

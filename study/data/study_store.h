@@ -16,7 +16,7 @@
 
 namespace dc::study {
 
-inline constexpr int kStudySchemaVersion = 4;
+inline constexpr int kStudySchemaVersion = 5;
 
 struct StoreOptions {
   bool readOnly = false;                     // analysis opens the database read-only

@@ -156,6 +156,44 @@ TEST(StudyStore, ReadOnlyVersionTwoFileReadsWithoutTargetCue) {
   EXPECT_EQ((*rows)[0].targetCue, "none");
 }
 
+TEST(StudyStore, MigratesVersionFourToTechniquesKeepingData) {
+  // Version 5 adds each trial's volume technique: version-4 trials read back as plain DVR,
+  // new trials keep their technique and parameters, an unknown technique is refused.
+  const std::string path = freshPath("v4-technique");
+  {
+    auto d = db::Database::open(path, db::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(d);
+    for (int i = 0; i < 4; ++i) ASSERT_TRUE(d->exec(studyMigrations()[i].sql));
+    ASSERT_TRUE(d->exec("UPDATE schema_version SET version = 4"));
+    ASSERT_TRUE(d->exec(
+        "INSERT INTO participants VALUES (1, 'old', 'human', 't');"
+        "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text,"
+        " plan, observer, started_at) VALUES (1, 'p', 'd', '{}', '{}', 'viewer', 't');"
+        "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature,"
+        " target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s,"
+        " timed_out, completed_at, target_cue) VALUES (1, 0, 'volume', 'motion', 0, 'head',"
+        " 'bead1', 0.1, 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, 30.0, 0, 't', 'text')"));
+  }
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ(s->schemaVersion().value(), 5);
+  TrialRecord region = trial(1, 2);
+  region.technique = "region";
+  region.techniqueParams = R"({"r0":0.25})";
+  ASSERT_TRUE(s->recordTrial(region, timing(2)));
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows) << rows.error().str();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[0].technique, "plain");
+  EXPECT_EQ((*rows)[0].techniqueParams, "");
+  EXPECT_EQ((*rows)[0].targetCue, "text");
+  EXPECT_EQ((*rows)[1].technique, "region");
+  EXPECT_EQ((*rows)[1].techniqueParams, R"({"r0":0.25})");
+  TrialRecord odd = trial(1, 3);
+  odd.technique = "blur";
+  EXPECT_FALSE(s->recordTrial(odd, timing(2)));
+}
+
 TEST(StudyStore, RefusesANewerSchema) {
   // A file from a newer DepthCue is refused, not silently downgraded.
   const std::string path = freshPath("newer");

@@ -8,10 +8,11 @@
 namespace dc::study {
 namespace {
 
-constexpr std::array<std::string_view, 17> kColumns{
-    "participant_id", "session_id", "system",   "cue",          "trial_index", "is_practice",
-    "target_x",       "target_y",   "target_z", "placed_x",     "placed_y",    "placed_z",
-    "distance",       "time_s",     "source",   "completed_at", "target_cue"};
+constexpr std::array<std::string_view, 19> kColumns{
+    "participant_id",  "session_id", "system",   "cue",          "trial_index", "is_practice",
+    "target_x",        "target_y",   "target_z", "placed_x",     "placed_y",    "placed_z",
+    "distance",        "time_s",     "source",   "completed_at", "target_cue",  "technique",
+    "technique_params"};
 
 // Shortest text that reads back to the same double.
 std::string number(double v) {
@@ -49,7 +50,8 @@ void writeTrialCsv(std::ostream& out, std::span<const TrialRecord> trials) {
     for (double v : t.target) out << ',' << number(v);
     for (double v : t.placed) out << ',' << number(v);
     out << ',' << number(t.distance) << ',' << number(t.timeS) << ',' << csvField(t.source) << ','
-        << csvField(t.completedAt) << ',' << csvField(t.targetCue) << "\n";
+        << csvField(t.completedAt) << ',' << csvField(t.targetCue) << ',' << csvField(t.technique)
+        << ',' << csvField(t.techniqueParams) << "\n";
   }
 }
 

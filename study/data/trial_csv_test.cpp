@@ -35,6 +35,8 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   t.source = "scripted";
   t.completedAt = "2026-12-12T10:00:00.000Z";
   t.targetCue = "highlight";
+  t.technique = "region";
+  t.techniqueParams = R"({"r0":0.25,"a0":0.25})";
   std::ostringstream out;
   const TrialRecord rows[] = {t};
   writeTrialCsv(out, rows);
@@ -42,15 +44,17 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   const auto nl = s.find('\n');
   const std::string header = s.substr(0, nl);
   EXPECT_EQ(header.rfind("participant_id,session_id,system,cue,trial_index,is_practice,", 0), 0u);
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 16);
-  EXPECT_TRUE(header.ends_with(",completed_at,target_cue")) << header;
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 18);
+  EXPECT_TRUE(header.ends_with(",completed_at,target_cue,technique,technique_params")) << header;
   const std::string row = s.substr(nl + 1);
   EXPECT_EQ(row.rfind("\"O'Neil, \"\"J\"\"\",3,xray,stereo_motion,5,1,", 0), 0u) << row;
   EXPECT_NE(row.find(",0.3333333333333333,"), std::string::npos) << row;
   EXPECT_NE(row.find(",0.30000000000000004,"), std::string::npos) << row;
   EXPECT_NE(row.find(",54.25,scripted,"), std::string::npos) << row;
   EXPECT_EQ(std::stod(row.substr(row.find(",0.1234") + 1)), t.distance);
-  EXPECT_TRUE(row.ends_with(",2026-12-12T10:00:00.000Z,highlight\n")) << row;
+  EXPECT_TRUE(row.ends_with(
+      ",2026-12-12T10:00:00.000Z,highlight,region,\"{\"\"r0\"\":0.25,\"\"a0\"\":0.25}\"\n"))
+      << row;
 }
 
 }  // namespace

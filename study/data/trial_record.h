@@ -26,6 +26,8 @@ struct TrialRecord {
   std::string completedAt;              // ISO 8601 UTC; read back, stamped when recorded
   std::optional<double> stimulusWaitS;  // the window's wait for the stimulus; none: headless
   std::string targetCue = "text";       // "highlight" | "text" | "none" (stored before target cues)
+  std::string technique = "plain";      // the volume technique ("plain" before schema 5)
+  std::string techniqueParams;          // its parameters as JSON; empty for plain
 };
 
 }  // namespace dc::study

@@ -41,8 +41,9 @@ TEST(StudyExport, WritesAllFiles) {
   auto csv = readCsv((dir / "trials.csv").string());
   ASSERT_TRUE(csv) << csv.error().str();
   EXPECT_EQ(csv->rows(), trials.size());
-  EXPECT_EQ(csv->header().size(), 17u);
-  EXPECT_EQ(csv->header().back(), "target_cue");
+  EXPECT_EQ(csv->header().size(), 19u);
+  EXPECT_EQ(csv->header()[16], "target_cue");
+  EXPECT_EQ(csv->header().back(), "technique_params");
   auto j = nlohmann::json::parse(slurp(dir / "anova.json"));
   ASSERT_EQ(j["anovas"].size(), 4u);
   EXPECT_EQ(j["anovas"][0]["anova"]["df_between"], 2.0);

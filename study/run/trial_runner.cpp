@@ -162,6 +162,10 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
     r.timeS = outcome->timeS;
     r.timedOut = outcome->timedOut;
     r.targetCue = std::string(toString(protocol.trials.targetCue));
+    if (r.system == "volume") {
+      r.technique = std::string(toName(kVolumeTechniqueNames, stim.system.volume.technique.name));
+      r.techniqueParams = stim.system.volume.technique.paramsJson();
+    }
     r.stimulusWaitS = presenter.lastStimulusWaitS();
     // Committed before the next trial is shown; on failure nothing more is shown.
     if (auto saved = store.recordTrial(r, outcome->timing); !saved) {

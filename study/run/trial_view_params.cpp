@@ -90,6 +90,13 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
   p.motion.amplitudeDeg = v.motionAmplitudeDeg;
   p.motion.periodS = v.motionPeriodS;
   p.render.mode = compositeMode(v.compositing);
+  if (v.technique.name == VolumeTechnique::kRegion) {
+    const TechniqueSetting& t = v.technique;
+    p.technique.technique = volume::Technique::kRegion;
+    p.technique.roi = {{t.roi[0], t.roi[1], t.roi[2]}, t.r0, t.a0, t.l, t.h};
+    p.technique.contextThreshold = t.contextThreshold;
+    p.technique.partialStorage = t.partialStorage;
+  }
   p.transferFunction = transferFunctionName(st.dataset, v.transferFunction);
   p.xray = {x.stereoAngleDeg, x.stereoAngleAuto, x.motionRangeDeg, x.motionFrames, x.window};
   p.title = strf("DepthCue study: %s - trial %d of %d%s", st.protocol.name.c_str(), st.number,

@@ -34,6 +34,24 @@ viewer::TrialViewParams mapped(const Protocol& p) {
   return trialViewParams(st);
 }
 
+TEST(TrialViewParams, TechniqueReachesTheVolumeScene) {
+  // The protocol's region technique and its ROI become the scene's; plain stays plain.
+  const auto plain = mapped(protocolWith("phantom:head:8", "{}", "{}"));
+  EXPECT_EQ(plain.technique.technique, volume::Technique::kPlain);
+  const auto region = mapped(
+      protocolWith("phantom:head:8", "{}",
+                   R"({"technique": {"name": "region", "roi": [0.3, 0.4, 0.5], "r0": 0.2, "a0": 0.1,
+          "l": 0.05, "h": 0.8, "context_threshold": 0.02, "partial_storage": 2}})"));
+  EXPECT_EQ(region.technique.technique, volume::Technique::kRegion);
+  EXPECT_EQ(region.technique.roi.centre, glm::dvec3(0.3, 0.4, 0.5));
+  EXPECT_DOUBLE_EQ(region.technique.roi.r0, 0.2);
+  EXPECT_DOUBLE_EQ(region.technique.roi.a0, 0.1);
+  EXPECT_DOUBLE_EQ(region.technique.roi.l, 0.05);
+  EXPECT_DOUBLE_EQ(region.technique.roi.h, 0.8);
+  EXPECT_DOUBLE_EQ(region.technique.contextThreshold, 0.02);
+  EXPECT_EQ(region.technique.partialStorage, 2);
+}
+
 TEST(TrialViewParams, ProtocolWordsMapToTheViewersValues) {
   // anaglyph is Dubois, interlaced is row-interlaced, wap is additive, off_axis is off-axis.
   const std::pair<const char*, const char*> outputs[] = {{"anaglyph", "anaglyph-dubois"},
