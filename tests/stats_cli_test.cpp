@@ -139,7 +139,7 @@ TEST_F(StatsCli, DegenerateDataExitsTwoWithReason) {
   EXPECT_NE(r.err.find("single value"), std::string::npos);
   r = run("stats anova --csv " + (dir_ / "missing.csv").string() + " --group g --value v");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("missing.csv: cannot open file"), std::string::npos);
+  EXPECT_NE(r.err.find("missing.csv: file does not exist"), std::string::npos);
   const std::string two = write("two_rows.csv", "x,y\n1,2\n3,4\n");
   r = run("stats pearson --csv " + two + " --x x --y y");
   EXPECT_EQ(r.status, 2);

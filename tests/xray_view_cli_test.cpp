@@ -292,7 +292,7 @@ TEST(XrayViewCli, RefusalsAreOneClearLine) {
   for (const Case& c : std::vector<Case>{
            {"--mode quad-buffer", "quad-buffer output needs a stereo window"},
            {"--input " + (dir / "in.txt").string(), "in.txt:2: unknown event 'jump'"},
-           {"--input " + (dir / "none.txt").string(), "cannot open the input script"},
+           {"--input " + (dir / "none.txt").string(), "none.txt: file does not exist"},
            {"--stereo-angle 0", "share one gantry angle"},
            {"--window 0.9,0.2", "low < high"},
            {"--stereo-angle wide", "must be degrees or auto"},

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/byte_stream.h"
+#include "volume/base/input_file.h"
 
 namespace dc::viewer {
 namespace {
@@ -108,7 +108,7 @@ Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string
 
 Result<DisplayProfile> loadDisplayProfile(const std::string& path) {
   // Through readTextFile: a device or a FIFO is bad input, never a read that blocks.
-  auto text = volume::readTextFile(path, std::uint64_t{16} << 20);
+  auto text = readTextFile(path, std::uint64_t{16} << 20);
   if (!text) return std::unexpected(text.error());
   return displayProfileFromJson(*text, path);
 }

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "viewer/loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 
 namespace dc::viewer {
 using namespace dc::volume;
@@ -204,8 +204,9 @@ Result<void> runViewLoop(RenderContext& ctx, std::unique_ptr<XrayScene> scene,
 }
 
 Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return badInput(path, "cannot open the input script");
+  auto text = readTextFile(path);
+  if (!text) return std::unexpected(text.error());
+  std::istringstream in(*text);
   static const std::map<std::string, Key> keys = {{"up", Key::kUp},
                                                   {"down", Key::kDown},
                                                   {"pageup", Key::kPageUp},

@@ -54,19 +54,6 @@ std::uint64_t maxInflatedBytes(std::uint64_t compressed) {
   return compressed * kRatio + 1024;
 }
 
-Result<std::uint64_t> fileSize(const std::string& path) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(st)) return badInput(path, "file does not exist");
-  if (std::filesystem::is_directory(st)) return badInput(path, "is a folder, not a file");
-  // A device (/dev/zero), FIFO or socket has no size to check and may never end or block.
-  if (!std::filesystem::is_regular_file(st))
-    return badInput(path, "is not a regular file (a device, FIFO or socket)");
-  const auto n = std::filesystem::file_size(path, ec);
-  if (ec) return ioError(path, "cannot read the file size: " + ec.message());
-  return static_cast<std::uint64_t>(n);
-}
-
 Result<std::string> readFileHead(const std::string& path, std::uint64_t maxBytes) {
   auto size = fileSize(path);
   if (!size) return std::unexpected(size.error());
@@ -92,21 +79,6 @@ Result<std::string> resolveDataFile(const std::string& headerPath, const std::st
     return badInput(headerPath, what + " " + name +
                                     " is not a regular file (a folder, device, FIFO or socket)");
   return data;
-}
-
-Result<std::string> readTextFile(const std::string& path, std::uint64_t maxBytes) {
-  auto size = fileSize(path);
-  if (!size) return std::unexpected(size.error());
-  if (*size > maxBytes) {
-    return badInput(
-        path, strf("is %llu bytes, too large for a header or sidecar", (unsigned long long)*size));
-  }
-  auto s = ByteStream::open(path, Encoding::kRaw);
-  if (!s) return std::unexpected(s.error());
-  std::string text(*size, '\0');
-  auto r = s->readExact(std::as_writable_bytes(std::span(text)), "text");
-  if (!r) return std::unexpected(r.error());
-  return text;
 }
 
 struct ByteStream::Inflater {
@@ -145,8 +117,9 @@ Result<ByteStream> ByteStream::open(const std::string& path, Encoding encoding,
   if (!size) return std::unexpected(size.error());
   ByteStream s;
   s.path_ = path;
-  s.file_ = std::fopen(path.c_str(), "rb");
-  if (!s.file_) return ioError(path, std::string("cannot open: ") + std::strerror(errno));
+  auto file = openInputFile(path);
+  if (!file) return std::unexpected(file.error());
+  s.file_ = file->release();
   if (offset > *size) {
     return badInput(path, strf("data should start at byte %llu but the file has only %llu",
                                (unsigned long long)offset, (unsigned long long)*size));

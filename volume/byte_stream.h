@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "volume/base/input_file.h"  // fileSize, readTextFile: every reader's checked open
 #include "volume/base/result.h"
 
 namespace dc::volume {
@@ -26,12 +27,6 @@ void toNativeEndian(std::span<std::byte> bytes, std::size_t width, Endian from);
 // Deflate expands at most ~1032:1; a header asking for more than this from `compressed`
 // bytes is wrong, and we say so before allocating.
 [[nodiscard]] std::uint64_t maxInflatedBytes(std::uint64_t compressed);
-
-// Size of a regular file, or an error naming it (missing, a folder, unreadable).
-[[nodiscard]] Result<std::uint64_t> fileSize(const std::string& path);
-// A whole small file (headers, sidecars) as text; refuses files above maxBytes.
-[[nodiscard]] Result<std::string> readTextFile(const std::string& path,
-                                               std::uint64_t maxBytes = 16u << 20);
 
 // The first min(file size, maxBytes) bytes of a file: where a text header (NRRD, MetaImage)
 // is looked for before its end is known.

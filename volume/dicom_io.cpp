@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 #include "volume/header_fields.h"
 #include "volume/volume_geometry.h"
 
@@ -210,11 +211,11 @@ Result<void> readTransferSyntax(Reader& r) {
 }  // namespace
 
 bool looksLikeDicom(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
+  auto f = openInputFile(path);
   if (!f) return false;
   char magic[4] = {};
-  const bool ok = std::fseek(f, 128, SEEK_SET) == 0 && std::fread(magic, 1, 4, f) == 4;
-  std::fclose(f);
+  const bool ok =
+      std::fseek(f->get(), 128, SEEK_SET) == 0 && std::fread(magic, 1, 4, f->get()) == 4;
   return ok && std::memcmp(magic, "DICM", 4) == 0;
 }
 

@@ -5,6 +5,8 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "volume/base/input_file.h"
+
 namespace dc::volume {
 namespace {
 
@@ -47,8 +49,7 @@ Result<void> writeImage(const std::string& path, const Image& image, PixelDepth 
 Result<Image> readImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return badInput(path, "image file does not exist");
-  if (!std::filesystem::is_regular_file(path, ec))
-    return badInput(path, "is not a regular file (a folder, device, FIFO or socket)");
+  if (auto size = fileSize(path); !size) return std::unexpected(size.error());
   auto in = OIIO::ImageInput::open(path);
   if (!in) return badInput(path, "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "volume/byte_stream.h"
+#include "volume/base/input_file.h"
 
 namespace dc::volume {
 namespace {

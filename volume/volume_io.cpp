@@ -128,10 +128,7 @@ Result<Volume> readByFormat(const std::string& path, const LoadOptions& options)
   if (path.find('%') != std::string::npos && !std::filesystem::exists(path)) {
     return readSlicePattern(path);
   }
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return badInput(path, "file does not exist");
-  if (!std::filesystem::is_regular_file(path, ec))
-    return badInput(path, "is not a regular file (a device, FIFO or socket)");
+  if (auto size = fileSize(path); !size) return std::unexpected(size.error());
   Format f = formatFromName(path);
   if (f == Format::kUnknown) f = formatFromContent(path);
   switch (f) {

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 #include "volume/base/parallel_for.h"
 
 namespace dc::xray {
@@ -297,11 +296,9 @@ Result<void> readMarkers(ImageSequence& seq, const nlohmann::json& j, const std:
 }
 
 Result<void> loadMarkers(ImageSequence& seq, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return badInput(path, "cannot open marker file");
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  auto text = readTextFile(path);
+  if (!text) return std::unexpected(text.error());
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded()) return badInput(path, "not valid JSON");
   return readMarkers(seq, j, path);
 }

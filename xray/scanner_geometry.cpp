@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
-#include "volume/byte_stream.h"
+#include "volume/base/input_file.h"
 
 namespace dc::xray {
 namespace {
@@ -140,7 +140,7 @@ Result<ScannerGeometry> geometryFromJson(const nlohmann::json& j, const std::str
 
 Result<ScannerGeometry> loadGeometry(const std::string& path) {
   // Through readTextFile: a device or a FIFO is bad input, never a read that blocks.
-  auto text = volume::readTextFile(path, std::uint64_t{16} << 20);
+  auto text = readTextFile(path, std::uint64_t{16} << 20);
   if (!text) return std::unexpected(text.error());
   nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded()) return badInput(path, "not valid JSON");

@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstdint>
 
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 #include "volume/base/parallel_for.h"
 
 namespace dc::study {
 namespace {
+
+// A table larger than this is not a study's export; read it in parts.
+constexpr std::uint64_t kMaxCsvBytes = std::uint64_t{1} << 30;
 
 // One pass over the text: fields of one record, the record's first line, quotes handled.
 class Scanner {
@@ -183,12 +186,9 @@ Result<CsvTable> parseCsv(std::string_view text, std::string_view fileName) {
 }
 
 Result<CsvTable> readCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return badInput(path, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return ioError(path, "read failed");
-  return parseCsv(ss.str(), path);
+  auto text = readTextFile(path, kMaxCsvBytes);
+  if (!text) return std::unexpected(text.error());
+  return parseCsv(*text, path);
 }
 
 }  // namespace dc::study

@@ -1,11 +1,10 @@
 #include "study/data/cursor_script.h"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 
 namespace dc::study {
 namespace {
@@ -120,15 +119,9 @@ std::expected<CursorScript, std::vector<Error>> parseCursorScript(const std::str
 }
 
 std::expected<CursorScript, std::vector<Error>> loadCursorScript(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    return std::unexpected(
-        std::vector<Error>{Error{ErrorCode::kBadInput, "file does not exist", path, 0}});
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseCursorScript(ss.str(), path);
+  auto text = readTextFile(path);
+  if (!text) return std::unexpected(std::vector<Error>{text.error()});
+  return parseCursorScript(*text, path);
 }
 
 Result<void> ScriptedObserver::beginTrial(const PlannedTrial& trial, const std::array<double, 3>&) {

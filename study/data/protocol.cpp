@@ -1,14 +1,13 @@
 #include "study/data/protocol.h"
 
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include "study/data/json_lines.h"
 #include "study/data/protocol_checker.h"
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 
 namespace dc::study {
 namespace {
@@ -321,19 +320,10 @@ std::expected<Protocol, ProtocolErrors> parseProtocol(std::string_view text,
 
 std::expected<Protocol, ProtocolErrors> loadProtocol(const std::string& path) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    return std::unexpected(
-        ProtocolErrors{Error{ErrorCode::kBadInput, "file does not exist", path, 0}});
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) {
-    return std::unexpected(ProtocolErrors{Error{ErrorCode::kIo, "cannot read", path, 0}});
-  }
+  auto text = readTextFile(path);
+  if (!text) return std::unexpected(ProtocolErrors{text.error()});
   const std::string base = fs::path(path).parent_path().string();
-  return parseProtocol(ss.str(), path, base.empty() ? "." : base);
+  return parseProtocol(*text, path, base.empty() ? "." : base);
 }
 
 std::string textDigest(std::string_view text) {

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 
 namespace dc::study {
 namespace {
@@ -13,8 +13,9 @@ namespace {
 constexpr int kFirstDataLine = 61;
 
 Result<std::vector<std::string>> readLines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return badInput(path, "cannot open file");
+  auto text = readTextFile(path);
+  if (!text) return std::unexpected(text.error());
+  std::istringstream in(*text);
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {

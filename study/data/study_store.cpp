@@ -11,6 +11,7 @@
 
 #include "study/data/study_schema.h"
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 
 namespace dc::study {
 namespace {
@@ -49,6 +50,10 @@ Result<StudyStore> StudyStore::open(const std::string& path, const StoreOptions&
   const bool exists = memory || fs::exists(path, ec);
   if (!memory && fs::is_directory(path, ec))
     return badInput(path, "is a folder, not a study database file");
+  // A device or FIFO would block SQLite's first read or never end: refused like any input.
+  if (!memory && exists) {
+    if (auto size = fileSize(path); !size) return std::unexpected(size.error());
+  }
   if (options.readOnly && !exists) return badInput(path, "database does not exist");
   const fs::path folder = fs::path(path).parent_path();
   if (!exists && !folder.empty() && !fs::is_directory(folder, ec))

@@ -1,12 +1,12 @@
 #include "study/run/view_xray.h"
 
 #include <filesystem>
-#include <fstream>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
+#include "volume/base/input_file.h"
 #include "volume/volume_io.h"
 #include "xray/lodox_projection.h"
 
@@ -34,9 +34,9 @@ bool isSequenceIndex(const std::string& source) {
 // {"frames": [{"file", "theta_deg"}...], "markers": {...}, "geometry": {...}}. Frame files are
 // looked up beside the index first, then as written.
 Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryGiven) {
-  std::ifstream in(path);
-  if (!in) return ioError(path, "cannot open the sequence index");
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  auto text = readTextFile(path);
+  if (!text) return std::unexpected(text.error());
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return badInput(path, "not a JSON object");
   if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].empty())
     return badInput(path, "\"frames\" must be a non-empty array");
