@@ -11,8 +11,15 @@ namespace {
 
 using nlohmann::json;
 
+// Screen sizes and viewing distances from 1 mm to 100 m, as in a protocol's display block.
+constexpr double kMinMm = 1, kMaxMm = 1e5;
+
 bool positiveFinite(const json& x) {
   return x.is_number() && std::isfinite(x.get<double>()) && x.get<double>() > 0;
+}
+
+bool inRange(const json& x, double lo, double hi) {
+  return x.is_number() && x.get<double>() >= lo && x.get<double>() <= hi;
 }
 
 Result<std::array<double, 2>> pair(const json& j, const char* key, std::string_view file) {
@@ -78,7 +85,8 @@ Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // Also numbers past the double range (1e400), which the parser refuses.
     return badInput(file, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) return badInput(file, "a display profile must be a JSON object");
@@ -87,6 +95,10 @@ Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string
   p.name = file.empty() ? "custom" : std::string(file);
   auto mm = pair(j, "screen_mm", file);
   if (!mm) return std::unexpected(mm.error());
+  for (double v : *mm) {
+    if (!(v >= kMinMm && v <= kMaxMm))
+      return badInput(file, "\"screen_mm\" must be millimetres in [1, 1e5]");
+  }
   auto px = pair(j, "resolution_px", file);
   if (!px) return std::unexpected(px.error());
   for (double v : *px) {
@@ -94,8 +106,8 @@ Result<DisplayProfile> displayProfileFromJson(std::string_view text, std::string
       return badInput(file, "\"resolution_px\" must be whole numbers up to 65536");
     }
   }
-  if (!j.contains("viewing_distance_mm") || !positiveFinite(j["viewing_distance_mm"])) {
-    return badInput(file, "\"viewing_distance_mm\" must be a number > 0");
+  if (!j.contains("viewing_distance_mm") || !inRange(j["viewing_distance_mm"], kMinMm, kMaxMm)) {
+    return badInput(file, "\"viewing_distance_mm\" must be a number in [1, 1e5]");
   }
   p.screenWidthMm = (*mm)[0];
   p.screenHeightMm = (*mm)[1];

@@ -45,6 +45,8 @@ struct EyeViewport {
 
 // JSON: {"name", "screen_mm": [w, h], "resolution_px": [w, h], "viewing_distance_mm",
 // "interpupillary_mm" (optional, 63), "output_mode" (optional)}; unknown keys are refused.
+// Ranges: screen_mm and viewing_distance_mm in [1, 1e5] mm, resolution_px whole numbers in
+// [1, 65536], interpupillary_mm in (0, 100]. Errors name `file`.
 [[nodiscard]] Result<DisplayProfile> displayProfileFromJson(std::string_view text,
                                                             std::string_view file = {});
 [[nodiscard]] Result<DisplayProfile> loadDisplayProfile(const std::string& path);

@@ -73,6 +73,37 @@ TEST(DisplayProfile, ValidationErrorsNameTheFile) {
   EXPECT_EQ(missing.error().file, "no/such/profile.json");
 }
 
+// Sizes and distances outside [1, 1e5] mm and numbers past the double range are bad input
+// naming the file and the field; the ends of the ranges are accepted.
+TEST(DisplayProfile, NumbersOutsideTheirRangesAreRefusedNamingTheField) {
+  const struct {
+    const char* text;
+    const char* field;
+  } cases[] = {
+      {R"({"screen_mm": [1e300, 300], "resolution_px": [100, 100], "viewing_distance_mm": 500})",
+       "\"screen_mm\" must be millimetres in [1, 1e5]"},
+      {R"({"screen_mm": [400, 0.001], "resolution_px": [100, 100], "viewing_distance_mm": 500})",
+       "\"screen_mm\" must be millimetres in [1, 1e5]"},
+      {R"({"screen_mm": [400, 300], "resolution_px": [100, 100], "viewing_distance_mm": 1e300})",
+       "\"viewing_distance_mm\" must be a number in [1, 1e5]"},
+      {R"({"screen_mm": [400, 300], "resolution_px": [1e300, 100], "viewing_distance_mm": 500})",
+       "\"resolution_px\""},
+      {R"({"screen_mm": [400, 300], "resolution_px": [100, 100], "viewing_distance_mm": 1e400})",
+       "not valid JSON"},
+  };
+  for (const auto& c : cases) {
+    auto p = displayProfileFromJson(c.text, "screen.json");
+    ASSERT_FALSE(p) << c.text;
+    EXPECT_EQ(p.error().exitStatus(), 2) << c.text;
+    EXPECT_EQ(p.error().file, "screen.json") << c.text;
+    EXPECT_NE(p.error().message.find(c.field), std::string::npos) << p.error().message;
+  }
+  auto ends = displayProfileFromJson(
+      R"({"screen_mm": [1, 100000], "resolution_px": [1, 65536], "viewing_distance_mm": 1})");
+  ASSERT_TRUE(ends) << ends.error().str();
+  EXPECT_EQ(ends->heightPx, 65536);
+}
+
 // Every output mode name parses back to itself.
 TEST(OutputMode, NamesRoundTrip) {
   for (const auto& name : outputModeNames()) {

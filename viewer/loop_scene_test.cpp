@@ -149,6 +149,7 @@ TEST(LoopScene, MarkerJsonCarriesTheReportedFields) {
 }
 
 TEST(ScriptedInput, ParsesEventsAndNamesTheBadLine) {
+  // Good scripts give their events; a bad line (absurd numbers too) is bad input at its line.
   const fs::path dir = fs::temp_directory_path() / "depthcue_scripted_input";
   fs::create_directories(dir);
   std::ofstream(dir / "ok.txt") << "# comment\n\n0 move 10.5 20\n0 key enter\n3 click  # inline\n"
@@ -170,6 +171,12 @@ TEST(ScriptedInput, ParsesEventsAndNamesTheBadLine) {
       {"0 key f13\n", "unknown key"},
       {"2 click\n1 click\n", "frames must not decrease"},
       {"-1 click\n", "the frame must be"},
+      {"1e300 click\n", "the frame must be a whole number in 0..1e8, not '1e300'"},
+      {"1.5 click\n", "the frame must be a whole number in 0..1e8, not '1.5'"},
+      {"99999999999999999999 click\n", "the frame must be a whole number in 0..1e8"},
+      {"0 move 1e300 2\n", "move needs X Y window pixels in -65536..65536"},
+      {"0 move 1 -70000\n", "move needs X Y window pixels in -65536..65536"},
+      {"0 scroll inf\n", "scroll needs DY"},
       {"0 scroll 1e9\n", "scroll needs DY"},
       {"0 click extra\n", "unexpected 'extra'"},
   };

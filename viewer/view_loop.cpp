@@ -1,5 +1,6 @@
 #include "viewer/view_loop.h"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -19,6 +20,9 @@ using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Mouse positions in a view script: beyond any window (16384 px at most) on either side.
+constexpr double kMaxWindowPx = 65536;
 
 OutputMode stepMode(OutputMode m, int step) {
   const auto names = outputModeNames();
@@ -226,12 +230,17 @@ Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
     std::istringstream ls(line);
     std::string what;
     ScriptedInput e;
-    if (!(ls >> e.frame)) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      return badInput(path, "expected FRAME EVENT ...", lineNo);
-    }
+    std::string frameText;
+    if (!(ls >> frameText)) continue;  // a blank or comment line
     auto bad = [&](const std::string& why) { return badInput(path, why, lineNo); };
-    if (e.frame < 0 || e.frame > 100000000) return bad("the frame must be in 0..1e8");
+    long long frame = -1;
+    const char* end = frameText.data() + frameText.size();
+    const auto [at, ec] = std::from_chars(frameText.data(), end, frame);
+    if (at == frameText.data()) return bad("expected FRAME EVENT ...");
+    // The whole word: "1e300" or "1.5" is not frame 1 followed by an event "e300".
+    if (ec != std::errc{} || at != end || frame < 0 || frame > 100000000)
+      return bad("the frame must be a whole number in 0..1e8, not '" + frameText + "'");
+    e.frame = static_cast<int>(frame);
     if (!out.empty() && e.frame < out.back().frame) return bad("frames must not decrease");
     if (!(ls >> what)) return bad("expected an event: key, move, click or scroll");
     if (what == "key") {
@@ -243,8 +252,9 @@ Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
       e.key = k->second;
     } else if (what == "move") {
       e.kind = ScriptedInput::Kind::kMouseMove;
-      if (!(ls >> e.x >> e.y) || !std::isfinite(e.x) || !std::isfinite(e.y))
-        return bad("move needs X Y window pixels");
+      if (!(ls >> e.x >> e.y) || !(std::abs(e.x) <= kMaxWindowPx) ||
+          !(std::abs(e.y) <= kMaxWindowPx))
+        return bad("move needs X Y window pixels in -65536..65536");
     } else if (what == "click") {
       e.kind = ScriptedInput::Kind::kClick;
     } else if (what == "scroll") {

@@ -49,7 +49,8 @@ using XraySceneMaker = std::function<Result<std::unique_ptr<XrayScene>>(Cue)>;
 
 // Reads a scripted input file: one event a line, `FRAME key NAME`, `FRAME move X Y`,
 // `FRAME click`, `FRAME scroll DY`; '#' starts a comment. Key names: up, down, pageup,
-// pagedown, enter, space, backspace, m, n, c, r, escape.
+// pagedown, enter, space, backspace, m, n, c, r, escape. Ranges: FRAME 0..1e8, not
+// decreasing; X and Y -65536..65536; DY -1e4..1e4. Errors name the file and line.
 [[nodiscard]] Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path);
 
 }  // namespace dc::viewer

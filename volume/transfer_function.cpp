@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "volume/base/format.h"
 #include "volume/base/input_file.h"
 
 namespace dc::volume {
@@ -25,6 +26,12 @@ auto interpolate(const std::vector<P>& pts, double v, Get get) {
   const double t = span > 0 ? (v - a.value) / span : 1.0;
   return R(get(a) + (get(b) - get(a)) * t);
 }
+
+// A transfer function's data values: past any scanner's units, and far enough inside the
+// double range that spans between points stay finite.
+constexpr double kMaxValue = 1e30;
+// Its reference spacing, in the range of a volume's spacings.
+constexpr double kMinSpacing = 1e-6, kMaxSpacing = 1e6;
 
 }  // namespace
 
@@ -90,7 +97,8 @@ Result<TransferFunction> TransferFunction::fromJson(std::string_view text, std::
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // Also numbers past the double range (1e999), which the parser refuses.
     return badInput(file, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) return badInput(file, "a transfer function must be a JSON object");
@@ -105,8 +113,9 @@ Result<TransferFunction> TransferFunction::fromJson(std::string_view text, std::
   double ds0 = 1.0;
   auto num = [](const nlohmann::json& x) { return x.is_number(); };
   if (j.contains("reference_spacing")) {
-    if (!num(j["reference_spacing"]) || !(j["reference_spacing"].get<double>() > 0)) {
-      return badInput(file, "reference_spacing must be a positive number");
+    const double ds = num(j["reference_spacing"]) ? j["reference_spacing"].get<double>() : 0;
+    if (!(ds >= kMinSpacing && ds <= kMaxSpacing)) {
+      return badInput(file, "reference_spacing must be a number in [1e-6, 1e6]");
     }
     ds0 = j["reference_spacing"].get<double>();
   }
@@ -125,6 +134,9 @@ Result<TransferFunction> TransferFunction::fromJson(std::string_view text, std::
         glm::any(glm::greaterThan(rgb, glm::dvec3(1)))) {
       return badInput(file, "colour components must lie in [0, 1]");
     }
+    if (!(std::abs(p[0].get<double>()) <= kMaxValue))
+      return badInput(file,
+                      strf("colour point value %g is outside [-1e30, 1e30]", p[0].get<double>()));
     colour.push_back({p[0].get<double>(), rgb});
   }
   for (const auto& p : j["opacity"]) {
@@ -133,6 +145,9 @@ Result<TransferFunction> TransferFunction::fromJson(std::string_view text, std::
     }
     double a = p[1].get<double>();
     if (!(a >= 0 && a <= 1)) return badInput(file, "opacity must lie in [0, 1]");
+    if (!(std::abs(p[0].get<double>()) <= kMaxValue))
+      return badInput(file,
+                      strf("opacity point value %g is outside [-1e30, 1e30]", p[0].get<double>()));
     opacity.push_back({p[0].get<double>(), a});
   }
   return TransferFunction(std::move(colour), std::move(opacity), ds0);

@@ -45,6 +45,9 @@ class TransferFunction {
                                             double sampleSpacing) const;
 
   [[nodiscard]] std::string toJson() const;
+  // {"colour": [[value, r, g, b]...], "opacity": [[value, alpha]...], "reference_spacing"}:
+  // values in [-1e30, 1e30], r, g, b and alpha in [0, 1], reference_spacing in [1e-6, 1e6].
+  // Errors name `file`.
   [[nodiscard]] static Result<TransferFunction> fromJson(std::string_view text,
                                                          std::string_view file = {});
   [[nodiscard]] static Result<TransferFunction> load(const std::string& path);

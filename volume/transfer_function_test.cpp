@@ -49,6 +49,36 @@ TEST(TransferFunction, JsonAndPresets) {
   EXPECT_FALSE(TransferFunction::preset("no-such"));
 }
 
+// Numbers past the double range (1e999), values beyond ±1e30 and reference spacings outside
+// [1e-6, 1e6] are bad input naming the file and what is wrong; the ends are accepted.
+TEST(TransferFunction, NumbersOutsideTheirRangesAreRefusedNamingTheFile) {
+  const struct {
+    const char* text;
+    const char* message;
+  } cases[] = {
+      {R"({"colour":[[1e999,0,0,0]],"opacity":[[0,0]]})", "not valid JSON"},
+      {R"({"colour":[[0,0,0,0]],"opacity":[[-1e999,0]]})", "not valid JSON"},
+      {R"({"colour":[[1e300,0,0,0]],"opacity":[[0,0]]})", "colour point value 1e+300"},
+      {R"({"colour":[[0,0,0,0]],"opacity":[[-1e31,0]]})", "opacity point value -1e+31"},
+      {R"({"colour":[[0,0,0,0]],"opacity":[[0,0]],"reference_spacing":1e-300})",
+       "reference_spacing must be a number in [1e-6, 1e6]"},
+      {R"({"colour":[[0,0,0,0]],"opacity":[[0,0]],"reference_spacing":1e7})",
+       "reference_spacing must be a number in [1e-6, 1e6]"},
+  };
+  for (const auto& c : cases) {
+    auto tf = TransferFunction::fromJson(c.text, "tf.json");
+    ASSERT_FALSE(tf) << c.text;
+    EXPECT_EQ(tf.error().exitStatus(), 2) << c.text;
+    EXPECT_EQ(tf.error().file, "tf.json") << c.text;
+    EXPECT_NE(tf.error().message.find(c.message), std::string::npos) << tf.error().message;
+  }
+  auto ends = TransferFunction::fromJson(
+      R"({"colour":[[-1e30,0,0,0],[1e30,1,1,1]],"opacity":[[-1e30,0],[1e30,1]],
+          "reference_spacing":1e-6})");
+  ASSERT_TRUE(ends) << ends.error().str();
+  EXPECT_NEAR(ends->opacity(0.0), 0.5, 1e-12);
+}
+
 // The baked table matches the function, folds in the value scaling, and reports visibility
 // exactly at the first opaque entry.
 TEST(TfTable, MatchesFunctionAndVisibility) {

@@ -261,10 +261,13 @@ Result<void> ImageSequence::medianDenoise(int radius) {
 
 namespace {
 
+// Marker positions: within the largest image side a geometry allows, either way.
+constexpr double kMaxMarkerPx = 1 << 20;
+
 std::optional<glm::dvec2> point(const nlohmann::json& j) {
   if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) return {};
   glm::dvec2 p(j[0].get<double>(), j[1].get<double>());
-  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return {};
+  if (!(std::abs(p.x) <= kMaxMarkerPx && std::abs(p.y) <= kMaxMarkerPx)) return {};
   return p;
 }
 
@@ -282,12 +285,15 @@ Result<void> readMarkers(ImageSequence& seq, const nlohmann::json& j, const std:
       continue;
     }
     if (!value.is_array() || static_cast<int>(value.size()) != seq.size())
-      return badInput(what, strf("marker \"%s\" must be [u, v] or one [u, v] per frame (%d)",
+      return badInput(what, strf("marker \"%s\" must be [u, v] (pixels within ±2^20) or one "
+                                 "[u, v] per frame (%d)",
                                  name.c_str(), seq.size()));
     seq.placeMarker(name, {0, 0});
     for (int f = 0; f < seq.size(); ++f) {
       auto p = point(value[f]);
-      if (!p) return badInput(what, strf("marker \"%s\", frame %d: not [u, v]", name.c_str(), f));
+      if (!p)
+        return badInput(what, strf("marker \"%s\", frame %d: not [u, v] (pixels within ±2^20)",
+                                   name.c_str(), f));
       if (auto ok = seq.moveMarker(name, f, *p, MarkerSync::kThisFrame); !ok)
         return std::unexpected(ok.error());
     }

@@ -14,14 +14,21 @@ namespace {
 
 // Largest image we accept from a geometry file (a corrupt file must not allocate terabytes).
 constexpr double kMaxImageSidePx = 1 << 20;
+// Ranges of a geometry file's fields: distances and lengths from 1 mm to 100 m, pixels from
+// 1 µm to 10 cm, the centre of rotation within 100 m of the central ray.
+constexpr double kMinLengthMm = 1, kMaxLengthMm = 1e5;
+constexpr double kMinPitchMm = 1e-3, kMaxPitchMm = 100;
 
-Result<std::optional<double>> number(const nlohmann::json& j, const char* key,
+// The number at `key`, when present, in [lo, hi]; the error names the file and the field.
+Result<std::optional<double>> number(const nlohmann::json& j, const char* key, double lo, double hi,
                                      const std::string& what) {
   auto it = j.find(key);
   if (it == j.end()) return std::optional<double>{};
   if (!it->is_number()) return badInput(what, strf("\"%s\" must be a number", key));
   double v = it->get<double>();
   if (!std::isfinite(v)) return badInput(what, strf("\"%s\" must be finite", key));
+  if (!(v >= lo && v <= hi))
+    return badInput(what, strf("\"%s\" must be in [%.15g, %.15g] (it is %g)", key, lo, hi, v));
   return std::optional<double>{v};
 }
 
@@ -102,20 +109,23 @@ Result<ScannerGeometry> geometryFromJson(const nlohmann::json& j, const std::str
     if (!kKeys.contains(key)) return badInput(what, strf("unknown key \"%s\"", key.c_str()));
   }
   ScannerGeometry g = ScannerGeometry::statscan();
-  auto sd = number(j, "source_to_detector_mm", what);
-  auto dw = number(j, "detector_width_mm", what);
-  auto sl = number(j, "scan_length_mm", what);
-  auto pp = number(j, "pixel_pitch_mm", what);
-  auto ppx = number(j, "pixel_pitch_x_mm", what);
-  auto ppy = number(j, "pixel_pitch_y_mm", what);
-  auto wpx = number(j, "image_width_px", what);
-  auto hpx = number(j, "image_height_px", what);
+  auto sd = number(j, "source_to_detector_mm", kMinLengthMm, kMaxLengthMm, what);
+  auto dw = number(j, "detector_width_mm", kMinLengthMm, kMaxLengthMm, what);
+  auto sl = number(j, "scan_length_mm", kMinLengthMm, kMaxLengthMm, what);
+  auto pp = number(j, "pixel_pitch_mm", kMinPitchMm, kMaxPitchMm, what);
+  auto ppx = number(j, "pixel_pitch_x_mm", kMinPitchMm, kMaxPitchMm, what);
+  auto ppy = number(j, "pixel_pitch_y_mm", kMinPitchMm, kMaxPitchMm, what);
+  auto wpx = number(j, "image_width_px", 1, kMaxImageSidePx, what);
+  auto hpx = number(j, "image_height_px", 1, kMaxImageSidePx, what);
   auto cor = pair(j, "centre_of_rotation_mm", what);
   auto gr = pair(j, "gantry_range_deg", what);
   for (const auto* r : {&sd, &dw, &sl, &pp, &ppx, &ppy, &wpx, &hpx})
     if (!*r) return std::unexpected(r->error());
   if (!cor) return std::unexpected(cor.error());
   if (!gr) return std::unexpected(gr.error());
+  if (*cor && !(std::abs((*cor)->x) <= kMaxLengthMm))
+    return badInput(
+        what, strf("\"centre_of_rotation_mm\" x_off must be in [-1e5, 1e5] (it is %g)", (*cor)->x));
   if (*pp && (*ppx || *ppy))
     return badInput(what, "give pixel_pitch_mm or pixel_pitch_x_mm/pixel_pitch_y_mm, not both");
   if (*sd) g.sourceToDetectorMm = **sd;
@@ -142,8 +152,13 @@ Result<ScannerGeometry> loadGeometry(const std::string& path) {
   // Through readTextFile: a device or a FIFO is bad input, never a read that blocks.
   auto text = readTextFile(path, std::uint64_t{16} << 20);
   if (!text) return std::unexpected(text.error());
-  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded()) return badInput(path, "not valid JSON");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(*text);
+  } catch (const nlohmann::json::exception& e) {
+    // Also numbers past the double range (1e400), which the parser refuses.
+    return badInput(path, std::string("not valid JSON: ") + e.what());
+  }
   return geometryFromJson(j, path);
 }
 

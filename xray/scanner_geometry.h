@@ -53,9 +53,11 @@ struct ScannerGeometry {
 // JSON keys (all optional, defaults from statscan()): source_to_detector_mm,
 // detector_width_mm, scan_length_mm, pixel_pitch_mm (square pixels) or pixel_pitch_x_mm and
 // pixel_pitch_y_mm, image_width_px, image_height_px, centre_of_rotation_mm [x_off, z_off],
-// gantry_range_deg [min, max]. Given a pitch, the resolution follows from the detector width
-// and scan length; given a resolution, the pitch follows; given both, they must agree.
-// Unknown keys, wrong types and out-of-range values are bad input naming `what`.
+// gantry_range_deg [min, max]. Ranges: distances and lengths in [1, 1e5] mm, pitches in
+// [1e-3, 100] mm, resolutions whole numbers in [1, 2^20], |x_off| ≤ 1e5 mm, 0 < z_off <
+// source_to_detector_mm, gantry angles within [-180, 180]. Given a pitch, the resolution follows
+// from the detector width and scan length; given a resolution, the pitch follows; given both, they
+// must agree. Unknown keys, wrong types and out-of-range values are bad input naming `what`.
 [[nodiscard]] Result<ScannerGeometry> geometryFromJson(const nlohmann::json& j,
                                                        const std::string& what);
 [[nodiscard]] Result<ScannerGeometry> loadGeometry(const std::string& path);

@@ -79,6 +79,50 @@ TEST(ScannerGeometry, MalformedInputIsRefusedWithTheFileName) {
   }
 }
 
+TEST(ScannerGeometry, FieldsOutsideTheirStatedRangesAreRefusedNamingTheField) {
+  // Absurd but finite numbers (1e300 mm, 1e-300 mm pixels, a centre 1e300 mm off the ray) are
+  // bad input naming the file and the field; the ends of each range are accepted.
+  const struct {
+    const char* text;
+    const char* field;
+  } cases[] = {
+      {R"({"source_to_detector_mm": 1e300})", "\"source_to_detector_mm\" must be in [1, 100000]"},
+      {R"({"source_to_detector_mm": 0.5})", "\"source_to_detector_mm\" must be in [1, 100000]"},
+      {R"({"detector_width_mm": 1e6})", "\"detector_width_mm\" must be in [1, 100000]"},
+      {R"({"scan_length_mm": 1e300})", "\"scan_length_mm\" must be in [1, 100000]"},
+      {R"({"pixel_pitch_mm": 1e-300})", "\"pixel_pitch_mm\" must be in [0.001, 100]"},
+      {R"({"pixel_pitch_x_mm": 1e3, "pixel_pitch_y_mm": 0.1})", "\"pixel_pitch_x_mm\""},
+      {R"({"pixel_pitch_x_mm": 0.1, "pixel_pitch_y_mm": 1e-9})", "\"pixel_pitch_y_mm\""},
+      {R"({"image_height_px": 1e12})", "\"image_height_px\" must be in [1, 1048576]"},
+      {R"({"centre_of_rotation_mm": [1e300, 800]})", "\"centre_of_rotation_mm\" x_off"},
+      {R"({"gantry_range_deg": [0, 1e300]})", "gantry_range_deg"},
+  };
+  for (const auto& c : cases) {
+    auto g = parse(c.text);
+    ASSERT_FALSE(g) << c.text;
+    EXPECT_EQ(g.error().exitStatus(), 2) << c.text;
+    EXPECT_EQ(g.error().file, "g.json") << c.text;
+    EXPECT_NE(g.error().message.find(c.field), std::string::npos) << g.error().message;
+  }
+  auto ends = parse(R"({"source_to_detector_mm": 100000, "detector_width_mm": 1,
+                        "scan_length_mm": 100000, "pixel_pitch_x_mm": 0.001,
+                        "pixel_pitch_y_mm": 100, "centre_of_rotation_mm": [-100000, 800]})");
+  ASSERT_TRUE(ends) << ends.error().str();
+  EXPECT_EQ(ends->widthPx, 1000);
+  EXPECT_EQ(ends->heightPx, 1000);
+}
+
+TEST(ScannerGeometry, NumberPastTheDoubleRangeNamesTheFile) {
+  // 1e400 cannot be read as a double: bad input naming the file and the overflow.
+  const std::string path = testing::TempDir() + "/overflow_geometry.json";
+  std::ofstream(path) << R"({"source_to_detector_mm": 1e400})";
+  auto g = loadGeometry(path);
+  ASSERT_FALSE(g);
+  EXPECT_EQ(g.error().exitStatus(), 2);
+  EXPECT_EQ(g.error().file, path);
+  EXPECT_NE(g.error().message.find("1e400"), std::string::npos) << g.error().message;
+}
+
 TEST(ScannerGeometry, LoadsFilesAndRefusesBrokenOnes) {
   // The shipped Statscan file loads; broken JSON and missing files name the path.
   auto g = loadGeometry(std::string(DEPTHCUE_SOURCE_DIR) + "/protocols/geometry/statscan.json");

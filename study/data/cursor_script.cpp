@@ -9,6 +9,9 @@
 namespace dc::study {
 namespace {
 
+// A block's times run from the trial's first frame; a day is past any trial's limit.
+constexpr double kMaxTimeS = 86400;
+
 std::vector<std::string> words(const std::string& line) {
   std::istringstream in(line);
   std::vector<std::string> out;
@@ -54,9 +57,13 @@ std::expected<CursorScript, std::vector<Error>> parseCursorScript(const std::str
       continue;
     }
     const auto t = number(w[0]);
-    if (!t || *t < 0) {
+    if (!t) {
       fail(lineNo,
            "expected a time in seconds ≥ 0, \"trial\" or \"feedback\", not \"" + w[0] + "\"");
+      continue;
+    }
+    if (!(*t >= 0 && *t <= kMaxTimeS)) {
+      fail(lineNo, strf("time %g s is outside [0, 86400] s", *t));
       continue;
     }
     if (*t < lastTime) fail(lineNo, strf("time %g s goes back (previous %g s)", *t, lastTime));
@@ -96,16 +103,21 @@ std::expected<CursorScript, std::vector<Error>> parseCursorScript(const std::str
     for (int i = 0; i < 3; ++i) {
       auto v = number(w[2 + i]);
       if (!v) {
-        fail(lineNo, "\"" + w[2 + i] + "\" is not a number");
+        fail(lineNo, "\"" + w[2 + i] + "\" is not a finite number");
         good = false;
       } else {
         a.value[i] = *v;
       }
     }
-    if (good && a.kind == ScriptAction::Kind::kMove) {
+    if (good) {
+      // Positions lie in the unit cube; offsets past ±1 would leave it from anywhere.
+      const bool move = a.kind == ScriptAction::Kind::kMove;
+      const double lo = move ? 0.0 : -1.0;
       for (double v : a.value) {
-        if (v < 0 || v > 1) {
-          fail(lineNo, "move positions are unit-cube coordinates in [0, 1]");
+        if (v < lo || v > 1) {
+          fail(lineNo, move ? "move positions are unit-cube coordinates in [0, 1]"
+                            : kind + " offsets are unit-cube lengths in [-1, 1]");
+          good = false;
           break;
         }
       }

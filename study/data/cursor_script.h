@@ -7,6 +7,9 @@
 //   1.20 nudge 0 0 0.05        by an offset
 //   1.80 aim 0.01 0 0          to the trial's target plus an offset (scripted tests)
 //   2.00 confirm               place the marker; ends the block
+//
+// Times are seconds in [0, 86400] from the trial's first frame, not decreasing within a block;
+// move positions lie in [0, 1], nudge and aim offsets in [-1, 1]. Errors name file and line.
 #pragma once
 
 #include <optional>

@@ -185,6 +185,17 @@ Result<ParsedJson> parseJsonWithLines(std::string_view text, const std::string& 
     }
     const std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;
     return badInput(file, "not valid JSON: " + what, lineOfOffset(text, byte));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number past the double range (1e400): nlohmann names the token, not where it is.
+    std::string what = e.what();
+    if (auto b = what.find("] "); b != std::string::npos) what = what.substr(b + 2);
+    int line = 0;
+    if (auto q = what.find('\''); q != std::string::npos) {
+      const std::string token = what.substr(q + 1, what.rfind('\'') - q - 1);
+      if (auto at = text.find(token); !token.empty() && at != std::string_view::npos)
+        line = lineOfOffset(text, at);
+    }
+    return badInput(file, "not valid JSON: " + what + " (beyond the range of a double)", line);
   }
   const char* latest = text.data();
   LineRecorder rec(text, &latest, out.lines);

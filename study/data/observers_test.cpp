@@ -1,6 +1,8 @@
 // Scripted participants: replay files parse with every error listed by line, and replay;
 // the simulated observer is deterministic and its errors and times depend on the cue.
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -47,6 +49,31 @@ TEST(CursorScript, EveryErrorHasItsLine) {
   for (const auto& e : s.error()) lines.push_back(e.line);
   EXPECT_EQ(lines, (std::vector<int>{1, 2, 3, 4, 5, 6, 8, 8})) << s.error()[0].str();
   EXPECT_EQ(s.error()[0].file, "bad.txt");
+}
+
+TEST(CursorScript, NumbersOutsideTheirRangesAreRefusedByLine) {
+  // Times past a day, offsets beyond the unit cube, NaN and infinities: each refused at its
+  // file:line with the range stated; the ends of the ranges are accepted.
+  auto s = parseCursorScript(
+      "1e300 move 0 0 0\n0.5 nudge 5 0 0\n0.5 aim 0 -1e300 0\n0.5 move nan 0 0\n"
+      "inf confirm\n0.5 move 0 0 1e400\n1 confirm\n",
+      "far.txt");
+  ASSERT_FALSE(s);
+  std::vector<std::string> got;
+  for (const auto& e : s.error()) got.push_back(e.str());
+  EXPECT_EQ(got, (std::vector<std::string>{
+                     "far.txt:1: time 1e+300 s is outside [0, 86400] s",
+                     "far.txt:2: nudge offsets are unit-cube lengths in [-1, 1]",
+                     "far.txt:3: aim offsets are unit-cube lengths in [-1, 1]",
+                     "far.txt:4: \"nan\" is not a finite number",
+                     "far.txt:5: expected a time in seconds ≥ 0, \"trial\" or \"feedback\", not "
+                     "\"inf\"",
+                     "far.txt:6: \"1e400\" is not a finite number",
+                 }));
+  auto ends = parseCursorScript("0 move 0 1 0\n1 nudge -1 1 0\n86400 aim 1 -1 0\n86400 confirm\n",
+                                "ends.txt");
+  ASSERT_TRUE(ends) << ends.error()[0].str();
+  EXPECT_EQ(ends->trials[0].size(), 4u);
 }
 
 TEST(SimulatedObserver, IsDeterministicPerSeedAndTrial) {

@@ -122,6 +122,18 @@ TEST(Protocol, SyntaxErrorNamesItsLine) {
   EXPECT_NE(p.error()[0].message.find("not valid JSON"), std::string::npos);
 }
 
+TEST(Protocol, NumberPastTheDoubleRangeNamesFileAndLine) {
+  // 1e400 cannot become a double: one error naming the file, the line and the number.
+  auto p = parseProtocol("{\n  \"name\": \"x\",\n  \"trials\": {\"time_limit_s\": 1e400}\n}\n",
+                         "huge.json", ".");
+  ASSERT_FALSE(p);
+  ASSERT_EQ(p.error().size(), 1u);
+  EXPECT_EQ(p.error()[0].str(),
+            "huge.json:3: not valid JSON: number overflow parsing '1e400' (beyond the range of a "
+            "double)");
+  EXPECT_EQ(p.error()[0].exitStatus(), 2);
+}
+
 TEST(Protocol, MissingProtocolFile) {
   // A protocol path that does not exist says so.
   auto p = loadProtocol("/nonexistent/protocol.json");

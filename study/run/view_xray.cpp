@@ -1,5 +1,6 @@
 #include "study/run/view_xray.h"
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -26,6 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Marker positions: within the largest image side a geometry allows, either way.
+constexpr double kMaxMarkerPx = 1 << 20;
+
 bool isSequenceIndex(const std::string& source) {
   return fs::path(source).extension() == ".json" && fs::is_regular_file(source);
 }
@@ -37,7 +41,8 @@ Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryG
   auto text = readTextFile(path);
   if (!text) return std::unexpected(text.error());
   nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return badInput(path, "not a JSON object");
+  if (j.is_discarded() || !j.is_object())
+    return badInput(path, "not a JSON object (or a number past the double range)");
   if (!j.contains("frames") || !j["frames"].is_array() || j["frames"].empty())
     return badInput(path, "\"frames\" must be a non-empty array");
   LoadedSequence s;
@@ -55,6 +60,8 @@ Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryG
       return badInput(path, strf("frame %zu has no \"file\"", i));
     if (!f.contains("theta_deg") || !f["theta_deg"].is_number())
       return badInput(path, strf("frame %zu has no \"theta_deg\" (prepare it with --angles)", i));
+    if (!(std::abs(f["theta_deg"].get<double>()) <= 180))
+      return badInput(path, strf("frame %zu: \"theta_deg\" must be in [-180, 180]", i));
     const fs::path file = f["file"].get<std::string>();
     const fs::path beside = dir / file.filename();
     auto image = readImage(fs::is_regular_file(beside) ? beside.string() : file.string());
@@ -69,8 +76,10 @@ Result<LoadedSequence> loadSequenceIndex(const std::string& path, bool geometryG
         return badInput(path, "marker \"" + name + "\" needs one [u, v] per frame");
       std::vector<glm::dvec2> uv;
       for (const auto& p : per) {
-        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
-          return badInput(path, "marker \"" + name + "\" positions must be [u, v]");
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number() ||
+            !(std::abs(p[0].get<double>()) <= kMaxMarkerPx) ||
+            !(std::abs(p[1].get<double>()) <= kMaxMarkerPx))
+          return badInput(path, "marker \"" + name + "\" positions must be [u, v] in ±2^20 px");
         uv.emplace_back(p[0].get<double>(), p[1].get<double>());
       }
       s.markers.emplace_back(name, std::move(uv));
