@@ -1,7 +1,11 @@
 #include "volume/image.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
+#include <mutex>
 
 #include <OpenImageIO/imageio.h>
 
@@ -15,6 +19,42 @@ std::string lowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return ext;
+}
+
+// libpng prints its errors on stderr itself before OIIO hands them to us (a truncated PNG gave
+// three lines); while a file is decoded, stderr goes to /dev/null and the error comes back
+// once, through the reader's error text. One decode at a time holds the redirection.
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
+// The first line of a reader's error text (OIIO may repeat the error on further lines).
+std::string firstLine(const std::string& text) {
+  return text.substr(0, text.find('\n'));
 }
 
 }  // namespace
@@ -50,8 +90,9 @@ Result<Image> readImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return badInput(path, "image file does not exist");
   if (auto size = fileSize(path); !size) return std::unexpected(size.error());
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path);
-  if (!in) return badInput(path, "cannot read image: " + OIIO::geterror());
+  if (!in) return badInput(path, "cannot read image: " + firstLine(OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 ||
       static_cast<long long>(spec.width) * spec.height > (1LL << 30)) {
@@ -59,7 +100,7 @@ Result<Image> readImage(const std::string& path) {
   }
   Image img(spec.width, spec.height, spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
-    return badInput(path, "cannot decode image: " + in->geterror());
+    return badInput(path, "cannot decode image: " + firstLine(in->geterror()));
   }
   in->close();
   return img;
