@@ -231,6 +231,16 @@ int runDemo(const DemoOpts& o) {
     }
   }
   const int steps = o.interactive ? 6 : 5;
+  auto refused = [](const ProtocolErrors& errors) {
+    for (const Error& e : errors) report(e);
+    return errors.front().exitStatus();
+  };
+  std::expected<Protocol, ProtocolErrors> protocol;
+  // A protocol the user names is checked before anything is built or written.
+  if (!o.protocol.empty()) {
+    protocol = demoProtocol(o);
+    if (!protocol) return refused(protocol.error());
+  }
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec)
@@ -240,10 +250,9 @@ int runDemo(const DemoOpts& o) {
   auto ph = makeHeadPhantom({o.size, o.size, o.size});
   if (!ph) return report(ph.error());
   if (auto r = phantomOutputs(o, *ph); !r) return report(r.error());
-  auto protocol = demoProtocol(o);
-  if (!protocol) {
-    for (const Error& e : protocol.error()) report(e);
-    return protocol.error().front().exitStatus();
+  if (o.protocol.empty()) {
+    protocol = demoProtocol(o);
+    if (!protocol) return refused(protocol.error());
   }
   const SystemSpec* xray = nullptr;
   for (const auto& s : protocol->systems)
