@@ -1,11 +1,16 @@
 #include "volume/image.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <new>
 
+#include "volume/base/input_file.h"
 #include "volume/dynamic_library.h"
 #include "volume/image_module_abi.h"
 #include "volume/png_writer.h"
@@ -18,6 +23,43 @@ std::string lowerExtension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return ext;
+}
+
+// libpng prints its errors on stderr itself before OIIO hands them to us (a truncated PNG gave
+// three lines); while a file is decoded, stderr goes to /dev/null and the error comes back
+// once, through the reader's error text. One decode at a time holds the redirection.
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
+// The first line of a reader's error text (OIIO may repeat the error on further lines).
+std::string firstLine(const char* text) {
+  const std::string s(text);
+  return s.substr(0, s.find('\n'));
 }
 
 struct ImageModule {
@@ -47,7 +89,7 @@ Result<ImageModule> imageModule() {
 
 // Status 1 from the module is the file's fault, 2 the environment's.
 std::unexpected<Error> moduleError(const std::string& path, int status, const char* message) {
-  return status == 1 ? badInput(path, message) : ioError(path, message);
+  return status == 1 ? badInput(path, firstLine(message)) : ioError(path, firstLine(message));
 }
 
 }  // namespace
@@ -80,8 +122,7 @@ Result<void> writeImage(const std::string& path, const Image& image, PixelDepth 
 Result<Image> readImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return badInput(path, "image file does not exist");
-  if (!std::filesystem::is_regular_file(path, ec))
-    return badInput(path, "is not a regular file (a folder, device, FIFO or socket)");
+  if (auto size = fileSize(path); !size) return std::unexpected(size.error());
   const auto module = imageModule();
   if (!module) return std::unexpected(module.error());
   Image img;
@@ -95,6 +136,7 @@ Result<Image> readImage(const std::string& path) {
     }
   };
   std::array<char, 512> message{};
+  QuietStderr quiet;
   if (const int status = module->read(path.c_str(), alloc, &img, message.data(), message.size());
       status != 0) {
     return moduleError(path, status, message.data());
