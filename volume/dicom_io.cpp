@@ -378,6 +378,7 @@ Result<Volume> readDicomSeries(const std::string& folder, const std::string& ser
     toNativeEndian(dst, bytesPerVoxel(type), e.slice.endian);
   }
   vol->setWorldFromVoxel(*world);
+  vol->setPatientOriented(true);  // ImageOrientationPatient/ImagePositionPatient (LPS)
   vol->setScaling(a.scaling);
   return vol;
 }

@@ -118,6 +118,7 @@ Result<void> finish(const std::string& path, const Fields& f, MetaImageHeader& h
   auto ok = checkWorldFromVoxel(lps, path, "TransformMatrix", f.directionLine);
   if (!ok) return ok;
   h.worldFromVoxel = rasFromLps(lps);
+  h.patientOriented = f.directionLine > 0;
   return {};
 }
 
@@ -194,6 +195,7 @@ Result<Volume> readMetaImage(const std::string& path) {
       readVoxelData(data, offset, h->encoding, h->endian, bytesPerVoxel(h->type), vol->bytes());
   if (!r) return std::unexpected(r.error());
   vol->setWorldFromVoxel(h->worldFromVoxel);
+  vol->setPatientOriented(h->patientOriented);
   return vol;
 }
 

@@ -20,6 +20,7 @@ struct MetaImageHeader {
   Endian endian = Endian::kLittle;
   Encoding encoding = Encoding::kRaw;
   glm::dmat4 worldFromVoxel{1.0};
+  bool patientOriented = false;   // a TransformMatrix was given (LPS, converted to RAS)
   std::string dataFile;           // "LOCAL" or a file relative to the header
   std::int64_t headerSize = 0;    // HeaderSize: bytes to skip in the data file (−1: at the end)
   std::uint64_t headerBytes = 0;  // where LOCAL data begin

@@ -144,6 +144,7 @@ Result<NiftiHeader> parseNiftiHeader(std::span<const std::byte> bytes, const std
   auto m = niftiGeometry(f, path);
   if (!m) return std::unexpected(m.error());
   h.worldFromVoxel = *m;
+  h.patientOriented = f.get<std::int16_t>(252) > 0 || f.get<std::int16_t>(254) > 0;
   return h;
 }
 
@@ -201,6 +202,7 @@ Result<Volume> readNifti(const std::string& path) {
   if (!r) return std::unexpected(r.error());
   toNativeEndian(vol->bytes(), bytesPerVoxel(h->type), h->endian);
   vol->setWorldFromVoxel(h->worldFromVoxel);
+  vol->setPatientOriented(h->patientOriented);
   vol->setScaling(h->scaling);
   return vol;
 }

@@ -24,6 +24,7 @@ struct NiftiHeader {
   bool pair = false;  // "ni1": the voxels are in a separate .img file
   std::uint64_t voxOffset = 0;
   glm::dmat4 worldFromVoxel{1.0};
+  bool patientOriented = false;  // sform_code or qform_code > 0: worldFromVoxel is RAS
   ValueScaling scaling;
 };
 

@@ -72,6 +72,7 @@ struct Fields {
   std::optional<std::vector<glm::dvec3>> directions;
   std::optional<glm::dvec3> origin;
   bool lps = false;
+  bool ras = false;
   int directionsLine = 0;
 };
 
@@ -139,6 +140,7 @@ Result<void> parseField(const std::string& path, int line, std::string_view key,
   } else if (k == "space") {
     const std::string v = toLower(trim(value));
     f.lps = v == "left-posterior-superior" || v == "lps";
+    f.ras = v == "right-anterior-superior" || v == "ras";
   } else if (k == "data file" || k == "datafile") {
     const auto v = trim(value);
     if (v.empty()) return bad("data file is empty");
@@ -184,6 +186,7 @@ Result<void> finish(const std::string& path, Fields& f, NrrdHeader& h) {
     h.worldFromVoxel = worldFromAxes({s.x, 0.0, 0.0}, {0.0, s.y, 0.0}, {0.0, 0.0, s.z}, origin);
   }
   if (f.lps) h.worldFromVoxel = rasFromLps(h.worldFromVoxel);
+  h.patientOriented = f.lps || f.ras;
   return {};
 }
 
@@ -293,6 +296,7 @@ Result<Volume> readNrrd(const std::string& path) {
   if (!r) return std::unexpected(r.error());
   toNativeEndian(vol->bytes(), bytesPerVoxel(h->type), h->endian);
   vol->setWorldFromVoxel(h->worldFromVoxel);
+  vol->setPatientOriented(h->patientOriented);
   vol->setScaling(h->scaling);
   return vol;
 }

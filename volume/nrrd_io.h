@@ -21,6 +21,7 @@ struct NrrdHeader {
   Endian endian = Endian::kLittle;
   Encoding encoding = Encoding::kRaw;
   glm::dmat4 worldFromVoxel{1.0};  // RAS (an LPS space is converted)
+  bool patientOriented = false;    // space is RAS or LPS (a patient frame)
   ValueScaling scaling;            // from our key "depthcue_scaling:=slope intercept"
   std::string dataFile;            // as written in the header; empty when attached
   std::int64_t byteSkip = 0;       // −1: the data are the last bytes of a raw file

@@ -34,6 +34,7 @@ Result<Phantom> makeHeadPhantom(const Dims& dims) {
   if (!vol) return std::unexpected(vol.error());
   Phantom ph{std::move(*vol), {}, {}};
   ph.volume.setSpacingOrigin(glm::dvec3(1.0));
+  ph.volume.setPhantom(true);
 
   // Layers painted in order, each over the previous (unit-cube coordinates).
   const std::array<Ellipsoid, 6> layers{{
@@ -85,6 +86,7 @@ Result<Phantom> makeBeadsPhantom(const Dims& dims, const glm::dvec3& spacing,
   if (!vol) return std::unexpected(vol.error());
   Phantom ph{std::move(*vol), {}, {}};
   ph.volume.setSpacingOrigin(spacing);
+  ph.volume.setPhantom(true);
   const glm::dvec3 n(dims[0], dims[1], dims[2]);
   const glm::dvec3 extent = n * spacing;
   for (const auto& b : beads) {

@@ -108,6 +108,7 @@ Result<void> parseGeometry(const json& j, const std::string& path, RawSidecar& s
     }
     auto ok = checkWorldFromVoxel(s.worldFromVoxel, path, "\"world_from_voxel\"");
     if (!ok) return ok;
+    s.patientOriented = true;
   }
   if (j.contains("scaling")) {
     const json& sc = jsonField(j, "scaling");
@@ -189,6 +190,7 @@ Result<Volume> readRawWithSidecar(const std::string& sidecarPath, const std::str
     auto vol = readSliceFiles(files, s->dims[0], s->dims[1], s->type, s->endian, sidecarPath);
     if (!vol) return vol;
     vol->setWorldFromVoxel(s->worldFromVoxel);
+    vol->setPatientOriented(s->patientOriented);
     vol->setScaling(s->scaling);
     return vol;
   }
@@ -215,6 +217,7 @@ Result<Volume> readRawWithSidecar(const std::string& sidecarPath, const std::str
       readVoxelData(data, s->offset, s->encoding, s->endian, bytesPerVoxel(s->type), vol->bytes());
   if (!r) return std::unexpected(r.error());
   vol->setWorldFromVoxel(s->worldFromVoxel);
+  vol->setPatientOriented(s->patientOriented);
   vol->setScaling(s->scaling);
   return vol;
 }

@@ -28,6 +28,7 @@ struct RawSidecar {
   Encoding encoding = Encoding::kRaw;
   std::uint64_t offset = 0;
   glm::dmat4 worldFromVoxel{1.0};
+  bool patientOriented = false;  // "world_from_voxel" given: RAS, like every world frame
   ValueScaling scaling;
   std::string data;    // data file, empty when the sidecar's name tells it
   std::string slices;  // printf pattern with one %d for a series, else empty

@@ -89,6 +89,8 @@ Volume Volume::clone() const {
   v.dims_ = dims_;
   v.type_ = type_;
   v.worldFromVoxel_ = worldFromVoxel_;
+  v.patientOriented_ = patientOriented_;
+  v.phantom_ = phantom_;
   v.scaling_ = scaling_;
   v.range_ = range_;
   v.nonFinite_ = nonFinite_;

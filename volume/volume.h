@@ -72,6 +72,14 @@ class Volume {
   void setSpacingOrigin(const glm::dvec3& spacing, const glm::dvec3& origin = {});
   // Lengths of worldFromVoxel's first three columns.
   [[nodiscard]] glm::dvec3 spacing() const;
+  // True when the file states the anatomical directions of the voxel axes (NIfTI sform/qform,
+  // NRRD space, DICOM, MetaImage, a vtk.js direction), so that the world frame is the patient's
+  // RAS; false for data without them (raw slices), whose patient frame is an assumption
+  // (volume/patient_frame.h), and for built-in phantoms, which are no patient.
+  [[nodiscard]] bool patientOriented() const { return patientOriented_; }
+  void setPatientOriented(bool oriented) { patientOriented_ = oriented; }
+  [[nodiscard]] bool isPhantom() const { return phantom_; }
+  void setPhantom(bool phantom) { phantom_ = phantom; }
 
   [[nodiscard]] const ValueScaling& scaling() const { return scaling_; }
   void setScaling(const ValueScaling& s) {
@@ -112,6 +120,8 @@ class Volume {
   Dims dims_{0, 0, 0};
   ScalarType type_ = ScalarType::kU8;
   glm::dmat4 worldFromVoxel_{1.0};
+  bool patientOriented_ = false;
+  bool phantom_ = false;
   ValueScaling scaling_;
   std::unique_ptr<std::byte[]> data_;
   mutable std::optional<std::array<double, 2>> range_;

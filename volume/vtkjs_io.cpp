@@ -118,6 +118,7 @@ Result<VtkJsIndex> parseVtkJsIndex(std::string_view text, const std::string& pat
     auto d = numbers(jsonField(j, "direction"), "direction", 9, path);
     if (!d) return std::unexpected(d.error());
     for (int c = 0; c < 3; ++c) direction[c] = {(*d)[3 * c], (*d)[3 * c + 1], (*d)[3 * c + 2]};
+    x.patientOriented = direction != glm::dmat3(1.0);
   }
   const glm::dvec3 o = origin + direction * (spacing * start);
   x.worldFromVoxel = worldFromAxes(direction[0] * spacing.x, direction[1] * spacing.y,
@@ -156,6 +157,7 @@ Result<Volume> readVtkJs(const std::string& folder) {
   auto r = readVoxelData(data, 0, enc, x->endian, bytesPerVoxel(x->type), vol->bytes());
   if (!r) return std::unexpected(r.error());
   vol->setWorldFromVoxel(x->worldFromVoxel);
+  vol->setPatientOriented(x->patientOriented);
   return vol;
 }
 

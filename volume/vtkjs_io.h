@@ -18,6 +18,9 @@ struct VtkJsIndex {
   Endian endian = Endian::kLittle;
   glm::dmat4 worldFromVoxel{1.0};  // origin + direction · spacing, shifted to the extent start
   std::string dataPath;            // basepath/id relative to the folder, without ".gz"
+  // A direction other than the identity was given (taken as RAS); vtk.js writes the identity
+  // for images that never had one, so it says nothing about the patient.
+  bool patientOriented = false;
 };
 
 [[nodiscard]] Result<VtkJsIndex> parseVtkJsIndex(std::string_view json, const std::string& path);
