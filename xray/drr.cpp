@@ -7,6 +7,7 @@
 
 #include "volume/base/format.h"
 #include "volume/base/parallel_for.h"
+#include "volume/patient_frame.h"
 #include "xray/lodox_projection.h"
 
 namespace dc::xray {
@@ -61,14 +62,37 @@ Result<AttenuationMap> parseAttenuation(const std::string& spec) {
   return m;
 }
 
+glm::dmat3 scannerFromWorldRotation(const Volume& v) {
+  if (v.isPhantom()) return glm::dmat3(1.0);
+  // Columns: the scanner's x, y, z of the patient's R, A, S axes.
+  const glm::dmat3 scannerFromPatient(glm::dvec3(-1, 0, 0), glm::dvec3(0, 0, -1),
+                                      glm::dvec3(0, -1, 0));
+  return scannerFromPatient * patientFromWorld(v);
+}
+
 glm::dmat4 scannerFromWorld(const Volume& v, const ScannerGeometry& g, const DrrOptions& o) {
   const auto [lo, hi] = v.worldBounds();
   const glm::dvec3 place = o.volumeCentreMm.value_or(g.centreOfRotationMm());
-  return glm::translate(glm::dmat4(1.0), place - 0.5 * (lo + hi));
+  return glm::translate(glm::dmat4(1.0), place) * glm::dmat4(scannerFromWorldRotation(v)) *
+         glm::translate(glm::dmat4(1.0), -0.5 * (lo + hi));
+}
+
+std::array<glm::dvec3, 2> scannerBounds(const Volume& v, const ScannerGeometry& g,
+                                        const DrrOptions& o) {
+  const glm::dmat4 toScanner = scannerFromWorld(v, g, o);
+  const auto [lo, hi] = v.worldBounds();
+  std::array<glm::dvec3, 2> box{glm::dvec3(INFINITY), glm::dvec3(-INFINITY)};
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 corner(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+    const glm::dvec3 s(toScanner * glm::dvec4(corner, 1.0));
+    box[0] = glm::min(box[0], s);
+    box[1] = glm::max(box[1], s);
+  }
+  return box;
 }
 
 Result<ScannerGeometry> fitGeometryToVolume(const Volume& v, ScannerGeometry g, int widthPx) {
-  const auto [lo, hi] = v.worldBounds();
+  const auto [lo, hi] = scannerBounds(v, g, DrrOptions{});
   const double radius = 0.5 * glm::length(hi - lo);
   const double zc = g.centreZOffMm;
   if (!(radius < zc) || widthPx < 1)
@@ -80,7 +104,8 @@ Result<ScannerGeometry> fitGeometryToVolume(const Volume& v, ScannerGeometry g, 
                       std::abs(g.centreXOffMm) * g.sourceToDetectorMm / zc;
   g.detectorWidthMm = 2.0 * half;
   g.widthPx = widthPx;
-  g.pixelPitchXMm = g.pixelPitchYMm = g.detectorWidthMm / widthPx;
+  g.pixelPitchXMm = g.detectorWidthMm / widthPx;
+  g = g.squareAtCentre();
   g.heightPx = std::max(1, static_cast<int>(std::ceil((hi.y - lo.y) / g.pixelPitchYMm)));
   g.scanLengthMm = g.heightPx * g.pixelPitchYMm;
   return g;

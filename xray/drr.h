@@ -2,6 +2,7 @@
 // radiographs): Beer–Lambert line integrals along each fan ray.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,12 +39,24 @@ struct DrrOptions {
   int threads = 0;  // 0: std::thread::hardware_concurrency()
 };
 
+// How a volume's axes lie in the scanner frame. A patient (a file, its orientation stated or
+// assumed, volume/patient_frame.h) lies for an antero-posterior view at θ = 0: the beam from
+// anterior to posterior (+z posterior), superior at the top of the image (−y: rows count
+// down the scan), the patient's right on the image's left (−x), the gantry turning about the
+// long axis. A built-in phantom keeps its own axes.
+[[nodiscard]] glm::dmat3 scannerFromWorldRotation(const volume::Volume& v);
+
 // Volume world coordinates (mm) to the scanner frame (mm) for these options.
 [[nodiscard]] glm::dmat4 scannerFromWorld(const volume::Volume& v, const ScannerGeometry& g,
                                           const DrrOptions& o);
+// The volume's world box in the scanner frame (the box of its transformed corners).
+[[nodiscard]] std::array<glm::dvec3, 2> scannerBounds(const volume::Volume& v,
+                                                      const ScannerGeometry& g,
+                                                      const DrrOptions& o);
 
 // A detector just covering a volume centred on the centre of rotation at every gantry angle,
-// with the base geometry's distances and square pixels, widthPx columns across the fan.
+// with the base geometry's distances, widthPx columns across the fan and a scan step that
+// makes pixels square in the object plane through the centre of rotation (squareAtCentre).
 [[nodiscard]] Result<ScannerGeometry> fitGeometryToVolume(const volume::Volume& v,
                                                           ScannerGeometry base, int widthPx);
 

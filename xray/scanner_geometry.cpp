@@ -1,5 +1,6 @@
 #include "xray/scanner_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -65,6 +66,13 @@ Result<void> resolveAxis(double lengthMm, std::optional<double> pitch, std::opti
 }
 
 }  // namespace
+
+ScannerGeometry ScannerGeometry::squareAtCentre() const {
+  ScannerGeometry g = *this;
+  g.pixelPitchYMm = pixelPitchXMm * centreZOffMm / sourceToDetectorMm;
+  g.heightPx = std::max(1, static_cast<int>(std::lround(scanLengthMm / g.pixelPitchYMm)));
+  return g;
+}
 
 ScannerGeometry ScannerGeometry::binned(int n) const {
   ScannerGeometry g = *this;

@@ -44,6 +44,11 @@ struct ScannerGeometry {
   // Image position (u, v) of the central ray at the centre of the scan; pixel i spans [i, i+1).
   [[nodiscard]] glm::dvec2 principalPointPx() const { return {0.5 * widthPx, 0.5 * heightPx}; }
 
+  // The same scanner sampled along the scan at the across-fan pitch demagnified to the centre
+  // of rotation (pitch_y = pitch_x·z_off/L_s; rows over the same scan length): a pixel is then
+  // square in the object plane through C, so a sphere there comes out round, not stretched
+  // L_s/z_off across the fan. The fan beam (L_s, C, pitch_x) and eq. 24–25 are unchanged.
+  [[nodiscard]] ScannerGeometry squareAtCentre() const;
   // The same scanner with n×n detector pixels binned into one (a coarser, smaller image).
   [[nodiscard]] ScannerGeometry binned(int n) const;
   // Checks ranges and consistency; `what` names the source (a file) in the error.
