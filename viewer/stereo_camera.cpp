@@ -211,7 +211,8 @@ ParallaxReport StereoRig::parallaxReport() const {
 
 glm::dmat4 fitSceneToDisplay(const std::array<glm::dvec3, 2>& boundsWorld,
                              const EyeViewport& viewport, double azimuthDeg, double elevationDeg,
-                             double spinDeg, double fill, double zeroParallaxZ) {
+                             double spinDeg, double fill, double zeroParallaxZ,
+                             const glm::dmat3& viewFromWorld) {
   const glm::dvec3 centre = (boundsWorld[0] + boundsWorld[1]) * 0.5;
   const double radius = 0.5 * glm::length(boundsWorld[1] - boundsWorld[0]);
   const double scale =
@@ -220,6 +221,7 @@ glm::dmat4 fitSceneToDisplay(const std::array<glm::dvec3, 2>& boundsWorld,
   const Camera orbit = orbitCamera(centre, 1.0, azimuthDeg, elevationDeg, 30, 1, 1);
   glm::dmat4 rot = orbit.cameraFromWorld;
   rot[3] = glm::dvec4(0, 0, 0, 1);
+  rot = rot * glm::dmat4(viewFromWorld);
   const glm::dmat4 flip = glm::scale(glm::dmat4(1.0), glm::dvec3(1, 1, -1));
   const glm::dmat4 spin = glm::rotate(glm::dmat4(1.0), glm::radians(spinDeg), glm::dvec3(0, 1, 0));
   return glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, zeroParallaxZ)) * spin *

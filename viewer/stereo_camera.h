@@ -97,10 +97,13 @@ class StereoRig {
 // Places a world box in display space as seen from an orbit direction (azimuth about +y from
 // +z, elevation, degrees) after rotating the scene by spinDeg about the box's vertical axis:
 // its centre at the screen centre and depth zeroParallaxZ, uniformly scaled so that its
-// bounding sphere spans `fill` of the smaller screen side.
+// bounding sphere spans `fill` of the smaller screen side. viewFromWorld (an anatomical view,
+// volume/patient_frame.h) turns the world first, so the orbit and the spin are about the
+// view's axes (the head's long axis stays vertical while the scene rocks).
 [[nodiscard]] glm::dmat4 fitSceneToDisplay(const std::array<glm::dvec3, 2>& boundsWorld,
                                            const EyeViewport& viewport, double azimuthDeg,
                                            double elevationDeg, double spinDeg = 0,
-                                           double fill = 0.8, double zeroParallaxZ = 0);
+                                           double fill = 0.8, double zeroParallaxZ = 0,
+                                           const glm::dmat3& viewFromWorld = glm::dmat3(1.0));
 
 }  // namespace dc::viewer

@@ -30,9 +30,23 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The trial's data set with its "spacing".
+Result<Volume> openTrialVolume(const TrialViewParams& t) {
+  LoadOptions o;
+  if (t.spacingMm) o.spacing = glm::dvec3((*t.spacingMm)[0], (*t.spacingMm)[1], (*t.spacingMm)[2]);
+  auto v = openVolume(t.source, o);
+  if (v && !t.orientation.empty()) {
+    auto axes = parseVoxelOrientation(t.orientation, "orientation");
+    if (!axes) return std::unexpected(axes.error());
+    setVoxelOrientation(*v, *axes);
+  }
+  return v;
+}
+
 // The trial's settings as the volume scene's parameters.
-VolumeSceneParams sceneParams(const TrialViewParams& t) {
+VolumeSceneParams sceneParams(const TrialViewParams& t, const Volume& volume) {
   VolumeSceneParams p;
+  if (t.view) p.viewFromWorld = viewFromWorld(volume, *t.view);
   p.display = t.display;
   p.mode = t.mode;
   p.model = t.camera;
@@ -213,7 +227,7 @@ struct TrialView::Impl {
   [[nodiscard]] Result<void> activate(Prepared& prep);
   // The reference renderer for a trial's settings, made (and kept) on first use.
   [[nodiscard]] Result<const ReferenceRenderer*> reference(const TrialViewParams& p);
-  [[nodiscard]] Result<const Volume*> loadVolume(const std::string& source);
+  [[nodiscard]] Result<const Volume*> loadVolume(const TrialViewParams& p);
 
   Input takeInput() { return std::exchange(input, Input{}); }
   // Handles pending events and forgets them: nothing that arrived before now is an answer.
@@ -461,12 +475,12 @@ Result<void> TrialView::Impl::activate(Prepared& prep) {
 
 Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
   Impl& s = *this;
-  auto volume = s.loadVolume(p.source);
+  auto volume = s.loadVolume(p);
   if (!volume) return std::unexpected(volume.error());
   Prepared prep;
   prep.key = sceneKey(p);
   prep.volume = *volume;
-  const VolumeSceneParams params = sceneParams(p);
+  const VolumeSceneParams params = sceneParams(p, *prep.volume);
   switch (p.system) {
     case StudySystem::kXray: {
       auto x = xrayScene(*prep.volume, p, params.mode);
@@ -570,9 +584,9 @@ std::vector<int> spreadFrames(int count, int n) {
 
 Result<std::vector<StimulusEyes>> renderStimulusEyes(
     const TrialViewParams& p, std::span<const std::array<double, 3>> pointsUnit, int maxFrames) {
-  auto volume = openVolume(p.source);
+  auto volume = openTrialVolume(p);
   if (!volume) return std::unexpected(volume.error());
-  const VolumeSceneParams params = sceneParams(p);
+  const VolumeSceneParams params = sceneParams(p, *volume);
   auto world = [&](const std::array<double, 3>& u) {
     const glm::dvec3 voxel = volume->voxelFromUnit({u[0], u[1], u[2]});
     return glm::dvec3(volume->worldFromVoxel() * glm::dvec4(voxel, 1.0));
@@ -673,7 +687,7 @@ TrialViewParams ReferenceRenderer::key(const TrialViewParams& trial) {
 Result<std::unique_ptr<ReferenceRenderer>> ReferenceRenderer::create(const Volume& volume,
                                                                      const TrialViewParams& trial) {
   const TrialViewParams p = key(trial);
-  const VolumeSceneParams params = sceneParams(p);
+  const VolumeSceneParams params = sceneParams(p, volume);
   std::unique_ptr<ReferenceRenderer> out(new ReferenceRenderer());
   Impl& r = *out->impl_;
   r.volume = &volume;
@@ -734,19 +748,24 @@ Result<ReferenceView> ReferenceRenderer::view(const std::array<double, 3>& targe
 Result<ReferenceView> renderReferenceView(const TrialViewParams& trial,
                                           const std::array<double, 3>& targetUnit,
                                           double targetRadiusUnit) {
-  auto volume = openVolume(trial.source);
+  auto volume = openTrialVolume(trial);
   if (!volume) return std::unexpected(volume.error());
   auto renderer = ReferenceRenderer::create(*volume, trial);
   if (!renderer) return std::unexpected(renderer.error());
   return (*renderer)->view(targetUnit, targetRadiusUnit);
 }
 
-Result<const Volume*> TrialView::Impl::loadVolume(const std::string& source) {
-  auto it = volumes.find(source);
+Result<const Volume*> TrialView::Impl::loadVolume(const TrialViewParams& p) {
+  // One volume per source and spacing: two data sets may read one file at two voxel sizes.
+  std::string key = p.source;
+  if (p.spacingMm)
+    key += strf("|%.17g,%.17g,%.17g", (*p.spacingMm)[0], (*p.spacingMm)[1], (*p.spacingMm)[2]);
+  key += "|" + p.orientation;
+  auto it = volumes.find(key);
   if (it == volumes.end()) {
-    auto v = openVolume(source);
+    auto v = openTrialVolume(p);
     if (!v) return std::unexpected(v.error());
-    it = volumes.emplace(source, std::make_unique<Volume>(std::move(*v))).first;
+    it = volumes.emplace(key, std::make_unique<Volume>(std::move(*v))).first;
   }
   return it->second.get();
 }
@@ -755,7 +774,7 @@ Result<const ReferenceRenderer*> TrialView::Impl::reference(const TrialViewParam
   const TrialViewParams key = ReferenceRenderer::key(p);
   for (const auto& [k, r] : references)
     if (k == key) return r.get();
-  auto v = loadVolume(p.source);
+  auto v = loadVolume(p);
   if (!v) return std::unexpected(v.error());
   auto r = ReferenceRenderer::create(**v, key);
   if (!r) return std::unexpected(r.error());

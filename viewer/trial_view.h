@@ -18,6 +18,7 @@
 #include "viewer/stereo_camera.h"
 #include "volume/base/conditions.h"
 #include "volume/base/result.h"
+#include "volume/patient_frame.h"
 #include "volume/render_settings.h"
 
 namespace dc::viewer {
@@ -37,6 +38,11 @@ struct XrayTrialParams {
 // Every member is set by the caller: the defaults of a study are the protocol's.
 struct TrialViewParams {
   std::string source;  // data set: file or phantom:head[:N]
+  // The data set's voxel size in mm where it overrides the file's.
+  std::optional<std::array<double, 3>> spacingMm;
+  std::string orientation;  // the data set's voxel axes ("LPI"); empty: the file's
+  // The volume system's anatomical view (volume/patient_frame.h); none: the volume's own axes.
+  std::optional<volume::AnatomicalView> view;
   StudySystem system = StudySystem::kVolume;
   Cue cue = Cue::kStereo;
   DisplayProfile display;  // the screen, its pixels and the viewing distance

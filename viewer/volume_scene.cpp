@@ -34,7 +34,7 @@ Result<StereoRig> VolumeScene::rigAt(double spinDeg) const {
   r.budgetDeg = p_.budgetDeg;
   r.sceneBoundsWorld = volume_.worldBounds();
   r.displayFromWorld = fitSceneToDisplay(r.sceneBoundsWorld, viewport_, p_.azimuthDeg,
-                                         p_.elevationDeg, spinDeg, p_.fill);
+                                         p_.elevationDeg, spinDeg, p_.fill, 0.0, p_.viewFromWorld);
   return StereoRig::create(r);
 }
 

@@ -28,6 +28,9 @@ struct VolumeSceneParams {
   std::optional<double> eyeSeparationMm;
   double budgetDeg = kDefaultParallaxBudgetDeg;
   int eyeWidthPx = 0, eyeHeightPx = 0;  // 0: from the display and mode
+  // Turns the world for an anatomical view (volume/patient_frame.h; identity: none); the
+  // azimuth and elevation are offsets from it.
+  glm::dmat3 viewFromWorld{1.0};
   double azimuthDeg = 0, elevationDeg = 0;
   double fill = 0.8;  // of the smaller screen side covered by the bounding sphere
   Cue cue = Cue::kStereo;
