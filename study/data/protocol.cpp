@@ -5,6 +5,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "study/data/json_lines.h"
 #include "study/data/protocol_checker.h"
@@ -186,6 +187,18 @@ void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSp
   }
 }
 
+// Three letters, one of each pair R/L, A/P, S/I (volume/patient_frame.h parses them).
+bool isVoxelOrientation(const std::string& code) {
+  if (code.size() != 3) return false;
+  int seen = 0;
+  for (char ch : code) {
+    const auto at = std::string_view("RLAPSI").find(ch);
+    if (at == std::string_view::npos || (seen & (1 << (at / 2)))) return false;
+    seen |= 1 << (at / 2);
+  }
+  return true;
+}
+
 void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Protocol& pr) {
   const std::string p = "/datasets";
   if (!j.is_array() || j.empty()) {
@@ -194,7 +207,8 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
   }
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string dp = childPointer(p, i);
-    if (!c.object(j[i], dp, {"id", "source", "features", "dims"})) continue;
+    if (!c.object(j[i], dp, {"id", "source", "features", "dims", "spacing", "orientation", "view"}))
+      continue;
     DatasetSpec d;
     d.line = c.lineOf(dp);
     d.sourceLine = c.lineOf(childPointer(dp, "source"));
@@ -218,6 +232,18 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
       d.dims = dims;
       d.dimsLine = c.lineOf(childPointer(dp, "dims"));
     }
+    if (const json* sj = c.member(j[i], dp, "spacing", false)) {
+      // The readers' voxel-size range (volume/volume_geometry.h kMinSpacing, kMaxSpacing).
+      std::array<double, 3> v{};
+      if (c.numbers(*sj, childPointer(dp, "spacing"), v, 1e-6, 1e6)) d.spacingMm = v;
+    }
+    c.text(j[i], dp, "orientation", d.orientation, false);
+    if (!d.orientation.empty() && !isVoxelOrientation(d.orientation)) {
+      c.error(childPointer(dp, "orientation"),
+              "orientation must be three letters, one of R/L, A/P and S/I each (e.g. LPS), not \"" +
+                  d.orientation + "\"");
+    }
+    c.choice(j[i], dp, "view", d.view, kDatasetViewNames);
     if (const json* f = c.member(j[i], dp, "features", true)) {
       readFeatures(c, *f, childPointer(dp, "features"), d, dims);
     }

@@ -47,6 +47,29 @@ inline constexpr EnumNames<StereoCamera, 3> kStereoCameraNames{{
     {StereoCamera::kToeIn, "toe_in"},
 }};
 
+// datasets[].view: the anatomical view the volume system shows (README "Orientation"); auto:
+// anterior for a file, the volume's own axes for a phantom; volume: the volume's own axes.
+enum class DatasetView {
+  kAuto,
+  kVolume,
+  kAnterior,
+  kPosterior,
+  kLeft,
+  kRight,
+  kSuperior,
+  kInferior
+};
+inline constexpr EnumNames<DatasetView, 8> kDatasetViewNames{{
+    {DatasetView::kAuto, "auto"},
+    {DatasetView::kVolume, "volume"},
+    {DatasetView::kAnterior, "anterior"},
+    {DatasetView::kPosterior, "posterior"},
+    {DatasetView::kLeft, "left"},
+    {DatasetView::kRight, "right"},
+    {DatasetView::kSuperior, "superior"},
+    {DatasetView::kInferior, "inferior"},
+}};
+
 // settings.transfer_function of the volume system: one of the CT tissue presets, or else the
 // name of another preset or a JSON file (`TransferFunctionSetting::nameOrPath`).
 enum class TissuePreset { kBone, kSoftTissue, kSkin };
@@ -106,6 +129,11 @@ struct DatasetSpec {
   std::vector<FeaturePoint> features;  // empty until resolved when phantomFeatures
   std::optional<std::array<double, 3>> dims;   // as given; checked against the file's
   int line = 0, sourceLine = 0, dimsLine = 0;  // in the protocol file
+  // "spacing": voxel size in mm (a raw slice series lacks it; overrides the file's).
+  std::optional<std::array<double, 3>> spacingMm;
+  // "orientation": the patient directions of voxel axes i, j, k ("LPI"); empty: the file's.
+  std::string orientation;
+  DatasetView view = DatasetView::kAuto;
 };
 
 struct DisplayProfile {

@@ -1,0 +1,58 @@
+// A data set's geometry keys: "spacing" (the voxel size a raw slice series lacks) and "view"
+// (the volume system's anatomical view), typed and range-checked when read.
+#include <gtest/gtest.h>
+
+#include "study/data/protocol.h"
+
+namespace dc::study {
+namespace {
+
+std::expected<Protocol, ProtocolErrors> withDataset(const std::string& extra) {
+  return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "g",
+    "datasets": [{"id": "d", "source": "phantom:head:10",)" +
+                           extra + R"(
+                  "features": [{"id": "f", "unit": [0.5, 0.5, 0.5]}]}],
+    "systems": [{"system": "volume", "dataset": "d"}],
+    "cues": ["motion"], "trials": {"per_condition": 1}})",
+                       "g.json", ".");
+}
+
+std::string messages(const ProtocolErrors& errors) {
+  std::string s;
+  for (const auto& e : errors) s += e.str() + "\n";
+  return s;
+}
+
+TEST(ProtocolGeometry, SpacingAndViewAreRead) {
+  // "spacing" gives three millimetre sizes and "view" one of the anatomical views; both default
+  // to none and auto.
+  auto p = withDataset(R"( "spacing": [1, 1, 2], "view": "left",)");
+  ASSERT_TRUE(p) << messages(p.error());
+  ASSERT_TRUE(p->datasets[0].spacingMm);
+  EXPECT_EQ(*p->datasets[0].spacingMm, (std::array<double, 3>{1, 1, 2}));
+  EXPECT_EQ(p->datasets[0].view, DatasetView::kLeft);
+  auto plain = withDataset("");
+  ASSERT_TRUE(plain) << messages(plain.error());
+  EXPECT_FALSE(plain->datasets[0].spacingMm);
+  EXPECT_EQ(plain->datasets[0].view, DatasetView::kAuto);
+}
+
+TEST(ProtocolGeometry, AbsurdSpacingAndUnknownViewsAreRefusedOnTheirLine) {
+  // A zero, negative, huge or non-numeric spacing, a wrong count and an unknown view each give
+  // one error naming the key, on the data set's line 3.
+  for (const char* bad :
+       {R"( "spacing": [1, 0, 2],)", R"( "spacing": [1, -1, 2],)", R"( "spacing": [1, 1, 1e9],)",
+        R"( "spacing": [1, "a", 2],)", R"( "spacing": [1, 2],)", R"( "view": "front",)"}) {
+    auto p = withDataset(bad);
+    ASSERT_FALSE(p) << bad;
+    ASSERT_EQ(p.error().size(), 1u) << bad << "\n" << messages(p.error());
+    const std::string m = p.error()[0].str();
+    EXPECT_NE(m.find(std::string(bad).find("view") != std::string::npos ? "view" : "spacing"),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(p.error()[0].line, 3) << m;
+  }
+}
+
+}  // namespace
+}  // namespace dc::study
