@@ -24,10 +24,11 @@ std::string messages(const ProtocolErrors& errors) {
 }
 
 TEST(ProtocolGeometry, SpacingAndViewAreRead) {
-  // "spacing" gives three millimetre sizes and "view" one of the anatomical views; both default
-  // to none and auto.
-  auto p = withDataset(R"( "spacing": [1, 1, 2], "view": "left",)");
+  // "spacing" gives three millimetre sizes, "orientation" three axis letters and "view" one of
+  // the anatomical views; they default to none, the file's and auto.
+  auto p = withDataset(R"( "spacing": [1, 1, 2], "orientation": "LPI", "view": "left",)");
   ASSERT_TRUE(p) << messages(p.error());
+  EXPECT_EQ(p->datasets[0].orientation, "LPI");
   ASSERT_TRUE(p->datasets[0].spacingMm);
   EXPECT_EQ(*p->datasets[0].spacingMm, (std::array<double, 3>{1, 1, 2}));
   EXPECT_EQ(p->datasets[0].view, DatasetView::kLeft);
@@ -38,8 +39,8 @@ TEST(ProtocolGeometry, SpacingAndViewAreRead) {
 }
 
 TEST(ProtocolGeometry, AbsurdSpacingAndUnknownViewsAreRefusedOnTheirLine) {
-  // A zero, negative, huge or non-numeric spacing, a wrong count and an unknown view each give
-  // one error naming the key, on the data set's line 3.
+  // A zero, negative, huge or non-numeric spacing, a wrong count, an unknown view and a bad
+  // orientation code each give one error naming the key, on the data set's line 3.
   for (const char* bad :
        {R"( "spacing": [1, 0, 2],)", R"( "spacing": [1, -1, 2],)", R"( "spacing": [1, 1, 1e9],)",
         R"( "spacing": [1, "a", 2],)", R"( "spacing": [1, 2],)", R"( "view": "front",)"}) {
@@ -47,9 +48,8 @@ TEST(ProtocolGeometry, AbsurdSpacingAndUnknownViewsAreRefusedOnTheirLine) {
     ASSERT_FALSE(p) << bad;
     ASSERT_EQ(p.error().size(), 1u) << bad << "\n" << messages(p.error());
     const std::string m = p.error()[0].str();
-    EXPECT_NE(m.find(std::string(bad).find("view") != std::string::npos ? "view" : "spacing"),
-              std::string::npos)
-        << m;
+    const std::string key = std::string(bad).substr(2, std::string(bad).find('"', 2) - 2);
+    EXPECT_NE(m.find(key), std::string::npos) << m;
     EXPECT_EQ(p.error()[0].line, 3) << m;
   }
 }
