@@ -31,6 +31,7 @@ Volume constantBox(const Dims& dims, const glm::dvec3& spacing, std::int16_t val
   Volume v = *Volume::allocate(dims, ScalarType::kI16);
   for (auto& x : v.voxels<std::int16_t>()) x = value;
   v.setSpacingOrigin(spacing);
+  v.setPhantom(true);  // no patient: it keeps the scanner's axes (no AP rotation)
   return v;
 }
 
