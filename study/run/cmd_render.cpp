@@ -6,6 +6,7 @@
 #include "study/run/commands.h"
 #include "study/run/option_checks.h"
 #include "study/run/render_view.h"
+#include "study/run/volume_source.h"
 #include "viewer/stereo_options.h"
 #include "volume/image.h"
 #include "volume/raycaster.h"
@@ -17,10 +18,16 @@ using namespace dc::viewer;
 namespace {
 
 void addViewOptions(CLI::App* sub, RenderOptions& o) {
-  sub->add_option("--azimuth", o.azimuth, "degrees about +y from +z")
+  addGeometryOptions(sub, o.sourceGeometry);
+  addViewOption(sub, o.view);
+  sub->add_option("--azimuth", o.azimuth,
+                  "degrees about the view's up axis (default 0 from an anatomical view; 30 "
+                  "about +y from +z with --view volume)")
       ->check(realIn(-360, 360))
       ->capture_default_str();
-  sub->add_option("--elevation", o.elevation, "degrees towards +y")
+  sub->add_option("--elevation", o.elevation,
+                  "degrees towards the view's up axis (default 0 from an anatomical view; 15 "
+                  "with --view volume)")
       ->check(realIn(-90, 90))
       ->capture_default_str();
   sub->add_option("--distance", o.distance, "eye to volume centre (world units; 0: fit)")
@@ -72,10 +79,14 @@ int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const
   so.camera = st.camera;
   so.eyeSeparationMm = st.eyeSeparation;
   so.budgetDeg = st.budget;
-  so.azimuthDeg = o.azimuth;
-  so.elevationDeg = o.elevation;
+  auto anatomical = resolveView(o.view, o.source);
+  if (!anatomical) return report(anatomical.error());
+  const glm::dvec2 angles = viewAngles(o, anatomical->has_value());
+  so.azimuthDeg = angles.x;
+  so.elevationDeg = angles.y;
   auto params = sceneParamsFromOptions(so);
   if (!params) return report(params.error());
+  params->viewFromWorld = viewRotation(vol, *anatomical);
   params->eyeWidthPx = o.width;
   params->eyeHeightPx = o.height;
   params->render = view.settings;
@@ -88,7 +99,7 @@ int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const
 }
 
 int runRender(const RenderOptions& o, const StereoRenderOptions& st) {
-  auto vol = openVolume(o.source);
+  auto vol = openSource(o.source, o.sourceGeometry);
   if (!vol) return report(vol.error());
   auto view = buildRenderView(o, *vol);
   if (!view) return report(view.error());
@@ -128,7 +139,11 @@ void registerRender(Registry& r) {
   sub->add_option("--budget", st->budget, "stereo: parallax budget in degrees")
       ->check(realIn(0, 10))
       ->capture_default_str();
-  sub->callback([o, st, &sel = r.selected] { sel = [o, st] { return runRender(*o, *st); }; });
+  sub->callback([o, st, sub, &sel = r.selected] {
+    o->azimuthGiven = sub->count("--azimuth") > 0;
+    o->elevationGiven = sub->count("--elevation") > 0;
+    sel = [o, st] { return runRender(*o, *st); };
+  });
 }
 
 }  // namespace dc::study::cli

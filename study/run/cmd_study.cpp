@@ -191,7 +191,10 @@ Result<Preparation> preparation(const Protocol& p, const SessionPlan& plan) {
     viewer::TrialViewParams v = trialViewParams(st);
     v.highlightUnit.reset();
     const auto t0 = std::chrono::steady_clock::now();
-    auto volume = volume::openVolume(ds->source);
+    volume::LoadOptions load;
+    if (ds->spacingMm)
+      load.spacing = glm::dvec3((*ds->spacingMm)[0], (*ds->spacingMm)[1], (*ds->spacingMm)[2]);
+    auto volume = volume::openVolume(ds->source, load);
     if (!volume) return std::unexpected(volume.error());
     const auto t1 = std::chrono::steady_clock::now();
     auto eyes = viewer::renderStimulusEyes(v, {}, 1);

@@ -9,6 +9,7 @@
 #include "study/run/option_checks.h"
 #include "study/run/view_xray.h"
 #include "study/run/volume_scene_loader.h"
+#include "study/run/volume_source.h"
 #include "viewer/gl/glfw_window_context.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
@@ -24,6 +25,8 @@ struct ViewOpts {
   std::string source;
   std::string tf;  // empty: "phantom-beads" for phantoms, else "ct-bone"
   StereoOptions stereo;
+  SourceGeometry sourceGeometry;  // --spacing, --orientation
+  std::string view = "auto";      // --view (the volume system)
   bool headless = false;
   int quitAfter = 0;
   std::string screenshot;
@@ -58,10 +61,10 @@ void addStereoOptions(CLI::App* sub, StereoOptions& s) {
   sub->add_option("--size", s.size, "pixels per eye side (0: from the display)")
       ->check(integerIn(0, 16384))
       ->capture_default_str();
-  sub->add_option("--azimuth", s.azimuthDeg, "view azimuth, degrees")
+  sub->add_option("--azimuth", s.azimuthDeg, "view azimuth, degrees (from --view)")
       ->check(realIn(-360, 360))
       ->capture_default_str();
-  sub->add_option("--elevation", s.elevationDeg, "view elevation, degrees")
+  sub->add_option("--elevation", s.elevationDeg, "view elevation, degrees (from --view)")
       ->check(realIn(-90, 90))
       ->capture_default_str();
   sub->add_option("--motion", s.motion, nameList(kMotionKindNames))->capture_default_str();
@@ -112,6 +115,7 @@ int runXrayView(const ViewOpts& o) {
   if (!lo) return report(lo.error());
   XrayViewRequest req;
   req.source = o.source;
+  req.sourceGeometry = o.sourceGeometry;
   req.geometry = o.geometry;
   req.widthPx = o.widthPx;
   req.framesApart = o.framesApart;
@@ -160,11 +164,15 @@ int runXrayView(const ViewOpts& o) {
 }
 
 int runView(const ViewOpts& o) {
+  if (o.system == "xray" && o.view != "auto")
+    return report(badUsage("--view is for --system volume (the X-ray system's --theta 0 is "
+                           "antero-posterior)")
+                      .error());
   if (o.system == "xray") return runXrayView(o);
   if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
   auto lo = loopOptions(o);
   if (!lo) return report(lo.error());
-  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo);
+  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo, o.sourceGeometry, o.view);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
   auto rig = scene.rigAt(0);
@@ -202,6 +210,8 @@ void registerView(Registry& r) {
                   "sequence.json of `xray prepare`")
       ->required();
   sub->add_option("--tf", o->tf, "transfer function preset or JSON file");
+  addGeometryOptions(sub, o->sourceGeometry);
+  addViewOption(sub, o->view);
   addStereoOptions(sub, o->stereo);
   sub->add_option("--system", o->system,
                   "volume (rendered) or xray (LODOX radiographs of the volume, or a sequence)")

@@ -11,6 +11,7 @@
 
 #include "study/run/commands.h"
 #include "study/run/option_checks.h"
+#include "study/run/volume_source.h"
 #include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
@@ -134,16 +135,17 @@ void registerTriangulate(CLI::App& xray, Action& selected) {
 }
 
 // The scanner-frame box of a volume placed as the DRR places it (centred on C).
-Result<BoundingRegion> volumeRegion(const std::string& source, const ScannerGeometry& g) {
-  auto v = openVolume(source);
+Result<BoundingRegion> volumeRegion(const std::string& source, const SourceGeometry& geometry,
+                                    const ScannerGeometry& g) {
+  auto v = openSource(source, geometry);
   if (!v) return std::unexpected(v.error());
-  const auto [lo, hi] = v->worldBounds();
-  const glm::dvec3 shift(scannerFromWorld(*v, g, DrrOptions{})[3]);
-  return BoundingRegion{lo + shift, hi + shift};
+  const auto [lo, hi] = scannerBounds(*v, g, DrrOptions{});
+  return BoundingRegion{lo, hi};
 }
 
 struct PlanOpts {
   std::string geometry, volume, direction = "auto";
+  SourceGeometry sourceGeometry;  // --spacing, --orientation of --volume
   double theta = 0;
   std::vector<double> region;
   std::optional<double> parallaxPx, parallaxDeg;
@@ -158,7 +160,7 @@ int runPlan(const PlanOpts& o) {
     box = BoundingRegion{{o.region[0], o.region[1], o.region[2]},
                          {o.region[3], o.region[4], o.region[5]}};
   } else if (!o.volume.empty()) {
-    box = volumeRegion(o.volume, *g);
+    box = volumeRegion(o.volume, o.sourceGeometry, *g);
   }
   if (!box) return report(box.error());
   ParallaxBudget b = o.budget;
@@ -200,6 +202,7 @@ void registerPlan(CLI::App& xray, Action& selected) {
                   "or: the box of a volume centred on the centre of "
                   "rotation (file or phantom:head[:N])")
       ->excludes(region);
+  addGeometryOptions(sub, o->sourceGeometry);
   auto* px = sub->add_option("--parallax-px", o->parallaxPx, "budget in radiograph pixels")
                  ->check(realIn(0, 1e9, Ends::kOpenLow));
   sub->add_option("--parallax-deg", o->parallaxDeg, "budget as visual angle (default 1.5)")

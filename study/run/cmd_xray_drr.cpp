@@ -9,6 +9,7 @@
 
 #include "study/run/commands.h"
 #include "study/run/option_checks.h"
+#include "study/run/volume_source.h"
 #include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
@@ -23,6 +24,7 @@ struct DrrOpts {
   double theta = 0, step = 0.5, scale = 0.25;
   int binning = 1, threads = 0, widthPx = 512;
   std::vector<double> place;
+  SourceGeometry sourceGeometry;  // --spacing, --orientation
 };
 
 // "FROM:TO:STEP" → angles.
@@ -53,7 +55,7 @@ std::string frameFile(const std::string& out, std::size_t i, std::size_t n) {
 }
 
 int runDrr(const DrrOpts& o) {
-  auto vol = openVolume(o.source);
+  auto vol = openSource(o.source, o.sourceGeometry);
   if (!vol) return report(vol.error());
   if (auto ok = requireFiniteVoxel(*vol, o.source); !ok) return report(ok.error());
   Result<ScannerGeometry> g =
@@ -100,10 +102,15 @@ int runDrr(const DrrOpts& o) {
     frames.push_back({{"theta_deg", theta}, {"file", file}, {"max_line_integral", mx}});
   }
   // Where the volume sits, so that its features can be projected into these frames.
-  const glm::dvec3 shift(scannerFromWorld(*vol, geometry, opts)[3]);
+  const glm::dmat4 toScanner = scannerFromWorld(*vol, geometry, opts);
+  const glm::dvec3 shift(toScanner[3]);
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    rows.push_back({toScanner[0][r], toScanner[1][r], toScanner[2][r], toScanner[3][r]});
   nlohmann::json j{{"source", o.source},
                    {"geometry", toJson(geometry)},
                    {"scanner_from_world_offset_mm", {shift.x, shift.y, shift.z}},
+                   {"scanner_from_world", rows},
                    {"frames", frames}};
   std::printf("%s\n", j.dump(2).c_str());
   return 0;
@@ -117,6 +124,7 @@ void registerXrayDrr(CLI::App& xray, Action& selected) {
                                       "radiographs synthesised from a volume "
                                       "(Beer-Lambert line integrals along fan rays)");
   sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
+  addGeometryOptions(sub, o->sourceGeometry);
   sub->add_option("--geometry", o->geometry,
                   "scanner geometry JSON (default: Statscan distances, a detector fitted to "
                   "the volume)");

@@ -1,5 +1,8 @@
 #include "study/run/protocol_resources.h"
 
+#include <optional>
+
+#include "study/run/volume_source.h"
 #include "viewer/stereo_options.h"
 #include "volume/base/format.h"
 #include "volume/transfer_function.h"
@@ -28,7 +31,9 @@ bool usedBySystem(const Protocol& p, const DatasetSpec& d) {
 // The data set opened: dims against the given ones, voxel features placed and inside.
 void checkDataset(const Protocol& p, DatasetSpec& d, std::vector<Error>& errors,
                   std::vector<DatasetFacts>* facts) {
-  auto vol = openVolume(d.source);
+  std::optional<glm::dvec3> spacing;
+  if (d.spacingMm) spacing = glm::dvec3((*d.spacingMm)[0], (*d.spacingMm)[1], (*d.spacingMm)[2]);
+  auto vol = cli::openSource(d.source, spacing, d.orientation, "orientation");
   if (!vol) {
     errors.push_back(Error{ErrorCode::kBadInput,
                            "data set \"" + d.id + "\" cannot be read: " + vol.error().str(), p.file,

@@ -6,6 +6,9 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include "study/run/volume_source.h"
+#include "volume/patient_frame.h"
+
 namespace dc::study::cli {
 using namespace dc::volume;
 
@@ -32,12 +35,19 @@ double fitDistance(const Volume& volume, double fovDeg, int width, int height) {
   return radius / std::sin(std::min(halfX, halfY));
 }
 
+glm::dvec2 viewAngles(const RenderOptions& o, bool anatomicalView) {
+  return {anatomicalView && !o.azimuthGiven ? 0.0 : o.azimuth,
+          anatomicalView && !o.elevationGiven ? 0.0 : o.elevation};
+}
+
 Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume) {
   if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
     return badUsage("--width and --height must lie in 1..16384");
   if (!(o.fov > 0.0 && o.fov < 180.0)) return badUsage("--fov must lie in (0, 180) degrees");
   if (!(o.step > 0.0) || !std::isfinite(o.step)) return badUsage("--step must be positive");
   if (auto ok = requireFiniteVoxel(volume, o.source); !ok) return std::unexpected(ok.error());
+  auto view = resolveView(o.view, o.source);
+  if (!view) return std::unexpected(view.error());
   RenderView v;
   auto tf = chooseTransferFunction(o.tf, o.source, volume);
   if (!tf) return std::unexpected(tf.error());
@@ -63,7 +73,9 @@ Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume)
   const auto box = volume.worldBounds();
   const glm::dvec3 target = 0.5 * (box[0] + box[1]);
   const double dist = o.distance > 0.0 ? o.distance : fitDistance(volume, o.fov, o.width, o.height);
-  v.camera = orbitCamera(target, dist, o.azimuth, o.elevation, o.fov, o.width, o.height);
+  const glm::dvec2 angles = viewAngles(o, view->has_value());
+  v.camera = orbitCameraInView(viewRotation(volume, *view), target, dist, angles.x, angles.y, o.fov,
+                               o.width, o.height);
   return v;
 }
 

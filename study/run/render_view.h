@@ -4,7 +4,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "study/run/volume_source.h"
 #include "volume/base/result.h"
 #include "volume/camera.h"
 #include "volume/render_settings.h"
@@ -16,7 +18,11 @@ namespace dc::study::cli {
 struct RenderOptions {
   std::string source;
   std::string out;
+  SourceGeometry sourceGeometry;  // --spacing, --orientation
+  std::string view = "auto";      // study/run/volume_source.h resolveView
+  // Offsets from an anatomical view (0 unless given); about the volume's axes otherwise.
   double azimuth = 30.0, elevation = 15.0;
+  bool azimuthGiven = false, elevationGiven = false;
   double distance = 0.0;  // ≤ 0: the volume's bounding sphere just fills the view
   double fov = 30.0;
   int width = 512, height = 512;
@@ -46,6 +52,9 @@ struct RenderView {
 // sphere of the volume.
 [[nodiscard]] double fitDistance(const volume::Volume& volume, double fovDeg, int width,
                                  int height);
+// The azimuth and elevation the camera turns by (degrees): the given ones; for an anatomical
+// view, 0 where not given (the view itself); else the options' defaults.
+[[nodiscard]] glm::dvec2 viewAngles(const RenderOptions& o, bool anatomicalView);
 [[nodiscard]] Result<RenderView> buildRenderView(const RenderOptions& o,
                                                  const volume::Volume& volume);
 

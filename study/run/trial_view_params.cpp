@@ -60,6 +60,30 @@ std::string tissuePresetName(TissuePreset t) {
   return "ct-skin";
 }
 
+// auto: anterior for a file, the volume's own axes for a phantom (its stimuli keep their look).
+std::optional<AnatomicalView> anatomicalView(const DatasetSpec& d) {
+  switch (d.view) {
+    case DatasetView::kAuto:
+      if (d.isPhantom()) return std::nullopt;
+      return AnatomicalView::kAnterior;
+    case DatasetView::kVolume:
+      return std::nullopt;
+    case DatasetView::kAnterior:
+      return AnatomicalView::kAnterior;
+    case DatasetView::kPosterior:
+      return AnatomicalView::kPosterior;
+    case DatasetView::kLeft:
+      return AnatomicalView::kLeft;
+    case DatasetView::kRight:
+      return AnatomicalView::kRight;
+    case DatasetView::kSuperior:
+      return AnatomicalView::kSuperior;
+    case DatasetView::kInferior:
+      break;
+  }
+  return AnatomicalView::kInferior;
+}
+
 }  // namespace
 
 std::string transferFunctionName(const DatasetSpec& dataset,
@@ -74,6 +98,9 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
   const XraySettings& x = st.system.xray;
   TrialViewParams p;
   p.source = st.dataset.source;
+  p.spacingMm = st.dataset.spacingMm;
+  p.orientation = st.dataset.orientation;
+  p.view = anatomicalView(st.dataset);
   p.system = st.system.system;
   p.cue = st.trial.cue;
   p.mode = outputMode(d.stereoOutput);

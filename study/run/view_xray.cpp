@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "study/run/volume_source.h"
 #include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/lodox_projection.h"
@@ -132,7 +133,7 @@ Result<XrayView> fromSequence(const XrayViewRequest& r, XraySourceCache& cache) 
 Result<XrayView> makeXrayView(const XrayViewRequest& r, XraySourceCache& cache) {
   if (cache.sequence || isSequenceIndex(r.source)) return fromSequence(r, cache);
   if (!cache.volume) {
-    auto loaded = openVolume(r.source);
+    auto loaded = cli::openSource(r.source, r.sourceGeometry);
     if (!loaded) return std::unexpected(loaded.error());
     if (auto ok = requireFiniteVoxel(*loaded, r.source); !ok) return std::unexpected(ok.error());
     cache.volume = std::make_shared<const Volume>(std::move(*loaded));

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "study/run/volume_source.h"
 #include "viewer/xray_scene.h"
 #include "volume/base/result.h"
 #include "volume/volume.h"
@@ -21,6 +22,7 @@ struct XrayViewRequest {
   std::string source;    // volume, phantom:..., or a sequence.json
   std::string geometry;  // scanner JSON; empty: fitted to the volume, or a sequence index's own
   int widthPx = 512;     // detector columns of the fitted geometry
+  cli::SourceGeometry sourceGeometry;  // --spacing, --orientation of a volume source
   viewer::XraySceneParams scene;
   int framesApart = 1;  // stereo-motion from a sequence: pairs of frames i, i + framesApart
   // Set: the right image's angle is planned for this parallax budget (a volume source only).

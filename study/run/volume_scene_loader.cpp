@@ -1,17 +1,21 @@
 #include "study/run/volume_scene_loader.h"
 
-#include "volume/volume_io.h"
+#include "study/run/volume_source.h"
 
 namespace dc::study::cli {
 using namespace dc::volume;
 using namespace dc::viewer;
 
 Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string& tfName,
-                                    const StereoOptions& so) {
+                                    const StereoOptions& so, const SourceGeometry& geometry,
+                                    const std::string& view) {
   auto params = sceneParamsFromOptions(so);
   if (!params) return std::unexpected(params.error());
-  auto vol = openVolume(source);
+  auto anatomical = resolveView(view, source);
+  if (!anatomical) return std::unexpected(anatomical.error());
+  auto vol = openSource(source, geometry);
   if (!vol) return std::unexpected(vol.error());
+  params->viewFromWorld = viewRotation(*vol, *anatomical);
   if (auto ok = requireFiniteVoxel(*vol, source); !ok) return std::unexpected(ok.error());
   const std::string name =
       !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "ct-bone");

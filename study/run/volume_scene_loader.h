@@ -4,7 +4,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "study/run/volume_source.h"
 #include "viewer/stereo_options.h"
 #include "viewer/volume_scene.h"
 #include "volume/base/result.h"
@@ -17,9 +19,12 @@ struct LoadedScene {
   std::unique_ptr<viewer::VolumeScene> scene;
 };
 
-// tfName empty: "phantom-beads" for phantoms, else "ct-bone".
+// tfName empty: "phantom-beads" for phantoms, else "ct-bone". geometry: --spacing and
+// --orientation; view: --view (study/run/volume_source.h), so's azimuth and elevation turn from it.
 [[nodiscard]] Result<LoadedScene> loadVolumeScene(const std::string& source,
                                                   const std::string& tfName,
-                                                  const viewer::StereoOptions& so);
+                                                  const viewer::StereoOptions& so,
+                                                  const SourceGeometry& geometry = {},
+                                                  const std::string& view = "auto");
 
 }  // namespace dc::study::cli

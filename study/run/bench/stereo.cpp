@@ -9,6 +9,7 @@
 
 #include "study/run/bench/bench.h"
 #include "study/run/volume_scene_loader.h"
+#include "study/run/volume_source.h"
 #include "viewer/gl/gl_presenter.h"
 #include "viewer/gl/render_context.h"
 #include "viewer/stereo_compose.h"
@@ -175,13 +176,15 @@ struct BenchOpts {
   std::string source = "phantom:head:128";
   std::string tf;
   StereoOptions stereo;
+  SourceGeometry sourceGeometry;  // --spacing, --orientation
+  std::string view = "auto";      // --view
   StereoBenchParams bench;
   bool json = false;
 };
 
 int runBench(BenchOpts& o) {
   o.stereo.size = o.bench.eyeSize;
-  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo);
+  auto loaded = loadVolumeScene(o.source, o.tf, o.stereo, o.sourceGeometry, o.view);
   if (!loaded) return report(loaded.error());
   o.bench.scene = loaded->scene->params();
   o.bench.scene.strategy = parsePairStrategy(o.stereo.strategy).value_or(PairStrategy::kShared);
@@ -205,6 +208,8 @@ void registerStereo(CLI::App& bench, Action& selected) {
       "rocking stereo presented with a moving cursor, precompute time, stereo pair vs mono");
   sub->add_option("--source", b->source, "volume or phantom")->capture_default_str();
   sub->add_option("--tf", b->tf, "transfer function preset or JSON file");
+  addGeometryOptions(sub, b->sourceGeometry);
+  addViewOption(sub, b->view);
   sub->add_option("--size", b->bench.eyeSize, "pixels per eye side")->capture_default_str();
   sub->add_option("--frames", b->bench.frames, "frames per eye in the rocking sequence")
       ->capture_default_str();

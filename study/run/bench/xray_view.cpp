@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "study/run/bench/bench.h"
+#include "study/run/volume_source.h"
 #include "viewer/gl/gl_presenter.h"
 #include "viewer/gl/render_context.h"
 #include "viewer/loop_scene.h"
@@ -183,12 +184,13 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
 
 struct XrayBenchOpts {
   std::string source = "phantom:head:128";
+  SourceGeometry sourceGeometry;  // --spacing, --orientation
   XrayViewBenchParams bench;
   bool json = false;
 };
 
 int runXrayBench(XrayBenchOpts& o) {
-  auto vol = openVolume(o.source);
+  auto vol = openSource(o.source, o.sourceGeometry);
   if (!vol) return report(vol.error());
   auto r = runXrayViewBench(*vol, o.bench);
   if (!r) return report(r.error());
@@ -207,6 +209,7 @@ void registerXrayView(CLI::App& bench, Action& selected) {
   CLI::App* xb = bench.add_subcommand(
       "xray-view", "the X-ray scene: radiograph error and time, pair and sequence, presenting");
   xb->add_option("--source", x->source, "volume or phantom")->capture_default_str();
+  addGeometryOptions(xb, x->sourceGeometry);
   xb->add_option("--width-px", x->bench.widthPx, "detector columns")
       ->check(CLI::Range(8, 4096))
       ->capture_default_str();
