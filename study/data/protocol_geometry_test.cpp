@@ -40,7 +40,7 @@ TEST(ProtocolGeometry, SpacingAndViewAreRead) {
 
 TEST(ProtocolGeometry, AbsurdSpacingAndUnknownViewsAreRefusedOnTheirLine) {
   // A zero, negative, huge or non-numeric spacing, a wrong count, an unknown view and a bad
-  // orientation code each give one error naming the key, on the data set's line 3.
+  // orientation code each give one error naming the key, on the data set's line 2.
   for (const char* bad :
        {R"( "spacing": [1, 0, 2],)", R"( "spacing": [1, -1, 2],)", R"( "spacing": [1, 1, 1e9],)",
         R"( "spacing": [1, "a", 2],)", R"( "spacing": [1, 2],)", R"( "view": "front",)"}) {
@@ -50,7 +50,7 @@ TEST(ProtocolGeometry, AbsurdSpacingAndUnknownViewsAreRefusedOnTheirLine) {
     const std::string m = p.error()[0].str();
     const std::string key = std::string(bad).substr(2, std::string(bad).find('"', 2) - 2);
     EXPECT_NE(m.find(key), std::string::npos) << m;
-    EXPECT_EQ(p.error()[0].line, 3) << m;
+    EXPECT_EQ(p.error()[0].line, 2) << m;
   }
 }
 
