@@ -4,6 +4,11 @@
 
 #include "study/run/commands.h"
 
+namespace dc::study::cli {
+// study/run/volume_source.cpp: the notes on assumed patient orientations, after a success.
+void printOrientationNotes();
+}  // namespace dc::study::cli
+
 int main(int argc, char** argv) {
   CLI::App app{"DepthCue: depth-perception studies on stereo X-ray and volume rendering"};
   app.require_subcommand(1);
@@ -28,7 +33,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return selected();
+    const int status = selected();
+    if (status == 0) dc::study::cli::printOrientationNotes();
+    return status;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "depthcue: internal error: %s\n", e.what());
     return 1;

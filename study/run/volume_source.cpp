@@ -1,11 +1,30 @@
 #include "study/run/volume_source.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "volume/volume_io.h"
 
 namespace dc::study::cli {
 using namespace dc::volume;
+namespace {
+
+// Notes on assumed orientations, each once, for main to print when the command has succeeded:
+// a failing command's one error line stays the only line on stderr.
+std::vector<std::string>& pendingNotes() {
+  static std::vector<std::string> notes;
+  return notes;
+}
+
+}  // namespace
+
+// Declared where it is called (study/run/depthcue_main.cpp).
+void printOrientationNotes() {
+  for (const std::string& n : pendingNotes()) std::fprintf(stderr, "%s\n", n.c_str());
+  pendingNotes().clear();
+}
 
 void addGeometryOptions(CLI::App* sub, SourceGeometry& geometry) {
   sub->add_option("--spacing", geometry.spacing,
@@ -42,8 +61,11 @@ Result<Volume> openSource(const std::string& source, const std::optional<glm::dv
   auto vol = openVolume(source, opts);
   if (!vol) return vol;
   if (axes) setVoxelOrientation(*vol, *axes);
-  if (!vol->patientOriented() && !vol->isPhantom())
-    std::fprintf(stderr, "%s\n", assumedOrientationNote(source).c_str());
+  if (!vol->patientOriented() && !vol->isPhantom()) {
+    const std::string note = assumedOrientationNote(source);
+    auto& notes = pendingNotes();
+    if (std::find(notes.begin(), notes.end(), note) == notes.end()) notes.push_back(note);
+  }
   return vol;
 }
 
