@@ -7,6 +7,7 @@
 #include "study/run/option_checks.h"
 #include "study/run/render_view.h"
 #include "study/run/technique_options.h"
+#include "study/run/volume_source.h"
 #include "viewer/stereo_options.h"
 #include "volume/image.h"
 #include "volume/raycaster.h"
@@ -18,10 +19,16 @@ using namespace dc::viewer;
 namespace {
 
 void addViewOptions(CLI::App* sub, RenderOptions& o) {
-  sub->add_option("--azimuth", o.azimuth, "degrees about +y from +z")
+  addGeometryOptions(sub, o.sourceGeometry);
+  addViewOption(sub, o.view);
+  sub->add_option("--azimuth", o.azimuth,
+                  "degrees about the view's up axis (default 0 from an anatomical view; 30 "
+                  "about +y from +z with --view volume)")
       ->check(realIn(-360, 360))
       ->capture_default_str();
-  sub->add_option("--elevation", o.elevation, "degrees towards +y")
+  sub->add_option("--elevation", o.elevation,
+                  "degrees towards the view's up axis (default 0 from an anatomical view; 15 "
+                  "with --view volume)")
       ->check(realIn(-90, 90))
       ->capture_default_str();
   sub->add_option("--distance", o.distance, "eye to volume centre (world units; 0: fit)")
@@ -73,11 +80,15 @@ int runStereoRender(const RenderOptions& o, const StereoRenderOptions& st, const
   so.camera = st.camera;
   so.eyeSeparationMm = st.eyeSeparation;
   so.budgetDeg = st.budget;
-  so.azimuthDeg = o.azimuth;
-  so.elevationDeg = o.elevation;
+  auto anatomical = resolveView(o.view, o.source);
+  if (!anatomical) return report(anatomical.error());
+  const glm::dvec2 angles = viewAngles(o, anatomical->has_value());
+  so.azimuthDeg = angles.x;
+  so.elevationDeg = angles.y;
   so.technique = technique;
   auto params = sceneParamsFromOptions(so);
   if (!params) return report(params.error());
+  params->viewFromWorld = viewRotation(vol, *anatomical);
   params->eyeWidthPx = o.width;
   params->eyeHeightPx = o.height;
   params->render = view.settings;
@@ -98,7 +109,7 @@ int runRender(const RenderOptions& o, const StereoRenderOptions& st, const Techn
     if (!t) return report(t.error());
     sceneTechniqueParams = *t;
   }
-  auto vol = openVolume(o.source);
+  auto vol = openSource(o.source, o.sourceGeometry);
   if (!vol) return report(vol.error());
   auto view = buildRenderView(o, *vol);
   if (!view) return report(view.error());
@@ -148,8 +159,11 @@ void registerRender(Registry& r) {
       ->capture_default_str();
   auto to = std::make_shared<TechniqueOptions>();
   addTechniqueOptions(sub, *to);
-  sub->callback(
-      [o, st, to, &sel = r.selected] { sel = [o, st, to] { return runRender(*o, *st, *to); }; });
+  sub->callback([o, st, to, sub, &sel = r.selected] {
+    o->azimuthGiven = sub->count("--azimuth") > 0;
+    o->elevationGiven = sub->count("--elevation") > 0;
+    sel = [o, st, to] { return runRender(*o, *st, *to); };
+  });
 }
 
 }  // namespace dc::study::cli
