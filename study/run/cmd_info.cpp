@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
+#include "volume/data_units.h"
 #include "volume/volume_info.h"
 #include "volume/volume_io.h"
 
@@ -31,7 +32,11 @@ void registerInfo(Registry& r) {
         opts.spacing = glm::dvec3(o->spacing[0], o->spacing[1], o->spacing[2]);
       auto vol = openVolume(o->source, opts);
       if (!vol) return report(vol.error());
-      std::printf("%s\n", volumeInfo(*vol).dump(2).c_str());
+      nlohmann::json j = volumeInfo(*vol);
+      const DataUnits units = detectDataUnits(*vol);
+      j["data_units"] = toJson(units);
+      std::printf("%s\n", j.dump(2).c_str());
+      std::fprintf(stderr, "[units] %s: %s\n", o->source.c_str(), describe(units).c_str());
       if (vol->nonFiniteCount() > 0)
         std::fprintf(stderr, "[info] %s: %lld of %lld voxels are NaN or infinite%s\n",
                      o->source.c_str(), static_cast<long long>(vol->nonFiniteCount()),

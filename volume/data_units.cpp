@@ -1,0 +1,232 @@
+#include "volume/data_units.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "volume/base/format.h"
+
+namespace dc::volume {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A soft-tissue peak 40 HU above water; air −1000 HU.
+constexpr double kTissueHu = 40.0, kAirHu = -1000.0;
+
+struct Bins {
+  const Histogram& h;
+  double w;
+  [[nodiscard]] double lo(std::size_t i) const { return h.lo + static_cast<double>(i) * w; }
+  [[nodiscard]] double centre(std::size_t i) const { return lo(i) + 0.5 * w; }
+};
+
+// Otsu's threshold: the bin index t maximising the between-class variance of [0, t] and the rest.
+std::size_t otsu(const std::vector<std::uint64_t>& c) {
+  double sum = 0, total = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    sum += static_cast<double>(i) * static_cast<double>(c[i]);
+    total += static_cast<double>(c[i]);
+  }
+  double w0 = 0, s0 = 0, best = -1;
+  std::size_t bestT = 0;
+  for (std::size_t t = 0; t + 1 < c.size(); ++t) {
+    w0 += static_cast<double>(c[t]);
+    s0 += static_cast<double>(t) * static_cast<double>(c[t]);
+    if (w0 <= 0 || w0 >= total) continue;
+    const double m0 = s0 / w0, m1 = (sum - s0) / (total - w0);
+    const double v = w0 * (total - w0) * (m0 - m1) * (m0 - m1);
+    if (v > best) {
+      best = v;
+      bestT = t;
+    }
+  }
+  return bestT;
+}
+
+// Value below which the fraction q of the counted voxels lie (linear within a bin).
+double quantile(const Bins& b, const std::vector<std::uint64_t>& c, std::uint64_t total, double q) {
+  const double target = q * static_cast<double>(total);
+  double acc = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const double next = acc + static_cast<double>(c[i]);
+    if (c[i] > 0 && next >= target)
+      return b.lo(i) + b.w * std::clamp((target - acc) / c[i], 0.0, 1.0);
+    acc = next;
+  }
+  return b.lo(c.size());
+}
+
+// The body's histogram peak, box-smoothed over 1/64 of the range; nullopt unless it stands
+// clear of the body's low edge (CT's soft tissue does; MR's and a vessel map's do not).
+std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_t>& c, double p02,
+                                   double p98) {
+  const std::size_t n = c.size();
+  const std::size_t half = std::max<std::size_t>(1, n / 128);
+  std::vector<double> s(n, 0.0);
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + static_cast<double>(c[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= half ? i - half : 0, z = std::min(n, i + half + 1);
+    s[i] = (prefix[z] - prefix[a]) / static_cast<double>(z - a);
+  }
+  const auto at = [&](double v) {
+    return std::min(n - 1, static_cast<std::size_t>(std::max(0.0, (v - b.h.lo) / b.w)));
+  };
+  const std::size_t i0 = at(p02), i1 = at(p98);
+  std::size_t m = i0;
+  for (std::size_t i = i0; i <= i1; ++i)
+    if (s[i] > s[m]) m = i;
+  const double peak = b.centre(m);
+  if (peak < p02 + 0.05 * (p98 - p02) || !(s[m] >= 1.5 * s[i0])) return std::nullopt;
+  return peak;
+}
+
+}  // namespace
+
+std::string_view toString(UnitKind k) {
+  return toName(kUnitKindNames, k);
+}
+
+DataUnits detectDataUnits(const Histogram& h) {
+  DataUnits u;
+  const std::size_t n = h.counts.size();
+  if (h.total == 0 || n == 0 || !(h.hi > h.lo)) {
+    u.basis = "no finite voxel";
+    return u;
+  }
+  const Bins b{h, h.binWidth()};
+  const auto total = static_cast<double>(h.total);
+  const std::size_t mode = static_cast<std::size_t>(
+      std::max_element(h.counts.begin(), h.counts.end()) - h.counts.begin());
+  const bool zeroInMode = b.lo(mode) <= 0.0 && 0.0 < b.lo(mode + 1);
+  // Background: a single dominant level at the bottom or at zero (padding, a masked map),
+  // else everything below Otsu's threshold.
+  if (static_cast<double>(h.counts[mode]) >= 0.2 * total && (mode == 0 || zeroInMode)) {
+    u.background = zeroInMode ? 0.0 : h.lo;
+    u.backgroundLo = mode == 0 ? -kInf : b.lo(mode);
+    u.backgroundHi = b.lo(mode + 1);
+  } else {
+    const std::size_t t = otsu(h.counts);
+    std::size_t m = 0;
+    for (std::size_t i = 0; i <= t; ++i)
+      if (h.counts[i] > h.counts[m]) m = i;
+    u.background = b.centre(m);
+    u.backgroundLo = -kInf;
+    u.backgroundHi = b.lo(t + 1);
+  }
+  std::vector<std::uint64_t> body(n, 0);
+  std::uint64_t bodyTotal = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (u.inBody(b.centre(i))) {
+      body[i] = h.counts[i];
+      bodyTotal += h.counts[i];
+    }
+  u.bodyFraction = static_cast<double>(bodyTotal) / total;
+  if (bodyTotal == 0) {  // all background (a constant volume): describe what there is
+    body = h.counts;
+    bodyTotal = h.total;
+  }
+  u.bodyP02 = quantile(b, body, bodyTotal, 0.02);
+  u.bodyP50 = quantile(b, body, bodyTotal, 0.50);
+  u.bodyP98 = quantile(b, body, bodyTotal, 0.98);
+  const auto peak = interiorPeak(b, body, u.bodyP02, u.bodyP98);
+  u.bodyPeak = peak.value_or(u.bodyP50);
+
+  double air = 0, below = 0, tail = 0;
+  const double tissueSpan = u.bodyPeak - u.background;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = b.centre(i), c = static_cast<double>(h.counts[i]);
+    if (v >= -1200 && v <= -800) air += c;
+    if (v < u.background - 0.02 * std::abs(u.bodyP50 - u.background)) below += c;
+    if (tissueSpan > 0 && u.inBody(v) && v >= u.background + 2.0 * tissueSpan) tail += c;
+  }
+  if (air >= 0.01 * total && u.bodyP50 >= -300 && u.bodyP50 <= 400) {
+    u.kind = UnitKind::kHounsfield;
+    u.basis = strf("values in HU: %.0f %% of the voxels are air near -1000, body median %.0f",
+                   100.0 * air / total, u.bodyP50);
+  } else if (peak && tissueSpan > 0 && below < 0.02 * total &&
+             tail >= 0.01 * static_cast<double>(bodyTotal)) {
+    // Two anchors: the air (background) peak is −1000 HU, the soft-tissue peak +40 HU.
+    u.kind = UnitKind::kCtMapped;
+    u.huPerValue = (kTissueHu - kAirHu) / tissueSpan;
+    u.huOffset = kAirHu - u.huPerValue * u.background;
+    u.basis = strf(
+        "CT not in HU: air peak at %g and soft-tissue peak at %g mapped to -1000 and "
+        "+40 HU, %.1f %% of the body denser (bone)",
+        u.background, u.bodyPeak, 100.0 * tail / static_cast<double>(bodyTotal));
+  } else {
+    u.basis = peak ? "no CT histogram (no air below the data or no bone above the tissue peak)"
+                   : "no CT histogram (no tissue peak above the background)";
+  }
+  return u;
+}
+
+DataUnits detectDataUnits(const Volume& v) {
+  DataUnits u = detectDataUnits(computeHistogram(v, 2048));
+  const ValueScaling& s = v.scaling();
+  if (s.slope != 1.0 || s.intercept != 0.0)
+    u.basis += strf(" (after the file's rescale %g·v%+g)", s.slope, s.intercept);
+  return u;
+}
+
+std::string describe(const DataUnits& u) {
+  std::string s(toString(u.kind));
+  if (u.kind == UnitKind::kCtMapped) s += strf(" (HU = %.4g·v%+.4g)", u.huPerValue, u.huOffset);
+  s += strf(
+      ": background %.4g, body %.0f %% of the voxels, body percentiles 2/50/98 = %.4g/%.4g/%.4g; ",
+      u.background, 100.0 * u.bodyFraction, u.bodyP02, u.bodyP50, u.bodyP98);
+  return s + u.basis;
+}
+
+nlohmann::json toJson(const DataUnits& u) {
+  nlohmann::json j{
+      {"kind", std::string(toString(u.kind))},
+      {"background", u.background},
+      {"body_fraction", u.bodyFraction},
+      {"body_percentiles", {{"p2", u.bodyP02}, {"p50", u.bodyP50}, {"p98", u.bodyP98}}},
+      {"body_peak", u.bodyPeak},
+      {"basis", u.basis}};
+  if (u.isCt()) j["hu_from_value"] = {{"slope", u.huPerValue}, {"intercept", u.huOffset}};
+  return j;
+}
+
+Result<Volume> bodyOnly(const Volume& v, const DataUnits& u) {
+  auto out = Volume::allocate(v.dims(), ScalarType::kF32, "body mask");
+  if (!out) return std::unexpected(out.error());
+  out->setWorldFromVoxel(v.worldFromVoxel());
+  auto dst = out->voxels<float>();
+  const ValueScaling s = v.scaling();
+  std::vector<std::uint8_t> inside(dst.size());
+  visitVoxels(v, [&](auto src) {
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      const double x = s.apply(static_cast<double>(src[i]));
+      inside[i] = std::isfinite(x) && u.inBody(x);
+      dst[i] = static_cast<float>(x);
+    }
+  });
+  // Two erosions by the six face neighbours; the volume's own faces do not erode.
+  const Dims d = v.dims();
+  const std::int64_t step[3] = {1, d[0], d[0] * d[1]};
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::uint8_t> next = inside;
+    for (std::int64_t k = 0, n = 0; k < d[2]; ++k)
+      for (std::int64_t j = 0; j < d[1]; ++j)
+        for (std::int64_t i = 0; i < d[0]; ++i, ++n) {
+          if (!inside[n]) continue;
+          const std::int64_t at[3] = {i, j, k};
+          for (int a = 0; a < 3 && next[n]; ++a) {
+            if (at[a] > 0 && !inside[n - step[a]]) next[n] = 0;
+            if (at[a] + 1 < d[a] && !inside[n + step[a]]) next[n] = 0;
+          }
+        }
+    inside.swap(next);
+  }
+  for (std::size_t i = 0; i < dst.size(); ++i)
+    if (!inside[i]) dst[i] = std::numeric_limits<float>::quiet_NaN();
+  return out;
+}
+
+}  // namespace dc::volume
