@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "volume/base/format.h"
+#include "volume/data_units.h"
+#include "volume/tf_fit.h"
 
 namespace dc::viewer {
 using namespace dc::volume;
@@ -16,6 +18,15 @@ Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath) 
   if (std::find(names.begin(), names.end(), nameOrPath) != names.end()) {
     return TransferFunction::preset(nameOrPath);
   }
+  return TransferFunction::load(nameOrPath);
+}
+
+Result<TransferFunction> resolveTransferFunction(const std::string& nameOrPath,
+                                                 const Volume& volume, CompositeMode mode) {
+  const auto names = TransferFunction::presetNames();
+  if (nameOrPath == "auto") return autoTransferFunction(detectDataUnits(volume), mode);
+  if (std::find(names.begin(), names.end(), nameOrPath) != names.end())
+    return fittedPreset(nameOrPath, detectDataUnits(volume));
   return TransferFunction::load(nameOrPath);
 }
 

@@ -25,9 +25,13 @@ struct StereoOptions {
 };
 
 [[nodiscard]] Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o);
-// A preset name (TransferFunction::presetNames) or a JSON file.
+// A preset name (TransferFunction::presetNames, in the preset's own units) or a JSON file.
 [[nodiscard]] Result<volume::TransferFunction> resolveTransferFunction(
     const std::string& nameOrPath);
+// For `volume`: presets fitted to its data units, "auto" from its histogram (volume/tf_fit.h).
+[[nodiscard]] Result<volume::TransferFunction> resolveTransferFunction(
+    const std::string& nameOrPath, const volume::Volume& volume,
+    volume::CompositeMode mode = volume::CompositeMode::kDvr);
 [[nodiscard]] std::string cameraModelList();  // "off-axis, on-axis, toe-in"
 
 // The composed stereo image of a volume for the scene parameters, headless (no GL needed),

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "volume/base/format.h"
 #include "volume/byte_stream.h"
 
 namespace dc::volume {
@@ -24,6 +25,12 @@ auto interpolate(const std::vector<P>& pts, double v, Get get) {
   const double span = b.value - a.value;
   const double t = span > 0 ? (v - a.value) / span : 1.0;
   return R(get(a) + (get(b) - get(a)) * t);
+}
+
+std::string presetNameList() {
+  std::string s;
+  for (const PresetInfo& p : presetInfos()) s += (s.empty() ? "" : ", ") + p.name;
+  return s;
 }
 
 }  // namespace
@@ -146,8 +153,43 @@ Result<TransferFunction> TransferFunction::load(const std::string& path) {
   return fromJson(*text, path);
 }
 
+const std::vector<PresetInfo>& presetInfos() {
+  using enum PresetUnits;
+  static const std::vector<PresetInfo> kInfos = {
+      {"ct-bone", kHounsfield, "CT: bone opaque white from 150 HU, soft tissue clear"},
+      {"ct-soft-tissue", kHounsfield, "CT: fat and muscle faint, bone denser (-200..1500 HU)"},
+      {"ct-skin", kHounsfield, "CT: the skin surface opaque (from -600 HU)"},
+      {"ct-xray", kHounsfield, "CT densities for the additive (X-ray-like) mode"},
+      {"mr", kRelative, "MR/PET: the background clear, tissue grey to white by intensity"},
+      {"phantom", kHounsfield, "the head phantom: skin, brain, skull and the beads in yellow"},
+      {"phantom-beads", kHounsfield,
+       "the head phantom for a participant: beads opaque, rest faint"},
+  };
+  return kInfos;
+}
+
 std::vector<std::string> TransferFunction::presetNames() {
-  return {"ct-bone", "ct-soft-tissue", "ct-skin", "ct-xray", "mr", "phantom", "phantom-beads"};
+  std::vector<std::string> names;
+  for (const PresetInfo& p : presetInfos()) names.push_back(p.name);
+  return names;
+}
+
+std::string TransferFunction::presetList() {
+  std::string s =
+      "  auto            (from the data) air/soft tissue/bone or background/tissue "
+      "found in the histogram\n";
+  for (const PresetInfo& p : presetInfos()) {
+    const char* units = p.units == PresetUnits::kHounsfield ? "(HU)" : "(relative)";
+    s += strf("  %-15s %-15s %s\n", p.name.c_str(), units, p.description.c_str());
+  }
+  return s;
+}
+
+TransferFunction TransferFunction::withValuesMapped(double scale, double offset) const {
+  TransferFunction t = *this;
+  for (ColourPoint& p : t.colour_) p.value = scale * p.value + offset;
+  for (OpacityPoint& p : t.opacity_) p.value = scale * p.value + offset;
+  return t;
 }
 
 Result<TransferFunction> TransferFunction::preset(std::string_view name) {
@@ -166,10 +208,10 @@ Result<TransferFunction> TransferFunction::preset(std::string_view name) {
                             // Densities for the weighted additive (X-ray-like) mode, whose
                             // image is the mean opacity along each ray.
                             {{-1000, 0}, {-500, 0}, {0, 0.25}, {1000, 0.6}, {3000, 1.0}});
-  if (name == "mr")
+  if (name == "mr")  // relative: 0 the background, 1 the body's 98th percentile
     return TransferFunction(
-        {{0, glm::dvec3(0.3)}, {500, glm::dvec3(0.8, 0.7, 0.6)}, {1500, glm::dvec3(1)}},
-        {{0, 0}, {100, 0}, {400, 0.05}, {1500, 0.4}});
+        {{0, glm::dvec3(0.3)}, {0.5, glm::dvec3(0.8, 0.7, 0.6)}, {1.0, glm::dvec3(1)}},
+        {{0, 0}, {0.3, 0}, {0.6, 0.03}, {1.0, 0.3}});
   // The head phantom's tissues: skin, brain, skull, and the beads in yellow.
   const std::vector<ColourPoint> phantom = {{-1000, glm::dvec3(0)},
                                             {0, skin},
@@ -197,7 +239,8 @@ Result<TransferFunction> TransferFunction::preset(std::string_view name) {
                                       {1800, 0.3},
                                       {2200, 0.9},
                                       {2500, 1.0}});
-  return badUsage("unknown transfer function preset \"" + std::string(name) + "\"");
+  return badUsage("unknown transfer function preset \"" + std::string(name) + "\" (auto, " +
+                  presetNameList() + "; --tf list says what each shows)");
 }
 
 }  // namespace dc::volume

@@ -20,6 +20,17 @@ struct OpacityPoint {
   double alpha;  // [0, 1], per reference sample spacing
 };
 
+// The units a preset's values are stated in: Hounsfield units (CT and the head phantom,
+// applied through the volume's mapping to HU) or a relative scale (0 at the background level,
+// 1 at the 98th percentile of the body's values: MR, PET and other scalar data).
+enum class PresetUnits { kHounsfield, kRelative };
+struct PresetInfo {
+  std::string name;
+  PresetUnits units;
+  std::string description;
+};
+[[nodiscard]] const std::vector<PresetInfo>& presetInfos();
+
 class TransferFunction {
  public:
   TransferFunction() = default;
@@ -48,9 +59,14 @@ class TransferFunction {
   [[nodiscard]] static Result<TransferFunction> fromJson(std::string_view text,
                                                          std::string_view file = {});
   [[nodiscard]] static Result<TransferFunction> load(const std::string& path);
-  // "ct-bone", "ct-soft-tissue", "ct-skin", "ct-xray", "mr", "phantom" (for the head phantom).
+  // A preset in its own units (PresetInfo::units); volume/tf_fit.h fits it to a volume.
   [[nodiscard]] static Result<TransferFunction> preset(std::string_view name);
   [[nodiscard]] static std::vector<std::string> presetNames();
+  // Every preset with one line each ("NAME  (UNITS) what it shows"), for --tf list and --help.
+  [[nodiscard]] static std::string presetList();
+
+  // The same function with every point's value v moved to scale·v + offset (scale > 0).
+  [[nodiscard]] TransferFunction withValuesMapped(double scale, double offset) const;
 
  private:
   std::vector<ColourPoint> colour_;

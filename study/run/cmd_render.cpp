@@ -7,8 +7,10 @@
 #include "study/run/option_checks.h"
 #include "study/run/render_view.h"
 #include "viewer/stereo_options.h"
+#include "volume/data_units.h"
 #include "volume/image.h"
 #include "volume/raycaster.h"
+#include "volume/tf_fit.h"
 #include "volume/volume_io.h"
 
 namespace dc::study::cli {
@@ -36,7 +38,10 @@ void addViewOptions(CLI::App* sub, RenderOptions& o) {
       ->check(integerIn(1, 16384))
       ->capture_default_str();
   sub->add_option("--mode", o.mode, nameList(kCompositeModeNames, "|"))->capture_default_str();
-  sub->add_option("--tf", o.tf, "transfer function preset or JSON file (auto: from the data)")
+  sub->add_option("--tf", o.tf,
+                  "transfer function: a preset, a JSON file or \"list\" (print the presets); "
+                  "presets:\n" +
+                      TransferFunction::presetList())
       ->capture_default_str();
   sub->add_flag("--shading", o.shading, "Phong shading from the gradient");
   sub->add_option("--classification", o.classification, nameList(kClassificationNames, "|"))
@@ -92,11 +97,20 @@ int runRender(const RenderOptions& o, const StereoRenderOptions& st) {
   if (!vol) return report(vol.error());
   auto view = buildRenderView(o, *vol);
   if (!view) return report(view.error());
+  const DataUnits units = detectDataUnits(*vol);
+  std::fprintf(stderr, "[units] %s: %s\n", o.source.c_str(), describe(units).c_str());
+  if (view->settings.mode == CompositeMode::kMinip) {
+    // MinIP of the body, not of the air around it (the air is on every ray).
+    auto body = bodyOnly(*vol, units);
+    if (!body) return report(body.error());
+    *vol = std::move(*body);
+  }
   if (!st.mode.empty()) return runStereoRender(o, st, *vol, *view);
   RenderStats stats;
   const RayCaster caster(*vol, view->tf, o.threads);
   auto image = caster.render(view->camera, view->settings, {}, &stats);
   if (!image) return report(namingSource(image.error(), o.source));
+  if (view->settings.mode == CompositeMode::kAdditive) autoExposure(*image);
   if (auto w = writeImage(o.out, *image); !w) return report(w.error());
   std::fprintf(stderr, "[render] %s: %dx%d %s in %.1f ms (%.1f ms CPU, %lld samples)\n",
                o.out.c_str(), o.width, o.height, std::string(toString(view->settings.mode)).c_str(),
@@ -109,8 +123,9 @@ int runRender(const RenderOptions& o, const StereoRenderOptions& st) {
 void registerRender(Registry& r) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* sub = r.app.add_subcommand("render", "render a mono view of a volume to PNG/TIFF/EXR");
-  sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
-  sub->add_option("--out", o->out, "output image (.png, .tif, .exr)")->required();
+  // Both required, except with --tf list (checked when the command runs).
+  sub->add_option("source", o->source, "volume file, folder or phantom:head[:N] (required)");
+  sub->add_option("--out", o->out, "output image (.png, .tif, .exr) (required)");
   addViewOptions(sub, *o);
   auto st = std::make_shared<StereoRenderOptions>();
   sub->add_option("--stereo", st->mode,
@@ -128,7 +143,17 @@ void registerRender(Registry& r) {
   sub->add_option("--budget", st->budget, "stereo: parallax budget in degrees")
       ->check(realIn(0, 10))
       ->capture_default_str();
-  sub->callback([o, st, &sel = r.selected] { sel = [o, st] { return runRender(*o, *st); }; });
+  sub->callback([o, st, &sel = r.selected] {
+    sel = [o, st] {
+      if (o->tf == "list") {
+        std::printf("%s", TransferFunction::presetList().c_str());
+        return 0;
+      }
+      if (o->source.empty() || o->out.empty())
+        return report(badUsage("render: SOURCE and --out are required").error());
+      return runRender(*o, *st);
+    };
+  });
 }
 
 }  // namespace dc::study::cli

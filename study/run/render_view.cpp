@@ -6,22 +6,25 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include "volume/data_units.h"
+#include "volume/tf_fit.h"
+
 namespace dc::study::cli {
 using namespace dc::volume;
 
 Result<TransferFunction> chooseTransferFunction(const std::string& spec, const std::string& source,
-                                                const Volume& volume) {
+                                                const Volume& volume, CompositeMode mode) {
+  if (spec != "auto" && (spec.ends_with(".json") || std::filesystem::exists(spec)))
+    return TransferFunction::load(spec);
+  // The phantom's own preset keeps its stimuli as they were (the goldens).
+  if (spec == "auto" && source.starts_with("phantom:") && mode == CompositeMode::kDvr)
+    return TransferFunction::preset("phantom-beads");
   if (spec != "auto") {
-    if (spec.ends_with(".json") || std::filesystem::exists(spec))
-      return TransferFunction::load(spec);
-    return TransferFunction::preset(spec);
+    if (auto known = TransferFunction::preset(spec); !known) return known;
   }
-  if (source.starts_with("phantom:")) return TransferFunction::preset("phantom-beads");
-  const auto r = volume.valueRange();
-  if (r[0] < -500.0) return TransferFunction::preset("ct-bone");
-  const double lo = r[0], hi = r[1] > r[0] ? r[1] : r[0] + 1.0;
-  return TransferFunction({{lo, glm::dvec3(0.0)}, {hi, glm::dvec3(1.0)}},
-                          {{lo, 0.0}, {lo + 0.15 * (hi - lo), 0.0}, {hi, 0.4}});
+  const DataUnits units = detectDataUnits(volume);
+  if (spec == "auto") return autoTransferFunction(units, mode);
+  return fittedPreset(spec, units);
 }
 
 double fitDistance(const Volume& volume, double fovDeg, int width, int height) {
@@ -39,14 +42,14 @@ Result<RenderView> buildRenderView(const RenderOptions& o, const Volume& volume)
   if (!(o.step > 0.0) || !std::isfinite(o.step)) return badUsage("--step must be positive");
   if (auto ok = requireFiniteVoxel(volume, o.source); !ok) return std::unexpected(ok.error());
   RenderView v;
-  auto tf = chooseTransferFunction(o.tf, o.source, volume);
-  if (!tf) return std::unexpected(tf.error());
-  v.tf = std::move(*tf);
   auto mode = parseCompositeMode(o.mode);
   if (!mode) {
     return badUsage("--mode must be " + nameList(kCompositeModeNames, ", ", " or ") + ", not \"" +
                     o.mode + "\"");
   }
+  auto tf = chooseTransferFunction(o.tf, o.source, volume, *mode);
+  if (!tf) return std::unexpected(tf.error());
+  v.tf = std::move(*tf);
   auto cls = parseClassification(o.classification);
   if (!cls)
     return badUsage("--classification must be " + nameList(kClassificationNames, ", ", " or "));

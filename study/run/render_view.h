@@ -36,12 +36,12 @@ struct RenderView {
   volume::RenderSettings settings;
 };
 
-// The transfer function named by `spec` ("auto", a preset or a JSON file) for `volume`;
-// auto: "phantom" for built-in phantoms, "ct-bone" for data reaching below −500, else a grey
-// ramp over the data's range.
-[[nodiscard]] Result<volume::TransferFunction> chooseTransferFunction(const std::string& spec,
-                                                                      const std::string& source,
-                                                                      const volume::Volume& volume);
+// The transfer function named by `spec` ("auto", a preset or a JSON file) for `volume` in
+// `mode`: presets fitted to the data's units (volume/tf_fit.h); auto: "phantom-beads" for DVR
+// of the built-in phantoms, else volume::autoTransferFunction from the data's histogram.
+[[nodiscard]] Result<volume::TransferFunction> chooseTransferFunction(
+    const std::string& spec, const std::string& source, const volume::Volume& volume,
+    volume::CompositeMode mode = volume::CompositeMode::kDvr);
 // The distance at which a camera with vertical field of view fovDeg sees the whole bounding
 // sphere of the volume.
 [[nodiscard]] double fitDistance(const volume::Volume& volume, double fovDeg, int width,

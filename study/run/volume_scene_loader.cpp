@@ -14,8 +14,8 @@ Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string
   if (!vol) return std::unexpected(vol.error());
   if (auto ok = requireFiniteVoxel(*vol, source); !ok) return std::unexpected(ok.error());
   const std::string name =
-      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "ct-bone");
-  auto tf = resolveTransferFunction(name);
+      !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "auto");
+  auto tf = resolveTransferFunction(name, *vol);
   if (!tf) return std::unexpected(tf.error());
   LoadedScene l;
   l.volume = std::make_unique<Volume>(std::move(*vol));
