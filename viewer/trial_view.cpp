@@ -77,6 +77,9 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), t.imageSize);
   if (!g) return std::unexpected(g.error());
   XraySceneParams p;
+  auto att = parseAttenuation(t.xray.attenuation, "the protocol's attenuation");
+  if (!att) return std::unexpected(att.error());
+  p.drr.attenuation = *att;
   p.cue = t.cue;
   p.mode = mode;
   p.thetaLeftDeg = 0;
@@ -97,7 +100,12 @@ Result<std::unique_ptr<XrayScene>> xrayScene(const Volume& volume, const TrialVi
   if (t.xray.window) p.displayWindow = glm::dvec2((*t.xray.window)[0], (*t.xray.window)[1]);
   p.cursorRadiusPx = std::max(3.0, t.imageSize / 96.0);
   if (t.highlightUnit) p.highlight = xrayHighlight(volume, t);
-  return XrayScene::fromVolume(volume, *g, p);
+  auto scene = XrayScene::fromVolume(volume, *g, p);
+  if (scene && (*scene)->degenerateWindow())
+    std::fprintf(stderr,
+                 "[study] warning: the radiographs are one grey (no contrast in the object; "
+                 "check the attenuation setting)\n");
+  return scene;
 }
 
 struct Input {
@@ -475,7 +483,7 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
       break;
     }
     case StudySystem::kVolume: {
-      auto tf = resolveTransferFunction(p.transferFunction);
+      auto tf = resolveTransferFunction(p.transferFunction, *prep.volume);
       if (!tf) return std::unexpected(tf.error());
       if (p.highlightUnit) {  // the target bead repainted, which the phantom's colours show red
         const auto& u = *p.highlightUnit;
@@ -592,7 +600,7 @@ Result<std::vector<StimulusEyes>> renderStimulusEyes(
     }
     return out;
   }
-  auto tf = resolveTransferFunction(p.transferFunction);
+  auto tf = resolveTransferFunction(p.transferFunction, *volume);
   if (!tf) return std::unexpected(tf.error());
   std::optional<Volume> highlighted;
   if (p.highlightUnit) {
@@ -683,7 +691,7 @@ Result<std::unique_ptr<ReferenceRenderer>> ReferenceRenderer::create(const Volum
     r.xray = std::move(*scene);
     r.plain = r.xray->frame(0).left;
   } else {
-    auto tf = resolveTransferFunction(p.transferFunction);
+    auto tf = resolveTransferFunction(p.transferFunction, volume);
     if (!tf) return std::unexpected(tf.error());
     auto scene = VolumeScene::create(volume, *tf, params);
     if (!scene) return std::unexpected(scene.error());

@@ -30,6 +30,7 @@ struct XrayTrialParams {
   double motionRangeDeg = 0;
   int motionFrames = 0;
   std::optional<std::array<double, 2>> window;  // radiograph display window; auto if absent
+  std::string attenuation = "auto";             // xray/drr.h parseAttenuation's form
 
   bool operator==(const XrayTrialParams&) const = default;
 };

@@ -188,23 +188,13 @@ void XrayScene::finishFrames() {
   if (p_.displayWindow) {
     window_ = *p_.displayWindow;
   } else {
-    double lo = INFINITY, hi = -INFINITY;
+    std::vector<const Image*> images;
     for (const XrayFrame& f : frames_)
-      for (const Image* im : {&f.left, &f.right}) {
-        const int channels = std::min(3, im->channels);  // alpha is not shown
-        for (std::size_t i = 0; i < im->pixels.size(); ++i) {
-          const float v = im->pixels[i];
-          if (static_cast<int>(i % im->channels) < channels && std::isfinite(v)) {
-            lo = std::min(lo, static_cast<double>(v));
-            hi = std::max(hi, static_cast<double>(v));
-          }
-        }
-      }
-    if (!(lo < hi)) {  // blank or constant images: shown as they are
-      lo = std::isfinite(lo) ? std::min(lo, 0.0) : 0.0;
-      hi = lo + 1.0;
-    }
-    window_ = {lo, hi};
+      for (const Image* im : {&f.left, &f.right})
+        if (!im->pixels.empty()) images.push_back(im);
+    const RadiographWindow w = defaultRadiographWindow(images, p_.radiograph);
+    window_ = {w.lo, w.hi};
+    degenerateWindow_ = w.degenerate;
   }
   for (XrayFrame& f : frames_) {
     f.left = rgbWindowed(f.left, window_.x, window_.y);

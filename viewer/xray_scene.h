@@ -43,7 +43,8 @@ struct XraySceneParams {
   xray::DrrOptions drr;
   xray::RadiographMode radiograph = xray::RadiographMode::kAttenuation;
   // Radiograph values lo..hi shown black..white, the same for every frame (no flicker in
-  // the motion cue); absent: the range of all the scene's radiographs.
+  // the motion cue); absent: percentiles 1 and 99.8 of the object's pixels in all the scene's
+  // radiographs (xray/drr.h defaultRadiographWindow).
   std::optional<glm::dvec2> displayWindow;
   double cursorRadiusPx = 4.0;
   glm::vec3 cursorColour{1.0f, 0.85f, 0.1f};
@@ -81,6 +82,8 @@ class XrayScene {
   [[nodiscard]] const XraySceneParams& params() const { return p_; }
   // The display window used (given, or the radiographs' range).
   [[nodiscard]] glm::dvec2 displayWindow() const { return window_; }
+  // The default window found the radiographs all one grey (no object, or no contrast in it).
+  [[nodiscard]] bool degenerateWindow() const { return degenerateWindow_; }
   [[nodiscard]] int eyeWidth() const { return frames_.front().left.width; }
   [[nodiscard]] int eyeHeight() const { return frames_.front().left.height; }
   void setMode(OutputMode m) { p_.mode = m; }
@@ -128,6 +131,7 @@ class XrayScene {
   std::vector<XrayFrame> frames_;
   std::int64_t drrRenders_ = 0;
   glm::dvec2 window_{0, 1};
+  bool degenerateWindow_ = false;
   // The frames' radiographs (as made or loaded) to RGB eyes through the display window.
   void finishFrames();
   // Tints p_.highlight's projection into every eye of every frame.

@@ -7,6 +7,7 @@
 
 #include "volume/base/format.h"
 #include "volume/base/parallel_for.h"
+#include "volume/data_units.h"
 #include "xray/lodox_projection.h"
 
 namespace dc::xray {
@@ -32,33 +33,65 @@ bool clipToBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, c
 }  // namespace
 
 double AttenuationMap::muPerMm(double value) const {
+  const double u = valueScale * value + valueOffset;
   const double mu =
-      kind == Kind::kHounsfield ? muWaterPerMm * (1.0 + value / 1000.0) : linearScalePerMm * value;
+      kind == Kind::kLinear ? linearScalePerMm * u : muWaterPerMm * (1.0 + u / 1000.0);
   return std::max(0.0, mu);
 }
 
-Result<AttenuationMap> parseAttenuation(const std::string& spec) {
+Result<AttenuationMap> parseAttenuation(const std::string& spec, const std::string& option) {
   AttenuationMap m;
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
-  if (kind == "hu") {
+  if (kind == "auto") {
+    m.kind = AttenuationMap::Kind::kAuto;
+  } else if (kind == "hu") {
     m.kind = AttenuationMap::Kind::kHounsfield;
   } else if (kind == "linear") {
     m.kind = AttenuationMap::Kind::kLinear;
   } else {
-    return badUsage("--attenuation must be hu[:MU_WATER_PER_MM] or linear[:SCALE_PER_MM], not \"" +
+    return badUsage(option +
+                    " must be auto[:MU_WATER_PER_MM], hu[:MU_WATER_PER_MM] or "
+                    "linear[:SCALE_PER_MM], not \"" +
                     spec + "\"");
   }
   if (colon != std::string::npos) {
     char* end = nullptr;
     const std::string num = spec.substr(colon + 1);
     double v = std::strtod(num.c_str(), &end);
-    if (num.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
-      return badUsage("--attenuation: the coefficient must be a positive number, not \"" + num +
-                      "\"");
-    (m.kind == AttenuationMap::Kind::kHounsfield ? m.muWaterPerMm : m.linearScalePerMm) = v;
+    if (num.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0) || v > 1e3)
+      return badUsage(option + ": the coefficient must be a positive number up to 1000, not \"" +
+                      num + "\"");
+    (m.kind == AttenuationMap::Kind::kLinear ? m.linearScalePerMm : m.muWaterPerMm) = v;
   }
   return m;
+}
+
+AttenuationMap resolveAttenuation(const AttenuationMap& m, const DataUnits& u) {
+  if (m.kind != AttenuationMap::Kind::kAuto) return m;
+  AttenuationMap r = m;
+  r.kind = AttenuationMap::Kind::kHounsfield;
+  if (u.kind == UnitKind::kCtMapped) {
+    r.valueScale = u.huPerValue;
+    r.valueOffset = u.huOffset;
+  } else if (u.kind == UnitKind::kScalar) {
+    const double span = u.bodyP50 - u.background;
+    if (span > 1e-12 * std::max(1.0, std::abs(u.background)) && std::isfinite(span)) {
+      r.kind = AttenuationMap::Kind::kLinear;
+      r.linearScalePerMm = m.muWaterPerMm / span;
+      r.valueOffset = -u.background;
+    }
+  }
+  return r;
+}
+
+std::string describe(const AttenuationMap& m) {
+  const std::string u = m.valueScale == 1.0 && m.valueOffset == 0.0
+                            ? std::string("v")
+                            : strf("(%.4g v %+.4g)", m.valueScale, m.valueOffset);
+  if (m.kind == AttenuationMap::Kind::kLinear)
+    return strf("mu = %.4g/mm * %s", m.linearScalePerMm, u.c_str());
+  return strf("mu = %.4g/mm * (1 + HU/1000), HU = %s", m.muWaterPerMm, u.c_str());
 }
 
 glm::dmat4 scannerFromWorld(const Volume& v, const ScannerGeometry& g, const DrrOptions& o) {
@@ -105,14 +138,17 @@ Result<DrrRenderer> DrrRenderer::create(const Volume& v, const ScannerGeometry& 
   // Map once, then track the box of μ > 0 so that rays skip the empty space around it.
   glm::dvec3 lo(INFINITY), hi(-INFINITY);
   const ValueScaling s = v.scaling();
+  const AttenuationMap att = o.attenuation.kind == AttenuationMap::Kind::kAuto
+                                 ? resolveAttenuation(o.attenuation, detectDataUnits(v))
+                                 : o.attenuation;
+  r.options_.attenuation = att;
   visitVoxels(v, [&](auto voxels) {
     for (std::int64_t k = 0, n = 0; k < r.dims_[2]; ++k)
       for (std::int64_t j = 0; j < r.dims_[1]; ++j)
         for (std::int64_t i = 0; i < r.dims_[0]; ++i, ++n) {
           // A non-finite voxel lies outside the data: no attenuation (README, "Volumes").
           const double value = s.apply(static_cast<double>(voxels[n]));
-          const float mu =
-              std::isfinite(value) ? static_cast<float>(o.attenuation.muPerMm(value)) : 0.0f;
+          const float mu = std::isfinite(value) ? static_cast<float>(att.muPerMm(value)) : 0.0f;
           r.mu_[n] = mu;
           if (mu > 0) {
             lo = glm::min(lo, glm::dvec3(i, j, k));
@@ -200,6 +236,40 @@ Image radiographFromLineIntegral(const Image& li, RadiographMode mode, double sc
                                                                    : v * scale);
   }
   return out;
+}
+
+RadiographWindow defaultRadiographWindow(std::span<const Image* const> images,
+                                         RadiographMode mode) {
+  const double empty = mode == RadiographMode::kTransmission ? 1.0 : 0.0;
+  std::vector<float> object;
+  for (const Image* im : images) {
+    const int colours = std::min(3, im->channels);  // alpha is not shown
+    for (std::size_t i = 0; i < im->pixels.size(); ++i) {
+      const float v = im->pixels[i];
+      if (static_cast<int>(i % im->channels) < colours && std::isfinite(v) &&
+          std::abs(v - empty) > 1e-6)
+        object.push_back(v);
+    }
+  }
+  RadiographWindow w;
+  if (object.empty()) {
+    w.degenerate = true;
+    return w;
+  }
+  auto at = [&](double q) {
+    const auto it = object.begin() + static_cast<std::ptrdiff_t>(q * (object.size() - 1));
+    std::nth_element(object.begin(), it, object.end());
+    return static_cast<double>(*it);
+  };
+  w.lo = at(0.01);
+  w.hi = at(0.998);
+  if (!(w.hi - w.lo > 1e-3 * std::max(1.0, std::abs(w.hi)))) {
+    w.degenerate = true;
+    const double mid = 0.5 * (w.lo + w.hi);
+    w.lo = mid - 0.5;
+    w.hi = mid + 0.5;
+  }
+  return w;
 }
 
 Result<std::vector<double>> angleRange(double fromDeg, double toDeg, double stepDeg,

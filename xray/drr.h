@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -13,21 +14,36 @@
 #include "volume/volume.h"
 #include "xray/scanner_geometry.h"
 
+namespace dc::volume {
+struct DataUnits;
+}
+
 namespace dc::xray {
 
-// How a volume's scaled values become linear attenuation μ (per mm), clamped at ≥ 0:
-//   kHounsfield: μ = μ_water·(1 + value/1000)  (CT numbers; air −1000 → 0, water 0 → μ_water)
-//   kLinear:     μ = scale·value               (values already proportional to attenuation)
-// μ_water = 0.02 /mm is water near a 60–70 keV effective energy; both are configurable.
+// How a volume's scaled values become linear attenuation μ (per mm), clamped at ≥ 0, after
+// u = valueScale·value + valueOffset:
+//   kHounsfield: μ = μ_water·(1 + u/1000)  (CT numbers; air −1000 → 0, water 0 → μ_water)
+//   kLinear:     μ = scale·u               (values proportional to attenuation)
+//   kAuto:       from the data's units (resolveAttenuation); unresolved it acts as kHounsfield.
+// μ_water = 0.02 /mm is water at a 60 keV effective energy (0.206 /cm); all are configurable.
 struct AttenuationMap {
-  enum class Kind { kHounsfield, kLinear };
-  Kind kind = Kind::kHounsfield;
+  enum class Kind { kAuto, kHounsfield, kLinear };
+  Kind kind = Kind::kAuto;
   double muWaterPerMm = 0.02;
   double linearScalePerMm = 1e-3;
+  double valueScale = 1.0, valueOffset = 0.0;
   [[nodiscard]] double muPerMm(double value) const;
 };
-[[nodiscard]] Result<AttenuationMap> parseAttenuation(
-    const std::string& spec);  // "hu[:MU]" or "linear[:SCALE]"
+// "auto[:MU_WATER]", "hu[:MU_WATER]" or "linear[:SCALE]"; `option` names the setting in errors.
+[[nodiscard]] Result<AttenuationMap> parseAttenuation(const std::string& spec,
+                                                      const std::string& option = "--attenuation");
+// kAuto made concrete: CT in HU as it is, CT in other units through its map to HU, other data
+// linear with the background at 0 and the body's median at μ_water; data with no body above
+// its background (a constant volume) is taken as HU. Other kinds are returned unchanged.
+[[nodiscard]] AttenuationMap resolveAttenuation(const AttenuationMap& m,
+                                                const volume::DataUnits& u);
+// One line saying what the map does ("mu = 0.02/mm (1 + HU/1000), HU = 1.02 v - 1027").
+[[nodiscard]] std::string describe(const AttenuationMap& m);
 
 struct DrrOptions {
   double stepVoxels = 0.5;  // sample spacing along a ray, in units of the smallest voxel side
@@ -78,6 +94,17 @@ enum class RadiographMode {
 [[nodiscard]] Result<RadiographMode> parseRadiographMode(const std::string& name);
 [[nodiscard]] volume::Image radiographFromLineIntegral(const volume::Image& lineIntegral,
                                                        RadiographMode mode, double scale = 1.0);
+
+// The default display window of radiographs in `mode`: percentiles 1 and 99.8 of the object's
+// pixels (those an empty ray does not give: > 0, or < 1 for transmission), the same for every
+// image. Blank images give 0..1. `degenerate` is set when the object's pixels span less than
+// 1e-3 (or no pixel shows the object): one contrast-free grey.
+struct RadiographWindow {
+  double lo = 0.0, hi = 1.0;
+  bool degenerate = false;
+};
+[[nodiscard]] RadiographWindow defaultRadiographWindow(std::span<const volume::Image* const> images,
+                                                       RadiographMode mode);
 
 // Angles from..to (inclusive within rounding) in steps of step; refuses step 0 or the wrong
 // sign and more than maxFrames frames.

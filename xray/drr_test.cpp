@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "volume/data_units.h"
 #include "volume/phantom.h"
 #include "xray/lodox_projection.h"
 
@@ -264,6 +265,86 @@ TEST(Drr, AngleRanges) {
   EXPECT_FALSE(angleRange(0, 10, 0));
   EXPECT_FALSE(angleRange(0, 10, -1));
   EXPECT_FALSE(angleRange(0, 1e6, 1e-3));
+}
+
+TEST(Drr, AutoAttenuationFollowsTheDataUnits) {
+  // auto: HU as it is; CT not in HU through its map (its soft-tissue peak → 40 HU); other data
+  // linear with background 0 and body median μ_water; a body-less (constant) volume as HU.
+  const AttenuationMap a = *parseAttenuation("auto:0.03");
+  EXPECT_EQ(a.kind, AttenuationMap::Kind::kAuto);
+  DataUnits ct;
+  ct.kind = UnitKind::kCtMapped;
+  ct.huPerValue = 1.0;
+  ct.huOffset = -1025.0;
+  AttenuationMap r = resolveAttenuation(a, ct);
+  EXPECT_EQ(r.kind, AttenuationMap::Kind::kHounsfield);
+  EXPECT_NEAR(r.muPerMm(25.0), 0.0, 1e-12);            // air
+  EXPECT_NEAR(r.muPerMm(1065.0), 0.03 * 1.04, 1e-12);  // soft tissue
+  DataUnits mr;
+  mr.background = 10.0;
+  mr.bodyP50 = 60.0;
+  r = resolveAttenuation(a, mr);
+  EXPECT_EQ(r.kind, AttenuationMap::Kind::kLinear);
+  EXPECT_NEAR(r.muPerMm(10.0), 0.0, 1e-12);
+  EXPECT_NEAR(r.muPerMm(60.0), 0.03, 1e-12);
+  EXPECT_EQ(r.muPerMm(0.0), 0.0);  // below the background clamps to 0
+  DataUnits flat;
+  flat.background = flat.bodyP50 = 300.0;
+  EXPECT_EQ(resolveAttenuation(a, flat).kind, AttenuationMap::Kind::kHounsfield);
+  EXPECT_EQ(resolveAttenuation(*parseAttenuation("linear"), mr).kind,
+            AttenuationMap::Kind::kLinear);  // an explicit kind is kept
+  EXPECT_FALSE(parseAttenuation("auto:0"));
+  EXPECT_FALSE(parseAttenuation("auto:1e9"));
+  EXPECT_NE(parseAttenuation("x", "attenuation").error().message.find("attenuation must be"),
+            std::string::npos);
+}
+
+TEST(Drr, NonHuCtIsNotAWhiteRectangle) {
+  // A box of "air" at stored 0 holding a block of tissue at 1000 and bone at 2500 (CT stored
+  // +1024-like): auto gives no attenuation outside the block, where hu gave water everywhere.
+  Volume v = constantBox({32, 32, 32}, glm::dvec3(1.0), 0);
+  auto vox = v.voxels<std::int16_t>();
+  for (std::int64_t k = 8; k < 24; ++k)
+    for (std::int64_t j = 8; j < 24; ++j)
+      for (std::int64_t i = 8; i < 24; ++i)
+        vox[v.index(i, j, k)] = static_cast<std::int16_t>(i < 12 ? 2500 : 1000 + (i + j) % 5);
+  const ScannerGeometry g = smallGeometry();
+  DrrOptions autoOpts, huOpts;
+  huOpts.attenuation.kind = AttenuationMap::Kind::kHounsfield;
+  const auto a = DrrRenderer::create(v, g, autoOpts), h = DrrRenderer::create(v, g, huOpts);
+  ASSERT_TRUE(a && h);
+  // A ray at the box's edge (outside the block) and one through its middle.
+  const glm::dvec2 edge(100.5 + 26.0, 60.5), middle(100.5, 60.5);
+  EXPECT_NEAR(a->lineIntegral(0, edge), 0.0, 1e-9);
+  EXPECT_GT(h->lineIntegral(0, edge), 0.2);
+  EXPECT_GT(a->lineIntegral(0, middle), 0.2);
+}
+
+TEST(Drr, DefaultWindowSpansTheObjectsPixelsAndFlagsDegenerateImages) {
+  // Percentiles 1 and 99.8 of the object's pixels (not the empty background), one window for
+  // all images; no object or one value is degenerate.
+  Image a(100, 10, 1, 0.0f), b(100, 10, 1, 0.0f);
+  for (int x = 0; x < 50; ++x)
+    for (int y = 0; y < 10; ++y) a.at(x, y, 0) = 0.2f + 0.6f * static_cast<float>(x) / 49.0f;
+  for (int y = 0; y < 10; ++y) b.at(0, y, 0) = 0.99f;
+  const Image* both[] = {&a, &b};
+  const RadiographWindow w = defaultRadiographWindow(both, RadiographMode::kAttenuation);
+  EXPECT_FALSE(w.degenerate);
+  EXPECT_NEAR(w.lo, 0.2, 0.02);
+  EXPECT_GT(w.hi, 0.79);
+  EXPECT_LE(w.hi, 0.991);
+  const Image blank(10, 10, 1, 0.0f);
+  const Image* one[] = {&blank};
+  EXPECT_TRUE(defaultRadiographWindow(one, RadiographMode::kAttenuation).degenerate);
+  const Image grey(10, 10, 1, 0.5f);
+  const Image* flat[] = {&grey};
+  const RadiographWindow f = defaultRadiographWindow(flat, RadiographMode::kAttenuation);
+  EXPECT_TRUE(f.degenerate);
+  EXPECT_LT(f.lo, 0.5);
+  EXPECT_GT(f.hi, 0.5);
+  const Image open(10, 10, 1, 1.0f);  // transmission 1 everywhere: no object
+  const Image* t[] = {&open};
+  EXPECT_TRUE(defaultRadiographWindow(t, RadiographMode::kTransmission).degenerate);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "study/data/protocol.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -47,8 +49,22 @@ void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayPro
   }
 }
 
+// The form of xray/drr.h's parseAttenuation (the data layer cannot include it).
+bool validAttenuation(const std::string& spec) {
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  if (kind != "auto" && kind != "hu" && kind != "linear") return false;
+  if (colon == std::string::npos) return true;
+  const std::string num = spec.substr(colon + 1);
+  char* end = nullptr;
+  const double v = std::strtod(num.c_str(), &end);
+  return !num.empty() && *end == '\0' && std::isfinite(v) && v > 0 && v <= 1e3;
+}
+
 void readXray(JsonChecker& c, const json& j, const std::string& p, XraySettings& x) {
-  if (!c.object(j, p, {"stereo_angle_deg", "motion_range_deg", "motion_frames", "window"})) return;
+  if (!c.object(j, p,
+                {"stereo_angle_deg", "motion_range_deg", "motion_frames", "window", "attenuation"}))
+    return;
   if (j.is_object() && j.contains("stereo_angle_deg") && j["stereo_angle_deg"] == "auto")
     x.stereoAngleAuto = true;  // planned per trial from the display's parallax budget
   else
@@ -65,6 +81,12 @@ void readXray(JsonChecker& c, const json& j, const std::string& p, XraySettings&
         x.window = win;
     }
   }
+  c.text(j, p, "attenuation", x.attenuation);
+  if (!validAttenuation(x.attenuation))
+    c.error(childPointer(p, "attenuation"),
+            "attenuation must be auto, hu or linear, optionally with \":COEFFICIENT\" (a "
+            "positive number up to 1000), not \"" +
+                x.attenuation + "\"");
 }
 
 void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSettings& v) {

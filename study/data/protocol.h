@@ -126,6 +126,7 @@ struct XraySettings {
   double motionRangeDeg = 20.0;                 // gantry sweep shown as the motion cue
   int motionFrames = 24;                        // radiographs in the motion sequence
   std::optional<std::array<double, 2>> window;  // display window (lo, hi); auto when absent
+  std::string attenuation = "auto";             // values to μ: auto, hu or linear[:COEFFICIENT]
 };
 
 struct VolumeSettings {

@@ -189,6 +189,30 @@ TEST(Protocol, XrayStereoAngleMayBePlanned) {
       << messages(bad.error());
 }
 
+TEST(Protocol, XrayAttenuationIsCheckedWhenRead) {
+  // "attenuation" defaults to auto, keeps hu/linear with a coefficient, and refuses other words
+  // and absurd coefficients with an error naming the key.
+  auto parse = [](const std::string& settings) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "x",
+      "datasets": [{"id": "d", "source": "phantom:head:10", "features": "phantom"}],
+      "systems": [{"system": "xray", "dataset": "d", "settings": )" +
+                             settings +
+                             R"(}], "cues": ["stereo"], "trials": {"per_condition": 1}})",
+                         "x.json", ".");
+  };
+  auto none = parse("{}");
+  ASSERT_TRUE(none) << messages(none.error());
+  EXPECT_EQ(none->systems[0].xray.attenuation, "auto");
+  auto hu = parse(R"({"attenuation": "hu:0.019"})");
+  ASSERT_TRUE(hu) << messages(hu.error());
+  EXPECT_EQ(hu->systems[0].xray.attenuation, "hu:0.019");
+  for (const char* bad : {R"("density")", R"("linear:-1")", R"("hu:1e9")", "3"}) {
+    auto r = parse(std::string(R"({"attenuation": )") + bad + "}");
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(messages(r.error()).find("attenuation"), std::string::npos) << messages(r.error());
+  }
+}
+
 TEST(Protocol, SettingsAreTypedWhenRead) {
   // Every word of the file becomes its enum when the file is read, in the file's spellings; a
   // transfer function that is no tissue preset is kept as a name or path; bad words are

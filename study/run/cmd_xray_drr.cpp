@@ -1,6 +1,7 @@
 // depthcue xray drr: radiographs from a volume in the LODOX geometry (bench drr measures its
 // step size: bench/drr.cpp).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "study/run/commands.h"
 #include "study/run/option_checks.h"
 #include "volume/base/format.h"
+#include "volume/data_units.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
 
@@ -19,7 +21,8 @@ using namespace dc::xray;
 namespace {
 
 struct DrrOpts {
-  std::string source, geometry, out, sequence, attenuation = "hu", mode = "attenuation", depth;
+  std::string source, geometry, out, sequence, attenuation = "auto", mode = "attenuation", depth;
+  std::string window = "auto";
   double theta = 0, step = 0.5, scale = 0.25;
   int binning = 1, threads = 0, widthPx = 512;
   std::vector<double> place;
@@ -52,6 +55,23 @@ std::string frameFile(const std::string& out, std::size_t i, std::size_t n) {
       .string();
 }
 
+// --window: auto (percentiles of the object's pixels; in line-integral mode none), none or
+// LO,HI.
+struct WindowChoice {
+  bool apply = true, automatic = true;
+  RadiographWindow window;
+};
+Result<WindowChoice> parseWindow(const std::string& text, RadiographMode mode) {
+  if (text == "auto") return WindowChoice{mode != RadiographMode::kLineIntegral, true, {}};
+  if (text == "none") return WindowChoice{false, false, {}};
+  double lo = 0, hi = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf%c", &lo, &hi, &tail) != 2 || !std::isfinite(lo) ||
+      !std::isfinite(hi) || !(lo < hi))
+    return badUsage("--window must be auto, none or LO,HI with LO < HI, not \"" + text + "\"");
+  return WindowChoice{true, false, {lo, hi, false}};
+}
+
 int runDrr(const DrrOpts& o) {
   auto vol = openVolume(o.source);
   if (!vol) return report(vol.error());
@@ -82,29 +102,53 @@ int runDrr(const DrrOpts& o) {
         !ok)
       return report(ok.error());
   }
+  auto window = parseWindow(o.window, *mode);
+  if (!window) return report(window.error());
+  const DataUnits units = detectDataUnits(*vol);
+  std::fprintf(stderr, "[units] %s: %s\n", o.source.c_str(), describe(units).c_str());
+  opts.attenuation = resolveAttenuation(opts.attenuation, units);
+  std::fprintf(stderr, "[drr] attenuation: %s\n", describe(opts.attenuation).c_str());
   auto renderer = DrrRenderer::create(*vol, geometry, opts);
   if (!renderer) return report(renderer.error());
   const auto dir = std::filesystem::path(o.out).parent_path();
   std::error_code ec;
   if (!dir.empty()) std::filesystem::create_directories(dir, ec);
   if (ec) return report(ioError(dir.string(), "cannot create the output folder").error());
+  std::vector<Image> lineIntegrals, radiographs;
+  for (double theta : *angles) {
+    lineIntegrals.push_back(renderer->render(theta));
+    radiographs.push_back(radiographFromLineIntegral(lineIntegrals.back(), *mode, o.scale));
+  }
+  std::vector<const Image*> all;
+  for (const Image& r : radiographs) all.push_back(&r);
+  const RadiographWindow win =
+      window->automatic ? defaultRadiographWindow(all, *mode) : window->window;
+  if (win.degenerate)
+    std::fprintf(stderr,
+                 "[drr] warning: %s: the radiographs are one grey (no contrast in the object; "
+                 "check --attenuation)\n",
+                 o.source.c_str());
   nlohmann::json frames = nlohmann::json::array();
   for (std::size_t i = 0; i < angles->size(); ++i) {
-    const double theta = (*angles)[i];
-    const Image li = renderer->render(theta);
     const std::string file = frameFile(o.out, i, angles->size());
-    if (auto w = writeImage(file, radiographFromLineIntegral(li, *mode, o.scale), *depth); !w)
-      return report(w.error());
-    const float mx =
-        li.pixels.empty() ? 0.0f : *std::max_element(li.pixels.begin(), li.pixels.end());
-    frames.push_back({{"theta_deg", theta}, {"file", file}, {"max_line_integral", mx}});
+    Image shown = std::move(radiographs[i]);
+    if (window->apply)
+      for (float& p : shown.pixels)
+        p = static_cast<float>(std::clamp((p - win.lo) / (win.hi - win.lo), 0.0, 1.0));
+    if (auto w = writeImage(file, shown, *depth); !w) return report(w.error());
+    const auto& li = lineIntegrals[i].pixels;
+    const float mx = li.empty() ? 0.0f : *std::max_element(li.begin(), li.end());
+    frames.push_back({{"theta_deg", (*angles)[i]}, {"file", file}, {"max_line_integral", mx}});
   }
   // Where the volume sits, so that its features can be projected into these frames.
   const glm::dvec3 shift(scannerFromWorld(*vol, geometry, opts)[3]);
   nlohmann::json j{{"source", o.source},
                    {"geometry", toJson(geometry)},
                    {"scanner_from_world_offset_mm", {shift.x, shift.y, shift.z}},
+                   {"attenuation", describe(opts.attenuation)},
+                   {"data_units", toJson(units)},
                    {"frames", frames}};
+  if (window->apply) j["window"] = {win.lo, win.hi};
   std::printf("%s\n", j.dump(2).c_str());
   return 0;
 }
@@ -129,8 +173,14 @@ void registerXrayDrr(CLI::App& xray, Action& selected) {
   sub->add_option("--step", o->step, "sample spacing along rays, in voxels")
       ->check(realIn(0.01, 16));
   sub->add_option("--attenuation", o->attenuation,
-                  "hu[:MU_WATER_PER_MM] (mu = mu_w(1 + HU/1000), default 0.02) or "
-                  "linear[:SCALE_PER_MM]");
+                  "auto[:MU_WATER_PER_MM] (from the data's units: HU, CT mapped to HU, other "
+                  "data with its body median as water), hu[:MU_WATER_PER_MM] (mu = mu_w(1 + "
+                  "HU/1000), mu_w 0.02/mm: water at 60 keV) or linear[:SCALE_PER_MM]")
+      ->capture_default_str();
+  sub->add_option("--window", o->window,
+                  "radiograph values shown black..white: auto (percentiles 1 and 99.8 of the "
+                  "object's pixels; none in line-integral mode), none or LO,HI")
+      ->capture_default_str();
   sub->add_option("--mode", o->mode, "attenuation (1-exp(-L)), transmission or line-integral");
   sub->add_option("--scale", o->scale, "line-integral mode: file value = scale * integral")
       ->check(realIn(0, 1e6, Ends::kOpenLow));

@@ -91,7 +91,8 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
   p.motion.periodS = v.motionPeriodS;
   p.render.mode = compositeMode(v.compositing);
   p.transferFunction = transferFunctionName(st.dataset, v.transferFunction);
-  p.xray = {x.stereoAngleDeg, x.stereoAngleAuto, x.motionRangeDeg, x.motionFrames, x.window};
+  p.xray = {x.stereoAngleDeg, x.stereoAngleAuto, x.motionRangeDeg,
+            x.motionFrames,   x.window,          x.attenuation};
   p.title = strf("DepthCue study: %s - trial %d of %d%s", st.protocol.name.c_str(), st.number,
                  st.count, st.trial.isPractice ? " (practice)" : "");
   setTargetCue(st, p);
