@@ -43,7 +43,7 @@ struct XraySceneParams {
   xray::DrrOptions drr;
   xray::RadiographMode radiograph = xray::RadiographMode::kAttenuation;
   // Radiograph values lo..hi shown black..white, the same for every frame (no flicker in
-  // the motion cue); absent: percentiles 1 and 99.8 of the object's pixels in all the scene's
+  // the motion cue); absent: percentiles 30 and 99.8 of the object's pixels in all the scene's
   // radiographs (xray/drr.h defaultRadiographWindow).
   std::optional<glm::dvec2> displayWindow;
   double cursorRadiusPx = 4.0;

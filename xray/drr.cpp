@@ -76,7 +76,8 @@ AttenuationMap resolveAttenuation(const AttenuationMap& m, const DataUnits& u) {
     r.valueOffset = u.huOffset;
   } else if (u.kind == UnitKind::kScalar) {
     const double span = u.bodyP50 - u.background;
-    if (span > 1e-12 * std::max(1.0, std::abs(u.background)) && std::isfinite(span)) {
+    if (u.bodyFraction > 0 && span > 1e-12 * std::max(1.0, std::abs(u.background)) &&
+        std::isfinite(span)) {
       r.kind = AttenuationMap::Kind::kLinear;
       r.linearScalePerMm = m.muWaterPerMm / span;
       r.valueOffset = -u.background;
@@ -261,7 +262,7 @@ RadiographWindow defaultRadiographWindow(std::span<const Image* const> images,
     std::nth_element(object.begin(), it, object.end());
     return static_cast<double>(*it);
   };
-  w.lo = at(0.01);
+  w.lo = at(0.30);
   w.hi = at(0.998);
   if (!(w.hi - w.lo > 1e-3 * std::max(1.0, std::abs(w.hi)))) {
     w.degenerate = true;

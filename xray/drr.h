@@ -95,10 +95,12 @@ enum class RadiographMode {
 [[nodiscard]] volume::Image radiographFromLineIntegral(const volume::Image& lineIntegral,
                                                        RadiographMode mode, double scale = 1.0);
 
-// The default display window of radiographs in `mode`: percentiles 1 and 99.8 of the object's
+// The default display window of radiographs in `mode`: percentiles 30 and 99.8 of the object's
 // pixels (those an empty ray does not give: > 0, or < 1 for transmission), the same for every
-// image. Blank images give 0..1. `degenerate` is set when the object's pixels span less than
-// 1e-3 (or no pixel shows the object): one contrast-free grey.
+// image. A thick object's pixels crowd below its densest values (1 − e^−L saturates), so the
+// window starts inside that crowd: its outer rim goes dark and what lies within it (bone,
+// beads) keeps its contrast. Blank images give 0..1. `degenerate` is set when the object's
+// pixels span less than 1e-3 (or no pixel shows the object): one contrast-free grey.
 struct RadiographWindow {
   double lo = 0.0, hi = 1.0;
   bool degenerate = false;

@@ -283,6 +283,7 @@ TEST(Drr, AutoAttenuationFollowsTheDataUnits) {
   DataUnits mr;
   mr.background = 10.0;
   mr.bodyP50 = 60.0;
+  mr.bodyFraction = 0.5;
   r = resolveAttenuation(a, mr);
   EXPECT_EQ(r.kind, AttenuationMap::Kind::kLinear);
   EXPECT_NEAR(r.muPerMm(10.0), 0.0, 1e-12);
@@ -321,7 +322,7 @@ TEST(Drr, NonHuCtIsNotAWhiteRectangle) {
 }
 
 TEST(Drr, DefaultWindowSpansTheObjectsPixelsAndFlagsDegenerateImages) {
-  // Percentiles 1 and 99.8 of the object's pixels (not the empty background), one window for
+  // Percentiles 30 and 99.8 of the object's pixels (not the empty background), one window for
   // all images; no object or one value is degenerate.
   Image a(100, 10, 1, 0.0f), b(100, 10, 1, 0.0f);
   for (int x = 0; x < 50; ++x)
@@ -330,7 +331,7 @@ TEST(Drr, DefaultWindowSpansTheObjectsPixelsAndFlagsDegenerateImages) {
   const Image* both[] = {&a, &b};
   const RadiographWindow w = defaultRadiographWindow(both, RadiographMode::kAttenuation);
   EXPECT_FALSE(w.degenerate);
-  EXPECT_NEAR(w.lo, 0.2, 0.02);
+  EXPECT_NEAR(w.lo, 0.2 + 0.6 * 15.0 / 49.0, 0.02);  // the 153rd of 510 object pixels
   EXPECT_GT(w.hi, 0.79);
   EXPECT_LE(w.hi, 0.991);
   const Image blank(10, 10, 1, 0.0f);

@@ -178,7 +178,7 @@ void registerXrayDrr(CLI::App& xray, Action& selected) {
                   "HU/1000), mu_w 0.02/mm: water at 60 keV) or linear[:SCALE_PER_MM]")
       ->capture_default_str();
   sub->add_option("--window", o->window,
-                  "radiograph values shown black..white: auto (percentiles 1 and 99.8 of the "
+                  "radiograph values shown black..white: auto (percentiles 30 and 99.8 of the "
                   "object's pixels; none in line-integral mode), none or LO,HI")
       ->capture_default_str();
   sub->add_option("--mode", o->mode, "attenuation (1-exp(-L)), transmission or line-integral");
