@@ -33,13 +33,18 @@ Result<TransferFunction> fittedPreset(std::string_view name, const DataUnits& u)
 TransferFunction autoTransferFunction(const DataUnits& u, CompositeMode mode) {
   // The body threshold: the first value counted as body above the background.
   const double threshold = std::isfinite(u.backgroundHi) ? u.backgroundHi : u.bodyP02;
-  const double lo = std::min(threshold, u.bodyP02), hi = lo + span(lo, u.bodyP98);
+  // A background inside the value range (a statistic map's zeros) stays clear: the ramps
+  // start above it, so only the body's values above the background show.
+  const double lo = std::isfinite(u.backgroundLo) ? threshold : std::min(threshold, u.bodyP02);
+  const double hi = lo + span(lo, u.bodyP98);
   switch (mode) {
     case CompositeMode::kMip:  // the brightest sample is mostly denser than p98: room above it
       return greyRamp(lo, hi + (hi - u.bodyP50), {{lo, 0.0}, {lo + 1e-3 * (hi - lo), 1.0}});
-    case CompositeMode::kMinip:  // the darkest sample inside is mostly below the median
-      return greyRamp(u.bodyP02, u.bodyP02 + span(u.bodyP02, u.bodyP50),
-                      {{lo, 0.0}, {lo + 1e-3 * (hi - lo), 1.0}});
+    case CompositeMode::kMinip: {  // the darkest sample inside is mostly below the median
+      const double top = u.bodyP50 + 0.5 * (u.bodyP98 - u.bodyP50);
+      return greyRamp(u.bodyP02, u.bodyP02 + span(u.bodyP02, top),
+                      {{u.bodyP02 - span(u.bodyP02, top), 1.0}});
+    }
     case CompositeMode::kAdditive:
       return TransferFunction({{lo, glm::dvec3(1.0)}, {hi, glm::dvec3(1.0)}},
                               {{lo, 0.0}, {lo + 1e-3 * (hi - lo), 0.1}, {hi, 1.0}});

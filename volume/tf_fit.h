@@ -20,8 +20,9 @@ namespace dc::volume {
 //  DVR       CT: air clear, skin and soft tissue faint, bone from 300 HU opaque;
 //            other data: background clear, tissue faint grey rising to white at the body's p98.
 //  MIP       a grey ramp from the body threshold to p98 + (p98 − p50), background clear.
-//  MinIP     a grey ramp from the body's 2nd percentile to its median, every body value opaque
-//            (render the body only: data_units.h bodyOnly).
+//  MinIP     a grey ramp from the body's p2 to p50 + (p98 − p50)/2, every value opaque (render
+//            the body only: data_units.h bodyOnly).
+//  A background inside the value range (a statistic map's zeros) is clear in every mode.
 //  additive  density rising from the body threshold to its 98th percentile (white), for a
 //            weighted additive image that autoExposure scales for display.
 [[nodiscard]] TransferFunction autoTransferFunction(const DataUnits& u, CompositeMode mode);

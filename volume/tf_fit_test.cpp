@@ -81,17 +81,37 @@ TEST(TfFit, AutoProjectionsShowTheBodyOpaqueAndTheBackgroundClear) {
   const DataUnits u = mr();
   for (CompositeMode mode : {CompositeMode::kMip, CompositeMode::kMinip}) {
     const TransferFunction tf = autoTransferFunction(u, mode);
-    EXPECT_EQ(tf.opacity(0.0), 0.0);
     EXPECT_EQ(tf.opacity(u.bodyP50), 1.0);
     EXPECT_LT(tf.colour(u.bodyP02).r, tf.colour(u.bodyP98).r);
   }
+  EXPECT_EQ(autoTransferFunction(u, CompositeMode::kMip).opacity(0.0), 0.0);
   const TransferFunction mip = autoTransferFunction(u, CompositeMode::kMip);
   EXPECT_GT(mip.colour(u.bodyP98).r, 0.6);
   EXPECT_LT(mip.colour(u.bodyP98).r, 0.9);
-  EXPECT_NEAR(autoTransferFunction(u, CompositeMode::kMinip).colour(u.bodyP50).r, 1.0, 1e-12);
+  const TransferFunction minip = autoTransferFunction(u, CompositeMode::kMinip);
+  EXPECT_NEAR(minip.colour(u.bodyP50 + 0.5 * (u.bodyP98 - u.bodyP50)).r, 1.0, 1e-12);
+  EXPECT_EQ(minip.opacity(u.bodyP02 - 1.0), 1.0);  // bodyOnly has removed the background
   const TransferFunction a = autoTransferFunction(u, CompositeMode::kAdditive);
   EXPECT_EQ(a.opacity(0.0), 0.0);
   EXPECT_LT(a.opacity(u.bodyP50), a.opacity(u.bodyP98));
+}
+
+TEST(TfFit, AStatisticMapsZeroBackgroundStaysClear) {
+  // A background interval inside the range (t values around a zero mask): DVR, MIP and
+  // additive give it no opacity although the body has values on both sides of it.
+  DataUnits u;
+  u.background = 0;
+  u.backgroundLo = -0.005;
+  u.backgroundHi = 0.005;
+  u.bodyP02 = -1.8;
+  u.bodyP50 = 0.5;
+  u.bodyP98 = 3.3;
+  u.bodyPeak = 0.5;
+  for (CompositeMode mode : {CompositeMode::kDvr, CompositeMode::kMip, CompositeMode::kAdditive}) {
+    const TransferFunction tf = autoTransferFunction(u, mode);
+    EXPECT_EQ(tf.opacity(0.0), 0.0) << toString(mode);
+    EXPECT_GT(tf.opacity(3.0), 0.0) << toString(mode);
+  }
 }
 
 TEST(TfFit, AllBackgroundDataGetsAFiniteRamp) {
