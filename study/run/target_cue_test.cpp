@@ -133,7 +133,8 @@ TEST(TargetCue, ReferenceRingIsCentredOnTheTargetWithinOnePixel) {
     auto ring = centroid(a, [&](int x, int y) {
       double d = 0;
       for (int c = 0; c < 3; ++c) d += std::abs(a.at(x, y, c) - b.at(x, y, c));
-      return d;
+      // Every changed pixel counts alike: the ring's shape, not the contrast beneath it.
+      return d > 1e-4 ? 1.0 : 0.0;
     });
     ASSERT_TRUE(ring);
     p.cue = Cue::kMotion;  // the reference's one view, now with the target drawn red
