@@ -114,7 +114,9 @@ TEST(XrayViewCli, EveryOutputModeShowsThePair) {
     ASSERT_TRUE(im) << im.error().str();
     EXPECT_EQ(im->width, c.w) << c.mode;
     EXPECT_EQ(im->height, c.h) << c.mode;
-    EXPECT_GT(meanLuminance(*im), 0.02) << c.mode << ": the radiographs are missing";
+    // 0.018 with the default window (percentiles 30..99.8 leave the object's rim dark); a
+    // missing pair would be black but for the cursor.
+    EXPECT_GT(meanLuminance(*im), 0.01) << c.mode << ": the radiographs are missing";
   }
 }
 
@@ -390,7 +392,9 @@ TEST(XrayViewCli, BenchPrintsErrorBesideTime) {
   EXPECT_GE(present["patched_frames_checked"].get<double>(), 1.0) << present.dump();
   EXPECT_EQ(present["patched_max_vs_full_redraw"].get<double>(), 0.0) << present.dump();
   EXPECT_GE(present["cursor_frames_checked"].get<double>(), 1.0) << present.dump();
-  EXPECT_LT(present["cursor_px_from_projection"].get<double>(), 0.1) << present.dump();
+  // 0.14 px with the default window, which leaves more of the radiograph white: where the grey
+  // is clamped at 1 the cursor's red no longer brackets it and the centroid leans a little.
+  EXPECT_LT(present["cursor_px_from_projection"].get<double>(), 0.2) << present.dump();
   EXPECT_GT(j["rows"][4]["fps"].get<double>(), 0.0);
 }
 
