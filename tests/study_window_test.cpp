@@ -251,8 +251,14 @@ TEST(StudyWindow, SignalsEndTheSessionCleanly) {
     const std::string id = "sig-" + sig;
     const std::string run = strf("%s study run %s --participant %s --simulated --db %s",
                                  kExe.c_str(), protocol.c_str(), id.c_str(), db.c_str());
-    auto r = runCommand(strf("timeout --preserve-status -s %s 2 %s --trial-delay-ms 300",
-                             sig.c_str(), run.c_str()));
+    // The signal comes half a second after the session has opened (its first stdout line),
+    // however long the start took on a loaded machine.
+    const std::string out = (dir / ("out-" + sig)).string();
+    auto r =
+        runCommand(strf("(%s --trial-delay-ms 300 > %s & pid=$!; for i in $(seq 600); do "
+                        "grep -q 'trials to run' %s && break; sleep 0.05; done; sleep 0.5; "
+                        "kill -%s $pid; wait $pid)",
+                        run.c_str(), out.c_str(), out.c_str(), sig.c_str()));
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("session ended early (SIG" + sig + ")"), std::string::npos) << r.err;
     {

@@ -36,7 +36,7 @@ void registerInfo(Registry& r) {
       const DataUnits units = detectDataUnits(*vol);
       j["data_units"] = toJson(units);
       std::printf("%s\n", j.dump(2).c_str());
-      std::fprintf(stderr, "[units] %s: %s\n", o->source.c_str(), describe(units).c_str());
+      noteOnSuccess("[units] " + o->source + ": " + describe(units));
       if (vol->nonFiniteCount() > 0)
         std::fprintf(stderr, "[info] %s: %lld of %lld voxels are NaN or infinite%s\n",
                      o->source.c_str(), static_cast<long long>(vol->nonFiniteCount()),

@@ -119,7 +119,7 @@ int runRender(const RenderOptions& o, const StereoRenderOptions& st, const Techn
   auto view = buildRenderView(o, *vol);
   if (!view) return report(view.error());
   const DataUnits units = detectDataUnits(*vol);
-  std::fprintf(stderr, "[units] %s: %s\n", o.source.c_str(), describe(units).c_str());
+  noteOnSuccess("[units] " + o.source + ": " + describe(units));
   if (view->settings.mode == CompositeMode::kMinip) {
     // MinIP of the body, not of the air around it (the air is on every ray).
     auto body = bodyOnly(*vol, units);

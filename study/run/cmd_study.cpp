@@ -48,7 +48,16 @@ int reportAll(const std::vector<Error>& errors, const char* what) {
   return errors.empty() ? 1 : errors.front().exitStatus();
 }
 
+const char* stopName() {
+  const int sig = stopSignal();
+  return sig == 0 ? "Esc" : sig == 2 ? "SIGINT" : "SIGTERM";
+}
+
 int runStudy(const RunOpts& o) {
+  // From the start Ctrl+C and SIGTERM stop cleanly: before the session is opened nothing is
+  // recorded; after it, the session ends after its last committed trial. (Installed later, a
+  // signal during a long data check killed the process with no word.)
+  installStopSignals();
   if (o.headless && o.simulated)
     return report(badUsage("use --headless --script FILE or --simulated, not both").error());
   if (o.headless && o.script.empty())
@@ -86,6 +95,12 @@ int runStudy(const RunOpts& o) {
     presenter = std::move(*p);
   }
 
+  if (stopRequested()) {
+    std::fprintf(stderr,
+                 "depthcue: stopped (%s) before the session started; nothing was recorded\n",
+                 stopName());
+    return 1;
+  }
   StoreOptions so;
   if (o.dbMaxPages > 0) so.maxPageCount = o.dbMaxPages;
   auto store = StudyStore::open(o.db, so);
@@ -112,19 +127,14 @@ int runStudy(const RunOpts& o) {
     (void)o;
   };
   if (o.quiet) ro.committed = nullptr;
-  // From here Ctrl+C and SIGTERM end the session after its last committed trial.
-  installStopSignals();
   auto summary = runSession(*store, *session, *protocol, *presenter, ro);
   if (!summary) return report(summary.error());
   if (summary->aborted) {
-    const int sig = stopSignal();
     std::fprintf(
         stderr,
         "depthcue: session ended early (%s) after %d of %d trials; every committed "
         "trial is kept: continue with --resume\n",
-        sig == 0   ? "Esc"
-        : sig == 2 ? "SIGINT"
-                   : "SIGTERM",
+        stopName(),
         summary->trialsTotal - static_cast<int>(session->remaining.size()) + summary->trialsRun,
         summary->trialsTotal);
     return 1;

@@ -107,9 +107,9 @@ int runDrr(const DrrOpts& o) {
   auto window = parseWindow(o.window, *mode);
   if (!window) return report(window.error());
   const DataUnits units = detectDataUnits(*vol);
-  std::fprintf(stderr, "[units] %s: %s\n", o.source.c_str(), describe(units).c_str());
+  noteOnSuccess("[units] " + o.source + ": " + describe(units));
   opts.attenuation = resolveAttenuation(opts.attenuation, units);
-  std::fprintf(stderr, "[drr] attenuation: %s\n", describe(opts.attenuation).c_str());
+  noteOnSuccess("[drr] attenuation: " + describe(opts.attenuation));
   auto renderer = DrrRenderer::create(*vol, geometry, opts);
   if (!renderer) return report(renderer.error());
   const auto dir = std::filesystem::path(o.out).parent_path();

@@ -1,6 +1,8 @@
 // Each module's subcommands register themselves on the depthcue command line here.
 #pragma once
 
+#include <string>
+
 #include <functional>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +21,11 @@ struct Registry {
 
 // Prints "depthcue: <file:line: message>" on stderr and returns the error's exit status.
 int report(const Error& error);
+// A line for stderr that is printed only when the command succeeds (main prints them after a
+// zero status, in order): notes on the data (units, assumed orientation) must not turn a
+// failing command's one error line into two.
+void noteOnSuccess(std::string line);
+void printSuccessNotes();
 
 // One function per subcommand family, each adding its subcommand (and theirs) to r.app.
 void registerBenches(Registry& r);  // depthcue bench raycast|render|stereo|xray-view|drr|stats

@@ -4,11 +4,6 @@
 
 #include "study/run/commands.h"
 
-namespace dc::study::cli {
-// study/run/volume_source.cpp: the notes on assumed patient orientations, after a success.
-void printOrientationNotes();
-}  // namespace dc::study::cli
-
 int main(int argc, char** argv) {
   CLI::App app{"DepthCue: depth-perception studies on stereo X-ray and volume rendering"};
   app.require_subcommand(1);
@@ -34,7 +29,7 @@ int main(int argc, char** argv) {
   }
   try {
     const int status = selected();
-    if (status == 0) dc::study::cli::printOrientationNotes();
+    if (status == 0) dc::study::cli::printSuccessNotes();
     return status;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "depthcue: internal error: %s\n", e.what());

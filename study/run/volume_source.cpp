@@ -5,26 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "study/run/commands.h"
 #include "volume/volume_io.h"
 
 namespace dc::study::cli {
 using namespace dc::volume;
-namespace {
-
-// Notes on assumed orientations, each once, for main to print when the command has succeeded:
-// a failing command's one error line stays the only line on stderr.
-std::vector<std::string>& pendingNotes() {
-  static std::vector<std::string> notes;
-  return notes;
-}
-
-}  // namespace
-
-// Declared where it is called (study/run/depthcue_main.cpp).
-void printOrientationNotes() {
-  for (const std::string& n : pendingNotes()) std::fprintf(stderr, "%s\n", n.c_str());
-  pendingNotes().clear();
-}
 
 void addGeometryOptions(CLI::App* sub, SourceGeometry& geometry) {
   sub->add_option("--spacing", geometry.spacing,
@@ -62,9 +47,7 @@ Result<Volume> openSource(const std::string& source, const std::optional<glm::dv
   if (!vol) return vol;
   if (axes) setVoxelOrientation(*vol, *axes);
   if (!vol->patientOriented() && !vol->isPhantom()) {
-    const std::string note = assumedOrientationNote(source);
-    auto& notes = pendingNotes();
-    if (std::find(notes.begin(), notes.end(), note) == notes.end()) notes.push_back(note);
+    noteOnSuccess(assumedOrientationNote(source));
   }
   return vol;
 }
