@@ -7,8 +7,8 @@
 
 #include "volume/base/format.h"
 #include "volume/base/parallel_for.h"
-#include "volume/patient_frame.h"
 #include "volume/data_units.h"
+#include "volume/patient_frame.h"
 #include "xray/lodox_projection.h"
 
 namespace dc::xray {

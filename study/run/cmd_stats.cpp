@@ -19,6 +19,16 @@ void addWhere(CLI::App* sub, std::vector<std::string>& where) {
                   "of one column are alternatives, different columns must all match)");
 }
 
+// A report as JSON (--json) or text on stdout.
+template <class Report>
+int printReport(const Report& r, bool json) {
+  if (json)
+    std::printf("%s\n", dumpJson(toJson(r)).c_str());
+  else
+    std::printf("%s", toText(r).c_str());
+  return 0;
+}
+
 // The CSV, narrowed to the rows the --where filters select.
 Result<CsvTable> selectedTable(const std::string& csv, const std::vector<std::string>& where) {
   auto table = readCsv(csv);
@@ -71,21 +81,13 @@ void registerAnova(CLI::App& stats, Action& selected) {
       if (!o->within.empty()) {
         auto r = twoWayFromCsv(*table, o->within[0], o->within[1], o->subject, o->value);
         if (!r) return report(r.error());
-        if (o->json)
-          std::printf("%s\n", dumpJson(toJson(*r)).c_str());
-        else
-          std::printf("%s", toText(*r).c_str());
-        return 0;
+        return printReport(*r, o->json);
       }
       std::optional<std::string_view> subject;
       if (!o->subject.empty()) subject = o->subject;
       auto r = anovaFromCsv(*table, o->group, o->value, subject);
       if (!r) return report(r.error());
-      if (o->json)
-        std::printf("%s\n", dumpJson(toJson(*r)).c_str());
-      else
-        std::printf("%s", toText(*r).c_str());
-      return 0;
+      return printReport(*r, o->json);
     };
   });
 }
@@ -110,11 +112,7 @@ void registerPearson(CLI::App& stats, Action& selected) {
       if (!table) return report(table.error());
       auto p = pearsonFromCsv(*table, o->x, o->y);
       if (!p) return report(p.error());
-      if (o->json)
-        std::printf("%s\n", dumpJson(toJson(*p)).c_str());
-      else
-        std::printf("%s", toText(*p).c_str());
-      return 0;
+      return printReport(*p, o->json);
     };
   });
 }

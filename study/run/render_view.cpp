@@ -7,8 +7,8 @@
 #include <glm/gtc/constants.hpp>
 
 #include "study/run/volume_source.h"
-#include "volume/patient_frame.h"
 #include "volume/data_units.h"
+#include "volume/patient_frame.h"
 #include "volume/tf_fit.h"
 
 namespace dc::study::cli {
