@@ -15,6 +15,7 @@
 #include "viewer/screen_text.h"
 #include "volume/data_units.h"
 #include "volume/image.h"
+#include "volume/patient_frame.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
 #include "volume/tf_fit.h"
@@ -37,14 +38,17 @@ constexpr double kMinBeadContrast = 0.12;  // measured 0.14..0.24 at 128 px
 struct Entry {
   std::string label, source;
   LoadOptions load;
+  std::string orientation = {};  // --orientation for a file that states none
 };
 
 std::vector<Entry> entries() {
   LoadOptions cthead;
   cthead.spacing = glm::dvec3(1.0, 1.0, 2.0);  // CThead.info: aspect 1:1:2
-  return {{"CThead", (kVolumes / "CThead").string(), cthead},
+  // CThead's slices run from the top of the head, LIDC2's rows from posterior (README
+  // "Orientation"): their files say neither, so the gallery gives them as a user would.
+  return {{"CThead", (kVolumes / "CThead").string(), cthead, "LPI"},
           {"CT_AVM", (kVolumes / "CT_AVM.nii.gz").string(), {}},
-          {"LIDC2", (kVolumes / "LIDC2.vti").string(), {}},
+          {"LIDC2", (kVolumes / "LIDC2.vti").string(), {}, "LAS"},
           {"headsq", (kVolumes / "headsq.vti").string(), {}},
           {"spm152", (kVolumes / "spm152.nii.gz").string(), {}},
           {"spmMotor", (kVolumes / "spmMotor.nii.gz").string(), {}},
@@ -151,6 +155,11 @@ TEST(Gallery, DefaultRenderingsAndRadiographsOfEveryVolumeShowTheirStructure) {
     const Entry& e = list[row];
     SCOPED_TRACE(e.label);
     auto vol = openVolume(e.source, e.load);
+    if (vol && !e.orientation.empty()) {
+      const auto axes = parseVoxelOrientation(e.orientation, "--orientation");
+      ASSERT_TRUE(axes) << axes.error().str();
+      setVoxelOrientation(*vol, *axes);
+    }
     ASSERT_TRUE(vol) << vol.error().str();
     const DataUnits units = detectDataUnits(*vol);
     std::printf("[gallery] %s: %s\n", e.label.c_str(), describe(units).c_str());
