@@ -122,7 +122,7 @@ Result<TechniqueImage> renderTechnique(const TechniqueOptions& o, const Techniqu
     second.emplace(std::move(*v));
     auto made = VolumePair::make(first, *second, source, o.second);
     if (!made) return std::unexpected(made.error());
-    pair.emplace(std::move(*made));
+    pair.emplace(*made);
     TransferFunction secondTf = hotRamp(*second);
     if (o.secondTf != "auto") {
       auto tf = chooseTransferFunction(o.secondTf, o.second, *second);
