@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -15,6 +16,10 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // A soft-tissue peak 40 HU above water; air −1000 HU.
 constexpr double kTissueHu = 40.0, kAirHu = -1000.0;
+// The highest plausible 98th percentile of a body in HU, the HU range of aerated lung, and
+// the HU above which a voxel counts as bone in the description.
+constexpr double kMaxP98Hu = 2500.0, kBoneHu = 1080.0;
+constexpr double kLungHu[2] = {-950.0, -600.0};
 
 struct Bins {
   const Histogram& h;
@@ -59,10 +64,8 @@ double quantile(const Bins& b, const std::vector<std::uint64_t>& c, std::uint64_
   return b.lo(c.size());
 }
 
-// The body's histogram peak, box-smoothed over 1/64 of the range; nullopt unless it stands
-// clear of the body's low edge (CT's soft tissue does; MR's and a vessel map's do not).
-std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_t>& c, double p02,
-                                   double p98) {
+// Counts box-smoothed over 1/64 of the range.
+std::vector<double> smoothed(const std::vector<std::uint64_t>& c) {
   const std::size_t n = c.size();
   const std::size_t half = std::max<std::size_t>(1, n / 128);
   std::vector<double> s(n, 0.0);
@@ -72,9 +75,20 @@ std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_
     const std::size_t a = i >= half ? i - half : 0, z = std::min(n, i + half + 1);
     s[i] = (prefix[z] - prefix[a]) / static_cast<double>(z - a);
   }
-  const auto at = [&](double v) {
-    return std::min(n - 1, static_cast<std::size_t>(std::max(0.0, (v - b.h.lo) / b.w)));
-  };
+  return s;
+}
+
+std::size_t binOf(const Bins& b, std::size_t n, double v) {
+  return std::min(n - 1, static_cast<std::size_t>(std::max(0.0, (v - b.h.lo) / b.w)));
+}
+
+// The body's histogram peak, smoothed; nullopt unless it stands clear of the body's low edge
+// (CT's soft tissue does; MR's and a vessel map's do not).
+std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_t>& c, double p02,
+                                   double p98) {
+  const std::size_t n = c.size();
+  const std::vector<double> s = smoothed(c);
+  const auto at = [&](double v) { return binOf(b, n, v); };
   const std::size_t i0 = at(p02), i1 = at(p98);
   std::size_t m = i0;
   for (std::size_t i = i0; i <= i1; ++i)
@@ -82,6 +96,42 @@ std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_
   const double peak = b.centre(m);
   if (peak < p02 + 0.05 * (p98 - p02) || !(s[m] >= 1.5 * s[i0])) return std::nullopt;
   return peak;
+}
+
+// A chest CT's first body peak is the lungs (about −850 HU), not soft tissue. The candidates
+// are the peaks above `first` + 10 % of the body's range (and below p98) of the counts
+// smoothed twice over 1/32 of the range (wide enough that integer data's empty bins do not
+// make peaks), each standing ≥ 1.2× above the valley between it and `first`; highest first.
+std::vector<double> laterPeaks(const Bins& b, const std::vector<std::uint64_t>& c, double first,
+                               double p02, double p98) {
+  const std::size_t n = c.size();
+  std::vector<double> s(n);
+  {
+    const std::size_t half = std::max<std::size_t>(1, n / 64);
+    std::vector<double> in(c.begin(), c.end());
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<double> prefix(n + 1, 0.0);
+      for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + in[i];
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t a = i >= half ? i - half : 0, z = std::min(n, i + half + 1);
+        s[i] = (prefix[z] - prefix[a]) / static_cast<double>(z - a);
+      }
+      in = s;
+    }
+  }
+  const std::size_t i0 = binOf(b, n, first + 0.1 * (p98 - p02)), i1 = binOf(b, n, p98);
+  std::vector<std::pair<double, std::size_t>> found;
+  double valley = s[binOf(b, n, first)];
+  for (std::size_t i = binOf(b, n, first); i <= i1; ++i) {
+    valley = std::min(valley, s[i]);
+    const bool local = i > 0 && i + 1 < n && s[i] >= s[i - 1] && s[i] > s[i + 1];
+    if (i >= i0 && local && s[i] >= 1.2 * valley) found.emplace_back(s[i], i);
+  }
+  std::sort(found.begin(), found.end(), std::greater<>());
+  std::vector<double> out;
+  out.reserve(found.size());
+  for (const auto& f : found) out.push_back(b.centre(f.second));
+  return out;
 }
 
 }  // namespace
@@ -153,10 +203,32 @@ DataUnits detectDataUnits(const Histogram& h) {
     u.kind = UnitKind::kCtMapped;
     u.huPerValue = (kTissueHu - kAirHu) / tissueSpan;
     u.huOffset = kAirHu - u.huPerValue * u.background;
+    std::string lung;
+    // No body's 98th percentile lies above kMaxP98Hu (dense bone is 1000..2000 HU): then the
+    // first peak was the lungs, and soft tissue is a later peak that maps them near −850 HU.
+    if (u.toHu(u.bodyP98) > kMaxP98Hu) {
+      for (const double tissue : laterPeaks(b, body, u.bodyPeak, u.bodyP02, u.bodyP98)) {
+        const double slope = (kTissueHu - kAirHu) / (tissue - u.background);
+        const double offset = kAirHu - slope * u.background;
+        const double lungHu = slope * u.bodyPeak + offset;
+        if (lungHu >= kLungHu[0] && lungHu <= kLungHu[1] &&
+            slope * u.bodyP98 + offset <= kMaxP98Hu) {
+          lung = strf(", the lower peak at %g being lung (%.0f HU)", u.bodyPeak, lungHu);
+          u.bodyPeak = tissue;
+          u.huPerValue = slope;
+          u.huOffset = offset;
+          break;
+        }
+      }
+    }
+    tail = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (u.inBody(b.centre(i)) && u.toHu(b.centre(i)) >= kBoneHu)
+        tail += static_cast<double>(h.counts[i]);
     u.basis = strf(
         "CT not in HU: air peak at %g and soft-tissue peak at %g mapped to -1000 and "
-        "+40 HU, %.1f %% of the body denser (bone)",
-        u.background, u.bodyPeak, 100.0 * tail / static_cast<double>(bodyTotal));
+        "+40 HU%s, %.1f %% of the body denser (bone)",
+        u.background, u.bodyPeak, lung.c_str(), 100.0 * tail / static_cast<double>(bodyTotal));
   } else {
     u.basis = peak ? "no CT histogram (no air below the data or no bone above the tissue peak)"
                    : "no CT histogram (no tissue peak above the background)";

@@ -49,13 +49,52 @@ TEST(DataUnits, CtInOtherUnitsIsMappedSoThatAirAndTissueLandAtTheirHu) {
 }
 
 TEST(DataUnits, WindowedChestCtIsCtButNotHu) {
-  // LIDC2 (u8, already windowed): the zero level is air, a soft-tissue peak and bone above.
+  // LIDC2 (u8, already windowed): the zero level is air; the body's first peak (~19) is the
+  // lungs, not soft tissue (taken as tissue, the body's p98 would be ~9700 HU and the DVR a
+  // white box), so the later soft-tissue peak (~126) anchors +40 HU and the lungs land near
+  // −850 HU, the densest 2 % of the body at bone's few hundred HU.
   SKIP_WITHOUT_SHARED();
   const DataUnits u = unitsOf("LIDC2.vti");
   EXPECT_EQ(u.kind, UnitKind::kCtMapped) << describe(u);
   EXPECT_EQ(u.background, 0.0);
-  EXPECT_GT(u.bodyPeak, 10.0);
-  EXPECT_LT(u.bodyPeak, 30.0);
+  EXPECT_GT(u.bodyPeak, 100.0);
+  EXPECT_LT(u.bodyPeak, 150.0);
+  EXPECT_NEAR(u.toHu(u.bodyPeak), 40.0, 1e-6);
+  EXPECT_NEAR(u.toHu(19.0), -850.0, 50.0);
+  EXPECT_GT(u.toHu(u.bodyP98), 300.0);
+  EXPECT_LT(u.toHu(u.bodyP98), 2500.0);
+  EXPECT_NE(describe(u).find("lung"), std::string::npos) << describe(u);
+}
+
+TEST(DataUnits, LungPeakIsTakenForSoftTissueOnlyWhenBoneWouldBeImplausible) {
+  // Synthetic histograms of a windowed CT: air at 0, a lung peak at 24, a soft-tissue peak at
+  // 120 and a bone tail to 250 give tissue at 120; without the later peak (a head: tissue
+  // then a bone tail) the first peak stays soft tissue.
+  auto make = [](bool withLung) {
+    Histogram h;
+    h.lo = 0;
+    h.hi = 256;
+    h.counts.assign(2048, 0);
+    auto add = [&](double centre, double sigma, double n) {
+      for (std::size_t i = 0; i < h.counts.size(); ++i) {
+        const double v = (static_cast<double>(i) + 0.5) * 0.125, z = (v - centre) / sigma;
+        h.counts[i] += static_cast<std::uint64_t>(n * std::exp(-0.5 * z * z));
+      }
+    };
+    h.counts[0] = 5'000'000;
+    if (withLung) add(24, 10, 20'000);
+    add(withLung ? 120 : 40, 8, withLung ? 4'000 : 20'000);
+    for (std::size_t i = (withLung ? 140 : 60) * 8; i < 250 * 8; ++i) h.counts[i] += 300;
+    h.total = 0;
+    for (auto c : h.counts) h.total += c;
+    return h;
+  };
+  const DataUnits chest = detectDataUnits(make(true));
+  EXPECT_EQ(chest.kind, UnitKind::kCtMapped) << chest.basis;
+  EXPECT_NEAR(chest.bodyPeak, 120.0, 2.0) << chest.basis;
+  const DataUnits head = detectDataUnits(make(false));
+  EXPECT_EQ(head.kind, UnitKind::kCtMapped) << head.basis;
+  EXPECT_NEAR(head.bodyPeak, 40.0, 2.0) << head.basis;
 }
 
 TEST(DataUnits, VesselMapAndMrAreScalarDataDescribedByBodyPercentiles) {
