@@ -77,9 +77,9 @@ TEST(DataUnitsCli, RadiographOfCtNotInHuIsNoWhiteRectangle) {
     mid += p > 0.05f && p < 0.95f;
   }
   const double n = static_cast<double>(img->pixels.size());
-  EXPECT_LT(white / n, 0.2);
+  EXPECT_LT(white / n, 0.05);
   EXPECT_GT(black / n, 0.1);
-  EXPECT_GT(mid / n, 0.2);
+  EXPECT_GT(mid / (n - black), 0.4) << "of the pixels that are not black";
   auto h = runCommand(kExe + " xray drr " + src +
                       " --width-px 48 --attenuation hu --window none "
                       "--out " +

@@ -33,7 +33,10 @@ const fs::path kVolumes = fs::path(DEPTHCUE_SHARED_DIR) / "data" / "volumes";
 constexpr int kSize = 128;
 // A bead's mean in the default radiograph stands this far (display units, 0..1) above the
 // mean of the ring around it.
-constexpr double kMinBeadContrast = 0.12;  // measured 0.14..0.24 at 128 px
+constexpr double kMinBeadContrast = 0.18;  // measured 0.23..0.30 at 128 px
+// A radiograph's body: line integrals of at least 0.2 (10 mm of water at 0.02 /mm); at most
+// this share of it may be shown white (above 95 % of the window).
+constexpr double kThickLineIntegral = 0.2, kMaxWhiteFraction = 0.2;
 
 struct Entry {
   std::string label, source;
@@ -45,11 +48,13 @@ std::vector<Entry> entries() {
   LoadOptions cthead;
   cthead.spacing = glm::dvec3(1.0, 1.0, 2.0);  // CThead.info: aspect 1:1:2
   // CThead's slices run from the top of the head, LIDC2's rows from posterior (README
-  // "Orientation"): their files say neither, so the gallery gives them as a user would.
+  // "Orientation"): their files say neither, so the gallery gives them as a user would; so too
+  // headsq, whose vtk.js direction is a 30° turn about z with no patient meaning (its rows
+  // run from posterior and its slices from the top: the face shows in the anterior DVR).
   return {{"CThead", (kVolumes / "CThead").string(), cthead, "LPI"},
           {"CT_AVM", (kVolumes / "CT_AVM.nii.gz").string(), {}},
           {"LIDC2", (kVolumes / "LIDC2.vti").string(), {}, "LAS"},
-          {"headsq", (kVolumes / "headsq.vti").string(), {}},
+          {"headsq", (kVolumes / "headsq.vti").string(), {}, "LAI"},
           {"spm152", (kVolumes / "spm152.nii.gz").string(), {}},
           {"spmMotor", (kVolumes / "spmMotor.nii.gz").string(), {}},
           {"PET", (kVolumes / "spm12_OldNorm" / "PET.nii").string(), {}},
@@ -145,8 +150,9 @@ double beadContrast(const Image& shown, glm::dvec2 c, double r) {
 
 TEST(Gallery, DefaultRenderingsAndRadiographsOfEveryVolumeShowTheirStructure) {
   // Every volume's default DVR, MIP, MinIP, additive image and radiograph pair: ≥ 15 % of the
-  // object's pixels between 5 % and 95 % of the range, the object 3..97 % of the frame, and
-  // the phantom's beads at least kMinBeadContrast above their surroundings in the radiographs.
+  // object's pixels between 5 % and 95 % of the range, the object 3..97 % of the frame, at most
+  // kMaxWhiteFraction of a radiograph's body white, and the phantom's beads at least
+  // kMinBeadContrast above their surroundings in the radiographs.
   if (!fs::is_directory(kVolumes)) GTEST_SKIP() << "no shared data at " << kVolumes;
   const auto list = entries();
   Sheet sheet(static_cast<int>(list.size()));
@@ -197,27 +203,38 @@ TEST(Gallery, DefaultRenderingsAndRadiographsOfEveryVolumeShowTheirStructure) {
     auto drr = xray::DrrRenderer::create(*vol, *g, opts);
     ASSERT_TRUE(drr) << drr.error().str();
     const double thetas[2] = {0.0, 6.0};
-    Image shots[2];
-    for (int k = 0; k < 2; ++k)
-      shots[k] = xray::radiographFromLineIntegral(drr->render(thetas[k]),
-                                                  xray::RadiographMode::kAttenuation);
+    Image shots[2], integrals[2];
+    for (int k = 0; k < 2; ++k) {
+      integrals[k] = drr->render(thetas[k]);
+      shots[k] = xray::radiographFromLineIntegral(integrals[k], xray::RadiographMode::kDensity);
+    }
     const Image* both[] = {&shots[0], &shots[1]};
-    const auto win = xray::defaultRadiographWindow(both, xray::RadiographMode::kAttenuation);
+    const auto win = xray::defaultRadiographWindow(both, xray::RadiographMode::kDensity);
     EXPECT_FALSE(win.degenerate);
     for (int k = 0; k < 2; ++k) {
       Image shown = shots[k];
+      // The object: rays through at least kThickLineIntegral (10 mm of water), so that the
+      // thin streaks and noise in the air around a CT do not count as the body.
       std::vector<bool> object(shown.pixels.size());
+      std::size_t thick = 0, white = 0;
       for (std::size_t i = 0; i < shown.pixels.size(); ++i) {
-        object[i] = shown.pixels[i] > 1e-6f;
+        object[i] = integrals[k].pixels[i] >= kThickLineIntegral;
         shown.pixels[i] = static_cast<float>(
             std::clamp((shown.pixels[i] - win.lo) / (win.hi - win.lo), 0.0, 1.0));
+        thick += object[i] ? 1 : 0;
+        white += object[i] && shown.pixels[i] > 0.95f ? 1 : 0;
       }
       const Measure ms = measure(shown.pixels, object);
-      std::printf("[gallery] %s radiograph %g deg: object %.0f %% of the frame, %.0f %% mid\n",
-                  e.label.c_str(), thetas[k], 100 * ms.objectFraction, 100 * ms.midFraction);
+      const double whiteFraction = thick ? static_cast<double>(white) / thick : 0.0;
+      std::printf(
+          "[gallery] %s radiograph %g deg: object %.0f %% of the frame, %.0f %% mid, %.0f %% "
+          "white\n",
+          e.label.c_str(), thetas[k], 100 * ms.objectFraction, 100 * ms.midFraction,
+          100 * whiteFraction);
       EXPECT_GE(ms.objectFraction, 0.03);
       EXPECT_LE(ms.objectFraction, 0.97);
       EXPECT_GE(ms.midFraction, 0.15);
+      EXPECT_LE(whiteFraction, kMaxWhiteFraction);
       if (e.source.starts_with("phantom:")) {
         auto ph = makeHeadPhantom(vol->dims());
         ASSERT_TRUE(ph);

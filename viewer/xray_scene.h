@@ -41,7 +41,7 @@ struct XraySceneParams {
   int rockFrames = 9;
   double rockPeriodS = 4.0;  // one sweep forth and back
   xray::DrrOptions drr;
-  xray::RadiographMode radiograph = xray::RadiographMode::kAttenuation;
+  xray::RadiographMode radiograph = xray::RadiographMode::kDensity;
   // Radiograph values lo..hi shown black..white, the same for every frame (no flicker in
   // the motion cue); absent: percentiles 30 and 99.8 of the object's pixels in all the scene's
   // radiographs (xray/drr.h defaultRadiographWindow).

@@ -246,11 +246,12 @@ Image DrrRenderer::render(double thetaDeg) const {
 }
 
 Result<RadiographMode> parseRadiographMode(const std::string& name) {
+  if (name == "density") return RadiographMode::kDensity;
   if (name == "attenuation") return RadiographMode::kAttenuation;
   if (name == "transmission") return RadiographMode::kTransmission;
   if (name == "line-integral") return RadiographMode::kLineIntegral;
-  return badUsage("--mode must be attenuation, transmission or line-integral, not \"" + name +
-                  "\"");
+  return badUsage("--mode must be density, attenuation, transmission or line-integral, not \"" +
+                  name + "\"");
 }
 
 Image radiographFromLineIntegral(const Image& li, RadiographMode mode, double scale) {
@@ -259,10 +260,98 @@ Image radiographFromLineIntegral(const Image& li, RadiographMode mode, double sc
     const double v = p;
     p = static_cast<float>(mode == RadiographMode::kAttenuation    ? -std::expm1(-v)
                            : mode == RadiographMode::kTransmission ? std::exp(-v)
+                           : mode == RadiographMode::kDensity      ? v
                                                                    : v * scale);
   }
   return out;
 }
+
+namespace {
+
+// A pixel's line integral from its value in a display mode.
+double lineIntegralOf(double v, RadiographMode mode) {
+  switch (mode) {
+    case RadiographMode::kAttenuation:
+      return -std::log1p(-std::min(v, 1.0 - 1e-12));
+    case RadiographMode::kTransmission:
+      return -std::log(std::max(v, 1e-300));
+    case RadiographMode::kDensity:
+    case RadiographMode::kLineIntegral:
+      break;
+  }
+  return v;
+}
+
+// Air around a body is rarely empty: CT streaks, noise and the table give thin line integrals
+// over much of the frame, and counted as the object they pull the window's low end into the
+// air and leave the body white. Otsu's threshold on the line integrals splits them off when
+// the two classes are far apart (the thin class's mean under kThinRatio of the thick one's)
+// and the thick one has a mode of its own; a single body with a continuum of path lengths (a
+// sphere's disc, a vessel tree) is not split.
+void dropThinPixels(std::vector<float>& object, RadiographMode mode, RadiographWindow& w) {
+  constexpr int kBins = 256;
+  constexpr double kThinRatio = 0.15, kMinThick = 0.05, kValleyRatio = 2.0;
+  std::vector<double> li(object.size());
+  double top = 0;
+  for (std::size_t i = 0; i < object.size(); ++i) {
+    li[i] = lineIntegralOf(object[i], mode);
+    if (std::isfinite(li[i])) top = std::max(top, li[i]);
+  }
+  if (!(top > 0)) return;
+  std::vector<double> count(kBins, 0.0), sum(kBins, 0.0);
+  for (const double l : li) {
+    if (!std::isfinite(l)) continue;
+    const int b = std::clamp(static_cast<int>(l / top * kBins), 0, kBins - 1);
+    count[b] += 1;
+    sum[b] += l;
+  }
+  double n = 0, total = 0;
+  for (int b = 0; b < kBins; ++b) {
+    n += count[b];
+    total += sum[b];
+  }
+  double n0 = 0, s0 = 0, best = -1, lowMean = 0, highMean = 0;
+  int cutBin = 0;
+  for (int t = 0; t + 1 < kBins; ++t) {
+    n0 += count[t];
+    s0 += sum[t];
+    if (n0 <= 0 || n0 >= n) continue;
+    const double m0 = s0 / n0, m1 = (total - s0) / (n - n0);
+    const double v = n0 * (n - n0) * (m1 - m0) * (m1 - m0);
+    if (v > best) {
+      best = v;
+      cutBin = t + 1;
+      lowMean = m0;
+      highMean = m1;
+    }
+  }
+  if (!(best > 0) || lowMean >= kThinRatio * highMean) return;
+  // Two modes, not one long tail (a vessel map's thin rays fall off steadily): the thick
+  // class's peak of the smoothed counts (looked for beyond the smoothing's reach of the thin
+  // class) stands ≥ kValleyRatio above the valley before it.
+  constexpr int kHalf = 4;
+  std::vector<double> smooth(kBins, 0.0);
+  for (int b = 0; b < kBins; ++b) {
+    const int a = std::max(0, b - kHalf), z = std::min(kBins - 1, b + kHalf);
+    for (int i = a; i <= z; ++i) smooth[b] += count[i] / (z - a + 1);
+  }
+  const int from = std::min(kBins - 1, cutBin + kHalf);
+  const int peak =
+      static_cast<int>(std::max_element(smooth.begin() + from, smooth.end()) - smooth.begin());
+  const double valley =
+      *std::min_element(smooth.begin() + std::max(0, cutBin - 8), smooth.begin() + peak + 1);
+  if (!(smooth[peak] >= kValleyRatio * valley)) return;
+  const double cut = cutBin * top / kBins;
+  std::vector<float> thick;
+  thick.reserve(object.size());
+  for (std::size_t i = 0; i < object.size(); ++i)
+    if (li[i] >= cut) thick.push_back(object[i]);
+  if (static_cast<double>(thick.size()) < kMinThick * static_cast<double>(object.size())) return;
+  w.bodyFraction = static_cast<double>(thick.size()) / static_cast<double>(object.size());
+  object = std::move(thick);
+}
+
+}  // namespace
 
 RadiographWindow defaultRadiographWindow(std::span<const Image* const> images,
                                          RadiographMode mode) {
@@ -282,6 +371,8 @@ RadiographWindow defaultRadiographWindow(std::span<const Image* const> images,
     w.degenerate = true;
     return w;
   }
+  w.bodyFraction = 1.0;
+  dropThinPixels(object, mode, w);
   auto at = [&](double q) {
     const auto it = object.begin() + static_cast<std::ptrdiff_t>(q * (object.size() - 1));
     std::nth_element(object.begin(), it, object.end());

@@ -100,7 +100,9 @@ class DrrRenderer {
 
 // How a line-integral image becomes a displayable radiograph in [0, 1].
 enum class RadiographMode {
-  kAttenuation,   // 1 − exp(−∫μ): dense matter bright, as radiographs are read
+  kDensity,       // ∫μ through the display window: the log of the detector's signal, as a
+                  // digital radiograph (or film's optical density) shows it; dense matter bright
+  kAttenuation,   // 1 − exp(−∫μ): dense matter bright, but a thick body crowds near 1
   kTransmission,  // exp(−∫μ): the detector's signal I/I0
   kLineIntegral,  // ∫μ·scale, clamped by the writer for integer files
 };
@@ -114,9 +116,14 @@ enum class RadiographMode {
 // window starts inside that crowd: its outer rim goes dark and what lies within it (bone,
 // beads) keeps its contrast. Blank images give 0..1. `degenerate` is set when the object's
 // pixels span less than 1e-3 (or no pixel shows the object): one contrast-free grey.
+// The object's pixels are those of the body: where thin rays through the air around it (CT
+// streaks, noise, a table) make a class of their own, far thinner than the body's, they are
+// left out (Otsu's split of the line integrals); `bodyFraction` is the share of the non-empty
+// pixels kept (1 when nothing was left out).
 struct RadiographWindow {
   double lo = 0.0, hi = 1.0;
   bool degenerate = false;
+  double bodyFraction = 0.0;
 };
 [[nodiscard]] RadiographWindow defaultRadiographWindow(std::span<const volume::Image* const> images,
                                                        RadiographMode mode);

@@ -349,5 +349,60 @@ TEST(Drr, DefaultWindowSpansTheObjectsPixelsAndFlagsDegenerateImages) {
   EXPECT_TRUE(defaultRadiographWindow(t, RadiographMode::kTransmission).degenerate);
 }
 
+TEST(Drr, DefaultWindowLeavesOutTheThinRaysAroundABodyButNotATailOfThinStructure) {
+  // A head CT's frame: 2/3 of it thin streaks in the air (line integrals 0.02..0.4), 1/3 a
+  // body (3..5.5). Counted as the object, the streaks would put the window's low end in the
+  // air; split off (Otsu, two modes far apart) the window spans the body's 30th..99.8th
+  // percentiles. A vessel map's steadily falling tail of thin rays (one mode) is not split,
+  // and neither is a sphere's disc (path lengths from 0 at the rim to the full diameter).
+  Image head(300, 10, 1, 0.0f);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 300; ++x)
+      head.at(x, y, 0) = x < 200 ? 0.02f + 0.38f * static_cast<float>((x * 7 + y * 13) % 200) / 199
+                                 : 3.0f + 2.5f * static_cast<float>(x - 200) / 99.0f;
+  const Image* h[] = {&head};
+  const RadiographWindow w = defaultRadiographWindow(h, RadiographMode::kDensity);
+  EXPECT_FALSE(w.degenerate);
+  EXPECT_NEAR(w.lo, 3.0 + 2.5 * 0.30, 0.05);
+  EXPECT_NEAR(w.hi, 5.5, 0.02);
+  EXPECT_NEAR(w.bodyFraction, 1.0 / 3.0, 0.01);
+  // The same frame shown in attenuation mode: the same pixels are the body.
+  const Image att = radiographFromLineIntegral(head, RadiographMode::kAttenuation);
+  const Image* ha[] = {&att};
+  const RadiographWindow wa = defaultRadiographWindow(ha, RadiographMode::kAttenuation);
+  EXPECT_NEAR(wa.lo, -std::expm1(-(3.0 + 2.5 * 0.30)), 2e-3);
+  EXPECT_NEAR(wa.bodyFraction, 1.0 / 3.0, 0.01);
+
+  Image vessels(400, 1, 1, 0.0f);  // exponential: many thin rays, few thick ones
+  for (int x = 0; x < 400; ++x)
+    vessels.at(x, 0, 0) = static_cast<float>(-0.3 * std::log(1.0 - (x + 0.5) / 400.0));
+  const Image* v[] = {&vessels};
+  EXPECT_EQ(defaultRadiographWindow(v, RadiographMode::kDensity).bodyFraction, 1.0);
+
+  Image disc(101, 101, 1, 0.0f);
+  for (int y = 0; y < 101; ++y)
+    for (int x = 0; x < 101; ++x) {
+      const double r2 = ((x - 50) * (x - 50) + (y - 50) * (y - 50)) / 2500.0;
+      if (r2 < 1) disc.at(x, y, 0) = static_cast<float>(4.0 * std::sqrt(1 - r2));
+    }
+  const Image* d[] = {&disc};
+  EXPECT_EQ(defaultRadiographWindow(d, RadiographMode::kDensity).bodyFraction, 1.0);
+}
+
+TEST(Drr, DensityModeIsTheLineIntegralAndTheDefaultModeName) {
+  // "density" shows ∫μ itself (windowed later); attenuation 1 − e^−L crowds L = 3..6 into
+  // 0.95..0.998 where density keeps them apart.
+  EXPECT_EQ(parseRadiographMode("density").value(), RadiographMode::kDensity);
+  EXPECT_FALSE(parseRadiographMode("dens").has_value());
+  Image li(2, 1, 1, 0.0f);
+  li.at(0, 0, 0) = 3.0f;
+  li.at(1, 0, 0) = 6.0f;
+  const Image d = radiographFromLineIntegral(li, RadiographMode::kDensity);
+  EXPECT_FLOAT_EQ(d.at(0, 0, 0), 3.0f);
+  EXPECT_FLOAT_EQ(d.at(1, 0, 0), 6.0f);
+  const Image a = radiographFromLineIntegral(li, RadiographMode::kAttenuation);
+  EXPECT_LT(a.at(1, 0, 0) - a.at(0, 0, 0), 0.05f);
+}
+
 }  // namespace
 }  // namespace dc::xray

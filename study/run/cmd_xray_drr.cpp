@@ -22,7 +22,7 @@ using namespace dc::xray;
 namespace {
 
 struct DrrOpts {
-  std::string source, geometry, out, sequence, attenuation = "auto", mode = "attenuation", depth;
+  std::string source, geometry, out, sequence, attenuation = "auto", mode = "density", depth;
   std::string window = "auto";
   double theta = 0, step = 0.5, scale = 0.25;
   int binning = 1, threads = 0, widthPx = 512;
@@ -189,7 +189,9 @@ void registerXrayDrr(CLI::App& xray, Action& selected) {
                   "radiograph values shown black..white: auto (percentiles 30 and 99.8 of the "
                   "object's pixels; none in line-integral mode), none or LO,HI")
       ->capture_default_str();
-  sub->add_option("--mode", o->mode, "attenuation (1-exp(-L)), transmission or line-integral");
+  sub->add_option("--mode", o->mode,
+                  "density (L through the window, as digital radiographs are shown; the default), "
+                  "attenuation (1-exp(-L)), transmission (exp(-L)) or line-integral (scale * L)");
   sub->add_option("--scale", o->scale, "line-integral mode: file value = scale * integral")
       ->check(realIn(0, 1e6, Ends::kOpenLow));
   sub->add_option("--depth", o->depth, "8, 16 or float (default: 16, float for .exr)");
