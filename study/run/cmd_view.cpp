@@ -236,7 +236,8 @@ void registerView(Registry& r) {
                   "(planned for the display's parallax budget)")
       ->capture_default_str();
   sub->add_option("--window", o->window,
-                  "X-ray: radiograph values LO,HI shown black to white (default: their range)")
+                  "X-ray: line integrals LO,HI shown black to white (default: percentiles 30 "
+                  "and 99.8 of the body's pixels)")
       ->check(realIn(-1e30, 1e30))
       ->delimiter(',')
       ->expected(2);
