@@ -228,13 +228,16 @@ TEST(Orientation, TheChestStandsFacingTheViewer) {
 }
 
 TEST(Orientation, CTheadHasItsRealShapeWithSpacing) {
-  // --spacing 1,1,2 gives CThead its 256 × 256 × 226 mm box, and the rendered head is twice as
-  // tall for its width as with the default 1,1,1 (it was squashed 2× in depth).
+  // --spacing 1,1,2 gives CThead its 256 × 256 × 226 mm box, and so does its CThead.info with
+  // no option; the rendered head is twice as tall for its width as with 1,1,1 (it was squashed
+  // 2× in depth).
   SKIP_WITHOUT_SHARED();
   const Volume real = open(kCThead);
   const auto [lo, hi] = real.worldBounds();
   EXPECT_NEAR(glm::length(glm::abs(hi - lo) - glm::dvec3(256, 256, 226)), 0.0, 1e-6);
-  const Case squashed{"CThead", {}, "LPI"};
+  const auto [ilo, ihi] = load("CThead").worldBounds();
+  EXPECT_NEAR(glm::length(glm::abs(ihi - ilo) - glm::dvec3(256, 256, 226)), 0.0, 1e-6);
+  const Case squashed{"CThead", glm::dvec3(1, 1, 1), "LPI"};
   const Shape a = shapeOf(mip(real, "CThead", "anterior").image, 0.2f, 0.7f);
   const Shape b = shapeOf(mip(open(squashed), "CThead", "anterior").image, 0.2f, 0.7f);
   const double aspect =

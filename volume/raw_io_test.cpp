@@ -157,6 +157,31 @@ TEST(SliceSeries, GapsWrongSizesAndBadPatternsAreBadInput) {
   EXPECT_EQ(sp.error().exitStatus(), 2);
 }
 
+TEST(SliceSeries, StanfordInfoBesideTheSlicesGivesTheVoxelShape) {
+  // "X:Y:Z shape of each voxel is 1:1:2" in a .info (the Stanford archive's CThead) is the
+  // spacing; --spacing still overrides it; no .info keeps 1,1,1; a shape of 0 or past the
+  // double range is bad input naming the .info file.
+  const auto dir = freshDir("series_info");
+  writeSlices(dir, 4);
+  EXPECT_EQ(openVolume(dir.string()).value().spacing(), glm::dvec3(1, 1, 1));
+  writeFile(dir / "head.info",
+            "Dimensions:\n4 slices of 4 x 4 pixels, voxel grid is rectangular, and X:Y:Z "
+            "shape of each voxel is 1:1:2.5\n");
+  auto v = openVolume(dir.string());
+  ASSERT_TRUE(v) << v.error().str();
+  EXPECT_EQ(v->spacing(), glm::dvec3(1, 1, 2.5));
+  LoadOptions opts;
+  opts.spacing = glm::dvec3(0.5, 0.5, 0.5);
+  EXPECT_EQ(openVolume(dir.string(), opts).value().spacing(), glm::dvec3(0.5, 0.5, 0.5));
+  for (const std::string& bad : {std::string("0:1:2"), "1:1:" + std::string(400, '9')}) {
+    writeFile(dir / "head.info", "X:Y:Z shape of each voxel is " + bad + "\n");
+    auto b = openVolume(dir.string());
+    ASSERT_FALSE(b) << bad;
+    EXPECT_EQ(b.error().exitStatus(), 2);
+    EXPECT_NE(b.error().file.find("head.info"), std::string::npos) << b.error().str();
+  }
+}
+
 TEST(SliceSeries, EndianGuessPrefersTheSmoothReading) {
   // A smooth ramp is recognised in either byte order.
   const std::string big = shorts(256, 3, true), little = shorts(256, 3, false);

@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <regex>
 
 #include "volume/base/format.h"
 #include "volume/header_fields.h"
 #include "volume/raw_io.h"
+#include "volume/volume_geometry.h"
 
 namespace dc::volume {
 namespace {
@@ -168,6 +172,31 @@ Result<Volume> readHeaderlessSlices(const std::vector<std::string>& files,
                              (unsigned long long)*size));
 }
 
+// The Stanford volume archive's `.info` beside headerless slices states the voxels' shape
+// ("X:Y:Z shape of each voxel is 1:1:2", CThead): taken as the spacing in mm (the archive
+// gives no unit; the aspect is what matters to a rendering). nullopt when no .info says it.
+Result<std::optional<glm::dvec3>> infoVoxelShape(const std::string& folder) {
+  static const std::regex kShape(
+      R"(X\s*:\s*Y\s*:\s*Z\s+shape\s+of\s+each\s+voxel\s+is\s+([0-9]*\.?[0-9]+)\s*:\s*)"
+      R"(([0-9]*\.?[0-9]+)\s*:\s*([0-9]*\.?[0-9]+))",
+      std::regex::icase);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (e.path().extension() != ".info" || !e.is_regular_file(ec)) continue;
+    auto text = readTextFile(e.path().string());
+    if (!text) return std::unexpected(text.error());
+    std::smatch m;
+    if (!std::regex_search(*text, m, kShape)) continue;
+    // strtod, not stod: a digit string past the double range gives inf (refused below).
+    const auto num = [&](int k) { return std::strtod(m[k].str().c_str(), nullptr); };
+    const glm::dvec3 shape(num(1), num(2), num(3));
+    auto ok = checkSpacing(shape, e.path().string(), "the voxel shape");
+    if (!ok) return std::unexpected(ok.error());
+    return shape;
+  }
+  return std::optional<glm::dvec3>{};
+}
+
 }  // namespace
 
 Result<Volume> readSliceFolder(const std::string& folder, const LoadOptions&) {
@@ -181,7 +210,11 @@ Result<Volume> readSliceFolder(const std::string& folder, const LoadOptions&) {
   }
   auto files = numberedFiles(folder);
   if (!files) return std::unexpected(files.error());
-  return readHeaderlessSlices(*files, folder);
+  auto shape = infoVoxelShape(folder);
+  if (!shape) return std::unexpected(shape.error());
+  auto vol = readHeaderlessSlices(*files, folder);
+  if (vol && *shape) vol->setWorldFromVoxel(withSpacing(vol->worldFromVoxel(), **shape));
+  return vol;
 }
 
 Result<Volume> readSlicePattern(const std::string& pattern) {
