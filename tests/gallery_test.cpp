@@ -45,13 +45,12 @@ struct Entry {
 };
 
 std::vector<Entry> entries() {
-  LoadOptions cthead;
-  cthead.spacing = glm::dvec3(1.0, 1.0, 2.0);  // CThead.info: aspect 1:1:2
+  // CThead's 1:1:2 voxel shape comes from its CThead.info, as with no option.
   // CThead's slices run from the top of the head, LIDC2's rows from posterior (README
   // "Orientation"): their files say neither, so the gallery gives them as a user would; so too
   // headsq, whose vtk.js direction is a 30° turn about z with no patient meaning (its rows
   // run from posterior and its slices from the top: the face shows in the anterior DVR).
-  return {{"CThead", (kVolumes / "CThead").string(), cthead, "LPI"},
+  return {{"CThead", (kVolumes / "CThead").string(), {}, "LPI"},
           {"CT_AVM", (kVolumes / "CT_AVM.nii.gz").string(), {}},
           {"LIDC2", (kVolumes / "LIDC2.vti").string(), {}, "LAS"},
           {"headsq", (kVolumes / "headsq.vti").string(), {}, "LAI"},
