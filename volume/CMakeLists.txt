@@ -4,3 +4,6 @@ target_link_libraries(dc_volume PRIVATE ${CMAKE_DL_LIBS})
 # OpenImageIO is loaded with dlopen from the image module (volume/image_module/).
 target_compile_definitions(dc_volume PRIVATE DC_MODULE_DIR="${DEPTHCUE_MODULE_DIR}")
 add_dependencies(dc_volume dc_image_oiio)
+# The packet ray march gives the scalar march's bits: no FMA contraction where the scalar
+# code multiplies and adds (its AVX2+FMA target comes from a pragma, never from the flags).
+set_source_files_properties(ray_packet_avx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

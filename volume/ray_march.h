@@ -273,13 +273,12 @@ class RayMarch {
       }
       return kDvr && stopEarly && acc.a >= s_.termination;
     };
-    // Samples [kBegin, kEnd): the position is stepped, re-anchored at each cell.
+    // Samples [kBegin, kEnd), each placed from its index (not stepped), so the packet march
+    // (ray_packet.h) places its samples bit for bit where this one does.
     const auto run = [&]<bool kIn>(int kBegin, int kEnd) DC_HOT_INLINE_LAMBDA {
-      float t = r.tEnter + (static_cast<float>(kBegin) + 0.5f) * dt;
-      glm::vec3 p = r.originVoxel + r.dirVoxel * t;
-      const glm::vec3 dp = r.dirVoxel * dt;
-      for (int k = kBegin; k < kEnd; ++k, t += dt, p += dp) {
-        if (step.template operator()<kIn>(p, t, 1.0f, k)) return true;
+      for (int k = kBegin; k < kEnd; ++k) {
+        const float t = r.tEnter + (static_cast<float>(k) + 0.5f) * dt;
+        if (step.template operator()<kIn>(r.originVoxel + r.dirVoxel * t, t, 1.0f, k)) return true;
       }
       return false;
     };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 #include <time.h>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "volume/base/parallel_for.h"
 #include "volume/depth_cues.h"
 #include "volume/ray_march.h"
+#include "volume/ray_packet.h"
 
 namespace dc::volume {
 namespace {
@@ -55,21 +57,31 @@ struct TileWork {
   const Volume& volume;
   const detail::MarchSetup& setup;
   Image& image;
+  detail::PacketMarch packet;  // null: the scalar march
 };
 
-// Renders tiles [tileBegin, tileEnd) on worker `thread`.
+// Renders tiles [tileBegin, tileEnd) on worker `thread`; counts into locals (the workers'
+// totals share cache lines otherwise) and adds them once at the end.
 template <class T, CompositeMode kMode, bool kHooked>
 void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
-                 detail::MarchCounters& counters, std::int64_t& rays) {
+                 detail::MarchCounters& totals, std::int64_t& rayTotal) {
+  detail::MarchCounters counters;
+  std::int64_t rays = 0;
   const VoxelSampler<T> sampler(w.volume);
   const detail::RayMarch<T, kMode, kHooked> march(w.setup, sampler);
   const Frame& f = w.frame;
   const int tilesX = (f.width + kTile - 1) / kTile;
   const glm::dvec4 bg = f.background;
+  // A tile row's rays, marched one by one or in packets (kHooked: always one by one).
+  detail::RayInput inputs[kTile];
+  glm::vec4 accs[kTile];
+  int hitX[kTile];
   for (int tile = tileBegin; tile < tileEnd; ++tile) {
     const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+    const int x1 = std::min(x0 + kTile, f.width);
     for (int py = y0; py < std::min(y0 + kTile, f.height); ++py) {
-      for (int px = x0; px < std::min(x0 + kTile, f.width); ++px) {
+      int hits = 0;
+      for (int px = x0; px < x1; ++px) {
         // Camera::rayThroughPixel at the pixel centre, without a matrix inverse per pixel.
         const double ndcX = 2.0 * (px + 0.5) / f.width - 1.0;
         const double ndcY = 1.0 - 2.0 * (py + 0.5) / f.height;
@@ -81,7 +93,8 @@ void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
         const glm::dvec3 ov(f.voxelFromWorld * glm::dvec4(nearW, 1.0));
         const glm::dvec3 dv(f.voxelFromWorld * glm::dvec4(dir, 0.0));
         double t0 = 0.0, t1 = reach;
-        glm::vec4 acc(0.0f);
+        glm::vec4& acc = accs[px - x0];
+        acc = glm::vec4(0.0f);
         if constexpr (kHooked) {
           if (w.setup.hooks->beginRay) w.setup.hooks->beginRay(px, py, thread);
         }
@@ -99,12 +112,26 @@ void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
                                     .px = px,
                                     .py = py,
                                     .thread = thread};
-          acc = march.run(in, counters);
           ++rays;
+          if (!kHooked && w.packet) {
+            inputs[hits] = in;
+            hitX[hits++] = px - x0;
+          } else {
+            acc = march.run(in, counters);
+          }
         }
         if constexpr (kHooked) {
           if (w.setup.hooks->endRay) w.setup.hooks->endRay(px, py, thread, acc);
         }
+      }
+      for (int i = 0; i < hits; i += detail::kPacketLanes) {
+        const int n = std::min(detail::kPacketLanes, hits - i);
+        glm::vec4 out[detail::kPacketLanes];
+        w.packet(w.setup, w.volume, inputs + i, n, out, counters);
+        for (int l = 0; l < n; ++l) accs[hitX[i + l]] = out[l];
+      }
+      for (int px = x0; px < x1; ++px) {
+        const glm::vec4& acc = accs[px - x0];
         // Over the background (RenderSettings: straight RGBA out).
         const double a = acc.a + (1.0 - acc.a) * bg.a;
         const glm::dvec3 p = glm::dvec3(acc) + (1.0 - acc.a) * bg.a * glm::dvec3(bg);
@@ -117,6 +144,9 @@ void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
       }
     }
   }
+  totals.samples += counters.samples;
+  totals.skippedCells += counters.skippedCells;
+  rayTotal += rays;
 }
 
 using TileFn = void (*)(const TileWork&, int, int, int, detail::MarchCounters&, std::int64_t&);
@@ -176,6 +206,31 @@ Result<void> checkSettings(const Camera& camera, const RenderSettings& s) {
 }
 
 }  // namespace
+
+std::string_view toString(RayIsa isa) {
+  return isa == RayIsa::kAvx2 ? "avx2" : "scalar";
+}
+
+std::optional<RayIsa> parseRayIsa(std::string_view s) {
+  if (s == "scalar") return RayIsa::kScalar;
+  if (s == "avx2") return RayIsa::kAvx2;
+  return std::nullopt;
+}
+
+bool isaSupported(RayIsa isa) {
+  return isa == RayIsa::kScalar || detail::cpuHasAvx2();
+}
+
+RayIsa defaultRayIsa() {
+  static const RayIsa isa = [] {
+    const char* env = std::getenv("DEPTHCUE_ISA");
+    if (env && *env) {
+      if (const auto forced = parseRayIsa(env); forced && isaSupported(*forced)) return *forced;
+    }
+    return isaSupported(RayIsa::kAvx2) ? RayIsa::kAvx2 : RayIsa::kScalar;
+  }();
+  return isa;
+}
 
 RayCaster::RayCaster(const Volume& volume, TransferFunction tf, int threads)
     : volume_(volume), grid_(volume, threads), range_(volume.valueRange()) {
@@ -259,28 +314,37 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       .hooks = &hooks};
 
   Image image(camera.width, camera.height, 4);
-  const TileWork work{frame, volume_, setup, image};
+  const bool packets = !hooks.any() && isa_ == RayIsa::kAvx2;
+  const TileWork work{frame, volume_, setup, image,
+                      packets ? detail::packetMarchAvx2(volume_.type(), settings.mode,
+                                                        settings.classification, volume_)
+                              : nullptr};
   const TileFn fn = hooks.any() ? pickType<true>(volume_.type(), settings.mode)
                                 : pickType<false>(volume_.type(), settings.mode);
   const int tiles = ((camera.width + kTile - 1) / kTile) * ((camera.height + kTile - 1) / kTile);
   const int threads = parallelWorkers(tiles, settings.threads);
-  std::vector<detail::MarchCounters> counters(threads);
-  std::vector<std::int64_t> rays(threads, 0);
-  std::vector<double> cpu(threads, 0.0);
+  // One cache line per worker: totals written by two cores must not share one.
+  struct alignas(64) WorkerTotals {
+    detail::MarchCounters counters;
+    std::int64_t rays = 0;
+    double cpuMs = 0;
+  };
+  std::vector<WorkerTotals> totals(threads);
   // One tile per chunk: tiles that miss the volume cost nearly nothing, so hand them out one
   // at a time.
   parallelFor(tiles, settings.threads, [&](std::int64_t begin, std::int64_t end, int t) {
     const double c0 = threadCpuMs();
-    fn(work, static_cast<int>(begin), static_cast<int>(end), t, counters[t], rays[t]);
-    cpu[t] += threadCpuMs() - c0;
+    WorkerTotals& mine = totals[t];
+    fn(work, static_cast<int>(begin), static_cast<int>(end), t, mine.counters, mine.rays);
+    mine.cpuMs += threadCpuMs() - c0;
   });
   if (stats) {
     *stats = {};
-    for (int t = 0; t < threads; ++t) {
-      stats->rays += rays[t];
-      stats->samples += counters[t].samples;
-      stats->skippedCells += counters[t].skippedCells;
-      stats->cpuMilliseconds += cpu[t];
+    for (const WorkerTotals& w : totals) {
+      stats->rays += w.rays;
+      stats->samples += w.counters.samples;
+      stats->skippedCells += w.counters.skippedCells;
+      stats->cpuMilliseconds += w.cpuMs;
     }
     stats->milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <utility>
 
 #include <glm/glm.hpp>
@@ -98,6 +100,19 @@ struct RenderStats {
   double cpuMilliseconds = 0;  // CPU time of the worker threads, summed (less noisy)
 };
 
+// Which march renders hook-free frames: the scalar one (the reference and the fallback) or
+// packets of 8 rays in AVX2+FMA lanes. Hooks always take the scalar march; so do
+// pre-classification and CPUs without AVX2+FMA.
+enum class RayIsa { kScalar, kAvx2 };
+[[nodiscard]] std::string_view toString(RayIsa isa);
+// "scalar" or "avx2"; nullopt otherwise.
+[[nodiscard]] std::optional<RayIsa> parseRayIsa(std::string_view s);
+// Whether this CPU runs the march (__builtin_cpu_supports).
+[[nodiscard]] bool isaSupported(RayIsa isa);
+// What a new RayCaster uses: the environment's DEPTHCUE_ISA (scalar|avx2) where set and
+// supported, the fastest supported one otherwise.
+[[nodiscard]] RayIsa defaultRayIsa();
+
 // Holds the per-volume acceleration structure (built once) and the per-transfer-function
 // cell visibility (rebuilt when the transfer function changes). The volume must outlive it.
 class RayCaster {
@@ -116,12 +131,17 @@ class RayCaster {
   // Bytes held beyond the volume itself (min-max grid and tables).
   [[nodiscard]] std::size_t extraBytes() const;
 
+  // Forces a march (benches, tests); one this CPU lacks falls back to the scalar march.
+  void setIsa(RayIsa isa) { isa_ = isa; }
+  [[nodiscard]] RayIsa isa() const { return isa_; }
+
  private:
   const Volume& volume_;
   TransferFunction tf_;
   MinMaxGrid grid_;
   std::vector<std::uint8_t> visible_;  // per cell, for tf_
   std::array<double, 2> range_{0, 1};
+  RayIsa isa_ = defaultRayIsa();
 };
 
 // One-shot convenience: builds a RayCaster and renders.

@@ -39,6 +39,13 @@ class TfTable {
   [[nodiscard]] bool anyVisible(float storedLo, float storedHi) const;
   [[nodiscard]] double stepRatio() const { return stepRatio_; }
   [[nodiscard]] float physical(float stored) const { return stored * slope_ + intercept_; }
+  // The tables as flat premultiplied RGBA floats (4 per entry, one padding entry) and the
+  // index mapping, for the packet ray march's gathers.
+  [[nodiscard]] const float* correctedData() const { return &corrected_.front().x; }
+  [[nodiscard]] const float* referenceData() const { return &reference_.front().x; }
+  [[nodiscard]] float indexScale() const { return indexScale_; }
+  [[nodiscard]] float indexBias() const { return indexBias_; }
+  [[nodiscard]] float maxIndex() const { return maxIndex_; }
 
  private:
   [[nodiscard]] DC_HOT_INLINE glm::vec4 lerp(const std::vector<glm::vec4>& t, float index) const {
