@@ -1,7 +1,9 @@
 // depthcue render and bench raycast driven as a user would.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 
@@ -109,6 +111,32 @@ TEST(RenderCli, BenchRaycastSmall) {
     if (!row["reference"].get<bool>()) steps.insert(row["step"].get<double>());
   }
   EXPECT_EQ(steps, (std::set<double>{0.5, 1.0})) << r.out;
+}
+
+// Rows per march and thread count, each beside its speed-up over the first combination and
+// the same error (the marches agree); an unknown march is refused in one line, exit 2.
+TEST(RenderCli, BenchRaycastMarchesAndThreads) {
+  auto r = runCommand(exe() +
+                      " bench raycast --size 24 --width 32 --frames 1 --steps 1 --ct none"
+                      " --threads 1,2 --isa scalar,avx2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::set<std::pair<std::string, int>> combos;
+  std::map<std::string, double> rmseOf;  // per case, the first combination's error
+  for (const auto& row : j["rows"]) {
+    if (row["reference"].get<bool>()) continue;
+    combos.insert({row["isa"].get<std::string>(), row["threads"].get<int>()});
+    EXPECT_GT(row["speedup"].get<double>(), 0.0) << row.dump();
+    const std::string key =
+        row["coverage"].get<std::string>() + (row["shading"].get<bool>() ? "s" : "u");
+    if (!rmseOf.contains(key)) rmseOf[key] = row["rmse"].get<double>();
+    EXPECT_NEAR(row["rmse"].get<double>(), rmseOf[key], 1e-9) << row.dump();
+  }
+  EXPECT_EQ(combos.size(), 4u) << r.out;
+  r = runCommand(exe() + " bench raycast --size 24 --width 32 --frames 1 --ct none --isa sse9");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--isa"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // depthcue bench raycast: the CPU ray caster's error against its own 1/8-voxel reference
 // beside the median run time and peak memory, per step, shading and image coverage, on the
-// head phantom (8-bit, as in the VTK comparison) and a real CT when one can be read.
+// head phantom (8-bit, as in the VTK comparison) and a real CT when one can be read; rows per
+// march (scalar, AVX2 packets) and thread count, and with --grid the cost growth over volume
+// and image sizes.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,18 +25,30 @@ namespace dc::study::cli::bench {
 using namespace dc::volume;
 namespace {
 
-constexpr double kAzimuth = 30.0, kElevation = 20.0, kFov = 30.0, kRefStep = 0.125;
+constexpr double kAzimuth = 30.0, kElevation = 20.0, kFov = 30.0;
 
 struct BenchOpts {
-  int size = 256;
-  int width = 512;
+  std::vector<int> sizes{256};
+  std::vector<int> widths{512};
   int frames = 5;
-  int threads = 2;
+  std::vector<int> threads{2};
+  std::vector<std::string> isas{std::string(toString(defaultRayIsa()))};
   std::vector<double> steps{1.0, 0.5, 0.25};
+  double refStep = 0.125;
+  bool grid = false;
   std::string ct = "auto";
   std::string exportDir;
   bool json = false;
 };
+
+// --grid: the cost growth table (issue 16 item 3) at one step against a 1/4-voxel reference.
+void applyGrid(BenchOpts& o) {
+  o.sizes = {128, 256, 512};
+  o.widths = {256, 512, 1024};
+  o.steps = {1.0};
+  o.refStep = 0.25;
+  o.frames = std::min(o.frames, 3);
+}
 
 struct Dataset {
   std::string name;
@@ -47,6 +61,9 @@ struct Row {
   bool shading;
   double step, rmse, max, ms, cpuMs, peakMiB;
   std::int64_t samples;
+  int width = 0, threads = 0;
+  std::string isa;
+  double speedup = 1;  // the first march/thread combination's time over this row's
 };
 
 // The head phantom re-quantised to 8 bits (HU = 3500/255·u8 − 1000), the VTK target's type.
@@ -68,10 +85,12 @@ Result<Volume> headU8(int n) {
 
 std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& notes) {
   std::vector<Dataset> out;
-  if (auto h = headU8(o.size)) {
-    out.push_back({strf("head%d-u8", o.size), std::move(*h), *TransferFunction::preset("phantom")});
-  } else {
-    notes.push_back("head phantom: " + h.error().str());
+  for (int size : o.sizes) {
+    if (auto h = headU8(size)) {
+      out.push_back({strf("head%d-u8", size), std::move(*h), *TransferFunction::preset("phantom")});
+    } else {
+      notes.push_back("head phantom: " + h.error().str());
+    }
   }
   std::string ct = o.ct;
   if (ct == "auto") ct = "../shared/data/volumes/CThead";
@@ -190,49 +209,64 @@ nlohmann::json cameraJson(const Volume& v, const Camera& cam) {
 
 void printTable(const std::vector<Row>& rows, const BenchOpts& o) {
   std::printf(
-      "CPU ray caster, %dx%d, %d threads, median of %d frames; error vs %g-voxel "
-      "reference on [0,1] RGB\n",
-      o.width, o.width, o.threads, o.frames, kRefStep);
-  std::printf("%-14s %-5s %-5s %-6s %-9s %-9s %-10s %-9s %-9s %s\n", "dataset", "cover", "shade",
-              "step", "RMSE", "max", "median ms", "CPU ms", "peak MiB", "samples/ray");
+      "CPU ray caster, median of %d frames; error vs %g-voxel reference on [0,1] RGB; "
+      "x first: the first march/threads combination's time over the row's\n",
+      o.frames, o.refStep);
+  std::printf("%-14s %-5s %-5s %-5s %-6s %-3s %-6s %-9s %-9s %-10s %-9s %-7s %-9s %s\n", "dataset",
+              "image", "cover", "shade", "isa", "thr", "step", "RMSE", "max", "median ms", "CPU ms",
+              "x first", "peak MiB", "samples/ray");
   for (const Row& r : rows) {
-    std::printf("%-14s %-5s %-5s %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-9.0f %lld\n",
-                r.dataset.c_str(), r.coverage.c_str(), r.shading ? "on" : "off", r.step, r.rmse,
-                r.max, r.ms, r.cpuMs, r.peakMiB, static_cast<long long>(r.samples));
+    std::printf(
+        "%-14s %-5d %-5s %-5s %-6s %-3d %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-7.2f %-9.0f %lld\n",
+        r.dataset.c_str(), r.width, r.coverage.c_str(), r.shading ? "on" : "off", r.isa.c_str(),
+        r.threads, r.step, r.rmse, r.max, r.ms, r.cpuMs, r.speedup, r.peakMiB,
+        static_cast<long long>(r.samples));
   }
 }
 
-// Renders one case: the reference, then each step timed over o.frames frames.
-Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam, double cov,
-                       bool shading, const BenchOpts& o, std::vector<Row>& rows,
-                       nlohmann::json& exportCases) {
+// Renders one case: the reference, then each step timed over o.frames frames for every
+// march and thread count asked for.
+Result<void> benchCase(const Dataset& d, RayCaster& rc, const Camera& cam, double cov, bool shading,
+                       const BenchOpts& o, std::vector<Row>& rows, nlohmann::json& exportCases) {
   const std::string covName = cov < 0.5 ? "1/5" : "2/3";
+  const int maxThreads = *std::max_element(o.threads.begin(), o.threads.end());
   RenderSettings s;
   s.shading = shading;
-  s.threads = o.threads;
-  s.sampleStep = kRefStep;
+  s.threads = maxThreads;
+  s.sampleStep = o.refStep;
   s.terminationOpacity = 1.0;
   RenderStats st;
+  rc.setIsa(defaultRayIsa());
   auto ref = rc.render(cam, s, {}, &st);
   if (!ref) return std::unexpected(ref.error());
-  rows.push_back({d.name, covName, shading, kRefStep, 0, 0, st.milliseconds, st.cpuMilliseconds,
-                  peakRssMiB(), st.samples / std::max<std::int64_t>(1, st.rays)});
+  rows.push_back({d.name, covName, shading, o.refStep, 0, 0, st.milliseconds, st.cpuMilliseconds,
+                  peakRssMiB(), st.samples / std::max<std::int64_t>(1, st.rays), cam.width,
+                  maxThreads, std::string(toString(rc.isa()))});
   s.terminationOpacity = RenderSettings{}.terminationOpacity;
   for (double step : o.steps) {
     s.sampleStep = step;
-    std::vector<double> ms, cpu;
-    Result<Image> im = Image{};
-    for (int f = 0; f < o.frames; ++f) {
-      im = rc.render(cam, s, {}, &st);
-      if (!im) return std::unexpected(im.error());
-      ms.push_back(st.milliseconds);
-      cpu.push_back(st.cpuMilliseconds);
+    double firstMs = 0;
+    for (const std::string& isaName : o.isas) {
+      rc.setIsa(*parseRayIsa(isaName));
+      for (int threads : o.threads) {
+        s.threads = threads;
+        std::vector<double> ms, cpu;
+        Result<Image> im = Image{};
+        for (int f = 0; f < o.frames; ++f) {
+          im = rc.render(cam, s, {}, &st);
+          if (!im) return std::unexpected(im.error());
+          ms.push_back(st.milliseconds);
+          cpu.push_back(st.cpuMilliseconds);
+        }
+        auto e = compareRgb(*im, *ref);
+        if (!e) return std::unexpected(e.error());
+        const double median = upperMedian(ms);
+        if (firstMs == 0) firstMs = median;
+        rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median, upperMedian(cpu),
+                        peakRssMiB(), st.samples / std::max<std::int64_t>(1, st.rays), cam.width,
+                        threads, isaName, median > 0 ? firstMs / median : 0.0});
+      }
     }
-    auto e = compareRgb(*im, *ref);
-    if (!e) return std::unexpected(e.error());
-    rows.push_back({d.name, covName, shading, step, e->rmse, e->max, upperMedian(ms),
-                    upperMedian(cpu), peakRssMiB(),
-                    st.samples / std::max<std::int64_t>(1, st.rays)});
   }
   if (!o.exportDir.empty()) {
     const std::string file =
@@ -247,10 +281,29 @@ Result<void> benchCase(const Dataset& d, const RayCaster& rc, const Camera& cam,
   return {};
 }
 
-int runBench(const BenchOpts& o) {
-  if (o.size < 2 || o.width < 8 || o.frames < 1 || o.threads < 0 || o.steps.empty())
+int runBench(BenchOpts o) {
+  if (o.grid) applyGrid(o);
+  const auto bad = [](auto pred, const auto& v) {
+    return v.empty() || std::any_of(v.begin(), v.end(), pred);
+  };
+  if (bad([](int n) { return n < 2 || n > 2048; }, o.sizes) ||
+      bad([](int n) { return n < 8 || n > 8192; }, o.widths) || o.frames < 1 ||
+      bad([](int n) { return n < 0 || n > 256; }, o.threads) || o.steps.empty() ||
+      !(o.refStep > 0.0))
     return report(
-        badUsage("bench raycast: --size ≥ 2, --width ≥ 8, --frames ≥ 1, --steps given").error());
+        badUsage("bench raycast: --size in [2, 2048], --width in [8, 8192], --frames ≥ 1, "
+                 "--threads in [0, 256], --steps and --ref-step > 0")
+            .error());
+  for (const std::string& isa : o.isas) {
+    const auto parsed = parseRayIsa(isa);
+    if (!parsed)
+      return report(
+          badUsage(strf("bench raycast: --isa: unknown march '%s' (scalar, avx2)", isa.c_str()))
+              .error());
+    if (!isaSupported(*parsed))
+      return report(
+          badUsage(strf("bench raycast: --isa: this CPU cannot run '%s'", isa.c_str())).error());
+  }
   std::vector<std::string> notes;
   std::vector<Dataset> data = loadDatasets(o, notes);
   if (!o.exportDir.empty()) {
@@ -259,12 +312,12 @@ int runBench(const BenchOpts& o) {
     if (ec) return report(ioError(o.exportDir, "cannot create folder: " + ec.message()).error());
   }
   std::vector<Row> rows;
-  nlohmann::json scene{{"width", o.width},
-                       {"height", o.width},
-                       {"threads", o.threads},
+  nlohmann::json scene{{"width", o.widths.front()},
+                       {"height", o.widths.front()},
+                       {"threads", o.threads.front()},
                        {"frames", o.frames},
                        {"steps", o.steps},
-                       {"reference_step", kRefStep},
+                       {"reference_step", o.refStep},
                        {"phong",
                         {{"ambient", PhongParams{}.ambient},
                          {"diffuse", PhongParams{}.diffuse},
@@ -272,13 +325,17 @@ int runBench(const BenchOpts& o) {
                          {"shininess", PhongParams{}.shininess}}},
                        {"datasets", nlohmann::json::array()}};
   for (const Dataset& d : data) {
-    const RayCaster rc(d.volume, d.tf, o.threads);
+    RayCaster rc(d.volume, d.tf, o.threads.front());
     nlohmann::json cases = nlohmann::json::array();
-    for (double cov : {0.2, 2.0 / 3.0}) {
-      const Camera cam = coverageCamera(d.volume, cov, o.width, o.width);
-      for (bool shading : {false, true}) {
-        if (auto ok = benchCase(d, rc, cam, cov, shading, o, rows, cases); !ok)
-          return report(ok.error());
+    for (std::size_t w = 0; w < o.widths.size(); ++w) {
+      for (double cov : {0.2, 2.0 / 3.0}) {
+        const Camera cam = coverageCamera(d.volume, cov, o.widths[w], o.widths[w]);
+        for (bool shading : {false, true}) {
+          nlohmann::json others = nlohmann::json::array();  // --export takes the first width
+          nlohmann::json& exported = w == 0 ? cases : others;
+          if (auto ok = benchCase(d, rc, cam, cov, shading, o, rows, exported); !ok)
+            return report(ok.error());
+        }
       }
     }
     if (!o.exportDir.empty()) {
@@ -307,7 +364,11 @@ int runBench(const BenchOpts& o) {
                    {"cpu_ms", r.cpuMs},
                    {"peak_mib", r.peakMiB},
                    {"samples_per_ray", r.samples},
-                   {"reference", r.step == kRefStep}});
+                   {"width", r.width},
+                   {"threads", r.threads},
+                   {"isa", r.isa},
+                   {"speedup", r.speedup},
+                   {"reference", r.step == o.refStep && r.rmse == 0 && r.max == 0}});
     std::printf("%s\n", nlohmann::json{{"rows", j}, {"notes", notes}}.dump(2).c_str());
   } else {
     printTable(rows, o);
@@ -322,11 +383,25 @@ void registerRaycast(CLI::App& bench, Action& selected) {
   auto o = std::make_shared<BenchOpts>();
   CLI::App* sub = bench.add_subcommand(
       "raycast", "CPU ray caster: error vs 1/8-voxel reference, median ms, peak memory");
-  sub->add_option("--size", o->size, "head phantom edge (voxels)")->capture_default_str();
-  sub->add_option("--width", o->width, "image edge (pixels)")->capture_default_str();
+  sub->add_option("--size", o->sizes, "head phantom edges (voxels), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--width", o->widths, "image edges (pixels), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--frames", o->frames, "timed frames per setting")->capture_default_str();
-  sub->add_option("--threads", o->threads, "worker threads (0: all)")->capture_default_str();
+  sub->add_option("--threads", o->threads, "worker thread counts, comma-separated (0: all)")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--isa", o->isas, "ray marches to time, comma-separated: scalar, avx2")
+      ->delimiter(',')
+      ->capture_default_str();
   sub->add_option("--steps", o->steps, "sample steps in voxels")->delimiter(',');
+  sub->add_option("--ref-step", o->refStep, "reference sample step in voxels")
+      ->capture_default_str();
+  sub->add_flag("--grid", o->grid,
+                "cost growth: sizes 128,256,512 x images 256,512,1024, step 1 against a "
+                "1/4-voxel reference, at most 3 frames");
   sub->add_option("--ct", o->ct, "real CT volume (auto: ../shared/data/volumes/CThead; none)")
       ->capture_default_str();
   sub->add_option("--export", o->exportDir,
