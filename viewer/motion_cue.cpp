@@ -57,6 +57,20 @@ std::vector<double> sequenceAngles(const MotionParams& m) {
   return out;
 }
 
+std::vector<int> firstOfEqualAngles(const std::vector<double>& anglesDeg) {
+  std::vector<int> out(anglesDeg.size());
+  for (std::size_t i = 0; i < anglesDeg.size(); ++i) {
+    out[i] = static_cast<int>(i);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (std::abs(anglesDeg[j] - anglesDeg[i]) <= 1e-9) {
+        out[i] = static_cast<int>(j);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 int frameAt(const MotionParams& m, double tS) {
   const double phase = std::fmod(tS / m.periodS, 1.0);
   const int k = static_cast<int>(std::floor((phase < 0 ? phase + 1 : phase) * m.frames));

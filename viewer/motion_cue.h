@@ -44,6 +44,10 @@ struct MotionParams {
 [[nodiscard]] double motionAngleDeg(const MotionParams& m, double tS, double interactiveDeg = 0);
 // The angles of the precomputed frames: frame k at t = k·T/frames (empty for interactive).
 [[nodiscard]] std::vector<double> sequenceAngles(const MotionParams& m);
+// For each angle, the index of the first one equal to it (within 1e-9°): a rocking period
+// visits every angle but the turning points twice (sin(π − x) = sin x), so a precompute
+// renders each distinct angle once and copies it to the frames that repeat it.
+[[nodiscard]] std::vector<int> firstOfEqualAngles(const std::vector<double>& anglesDeg);
 // The frame shown at time t when cycling the sequence (nearest earlier frame, wrapping).
 [[nodiscard]] int frameAt(const MotionParams& m, double tS);
 

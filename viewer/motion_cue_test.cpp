@@ -25,6 +25,29 @@ TEST(MotionCue, RockingHasCosineVelocity) {
   EXPECT_NEAR(rockingVelocityDegPerS(0.75, a, period), 0.0, 1e-12);
 }
 
+// A rocking period of 60 frames holds 31 distinct angles (each twice but the turning points,
+// and 0 three times: frames 0 and 30): every repeat points at its first frame; a continuous
+// turn repeats none.
+TEST(MotionCue, RockingRepeatsEachAngleOnce) {
+  MotionParams m;
+  m.frames = 60;
+  const auto first = firstOfEqualAngles(sequenceAngles(m));
+  ASSERT_EQ(first.size(), 60u);
+  int distinct = 0;
+  for (int i = 0; i < 60; ++i) distinct += first[i] == i ? 1 : 0;
+  EXPECT_EQ(distinct, 31);
+  EXPECT_EQ(first[30], 0);
+  EXPECT_EQ(first[15], 15);
+  EXPECT_EQ(first[45], 45);
+  for (int k = 1; k < 15; ++k) {
+    EXPECT_EQ(first[30 - k], k);
+    EXPECT_EQ(first[60 - k], 30 + k);
+  }
+  m.kind = MotionKind::kContinuous;
+  const auto turn = firstOfEqualAngles(sequenceAngles(m));
+  for (int i = 0; i < 60; ++i) EXPECT_EQ(turn[i], i);
+}
+
 // The precomputed frames sample one period and cycle: frame k is shown from k·T/n on.
 TEST(MotionCue, SequenceCycles) {
   MotionParams m;

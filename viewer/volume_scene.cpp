@@ -87,8 +87,14 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
   }
   std::vector<SceneFrame> frames;
   frames.reserve(angles.size());
-  for (double a : angles) {
-    auto f = renderFrame(a);
+  const std::vector<int> first = firstOfEqualAngles(angles);
+  for (std::size_t i = 0; i < angles.size(); ++i) {
+    if (first[i] != static_cast<int>(i)) {  // an angle the period visited before: same images
+      SceneFrame copy = frames[first[i]];
+      frames.push_back(std::move(copy));
+      continue;
+    }
+    auto f = renderFrame(angles[i]);
     if (!f) return std::unexpected(f.error());
     if (auto ok = composeFrame(*f); !ok) return std::unexpected(ok.error());
     frames.push_back(std::move(*f));
