@@ -2,10 +2,13 @@
 // Mono frame against exact and shared stereo pairs (with the shared pair's image error),
 // precomputing a rocking sequence for both eyes, and presenting it with a moving cursor
 // through the offscreen GL context at the display's pace.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "study/run/bench/bench.h"
 #include "study/run/volume_scene_loader.h"
@@ -30,7 +33,16 @@ struct StereoBenchParams {
   VolumeSceneParams scene;  // display, mode, camera, render settings
 };
 
-std::string rmseMax(const Image& a, const Image& b) {
+// User and system CPU time of this process, seconds (all threads).
+double processCpuS() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// RMSE and max difference over the RGB channels.
+std::pair<double, double> rmseAndMax(const Image& a, const Image& b) {
   double se = 0, mx = 0;
   const int c = std::min(3, a.channels);
   const std::size_t n = static_cast<std::size_t>(a.width) * a.height;
@@ -41,7 +53,12 @@ std::string rmseMax(const Image& a, const Image& b) {
       mx = std::max(mx, std::abs(d));
     }
   }
-  return strf("RMSE %.4f, max %.3f", std::sqrt(se / (n * c)), mx);
+  return {std::sqrt(se / (n * c)), mx};
+}
+
+std::string rmseMax(const Image& a, const Image& b) {
+  const auto [rmse, mx] = rmseAndMax(a, b);
+  return strf("RMSE %.4f, max %.3f", rmse, mx);
 }
 
 // Times `f` reps times; returns the median in ms and keeps the last result.
@@ -116,12 +133,49 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
     return std::unexpected(ok.error());
   // Precompute one rocking period for both eyes with the configured strategy.
   double preMs = 0;
+  const double cpu0 = processCpuS();
   auto frames = (*scene)->precompute(&preMs);
+  const double preCpuS = processCpuS() - cpu0;  // less noisy than the wall time when loaded
   if (!frames) return std::unexpected(frames.error());
-  out.rows.push_back({strf("precompute rocking 2 x %d frames (%s)", p.frames,
-                           std::string(toString(sp.strategy)).c_str()),
-                      preMs / p.frames, preMs, preMs / p.frames / monoMs, 0,
-                      sp.strategy == PairStrategy::kShared ? "as the shared pair" : "exact"});
+  // The stored frames against exact renders (both eyes, no sharing) at the centre and both
+  // turning points of the period.
+  VolumeSceneParams exactParams = sp;
+  exactParams.strategy = PairStrategy::kExact;
+  auto exactScene = VolumeScene::create(volume, tf, exactParams);
+  if (!exactScene) return std::unexpected(exactScene.error());
+  double worstRmse = 0, worstMax = 0;
+  for (int k : {0, p.frames / 4, (3 * p.frames) / 4}) {
+    auto exact = (*exactScene)->renderFrame((*frames)[k].spinDeg);
+    if (!exact) return std::unexpected(exact.error());
+    for (const auto& [got, want] : {std::pair{&(*frames)[k].left, &exact->left},
+                                    std::pair{&(*frames)[k].right, &exact->right}}) {
+      if (got->pixels.empty() || want->pixels.empty()) continue;
+      const auto [rmse, mx] = rmseAndMax(*got, *want);
+      worstRmse = std::max(worstRmse, rmse);
+      worstMax = std::max(worstMax, mx);
+    }
+  }
+  const std::size_t storedBytes = [&] {
+    std::size_t b = 0;
+    for (const auto& f : *frames)
+      b +=
+          (f.left.pixels.size() + f.right.pixels.size() + f.composed.pixels.size()) * sizeof(float);
+    return b;
+  }();
+  out.rows.push_back(
+      {strf("precompute rocking 2 x %d frames (%s)", p.frames,
+            std::string(toString(sp.strategy)).c_str()),
+       preMs / p.frames,
+       preMs,
+       preMs / p.frames / monoMs,
+       0,
+       strf("CPU %.1f s; vs exact frames (3 angles, both eyes): RMSE %.4f, max %.3f; "
+            "stored %.0f MiB",
+            preCpuS, worstRmse, worstMax, storedBytes / 1048576.0),
+       {{"precompute_cpu_s", preCpuS},
+        {"precompute_rmse", worstRmse},
+        {"precompute_max", worstMax},
+        {"stored_mib", storedBytes / 1048576.0}}});
   // Present the sequence through GL with the cursor moving every frame.
   const glm::ivec2 size = composedSize((*scene)->effectiveMode(), p.eyeSize, p.eyeSize);
   auto ctx = makeOffscreenContext(size.x, size.y);
