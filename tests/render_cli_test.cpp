@@ -116,9 +116,12 @@ TEST(RenderCli, BenchRaycastSmall) {
 // Rows per march and thread count, each beside its speed-up over the first combination and
 // the same error (the marches agree); an unknown march is refused in one line, exit 2.
 TEST(RenderCli, BenchRaycastMarchesAndThreads) {
+  // Where the CPU lacks AVX2 the bench refuses that march, so the second one is scalar again.
+  const std::string second = __builtin_cpu_supports("avx2") ? "avx2" : "scalar";
   auto r = runCommand(exe() +
                       " bench raycast --size 24 --width 32 --frames 1 --steps 1 --ct none"
-                      " --threads 1,2 --isa scalar,avx2 --json");
+                      " --threads 1,2 --isa scalar," +
+                      second + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   std::set<std::pair<std::string, int>> combos;
@@ -132,7 +135,7 @@ TEST(RenderCli, BenchRaycastMarchesAndThreads) {
     if (!rmseOf.contains(key)) rmseOf[key] = row["rmse"].get<double>();
     EXPECT_NEAR(row["rmse"].get<double>(), rmseOf[key], 1e-9) << row.dump();
   }
-  EXPECT_EQ(combos.size(), 4u) << r.out;
+  EXPECT_EQ(combos.size(), second == "avx2" ? 4u : 2u) << r.out;
   r = runCommand(exe() + " bench raycast --size 24 --width 32 --frames 1 --ct none --isa sse9");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--isa"), std::string::npos) << r.err;

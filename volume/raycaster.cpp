@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <time.h>
@@ -224,10 +225,16 @@ bool isaSupported(RayIsa isa) {
 RayIsa defaultRayIsa() {
   static const RayIsa isa = [] {
     const char* env = std::getenv("DEPTHCUE_ISA");
+    const RayIsa best = isaSupported(RayIsa::kAvx2) ? RayIsa::kAvx2 : RayIsa::kScalar;
     if (env && *env) {
       if (const auto forced = parseRayIsa(env); forced && isaSupported(*forced)) return *forced;
+      // Said once: a forced march that is unknown or that this CPU lacks is not taken silently.
+      std::fprintf(stderr,
+                   "depthcue: DEPTHCUE_ISA=%s is not scalar or avx2, or not on this CPU; "
+                   "marching with %s\n",
+                   env, best == RayIsa::kAvx2 ? "avx2" : "scalar");
     }
-    return isaSupported(RayIsa::kAvx2) ? RayIsa::kAvx2 : RayIsa::kScalar;
+    return best;
   }();
   return isa;
 }
