@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "study/data/json_lines.h"
+#include "study/data/markups.h"
 #include "study/data/protocol_checker.h"
 #include "volume/base/format.h"
 #include "volume/base/input_file.h"
@@ -226,6 +227,36 @@ void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSp
   }
 }
 
+// "markups": a 3D Slicer markups file; its points become the features, in RAS until the volume
+// is read (study/run places them through the volume's world transform).
+void readMarkupsFeatures(JsonChecker& c, const json& j, const std::string& p,
+                         const std::string& baseDir, DatasetSpec& d) {
+  if (!j.is_string() || j.get<std::string>().empty()) {
+    c.error(p, JsonChecker::name(p) + " must be the path of a .mrk.json or .fcsv file");
+    return;
+  }
+  std::filesystem::path mp(j.get<std::string>());
+  if (mp.is_relative()) mp = std::filesystem::path(baseDir) / mp;
+  d.markups = mp.string();
+  auto points = loadMarkups(d.markups);
+  if (!points) {
+    c.error(p, "markups: " + points.error().str());
+    return;
+  }
+  for (const MarkupPoint& m : *points) {
+    FeaturePoint f;
+    f.id = m.label;
+    f.name = m.label;
+    f.instruction = m.description.empty() ? m.label : m.description;
+    f.rasMm = m.rasMm;
+    f.unitKnown = false;
+    f.line = c.lineOf(p);
+    f.markupsFile = d.markups;
+    f.markupsLine = m.line;
+    d.features.push_back(std::move(f));
+  }
+}
+
 // Three letters, one of each pair R/L, A/P, S/I (volume/patient_frame.h parses them).
 bool isVoxelOrientation(const std::string& code) {
   if (code.size() != 3) return false;
@@ -246,7 +277,9 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
   }
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string dp = childPointer(p, i);
-    if (!c.object(j[i], dp, {"id", "source", "features", "dims", "spacing", "orientation", "view"}))
+    if (!c.object(
+            j[i], dp,
+            {"id", "source", "features", "markups", "dims", "spacing", "orientation", "view"}))
       continue;
     DatasetSpec d;
     d.line = c.lineOf(dp);
@@ -283,8 +316,13 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
                   d.orientation + "\"");
     }
     c.choice(j[i], dp, "view", d.view, kDatasetViewNames);
-    if (const json* f = c.member(j[i], dp, "features", true)) {
+    const json* markups = c.member(j[i], dp, "markups", false);
+    if (const json* f = c.member(j[i], dp, "features", !markups); f && markups) {
+      c.error(dp, JsonChecker::name(dp) + " needs \"features\" or \"markups\", not both");
+    } else if (f) {
       readFeatures(c, *f, childPointer(dp, "features"), d, dims);
+    } else if (markups) {
+      readMarkupsFeatures(c, *markups, childPointer(dp, "markups"), baseDir, d);
     }
     pr.datasets.push_back(std::move(d));
   }

@@ -119,6 +119,11 @@ struct FeaturePoint {
   std::optional<std::array<double, 3>> voxel;
   bool unitKnown = true;  // false: voxel given, the data set's dims not yet known
   int line = 0;           // in the protocol file
+  // From a markups file: the point in the patient's RAS frame (mm), placed in the unit cube
+  // through the volume's world transform once the volume is read (as voxel features are).
+  std::optional<std::array<double, 3>> rasMm;
+  std::string markupsFile;  // and its line there (0 in a .mrk.json)
+  int markupsLine = 0;
 };
 
 struct DatasetSpec {
@@ -127,6 +132,7 @@ struct DatasetSpec {
   [[nodiscard]] bool isPhantom() const { return source.starts_with("phantom:"); }
   bool phantomFeatures = false;        // "features": "phantom": the phantom's beads, resolved later
   std::vector<FeaturePoint> features;  // empty until resolved when phantomFeatures
+  std::string markups;                 // "markups": the Slicer file the features came from
   std::optional<std::array<double, 3>> dims;   // as given; checked against the file's
   int line = 0, sourceLine = 0, dimsLine = 0;  // in the protocol file
   // "spacing": voxel size in mm (a raw slice series lacks it; overrides the file's).

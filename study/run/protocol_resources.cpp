@@ -28,6 +28,33 @@ bool usedBySystem(const Protocol& p, const DatasetSpec& d) {
   return false;
 }
 
+// Markups points (RAS mm) through the volume's world transform into its unit cube; a point
+// outside the volume's cells is refused naming the markups file and the point's label.
+void placeMarkups(const Volume& vol, DatasetSpec& d, std::vector<Error>& errors) {
+  const glm::dmat4 voxelFromWorld = glm::inverse(vol.worldFromVoxel());
+  for (FeaturePoint& f : d.features) {
+    if (!f.rasMm) continue;
+    const glm::dvec3 ras((*f.rasMm)[0], (*f.rasMm)[1], (*f.rasMm)[2]);
+    const glm::dvec3 voxel(voxelFromWorld * glm::dvec4(ras, 1.0));
+    const glm::dvec3 unit = vol.unitFromVoxel(voxel);
+    f.unit = {unit.x, unit.y, unit.z};
+    f.unitKnown = true;
+    const bool inside = glm::all(glm::greaterThanEqual(unit, glm::dvec3(0.0))) &&
+                        glm::all(glm::lessThanEqual(unit, glm::dvec3(1.0)));
+    if (!inside) {
+      const Dims& n = vol.dims();
+      errors.push_back(
+          Error{ErrorCode::kBadInput,
+                strf("markups point \"%s\" at RAS (%g, %g, %g) mm lies outside data set \"%s\" "
+                     "(voxel (%.1f, %.1f, %.1f) of dims %lld x %lld x %lld)",
+                     f.id.c_str(), ras.x, ras.y, ras.z, d.id.c_str(), voxel.x, voxel.y, voxel.z,
+                     static_cast<long long>(n[0]), static_cast<long long>(n[1]),
+                     static_cast<long long>(n[2])),
+                f.markupsFile, f.markupsLine});
+    }
+  }
+}
+
 // The data set opened: dims against the given ones, voxel features placed and inside.
 void checkDataset(const Protocol& p, DatasetSpec& d, std::vector<Error>& errors,
                   std::vector<DatasetFacts>* facts) {
@@ -55,6 +82,7 @@ void checkDataset(const Protocol& p, DatasetSpec& d, std::vector<Error>& errors,
                            p.file, d.dimsLine});
     return;  // its voxel features were placed with the wrong dims
   }
+  placeMarkups(*vol, d, errors);
   for (FeaturePoint& f : d.features) {
     if (!f.voxel) continue;
     for (int a = 0; a < 3; ++a) f.unit[a] = ((*f.voxel)[a] + 0.5) / fileDims[a];
