@@ -1,7 +1,7 @@
 # Integration and end-to-end tests: the depthcue executable driven as a user would.
 file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(integration_tests)
-  add_executable(integration_tests ${integration_tests} run_command.cpp)
+  add_executable(integration_tests ${integration_tests} run_command.cpp json_schema.cpp)
   target_link_libraries(integration_tests PRIVATE dc_study_run GTest::gtest_main depthcue_warnings)
   target_compile_definitions(integration_tests PRIVATE
     DEPTHCUE_SHARED_DIR="${DEPTHCUE_SHARED_DIR}"

@@ -114,7 +114,10 @@ Result<ScannerGeometry> geometryFromJson(const nlohmann::json& j, const std::str
       "pixel_pitch_x_mm",      "pixel_pitch_y_mm",  "image_width_px", "image_height_px",
       "centre_of_rotation_mm", "gantry_range_deg",  "comment"};
   for (const auto& [key, value] : j.items()) {
-    if (!kKeys.contains(key)) return badInput(what, strf("unknown key \"%s\"", key.c_str()));
+    if (kKeys.contains(key)) continue;
+    std::string known;
+    for (const auto& k : kKeys) known += (known.empty() ? "" : ", ") + k;
+    return badInput(what, strf("unknown key \"%s\" (known: %s)", key.c_str(), known.c_str()));
   }
   ScannerGeometry g = ScannerGeometry::statscan();
   auto sd = number(j, "source_to_detector_mm", kMinLengthMm, kMaxLengthMm, what);

@@ -20,6 +20,15 @@ namespace {
 using nlohmann::json;
 constexpr double kBig = std::numeric_limits<double>::max();
 
+// [width, height] in [lo, hi], whole numbers (a fraction of a pixel is a mistake, not rounded).
+bool wholePixels(JsonChecker& c, const json& j, const std::string& p, std::array<double, 2>& px,
+                 double lo, double hi) {
+  if (!c.numbers(j, p, px, lo, hi)) return false;
+  if (std::floor(px[0]) == px[0] && std::floor(px[1]) == px[1]) return true;
+  c.error(p, JsonChecker::name(p) + " must be whole numbers of pixels");
+  return false;
+}
+
 void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayProfile& d) {
   if (!c.object(j, p,
                 {"screen_width_mm", "screen_height_mm", "viewing_distance_mm", "resolution",
@@ -33,19 +42,17 @@ void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayPro
   c.choice(j, p, "stereo_output", d.stereoOutput, kStereoOutputNames);
   if (const json* r = c.member(j, p, "resolution", false)) {
     std::array<double, 2> px{};
-    if (c.numbers(*r, childPointer(p, "resolution"), px, 1, 16384)) {
+    if (wholePixels(c, *r, childPointer(p, "resolution"), px, 1, 16384)) {
       d.resolutionPx = {static_cast<int>(px[0]), static_cast<int>(px[1])};
     }
   }
-  double monitor = d.monitor;
-  c.number(j, p, "monitor", monitor, 0.0, 63.0);
-  d.monitor = static_cast<int>(monitor);
+  c.integer(j, p, "monitor", d.monitor, 0, 63);
   if (const json* w = c.member(j, p, "window", false)) {
     std::array<double, 2> px{};
     if (w->is_string()) {
       if (*w != "fullscreen")
         c.error(childPointer(p, "window"), "window must be \"fullscreen\" or [width, height]");
-    } else if (c.numbers(*w, childPointer(p, "window"), px, 64, 16384)) {
+    } else if (wholePixels(c, *w, childPointer(p, "window"), px, 64, 16384)) {
       d.windowPx = std::array<int, 2>{static_cast<int>(px[0]), static_cast<int>(px[1])};
     }
   }
