@@ -12,6 +12,7 @@
 #include "study/run/option_checks.h"
 #include "study/run/volume_source.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/data_units.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
@@ -28,6 +29,7 @@ struct DrrOpts {
   int binning = 1, threads = 0, widthPx = 512;
   std::vector<double> place;
   SourceGeometry sourceGeometry;  // --spacing, --orientation
+  bool quiet = false;
 };
 
 // "FROM:TO:STEP" → angles.
@@ -117,10 +119,14 @@ int runDrr(const DrrOpts& o) {
   if (!dir.empty()) std::filesystem::create_directories(dir, ec);
   if (ec) return report(ioError(dir.string(), "cannot create the output folder").error());
   std::vector<Image> lineIntegrals, radiographs;
+  // A sequence of many angles takes a while: a line per radiograph on stderr (stdout is JSON).
+  Progress progress("xray drr", static_cast<int>(angles->size()), !o.quiet && angles->size() > 1);
   for (double theta : *angles) {
     lineIntegrals.push_back(renderer->render(theta));
     radiographs.push_back(radiographFromLineIntegral(lineIntegrals.back(), *mode, o.scale));
+    progress.step(strf("radiograph at %g°", theta));
   }
+  progress.finish();
   std::vector<const Image*> all;
   for (const Image& r : radiographs) all.push_back(&r);
   const RadiographWindow win =
@@ -203,6 +209,7 @@ void registerXrayDrr(CLI::App& xray, Action& selected) {
       ->check(realIn(-1e5, 1e5));
   sub->add_option("--threads", o->threads, "worker threads (0: all cores)")
       ->check(integerIn(0, 1024));
+  sub->add_flag("--quiet", o->quiet, "no progress lines for a --sequence");
   sub->callback([o, &selected] { selected = [o] { return runDrr(*o); }; });
 }
 
