@@ -5,6 +5,9 @@ dc_add_module(dc_study_run DEPS dc_viewer dc_study_data CLI11::CLI11)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 list(FILTER bench_sources EXCLUDE REGEX "_test\\.cpp$")
 target_sources(dc_study_run PRIVATE ${bench_sources})
+# The benches find ../shared/data beside the source tree wherever they are run from.
+set_source_files_properties(bench/bench.cpp PROPERTIES
+  COMPILE_DEFINITIONS DEPTHCUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 file(GLOB bench_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_test.cpp)
 if(TARGET dc_study_run_tests)
   target_sources(dc_study_run_tests PRIVATE ${bench_tests})

@@ -3,6 +3,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
@@ -10,9 +12,16 @@
 
 namespace dc::study::cli {
 
+namespace {
+bool gQuiet = false;  // --quiet: one process runs one bench
+}  // namespace
+
 void registerBenches(Registry& r) {
   CLI::App& bench = *r.app.add_subcommand("bench", "error-against-run-time benchmarks");
   bench.require_subcommand(1);
+  // Accepted after the bench's name too (depthcue bench raycast --quiet).
+  bench.fallthrough();
+  bench.add_flag("--quiet", gQuiet, "no progress lines on stderr");
   bench::registerRaycast(bench, r.selected);
   bench::registerRender(bench, r.selected);
   bench::registerStereo(bench, r.selected);
@@ -37,6 +46,27 @@ double median(std::vector<double> values) {
 double upperMedian(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   return values.empty() ? 0.0 : values[values.size() / 2];
+}
+
+bool progressQuiet() {
+  return gQuiet;
+}
+
+std::string sharedDataDir(const std::string& given) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return fs::is_directory(given) ? given : "";
+  std::error_code ec;
+  // DEPTHCUE_SOURCE_DIR: the source tree, compiled into this file (study/run/CMakeLists.txt).
+  for (const fs::path& p : {fs::path(DEPTHCUE_SOURCE_DIR) / ".." / "shared" / "data",
+                            fs::path("..") / "shared" / "data"}) {
+    if (fs::is_directory(p, ec)) return fs::weakly_canonical(p, ec).string();
+  }
+  return "";
+}
+
+void reportSkipped(const std::string& bench, const std::string& row, const std::string& why) {
+  std::fprintf(stderr, "depthcue: bench %s: SKIPPED %s: %s\n", bench.c_str(), row.c_str(),
+               why.c_str());
 }
 
 double peakRssMiB() {

@@ -33,6 +33,15 @@ using Clock = std::chrono::steady_clock;
 // Peak resident memory of this process, MiB (ru_maxrss).
 [[nodiscard]] double peakRssMiB();
 
+// The shared data folder (what the tests call ../shared/data): `given` (--data DIR) when not
+// empty, else ../shared/data beside the source tree this executable was built from, else
+// ../shared/data from the current directory; empty when none of them exists.
+[[nodiscard]] std::string sharedDataDir(const std::string& given);
+// Says loudly on stderr that a bench left a row out, and why (stdout keeps only the results).
+void reportSkipped(const std::string& bench, const std::string& row, const std::string& why);
+// --quiet of `depthcue bench`: no progress lines on stderr.
+[[nodiscard]] bool progressQuiet();
+
 // A number behind a row's error text, by name (snake_case): what scripts read from the JSON.
 struct BenchCheck {
   std::string name;

@@ -13,7 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/image_compare.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
@@ -32,6 +34,7 @@ struct BenchOpts {
   int threads = 2;
   std::vector<double> steps{1.0, 0.5, 0.25};
   std::string ct = "auto";
+  std::string data;  // --data: the shared data folder (empty: sharedDataDir's search)
   std::string exportDir;
   bool json = false;
 };
@@ -74,9 +77,20 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
     notes.push_back("head phantom: " + h.error().str());
   }
   std::string ct = o.ct;
-  if (ct == "auto") ct = "../shared/data/volumes/CThead";
   if (ct.empty() || ct == "none") return out;
+  if (ct == "auto") {
+    const std::string dir = sharedDataDir(o.data);
+    if (dir.empty()) {
+      reportSkipped("raycast", "the real CT rows (CThead)",
+                    "no ../shared/data beside the source tree or the current directory; give "
+                    "--data DIR or --ct VOLUME");
+      notes.push_back("real CT skipped: no shared data folder");
+      return out;
+    }
+    ct = dir + "/volumes/CThead";
+  }
   if (!std::filesystem::exists(ct)) {
+    reportSkipped("raycast", "the real CT rows", ct + " not found");
     notes.push_back(ct + ": not found; real CT skipped");
     return out;
   }
@@ -85,6 +99,7 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
   if (std::filesystem::path(ct).filename() == "CThead") opts.spacing = glm::dvec3(1, 1, 2);
   auto v = openVolume(ct, opts);
   if (!v) {
+    reportSkipped("raycast", "the real CT rows", v.error().str());
     notes.push_back("real CT skipped: " + v.error().str());
     return out;
   }
@@ -271,6 +286,7 @@ int runBench(const BenchOpts& o) {
                          {"specular", PhongParams{}.specular},
                          {"shininess", PhongParams{}.shininess}}},
                        {"datasets", nlohmann::json::array()}};
+  Progress progress("bench raycast", static_cast<int>(data.size()) * 4, !progressQuiet());
   for (const Dataset& d : data) {
     const RayCaster rc(d.volume, d.tf, o.threads);
     nlohmann::json cases = nlohmann::json::array();
@@ -279,6 +295,7 @@ int runBench(const BenchOpts& o) {
       for (bool shading : {false, true}) {
         if (auto ok = benchCase(d, rc, cam, cov, shading, o, rows, cases); !ok)
           return report(ok.error());
+        progress.step(strf("%s coverage %.2f%s", d.name.c_str(), cov, shading ? " shaded" : ""));
       }
     }
     if (!o.exportDir.empty()) {
@@ -322,13 +339,28 @@ void registerRaycast(CLI::App& bench, Action& selected) {
   auto o = std::make_shared<BenchOpts>();
   CLI::App* sub = bench.add_subcommand(
       "raycast", "CPU ray caster: error vs 1/8-voxel reference, median ms, peak memory");
-  sub->add_option("--size", o->size, "head phantom edge (voxels)")->capture_default_str();
-  sub->add_option("--width", o->width, "image edge (pixels)")->capture_default_str();
-  sub->add_option("--frames", o->frames, "timed frames per setting")->capture_default_str();
-  sub->add_option("--threads", o->threads, "worker threads (0: all)")->capture_default_str();
-  sub->add_option("--steps", o->steps, "sample steps in voxels")->delimiter(',');
-  sub->add_option("--ct", o->ct, "real CT volume (auto: ../shared/data/volumes/CThead; none)")
+  sub->add_option("--size", o->size, "head phantom edge (voxels)")
+      ->check(integerIn(2, 1024))
       ->capture_default_str();
+  sub->add_option("--width", o->width, "image edge (pixels)")
+      ->check(integerIn(8, 8192))
+      ->capture_default_str();
+  sub->add_option("--frames", o->frames, "timed frames per setting")
+      ->check(integerIn(1, 1000))
+      ->capture_default_str();
+  sub->add_option("--threads", o->threads, "worker threads (0: all)")
+      ->check(integerIn(0, 1024))
+      ->capture_default_str();
+  sub->add_option("--steps", o->steps, "sample steps in voxels")
+      ->delimiter(',')
+      ->check(realIn(0.01, 16));
+  sub->add_option("--ct", o->ct,
+                  "real CT volume (auto: volumes/CThead of the shared data folder; none)")
+      ->capture_default_str();
+  sub->add_option("--data", o->data,
+                  "shared data folder for --ct auto (default: ../shared/data beside the source "
+                  "tree, else from the current directory)")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("--export", o->exportDir,
                   "write raw volumes, references and scene.json for tests/bench/vtk_raycast.py");
   sub->add_flag("--json", o->json, "JSON instead of a table");

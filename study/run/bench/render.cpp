@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "volume/base/format.h"
 #include "volume/gl/offscreen_context.h"
 #include "volume/gl/texture_stack_renderer.h"
@@ -27,7 +28,8 @@ namespace {
 struct BenchOpts {
   int size = 512;
   int phantomSize = 256;
-  std::string ct = "../shared/data/volumes/CThead";
+  std::string ct = "auto";  // auto: volumes/CThead of the shared data folder
+  std::string data;         // --data (empty: sharedDataDir's search)
   std::vector<double> ctSpacing{1.0, 1.0, 2.0};
   std::string ctTf = "ct-cthead";
   bool ctGiven = false;  // an explicit --ct that cannot be read is an error, the default skipped
@@ -226,14 +228,25 @@ Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
     if (!tf) return std::unexpected(tf.error());
     out.push_back({strf("phantom-%d", o.phantomSize), std::move(ph->volume), *tf});
   }
-  if (o.ct.empty()) return out;
+  std::string ctPath = o.ct;
+  if (ctPath.empty()) return out;
+  if (ctPath == "auto") {
+    const std::string dir = sharedDataDir(o.data);
+    if (dir.empty()) {
+      reportSkipped("render", "the CT rows (CThead)",
+                    "no ../shared/data beside the source tree or the current directory; give "
+                    "--data DIR or --ct VOLUME");
+      return out;
+    }
+    ctPath = dir + "/volumes/CThead";
+  }
   LoadOptions lo;
   if (o.ctSpacing.size() == 3)
     lo.spacing = glm::dvec3(o.ctSpacing[0], o.ctSpacing[1], o.ctSpacing[2]);
-  auto ct = openVolume(o.ct, lo);
+  auto ct = openVolume(ctPath, lo);
   if (!ct && o.ctGiven) return std::unexpected(ct.error());
   if (!ct) {
-    std::fprintf(stderr, "depthcue: bench render: skipping the CT: %s\n", ct.error().str().c_str());
+    reportSkipped("render", "the CT rows", ct.error().str());
     return out;
   }
   Result<TransferFunction> ctTf = o.ctTf == "ct-cthead"       ? Result<TransferFunction>(ctheadTf())
@@ -326,18 +339,29 @@ void registerRender(CLI::App& bench, Action& selected) {
       "render",
       "texture stack (GL) and CPU ray caster: error vs the 1/8-voxel ray caster "
       "beside median ms per frame and memory");
-  sub->add_option("--size", o->size, "output width and height in pixels")->capture_default_str();
+  sub->add_option("--size", o->size, "output width and height in pixels")
+      ->check(integerIn(8, 8192))
+      ->capture_default_str();
   sub->add_option("--phantom-size", o->phantomSize, "head phantom edge in voxels (0: none)")
+      ->check(integerIn(0, 1024))
       ->capture_default_str();
   CLI::Option* ct =
-      sub->add_option("--ct", o->ct, "real CT volume (any `depthcue info` source); empty: none")
+      sub->add_option("--ct", o->ct,
+                      "real CT volume (any `depthcue info` source; auto: volumes/CThead of the "
+                      "shared data folder); empty: none")
           ->capture_default_str();
+  sub->add_option("--data", o->data,
+                  "shared data folder for --ct auto (default: ../shared/data beside the source "
+                  "tree, else from the current directory)")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("--ct-spacing", o->ctSpacing, "voxel spacing X,Y,Z of the CT (raw slices)")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(3)
+      ->check(realIn(1e-6, 1e6));
   sub->add_option("--ct-tf", o->ctTf, "CT transfer function: ct-cthead, a preset or FILE.json")
       ->capture_default_str();
   sub->add_option("--frames", o->frames, "frames per setting; the median is reported")
+      ->check(integerIn(1, 1000))
       ->capture_default_str();
   sub->add_option("--brick-limit", o->brickLimit,
                   "brick side of the bricked row (default: half the largest dimension; 0: no row)")
@@ -345,7 +369,7 @@ void registerRender(CLI::App& bench, Action& selected) {
   sub->add_flag("--quick", o->quick, "one sampling setting per mode");
   sub->add_flag("--json", o->json, "JSON instead of a table");
   sub->callback([o, ct, &selected] {
-    o->ctGiven = ct->count() > 0 && !o->ct.empty();
+    o->ctGiven = ct->count() > 0 && !o->ct.empty() && o->ct != "auto";
     selected = [o] { return runBench(*o); };
   });
 }

@@ -18,6 +18,7 @@
 #include "study/data/strd.h"
 #include "study/run/bench/bench.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 
 namespace dc::study::cli::bench {
 namespace {
@@ -53,13 +54,15 @@ Timing medianMs(int reps, const std::function<void()>& f) {
   return {upperMedian(wall), upperMedian(cpu)};
 }
 
-void nistAnova(const std::string& dir, std::vector<Row>& rows) {
+void nistAnova(const std::string& dir, std::vector<Row>& rows, Progress& progress) {
   for (const char* name : {"SiRstv", "SmLs01", "SmLs02", "SmLs03", "SmLs04", "SmLs05", "SmLs06",
                            "SmLs07", "SmLs08", "SmLs09", "AtmWtAg"}) {
+    progress.step(name);
+    if (dir.empty()) continue;  // reported once by the caller
     const std::string path = dir + "/nist_anova/" + name + ".dat";
     auto a = readStrdAnova(path);
     if (!a) {
-      std::fprintf(stderr, "bench stats: skipping %s (%s)\n", name, a.error().str().c_str());
+      reportSkipped("stats", name, a.error().str());
       continue;
     }
     Row r{name, "F", 0, 0, 0, 0, 0};
@@ -77,12 +80,14 @@ void nistAnova(const std::string& dir, std::vector<Row>& rows) {
   }
 }
 
-void nistUnivariate(const std::string& dir, std::vector<Row>& rows) {
+void nistUnivariate(const std::string& dir, std::vector<Row>& rows, Progress& progress) {
   for (const char* name : {"NumAcc1", "NumAcc2", "NumAcc3", "NumAcc4"}) {
+    progress.step(name);
+    if (dir.empty()) continue;
     const std::string path = dir + "/nist_univariate/" + name + ".dat";
     auto u = readStrdUnivariate(path);
     if (!u) {
-      std::fprintf(stderr, "bench stats: skipping %s (%s)\n", name, u.error().str().c_str());
+      reportSkipped("stats", name, u.error().str());
       continue;
     }
     Descriptive d;
@@ -185,28 +190,35 @@ void printTable(const std::vector<Row>& rows) {
 
 void registerStats(CLI::App& bench, Action& selected) {
   struct Opts {
-    std::string data = "../shared/data";
+    std::string data;  // empty: sharedDataDir's search
     std::size_t trials = 1000000;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = bench.add_subcommand(
       "stats", "ANOVA/univariate digits against NIST StRD certified values, and 10^6 trials");
-  sub->add_option("--data", o->data, "folder holding nist_anova/ and nist_univariate/")
-      ->capture_default_str();
+  sub->add_option("--data", o->data,
+                  "folder holding nist_anova/ and nist_univariate/ (default: ../shared/data "
+                  "beside the source tree, else from the current directory)")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("--trials", o->trials, "simulated trials for the timing case")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{100}, std::size_t{20000000}));
   sub->add_flag("--json", o->json, "print JSON rows instead of a table");
   sub->callback([o, &selected] {
     selected = [o] {
-      if (!std::filesystem::exists(o->data))
-        std::fprintf(stderr, "bench stats: %s not found: NIST rows skipped (use --data)\n",
-                     o->data.c_str());
+      const std::string data = sharedDataDir(o->data);
+      if (data.empty())
+        reportSkipped("stats", "all NIST rows (15)",
+                      "no ../shared/data beside the source tree or the current directory; give "
+                      "--data DIR");
       std::vector<Row> rows;
-      nistAnova(o->data, rows);
-      nistUnivariate(o->data, rows);
+      Progress progress("bench stats", 16, !progressQuiet());
+      nistAnova(data, rows, progress);
+      nistUnivariate(data, rows, progress);
       millionTrials(rows, o->trials);
+      progress.step("10^6 simulated trials");
+      progress.finish();
       if (!o->json) {
         printTable(rows);
         return 0;

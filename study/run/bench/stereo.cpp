@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "study/run/volume_scene_loader.h"
 #include "study/run/volume_source.h"
 #include "viewer/gl/gl_presenter.h"
@@ -16,6 +17,7 @@
 #include "viewer/stereo_options.h"
 #include "viewer/volume_scene.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 
 namespace dc::study::cli::bench {
 using namespace dc::volume;
@@ -104,6 +106,7 @@ Result<void> benchPairs(const VolumeScene& scene, const VolumeSceneParams& sp, i
 Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFunction& tf,
                                          const StereoBenchParams& p) {
   ViewerBenchResult out;
+  Progress progress("bench stereo", 3, !progressQuiet());
   VolumeSceneParams sp = p.scene;
   sp.eyeWidthPx = sp.eyeHeightPx = p.eyeSize;
   sp.cue = Cue::kStereoMotion;
@@ -114,10 +117,12 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
   double monoMs = 0;
   if (auto ok = benchPairs(**scene, sp, p.reps, out, monoMs); !ok)
     return std::unexpected(ok.error());
+  progress.step("mono frame and stereo pairs");
   // Precompute one rocking period for both eyes with the configured strategy.
   double preMs = 0;
   auto frames = (*scene)->precompute(&preMs);
   if (!frames) return std::unexpected(frames.error());
+  progress.step("rocking sequence precomputed");
   out.rows.push_back({strf("precompute rocking 2 x %d frames (%s)", p.frames,
                            std::string(toString(sp.strategy)).c_str()),
                       preMs / p.frames, preMs, preMs / p.frames / monoMs, 0,
@@ -168,6 +173,7 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
             "no volume re-render; frames to GL once %.0f ms",
             upperMedian(cursorMs), static_cast<long long>(maxRays), 100.0 * maxRays / fullRays,
             cacheMs)});
+  progress.step("sequence presented");
   out.peakRssMb = peakRssMiB();
   return out;
 }
@@ -210,12 +216,18 @@ void registerStereo(CLI::App& bench, Action& selected) {
   sub->add_option("--tf", b->tf, "transfer function preset or JSON file");
   addGeometryOptions(sub, b->sourceGeometry);
   addViewOption(sub, b->view);
-  sub->add_option("--size", b->bench.eyeSize, "pixels per eye side")->capture_default_str();
+  sub->add_option("--size", b->bench.eyeSize, "pixels per eye side")
+      ->check(integerIn(8, 8192))
+      ->capture_default_str();
   sub->add_option("--frames", b->bench.frames, "frames per eye in the rocking sequence")
+      ->check(integerIn(2, 720))
       ->capture_default_str();
   sub->add_option("--present-frames", b->bench.presentFrames, "frames presented for the rate")
+      ->check(integerIn(1, 100000))
       ->capture_default_str();
-  sub->add_option("--reps", b->bench.reps, "repetitions per single render")->capture_default_str();
+  sub->add_option("--reps", b->bench.reps, "repetitions per single render")
+      ->check(integerIn(1, 100))
+      ->capture_default_str();
   sub->add_option("--mode", b->stereo.mode, "output mode (default: the display's)");
   sub->add_option("--display", b->stereo.display, "display profile")->capture_default_str();
   sub->add_option("--camera", b->stereo.camera, "stereo camera")->capture_default_str();

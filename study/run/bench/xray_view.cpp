@@ -15,6 +15,7 @@
 #include "viewer/stereo_compose.h"
 #include "viewer/xray_scene.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/volume_io.h"
 
 namespace dc::study::cli::bench {
@@ -51,6 +52,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   ViewerBenchResult out;
   out.name = "xray-view";
   out.ratioLabel = "x 1 DRR";
+  Progress progress("bench xray-view", 5, !progressQuiet());
   auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), p.widthPx);
   if (!g) return std::unexpected(g.error());
   out.parallax =
@@ -82,6 +84,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
                       0,
                       strf("RMSE %.2e, max %.2e vs step/4", e.rmse, e.maxAbs),
                       {{"rmse_vs_quarter_step", e.rmse}, {"max_vs_quarter_step", e.maxAbs}}});
+  progress.step(out.rows.back().what);
 
   // The scenes a trial builds: the pair, and the rocking sequence of the motion cues.
   XraySceneParams sp = p.scene;
@@ -98,6 +101,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
                       0,
                       strf("%lld radiographs", static_cast<long long>(pairRenders)),
                       {{"radiographs", static_cast<double>(pairRenders)}}});
+  progress.step(out.rows.back().what);
   sp.cue = Cue::kStereoMotion;
   sp.rockFrames = p.frames;
   t0 = Clock::now();
@@ -112,6 +116,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
                       0,
                       strf("%lld radiographs", static_cast<long long>(renders)),
                       {{"radiographs", static_cast<double>(renders)}}});
+  progress.step(out.rows.back().what);
   t0 = Clock::now();
   auto composed = (*seq)->composedFrames();
   if (!composed) return std::unexpected(composed.error());
@@ -119,6 +124,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   out.rows.push_back({"compose the sequence, " + std::string(toString((*seq)->effectiveMode())),
                       total / static_cast<double>(composed->size()), total, 0, 0,
                       "once per trial (and per mode change)"});
+  progress.step(out.rows.back().what);
 
   // Presenting: the cursor moves every frame; only its patches are uploaded.
   const XrayScene& scene = **seq;
@@ -178,6 +184,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
         {"patched_max_vs_full_redraw", worstPatch},
         {"cursor_frames_checked", static_cast<double>(centreChecks)},
         {"cursor_px_from_projection", worstCentre}}});
+  progress.step(out.rows.back().what);
   out.peakRssMb = peakRssMiB();
   return out;
 }
