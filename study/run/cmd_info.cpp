@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/commands.h"
+#include "study/run/option_checks.h"
 #include "volume/data_units.h"
 #include "volume/volume_info.h"
 #include "volume/volume_io.h"
@@ -24,7 +25,8 @@ void registerInfo(Registry& r) {
   sub->add_option("source", o->source, "volume file, folder or phantom:head[:N]")->required();
   sub->add_option("--spacing", o->spacing, "voxel spacing X,Y,Z (for raw slice series)")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(3)
+      ->check(realIn(1e-6, 1e6));
   sub->callback([o, &sel = r.selected] {
     sel = [o] {
       LoadOptions opts;

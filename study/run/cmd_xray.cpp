@@ -302,12 +302,16 @@ void registerPrepare(CLI::App& xray, Action& selected) {
   sub->add_option("--out", o->out, "output folder")->required();
   sub->add_option("--markers", o->markers,
                   "marker JSON: {\"markers\": {NAME: [u,v] | [[u,v],...]}}");
-  sub->add_option("--crop", o->crop, "X,Y,W,H pixels")->delimiter(',')->expected(4);
+  sub->add_option("--crop", o->crop, "X,Y,W,H pixels")
+      ->delimiter(',')
+      ->expected(4)
+      ->check(integerIn(0, 1 << 20));
   sub->add_option("--median", o->median, "median denoise radius (1 = 3x3)")
       ->check(integerIn(0, 64));
   sub->add_option("--align", o->align, "translation or similarity (needs --markers)")
       ->check(CLI::IsMember({"translation", "similarity"}));
-  sub->add_option("--reference", o->reference, "frame the others are aligned to");
+  sub->add_option("--reference", o->reference, "frame the others are aligned to")
+      ->check(integerIn(0, 100000));
   sub->add_option("--pairs", o->pairs, "stereo pairs N frames apart")->check(integerIn(0, 100000));
   sub->add_option("--angles", o->angles,
                   "FROM:STEP gantry angles of the frames (FROM in [-180, 180], STEP in "

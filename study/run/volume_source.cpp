@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "study/run/commands.h"
+#include "study/run/option_checks.h"
 #include "volume/volume_io.h"
 
 namespace dc::study::cli {
@@ -15,7 +16,8 @@ void addGeometryOptions(CLI::App* sub, SourceGeometry& geometry) {
   sub->add_option("--spacing", geometry.spacing,
                   "voxel spacing X,Y,Z in mm (for raw slice series; overrides the file's)")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(3)
+      ->check(realIn(1e-6, 1e6));  // the readers' voxel-size range (volume_geometry.h)
   sub->add_option("--orientation", geometry.orientation,
                   "patient directions of voxel axes i, j, k, e.g. LPS or LPI (for files "
                   "without orientation; overrides the file's)");

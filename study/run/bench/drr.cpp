@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "volume/base/format.h"
 #include "volume/volume_io.h"
 #include "xray/drr.h"
@@ -118,7 +119,7 @@ void registerDrr(CLI::App& bench, Action& selected) {
   CLI::App* sub = bench.add_subcommand("drr", "DRR step size against a fine reference");
   sub->add_option("--size", b->size, "phantom:head:N")->check(CLI::Range(8, 512));
   sub->add_option("--width-px", b->widthPx, "detector columns")->check(CLI::Range(8, 4096));
-  sub->add_option("--theta", b->theta, "gantry angle in degrees");
+  sub->add_option("--theta", b->theta, "gantry angle in degrees")->check(realIn(-180, 180));
   sub->add_option("--repeats", b->repeats, "timed runs per step")->check(CLI::Range(1, 100));
   sub->add_flag("--json", b->json, "JSON instead of a table");
   sub->callback([b, &selected] { selected = [b] { return runBench(*b); }; });

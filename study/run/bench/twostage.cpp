@@ -223,7 +223,9 @@ void registerTwoStage(CLI::App& bench, Action& selected) {
   sub->add_option("--size", o->size, "cube edge in voxels and image edge in pixels")
       ->check(integerIn(8, 1024))
       ->capture_default_str();
-  sub->add_option("--frames", o->frames, "timed renders per case (1..100)")->capture_default_str();
+  sub->add_option("--frames", o->frames, "timed renders per case")
+      ->check(integerIn(1, 100))
+      ->capture_default_str();
   sub->add_option("--threads", o->threads, "worker threads (0: all)")
       ->check(integerIn(0, 256))
       ->capture_default_str();

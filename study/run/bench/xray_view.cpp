@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "study/run/volume_source.h"
 #include "viewer/gl/gl_presenter.h"
 #include "viewer/gl/render_context.h"
@@ -230,7 +231,7 @@ void registerXrayView(CLI::App& bench, Action& selected) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   xb->add_option("--step", x->bench.scene.drr.stepVoxels, "DRR step in voxels")
-      ->check(CLI::Range(0.05, 8.0))
+      ->check(realIn(0.05, 8.0))
       ->capture_default_str();
   xb->add_flag("--json", x->json, "JSON instead of a table");
   xb->callback([x, &selected] { selected = [x] { return runXrayBench(*x); }; });
