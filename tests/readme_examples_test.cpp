@@ -91,7 +91,7 @@ CommandResult runBlock(const fs::path& dir, const std::string& body) {
 TEST(ReadmeExamples, TestedShellBlocksRun) {
   // Every `sh test` block of README.md and protocols/README.md exits 0 in a fresh folder.
   int blocks = 0;
-  for (const fs::path doc : {kSource / "README.md", kSource / "protocols" / "README.md"}) {
+  for (const fs::path& doc : {kSource / "README.md", kSource / "protocols" / "README.md"}) {
     for (const Block& b : testedShellBlocks(readText(doc))) {
       TempFolder dir;
       const CommandResult r = runBlock(dir.path(), b.body);

@@ -95,6 +95,7 @@ std::optional<std::set<std::string>> listIn(const std::vector<std::string>& mess
   return std::nullopt;
 }
 
+const json kNoBranches = json::array();
 const std::regex kKeyList(R"(\((?:known|expected):? ([^)]*)\))");
 const std::regex kValueList(R"(one of:? ([A-Za-z0-9_\-", ]+))");
 
@@ -155,7 +156,8 @@ class Agreement {
         d.contains("type"))
       return d;
     for (const char* k : {"oneOf", "anyOf"}) {
-      for (const auto& branch : d.value(k, json::array())) {
+      if (!d.contains(k)) continue;
+      for (const auto& branch : d[k]) {  // by reference: sites point into the schema
         std::string bdef = def;
         const json& b = deref(branch, bdef);
         if (!validAgainst(b, v)) continue;
@@ -182,7 +184,7 @@ class Agreement {
       std::vector<const json*> branches;
       std::string ignored = outer;
       const json& o = deref(s, ignored);
-      for (const auto& b : o.value("oneOf", json::array())) {
+      for (const auto& b : o.contains("oneOf") ? o["oneOf"] : kNoBranches) {
         std::string bdef;
         const json& bd = deref(b, bdef);
         if (&bd != &d && bd.contains("properties")) branches.push_back(&bd);
@@ -198,7 +200,9 @@ class Agreement {
       }
     }
     if (v.is_array()) {
-      const json prefix = d.value("prefixItems", json::array());
+      // References into the schema: the sites keep pointers to these subschemas.
+      static const json kNone = json::array();
+      const json& prefix = d.contains("prefixItems") ? d["prefixItems"] : kNone;
       for (std::size_t i = 0; i < v.size(); ++i) {
         if (i < prefix.size())
           collect(v[i], prefix[i], ptr + "/" + std::to_string(i),
@@ -468,7 +472,9 @@ TEST(SchemaAgreement, ReadmeJsonExamplesValidate) {
     ASSERT_TRUE(loaders.contains(file)) << "README.md:" << b.line << ": unknown schema " << file;
     const json doc = json::parse(b.body);
     EXPECT_EQ(describe(schemaFile(file).validate(doc, pointer)), "") << "README.md:" << b.line;
-    if (pointer == "#") EXPECT_EQ(joined(loaders[file](doc)), "") << "README.md:" << b.line;
+    if (pointer == "#") {
+      EXPECT_EQ(joined(loaders[file](doc)), "") << "README.md:" << b.line;
+    }
     seen.insert(file);
   }
   EXPECT_EQ(seen.size(), loaders.size()) << "every JSON format has an example";
