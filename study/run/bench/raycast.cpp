@@ -82,8 +82,9 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
     const std::string dir = sharedDataDir(o.data);
     if (dir.empty()) {
       reportSkipped("raycast", "the real CT rows (CThead)",
-                    "no ../shared/data beside the source tree or the current directory; give "
-                    "--data DIR or --ct VOLUME");
+                    o.data.empty() ? "no ../shared/data beside the source tree or the current "
+                                     "directory; give --data DIR or --ct VOLUME"
+                                   : "--data " + o.data + " is not a folder");
       notes.push_back("real CT skipped: no shared data folder");
       return out;
     }
@@ -359,8 +360,7 @@ void registerRaycast(CLI::App& bench, Action& selected) {
       ->capture_default_str();
   sub->add_option("--data", o->data,
                   "shared data folder for --ct auto (default: ../shared/data beside the source "
-                  "tree, else from the current directory)")
-      ->check(CLI::ExistingDirectory);
+                  "tree, else from the current directory)");
   sub->add_option("--export", o->exportDir,
                   "write raw volumes, references and scene.json for tests/bench/vtk_raycast.py");
   sub->add_flag("--json", o->json, "JSON instead of a table");

@@ -234,8 +234,9 @@ Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
     const std::string dir = sharedDataDir(o.data);
     if (dir.empty()) {
       reportSkipped("render", "the CT rows (CThead)",
-                    "no ../shared/data beside the source tree or the current directory; give "
-                    "--data DIR or --ct VOLUME");
+                    o.data.empty() ? "no ../shared/data beside the source tree or the current "
+                                     "directory; give --data DIR or --ct VOLUME"
+                                   : "--data " + o.data + " is not a folder");
       return out;
     }
     ctPath = dir + "/volumes/CThead";
@@ -352,8 +353,7 @@ void registerRender(CLI::App& bench, Action& selected) {
           ->capture_default_str();
   sub->add_option("--data", o->data,
                   "shared data folder for --ct auto (default: ../shared/data beside the source "
-                  "tree, else from the current directory)")
-      ->check(CLI::ExistingDirectory);
+                  "tree, else from the current directory)");
   sub->add_option("--ct-spacing", o->ctSpacing, "voxel spacing X,Y,Z of the CT (raw slices)")
       ->delimiter(',')
       ->expected(3)

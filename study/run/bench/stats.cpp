@@ -199,8 +199,7 @@ void registerStats(CLI::App& bench, Action& selected) {
       "stats", "ANOVA/univariate digits against NIST StRD certified values, and 10^6 trials");
   sub->add_option("--data", o->data,
                   "folder holding nist_anova/ and nist_univariate/ (default: ../shared/data "
-                  "beside the source tree, else from the current directory)")
-      ->check(CLI::ExistingDirectory);
+                  "beside the source tree, else from the current directory)");
   sub->add_option("--trials", o->trials, "simulated trials for the timing case")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{100}, std::size_t{20000000}));
@@ -210,8 +209,9 @@ void registerStats(CLI::App& bench, Action& selected) {
       const std::string data = sharedDataDir(o->data);
       if (data.empty())
         reportSkipped("stats", "all NIST rows (15)",
-                      "no ../shared/data beside the source tree or the current directory; give "
-                      "--data DIR");
+                      o->data.empty() ? "no ../shared/data beside the source tree or the current "
+                                        "directory; give --data DIR"
+                                      : "--data " + o->data + " is not a folder");
       std::vector<Row> rows;
       Progress progress("bench stats", 16, !progressQuiet());
       nistAnova(data, rows, progress);
