@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "study/data/json_lines.h"
+#include "study/data/markups.h"
 #include "study/data/protocol_checker.h"
 #include "volume/base/format.h"
 #include "volume/base/input_file.h"
@@ -18,6 +19,15 @@ namespace {
 
 using nlohmann::json;
 constexpr double kBig = std::numeric_limits<double>::max();
+
+// [width, height] in [lo, hi], whole numbers (a fraction of a pixel is a mistake, not rounded).
+bool wholePixels(JsonChecker& c, const json& j, const std::string& p, std::array<double, 2>& px,
+                 double lo, double hi) {
+  if (!c.numbers(j, p, px, lo, hi)) return false;
+  if (std::floor(px[0]) == px[0] && std::floor(px[1]) == px[1]) return true;
+  c.error(p, JsonChecker::name(p) + " must be whole numbers of pixels");
+  return false;
+}
 
 void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayProfile& d) {
   if (!c.object(j, p,
@@ -32,19 +42,17 @@ void readDisplay(JsonChecker& c, const json& j, const std::string& p, DisplayPro
   c.choice(j, p, "stereo_output", d.stereoOutput, kStereoOutputNames);
   if (const json* r = c.member(j, p, "resolution", false)) {
     std::array<double, 2> px{};
-    if (c.numbers(*r, childPointer(p, "resolution"), px, 1, 16384)) {
+    if (wholePixels(c, *r, childPointer(p, "resolution"), px, 1, 16384)) {
       d.resolutionPx = {static_cast<int>(px[0]), static_cast<int>(px[1])};
     }
   }
-  double monitor = d.monitor;
-  c.number(j, p, "monitor", monitor, 0.0, 63.0);
-  d.monitor = static_cast<int>(monitor);
+  c.integer(j, p, "monitor", d.monitor, 0, 63);
   if (const json* w = c.member(j, p, "window", false)) {
     std::array<double, 2> px{};
     if (w->is_string()) {
       if (*w != "fullscreen")
         c.error(childPointer(p, "window"), "window must be \"fullscreen\" or [width, height]");
-    } else if (c.numbers(*w, childPointer(p, "window"), px, 64, 16384)) {
+    } else if (wholePixels(c, *w, childPointer(p, "window"), px, 64, 16384)) {
       d.windowPx = std::array<int, 2>{static_cast<int>(px[0]), static_cast<int>(px[1])};
     }
   }
@@ -226,6 +234,36 @@ void readFeatures(JsonChecker& c, const json& j, const std::string& p, DatasetSp
   }
 }
 
+// "markups": a 3D Slicer markups file; its points become the features, in RAS until the volume
+// is read (study/run places them through the volume's world transform).
+void readMarkupsFeatures(JsonChecker& c, const json& j, const std::string& p,
+                         const std::string& baseDir, DatasetSpec& d) {
+  if (!j.is_string() || j.get<std::string>().empty()) {
+    c.error(p, JsonChecker::name(p) + " must be the path of a .mrk.json or .fcsv file");
+    return;
+  }
+  std::filesystem::path mp(j.get<std::string>());
+  if (mp.is_relative()) mp = std::filesystem::path(baseDir) / mp;
+  d.markups = mp.string();
+  auto points = loadMarkups(d.markups);
+  if (!points) {
+    c.error(p, "markups: " + points.error().str());
+    return;
+  }
+  for (const MarkupPoint& m : *points) {
+    FeaturePoint f;
+    f.id = m.label;
+    f.name = m.label;
+    f.instruction = m.description.empty() ? m.label : m.description;
+    f.rasMm = m.rasMm;
+    f.unitKnown = false;
+    f.line = c.lineOf(p);
+    f.markupsFile = d.markups;
+    f.markupsLine = m.line;
+    d.features.push_back(std::move(f));
+  }
+}
+
 // Three letters, one of each pair R/L, A/P, S/I (volume/patient_frame.h parses them).
 bool isVoxelOrientation(const std::string& code) {
   if (code.size() != 3) return false;
@@ -246,7 +284,9 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
   }
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string dp = childPointer(p, i);
-    if (!c.object(j[i], dp, {"id", "source", "features", "dims", "spacing", "orientation", "view"}))
+    if (!c.object(
+            j[i], dp,
+            {"id", "source", "features", "markups", "dims", "spacing", "orientation", "view"}))
       continue;
     DatasetSpec d;
     d.line = c.lineOf(dp);
@@ -283,8 +323,13 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
                   d.orientation + "\"");
     }
     c.choice(j[i], dp, "view", d.view, kDatasetViewNames);
-    if (const json* f = c.member(j[i], dp, "features", true)) {
+    const json* markups = c.member(j[i], dp, "markups", false);
+    if (const json* f = c.member(j[i], dp, "features", !markups); f && markups) {
+      c.error(dp, JsonChecker::name(dp) + " needs \"features\" or \"markups\", not both");
+    } else if (f) {
       readFeatures(c, *f, childPointer(dp, "features"), d, dims);
+    } else if (markups) {
+      readMarkupsFeatures(c, *markups, childPointer(dp, "markups"), baseDir, d);
     }
     pr.datasets.push_back(std::move(d));
   }

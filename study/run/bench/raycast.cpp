@@ -15,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/image_compare.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
@@ -37,6 +39,7 @@ struct BenchOpts {
   double refStep = 0.125;
   bool grid = false;
   std::string ct = "auto";
+  std::string data;  // --data: the shared data folder (empty: sharedDataDir's search)
   std::string exportDir;
   bool json = false;
 };
@@ -93,9 +96,21 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
     }
   }
   std::string ct = o.ct;
-  if (ct == "auto") ct = "../shared/data/volumes/CThead";
   if (ct.empty() || ct == "none") return out;
+  if (ct == "auto") {
+    const std::string dir = sharedDataDir(o.data);
+    if (dir.empty()) {
+      reportSkipped("raycast", "the real CT rows (CThead)",
+                    o.data.empty() ? "no ../shared/data beside the source tree or the current "
+                                     "directory; give --data DIR or --ct VOLUME"
+                                   : "--data " + o.data + " is not a folder");
+      notes.push_back("real CT skipped: no shared data folder");
+      return out;
+    }
+    ct = dir + "/volumes/CThead";
+  }
   if (!std::filesystem::exists(ct)) {
+    reportSkipped("raycast", "the real CT rows", ct + " not found");
     notes.push_back(ct + ": not found; real CT skipped");
     return out;
   }
@@ -104,6 +119,7 @@ std::vector<Dataset> loadDatasets(const BenchOpts& o, std::vector<std::string>& 
   if (std::filesystem::path(ct).filename() == "CThead") opts.spacing = glm::dvec3(1, 1, 2);
   auto v = openVolume(ct, opts);
   if (!v) {
+    reportSkipped("raycast", "the real CT rows", v.error().str());
     notes.push_back("real CT skipped: " + v.error().str());
     return out;
   }
@@ -324,6 +340,8 @@ int runBench(BenchOpts o) {
                          {"specular", PhongParams{}.specular},
                          {"shininess", PhongParams{}.shininess}}},
                        {"datasets", nlohmann::json::array()}};
+  Progress progress("bench raycast", static_cast<int>(data.size() * o.widths.size()) * 4,
+                    !progressQuiet());
   for (const Dataset& d : data) {
     RayCaster rc(d.volume, d.tf, o.threads.front());
     nlohmann::json cases = nlohmann::json::array();
@@ -335,6 +353,8 @@ int runBench(BenchOpts o) {
           nlohmann::json& exported = w == 0 ? cases : others;
           if (auto ok = benchCase(d, rc, cam, cov, shading, o, rows, exported); !ok)
             return report(ok.error());
+          progress.step(strf("%s %d px coverage %.2f%s", d.name.c_str(), o.widths[w], cov,
+                             shading ? " shaded" : ""));
         }
       }
     }
@@ -385,25 +405,37 @@ void registerRaycast(CLI::App& bench, Action& selected) {
       "raycast", "CPU ray caster: error vs 1/8-voxel reference, median ms, peak memory");
   sub->add_option("--size", o->sizes, "head phantom edges (voxels), comma-separated")
       ->delimiter(',')
+      ->check(integerIn(2, 1024))
       ->capture_default_str();
   sub->add_option("--width", o->widths, "image edges (pixels), comma-separated")
       ->delimiter(',')
+      ->check(integerIn(8, 8192))
       ->capture_default_str();
-  sub->add_option("--frames", o->frames, "timed frames per setting")->capture_default_str();
+  sub->add_option("--frames", o->frames, "timed frames per setting")
+      ->check(integerIn(1, 1000))
+      ->capture_default_str();
   sub->add_option("--threads", o->threads, "worker thread counts, comma-separated (0: all)")
       ->delimiter(',')
+      ->check(integerIn(0, 1024))
       ->capture_default_str();
   sub->add_option("--isa", o->isas, "ray marches to time, comma-separated: scalar, avx2")
       ->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--steps", o->steps, "sample steps in voxels")->delimiter(',');
+  sub->add_option("--steps", o->steps, "sample steps in voxels")
+      ->delimiter(',')
+      ->check(realIn(0.01, 16));
   sub->add_option("--ref-step", o->refStep, "reference sample step in voxels")
+      ->check(realIn(0.01, 16))
       ->capture_default_str();
   sub->add_flag("--grid", o->grid,
                 "cost growth: sizes 128,256,512 x images 256,512,1024, step 1 against a "
                 "1/4-voxel reference, at most 3 frames");
-  sub->add_option("--ct", o->ct, "real CT volume (auto: ../shared/data/volumes/CThead; none)")
+  sub->add_option("--ct", o->ct,
+                  "real CT volume (auto: volumes/CThead of the shared data folder; none)")
       ->capture_default_str();
+  sub->add_option("--data", o->data,
+                  "shared data folder for --ct auto (default: ../shared/data beside the source "
+                  "tree, else from the current directory)");
   sub->add_option("--export", o->exportDir,
                   "write raw volumes, references and scene.json for tests/bench/vtk_raycast.py");
   sub->add_flag("--json", o->json, "JSON instead of a table");

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "study/run/bench/bench.h"
+#include "study/run/option_checks.h"
 #include "study/run/volume_source.h"
 #include "viewer/gl/gl_presenter.h"
 #include "viewer/gl/render_context.h"
@@ -15,6 +16,7 @@
 #include "viewer/stereo_compose.h"
 #include "viewer/xray_scene.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/volume_io.h"
 
 namespace dc::study::cli::bench {
@@ -51,6 +53,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   ViewerBenchResult out;
   out.name = "xray-view";
   out.ratioLabel = "x 1 DRR";
+  Progress progress("bench xray-view", 5, !progressQuiet());
   auto g = fitGeometryToVolume(volume, ScannerGeometry::statscan(), p.widthPx);
   if (!g) return std::unexpected(g.error());
   out.parallax =
@@ -82,6 +85,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
                       0,
                       strf("RMSE %.2e, max %.2e vs step/4", e.rmse, e.maxAbs),
                       {{"rmse_vs_quarter_step", e.rmse}, {"max_vs_quarter_step", e.maxAbs}}});
+  progress.step(out.rows.back().what);
 
   // The scenes a trial builds: the pair, and the rocking sequence of the motion cues.
   XraySceneParams sp = p.scene;
@@ -98,6 +102,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
                       0,
                       strf("%lld radiographs", static_cast<long long>(pairRenders)),
                       {{"radiographs", static_cast<double>(pairRenders)}}});
+  progress.step(out.rows.back().what);
   sp.cue = Cue::kStereoMotion;
   sp.rockFrames = p.frames;
   t0 = Clock::now();
@@ -112,6 +117,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
                       0,
                       strf("%lld radiographs", static_cast<long long>(renders)),
                       {{"radiographs", static_cast<double>(renders)}}});
+  progress.step(out.rows.back().what);
   t0 = Clock::now();
   auto composed = (*seq)->composedFrames();
   if (!composed) return std::unexpected(composed.error());
@@ -119,6 +125,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
   out.rows.push_back({"compose the sequence, " + std::string(toString((*seq)->effectiveMode())),
                       total / static_cast<double>(composed->size()), total, 0, 0,
                       "once per trial (and per mode change)"});
+  progress.step(out.rows.back().what);
 
   // Presenting: the cursor moves every frame; only its patches are uploaded.
   const XrayScene& scene = **seq;
@@ -178,6 +185,7 @@ Result<ViewerBenchResult> runXrayViewBench(const Volume& volume, const XrayViewB
         {"patched_max_vs_full_redraw", worstPatch},
         {"cursor_frames_checked", static_cast<double>(centreChecks)},
         {"cursor_px_from_projection", worstCentre}}});
+  progress.step(out.rows.back().what);
   out.peakRssMb = peakRssMiB();
   return out;
 }
@@ -223,7 +231,7 @@ void registerXrayView(CLI::App& bench, Action& selected) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   xb->add_option("--step", x->bench.scene.drr.stepVoxels, "DRR step in voxels")
-      ->check(CLI::Range(0.05, 8.0))
+      ->check(realIn(0.05, 8.0))
       ->capture_default_str();
   xb->add_flag("--json", x->json, "JSON instead of a table");
   xb->callback([x, &selected] { selected = [x] { return runXrayBench(*x); }; });
