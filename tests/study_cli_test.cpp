@@ -18,6 +18,7 @@
 #include <random>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -797,6 +798,108 @@ TEST_F(StudyCli, DemoRunsTheStudyAndExportsIt) {
   EXPECT_EQ(rows->size(), 84u);
   for (const auto& r : *rows) EXPECT_EQ(r.source, "scripted");
   EXPECT_EQ(s->integrityCheck().value(), "ok");
+}
+
+TEST_F(StudyCli, TwoStationsMergeOnceAndExport) {
+  // Simulated stations with a colliding ID merge only once the stations are named, every
+  // trial arrives once (counts and integrity_check printed), a re-merge adds nothing and
+  // leaves the file alone, and the merged file exports with both stations' participants.
+  const std::string a = db("north.sqlite"), b = db("south.sqlite"), all = db("all.sqlite");
+  ASSERT_EQ(run(runArgs("P1", a, 1, false)).status, 0);
+  ASSERT_EQ(run(runArgs("P2", a, 2, false)).status, 0);
+  std::vector<std::string> south = runArgs("P1", b, 3, false);
+  south.insert(south.end(), {"--station", "south"});
+  const Finished sb = run(south);
+  ASSERT_EQ(sb.status, 0) << sb.err;
+
+  // A third station that names none: its P1 and north's P1 cannot be told apart.
+  const std::string west = db("west.sqlite");
+  ASSERT_EQ(run(runArgs("P1", west, 4, false)).status, 0);
+  const Finished unnamed = run({"study", "merge", "--out", all, a, west});
+  EXPECT_EQ(unnamed.status, 2);
+  EXPECT_NE(unnamed.err.find("participant \"P1\" with no station named is also in"),
+            std::string::npos)
+      << unnamed.err;
+  EXPECT_NE(unnamed.err.find("--station"), std::string::npos) << unnamed.err;
+  EXPECT_FALSE(fs::exists(all));
+  const Finished refused = run({"study", "merge", "--out", all, a, b, "--station", "south"});
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("--station is given 1 times for 2 inputs"), std::string::npos)
+      << refused.err;
+  std::vector<std::string> mergeArgs{"study", "merge",     "--out", all,         a,
+                                     b,       "--station", "north", "--station", "south"};
+  const Finished m = run(mergeArgs);
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_NE(m.out.find("north.sqlite: 2 sessions, 24 trials"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("south.sqlite: 1 sessions, 12 trials"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("after: 3 sessions, 36 trials, 36 frame timings"), std::string::npos)
+      << m.out;
+  EXPECT_NE(m.out.find("integrity_check ok"), std::string::npos) << m.out;
+  const std::string merged = fileBytes(all);
+  const Finished again = run(mergeArgs);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find("added: 0 sessions, 0 trials"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("the file is unchanged"), std::string::npos) << again.out;
+  EXPECT_EQ(fileBytes(all), merged);
+
+  const fs::path out = dir_ / "export";
+  const Finished ex = run({"study", "export", "--db", all, "--out", out.string()});
+  ASSERT_EQ(ex.status, 0) << ex.err;
+  EXPECT_NE(ex.out.find("36 scripted trials"), std::string::npos) << ex.out;
+  std::ifstream csv(out / "trials.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  std::map<std::string, int> perStation;
+  const auto stationAt =
+      std::count(header.begin(), header.begin() + header.find(",station"), ',') + 1;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_GT(f.size(), static_cast<std::size_t>(stationAt)) << line;
+    perStation[f[0] + "@" + f[stationAt]]++;
+  }
+  EXPECT_EQ(perStation,
+            (std::map<std::string, int>{{"P1@north", 12}, {"P2@north", 12}, {"P1@south", 12}}));
+}
+
+TEST_F(StudyCli, MergeRefusesBadInputsInOneLine) {
+  // Different protocols (both hashes named), an output that is an input, a missing or
+  // non-database input and a bad station name: one line on stderr each, exit status 2.
+  const std::string a = db("a.sqlite"), c = db("c.sqlite"), all = db("all.sqlite");
+  ASSERT_EQ(run(runArgs("P1", a, 1, false)).status, 0);
+  const std::string other = (dir_ / "other.json").string();
+  {
+    std::ifstream in(protocol_);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text.replace(text.find("\"quick\""), 7, "\"other\"");
+    std::ofstream(other) << text;
+  }
+  ASSERT_EQ(run({"study", "run", other, "--participant", "P9", "--db", c, "--simulated"}).status,
+            0);
+  const std::string junk = db("junk.sqlite");
+  std::ofstream(junk) << "this is not an SQLite database, only some text in a file";
+  struct Case {
+    std::vector<std::string> args;
+    std::string needle;
+  };
+  const std::vector<Case> cases{
+      {{"study", "merge", "--out", all, a, c}, "holds protocol \"other\" (hash "},
+      {{"study", "merge", "--out", a, a}, "--out is also an input"},
+      {{"study", "merge", "--out", all, db("none.sqlite")}, "none.sqlite"},
+      {{"study", "merge", "--out", all, junk}, "junk.sqlite: is not an SQLite database"},
+      {{"study", "merge", "--out", all, a, "--station", "a b"}, "--station must be"},
+      {{"study", "run", protocol_, "--participant", "x", "--db", db("x.sqlite"), "--simulated",
+        "--station", "a/b"},
+       "--station must be"}};
+  for (const Case& k : cases) {
+    const Finished f = run(k.args);
+    EXPECT_EQ(f.status, 2) << k.needle << ": " << f.err;
+    EXPECT_NE(f.err.find(k.needle), std::string::npos) << f.err;
+    EXPECT_EQ(std::count(f.err.begin(), f.err.end(), '\n'), 1) << f.err;
+  }
+  EXPECT_FALSE(fs::exists(all));
+  EXPECT_FALSE(fs::exists(db("x.sqlite")));
 }
 
 }  // namespace

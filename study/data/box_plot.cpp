@@ -25,13 +25,14 @@ Rgb cueColor(const std::string& cue) {
   return {120, 120, 120};
 }
 
-BoxPlot studyPlot(const StudySummary& s, bool distance) {
+BoxPlot studyPlot(const StudySummary& s, bool distance, const ExportLabels& l) {
   BoxPlot p;
-  p.title = distance ? "Accuracy per system and depth cue" : "Time per system and depth cue";
+  const std::string metric = l.label(distance ? "accuracy" : "time");
+  p.title = l.titled(metric + " per system and depth cue");
   p.yLabel = distance ? "distance (unit cube)" : "time (s)";
   for (const auto& c : s.cells)
     p.series.push_back(
-        {systemLabel(c.system), cueLabel(c.cue), distance ? c.distance : c.timeS, cueColor(c.cue)});
+        {l.label(c.system), l.label(c.cue), distance ? c.distance : c.timeS, cueColor(c.cue)});
   return p;
 }
 
@@ -161,11 +162,11 @@ Result<RgbRaster> boxPlotRaster(const BoxPlot& plot) {
   return RgbRaster{c->width(), c->height(), c->raster()};
 }
 
-BoxPlot accuracyBoxPlot(const StudySummary& s) {
-  return studyPlot(s, true);
+BoxPlot accuracyBoxPlot(const StudySummary& s, const ExportLabels& labels) {
+  return studyPlot(s, true, labels);
 }
-BoxPlot timeBoxPlot(const StudySummary& s) {
-  return studyPlot(s, false);
+BoxPlot timeBoxPlot(const StudySummary& s, const ExportLabels& labels) {
+  return studyPlot(s, false, labels);
 }
 
 }  // namespace dc::study

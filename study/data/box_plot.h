@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "study/data/export_labels.h"
 #include "study/data/plot_canvas.h"
 #include "study/data/study_summary.h"
 #include "volume/base/result.h"
@@ -47,8 +48,8 @@ struct RgbRaster {
 [[nodiscard]] Result<RgbRaster> boxPlotRaster(const BoxPlot& plot);
 
 // The study's two figures: distance (accuracy) and time per system × cue.
-[[nodiscard]] BoxPlot accuracyBoxPlot(const StudySummary& s);
-[[nodiscard]] BoxPlot timeBoxPlot(const StudySummary& s);
+[[nodiscard]] BoxPlot accuracyBoxPlot(const StudySummary& s, const ExportLabels& labels = {});
+[[nodiscard]] BoxPlot timeBoxPlot(const StudySummary& s, const ExportLabels& labels = {});
 
 // A "nice" tick step (1, 2 or 5 × 10^k) for about `count` ticks over a range.
 [[nodiscard]] double niceStep(double range, int count);

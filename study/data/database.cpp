@@ -170,6 +170,15 @@ DbResult<void> Statement::bindNull(int index) {
   return check(sqlite3_bind_null(stmt_, index), "cannot bind parameter");
 }
 
+DbResult<void> Statement::bindColumn(int index, const Statement& from, int column) {
+  return check(sqlite3_bind_value(stmt_, index, sqlite3_column_value(from.stmt_, column)),
+               "cannot bind parameter");
+}
+
+int Statement::columnCount() const {
+  return sqlite3_column_count(stmt_);
+}
+
 DbResult<bool> Statement::step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;

@@ -85,6 +85,8 @@ class Statement {
   }
   [[nodiscard]] DbResult<void> bindBlob(int index, std::span<const std::byte> bytes);
   [[nodiscard]] DbResult<void> bindNull(int index);
+  // Binds column `column` of `from`'s current row as it is (type and value): copies rows.
+  [[nodiscard]] DbResult<void> bindColumn(int index, const Statement& from, int column);
   template <class T>
   [[nodiscard]] DbResult<void> bind(int index, const std::optional<T>& value) {
     return value ? bind(index, *value) : bindNull(index);
@@ -105,6 +107,7 @@ class Statement {
   [[nodiscard]] DbResult<void> run();
   void reset();
 
+  [[nodiscard]] int columnCount() const;
   [[nodiscard]] bool isNull(int column) const;
   [[nodiscard]] std::int64_t getInt64(int column) const;
   [[nodiscard]] double getDouble(int column) const;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "study/data/export_labels.h"
 #include "study/data/json_lines.h"
 #include "study/data/protocol_checker.h"
 #include "volume/base/format.h"
@@ -361,9 +362,10 @@ std::expected<Protocol, ProtocolErrors> parseProtocol(std::string_view text,
   pr.file = file;
   pr.text = std::string(text);
   pr.digest = textDigest(text);
+  pr.hash = protocolHash(text);
   if (!c.object(j, "",
                 {"format", "version", "name", "description", "systems", "cues", "datasets",
-                 "trials", "display", "counterbalancing", "feedback_prompt"}))
+                 "trials", "display", "counterbalancing", "feedback_prompt", "export"}))
     return std::unexpected(c.takeErrors());
   std::string format;
   c.choice(j, "", "format", format, {"depthcue-protocol"}, true);
@@ -372,6 +374,7 @@ std::expected<Protocol, ProtocolErrors> parseProtocol(std::string_view text,
   c.text(j, "", "name", pr.name, true);
   c.text(j, "", "description", pr.description);
   c.text(j, "", "feedback_prompt", pr.feedbackPrompt);
+  if (const json* e = c.member(j, "", "export", false)) readExportLabels(c, *e, pr.exportLabels);
   if (const json* s = c.member(j, "", "datasets", true)) readDatasets(c, *s, baseDir, pr);
   if (const json* s = c.member(j, "", "systems", true)) readSystems(c, *s, pr);
   if (const json* s = c.member(j, "", "cues", true)) readCues(c, *s, pr);
@@ -411,6 +414,28 @@ std::string textDigest(std::string_view text) {
     h *= 1099511628211ull;
   }
   return strf("%016llx", static_cast<unsigned long long>(h));
+}
+
+DisplayProfile storedDisplay(std::string_view protocolText) {
+  DisplayProfile d;
+  const json j = json::parse(protocolText, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("display") || !j["display"].is_object()) return d;
+  const json& v = j["display"];
+  for (auto [key, out] : {std::pair{"screen_width_mm", &d.screenWidthMm},
+                          std::pair{"viewing_distance_mm", &d.viewingDistanceMm},
+                          std::pair{"parallax_budget_deg", &d.parallaxBudgetDeg}})
+    if (v.contains(key) && v[key].is_number()) *out = v[key].get<double>();
+  if (v.contains("stereo_output") && v["stereo_output"].is_string()) {
+    if (auto o = parseName(kStereoOutputNames, v["stereo_output"].get<std::string>()))
+      d.stereoOutput = *o;
+  }
+  return d;
+}
+
+std::string protocolHash(std::string_view text) {
+  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return textDigest(text);
+  return textDigest(j.dump());
 }
 
 }  // namespace dc::study

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "study/data/export_labels.h"
 #include "volume/base/conditions.h"
 #include "volume/base/enum_names.h"
 #include "volume/base/result.h"
@@ -221,8 +222,10 @@ struct Protocol {
   DisplayProfile display;
   Counterbalancing counterbalancing;
   std::string feedbackPrompt = "Please use this space to make any general comments:";
-  std::string text;    // the file's bytes, stored with each session
-  std::string digest;  // of text: a resumed session must run the same protocol
+  ExportLabels exportLabels;  // "export": titles and labels of `study export` (export_labels.h)
+  std::string text;           // the file's bytes, stored with each session
+  std::string digest;         // of text: a resumed session must run the same protocol
+  std::string hash;           // protocolHash(text): merged stations must share it
 
   [[nodiscard]] const DatasetSpec* dataset(std::string_view id) const;
 };
@@ -237,5 +240,15 @@ using ProtocolErrors = std::vector<Error>;
 
 // 64-bit FNV-1a of the bytes, as 16 hex digits (identifies a protocol text; not security).
 [[nodiscard]] std::string textDigest(std::string_view text);
+
+// The display profile of a stored protocol text (a session's protocol_text, validated when the
+// session started): its "display" values, defaults where absent or unreadable.
+[[nodiscard]] DisplayProfile storedDisplay(std::string_view protocolText);
+
+// The protocol hash stored with every session (schema 6) and compared by `study merge`:
+// textDigest of the canonical content, the JSON parsed and written back by nlohmann's dump()
+// (object keys sorted, no whitespace, numbers in shortest round-trip form), so layout and key
+// order do not change it but any value does. Text that is not JSON is hashed as it is.
+[[nodiscard]] std::string protocolHash(std::string_view text);
 
 }  // namespace dc::study

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <map>
@@ -24,6 +25,17 @@ Result<void> checkParticipantId(const std::string& id) {
     }
   }
   if (id.size() > 256) return badUsage("--participant is longer than 256 bytes");
+  return {};
+}
+
+Result<void> checkStationName(const std::string& name, const std::string& option) {
+  const bool ok = !name.empty() && name.size() <= 32 &&
+                  std::all_of(name.begin(), name.end(), [](unsigned char c) {
+                    return std::isalnum(c) || c == '-' || c == '_';
+                  });
+  if (!ok) {
+    return badUsage(option + " must be 1 to 32 letters, digits, '-' or '_' (got \"" + name + "\")");
+  }
   return {};
 }
 
@@ -102,7 +114,7 @@ Result<ActiveSession> openSession(StudyStore& store, const Protocol& protocol,
   ActiveSession s;
   if (!req.resume) {
     NewSession n{req.participantId, req.source, protocol.name, protocol.digest, protocol.text,
-                 req.observer,      {}};
+                 req.observer,      {},         req.station,   protocol.hash};
     n.makePlan = [&](int number) -> Result<std::string> {
       auto plan = makeSessionPlan(protocol, number);
       if (!plan) return std::unexpected(plan.error());
@@ -127,6 +139,10 @@ Result<ActiveSession> openSession(StudyStore& store, const Protocol& protocol,
       return badInput(store.path(), "participant \"" + req.participantId + "\" is " +
                                         s.info.source + ", this run is " + req.source +
                                         "; human and scripted data are never mixed");
+    }
+    if (!req.station.empty() && req.station != s.info.station) {
+      return badUsage("--station " + req.station + ": the session of \"" + req.participantId +
+                      "\" ran at station \"" + s.info.station + "\"");
     }
     if (s.info.protocolDigest != protocol.digest) {
       return badInput(protocol.file, "this is not the protocol the session of \"" +

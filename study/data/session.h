@@ -19,7 +19,12 @@ struct SessionRequest {
   std::string source;         // "human" | "scripted"
   std::string observer;       // Observer::describe(), or "viewer" for a person
   bool resume = false;
+  std::string station = {};  // a new session's station (checkStationName); "": none named
 };
+
+// A station name (`study run --station`, `study merge --station`): 1 to 32 letters, digits,
+// '-' or '_', so it reads the same in file names, CSV and tables.
+[[nodiscard]] Result<void> checkStationName(const std::string& name, const std::string& option);
 
 // Holds a session for one process: an open-file-description lock (F_OFD_SETLK) on one byte of
 // the database file far above SQLite's own lock bytes, so other processes that try the same

@@ -130,7 +130,42 @@ CREATE VIEW trial_results AS
   LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
 )sql";
 
-constexpr std::array<Migration, 5> kMigrations{{{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}}};
+// Version 6: multi-station studies. Every session keeps the station it ran at ('' where none
+// was named) and the hash of its protocol's canonical content (protocolHash; NULL here, filled
+// in by StudyStore::migrate from protocol_text). Participants are keyed by (station,
+// participant_id), so a merged file holds two stations' "P01" apart; a station's own file
+// still refuses a reused ID. The participants table is rebuilt for its new key (SQLite cannot
+// drop a UNIQUE constraint), with foreign keys off around the migration as SQLite prescribes.
+constexpr const char* kV6 = R"sql(
+CREATE TABLE participants_v6 (
+  number INTEGER PRIMARY KEY,
+  participant_id TEXT NOT NULL,
+  source TEXT NOT NULL CHECK (source IN ('human', 'scripted')),
+  enrolled_at TEXT NOT NULL,
+  station TEXT NOT NULL DEFAULT '',
+  UNIQUE (station, participant_id)
+);
+INSERT INTO participants_v6 (number, participant_id, source, enrolled_at)
+  SELECT number, participant_id, source, enrolled_at FROM participants;
+DROP VIEW trial_results;
+DROP TABLE participants;
+ALTER TABLE participants_v6 RENAME TO participants;
+ALTER TABLE sessions ADD COLUMN station TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN protocol_hash TEXT;
+CREATE VIEW trial_results AS
+  SELECT p.participant_id, t.session_id, t.system, t.cue, t.trial_index, t.is_practice,
+         t.target_x, t.target_y, t.target_z, t.placed_x, t.placed_y, t.placed_z,
+         t.distance, t.time_s, p.source, t.completed_at,
+         t.dataset, t.feature, t.timed_out, f.frame_count, f.dropped_frames, t.target_cue,
+         t.technique, t.technique_params, s.station
+  FROM trials t
+  JOIN sessions s ON s.session_id = t.session_id
+  JOIN participants p ON p.number = s.participant_number
+  LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
+)sql";
+
+constexpr std::array<Migration, 6> kMigrations{
+    {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}}};
 
 }  // namespace
 

@@ -7,8 +7,10 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <map>
 #include <thread>
 
+#include "study/data/protocol.h"
 #include "study/data/study_schema.h"
 #include "volume/base/format.h"
 #include "volume/base/input_file.h"
@@ -158,6 +160,38 @@ Result<int> StudyStore::schemaVersion() {
 }
 
 Result<void> StudyStore::migrate() {
+  // A migration that rebuilds a table drops it while other tables refer to it: SQLite's
+  // procedure turns foreign keys off outside the transaction and checks them before commit.
+  DC_DB_TRY(db_.exec("PRAGMA foreign_keys = OFF"));
+  auto r = migrateSteps();
+  auto on = db_.exec("PRAGMA foreign_keys = ON");
+  if (!r) return r;
+  DC_DB_TRY(on);
+  return {};
+}
+
+Result<void> StudyStore::fillProtocolHashes() {
+  auto st =
+      db_.prepare("SELECT session_id, protocol_text FROM sessions WHERE protocol_hash IS NULL");
+  if (!st) return std::unexpected(fail(st.error()));
+  std::vector<std::pair<std::int64_t, std::string>> rows;
+  for (;;) {
+    auto row = st->step();
+    if (!row) return std::unexpected(fail(row.error()));
+    if (!*row) break;
+    rows.emplace_back(st->getInt64(0), protocolHash(st->getText(1)));
+  }
+  auto up = db_.prepare("UPDATE sessions SET protocol_hash = ? WHERE session_id = ?");
+  if (!up) return std::unexpected(fail(up.error()));
+  for (const auto& [id, hash] : rows) {
+    up->reset();
+    DC_DB_TRY(up->bindAll(hash, id));
+    DC_DB_TRY(up->run());
+  }
+  return {};
+}
+
+Result<void> StudyStore::migrateSteps() {
   auto tx = db::Transaction::begin(db_);
   if (!tx) return std::unexpected(fail(tx.error()));
   auto version = schemaVersion();  // read under the write lock: one process migrates
@@ -170,7 +204,18 @@ Result<void> StudyStore::migrate() {
   for (const Migration& m : studyMigrations()) {
     if (m.toVersion <= *version) continue;
     DC_DB_TRY(db_.exec(m.sql));
+    if (m.toVersion == 6) {
+      if (auto ok = fillProtocolHashes(); !ok) return ok;
+    }
     DC_DB_TRY(db_.exec(strf("UPDATE schema_version SET version = %d", m.toVersion)));
+  }
+  auto fk = db_.queryText("PRAGMA foreign_key_check");
+  if (!fk) return std::unexpected(fail(fk.error()));
+  if (*fk) {
+    return std::unexpected(Error{
+        ErrorCode::kDatabase,
+        "migration left a row whose reference is missing (table " + **fk + "); nothing was changed",
+        path_, 0});
   }
   DC_DB_TRY(tx->commit());
   return {};
@@ -207,17 +252,20 @@ Result<SessionInfo> StudyStore::startSession(const NewSession& req) {
   s.plan = *plan;
   s.observer = req.observer;
   s.startedAt = utcNowIso();
+  s.station = req.station;
+  s.protocolHash = req.protocolHash;
   auto ins = db_.prepare(
-      "INSERT INTO participants (number, participant_id, source, enrolled_at) VALUES (?,?,?,?)");
+      "INSERT INTO participants (number, participant_id, source, enrolled_at, station) "
+      "VALUES (?,?,?,?,?)");
   if (!ins) return std::unexpected(fail(ins.error()));
-  DC_DB_TRY(ins->bindAll(s.participantNumber, s.participantId, s.source, s.startedAt));
+  DC_DB_TRY(ins->bindAll(s.participantNumber, s.participantId, s.source, s.startedAt, s.station));
   DC_DB_TRY(ins->run());
   auto ses = db_.prepare(
       "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text, "
-      "plan, observer, started_at) VALUES (?,?,?,?,?,?,?)");
+      "plan, observer, started_at, station, protocol_hash) VALUES (?,?,?,?,?,?,?,?,?)");
   if (!ses) return std::unexpected(fail(ses.error()));
   DC_DB_TRY(ses->bindAll(s.participantNumber, s.protocolName, s.protocolDigest, req.protocolText,
-                         s.plan, s.observer, s.startedAt));
+                         s.plan, s.observer, s.startedAt, s.station, s.protocolHash));
   DC_DB_TRY(ses->run());
   s.sessionId = db_.lastInsertRowId();
   DC_DB_TRY(tx->commit());
@@ -237,15 +285,22 @@ Result<SessionInfo> StudyStore::readSession(db::Statement& st) {
   s.startedAt = st.getText(8);
   if (!st.isNull(9)) s.finishedAt = st.getText(9);
   if (!st.isNull(10)) s.abortedAt = st.getText(10);
+  s.station = st.getText(11);
+  if (!st.isNull(12)) s.protocolHash = st.getText(12);
   return s;
 }
 
 Result<std::optional<SessionInfo>> StudyStore::findSession(const std::string& participantId) {
+  // A read-only store is not migrated: before schema 6 no station or hash was stored.
+  auto version = schemaVersion();
+  if (!version) return std::unexpected(version.error());
+  const std::string v6 = *version >= 6 ? "s.station, s.protocol_hash" : "'', NULL";
   auto st = db_.prepare(
       "SELECT s.session_id, p.number, p.participant_id, p.source, s.protocol_name, "
-      "s.protocol_digest, s.plan, s.observer, s.started_at, s.finished_at, s.aborted_at "
-      "FROM sessions s JOIN participants p ON p.number = s.participant_number "
-      "WHERE p.participant_id = ?");
+      "s.protocol_digest, s.plan, s.observer, s.started_at, s.finished_at, s.aborted_at, " +
+      v6 +
+      " FROM sessions s JOIN participants p ON p.number = s.participant_number "
+      "WHERE p.participant_id = ? ORDER BY s.session_id");
   if (!st) return std::unexpected(fail(st.error()));
   DC_DB_TRY(st->bindAll(participantId));
   auto row = st->step();
@@ -359,11 +414,25 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
   const std::string targetCue = *version >= 3 ? "target_cue" : "'none'";
   const std::string technique =
       *version >= 5 ? "technique, technique_params" : "'plain', NULL";  // plain DVR before
+  const std::string station = *version >= 6 ? "station" : "''";
+  // Each session's display, from the protocol it ran (one parse per session).
+  std::map<std::int64_t, DisplayProfile> displays;
+  {
+    auto ps = db_.prepare("SELECT session_id, protocol_text FROM sessions");
+    if (!ps) return std::unexpected(fail(ps.error()));
+    for (;;) {
+      auto row = ps->step();
+      if (!row) return std::unexpected(fail(row.error()));
+      if (!*row) break;
+      displays.emplace(ps->getInt64(0), storedDisplay(ps->getText(1)));
+    }
+  }
   auto st = db_.prepare(
       "SELECT participant_id, session_id, system, cue, trial_index, is_practice, target_x, "
       "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at, "
       "dataset, feature, timed_out, " +
-      targetCue + ", " + technique + " FROM trial_results ORDER BY session_id, trial_index");
+      targetCue + ", " + technique + ", " + station +
+      ", frame_count, dropped_frames FROM trial_results ORDER BY session_id, trial_index");
   if (!st) return std::unexpected(fail(st.error()));
   std::vector<TrialRecord> out;
   for (;;) {
@@ -391,6 +460,16 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
     r.targetCue = st->getText(19);
     r.technique = st->getText(20);
     r.techniqueParams = st->isNull(21) ? "" : st->getText(21);
+    r.station = st->getText(22);
+    if (!st->isNull(23)) r.frameCount = static_cast<int>(st->getInt64(23));
+    if (!st->isNull(24)) r.droppedFrames = static_cast<int>(st->getInt64(24));
+    auto d = displays.find(r.sessionId);
+    if (d != displays.end()) {
+      r.screenWidthMm = d->second.screenWidthMm;
+      r.viewingDistanceMm = d->second.viewingDistanceMm;
+      r.parallaxBudgetDeg = d->second.parallaxBudgetDeg;
+      r.stereoOutput = std::string(toName(kStereoOutputNames, d->second.stereoOutput));
+    }
     out.push_back(std::move(r));
   }
   return out;

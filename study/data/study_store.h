@@ -16,7 +16,7 @@
 
 namespace dc::study {
 
-inline constexpr int kStudySchemaVersion = 5;
+inline constexpr int kStudySchemaVersion = 6;
 
 struct StoreOptions {
   bool readOnly = false;                     // analysis opens the database read-only
@@ -36,6 +36,8 @@ struct SessionInfo {
   std::string startedAt;
   std::optional<std::string> finishedAt;
   std::optional<std::string> abortedAt;  // the last time it was ended early
+  std::string station;                   // where it ran ("" where none was named)
+  std::string protocolHash;              // protocolHash of its protocol ("" before schema 6)
 };
 
 // What startSession needs; the plan is made once the participant number is known.
@@ -47,6 +49,8 @@ struct NewSession {
   std::string protocolText;
   std::string observer;
   std::function<Result<std::string>(int participantNumber)> makePlan;
+  std::string station = {};       // `study run --station` ("" where none was named)
+  std::string protocolHash = {};  // protocolHash(protocolText)
 };
 
 struct FrameTiming {
@@ -95,6 +99,8 @@ class StudyStore {
   [[nodiscard]] Result<void> checkSound();
   [[nodiscard]] Result<void> configure(const StoreOptions& options);
   [[nodiscard]] Result<void> migrate();
+  [[nodiscard]] Result<void> migrateSteps();
+  [[nodiscard]] Result<void> fillProtocolHashes();  // schema 6: sessions stored before it
   [[nodiscard]] Result<SessionInfo> readSession(db::Statement& st);
 
   db::Database db_;

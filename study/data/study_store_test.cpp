@@ -5,10 +5,12 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
+#include "study/data/protocol.h"
 #include "study/data/study_schema.h"
 #include "volume/base/format.h"
 
@@ -23,7 +25,7 @@ std::string freshPath(const std::string& name) {
 }
 
 NewSession newSession(const std::string& id, const std::string& source = "scripted") {
-  NewSession n{id, source, "test", "digest", "{}", "simulated:seed=1", {}};
+  NewSession n{id, source, "test", "digest", "{}", "simulated:seed=1", {}, "", "hash"};
   n.makePlan = [](int number) -> Result<std::string> {
     return strf("{\"participant_number\":%d}", number);
   };
@@ -79,6 +81,10 @@ TEST(StudyStore, TrialResultsViewHasTheDesignColumns) {
                                       "distance",       "time_s",      "source",   "completed_at"};
   ASSERT_GE(cols.size(), want.size());
   EXPECT_EQ(std::vector<std::string>(cols.begin(), cols.begin() + want.size()), want);
+  // ... and carries the other DESIGN.md columns, the station of merged studies among them.
+  for (const char* c :
+       {"dataset", "feature", "timed_out", "frame_count", "dropped_frames", "station"})
+    EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << c;
 }
 
 TEST(StudyStore, MigratesVersionOneKeepingData) {
@@ -176,7 +182,7 @@ TEST(StudyStore, MigratesVersionFourToTechniquesKeepingData) {
   }
   auto s = StudyStore::open(path);
   ASSERT_TRUE(s) << s.error().str();
-  EXPECT_EQ(s->schemaVersion().value(), 5);
+  EXPECT_EQ(s->schemaVersion().value(), kStudySchemaVersion);
   TrialRecord region = trial(1, 2);
   region.technique = "region";
   region.techniqueParams = R"({"r0":0.25})";
@@ -192,6 +198,61 @@ TEST(StudyStore, MigratesVersionFourToTechniquesKeepingData) {
   TrialRecord odd = trial(1, 3);
   odd.technique = "blur";
   EXPECT_FALSE(s->recordTrial(odd, timing(2)));
+}
+
+TEST(StudyStore, MigratesVersionFiveToStationsAndProtocolHashes) {
+  // Version 6 keeps a v5 file's rows, gives its sessions no station and the hash of their
+  // protocol's canonical content, and keys participants by (station, ID).
+  const std::string path = freshPath("v5-station");
+  const std::string text = R"({"name": "p",  "version": 1})";
+  {
+    auto d = db::Database::open(path, db::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(d);
+    for (int i = 0; i < 5; ++i) ASSERT_TRUE(d->exec(studyMigrations()[i].sql));
+    ASSERT_TRUE(d->exec("UPDATE schema_version SET version = 5"));
+    auto ins = d->prepare(
+        "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text,"
+        " plan, observer, started_at) VALUES (1, 'p', 'd', ?, '{}', 'viewer', 't')");
+    ASSERT_TRUE(d->exec("INSERT INTO participants VALUES (1, 'old', 'human', 't')"));
+    ASSERT_TRUE(ins && ins->bindAll(text) && ins->run());
+    ASSERT_TRUE(d->exec(
+        "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature,"
+        " target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s,"
+        " timed_out, completed_at) VALUES (1, 0, 'volume', 'motion', 0, 'head', 'bead1', 0.1,"
+        " 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, 30.0, 0, 't')"));
+  }
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ(s->schemaVersion().value(), 6);
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+  EXPECT_FALSE(s->database().queryText("PRAGMA foreign_key_check").value().has_value());
+  auto old = s->findSession("old");
+  ASSERT_TRUE(old && *old);
+  EXPECT_EQ((*old)->station, "");
+  // Layout and key order do not change the hash; a value does.
+  EXPECT_EQ((*old)->protocolHash, protocolHash(R"({"version":1,"name":"p"})"));
+  EXPECT_NE((*old)->protocolHash, protocolHash(R"({"version":1,"name":"q"})"));
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_EQ((*rows)[0].participantId, "old");
+  EXPECT_EQ((*rows)[0].station, "");
+  // The same ID at another station is a different participant; at the same one it is refused.
+  EXPECT_TRUE(s->database().exec(
+      "INSERT INTO participants (number, participant_id, source, enrolled_at, station) "
+      "VALUES (2, 'old', 'human', 't', 'b')"));
+  EXPECT_FALSE(s->database().exec(
+      "INSERT INTO participants (number, participant_id, source, enrolled_at, station) "
+      "VALUES (3, 'old', 'human', 't', 'b')"));
+  // A new session stores its station and hash.
+  NewSession n = newSession("new");
+  n.station = "lab-2";
+  auto ses = s->startSession(n);
+  ASSERT_TRUE(ses) << ses.error().str();
+  auto back = s->findSession("new");
+  ASSERT_TRUE(back && *back);
+  EXPECT_EQ((*back)->station, "lab-2");
+  EXPECT_EQ((*back)->protocolHash, "hash");
 }
 
 TEST(StudyStore, RefusesANewerSchema) {

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+
+#include "study/data/export_labels.h"
 
 namespace dc::study {
 namespace {
@@ -29,12 +32,14 @@ SystemAnova systemAnova(const std::string& system, const std::vector<TrialRecord
                         bool distance) {
   SystemAnova out{system, distance ? "distance" : "time_s", std::nullopt, {}};
   std::vector<std::string_view> cues, participants;
+  std::deque<std::string> subjectKeys;  // stable addresses: the views point into them
   std::vector<double> values;
   for (const auto& t : trials) {
     const double v = distance ? t.distance : t.timeS;
     if (t.system != system || t.isPractice || !std::isfinite(v)) continue;
     cues.push_back(t.cue);
-    participants.push_back(t.participantId);
+    // Two stations' "P01" are two people (a merged study).
+    participants.push_back(subjectKeys.emplace_back(t.subject()));
     values.push_back(v);
   }
   Groups g = groupBy(cues, values);
@@ -68,16 +73,11 @@ SystemAnova systemAnova(const std::string& system, const std::vector<TrialRecord
 }  // namespace
 
 std::string systemLabel(const std::string& system) {
-  if (system == "xray") return "X-ray";
-  if (system == "volume") return "Volume";
-  return system;
+  return ExportLabels{}.label(system);
 }
 
 std::string cueLabel(const std::string& cue) {
-  if (cue == "stereo_motion") return "Stereo & Motion";
-  if (cue == "motion") return "Motion Only";
-  if (cue == "stereo") return "Stereo Only";
-  return cue;
+  return ExportLabels{}.label(cue);
 }
 
 StudySummary summarizeTrials(const std::vector<TrialRecord>& trials) {

@@ -37,7 +37,7 @@ struct StudySummary {
 
 [[nodiscard]] StudySummary summarizeTrials(const std::vector<TrialRecord>& trials);
 
-// Display names in the seed's words: "X-ray", "Volume"; "Stereo & Motion", "Motion Only",
+// Display names (ExportLabels defaults): "X-ray", "Volume"; "Stereo & Motion", "Motion Only",
 // "Stereo Only". Unknown names are shown as stored.
 [[nodiscard]] std::string systemLabel(const std::string& system);
 [[nodiscard]] std::string cueLabel(const std::string& cue);

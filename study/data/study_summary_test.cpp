@@ -74,7 +74,9 @@ TEST(Tables, Table4LayoutAndDigits) {
   EXPECT_NE(md.find("71.50"), std::string::npos);
   const std::string tex = table4Latex(s);
   EXPECT_NE(tex.find("\\begin{tabular}"), std::string::npos);
-  EXPECT_NE(tex.find("X-ray & Motion Only & 4"), std::string::npos) << tex;
+  // The system names its block; accuracy in thousandths keeps the five decimals.
+  EXPECT_NE(tex.find("\\textit{X-ray}"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("\nM & 4 & 41.50 & "), std::string::npos) << tex;
   EXPECT_EQ(tex.find("–"), std::string::npos);  // en dash written as -- in LaTeX
 }
 
@@ -100,7 +102,9 @@ TEST(Tables, Table5MarksSignificance) {
   const std::string md = table5Markdown(s);
   EXPECT_NE(md.find("| Volume | Stereo Only | 10 | -0.99"), std::string::npos) << md;
   EXPECT_NE(md.find("| y |"), std::string::npos);
-  EXPECT_NE(table5Latex(s).find("Volume & Stereo Only & 10"), std::string::npos);
+  const std::string tex = table5Latex(s);
+  EXPECT_NE(tex.find("\\textit{Volume}"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("\nS & 10 & -0.99"), std::string::npos) << tex;
 }
 
 }  // namespace

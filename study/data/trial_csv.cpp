@@ -2,17 +2,44 @@
 
 #include <array>
 #include <fstream>
+#include <string>
 
 #include "volume/base/format.h"
 
 namespace dc::study {
 namespace {
 
-constexpr std::array<std::string_view, 19> kColumns{
-    "participant_id",  "session_id", "system",   "cue",          "trial_index", "is_practice",
-    "target_x",        "target_y",   "target_z", "placed_x",     "placed_y",    "placed_z",
-    "distance",        "time_s",     "source",   "completed_at", "target_cue",  "technique",
-    "technique_params"};
+// The first 19 as before schema 6; later columns are appended so readers by position keep
+// working.
+constexpr std::array<std::string_view, 29> kColumns{"participant_id",
+                                                    "session_id",
+                                                    "system",
+                                                    "cue",
+                                                    "trial_index",
+                                                    "is_practice",
+                                                    "target_x",
+                                                    "target_y",
+                                                    "target_z",
+                                                    "placed_x",
+                                                    "placed_y",
+                                                    "placed_z",
+                                                    "distance",
+                                                    "time_s",
+                                                    "source",
+                                                    "completed_at",
+                                                    "target_cue",
+                                                    "technique",
+                                                    "technique_params",
+                                                    "dataset",
+                                                    "feature",
+                                                    "timed_out",
+                                                    "frame_count",
+                                                    "dropped_frames",
+                                                    "screen_width_mm",
+                                                    "viewing_distance_mm",
+                                                    "parallax_budget_deg",
+                                                    "stereo_output",
+                                                    "station"};
 
 // Shortest text that reads back to the same double.
 std::string number(double v) {
@@ -51,7 +78,13 @@ void writeTrialCsv(std::ostream& out, std::span<const TrialRecord> trials) {
     for (double v : t.placed) out << ',' << number(v);
     out << ',' << number(t.distance) << ',' << number(t.timeS) << ',' << csvField(t.source) << ','
         << csvField(t.completedAt) << ',' << csvField(t.targetCue) << ',' << csvField(t.technique)
-        << ',' << csvField(t.techniqueParams) << "\n";
+        << ',' << csvField(t.techniqueParams) << ',' << csvField(t.dataset) << ','
+        << csvField(t.feature) << ',' << (t.timedOut ? 1 : 0) << ','
+        << (t.frameCount ? std::to_string(*t.frameCount) : "") << ','
+        << (t.droppedFrames ? std::to_string(*t.droppedFrames) : "") << ','
+        << number(t.screenWidthMm) << ',' << number(t.viewingDistanceMm) << ','
+        << number(t.parallaxBudgetDeg) << ',' << csvField(t.stereoOutput) << ','
+        << csvField(t.station) << "\n";
   }
 }
 

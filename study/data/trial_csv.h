@@ -1,4 +1,5 @@
-// Tidy CSV of trials: one row per trial, the trial_results columns, RFC 4180 quoting.
+// Tidy CSV of trials: one row per trial, the trial_results columns with the display of the
+// session's protocol and the station, RFC 4180 quoting. New columns are appended at the end.
 #pragma once
 
 #include <ostream>

@@ -37,6 +37,16 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   t.targetCue = "highlight";
   t.technique = "region";
   t.techniqueParams = R"({"r0":0.25,"a0":0.25})";
+  t.dataset = "head";
+  t.feature = "nasion";
+  t.timedOut = true;
+  t.frameCount = 120;
+  t.droppedFrames = 2;
+  t.screenWidthMm = 520;
+  t.viewingDistanceMm = 700;
+  t.parallaxBudgetDeg = 1.5;
+  t.stereoOutput = "anaglyph";
+  t.station = "north";
   std::ostringstream out;
   const TrialRecord rows[] = {t};
   writeTrialCsv(out, rows);
@@ -44,8 +54,14 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   const auto nl = s.find('\n');
   const std::string header = s.substr(0, nl);
   EXPECT_EQ(header.rfind("participant_id,session_id,system,cue,trial_index,is_practice,", 0), 0u);
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 18);
-  EXPECT_TRUE(header.ends_with(",completed_at,target_cue,technique,technique_params")) << header;
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 28);
+  // The columns of before schema 6 keep their places; the rest an analysis needs follow.
+  EXPECT_NE(header.find(",completed_at,target_cue,technique,technique_params,"), std::string::npos)
+      << header;
+  EXPECT_TRUE(header.ends_with(
+      ",technique_params,dataset,feature,timed_out,frame_count,dropped_frames,screen_width_mm,"
+      "viewing_distance_mm,parallax_budget_deg,stereo_output,station"))
+      << header;
   const std::string row = s.substr(nl + 1);
   EXPECT_EQ(row.rfind("\"O'Neil, \"\"J\"\"\",3,xray,stereo_motion,5,1,", 0), 0u) << row;
   EXPECT_NE(row.find(",0.3333333333333333,"), std::string::npos) << row;
@@ -53,8 +69,16 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   EXPECT_NE(row.find(",54.25,scripted,"), std::string::npos) << row;
   EXPECT_EQ(std::stod(row.substr(row.find(",0.1234") + 1)), t.distance);
   EXPECT_TRUE(row.ends_with(
-      ",2026-12-12T10:00:00.000Z,highlight,region,\"{\"\"r0\"\":0.25,\"\"a0\"\":0.25}\"\n"))
+      ",2026-12-12T10:00:00.000Z,highlight,region,\"{\"\"r0\"\":0.25,\"\"a0\"\":0.25}\","
+      "head,nasion,1,120,2,520,700,1.5,anaglyph,north\n"))
       << row;
+  // A trial without frame timing leaves its frame columns empty, not 0.
+  t.frameCount.reset();
+  t.droppedFrames.reset();
+  std::ostringstream none;
+  const TrialRecord bare[] = {t};
+  writeTrialCsv(none, bare);
+  EXPECT_NE(none.str().find(",nasion,1,,,520,"), std::string::npos) << none.str();
 }
 
 }  // namespace

@@ -28,6 +28,17 @@ struct TrialRecord {
   std::string targetCue = "text";       // "highlight" | "text" | "none" (stored before target cues)
   std::string technique = "plain";      // the volume technique ("plain" before schema 5)
   std::string techniqueParams;          // its parameters as JSON; empty for plain
+  std::string station;                  // the session's station; read back ("" where unnamed)
+  std::optional<int> frameCount, droppedFrames;  // read back; none without frame timing
+  // Read back from the session's protocol: the display the trial was shown on.
+  double screenWidthMm = 0, viewingDistanceMm = 0, parallaxBudgetDeg = 0;
+  std::string stereoOutput;
+
+  // Who answered, across stations: the participant ID, after the station where one is named
+  // (a station is an identifier and an ID has no control characters, so the key is unique).
+  [[nodiscard]] std::string subject() const {
+    return station.empty() ? participantId : station + '\x1f' + participantId;
+  }
 };
 
 }  // namespace dc::study

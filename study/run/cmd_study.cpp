@@ -1,5 +1,6 @@
 // depthcue study run PROTOCOL --participant ID --db FILE [--headless --script FILE |
-//   --simulated --seed N] [--resume];  depthcue study export --db FILE --out DIR;
+//   --simulated --seed N] [--resume] [--station NAME];  depthcue study export --db FILE --out DIR;
+// depthcue study merge --out ALL.sqlite A.sqlite B.sqlite ... [--station NAME ...];
 // depthcue study check PROTOCOL [--participants N]
 #include <algorithm>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include "study/data/cursor_script.h"
 #include "study/data/session.h"
 #include "study/data/simulated_observer.h"
+#include "study/data/study_merge.h"
 #include "study/data/study_store.h"
 #include "study/run/commands.h"
 #include "study/run/dataset_features.h"
@@ -33,7 +35,7 @@ namespace dc::study::cli {
 namespace {
 
 struct RunOpts {
-  std::string protocol, participant, db, script, feedback, screenshots;
+  std::string protocol, participant, db, script, feedback, screenshots, station;
   bool headless = false, simulated = false, resume = false, quiet = false;
   std::uint64_t seed = 1;
   int trialDelayMs = 0;
@@ -65,6 +67,9 @@ int runStudy(const RunOpts& o) {
   if (!o.script.empty() && !o.headless)
     return report(badUsage("--script needs --headless").error());
   if (auto ok = checkParticipantId(o.participant); !ok) return report(ok.error());
+  if (!o.station.empty()) {
+    if (auto ok = checkStationName(o.station, "--station"); !ok) return report(ok.error());
+  }
   auto protocol = loadProtocol(o.protocol);
   if (!protocol) return reportAll(protocol.error(), "protocol");
   if (auto r = resolvePhantomFeatures(*protocol); !r) return report(r.error());
@@ -105,7 +110,8 @@ int runStudy(const RunOpts& o) {
   if (o.dbMaxPages > 0) so.maxPageCount = o.dbMaxPages;
   auto store = StudyStore::open(o.db, so);
   if (!store) return report(store.error());
-  SessionRequest req{o.participant, presenter->source(), presenter->observer(), o.resume};
+  SessionRequest req{o.participant, presenter->source(), presenter->observer(), o.resume,
+                     o.station};
   auto session = openSession(*store, *protocol, req);
   if (!session) return report(session.error());
   if (!o.quiet) {
@@ -286,11 +292,66 @@ int runCheck(const std::string& path, int participants) {
 int runExport(const std::string& dbPath, const std::string& outDir, const std::string& source) {
   auto trials = readStudyTrials(dbPath, source);
   if (!trials) return report(trials.error());
-  if (auto w = exportStudy(*trials, outDir); !w) return report(w.error());
+  auto labels = readStudyExportLabels(dbPath);
+  if (!labels) return report(labels.error());
+  if (auto w = exportStudy(*trials, outDir, *labels); !w) return report(w.error());
   std::printf("[export] %zu %s trials from %s: tables, ANOVAs and box plots in %s\n",
               trials->size(), trials->empty() ? "" : trials->front().source.c_str(), dbPath.c_str(),
               outDir.c_str());
   return 0;
+}
+
+std::string countsText(const MergeCounts& c) {
+  return strf("%lld sessions, %lld trials, %lld frame timings, %lld comments",
+              static_cast<long long>(c.sessions), static_cast<long long>(c.trials),
+              static_cast<long long>(c.frameTimings), static_cast<long long>(c.feedback));
+}
+
+int runMerge(const std::string& out, const std::vector<std::string>& inputs,
+             const std::vector<std::string>& stations) {
+  if (!stations.empty() && stations.size() != inputs.size()) {
+    return report(badUsage(strf("--station is given %zu times for %zu inputs: once per input, "
+                                "in order",
+                                stations.size(), inputs.size()))
+                      .error());
+  }
+  std::vector<MergeInput> in;
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    in.push_back({inputs[i], stations.empty() ? "" : stations[i]});
+  auto r = mergeStudies(in, out);
+  if (!r) return report(r.error());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    std::printf("[merge] %s: %s\n", inputs[i].c_str(), countsText(r->inputs[i]).c_str());
+  }
+  std::printf("[merge] protocol \"%s\" (hash %s)\n", r->protocolName.c_str(),
+              r->protocolHash.empty() ? "none: no sessions" : r->protocolHash.c_str());
+  std::printf("[merge] %s before: %s\n", out.c_str(),
+              r->outputExisted ? countsText(r->before).c_str() : "(new file)");
+  std::printf("[merge] added: %s\n", countsText(r->added).c_str());
+  std::printf("[merge] %s after: %s; integrity_check %s%s\n", out.c_str(),
+              countsText(r->after).c_str(), r->integrity.c_str(),
+              r->written ? "" : "; nothing new, the file is unchanged");
+  return 0;
+}
+
+void registerMerge(CLI::App& study, Action& selected) {
+  struct MergeOpts {
+    std::string out;
+    std::vector<std::string> inputs, stations;
+  };
+  auto m = std::make_shared<MergeOpts>();
+  CLI::App* merge = study.add_subcommand(
+      "merge", "merge the study databases of several stations into one (same protocol)");
+  merge->add_option("--out", m->out, "merged database (created, or added to when it exists)")
+      ->required();
+  merge->add_option("inputs", m->inputs, "station databases (read-only)")->required();
+  merge
+      ->add_option("--station", m->stations,
+                   "station names for the inputs' unnamed sessions, once per input in order")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  merge->callback(
+      [m, &selected] { selected = [m] { return runMerge(m->out, m->inputs, m->stations); }; });
 }
 
 void registerRun(CLI::App& study, Action& selected) {
@@ -306,6 +367,9 @@ void registerRun(CLI::App& study, Action& selected) {
       ->check(unsignedInteger())
       ->capture_default_str();
   run->add_flag("--resume", o->resume, "continue this participant's interrupted session");
+  run->add_option("--station", o->station,
+                  "the station this session runs at, stored with it (1-32 letters, digits, - or "
+                  "_; lets study merge keep two stations' participant IDs apart)");
   run->add_option("--feedback", o->feedback, "end-of-session comments (scripted runs)");
   run->add_flag("--quiet", o->quiet, "no progress lines");
   run->add_option("--screenshots", o->screenshots,
@@ -330,6 +394,7 @@ void registerStudy(Registry& r) {
   CLI::App* study = r.app.add_subcommand("study", "run and export depth-perception studies");
   study->require_subcommand(1);
   registerRun(*study, r.selected);
+  registerMerge(*study, r.selected);
   struct CheckOpts {
     std::string protocol;
     int participants = 0;

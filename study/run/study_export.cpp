@@ -45,7 +45,7 @@ std::vector<TwoWayResult> systemByCue(const std::vector<TrialRecord>& trials) {
     std::string csv = "participant,system,cue,value\n";
     for (const TrialRecord& t : trials) {
       if (t.isPractice || !std::isfinite(t.distance) || !std::isfinite(t.timeS)) continue;
-      csv += csvField(t.participantId) + "," + csvField(t.system) + "," + csvField(t.cue) + "," +
+      csv += csvField(t.subject()) + "," + csvField(t.system) + "," + csvField(t.cue) + "," +
              strf("%.17g", column == 0 ? t.distance : t.timeS) + "\n";
     }
     TwoWayResult r{metric, std::nullopt, ""};
@@ -109,16 +109,16 @@ nlohmann::json resultsJson(const StudySummary& s) {
   return j;
 }
 
-std::string resultsText(const StudySummary& s) {
-  std::string t = anovaMarkdown(s) + "\n";
+std::string resultsText(const StudySummary& s, const ExportLabels& l) {
+  std::string t = anovaMarkdown(s, l) + "\n";
   for (const auto& a : s.anovas) {
-    t += "== " + systemLabel(a.system) + ", " + a.metric + " across cues ==\n";
+    t += "== " + l.label(a.system) + ", " + a.metric + " across cues ==\n";
     if (a.report) t += toText(*a.report);
     if (!a.skipped.empty()) t += "note: " + a.skipped + "\n";
     t += "\n";
   }
   for (const auto& c : s.cells) {
-    t += systemLabel(c.system) + ", " + cueLabel(c.cue) + ": ";
+    t += l.label(c.system) + ", " + l.label(c.cue) + ": ";
     t += c.correlation ? toText(*c.correlation) : "no correlation (" + c.correlationSkipped + ")\n";
   }
   return t;
@@ -169,7 +169,20 @@ Result<std::vector<TrialRecord>> trialsOfSource(const std::vector<TrialRecord>& 
   return out;
 }
 
-Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir) {
+Result<ExportLabels> readStudyExportLabels(const std::string& dbPath) {
+  StoreOptions ro;
+  ro.readOnly = true;
+  auto store = StudyStore::open(dbPath, ro);
+  if (!store) return std::unexpected(store.error());
+  auto text =
+      store->database().queryText("SELECT protocol_text FROM sessions ORDER BY session_id LIMIT 1");
+  if (!text) return std::unexpected(Error{ErrorCode::kDatabase, text.error().str(), dbPath, 0});
+  if (!*text) return ExportLabels{};
+  return exportLabelsOfProtocolText(**text, dbPath + " (protocol of its first session)");
+}
+
+Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir,
+                         const ExportLabels& labels) {
   std::error_code ec;
   fs::create_directories(outDir, ec);
   if (ec) return ioError(outDir, "cannot create folder: " + ec.message());
@@ -181,16 +194,16 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
   nlohmann::json results = resultsJson(s);
   results["system_by_cue"] = twoWayJson(twoWay);
   const std::pair<const char*, std::string> files[] = {
-      {"table4.md", table4Markdown(s)},
-      {"table4.tex", table4Latex(s)},
-      {"table5.md", table5Markdown(s)},
-      {"table5.tex", table5Latex(s)},
+      {"table4.md", table4Markdown(s, labels)},
+      {"table4.tex", table4Latex(s, labels)},
+      {"table5.md", table5Markdown(s, labels)},
+      {"table5.tex", table5Latex(s, labels)},
       {"anova.json", dumpJson(results) + "\n"},
-      {"anova.txt", resultsText(s) + "\n" + twoWayText(twoWay)}};
+      {"anova.txt", resultsText(s, labels) + "\n" + twoWayText(twoWay)}};
   for (const auto& [name, text] : files)
     if (auto ok = writeText(dir / name, text); !ok) return ok;
-  if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s)); !ok) return ok;
-  return writePlot(dir, "time_boxplot", timeBoxPlot(s));
+  if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s, labels)); !ok) return ok;
+  return writePlot(dir, "time_boxplot", timeBoxPlot(s, labels));
 }
 
 }  // namespace dc::study

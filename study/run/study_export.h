@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "study/data/export_labels.h"
 #include "study/data/trial_record.h"
 #include "volume/base/result.h"
 
@@ -25,7 +26,11 @@ namespace dc::study {
 [[nodiscard]] Result<std::vector<TrialRecord>> readStudyTrials(const std::string& dbPath,
                                                                const std::string& source);
 
+// The titles and labels of the database's protocol ("export" key; defaults without one): the
+// protocol text of its first session (merged stations share one protocol).
+[[nodiscard]] Result<ExportLabels> readStudyExportLabels(const std::string& dbPath);
+
 [[nodiscard]] Result<void> exportStudy(const std::vector<TrialRecord>& trials,
-                                       const std::string& outDir);
+                                       const std::string& outDir, const ExportLabels& labels = {});
 
 }  // namespace dc::study

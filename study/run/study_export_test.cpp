@@ -43,9 +43,11 @@ TEST(StudyExport, WritesAllFiles) {
   auto csv = readCsv((dir / "trials.csv").string());
   ASSERT_TRUE(csv) << csv.error().str();
   EXPECT_EQ(csv->rows(), trials.size());
-  EXPECT_EQ(csv->header().size(), 19u);
+  EXPECT_EQ(csv->header().size(), 29u);
   EXPECT_EQ(csv->header()[16], "target_cue");
-  EXPECT_EQ(csv->header().back(), "technique_params");
+  EXPECT_EQ(csv->header()[18], "technique_params");
+  EXPECT_EQ(csv->header()[19], "dataset");
+  EXPECT_EQ(csv->header().back(), "station");
   auto j = nlohmann::json::parse(slurp(dir / "anova.json"));
   ASSERT_EQ(j["anovas"].size(), 4u);
   EXPECT_EQ(j["anovas"][0]["anova"]["df_between"], 2.0);
