@@ -185,7 +185,7 @@ std::string Canvas::svg() const {
   return out + "</svg>\n";
 }
 
-std::vector<std::uint8_t> Canvas::raster() const {
+std::vector<std::uint8_t> Canvas::raster(bool withText) const {
   Raster r(width_, height_, background_);
   for (const Shape& s : shapes_) {
     switch (s.kind) {
@@ -207,7 +207,7 @@ std::vector<std::uint8_t> Canvas::raster() const {
         r.circle(s);
         break;
       case Shape::Kind::kText:
-        r.text(s);
+        if (withText) r.text(s);
         break;
     }
   }

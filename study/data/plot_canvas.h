@@ -48,8 +48,9 @@ class Canvas {
   [[nodiscard]] const std::vector<Shape>& shapes() const { return shapes_; }
 
   [[nodiscard]] std::string svg() const;
-  // RGB, 3 bytes per pixel, row 0 at the top. Text uses a built-in 5×7 bitmap font.
-  [[nodiscard]] std::vector<std::uint8_t> raster() const;
+  // RGB, 3 bytes per pixel, row 0 at the top. Text uses a built-in 5×7 bitmap font, or is
+  // left out (withText false) for a TrueType renderer of a layer above to draw.
+  [[nodiscard]] std::vector<std::uint8_t> raster(bool withText = true) const;
 
  private:
   int width_, height_;

@@ -1,6 +1,8 @@
 #include "study/run/study_export.h"
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -15,6 +17,7 @@
 #include "study/data/two_way_analysis.h"
 #include "volume/base/format.h"
 #include "volume/image.h"
+#include "volume/image_text.h"
 
 namespace dc::study {
 using namespace dc::volume;
@@ -124,14 +127,36 @@ std::string resultsText(const StudySummary& s, const ExportLabels& l) {
   return t;
 }
 
+// The PNG's text in DejaVu Sans (TrueType, antialiased, with descenders) at the SVG's sizes;
+// the built-in pixel font, with one warning, where fonts-dejavu-core is not installed.
 Result<void> writePlot(const fs::path& dir, const std::string& stem, const BoxPlot& plot) {
   auto svg = boxPlotSvg(plot);
   if (!svg) return std::unexpected(svg.error());
   if (auto ok = writeText(dir / (stem + ".svg"), *svg); !ok) return ok;
-  auto raster = boxPlotRaster(plot);
-  if (!raster) return std::unexpected(raster.error());
-  Image img(raster->width, raster->height, 3);
-  for (std::size_t i = 0; i < raster->rgb.size(); ++i) img.pixels[i] = raster->rgb[i] / 255.0f;
+  auto canvas = boxPlotCanvas(plot);
+  if (!canvas) return std::unexpected(canvas.error());
+  const std::string font = plotFontPath();
+  static std::atomic<bool> warned{false};
+  if (font.empty() && !warned.exchange(true)) {
+    std::fprintf(stderr,
+                 "depthcue: warning: DejaVu Sans (package fonts-dejavu-core) is not installed; "
+                 "PNG plots use the built-in pixel font\n");
+  }
+  const std::vector<std::uint8_t> rgb = canvas->raster(font.empty());
+  Image img(canvas->width(), canvas->height(), 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) img.pixels[i] = rgb[i] / 255.0f;
+  for (const Shape& s : font.empty() ? std::vector<Shape>{} : canvas->shapes()) {
+    if (s.kind != Shape::Kind::kText) continue;
+    const TextAlign align = s.anchor == TextAnchor::kStart    ? TextAlign::kLeft
+                            : s.anchor == TextAnchor::kMiddle ? TextAlign::kCenter
+                                                              : TextAlign::kRight;
+    const std::array<float, 3> ink{s.stroke.r / 255.0f, s.stroke.g / 255.0f, s.stroke.b / 255.0f};
+    if (auto ok =
+            drawText(img, static_cast<int>(std::lround(s.x0)), static_cast<int>(std::lround(s.y0)),
+                     s.text, static_cast<int>(std::lround(s.fontPx)), ink, align, font);
+        !ok)
+      return ok;
+  }
   return writeImage((dir / (stem + ".png")).string(), img, PixelDepth::kU8);
 }
 
