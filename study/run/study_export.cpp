@@ -1,6 +1,8 @@
 #include "study/run/study_export.h"
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -15,6 +17,7 @@
 #include "study/data/two_way_analysis.h"
 #include "volume/base/format.h"
 #include "volume/image.h"
+#include "volume/image_text.h"
 
 namespace dc::study {
 using namespace dc::volume;
@@ -45,7 +48,7 @@ std::vector<TwoWayResult> systemByCue(const std::vector<TrialRecord>& trials) {
     std::string csv = "participant,system,cue,value\n";
     for (const TrialRecord& t : trials) {
       if (t.isPractice || !std::isfinite(t.distance) || !std::isfinite(t.timeS)) continue;
-      csv += csvField(t.participantId) + "," + csvField(t.system) + "," + csvField(t.cue) + "," +
+      csv += csvField(t.subject()) + "," + csvField(t.system) + "," + csvField(t.cue) + "," +
              strf("%.17g", column == 0 ? t.distance : t.timeS) + "\n";
     }
     TwoWayResult r{metric, std::nullopt, ""};
@@ -109,29 +112,51 @@ nlohmann::json resultsJson(const StudySummary& s) {
   return j;
 }
 
-std::string resultsText(const StudySummary& s) {
-  std::string t = anovaMarkdown(s) + "\n";
+std::string resultsText(const StudySummary& s, const ExportLabels& l) {
+  std::string t = anovaMarkdown(s, l) + "\n";
   for (const auto& a : s.anovas) {
-    t += "== " + systemLabel(a.system) + ", " + a.metric + " across cues ==\n";
+    t += "== " + l.label(a.system) + ", " + a.metric + " across cues ==\n";
     if (a.report) t += toText(*a.report);
     if (!a.skipped.empty()) t += "note: " + a.skipped + "\n";
     t += "\n";
   }
   for (const auto& c : s.cells) {
-    t += systemLabel(c.system) + ", " + cueLabel(c.cue) + ": ";
+    t += l.label(c.system) + ", " + l.label(c.cue) + ": ";
     t += c.correlation ? toText(*c.correlation) : "no correlation (" + c.correlationSkipped + ")\n";
   }
   return t;
 }
 
+// The PNG's text in DejaVu Sans (TrueType, antialiased, with descenders) at the SVG's sizes;
+// the built-in pixel font, with one warning, where fonts-dejavu-core is not installed.
 Result<void> writePlot(const fs::path& dir, const std::string& stem, const BoxPlot& plot) {
   auto svg = boxPlotSvg(plot);
   if (!svg) return std::unexpected(svg.error());
   if (auto ok = writeText(dir / (stem + ".svg"), *svg); !ok) return ok;
-  auto raster = boxPlotRaster(plot);
-  if (!raster) return std::unexpected(raster.error());
-  Image img(raster->width, raster->height, 3);
-  for (std::size_t i = 0; i < raster->rgb.size(); ++i) img.pixels[i] = raster->rgb[i] / 255.0f;
+  auto canvas = boxPlotCanvas(plot);
+  if (!canvas) return std::unexpected(canvas.error());
+  const std::string font = plotFontPath();
+  static std::atomic<bool> warned{false};
+  if (font.empty() && !warned.exchange(true)) {
+    std::fprintf(stderr,
+                 "depthcue: warning: DejaVu Sans (package fonts-dejavu-core) is not installed; "
+                 "PNG plots use the built-in pixel font\n");
+  }
+  const std::vector<std::uint8_t> rgb = canvas->raster(font.empty());
+  Image img(canvas->width(), canvas->height(), 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) img.pixels[i] = rgb[i] / 255.0f;
+  for (const Shape& s : font.empty() ? std::vector<Shape>{} : canvas->shapes()) {
+    if (s.kind != Shape::Kind::kText) continue;
+    const TextAlign align = s.anchor == TextAnchor::kStart    ? TextAlign::kLeft
+                            : s.anchor == TextAnchor::kMiddle ? TextAlign::kCenter
+                                                              : TextAlign::kRight;
+    const std::array<float, 3> ink{s.stroke.r / 255.0f, s.stroke.g / 255.0f, s.stroke.b / 255.0f};
+    if (auto ok =
+            drawText(img, static_cast<int>(std::lround(s.x0)), static_cast<int>(std::lround(s.y0)),
+                     s.text, static_cast<int>(std::lround(s.fontPx)), ink, align, font);
+        !ok)
+      return ok;
+  }
   return writeImage((dir / (stem + ".png")).string(), img, PixelDepth::kU8);
 }
 
@@ -169,7 +194,20 @@ Result<std::vector<TrialRecord>> trialsOfSource(const std::vector<TrialRecord>& 
   return out;
 }
 
-Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir) {
+Result<ExportLabels> readStudyExportLabels(const std::string& dbPath) {
+  StoreOptions ro;
+  ro.readOnly = true;
+  auto store = StudyStore::open(dbPath, ro);
+  if (!store) return std::unexpected(store.error());
+  auto text =
+      store->database().queryText("SELECT protocol_text FROM sessions ORDER BY session_id LIMIT 1");
+  if (!text) return std::unexpected(Error{ErrorCode::kDatabase, text.error().str(), dbPath, 0});
+  if (!*text) return ExportLabels{};
+  return exportLabelsOfProtocolText(**text, dbPath + " (protocol of its first session)");
+}
+
+Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir,
+                         const ExportLabels& labels) {
   std::error_code ec;
   fs::create_directories(outDir, ec);
   if (ec) return ioError(outDir, "cannot create folder: " + ec.message());
@@ -181,16 +219,16 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
   nlohmann::json results = resultsJson(s);
   results["system_by_cue"] = twoWayJson(twoWay);
   const std::pair<const char*, std::string> files[] = {
-      {"table4.md", table4Markdown(s)},
-      {"table4.tex", table4Latex(s)},
-      {"table5.md", table5Markdown(s)},
-      {"table5.tex", table5Latex(s)},
+      {"table4.md", table4Markdown(s, labels)},
+      {"table4.tex", table4Latex(s, labels)},
+      {"table5.md", table5Markdown(s, labels)},
+      {"table5.tex", table5Latex(s, labels)},
       {"anova.json", dumpJson(results) + "\n"},
-      {"anova.txt", resultsText(s) + "\n" + twoWayText(twoWay)}};
+      {"anova.txt", resultsText(s, labels) + "\n" + twoWayText(twoWay)}};
   for (const auto& [name, text] : files)
     if (auto ok = writeText(dir / name, text); !ok) return ok;
-  if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s)); !ok) return ok;
-  return writePlot(dir, "time_boxplot", timeBoxPlot(s));
+  if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s, labels)); !ok) return ok;
+  return writePlot(dir, "time_boxplot", timeBoxPlot(s, labels));
 }
 
 }  // namespace dc::study
