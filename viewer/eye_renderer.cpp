@@ -8,32 +8,6 @@
 namespace dc::viewer {
 using namespace dc::volume;
 
-Camera cropCamera(const Camera& full, glm::ivec2 origin, glm::ivec2 size, double farDist) {
-  // The window's edges in normalised device coordinates, mapped to [−1, 1] in clip space.
-  const double xl = 2.0 * origin.x / full.width - 1.0;
-  const double xr = 2.0 * (origin.x + size.x) / full.width - 1.0;
-  const double yt = 1.0 - 2.0 * origin.y / full.height;
-  const double yb = 1.0 - 2.0 * (origin.y + size.y) / full.height;
-  glm::dmat4 windowFromClip(1.0);
-  windowFromClip[0][0] = 2.0 / (xr - xl);
-  windowFromClip[3][0] = -(xr + xl) / (xr - xl);
-  windowFromClip[1][1] = 2.0 / (yt - yb);
-  windowFromClip[3][1] = -(yt + yb) / (yt - yb);
-  Camera c = full;
-  c.width = size.x;
-  c.height = size.y;
-  glm::dmat4 proj = full.clipFromCamera;
-  if (farDist > 0 && !full.isOrthographic()) {
-    // glFrustum's depth row: m22 = −(f + n)/(f − n), m32 = −2·f·n/(f − n).
-    const double n = proj[3][2] / (proj[2][2] - 1.0);
-    const double f = std::max(farDist, n * (1 + 1e-9));
-    proj[2][2] = -(f + n) / (f - n);
-    proj[3][2] = -2.0 * f * n / (f - n);
-  }
-  c.clipFromCamera = windowFromClip * proj;
-  return c;
-}
-
 EyeRenderer::EyeRenderer(const RayCaster& caster, const RenderSettings& settings)
     : caster_(caster), settings_(settings) {
   settings_.background.a = 1.0;  // the cursor composite assumes an opaque background

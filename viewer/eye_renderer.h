@@ -14,6 +14,7 @@
 #include "volume/base/result.h"
 #include "volume/camera.h"
 #include "volume/image.h"
+#include "volume/pixel_window.h"  // cropCamera
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
 
@@ -35,12 +36,6 @@ struct FrontLayer {
   std::vector<glm::vec4> accum;  // row-major, size.x · size.y
   std::int64_t rays = 0;         // rays the ray caster cast for it
 };
-
-// A camera that sees only the pixel window [origin, origin + size) of `full`, with the same
-// rays through the same pixel centres; farDist > 0 moves its far plane (perspective only),
-// which ends the ray caster's rays there.
-[[nodiscard]] volume::Camera cropCamera(const volume::Camera& full, glm::ivec2 origin,
-                                        glm::ivec2 size, double farDist = 0);
 
 class EyeRenderer {
  public:

@@ -53,6 +53,11 @@ DoubleConeRoi DoubleConeRoi::forCamera(const RoiParams& p, const Volume& volume,
                        static_cast<float>(p.h));
 }
 
+PixelRect DoubleConeRoi::footprint(const Camera& camera) const {
+  if (empty_) return {};
+  return sphereFootprint(camera, glm::dvec3(centre_), static_cast<double>(radius_));
+}
+
 std::pair<int, int> DoubleConeRoi::span(const RaySamples& ray) const {
   if (empty_ || ray.count <= 0) return {0, 0};
   // The chord of the bounding sphere, then the samples around it.

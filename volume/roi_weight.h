@@ -10,6 +10,7 @@
 
 #include "volume/base/result.h"
 #include "volume/camera.h"
+#include "volume/pixel_window.h"
 #include "volume/raycaster.h"
 #include "volume/volume.h"
 
@@ -52,6 +53,12 @@ class DoubleConeRoi {
   [[nodiscard]] float low() const { return l_; }
   // Whether the region changes any sample: it is empty, or ω' is the constant l = h.
   [[nodiscard]] bool inert() const { return empty_ || l_ == h_; }
+
+  // A sphere holding every point with ω > 0 (radius 0 for an empty region), and the pixels of
+  // a camera whose rays can meet it (seed 000's supplemental pass casts only these).
+  [[nodiscard]] const glm::vec3& centre() const { return centre_; }
+  [[nodiscard]] float boundingRadius() const { return radius_; }
+  [[nodiscard]] PixelRect footprint(const Camera& camera) const;
 
   // The samples [first, last) of a ray with ω > 0 (one stretch: the region is convex), or an
   // empty pair; exact for the sample positions of RaySamples::world.

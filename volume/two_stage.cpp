@@ -75,6 +75,7 @@ Result<BaseComponents> TwoStageRenderer::base(const Camera& camera, int n, float
   b.height = camera.height;
   b.n = n;
   b.low = low;
+  b.clipFromWorld = camera.clipFromWorld();
   b.count = std::move(*counts);
   b.offset.resize(b.count.size() + 1, 0);
   int longest = 0;
@@ -124,70 +125,130 @@ Result<BaseComponents> TwoStageRenderer::base(const Camera& camera, int n, float
   return b;
 }
 
+Image TwoStageRenderer::baseImage(const BaseComponents& base) const {
+  Image out(base.width, base.height, 4);
+  const glm::dvec4 bg = settings_.background;
+  for (int py = 0; py < base.height; ++py)
+    for (int px = 0; px < base.width; ++px) {
+      const std::size_t p = static_cast<std::size_t>(py) * base.width + px;
+      const glm::vec4 c = base.count[p] > 0 ? base.leading[base.offset[p + 1] - 1] : glm::vec4(0);
+      writeOver(c, bg, &out.at(px, py, 0));
+    }
+  return out;
+}
+
 Result<Image> TwoStageRenderer::supplemental(const BaseComponents& base, const Camera& camera,
                                              const DoubleConeRoi& roi,
                                              SupplementalStats* stats) const {
+  if (base.width != camera.width || base.height != camera.height)
+    return badUsage(strf("the base component is %dx%d, the camera %dx%d", base.width, base.height,
+                         camera.width, camera.height));
+  Image out = baseImage(base);
+  auto rect = supplementalInto(base, camera, roi, out, stats);
+  if (!rect) return std::unexpected(rect.error());
+  return out;
+}
+
+Result<PixelRect> TwoStageRenderer::supplementalInto(const BaseComponents& base,
+                                                     const Camera& camera, const DoubleConeRoi& roi,
+                                                     Image& out, SupplementalStats* stats) const {
   const auto started = std::chrono::steady_clock::now();
   if (base.width != camera.width || base.height != camera.height)
     return badUsage(strf("the base component is %dx%d, the camera %dx%d", base.width, base.height,
                          camera.width, camera.height));
+  if (base.clipFromWorld != camera.clipFromWorld())
+    return badUsage("the base component was made for another camera");
   if (base.low != roi.low())
     return badUsage(
         strf("the base component was made for l = %g, the region has l = %g", base.low, roi.low()));
-  const std::size_t pixels = base.count.size();
-  std::vector<std::int32_t> first(pixels, -1), last(pixels, 0), roiLen(pixels, 0);
-  std::atomic<bool> mismatch{false};
-  const int n = base.n;
-  SampleHooks h = technique_.hooks(roi, true, settings_);
-  h.wholeRay = true;
-  const bool inert = roi.inert();
-  h.samples = [&](const RaySamples& r) {
-    const std::size_t p = static_cast<std::size_t>(r.py) * base.width + r.px;
-    if (r.count != base.count[p]) mismatch = true;
-    if (inert || r.count != base.count[p]) return std::pair<int, int>(0, 0);
-    const auto [a, z] = roi.span(r);
-    if (a >= z) return std::pair<int, int>(0, 0);
-    const auto [f, l] = widenToStored(a, z, r.count, n);
-    first[p] = f;
-    last[p] = l;
-    roiLen[p] = z - a;
-    return std::pair<int, int>(f, l);
-  };
-  Image out(camera.width, camera.height, 4);
-  const glm::dvec4 bg = settings_.background;
-  h.endRay = [&](int px, int py, int, const glm::vec4& segment) {
-    const std::size_t p = static_cast<std::size_t>(py) * base.width + px;
-    const int c = base.count[p];
-    glm::vec4 colour(0.0f);
-    if (c > 0) {
-      const std::int64_t o = base.offset[p], end = base.offset[p + 1] - 1;
-      if (first[p] < 0) {
-        colour = base.leading[end];
-      } else {
-        const glm::vec4& lead = base.leading[o + first[p] / n];
-        const glm::vec4& trail = base.trailing[last[p] == c ? end : o + last[p] / n];
-        colour = lead + (1.0f - lead.a) * (segment + (1.0f - segment.a) * trail);  // eq. 7
-      }
+  if (out.width != base.width || out.height != base.height || out.channels != 4)
+    return badUsage(strf("the supplemental pass writes a %dx%d RGBA image, not %dx%dx%d",
+                         base.width, base.height, out.width, out.height, out.channels));
+  const PixelRect rect = roi.inert() ? PixelRect{} : roi.footprint(camera);
+  SupplementalStats st;
+  if (!rect.empty()) {
+    auto same = march(base, camera, roi, rect, true, out, st);
+    if (!same) return std::unexpected(same.error());
+    // The cropped camera's rays are the full camera's to rounding, which can move a ray's last
+    // sample: then the window is cast through the full camera, whose rays made the base.
+    if (!*same) {
+      st = {};
+      same = march(base, camera, roi, rect, false, out, st);
+      if (!same) return std::unexpected(same.error());
+      if (!*same) return badUsage("the base component was made for another camera or volume");
     }
-    writeOver(colour, bg, &out.at(px, py, 0));
-  };
-  RenderStats st;
-  auto im = caster_.render(camera, settings_, h, &st);
-  if (!im) return std::unexpected(im.error());
-  if (mismatch) return badUsage("the base component was made for another camera or volume");
+  }
   if (stats) {
-    *stats = {};
-    stats->samples = st.samples;
-    for (std::size_t p = 0; p < pixels; ++p) {
-      stats->totalSamples += base.count[p];
-      stats->roiSamples += roiLen[p];
-      stats->rays += first[p] >= 0 ? 1 : 0;
-    }
+    *stats = st;
+    for (const std::int32_t c : base.count) stats->totalSamples += c;
     stats->milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
             .count();
   }
-  return out;
+  return rect;
+}
+
+Result<bool> TwoStageRenderer::march(const BaseComponents& base, const Camera& camera,
+                                     const DoubleConeRoi& roi, const PixelRect& rect, bool cropped,
+                                     Image& out, SupplementalStats& stats) const {
+  // Pixel (x, y) of the camera cast is pixel (x + dx, y + dy) of the base.
+  const int dx = cropped ? rect.x0 : 0, dy = cropped ? rect.y0 : 0;
+  const int castW = cropped ? rect.width() : camera.width;
+  const int castH = cropped ? rect.height() : camera.height;
+  const std::size_t cast = static_cast<std::size_t>(castW) * castH;
+  std::vector<std::int32_t> first(cast, -1), last(cast, 0), roiLen(cast, 0);
+  std::atomic<bool> mismatch{false};
+  const int n = base.n;
+  SampleHooks h = technique_.hooks(roi, true, settings_);
+  h.wholeRay = true;
+  const auto at = [&](int px, int py) {
+    return static_cast<std::size_t>(py + dy) * base.width + (px + dx);
+  };
+  h.samples = [&](const RaySamples& r) {
+    const std::size_t p = at(r.px, r.py), q = static_cast<std::size_t>(r.py) * castW + r.px;
+    if (!rect.contains(r.px + dx, r.py + dy)) return std::pair<int, int>(0, 0);
+    if (r.count != base.count[p]) {
+      mismatch = true;
+      return std::pair<int, int>(0, 0);
+    }
+    const auto [a, z] = roi.span(r);
+    if (a >= z) return std::pair<int, int>(0, 0);
+    const auto [f, l] = widenToStored(a, z, r.count, n);
+    first[q] = f;
+    last[q] = l;
+    roiLen[q] = z - a;
+    return std::pair<int, int>(f, l);
+  };
+  const glm::dvec4 bg = settings_.background;
+  h.endRay = [&](int px, int py, int, const glm::vec4& segment) {
+    if (!rect.contains(px + dx, py + dy)) return;
+    const std::size_t p = at(px, py), q = static_cast<std::size_t>(py) * castW + px;
+    const int c = base.count[p];
+    glm::vec4 colour(0.0f);
+    if (c > 0) {
+      const std::int64_t o = base.offset[p], end = base.offset[p + 1] - 1;
+      if (first[q] < 0) {
+        colour = base.leading[end];
+      } else {
+        const glm::vec4& lead = base.leading[o + first[q] / n];
+        const glm::vec4& trail = base.trailing[last[q] == c ? end : o + last[q] / n];
+        colour = lead + (1.0f - lead.a) * (segment + (1.0f - segment.a) * trail);  // eq. 7
+      }
+    }
+    writeOver(colour, bg, &out.at(px + dx, py + dy, 0));
+  };
+  RenderStats rs;
+  const Camera castCamera =
+      cropped ? cropCamera(camera, {rect.x0, rect.y0}, {castW, castH}) : camera;
+  auto im = caster_.render(castCamera, settings_, h, &rs);
+  if (!im) return std::unexpected(im.error());
+  if (mismatch) return false;
+  stats.samples = rs.samples;
+  for (std::size_t q = 0; q < cast; ++q) {
+    stats.roiSamples += roiLen[q];
+    stats.rays += first[q] >= 0 ? 1 : 0;
+  }
+  return true;
 }
 
 Result<SupplementalStats> TwoStageRenderer::countSupplemental(const Camera& camera,

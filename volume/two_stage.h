@@ -17,6 +17,7 @@
 #include "volume/camera.h"
 #include "volume/focus_context.h"
 #include "volume/image.h"
+#include "volume/pixel_window.h"
 #include "volume/raycaster.h"
 #include "volume/roi_weight.h"
 
@@ -26,6 +27,7 @@ namespace dc::volume {
 struct BaseComponents {
   int width = 0, height = 0, n = 1;
   float low = 0;                     // the l it was made for: ω' = l without the region
+  glm::dmat4 clipFromWorld{1.0};     // the camera it was made for
   std::vector<std::int32_t> count;   // samples per pixel's ray (0: misses the volume)
   std::vector<std::int64_t> offset;  // first stored position of each pixel, and the total
   std::vector<glm::vec4> leading;    // C_L with T_L = 1 − a, per stored position
@@ -57,11 +59,21 @@ class TwoStageRenderer {
   // The base pass at partial storage factor n ≥ 1, for regions whose ω' falls to `low` (l).
   [[nodiscard]] Result<BaseComponents> base(const Camera& camera, int n, float low,
                                             RenderStats* stats = nullptr) const;
+  // The base alone (ω' = l everywhere) as the ray caster's image (straight RGBA over the
+  // settings' background): what the supplemental pass leaves outside the region's footprint.
+  [[nodiscard]] Image baseImage(const BaseComponents& base) const;
   // The supplemental pass for region `roi` (built for this camera) over `base`, as the ray
-  // caster's image (straight RGBA over the settings' background).
+  // caster's image: the base image with the rays of the region's screen footprint
+  // (DoubleConeRoi::footprint) re-marched over their supplemental stretch.
   [[nodiscard]] Result<Image> supplemental(const BaseComponents& base, const Camera& camera,
                                            const DoubleConeRoi& roi,
                                            SupplementalStats* stats = nullptr) const;
+  // The same into `out` (camera-sized RGBA holding the base image outside the footprint, e.g.
+  // a copy of baseImage): only the footprint's rays are cast and its pixels written; returns
+  // the footprint (empty: nothing written). What a viewer moving the region calls per frame.
+  [[nodiscard]] Result<PixelRect> supplementalInto(const BaseComponents& base, const Camera& camera,
+                                                   const DoubleConeRoi& roi, Image& out,
+                                                   SupplementalStats* stats = nullptr) const;
   // Table 1 without storing anything: the samples a supplemental pass at factor n would take.
   [[nodiscard]] Result<SupplementalStats> countSupplemental(const Camera& camera,
                                                             const DoubleConeRoi& roi, int n) const;
@@ -70,6 +82,12 @@ class TwoStageRenderer {
                                          RenderStats* stats = nullptr) const;
 
  private:
+  // Casts the rays of `rect` (through a camera cropped to it, or with cropped false through
+  // the whole camera) into out; false when a ray's sample count differs from the base's.
+  [[nodiscard]] Result<bool> march(const BaseComponents& base, const Camera& camera,
+                                   const DoubleConeRoi& roi, const PixelRect& rect, bool cropped,
+                                   Image& out, SupplementalStats& stats) const;
+
   const RayCaster& caster_;
   const FocusContext& technique_;
   RenderSettings settings_;

@@ -161,6 +161,70 @@ TEST(TwoStage, EdgeCasesEqualSinglePass) {
   EXPECT_GT(o.stats.samples, 0);
 }
 
+// The supplemental pass casts only the region's screen footprint and leaves the rest of the
+// image the base image: equal to the single pass for a centred region (a small footprint), a
+// region partly off-screen, one containing the camera (the whole image) and one outside the
+// volume (nothing cast).
+TEST(TwoStage, FootprintRestrictedPassEqualsSinglePass) {
+  const Scene s;
+  const TwoStageRenderer r(s.caster, s.technique, s.settings);
+  const auto base = r.base(s.camera, 4, 0.0f);
+  ASSERT_TRUE(base);
+  const Image plain = r.baseImage(*base);
+  const PixelRect whole{0, 0, s.camera.width, s.camera.height};
+  const auto check = [&](const Camera& cam, const BaseComponents& b, const RoiParams& p) {
+    const auto roi = DoubleConeRoi::forCamera(p, s.volume, cam);
+    Image out = r.baseImage(b);
+    SupplementalStats st;
+    const auto rect = r.supplementalInto(b, cam, roi, out, &st);
+    EXPECT_TRUE(rect) << rect.error().str();
+    const Image one = *r.singlePass(cam, roi);
+    EXPECT_LT(maxDiff(out, one), 1e-5);
+    EXPECT_LE(st.rays, rect->area());
+    return std::pair(*rect, st);
+  };
+  RoiParams centred;
+  centred.r0 = centred.a0 = 0.15;
+  auto [rect, st] = check(s.camera, *base, centred);
+  EXPECT_GT(st.rays, 0);
+  EXPECT_LT(rect.area(), whole.area() / 3);
+  // Outside the footprint the image is the base's, pixel for pixel.
+  const auto roi = DoubleConeRoi::forCamera(centred, s.volume, s.camera);
+  const Image two = *r.supplemental(*base, s.camera, roi);
+  for (int y = 0; y < two.height; ++y)
+    for (int x = 0; x < two.width; ++x)
+      if (!rect.contains(x, y)) {
+        for (int c = 0; c < 4; ++c) ASSERT_EQ(two.at(x, y, c), plain.at(x, y, c));
+      }
+
+  RoiParams edge;  // centred on the volume's right face: half the region off-screen
+  edge.centre = {1.0, 0.5, 0.6};
+  edge.r0 = edge.a0 = 0.3;
+  std::tie(rect, st) = check(s.camera, *base, edge);
+  EXPECT_EQ(rect.x1, whole.x1);
+  EXPECT_GT(rect.x0, 0);
+  EXPECT_GT(st.rays, 0);
+
+  RoiParams outside;
+  outside.centre = {0.5, 0.5, 1.5};  // between the volume and the eye, clear of both
+  outside.r0 = outside.a0 = 0.2;
+  std::tie(rect, st) = check(s.camera, *base, outside);
+  EXPECT_FALSE(rect.empty());
+  EXPECT_EQ(st.samples, 0);
+  outside.centre = {0.5, 9.0, 0.5};  // above the image
+  std::tie(rect, st) = check(s.camera, *base, outside);
+  EXPECT_TRUE(rect.empty());
+
+  const glm::dvec3 c(15.5, 15.5, 15.5);
+  const Camera inside = Camera::lookAt(c + glm::dvec3(2, 1, 6), c, {0, 1, 0}, 60, 24, 24, 0.5, 200);
+  const auto insideBase = r.base(inside, 4, 0.0f);
+  ASSERT_TRUE(insideBase);
+  RoiParams around;
+  around.r0 = around.a0 = 0.5;
+  std::tie(rect, st) = check(inside, *insideBase, around);
+  EXPECT_EQ(rect, (PixelRect{0, 0, 24, 24}));
+}
+
 // A base from another camera or another l is refused rather than combined.
 TEST(TwoStage, RefusesAMismatchedBase) {
   const Scene s;
