@@ -58,6 +58,7 @@ class VolumeLoopScene final : public LoopScene {
     std::fprintf(log_, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
                  std::string(toString(s_.params().mode)).c_str(),
                  std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
+    if (!s_.regionNote().empty()) std::fprintf(log_, "%s\n", s_.regionNote().c_str());
     return {};
   }
   Result<void> upload(GlPresenter& presenter) override {

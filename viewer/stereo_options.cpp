@@ -69,6 +69,8 @@ Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o) {
   p.azimuthDeg = o.azimuthDeg;
   p.elevationDeg = o.elevationDeg;
   p.technique = o.technique;
+  p.regionFollowsCursor = o.regionFollowsCursor;
+  p.regionPartialStorage = o.regionPartialStorage;
   return p;
 }
 

@@ -23,6 +23,8 @@ struct StereoOptions {
   double amplitudeDeg = 10, periodS = 2;
   int frames = 60;
   volume::TechniqueParams technique;  // plain or region (seed 000), checked by the scene
+  bool regionFollowsCursor = false;   // the viewer: the region's centre is the 3D cursor
+  int regionPartialStorage = 0;       // its two-stage n; 0: chosen within the budget
 };
 
 [[nodiscard]] Result<VolumeSceneParams> sceneParamsFromOptions(const StereoOptions& o);

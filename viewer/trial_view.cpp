@@ -56,6 +56,9 @@ VolumeSceneParams sceneParams(const TrialViewParams& t, const Volume& volume) {
   p.motion = t.motion;
   p.render = t.render;
   p.technique = t.technique;
+  // The protocol's region follows the participant's cursor (seed 000), at its partial storage.
+  p.regionFollowsCursor = true;
+  p.regionPartialStorage = t.technique.partialStorage;
   return p;
 }
 

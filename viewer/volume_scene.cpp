@@ -8,7 +8,7 @@ namespace dc::viewer {
 using namespace dc::volume;
 
 VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p)
-    : volume_(v), p_(p) {
+    : volume_(v), p_(p), roiCentre_(p.technique.roi.centre) {
   viewport_ = eyeViewport(p.display, p.mode, p.eyeWidthPx, p.eyeHeightPx);
   if (p.technique.technique == Technique::kRegion)
     technique_ =
@@ -18,7 +18,9 @@ VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeScene
   if (technique_) {
     // Each camera (eye) gets the region with its axis towards that eye (seed 000 Figure 1).
     renderer_->setTechnique([this](const Camera& camera, SampleHooks& hooks) {
-      const auto roi = DoubleConeRoi::forCamera(p_.technique.roi, volume_, camera);
+      RoiParams r = p_.technique.roi;
+      r.centre = roiCentre_;  // the cursor's position when the region follows it
+      const auto roi = DoubleConeRoi::forCamera(r, volume_, camera);
       hooks.classify = technique_->hooks(roi, true, renderer_->settings()).classify;
       hooks.mayRaiseOpacity = true;
     });
@@ -56,6 +58,32 @@ OutputMode VolumeScene::effectiveMode() const {
   return needsSecondEye(p_.cue) ? p_.mode : OutputMode::kMonoLeft;
 }
 
+bool VolumeScene::follows() const {
+  return technique_ && p_.regionFollowsCursor && p_.model != CameraModel::kOnAxis;
+}
+
+std::vector<Eye> VolumeScene::shownEyes() const {
+  const OutputMode mode = effectiveMode();
+  if (!needsSecondEye(p_.cue)) return {Eye::kCentre};
+  if (mode == OutputMode::kMonoLeft) return {Eye::kLeft};
+  if (mode == OutputMode::kMonoRight) return {Eye::kRight};
+  return {Eye::kLeft, Eye::kRight};
+}
+
+Result<SceneFrame> VolumeScene::renderFollowedFrame(double spinDeg, int slot) const {
+  auto rig = rigAt(spinDeg);
+  if (!rig) return std::unexpected(rig.error());
+  SceneFrame f;
+  f.spinDeg = spinDeg;
+  f.slot = slot;
+  for (Eye eye : shownEyes()) {
+    auto im = follow_->prepare(slot++, rig->renderCamera(eye));
+    if (!im) return std::unexpected(im.error());
+    (eye == Eye::kRight ? f.right : f.left) = std::move(*im);
+  }
+  return f;
+}
+
 Result<SceneFrame> VolumeScene::renderFrame(double spinDeg) const {
   auto rig = rigAt(spinDeg);
   if (!rig) return std::unexpected(rig.error());
@@ -87,8 +115,27 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
   }
   std::vector<SceneFrame> frames;
   frames.reserve(angles.size());
+  follow_.reset();
+  regionNote_.clear();
+  if (technique_ && p_.regionFollowsCursor && !follows())
+    regionNote_ =
+        "[view] the region stays at --roi with on-axis cameras (it follows the cursor "
+        "with off-axis and toe-in cameras)";
+  const int eyes = static_cast<int>(shownEyes().size());
+  if (follows()) {
+    auto rig = rigAt(angles[0]);
+    if (!rig) return std::unexpected(rig.error());
+    const RegionTechnique t{caster_.get(), technique_.get(), renderer_->settings(),
+                            p_.technique.roi, &volume_};
+    auto made = makeRegionFollower(t, static_cast<int>(angles.size()) * eyes,
+                                   rig->renderCamera(shownEyes()[0]), p_.regionPartialStorage,
+                                   p_.regionBudgetMiB, regionNote_);
+    if (!made) return std::unexpected(made.error());
+    follow_ = std::move(*made);
+  }
   for (double a : angles) {
-    auto f = renderFrame(a);
+    auto f =
+        follow_ ? renderFollowedFrame(a, static_cast<int>(frames.size()) * eyes) : renderFrame(a);
     if (!f) return std::unexpected(f.error());
     if (auto ok = composeFrame(*f); !ok) return std::unexpected(ok.error());
     frames.push_back(std::move(*f));
@@ -123,6 +170,7 @@ Result<void> VolumeScene::presentEyes(const SceneFrame& frame, const Cursor3D& c
   std::int64_t rays = 0;
   left = frame.left;
   right = frame.right;
+  if (auto ok = updateRegion(frame, *rig, cursor, left, right); !ok) return ok;
   if (!needsSecondEye(p_.cue)) {
     if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, left, rays); !ok) return ok;
   } else {
@@ -194,7 +242,7 @@ Result<void> VolumeScene::present(const SceneFrame& frame, const Cursor3D* curso
   if (frame.composedMode == mode) {
     if (auto ok = presentPatches(frame, *cursor, patches, cursorRays); !ok) return ok;
   } else {
-    SceneFrame f{frame.spinDeg, frame.left, frame.right, out, mode};
+    SceneFrame f{frame.spinDeg, frame.left, frame.right, out, mode, frame.slot};
     if (auto ok = presentPatches(f, *cursor, patches, cursorRays); !ok) return ok;
   }
   applyPatches(patches, out);
@@ -210,7 +258,11 @@ Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D
   if (frame.composedMode != mode) return badInput("volume scene", "the frame is not composed");
   auto rig = rigAt(frame.spinDeg);
   if (!rig) return std::unexpected(rig.error());
-  const glm::ivec4 region = spriteRegion(*rig, cursor);
+  glm::ivec4 region = spriteRegion(*rig, cursor);
+  const glm::ivec4 roi = regionFootprint(*rig, cursor);
+  if (roi.x < roi.z && roi.y < roi.w)
+    region = glm::ivec4(std::min(region.x, roi.x), std::min(region.y, roi.y),
+                        std::max(region.z, roi.z), std::max(region.w, roi.w));
   if (region.x >= region.z || region.y >= region.w) return {};
   // The half side-by-side filter reads up to 5 columns beyond what changed.
   const glm::ivec4 valid(std::max(0, region.x - 6), region.y,
@@ -232,6 +284,7 @@ Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D
   };
   refresh(frame.left, workLeft_);
   refresh(frame.right, workRight_);
+  if (auto ok = updateRegion(frame, *rig, cursor, workLeft_, workRight_); !ok) return ok;
   std::int64_t rays = 0;
   if (!needsSecondEye(p_.cue)) {
     if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, workLeft_, rays); !ok) return ok;
@@ -260,6 +313,31 @@ Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D
       std::copy(s, s + n, &p.image.pixels[static_cast<std::size_t>(y - r.y) * n]);
     }
     patches.push_back(std::move(p));
+  }
+  return {};
+}
+
+glm::ivec4 VolumeScene::regionFootprint(const StereoRig& rig, const Cursor3D& cursor) const {
+  PixelRect u;
+  if (!follow_) return {0, 0, 0, 0};
+  for (Eye eye : shownEyes())
+    u = unite(u, follow_->footprint(rig.renderCamera(eye), cursor.world()));
+  return {u.x0, u.y0, u.x1, u.y1};
+}
+
+Result<void> VolumeScene::updateRegion(const SceneFrame& frame, const StereoRig& rig,
+                                       const Cursor3D& cursor, Image& left, Image& right) const {
+  if (!follow_) return {};
+  const auto box = volume_.worldBounds();
+  // The cursor's front layer is classified with the region where the image shows it.
+  roiCentre_ = (cursor.world() - box[0]) / glm::max(box[1] - box[0], glm::dvec3(1e-30));
+  if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
+  int slot = frame.slot;
+  for (Eye eye : shownEyes()) {
+    Image& im = eye == Eye::kRight ? right : left;
+    if (im.pixels.empty()) return makeError(ErrorCode::kInternal, "a shown eye has no image");
+    auto r = follow_->update(slot++, rig.renderCamera(eye), cursor.world(), im);
+    if (!r) return std::unexpected(r.error());
   }
   return {};
 }

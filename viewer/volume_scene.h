@@ -10,6 +10,7 @@
 #include "viewer/cursor.h"
 #include "viewer/display_profile.h"
 #include "viewer/eye_renderer.h"
+#include "viewer/followed_region.h"
 #include "viewer/gl/image_patch.h"
 #include "viewer/motion_cue.h"
 #include "viewer/stereo_camera.h"
@@ -41,6 +42,12 @@ struct VolumeSceneParams {
   // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI);
   // "dual" needs a second volume and is not a scene technique yet.
   volume::TechniqueParams technique;
+  // Region: its centre is the 3D cursor in every eye (FollowedRegion: base components per eye
+  // frame within regionBudgetMiB, the footprint redrawn per move), instead of technique.roi's
+  // fixed centre. Not with on-axis cameras. regionPartialStorage: n; 0 chooses it.
+  bool regionFollowsCursor = false;
+  int regionPartialStorage = 0;
+  double regionBudgetMiB = kRegionBudgetMiB;
   CursorStyle cursorStyle;
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
 };
@@ -56,6 +63,7 @@ struct SceneFrame {
   // recomposes only the cursor's window.
   volume::Image composed;
   std::optional<OutputMode> composedMode;
+  int slot = -1;  // a followed region's slot of the frame's first eye (the right eye: slot + 1)
 };
 
 class VolumeScene {
@@ -93,6 +101,10 @@ class VolumeScene {
   [[nodiscard]] std::array<glm::dvec3, 2> boundsWorld() const { return volume_.worldBounds(); }
   // The output mode the frames are composed with (motion-only shows the centre eye alone).
   [[nodiscard]] OutputMode effectiveMode() const;
+  // The region following the cursor, once precompute has made its slots (else null), and what
+  // the scene said about it (how updates are made, or why the region stays fixed).
+  [[nodiscard]] const FollowedRegion* followedRegion() const { return follow_.get(); }
+  [[nodiscard]] const std::string& regionNote() const { return regionNote_; }
 
  private:
   VolumeScene(const volume::Volume& v, volume::TransferFunction tf, const VolumeSceneParams& p);
@@ -101,12 +113,25 @@ class VolumeScene {
   // The union of the sprites' windows in the eyes a frame shows (x0, y0, x1, y1).
   [[nodiscard]] glm::ivec4 spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const;
   [[nodiscard]] Result<void> composeFrame(SceneFrame& f) const;
+  [[nodiscard]] bool follows() const;
+  // The eyes a frame shows, in slot order.
+  [[nodiscard]] std::vector<Eye> shownEyes() const;
+  [[nodiscard]] Result<SceneFrame> renderFollowedFrame(double spinDeg, int slot) const;
+  // The union (x0, y0, x1, y1) of the followed region's footprints in the shown eyes, and
+  // the region redrawn at the cursor into those eyes' images over them.
+  [[nodiscard]] glm::ivec4 regionFootprint(const StereoRig& rig, const Cursor3D& cursor) const;
+  [[nodiscard]] Result<void> updateRegion(const SceneFrame& frame, const StereoRig& rig,
+                                          const Cursor3D& cursor, volume::Image& left,
+                                          volume::Image& right) const;
   const volume::Volume& volume_;
   VolumeSceneParams p_;
   EyeViewport viewport_;
   std::unique_ptr<volume::RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;
   std::unique_ptr<volume::FocusContext> technique_;  // region enhancement, when set
+  mutable glm::dvec3 roiCentre_;                     // the region's centre (unit cube)
+  mutable std::unique_ptr<FollowedRegion> follow_;
+  mutable std::string regionNote_;
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 

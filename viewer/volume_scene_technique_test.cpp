@@ -59,5 +59,86 @@ TEST(VolumeSceneTechnique, RegionEnhancesBothEyesLocally) {
   EXPECT_FALSE(VolumeScene::create(ph->volume, faintTf(), bad));
 }
 
+double maxDiff(const Image& a, const Image& b) {
+  double m = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
+  return m;
+}
+
+// The |difference|-weighted centroid of the columns [x0, x1) of two images.
+glm::dvec2 changeCentroid(const Image& a, const Image& b, int x0, int x1) {
+  glm::dvec2 sum(0.0);
+  double weight = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = x0; x < x1; ++x) {
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::abs(a.at(x, y, c) - b.at(x, y, c));
+      sum += d * glm::dvec2(x + 0.5 - x0, y + 0.5);
+      weight += d;
+    }
+  return weight > 0 ? sum / weight : glm::dvec2(-1.0);
+}
+
+TEST(VolumeSceneTechnique, RegionFollowsTheCursorInBothEyes) {
+  // The region follows the cursor: each eye shows it where that eye sees the cursor, equal to
+  // a render with the region fixed there, by two-stage updates within the budget and by
+  // single-pass footprint updates beyond it.
+  auto ph = makeHeadPhantom({48, 48, 48});
+  ASSERT_TRUE(ph);
+  VolumeSceneParams fp = pairParams();
+  fp.render.terminationOpacity = 1.0;  // the two-stage base runs whole rays: compare alike
+  fp.technique.technique = Technique::kRegion;
+  fp.technique.roi.r0 = fp.technique.roi.a0 = 0.2;
+  fp.regionFollowsCursor = true;
+  const auto box = ph->volume.worldBounds();
+  for (const double budget : {kRegionBudgetMiB, 1e-6}) {
+    fp.regionBudgetMiB = budget;
+    auto follow = VolumeScene::create(ph->volume, faintTf(), fp);
+    ASSERT_TRUE(follow) << follow.error().str();
+    auto frames = (*follow)->precompute();
+    ASSERT_TRUE(frames) << frames.error().str();
+    ASSERT_EQ(frames->size(), 1u);
+    ASSERT_NE((*follow)->followedRegion(), nullptr);
+    const bool single = (*follow)->regionNote().find("single-pass") != std::string::npos;
+    EXPECT_EQ(single, budget < 1.0) << (*follow)->regionNote();
+    auto rig = (*follow)->rigAt(0);
+    ASSERT_TRUE(rig);
+    for (const glm::dvec3 unit : {glm::dvec3(0.3, 0.6, 0.5), glm::dvec3(0.7, 0.4, 0.55)}) {
+      Cursor3D cursor;
+      cursor.setWorld(box[0] + unit * (box[1] - box[0]));
+      Image shown;
+      ASSERT_TRUE((*follow)->present((*frames)[0], &cursor, shown));
+      VolumeSceneParams fixed = fp;
+      fixed.regionFollowsCursor = false;
+      fixed.technique.roi.centre = unit;
+      auto ref = VolumeScene::create(ph->volume, faintTf(), fixed);
+      ASSERT_TRUE(ref);
+      auto refFrames = (*ref)->precompute();
+      ASSERT_TRUE(refFrames);
+      Image want;
+      ASSERT_TRUE((*ref)->present((*refFrames)[0], &cursor, want));
+      EXPECT_LT(maxDiff(shown, want), 1e-4) << "budget " << budget;
+      // Side by side: the left eye in the left half. The change sits at the cursor's pixel.
+      const int w = (*frames)[0].left.width;
+      for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
+        const int x0 = eye == Eye::kLeft ? 0 : w;
+        const glm::dvec2 c = changeCentroid(shown, (*frames)[0].composed, x0, x0 + w);
+        const glm::dvec3 at = rig->eyeCamera(eye).pixelFromWorld(cursor.world());
+        EXPECT_LT(glm::length(c - glm::dvec2(at.x + rig->panPixels(eye), at.y)), 3.0)
+            << "eye " << static_cast<int>(eye) << " centroid " << c.x << "," << c.y << " cursor "
+            << at.x << "," << at.y;
+      }
+    }
+    // The same point again is served from the last update: no rays re-marched.
+    const std::int64_t before = (*follow)->followedRegion()->updates();
+    Cursor3D again;
+    again.setWorld(box[0] + glm::dvec3(0.7, 0.4, 0.55) * (box[1] - box[0]));
+    Image shown;
+    ASSERT_TRUE((*follow)->present((*frames)[0], &again, shown));
+    EXPECT_EQ((*follow)->followedRegion()->updates(), before);
+  }
+}
+
 }  // namespace
 }  // namespace dc::viewer
