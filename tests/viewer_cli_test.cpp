@@ -199,6 +199,58 @@ TEST(ViewerCli, BenchStereoJson) {
 namespace dc {
 namespace {
 
+// The changed-pixel centroid (sum of |difference| weights) over the columns [x0, x1).
+glm::dvec2 changeCentroid(const Image& a, const Image& b, int x0, int x1) {
+  glm::dvec2 sum(0.0);
+  double weight = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = x0; x < x1; ++x) {
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::abs(double(a.at(x, y, c)) - b.at(x, y, c));
+      sum += d * glm::dvec2(x + 0.5 - x0, y + 0.5);
+      weight += d;
+    }
+  return weight > 0 ? sum / weight : glm::dvec2(-100.0);
+}
+
+// With --technique region the enhanced region follows the cursor in both eyes: against the
+// plain view with the cursor at the same place, the changed pixels sit at the mouse in the left
+// eye and beside it in the right one, and move with the mouse.
+TEST(ViewerCli, RegionFollowsTheCursor) {
+  const fs::path dir = temp("depthcue_view_region");
+  fs::create_directories(dir);
+  std::vector<glm::dvec2> lefts, rights;
+  for (int x : {40, 56}) {
+    const std::string in = (dir / strf("in%d.txt", x)).string();
+    std::ofstream(in) << strf("0 move %d 40\n", x);
+    Image shots[2];
+    for (int k = 0; k < 2; ++k) {
+      const fs::path shot = dir / strf("shot%d_%d.png", x, k);
+      auto r = runCommand(kView + "--headless --mode side-by-side --quit-after 2 --input " + in +
+                          (k ? " --technique region --r0 0.2 --a0 0.2" : "") + " --screenshot " +
+                          shot.string());
+      ASSERT_EQ(r.status, 0) << r.err;
+      if (k) {
+        EXPECT_NE(r.err.find("region follows the cursor: two-stage"), std::string::npos) << r.err;
+      }
+      auto im = readImage(shot.string());
+      ASSERT_TRUE(im) << im.error().str();
+      shots[k] = std::move(*im);
+    }
+    ASSERT_EQ(shots[0].width, 192);
+    const glm::dvec2 left = changeCentroid(shots[1], shots[0], 0, 96);
+    const glm::dvec2 right = changeCentroid(shots[1], shots[0], 96, 192);
+    EXPECT_NEAR(left.x, x, 7.0) << left.y;  // the region is clipped by the head's outline
+    EXPECT_NEAR(left.y, 40, 5.0);
+    EXPECT_NEAR(right.x, x, 8.0) << right.y;  // and the cursor's disparity apart
+    EXPECT_NEAR(right.y, 40, 5.0);
+    lefts.push_back(left);
+    rights.push_back(right);
+  }
+  EXPECT_GT(lefts[1].x - lefts[0].x, 12.0);  // 16 window pixels to the right
+  EXPECT_GT(rights[1].x - rights[0].x, 12.0);
+}
+
 // Scripted input drives the volume scene's loop headless as the window's events would: the
 // marker is confirmed where the cursor was moved, and a malformed script is named by line.
 TEST(ViewerCli, ScriptedInputPlacesMarkers) {

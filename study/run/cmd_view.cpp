@@ -174,10 +174,12 @@ int runView(const ViewOpts& o) {
   if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
   auto lo = loopOptions(o);
   if (!lo) return report(lo.error());
-  auto technique = sceneTechnique(o.technique);
+  auto technique = sceneTechnique(o.technique, true);
   if (!technique) return report(technique.error());
   StereoOptions stereo = o.stereo;
   stereo.technique = *technique;
+  stereo.regionFollowsCursor = true;
+  stereo.regionPartialStorage = o.technique.partialStorage;
   auto loaded = loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
@@ -210,7 +212,8 @@ void registerView(Registry& r) {
   CLI::App* sub = r.app.add_subcommand(
       "view",
       "open the stereo viewer on a volume or phantom (keys: M/N output mode, C cue, "
-      "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Esc quit)");
+      "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Esc quit; with "
+      "--technique region the region follows the cursor)");
   sub->add_option("source", o->source,
                   "volume file, folder or phantom:head[:N]; with --system xray also a "
                   "sequence.json of `xray prepare`")

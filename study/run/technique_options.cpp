@@ -81,12 +81,12 @@ Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
   return p;
 }
 
-Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o) {
+Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o, bool followsCursor) {
   auto p = techniqueParams(o);
   if (!p) return p;
   if (p->technique == Technique::kDual)
     return badUsage("--technique dual renders mono views only (depthcue render without --stereo)");
-  if (o.partialStorage != 0)
+  if (o.partialStorage != 0 && !followsCursor)
     return badUsage("--partial-storage: stereo scenes render the region in one pass");
   if (o.focusTf != "auto")
     return badUsage("--focus-tf: stereo scenes raise --tf's opacities for the focus");
