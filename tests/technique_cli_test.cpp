@@ -136,6 +136,17 @@ TEST(TechniqueCli, BenchTwoStageSmall) {
     ASSERT_TRUE(u["timed"].get<bool>());
     EXPECT_LT(u["max_error"].get<double>(), 1e-5);
   }
+  EXPECT_FALSE(j.contains("viewer"));  // the viewer row only when asked for
+  // The viewer row: cursor moves over rocking frames, each redrawn to single-pass accuracy.
+  r = runCommand(exe() +
+                 " bench twostage --size 16 --frames 1 --json --viewer-frames 2 "
+                 "--viewer-volume 32 --viewer-eye 96 --viewer-moves 4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto v = nlohmann::json::parse(r.out)["viewer"];
+  EXPECT_EQ(v["frames"].get<int>(), 2);
+  EXPECT_GT(v["updates"].get<int>(), 0);
+  EXPECT_GT(v["updates_per_s"].get<double>(), 0.0);
+  EXPECT_LT(v["max_error"].get<double>(), 1e-4);  // 6.5e-6 measured; the cursor is drawn in
   r = runCommand(exe() + " bench twostage --size 3");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;

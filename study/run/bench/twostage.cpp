@@ -33,7 +33,7 @@ struct TwoStageOpts {
   int frames = 3;
   int threads = 2;
   double maxStorageMiB = 2048;
-  int viewerFrames = 8;    // rocking frames of the viewer row (0: no viewer row)
+  int viewerFrames = 0;    // rocking frames of the viewer row (0: no viewer row)
   int viewerVolume = 256;  // its phantom's edge in voxels
   int viewerEye = 512;     // its eye images' edge in pixels
   int viewerMoves = 60;    // cursor moves simulated
