@@ -43,6 +43,7 @@ TransferFunction raisedOpacity(const TransferFunction& context, double factor) {
 
 Result<void> checkTechnique(const TechniqueParams& p) {
   if (auto ok = checkRoi(p.roi); !ok) return ok;
+  if (auto ok = checkProbe(p.probe); !ok) return ok;
   if (!(p.contextThreshold >= 0.0 && p.contextThreshold <= 1.0))
     return badUsage(strf("--context-threshold %g: must lie in [0, 1]", p.contextThreshold));
   if (p.partialStorage < 1 || p.partialStorage > 1000000)

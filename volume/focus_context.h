@@ -12,6 +12,7 @@
 
 #include "volume/base/enum_names.h"
 #include "volume/base/result.h"
+#include "volume/focal_probe.h"
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
 #include "volume/roi_weight.h"
@@ -22,11 +23,12 @@
 namespace dc::volume {
 
 // The volume renderer's technique; seeds 001 and 003 add "probe" and "visibility".
-enum class Technique { kPlain, kRegion, kDual };
-inline constexpr EnumNames<Technique, 3> kTechniqueNames{{
+enum class Technique { kPlain, kRegion, kDual, kProbe };
+inline constexpr EnumNames<Technique, 4> kTechniqueNames{{
     {Technique::kPlain, "plain"},
     {Technique::kRegion, "region"},
     {Technique::kDual, "dual"},
+    {Technique::kProbe, "probe"},
 }};
 [[nodiscard]] std::string_view toString(Technique t);
 [[nodiscard]] std::optional<Technique> parseTechnique(std::string_view s);
@@ -37,6 +39,7 @@ struct TechniqueParams {
   double contextThreshold = 0.0;  // s_t: weighted context opacities below it count as 0
   bool focusIsFirst = false;      // dual: swap the modalities (the first volume is the focus)
   int partialStorage = 4;         // n of the two-stage renderer (seed 000 §3)
+  ProbeParams probe;              // seed 001's focal probe (volume/focal_probe.h)
   bool operator==(const TechniqueParams&) const = default;
 };
 // Ranges of every parameter (bad ones named as their command-line options).
