@@ -13,8 +13,12 @@ VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeScene
   if (p.technique.technique == Technique::kRegion)
     technique_ =
         std::make_unique<FocusContext>(v, tf, raisedOpacity(tf), p.technique.contextThreshold);
+  if (p.technique.technique == Technique::kProbe) {
+    probe_ = std::make_unique<FocalProbe>(v, p.technique.probe);
+    p_.render.shading = true;  // the probe's styles are shaded (seed 001 eq. 5, 14)
+  }
   caster_ = std::make_unique<RayCaster>(v, std::move(tf), p.render.threads);
-  renderer_ = std::make_unique<EyeRenderer>(*caster_, p.render);
+  renderer_ = std::make_unique<EyeRenderer>(*caster_, p_.render);
   if (technique_) {
     // Each camera (eye) gets the region with its axis towards that eye (seed 000 Figure 1).
     renderer_->setTechnique([this](const Camera& camera, SampleHooks& hooks) {
@@ -23,13 +27,22 @@ VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeScene
       hooks.mayRaiseOpacity = true;
     });
   }
+  if (probe_) {
+    // Each camera (eye, depth pass, cursor layer) clips in front of the probe as it sees it.
+    renderer_->setTechnique([this](const Camera& camera, SampleHooks& hooks) {
+      const SampleHooks probe = probe_->hooks(camera, renderer_->settings());
+      hooks.samples = probe.samples;
+      hooks.shade = probe.shade;
+    });
+  }
 }
 
 Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, TransferFunction tf,
                                                          const VolumeSceneParams& p) {
   if (volume.empty()) return badInput("volume scene", "the volume is empty");
   if (p.technique.technique == Technique::kDual)
-    return badUsage("the volume scene renders plain and region techniques (dual: depthcue render)");
+    return badUsage(
+        "the volume scene renders plain, region and probe techniques (dual: depthcue render)");
   if (auto ok = checkTechnique(p.technique); !ok) return std::unexpected(ok.error());
   if (needsSequence(p.cue)) {
     if (auto ok = validate(p.motion); !ok) return std::unexpected(ok.error());

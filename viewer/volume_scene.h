@@ -38,8 +38,8 @@ struct VolumeSceneParams {
   MotionParams motion;
   PairStrategy strategy = PairStrategy::kExact;
   volume::RenderSettings render;
-  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI);
-  // "dual" needs a second volume and is not a scene technique yet.
+  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI), or
+  // seed 001's focal probe; "dual" needs a second volume and is not a scene technique yet.
   volume::TechniqueParams technique;
   CursorStyle cursorStyle;
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
@@ -107,6 +107,7 @@ class VolumeScene {
   std::unique_ptr<volume::RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;
   std::unique_ptr<volume::FocusContext> technique_;  // region enhancement, when set
+  std::unique_ptr<volume::FocalProbe> probe_;        // seed 001's focal probe, when set
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 

@@ -61,3 +61,43 @@ TEST(VolumeSceneTechnique, RegionEnhancesBothEyesLocally) {
 
 }  // namespace
 }  // namespace dc::viewer
+
+namespace dc::viewer {
+using namespace dc::volume;
+namespace {
+
+TEST(VolumeSceneTechnique, ProbeShowsInBothEyesOfEveryFrame) {
+  // Seed 001's probe changes the centre of both eyes of every precomputed motion frame, leaves
+  // the corners as shaded DVR draws them, and gives no NaN; a bad ρ is refused.
+  auto ph = makeHeadPhantom({48, 48, 48});
+  ASSERT_TRUE(ph);
+  VolumeSceneParams plainP = pairParams(), probeP = pairParams();
+  plainP.render.shading = true;
+  plainP.cue = Cue::kStereoMotion;
+  probeP.cue = Cue::kStereoMotion;
+  plainP.motion.frames = probeP.motion.frames = 4;
+  probeP.technique.technique = Technique::kProbe;
+  probeP.technique.probe.size = glm::dvec3(0.2);
+  auto plain = VolumeScene::create(ph->volume, faintTf(), plainP);
+  auto probe = VolumeScene::create(ph->volume, faintTf(), probeP);
+  ASSERT_TRUE(plain && probe) << (plain ? probe.error().str() : plain.error().str());
+  auto a = (*plain)->precompute(), b = (*probe)->precompute();
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->size(), b->size());
+  ASSERT_GT(b->size(), 1u);
+  for (std::size_t f = 0; f < b->size(); f += b->size() / 2) {
+    const SceneFrame &pf = (*a)[f], &qf = (*b)[f];
+    const int w = pf.left.width, h = pf.left.height;
+    for (const auto& [x, y] : {std::pair{&pf.left, &qf.left}, std::pair{&pf.right, &qf.right}}) {
+      EXPECT_GT(diffSum(*x, *y, w / 2 - 4, h / 2 - 4, w / 2 + 4, h / 2 + 4), 0.5) << f;
+      EXPECT_EQ(diffSum(*x, *y, 0, 0, 3, 3), 0.0) << f;
+      for (const float v : y->pixels) ASSERT_TRUE(std::isfinite(v));
+    }
+  }
+  VolumeSceneParams bad = probeP;
+  bad.technique.probe.rho = 1.5;
+  EXPECT_FALSE(VolumeScene::create(ph->volume, faintTf(), bad));
+}
+
+}  // namespace
+}  // namespace dc::viewer

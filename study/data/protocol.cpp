@@ -90,6 +90,27 @@ void readXray(JsonChecker& c, const json& j, const std::string& p, XraySettings&
                 x.attenuation + "\"");
 }
 
+// Seed 001's probe keys, with the ranges of `depthcue render --technique probe`.
+void readProbe(JsonChecker& c, const json& t, const std::string& tp, ProbeSetting& s) {
+  if (const json* r = c.member(t, tp, "probe_centre", false))
+    c.numbers(*r, childPointer(tp, "probe_centre"), s.centre, -10.0, 10.0);
+  if (const json* r = c.member(t, tp, "probe_size", false)) {
+    if (r->is_number()) {
+      double one = s.size[0];
+      c.number(t, tp, "probe_size", one, 1e-6, 100.0);
+      s.size = {one, one, one};
+    } else {
+      c.numbers(*r, childPointer(tp, "probe_size"), s.size, 1e-6, 100.0);
+    }
+  }
+  if (const json* r = c.member(t, tp, "probe_rotation", false))
+    c.numbers(*r, childPointer(tp, "probe_rotation"), s.rotationDeg, -360.0, 360.0);
+  c.number(t, tp, "p", s.p, 1.0, 1000.0);
+  c.number(t, tp, "q", s.q, 1.0, 1000.0);
+  c.number(t, tp, "rho", s.rho, 0.0, 1.0);
+  c.number(t, tp, "beta", s.beta, -100.0, 100.0);
+}
+
 void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSettings& v) {
   if (!c.object(j, p,
                 {"compositing", "transfer_function", "stereo_camera", "motion_amplitude_deg",
@@ -99,7 +120,8 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
     const std::string tp = childPointer(p, "technique");
     TechniqueSetting& s = v.technique;
     if (c.object(*t, tp,
-                 {"name", "roi", "r0", "a0", "l", "h", "context_threshold", "partial_storage"})) {
+                 {"name", "roi", "r0", "a0", "l", "h", "context_threshold", "partial_storage",
+                  "probe_centre", "probe_size", "probe_rotation", "p", "q", "rho", "beta"})) {
       c.choice(*t, tp, "name", s.name, kVolumeTechniqueNames, true);
       if (const json* r = c.member(*t, tp, "roi", false))
         c.numbers(*r, childPointer(tp, "roi"), s.roi, -10.0, 10.0);
@@ -110,6 +132,7 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
       if (s.l > s.h) c.error(childPointer(tp, "l"), "technique l must not exceed h");
       c.number(*t, tp, "context_threshold", s.contextThreshold, 0.0, 1.0);
       c.integer(*t, tp, "partial_storage", s.partialStorage, 1, 1000000);
+      readProbe(c, *t, tp, s.probe);
     }
   }
   c.choice(j, p, "compositing", v.compositing, kCompositingNames);
@@ -394,6 +417,15 @@ std::expected<Protocol, ProtocolErrors> loadProtocol(const std::string& path) {
 
 std::string TechniqueSetting::paramsJson() const {
   if (name == VolumeTechnique::kPlain) return "";
+  if (name == VolumeTechnique::kProbe)
+    return json{{"probe_centre", probe.centre},
+                {"probe_size", probe.size},
+                {"probe_rotation", probe.rotationDeg},
+                {"p", probe.p},
+                {"q", probe.q},
+                {"rho", probe.rho},
+                {"beta", probe.beta}}
+        .dump();
   return json{{"roi", roi},
               {"r0", r0},
               {"a0", a0},

@@ -158,20 +158,29 @@ struct XraySettings {
 };
 
 // volume.settings.technique: the volume renderer's focus+context technique (seed 000's region
-// enhancement; "dual" and the later seeds' "probe" and "visibility" are refused until the
-// study viewer renders them). Parameters as `depthcue render --technique`: the ROI centre in
+// enhancement, seed 001's focal probe; "dual" and seed 003's "visibility" are refused until
+// the study viewer renders them). Parameters as `depthcue render --technique`: the ROI centre in
 // the data set's unit cube, r0 and a0 as fractions of its largest edge, ω' in [l, h].
-enum class VolumeTechnique { kPlain, kRegion };
-inline constexpr EnumNames<VolumeTechnique, 2> kVolumeTechniqueNames{{
+// "probe" (seed 001): probe_centre in the unit cube, probe_size (half-axes as fractions of the
+// largest edge), probe_rotation (degrees about x, y, z), p, q, rho, beta.
+enum class VolumeTechnique { kPlain, kRegion, kProbe };
+inline constexpr EnumNames<VolumeTechnique, 3> kVolumeTechniqueNames{{
     {VolumeTechnique::kPlain, "plain"},
     {VolumeTechnique::kRegion, "region"},
+    {VolumeTechnique::kProbe, "probe"},
 }};
+struct ProbeSetting {
+  std::array<double, 3> centre{0.5, 0.5, 0.5}, size{0.25, 0.25, 0.25}, rotationDeg{0, 0, 0};
+  double p = 2.0, q = 2.0, rho = 0.55, beta = -2.0;
+  bool operator==(const ProbeSetting&) const = default;
+};
 struct TechniqueSetting {
   VolumeTechnique name = VolumeTechnique::kPlain;
   std::array<double, 3> roi{0.5, 0.5, 0.5};
   double r0 = 0.25, a0 = 0.25, l = 0.0, h = 1.0;
   double contextThreshold = 0.0;
   int partialStorage = 4;
+  ProbeSetting probe;
   bool operator==(const TechniqueSetting&) const = default;
   // The parameters as stored with each trial (trials.technique_params); empty for plain.
   [[nodiscard]] std::string paramsJson() const;

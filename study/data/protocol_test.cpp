@@ -3,6 +3,7 @@
 #include "study/data/protocol.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "study/data/json_lines.h"
 #include "study/data/session_plan.h"
@@ -311,11 +312,58 @@ TEST(Protocol, VolumeTechniqueIsReadAndChecked) {
   EXPECT_EQ(t.partialStorage, 8);
   EXPECT_NE(t.paramsJson().find("\"r0\":0.2"), std::string::npos) << t.paramsJson();
   for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
-           {R"({"name": "blur"})", "is not one of: plain, region"},
+           {R"({"name": "blur"})", "is not one of: plain, region, probe"},
            {R"({"name": "region", "r0": -1})", "r0"},
            {R"({"name": "region", "l": 0.8, "h": 0.2})", "l must not exceed h"},
            {R"({"name": "region", "radius": 3})", "radius"},
            {R"({"r0": 0.3})", "name"}}) {
+    auto p = parse(bad);
+    ASSERT_FALSE(p) << bad;
+    const std::string m = messages(p.error());
+    EXPECT_NE(m.find("t.json:"), std::string::npos) << m;
+    EXPECT_NE(m.find(says), std::string::npos) << bad << ": " << m;
+  }
+}
+
+TEST(Protocol, ProbeTechniqueIsReadAndChecked) {
+  // Seed 001's probe: its keys with the paper's defaults, one number or three for the size,
+  // out-of-range values reported on their line, the parameters stored as JSON.
+  auto parse = [](const std::string& technique) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "t",
+      "datasets": [{"id": "d", "source": "phantom:head:10", "features": "phantom"}],
+      "systems": [{"system": "volume", "dataset": "d", "settings": {"technique": )" +
+                             technique + R"(}}],
+      "cues": ["stereo"], "trials": {"per_condition": 1}})",
+                         "t.json", ".");
+  };
+  auto defaults = parse(R"({"name": "probe"})");
+  ASSERT_TRUE(defaults) << messages(defaults.error());
+  EXPECT_EQ(defaults->systems[0].volume.technique.name, VolumeTechnique::kProbe);
+  EXPECT_EQ(defaults->systems[0].volume.technique.probe, ProbeSetting{});
+  auto probe = parse(R"({"name": "probe", "probe_centre": [0.4, 0.5, 0.6], "probe_size": 0.1,
+                         "probe_rotation": [0, 30, 0], "p": 4, "q": 8, "rho": 0.4,
+                         "beta": -3})");
+  ASSERT_TRUE(probe) << messages(probe.error());
+  const TechniqueSetting& t = probe->systems[0].volume.technique;
+  EXPECT_EQ(t.probe.centre, (std::array<double, 3>{0.4, 0.5, 0.6}));
+  EXPECT_EQ(t.probe.size, (std::array<double, 3>{0.1, 0.1, 0.1}));
+  EXPECT_EQ(t.probe.rotationDeg, (std::array<double, 3>{0, 30, 0}));
+  EXPECT_DOUBLE_EQ(t.probe.q, 8.0);
+  EXPECT_DOUBLE_EQ(t.probe.beta, -3.0);
+  const auto j = nlohmann::json::parse(t.paramsJson());
+  EXPECT_DOUBLE_EQ(j.at("rho").get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(j.at("p").get<double>(), 4.0);
+  EXPECT_EQ(j.at("probe_size").size(), 3u);
+  EXPECT_FALSE(j.contains("r0"));
+  auto sized = parse(R"({"name": "probe", "probe_size": [0.1, 0.2, 0.3]})");
+  ASSERT_TRUE(sized) << messages(sized.error());
+  EXPECT_EQ(sized->systems[0].volume.technique.probe.size, (std::array<double, 3>{0.1, 0.2, 0.3}));
+  for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"name": "probe", "p": 0.5})", "p"},
+           {R"({"name": "probe", "rho": 1.5})", "rho"},
+           {R"({"name": "probe", "beta": -1000})", "beta"},
+           {R"({"name": "probe", "probe_size": 0})", "probe_size"},
+           {R"({"name": "probe", "probe_centre": [0.5, 0.5]})", "probe_centre"}}) {
     auto p = parse(bad);
     ASSERT_FALSE(p) << bad;
     const std::string m = messages(p.error());

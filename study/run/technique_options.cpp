@@ -51,6 +51,7 @@ void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o) {
                   "dual: the second volume's transfer function (auto: a hot ramp)")
       ->capture_default_str();
   sub->add_flag("--swap", o.swap, "dual: the first volume is the focus modality");
+  addProbeOptions(sub, o.probe);
 }
 
 Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
@@ -69,6 +70,13 @@ Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
   p.contextThreshold = o.contextThreshold;
   p.focusIsFirst = o.swap;
   p.partialStorage = std::max(1, o.partialStorage);
+  if (p.technique != Technique::kProbe && o.probe.anyGiven())
+    return badUsage("--probe-*, --p, --q, --rho and --beta are used only with --technique probe");
+  if (p.technique == Technique::kProbe) {
+    auto probe = probeParams(o.probe);
+    if (!probe) return std::unexpected(probe.error());
+    p.probe = *probe;
+  }
   if (auto ok = checkTechnique(p); !ok) return std::unexpected(ok.error());
   if (p.technique != Technique::kDual && !o.second.empty())
     return badUsage("--second is used only with --technique dual");
@@ -93,6 +101,27 @@ Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o) {
   return p;
 }
 
+namespace {
+Result<TechniqueImage> renderProbe(const ProbeParams& p, const Volume& volume,
+                                   const RenderView& view, int threads) {
+  RenderSettings s = view.settings;
+  if (s.mode != CompositeMode::kDvr)
+    return badUsage("--technique probe renders with --mode dvr only");
+  s.shading = true;  // the focus and context styles are shaded (seed 001 eq. 5, 14)
+  const RayCaster caster(volume, view.tf, threads);
+  const FocalProbe probe(volume, p);
+  RenderStats st;
+  auto im = caster.render(view.camera, s, probe.hooks(view.camera, s), &st);
+  if (!im) return std::unexpected(im.error());
+  const glm::ivec4 f = probe.screenFootprint(view.camera);
+  return TechniqueImage{
+      std::move(*im),
+      strf("probe p %g q %g rho %g beta %g in %.1f ms (%lld samples), footprint %dx%d px", p.p, p.q,
+           p.rho, p.beta, st.milliseconds, static_cast<long long>(st.samples), f.z - f.x,
+           f.w - f.y)};
+}
+}  // namespace
+
 TransferFunction hotRamp(const Volume& v) {
   const auto r = v.valueRange();
   const double lo = r[0], hi = r[1] > r[0] ? r[1] : r[0] + 1.0, w = hi - lo;
@@ -104,6 +133,7 @@ TransferFunction hotRamp(const Volume& v) {
 Result<TechniqueImage> renderTechnique(const TechniqueOptions& o, const TechniqueParams& p,
                                        const Volume& first, const std::string& source,
                                        const RenderView& view, int threads) {
+  if (p.technique == Technique::kProbe) return renderProbe(p.probe, first, view, threads);
   std::optional<Volume> second;
   std::optional<VolumePair> pair;
   std::optional<FocusContext> fc;

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "study/run/probe_options.h"
 #include "study/run/render_view.h"
 #include "volume/base/result.h"
 #include "volume/focus_context.h"
@@ -24,6 +25,7 @@ struct TechniqueOptions {
   std::string second;      // dual: the second modality's source
   std::string focusTf = "auto", secondTf = "auto";
   bool swap = false;
+  ProbeOptions probe;  // seed 001
 };
 
 void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o);
@@ -42,7 +44,7 @@ struct TechniqueImage {
   volume::Image image;
   std::string summary;  // what was rendered and how long it took
 };
-// One mono view with a region or dual technique; `first` is the volume from `view`.
+// One mono view with a region, dual or probe technique; `first` is the volume from `view`.
 [[nodiscard]] Result<TechniqueImage> renderTechnique(const TechniqueOptions& o,
                                                      const volume::TechniqueParams& p,
                                                      const volume::Volume& first,

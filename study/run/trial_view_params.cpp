@@ -123,6 +123,17 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
     p.technique.roi = {{t.roi[0], t.roi[1], t.roi[2]}, t.r0, t.a0, t.l, t.h};
     p.technique.contextThreshold = t.contextThreshold;
     p.technique.partialStorage = t.partialStorage;
+  } else if (v.technique.name == VolumeTechnique::kProbe) {
+    const ProbeSetting& t = v.technique.probe;
+    p.technique.technique = volume::Technique::kProbe;
+    const auto vec = [](const std::array<double, 3>& a) { return glm::dvec3(a[0], a[1], a[2]); };
+    p.technique.probe.centre = vec(t.centre);
+    p.technique.probe.size = vec(t.size);
+    p.technique.probe.rotationDeg = vec(t.rotationDeg);
+    p.technique.probe.p = t.p;
+    p.technique.probe.q = t.q;
+    p.technique.probe.rho = t.rho;
+    p.technique.probe.beta = t.beta;
   }
   p.transferFunction = transferFunctionName(st.dataset, v.transferFunction);
   p.xray = {x.stereoAngleDeg, x.stereoAngleAuto, x.motionRangeDeg,
