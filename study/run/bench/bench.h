@@ -20,6 +20,7 @@ void registerXrayView(CLI::App& bench, Action& selected);  // xray_view.cpp
 void registerDrr(CLI::App& bench, Action& selected);       // drr.cpp
 void registerStats(CLI::App& bench, Action& selected);     // stats.cpp
 void registerTwoStage(CLI::App& bench, Action& selected);  // twostage.cpp
+void registerProbe(CLI::App& bench, Action& selected);     // probe.cpp
 
 using Clock = std::chrono::steady_clock;
 
