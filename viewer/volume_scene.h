@@ -39,8 +39,8 @@ struct VolumeSceneParams {
   MotionParams motion;
   PairStrategy strategy = PairStrategy::kExact;
   volume::RenderSettings render;
-  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI);
-  // "dual" needs a second volume and is not a scene technique yet.
+  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI), or
+  // seed 001's focal probe; "dual" needs a second volume and is not a scene technique yet.
   volume::TechniqueParams technique;
   // Region: its centre is the 3D cursor in every eye (FollowedRegion: base components per eye
   // frame within regionBudgetMiB, the footprint redrawn per move), instead of technique.roi's
@@ -132,6 +132,7 @@ class VolumeScene {
   mutable glm::dvec3 roiCentre_;                     // the region's centre (unit cube)
   mutable std::unique_ptr<FollowedRegion> follow_;
   mutable std::string regionNote_;
+  std::unique_ptr<volume::FocalProbe> probe_;        // seed 001's focal probe, when set
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 
