@@ -28,8 +28,9 @@ VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeScene
 Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, TransferFunction tf,
                                                          const VolumeSceneParams& p) {
   if (volume.empty()) return badInput("volume scene", "the volume is empty");
-  if (p.technique.technique == Technique::kDual)
-    return badUsage("the volume scene renders plain and region techniques (dual: depthcue render)");
+  if (p.technique.technique == Technique::kDual || p.technique.technique == Technique::kVisibility)
+    return badUsage(
+        "the volume scene renders plain and region techniques (dual, visibility: depthcue render)");
   if (auto ok = checkTechnique(p.technique); !ok) return std::unexpected(ok.error());
   if (needsSequence(p.cue)) {
     if (auto ok = validate(p.motion); !ok) return std::unexpected(ok.error());

@@ -47,6 +47,7 @@ Result<void> checkTechnique(const TechniqueParams& p) {
     return badUsage(strf("--context-threshold %g: must lie in [0, 1]", p.contextThreshold));
   if (p.partialStorage < 1 || p.partialStorage > 1000000)
     return badUsage(strf("--partial-storage %d: must lie in [1, 1000000]", p.partialStorage));
+  if (p.technique == Technique::kVisibility) return checkVisibility(p.visibility);
   return {};
 }
 

@@ -17,16 +17,18 @@
 #include "volume/roi_weight.h"
 #include "volume/tf_table.h"
 #include "volume/transfer_function.h"
+#include "volume/visibility_guided.h"
 #include "volume/volume_pair.h"
 
 namespace dc::volume {
 
-// The volume renderer's technique; seeds 001 and 003 add "probe" and "visibility".
-enum class Technique { kPlain, kRegion, kDual };
-inline constexpr EnumNames<Technique, 3> kTechniqueNames{{
+// The volume renderer's technique; seed 001 adds "probe", seed 003 is "visibility".
+enum class Technique { kPlain, kRegion, kDual, kVisibility };
+inline constexpr EnumNames<Technique, 4> kTechniqueNames{{
     {Technique::kPlain, "plain"},
     {Technique::kRegion, "region"},
     {Technique::kDual, "dual"},
+    {Technique::kVisibility, "visibility"},
 }};
 [[nodiscard]] std::string_view toString(Technique t);
 [[nodiscard]] std::optional<Technique> parseTechnique(std::string_view s);
@@ -37,6 +39,7 @@ struct TechniqueParams {
   double contextThreshold = 0.0;  // s_t: weighted context opacities below it count as 0
   bool focusIsFirst = false;      // dual: swap the modalities (the first volume is the focus)
   int partialStorage = 4;         // n of the two-stage renderer (seed 000 §3)
+  VisibilityParams visibility;    // seed 003 (volume/visibility_guided.h)
   bool operator==(const TechniqueParams&) const = default;
 };
 // Ranges of every parameter (bad ones named as their command-line options).
