@@ -174,6 +174,7 @@ void registerRender(Registry& r) {
       ->capture_default_str();
   auto to = std::make_shared<TechniqueOptions>();
   addTechniqueOptions(sub, *to);
+  addVisibilityOptions(sub, to->visibility);  // render only: view's --window is the X-ray's
   sub->callback([o, st, to, sub, &sel = r.selected] {
     o->azimuthGiven = sub->count("--azimuth") > 0;
     o->elevationGiven = sub->count("--elevation") > 0;

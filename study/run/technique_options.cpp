@@ -16,7 +16,7 @@ using namespace dc::volume;
 
 void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o) {
   sub->add_option("--technique", o.technique,
-                  "volume technique: " + nameList(kTechniqueNames, "|") + " (seed 000)")
+                  "volume technique: " + nameList(kTechniqueNames, "|") + " (seeds 000, 003)")
       ->capture_default_str();
   sub->add_option("--roi", o.roi, "region centre X,Y,Z in the volume's unit cube")
       ->delimiter(',')
@@ -42,13 +42,15 @@ void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o) {
                   "two-stage rendering with partial storage factor n (0: one pass)")
       ->check(integerIn(0, 1000000))
       ->capture_default_str();
-  sub->add_option("--second", o.second, "dual: the second modality (co-registered volume)");
+  sub->add_option("--second,--functional", o.second,
+                  "dual: the second modality; visibility: the functional volume (co-registered; "
+                  "phantom:tumour for a synthetic PET tumour on SOURCE's grid)");
   sub->add_option("--focus-tf", o.focusTf,
                   "region: the focus transfer function (auto: --tf "
                   "with opacities raised)")
       ->capture_default_str();
   sub->add_option("--second-tf", o.secondTf,
-                  "dual: the second volume's transfer function (auto: a hot ramp)")
+                  "dual, visibility: the second volume's transfer function (auto: a hot ramp)")
       ->capture_default_str();
   sub->add_flag("--swap", o.swap, "dual: the first volume is the focus modality");
 }
@@ -69,7 +71,18 @@ Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
   p.contextThreshold = o.contextThreshold;
   p.focusIsFirst = o.swap;
   p.partialStorage = std::max(1, o.partialStorage);
+  if (auto v = visibilityParams(o.visibility, p.technique, o.second, o.roi); !v)
+    return std::unexpected(v.error());
+  else
+    p.visibility = *v;
   if (auto ok = checkTechnique(p); !ok) return std::unexpected(ok.error());
+  if (p.technique == Technique::kVisibility) {
+    if (o.swap || o.focusTf != "auto" || o.partialStorage != 0)
+      return badUsage(
+          "--swap, --focus-tf and --partial-storage are not used with --technique "
+          "visibility");
+    return p;
+  }
   if (p.technique != Technique::kDual && !o.second.empty())
     return badUsage("--second is used only with --technique dual");
   if (p.technique == Technique::kDual && o.second.empty())
@@ -84,8 +97,9 @@ Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
 Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o) {
   auto p = techniqueParams(o);
   if (!p) return p;
-  if (p->technique == Technique::kDual)
-    return badUsage("--technique dual renders mono views only (depthcue render without --stereo)");
+  if (p->technique == Technique::kDual || p->technique == Technique::kVisibility)
+    return badUsage("--technique " + std::string(toString(p->technique)) +
+                    " renders mono views only (depthcue render without --stereo)");
   if (o.partialStorage != 0)
     return badUsage("--partial-storage: stereo scenes render the region in one pass");
   if (o.focusTf != "auto")
@@ -104,6 +118,11 @@ TransferFunction hotRamp(const Volume& v) {
 Result<TechniqueImage> renderTechnique(const TechniqueOptions& o, const TechniqueParams& p,
                                        const Volume& first, const std::string& source,
                                        const RenderView& view, int threads) {
+  if (p.technique == Technique::kVisibility) {
+    auto v = renderVisibility(p.visibility, o.second, o.secondTf, first, source, view, threads);
+    if (!v) return std::unexpected(v.error());
+    return TechniqueImage{std::move(v->image), std::move(v->summary)};
+  }
   std::optional<Volume> second;
   std::optional<VolumePair> pair;
   std::optional<FocusContext> fc;

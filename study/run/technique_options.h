@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "study/run/render_view.h"
+#include "study/run/technique_visibility.h"
 #include "volume/base/result.h"
 #include "volume/focus_context.h"
 #include "volume/image.h"
@@ -21,9 +22,10 @@ struct TechniqueOptions {
   std::vector<double> roi{0.5, 0.5, 0.5};
   double r0 = 0.25, a0 = 0.25, l = 0.0, h = 1.0, contextThreshold = 0.0;
   int partialStorage = 0;  // 0: one pass; n ≥ 1: base + supplemental pass
-  std::string second;      // dual: the second modality's source
+  std::string second;      // dual: the second modality's source; visibility: the functional one
   std::string focusTf = "auto", secondTf = "auto";
   bool swap = false;
+  VisibilityOptions visibility;  // seed 003 (technique_visibility.h)
 };
 
 void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o);

@@ -20,6 +20,7 @@ void registerBenches(Registry& r) {
   bench::registerDrr(bench, r.selected);
   bench::registerStats(bench, r.selected);
   bench::registerTwoStage(bench, r.selected);
+  bench::registerVisibility(bench, r.selected);
 }
 
 namespace bench {

@@ -13,13 +13,14 @@ namespace dc::study::cli::bench {
 
 // Each adds its benchmark as a subcommand of `depthcue bench`; listed in registerBenches'
 // order, which is the order of `depthcue bench --help`.
-void registerRaycast(CLI::App& bench, Action& selected);   // raycast.cpp
-void registerRender(CLI::App& bench, Action& selected);    // render.cpp
-void registerStereo(CLI::App& bench, Action& selected);    // stereo.cpp
-void registerXrayView(CLI::App& bench, Action& selected);  // xray_view.cpp
-void registerDrr(CLI::App& bench, Action& selected);       // drr.cpp
-void registerStats(CLI::App& bench, Action& selected);     // stats.cpp
-void registerTwoStage(CLI::App& bench, Action& selected);  // twostage.cpp
+void registerRaycast(CLI::App& bench, Action& selected);     // raycast.cpp
+void registerRender(CLI::App& bench, Action& selected);      // render.cpp
+void registerStereo(CLI::App& bench, Action& selected);      // stereo.cpp
+void registerXrayView(CLI::App& bench, Action& selected);    // xray_view.cpp
+void registerDrr(CLI::App& bench, Action& selected);         // drr.cpp
+void registerStats(CLI::App& bench, Action& selected);       // stats.cpp
+void registerTwoStage(CLI::App& bench, Action& selected);    // twostage.cpp
+void registerVisibility(CLI::App& bench, Action& selected);  // visibility.cpp
 
 using Clock = std::chrono::steady_clock;
 
