@@ -18,17 +18,20 @@
 #include "volume/roi_weight.h"
 #include "volume/tf_table.h"
 #include "volume/transfer_function.h"
+#include "volume/visibility_guided.h"
 #include "volume/volume_pair.h"
 
 namespace dc::volume {
 
-// The volume renderer's technique; seeds 001 and 003 add "probe" and "visibility".
-enum class Technique { kPlain, kRegion, kDual, kProbe };
-inline constexpr EnumNames<Technique, 4> kTechniqueNames{{
+// The volume renderer's technique: plain, seed 000's region and dual, seed 001's probe and
+// seed 003's visibility.
+enum class Technique { kPlain, kRegion, kDual, kProbe, kVisibility };
+inline constexpr EnumNames<Technique, 5> kTechniqueNames{{
     {Technique::kPlain, "plain"},
     {Technique::kRegion, "region"},
     {Technique::kDual, "dual"},
     {Technique::kProbe, "probe"},
+    {Technique::kVisibility, "visibility"},
 }};
 [[nodiscard]] std::string_view toString(Technique t);
 [[nodiscard]] std::optional<Technique> parseTechnique(std::string_view s);
@@ -40,6 +43,7 @@ struct TechniqueParams {
   bool focusIsFirst = false;      // dual: swap the modalities (the first volume is the focus)
   int partialStorage = 4;         // n of the two-stage renderer (seed 000 §3)
   ProbeParams probe;              // seed 001's focal probe (volume/focal_probe.h)
+  VisibilityParams visibility;    // seed 003 (volume/visibility_guided.h)
   bool operator==(const TechniqueParams&) const = default;
 };
 // Ranges of every parameter (bad ones named as their command-line options).

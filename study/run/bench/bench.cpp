@@ -30,6 +30,7 @@ void registerBenches(Registry& r) {
   bench::registerStats(bench, r.selected);
   bench::registerTwoStage(bench, r.selected);
   bench::registerProbe(bench, r.selected);
+  bench::registerVisibility(bench, r.selected);
 }
 
 namespace bench {
