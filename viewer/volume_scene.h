@@ -132,7 +132,7 @@ class VolumeScene {
   mutable glm::dvec3 roiCentre_;                     // the region's centre (unit cube)
   mutable std::unique_ptr<FollowedRegion> follow_;
   mutable std::string regionNote_;
-  std::unique_ptr<volume::FocalProbe> probe_;        // seed 001's focal probe, when set
+  std::unique_ptr<volume::FocalProbe> probe_;  // seed 001's focal probe, when set
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 

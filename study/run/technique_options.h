@@ -26,7 +26,7 @@ struct TechniqueOptions {
   std::string second;      // dual: the second modality's source; visibility: the functional one
   std::string focusTf = "auto", secondTf = "auto";
   bool swap = false;
-  ProbeOptions probe;  // seed 001
+  ProbeOptions probe;            // seed 001
   VisibilityOptions visibility;  // seed 003 (technique_visibility.h)
 };
 
