@@ -97,7 +97,7 @@ std::optional<std::set<std::string>> listIn(const std::vector<std::string>& mess
 
 const json kNoBranches = json::array();
 const std::regex kKeyList(R"(\((?:known|expected):? ([^)]*)\))");
-const std::regex kValueList(R"(one of:? ([A-Za-z0-9_\-", ]+))");
+const std::regex kValueList(R"(one of:? ([A-Za-z0-9_\-"*, ]+))");
 
 // Where a value of the document sits in the schema: its subschema and the $defs entry
 // (or "#") that holds it, for messages an integrator can act on.
@@ -345,7 +345,10 @@ json fullProtocol() {
         "settings": { "compositing": "dvr", "transfer_function": "bone", "stereo_camera": "off_axis",
                       "motion_amplitude_deg": 15, "motion_period_s": 4, "image_size": 256,
                       "technique": { "name": "region", "roi": [0.5, 0.5, 0.5], "r0": 0.25, "a0": 0.25,
-                                     "l": 0.5, "h": 0.5, "context_threshold": 0.1, "partial_storage": 4 } } }
+                                     "l": 0.5, "h": 0.5, "context_threshold": 0.1, "partial_storage": 4,
+                                     "probe_centre": [0.5, 0.5, 0.5], "probe_size": [0.2, 0.2, 0.3],
+                                     "probe_rotation": [0, 10, 0], "p": 2, "q": 4, "rho": 0.5,
+                                     "beta": -2 } } }
     ],
     "cues": ["stereo", "motion", "stereo_motion"],
     "trials": { "per_condition": 2, "practice_per_condition": 1, "time_limit_s": 60,
@@ -354,7 +357,11 @@ json fullProtocol() {
                  "resolution": [1920, 1200], "refresh_hz": 60, "parallax_budget_deg": 1.5,
                  "stereo_output": "anaglyph", "monitor": 1, "window": [800, 600] },
     "counterbalancing": { "cue_order": "fixed", "system_order": "fixed", "shuffle_features": false, "seed": 3 },
-    "feedback_prompt": "Comments?"
+    "feedback_prompt": "Comments?",
+    "export": { "title": "Depth study", "latex_float": "table*",
+                "labels": { "xray": "Radiographs", "volume": "Renderings", "stereo": "Stereo",
+                            "motion": "Motion", "stereo_motion": "Both", "accuracy": "Error",
+                            "time": "Time" } }
   })");
 }
 

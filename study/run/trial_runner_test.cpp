@@ -242,7 +242,9 @@ TEST(TrialRunner, FullDiskStopsBeforeTheNextTrialIsShown) {
   ASSERT_TRUE(store);
   auto s = openSession(*store, rig.protocol, {"p", "scripted", rig.observer.describe(), false});
   ASSERT_TRUE(s) << s.error().str();
-  // Room for a few trials only: the file may grow by two pages.
+  // Room for a few trials only: the file may grow by two pages. VACUUM first: a new file's
+  // migrations rebuild tables and leave free pages inside it that trials could fill.
+  ASSERT_TRUE(store->database().exec("VACUUM"));
   const auto pages = std::stoll(store->database().queryText("PRAGMA page_count")->value());
   ASSERT_TRUE(store->database().exec("PRAGMA max_page_count = " + std::to_string(pages + 2)));
   SpyPresenter spy(rig.headless, *store, s->info.sessionId);

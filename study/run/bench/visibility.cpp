@@ -215,7 +215,9 @@ void registerVisibility(CLI::App& bench, Action& selected) {
   sub->add_option("--size", o->size, "phantom edge in voxels (image 2N x 3N)")
       ->check(integerIn(16, 512))
       ->capture_default_str();
-  sub->add_option("--frames", o->frames, "timed renders per case (1..100)")->capture_default_str();
+  sub->add_option("--frames", o->frames, "timed renders per case")
+      ->check(integerIn(1, 100))
+      ->capture_default_str();
   sub->add_option("--threads", o->threads, "worker threads (0: all)")
       ->check(integerIn(0, 256))
       ->capture_default_str();
