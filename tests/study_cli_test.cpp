@@ -846,6 +846,12 @@ TEST_F(StudyCli, TwoStationsMergeOnceAndExport) {
   const Finished ex = run({"study", "export", "--db", all, "--out", out.string()});
   ASSERT_EQ(ex.status, 0) << ex.err;
   EXPECT_NE(ex.out.find("36 scripted trials"), std::string::npos) << ex.out;
+  // Progress on stderr, a line per step (not a terminal), none with --quiet.
+  EXPECT_NE(ex.err.find("study export: 4/4 time box plot"), std::string::npos) << ex.err;
+  const Finished quiet =
+      run({"study", "export", "--db", all, "--out", (dir_ / "quiet").string(), "--quiet"});
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("study export:"), std::string::npos) << quiet.err;
   std::ifstream csv(out / "trials.csv");
   std::string header, line;
   std::getline(csv, header);

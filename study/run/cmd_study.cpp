@@ -289,12 +289,13 @@ int runCheck(const std::string& path, int participants) {
   return 0;
 }
 
-int runExport(const std::string& dbPath, const std::string& outDir, const std::string& source) {
+int runExport(const std::string& dbPath, const std::string& outDir, const std::string& source,
+              bool quiet) {
   auto trials = readStudyTrials(dbPath, source);
   if (!trials) return report(trials.error());
   auto labels = readStudyExportLabels(dbPath);
   if (!labels) return report(labels.error());
-  if (auto w = exportStudy(*trials, outDir, *labels); !w) return report(w.error());
+  if (auto w = exportStudy(*trials, outDir, *labels, !quiet); !w) return report(w.error());
   std::printf("[export] %zu %s trials from %s: tables, ANOVAs and box plots in %s\n",
               trials->size(), trials->empty() ? "" : trials->front().source.c_str(), dbPath.c_str(),
               outDir.c_str());
@@ -411,6 +412,7 @@ void registerStudy(Registry& r) {
       [c, &sel = r.selected] { sel = [c] { return runCheck(c->protocol, c->participants); }; });
   struct ExportOpts {
     std::string db, out, source;
+    bool quiet = false;
   };
   auto e = std::make_shared<ExportOpts>();
   CLI::App* ex = study->add_subcommand("export", "export a study database (read-only) as tables");
@@ -419,8 +421,10 @@ void registerStudy(Registry& r) {
   ex->add_option("--source", e->source,
                  "human or scripted trials (default: the only source in the database)")
       ->check(CLI::IsMember({"human", "scripted"}));
-  ex->callback(
-      [e, &sel = r.selected] { sel = [e] { return runExport(e->db, e->out, e->source); }; });
+  ex->add_flag("--quiet", e->quiet, "no progress lines");
+  ex->callback([e, &sel = r.selected] {
+    sel = [e] { return runExport(e->db, e->out, e->source, e->quiet); };
+  });
 }
 
 }  // namespace dc::study::cli

@@ -16,6 +16,7 @@
 #include "study/data/trial_csv.h"
 #include "study/data/two_way_analysis.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/image.h"
 #include "volume/image_text.h"
 
@@ -207,13 +208,15 @@ Result<ExportLabels> readStudyExportLabels(const std::string& dbPath) {
 }
 
 Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::string& outDir,
-                         const ExportLabels& labels) {
+                         const ExportLabels& labels, bool progress) {
+  Progress steps("study export", 4, progress);
   std::error_code ec;
   fs::create_directories(outDir, ec);
   if (ec) return ioError(outDir, "cannot create folder: " + ec.message());
   const fs::path dir(outDir);
   // The tidy per-trial CSV is the storage side's format (trial_csv.h), so both agree.
   if (auto ok = writeTrialCsvFile((dir / "trials.csv").string(), trials); !ok) return ok;
+  steps.step("trials.csv");
   const StudySummary s = summarizeTrials(trials);
   const std::vector<TwoWayResult> twoWay = systemByCue(trials);
   nlohmann::json results = resultsJson(s);
@@ -227,8 +230,12 @@ Result<void> exportStudy(const std::vector<TrialRecord>& trials, const std::stri
       {"anova.txt", resultsText(s, labels) + "\n" + twoWayText(twoWay)}};
   for (const auto& [name, text] : files)
     if (auto ok = writeText(dir / name, text); !ok) return ok;
+  steps.step("tables 4 and 5, ANOVAs");
   if (auto ok = writePlot(dir, "accuracy_boxplot", accuracyBoxPlot(s, labels)); !ok) return ok;
-  return writePlot(dir, "time_boxplot", timeBoxPlot(s, labels));
+  steps.step("accuracy box plot");
+  if (auto ok = writePlot(dir, "time_boxplot", timeBoxPlot(s, labels)); !ok) return ok;
+  steps.step("time box plot");
+  return {};
 }
 
 }  // namespace dc::study

@@ -30,7 +30,10 @@ namespace dc::study {
 // protocol text of its first session (merged stations share one protocol).
 [[nodiscard]] Result<ExportLabels> readStudyExportLabels(const std::string& dbPath);
 
+// With `progress`, a line per step on stderr (volume/base/progress.h): the CSV, the tables and
+// ANOVAs, each box plot.
 [[nodiscard]] Result<void> exportStudy(const std::vector<TrialRecord>& trials,
-                                       const std::string& outDir, const ExportLabels& labels = {});
+                                       const std::string& outDir, const ExportLabels& labels = {},
+                                       bool progress = false);
 
 }  // namespace dc::study
