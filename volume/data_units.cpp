@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
+#include "volume/otsu.h"
 
 namespace dc::volume {
 namespace {
@@ -28,29 +29,6 @@ struct Bins {
   [[nodiscard]] double centre(std::size_t i) const { return lo(i) + 0.5 * w; }
 };
 
-// Otsu's threshold: the bin index t maximising the between-class variance of [0, t] and the rest.
-std::size_t otsu(const std::vector<std::uint64_t>& c) {
-  double sum = 0, total = 0;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    sum += static_cast<double>(i) * static_cast<double>(c[i]);
-    total += static_cast<double>(c[i]);
-  }
-  double w0 = 0, s0 = 0, best = -1;
-  std::size_t bestT = 0;
-  for (std::size_t t = 0; t + 1 < c.size(); ++t) {
-    w0 += static_cast<double>(c[t]);
-    s0 += static_cast<double>(t) * static_cast<double>(c[t]);
-    if (w0 <= 0 || w0 >= total) continue;
-    const double m0 = s0 / w0, m1 = (sum - s0) / (total - w0);
-    const double v = w0 * (total - w0) * (m0 - m1) * (m0 - m1);
-    if (v > best) {
-      best = v;
-      bestT = t;
-    }
-  }
-  return bestT;
-}
-
 // Value below which the fraction q of the counted voxels lie (linear within a bin).
 double quantile(const Bins& b, const std::vector<std::uint64_t>& c, std::uint64_t total, double q) {
   const double target = q * static_cast<double>(total);
@@ -64,20 +42,6 @@ double quantile(const Bins& b, const std::vector<std::uint64_t>& c, std::uint64_
   return b.lo(c.size());
 }
 
-// Counts box-smoothed over 1/64 of the range.
-std::vector<double> smoothed(const std::vector<std::uint64_t>& c) {
-  const std::size_t n = c.size();
-  const std::size_t half = std::max<std::size_t>(1, n / 128);
-  std::vector<double> s(n, 0.0);
-  std::vector<double> prefix(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + static_cast<double>(c[i]);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t a = i >= half ? i - half : 0, z = std::min(n, i + half + 1);
-    s[i] = (prefix[z] - prefix[a]) / static_cast<double>(z - a);
-  }
-  return s;
-}
-
 std::size_t binOf(const Bins& b, std::size_t n, double v) {
   return std::min(n - 1, static_cast<std::size_t>(std::max(0.0, (v - b.h.lo) / b.w)));
 }
@@ -87,7 +51,8 @@ std::size_t binOf(const Bins& b, std::size_t n, double v) {
 std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_t>& c, double p02,
                                    double p98) {
   const std::size_t n = c.size();
-  const std::vector<double> s = smoothed(c);
+  // Smoothed over 1/64 of the range.
+  const std::vector<double> s = boxSmoothed(c, std::max<std::size_t>(1, c.size() / 128));
   const auto at = [&](double v) { return binOf(b, n, v); };
   const std::size_t i0 = at(p02), i1 = at(p98);
   std::size_t m = i0;
@@ -105,20 +70,8 @@ std::optional<double> interiorPeak(const Bins& b, const std::vector<std::uint64_
 std::vector<double> laterPeaks(const Bins& b, const std::vector<std::uint64_t>& c, double first,
                                double p02, double p98) {
   const std::size_t n = c.size();
-  std::vector<double> s(n);
-  {
-    const std::size_t half = std::max<std::size_t>(1, n / 64);
-    std::vector<double> in(c.begin(), c.end());
-    for (int pass = 0; pass < 2; ++pass) {
-      std::vector<double> prefix(n + 1, 0.0);
-      for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + in[i];
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t a = i >= half ? i - half : 0, z = std::min(n, i + half + 1);
-        s[i] = (prefix[z] - prefix[a]) / static_cast<double>(z - a);
-      }
-      in = s;
-    }
-  }
+  const std::size_t half = std::max<std::size_t>(1, n / 64);
+  const std::vector<double> s = boxSmoothed(boxSmoothed(c, half), half);
   const std::size_t i0 = binOf(b, n, first + 0.1 * (p98 - p02)), i1 = binOf(b, n, p98);
   std::vector<std::pair<double, std::size_t>> found;
   double valley = s[binOf(b, n, first)];
@@ -159,7 +112,7 @@ DataUnits detectDataUnits(const Histogram& h) {
     u.backgroundLo = mode == 0 ? -kInf : b.lo(mode);
     u.backgroundHi = b.lo(mode + 1);
   } else {
-    const std::size_t t = otsu(h.counts);
+    const std::size_t t = otsuThreshold(h.counts);
     std::size_t m = 0;
     for (std::size_t i = 0; i <= t; ++i)
       if (h.counts[i] > h.counts[m]) m = i;

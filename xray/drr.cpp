@@ -8,6 +8,7 @@
 #include "volume/base/format.h"
 #include "volume/base/parallel_for.h"
 #include "volume/data_units.h"
+#include "volume/otsu.h"
 #include "volume/patient_frame.h"
 #include "xray/lodox_projection.h"
 
@@ -305,36 +306,25 @@ void dropThinPixels(std::vector<float>& object, RadiographMode mode, RadiographW
     count[b] += 1;
     sum[b] += l;
   }
-  double n = 0, total = 0;
+  // Otsu's split (bins [0, cutBin) thin), then the classes' mean line integrals.
+  const int cutBin = static_cast<int>(otsuThreshold(count)) + 1;
+  double n0 = 0, s0 = 0, n = 0, total = 0;
   for (int b = 0; b < kBins; ++b) {
     n += count[b];
     total += sum[b];
-  }
-  double n0 = 0, s0 = 0, best = -1, lowMean = 0, highMean = 0;
-  int cutBin = 0;
-  for (int t = 0; t + 1 < kBins; ++t) {
-    n0 += count[t];
-    s0 += sum[t];
-    if (n0 <= 0 || n0 >= n) continue;
-    const double m0 = s0 / n0, m1 = (total - s0) / (n - n0);
-    const double v = n0 * (n - n0) * (m1 - m0) * (m1 - m0);
-    if (v > best) {
-      best = v;
-      cutBin = t + 1;
-      lowMean = m0;
-      highMean = m1;
+    if (b < cutBin) {
+      n0 += count[b];
+      s0 += sum[b];
     }
   }
-  if (!(best > 0) || lowMean >= kThinRatio * highMean) return;
+  if (!(n0 > 0 && n0 < n)) return;
+  const double lowMean = s0 / n0, highMean = (total - s0) / (n - n0);
+  if (lowMean >= kThinRatio * highMean) return;
   // Two modes, not one long tail (a vessel map's thin rays fall off steadily): the thick
   // class's peak of the smoothed counts (looked for beyond the smoothing's reach of the thin
   // class) stands ≥ kValleyRatio above the valley before it.
   constexpr int kHalf = 4;
-  std::vector<double> smooth(kBins, 0.0);
-  for (int b = 0; b < kBins; ++b) {
-    const int a = std::max(0, b - kHalf), z = std::min(kBins - 1, b + kHalf);
-    for (int i = a; i <= z; ++i) smooth[b] += count[i] / (z - a + 1);
-  }
+  const std::vector<double> smooth = boxSmoothed(count, kHalf);
   const int from = std::min(kBins - 1, cutBin + kHalf);
   const int peak =
       static_cast<int>(std::max_element(smooth.begin() + from, smooth.end()) - smooth.begin());
