@@ -166,6 +166,14 @@ FocalProbe::FocalProbe(const Volume& volume, const ProbeParams& p)
   gradientMax_ = largestGradient(volume, toWorld);
 }
 
+FocalProbe::FocalProbe(const FocalProbe& other, const ProbeParams& p)
+    : volume_(other.volume_),
+      p_(p),
+      shape_(shapeFor(other.volume_, p)),
+      gradientMax_(other.gradientMax_),
+      normalToWorld_(other.normalToWorld_),
+      sampler_(other.sampler_) {}
+
 glm::vec4 FocalProbe::shadeSample(const glm::vec4& rgba, const glm::vec3& gradient,
                                   const glm::vec3& smoothNormal, const glm::vec3& toEye, float d,
                                   float h, const RenderSettings& settings) const {

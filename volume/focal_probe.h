@@ -53,6 +53,9 @@ class FocalProbe {
  public:
   // The volume must outlive the probe; scans it once for the largest gradient magnitude.
   FocalProbe(const Volume& volume, const ProbeParams& p);
+  // The same volume's probe with other parameters (moved, turned, scaled), reusing `other`'s
+  // gradient scan and sampler: cheap enough to make per move.
+  FocalProbe(const FocalProbe& other, const ProbeParams& p);
 
   [[nodiscard]] const ProbeParams& params() const { return p_; }
   [[nodiscard]] const Superquadric& shape() const { return shape_; }
