@@ -4,6 +4,7 @@
 #include <chrono>
 #include <optional>
 
+#include "viewer/window_render.h"
 #include "volume/base/format.h"
 #include "volume/two_stage.h"
 
@@ -61,6 +62,18 @@ class RegionBase : public FollowedRegion {
     ++updates_;
     updateMs_ += msSince(started);
     return rect;
+  }
+
+  // One pass with the region over the footprint at reduced resolution (both techniques: the
+  // two-stage base holds every ray, a coarse pass needs only a few).
+  Result<PixelRect> updateCoarse(int, const Camera& camera, const glm::dvec3& centreWorld,
+                                 int stride, Image& out) override {
+    const DoubleConeRoi roi = roiAt(camera, centreWorld);
+    const PixelRect r = roi.inert() ? PixelRect{} : roi.footprint(camera);
+    const SampleHooks h = t_.technique->hooks(roi, true, t_.settings);
+    auto rays = renderWindow(*t_.caster, camera, r, stride, t_.settings, h, out);
+    if (!rays) return std::unexpected(rays.error());
+    return r;
   }
 
  protected:

@@ -25,6 +25,14 @@
 
 namespace dc::viewer {
 
+// A region's shape beyond its centre, as a user turns and scales it (seed 001's probe: half-axes
+// as fractions of the volume box's largest edge, rotation about x, then y, then z).
+struct FocusShape {
+  glm::dvec3 size{0.25, 0.25, 0.25};
+  glm::dvec3 rotationDeg{0, 0, 0};
+  bool operator==(const FocusShape&) const = default;
+};
+
 class FollowedRegion {
  public:
   virtual ~FollowedRegion() = default;
@@ -39,6 +47,15 @@ class FollowedRegion {
   [[nodiscard]] virtual Result<volume::PixelRect> update(int slot, const volume::Camera& camera,
                                                          const glm::dvec3& centreWorld,
                                                          volume::Image& out) = 0;
+  // The same at reduced resolution (every stride-th ray each way, interpolated) for a point
+  // still moving: never cached, and `out` is only an approximation over the footprint.
+  [[nodiscard]] virtual Result<volume::PixelRect> updateCoarse(int slot,
+                                                               const volume::Camera& camera,
+                                                               const glm::dvec3& centreWorld,
+                                                               int stride, volume::Image& out) = 0;
+  // Turns and scales the region (forgetting the slots' last updates); a region without a shape
+  // of its own (seed 000's double cone, sized by r0 and a0) ignores it.
+  virtual void reshape(const FocusShape& /*shape*/) {}
   [[nodiscard]] virtual std::size_t bytes() const = 0;
   // How updates are made, for the log ("two-stage, n = 8, ...").
   [[nodiscard]] virtual std::string describe() const = 0;
