@@ -159,6 +159,32 @@ Key keyFromGlfw(int glfwKey) {
       return Key::kN;
     case GLFW_KEY_R:
       return Key::kR;
+    case GLFW_KEY_F:
+      return Key::kF;
+    case GLFW_KEY_I:
+      return Key::kI;
+    case GLFW_KEY_J:
+      return Key::kJ;
+    case GLFW_KEY_K:
+      return Key::kK;
+    case GLFW_KEY_L:
+      return Key::kL;
+    case GLFW_KEY_U:
+      return Key::kU;
+    case GLFW_KEY_O:
+      return Key::kO;
+    case GLFW_KEY_X:
+      return Key::kX;
+    case GLFW_KEY_Y:
+      return Key::kY;
+    case GLFW_KEY_Z:
+      return Key::kZ;
+    case GLFW_KEY_MINUS:
+    case GLFW_KEY_KP_SUBTRACT:
+      return Key::kMinus;
+    case GLFW_KEY_EQUAL:
+    case GLFW_KEY_KP_ADD:
+      return Key::kEqual;
     default:
       return Key::kOther;
   }

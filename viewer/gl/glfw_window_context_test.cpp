@@ -39,6 +39,12 @@ TEST(GlfwWindowContext, TranslatesTheKeysTheViewerUses) {
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_N), Key::kN);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_R), Key::kR);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_KP_ENTER), Key::kEnter);  // the keypad's Enter confirms too
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_F), Key::kF);             // the focus keys (viewer/focus_keys.h)
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_J), Key::kJ);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_O), Key::kO);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_Z), Key::kZ);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_MINUS), Key::kMinus);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_KP_ADD), Key::kEqual);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_A), Key::kOther);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_UNKNOWN), Key::kOther);
 }

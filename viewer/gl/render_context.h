@@ -28,6 +28,19 @@ enum class Key {
   kM,
   kN,
   kR,
+  // Placing the region or probe (viewer/focus_keys.h).
+  kF,
+  kI,
+  kJ,
+  kK,
+  kL,
+  kU,
+  kO,
+  kX,
+  kY,
+  kZ,
+  kMinus,
+  kEqual,
 };
 
 struct KeyMods {
