@@ -131,8 +131,56 @@ class VolumeLoopScene final : public LoopScene {
     m.world = w;
     return m;
   }
+  bool focusKey(Key key, KeyMods mods, const Cursor3D& c) override {
+    if (!s_.hasFocus()) return false;
+    FocusPlacement p = s_.placement();
+    const auto box = s_.boundsWorld();
+    const glm::dvec3 unit = (c.world() - box[0]) / glm::max(box[1] - box[0], glm::dvec3(1e-30));
+    if (!applyFocusKey(key, mods, s_.focusHasShape(), unit, p)) return false;
+    s_.setPlacement(p);
+    logPlacement(key == Key::kF);
+    return true;
+  }
+  bool focusScroll(double dy) override {
+    if (!s_.hasFocus()) return false;
+    FocusPlacement p = s_.placement();
+    if (!applyFocusScroll(dy, s_.focusHasShape(), p)) return false;
+    s_.setPlacement(p);
+    logPlacement(false);
+    return true;
+  }
+  Result<void> settle(double timeoutS) override {
+    auto ok = s_.settle(timeoutS);
+    if (!ok) return std::unexpected(ok.error());
+    if (!*ok) std::fprintf(log_, "[view] live updates not exact after %.0f s\n", timeoutS);
+    return {};
+  }
+  std::string focusHelp() const override {
+    if (!s_.hasFocus()) return "";
+    return s_.focusHasShape()
+               ? "F: probe follows cursor / keys; J/L K/I U/O move, X/Y/Z turn (Shift back), "
+                 "-/= or wheel size"
+               : "F: region follows cursor / keys; J/L K/I U/O move";
+  }
 
  private:
+  void logPlacement(bool toggled) const {
+    const FocusPlacement& p = s_.placement();
+    const char* what = s_.focusHasShape() ? "probe" : "region";
+    if (p.followsCursor) {
+      std::fprintf(log_, "[view] %s follows the cursor\n", what);
+    } else if (s_.focusHasShape()) {
+      std::fprintf(log_,
+                   "[view] probe %s at %.3f,%.3f,%.3f, size %.3f,%.3f,%.3f, rotation %g,%g,%g\n",
+                   toggled ? "placed by keys" : "moved", p.centre.x, p.centre.y, p.centre.z,
+                   p.shape.size.x, p.shape.size.y, p.shape.size.z, p.shape.rotationDeg.x,
+                   p.shape.rotationDeg.y, p.shape.rotationDeg.z);
+    } else {
+      std::fprintf(log_, "[view] region %s at %.3f,%.3f,%.3f\n",
+                   toggled ? "placed by keys" : "moved", p.centre.x, p.centre.y, p.centre.z);
+    }
+  }
+
   VolumeScene& s_;
   std::FILE* log_;
   std::vector<SceneFrame> frames_;

@@ -63,6 +63,14 @@ class LoopScene {
   [[nodiscard]] virtual Result<void> eyes(int frame, const Cursor3D& c, volume::Image& l,
                                           volume::Image& r) = 0;
   [[nodiscard]] virtual MarkerReport marker(int frame, const glm::dvec3& world) const = 0;
+  // The keys and wheel that place a followed region or probe (viewer/focus_keys.h): true when
+  // the scene used the event (else the loop's own bindings apply).
+  virtual bool focusKey(Key /*key*/, KeyMods /*mods*/, const Cursor3D& /*cursor*/) { return false; }
+  virtual bool focusScroll(double /*dy*/) { return false; }
+  // Live updates: waits (up to timeoutS) until what the scene shows is exact for the cursor.
+  [[nodiscard]] virtual Result<void> settle(double /*timeoutS*/) { return {}; }
+  // The keys beyond the loop's own, for the window title ("" when none).
+  [[nodiscard]] virtual std::string focusHelp() const { return ""; }
 };
 
 // The volume scene (which must outlive the result) and the X-ray scene; status lines go to log.

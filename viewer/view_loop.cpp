@@ -58,6 +58,7 @@ struct LoopState {
 InputHandlers makeInput(LoopScene& scene, LoopState& s) {
   InputHandlers h;
   h.key = [&scene, &s](Key key, KeyMods mods) {
+    if (scene.focusKey(key, mods, s.cursor)) return;
     switch (key) {
       case Key::kM:
       case Key::kN:
@@ -100,14 +101,16 @@ InputHandlers makeInput(LoopScene& scene, LoopState& s) {
   h.mouseDown = [&s](MouseButton button, double, double) {
     if (button == MouseButton::kLeft) s.confirm = true;
   };
-  h.scroll = [&s](double dy) { s.depthMm += 2.0 * dy; };
+  h.scroll = [&scene, &s](double dy) {
+    if (!scene.focusScroll(dy)) s.depthMm += 2.0 * dy;
+  };
   return h;
 }
 
 void deliver(const InputHandlers& h, const ScriptedInput& e) {
   switch (e.kind) {
     case ScriptedInput::Kind::kKey:
-      h.key(e.key, {});
+      h.key(e.key, {e.shift});
       break;
     case ScriptedInput::Kind::kMouseMove:
       h.mouseMove(e.x, e.y);
@@ -173,14 +176,20 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
     if (s.dirty) {
       if (auto ok = scene.prepare(*presenter); !ok) return ok;
       s.dirty = false;
+      if (const std::string keys = scene.focusHelp(); !keys.empty())
+        ctx.setTitle("DepthCue view (" + keys + ")");
     }
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     if (!s.paused) s.pausedAt = t;
     // At the display's rate: the frame of the sequence that belongs to this moment.
     s.frame = scene.frameAt(s.pausedAt);
     applyInput(scene, *presenter, s, o);
-    if (auto ok = drawFrame(scene, *presenter, ctx, s.frame, s.cursor, scratch); !ok) return ok;
     const bool last = o.quitAfterFrames > 0 && presented + 1 >= o.quitAfterFrames;
+    // The screenshot shows the rested state: live updates finished for the cursor.
+    if (last && !o.screenshotPath.empty()) {
+      if (auto ok = scene.settle(60.0); !ok) return ok;
+    }
+    if (auto ok = drawFrame(scene, *presenter, ctx, s.frame, s.cursor, scratch); !ok) return ok;
     if (last && !o.screenshotPath.empty()) {
       if (auto ok = writeImage(o.screenshotPath, ctx.readPixels()); !ok) return ok;
       std::fprintf(o.log, "[view] wrote %s\n", o.screenshotPath.c_str());
@@ -222,7 +231,22 @@ Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
                                                   {"n", Key::kN},
                                                   {"c", Key::kC},
                                                   {"r", Key::kR},
-                                                  {"escape", Key::kEscape}};
+                                                  {"escape", Key::kEscape},
+                                                  {"f", Key::kF},
+                                                  {"i", Key::kI},
+                                                  {"j", Key::kJ},
+                                                  {"k", Key::kK},
+                                                  {"l", Key::kL},
+                                                  {"u", Key::kU},
+                                                  {"o", Key::kO},
+                                                  {"x", Key::kX},
+                                                  {"y", Key::kY},
+                                                  {"z", Key::kZ},
+                                                  {"shift+x", Key::kX},
+                                                  {"shift+y", Key::kY},
+                                                  {"shift+z", Key::kZ},
+                                                  {"minus", Key::kMinus},
+                                                  {"equal", Key::kEqual}};
   std::vector<ScriptedInput> out;
   std::string line;
   for (int lineNo = 1; std::getline(in, line); ++lineNo) {
@@ -250,6 +274,7 @@ Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
       if (k == keys.end()) return bad("unknown key '" + name + "'");
       e.kind = ScriptedInput::Kind::kKey;
       e.key = k->second;
+      e.shift = name.starts_with("shift+");
     } else if (what == "move") {
       e.kind = ScriptedInput::Kind::kMouseMove;
       if (!(ls >> e.x >> e.y) || !(std::abs(e.x) <= kMaxWindowPx) ||

@@ -21,6 +21,7 @@ struct ScriptedInput {
   int frame = 0;
   enum class Kind { kKey, kMouseMove, kClick, kScroll } kind = Kind::kKey;
   Key key = Key::kOther;
+  bool shift = false;   // a key name written shift+NAME
   double x = 0, y = 0;  // window pixels (mouse), or dy (scroll, in x)
 };
 
@@ -35,7 +36,8 @@ struct ViewLoopOptions {
 
 // Keys: M / N next / previous output mode, C next cue, Up/Down or PageUp/PageDown or the
 // wheel move the cursor in depth, the mouse moves it in x/y, Enter/Space/left click confirm
-// a marker, Backspace clears them, R pauses the motion, Esc closes.
+// a marker, Backspace clears them, R pauses the motion, Esc closes; with a region or probe,
+// F and the placing keys of viewer/focus_keys.h (the window title lists them).
 [[nodiscard]] Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene,
                                        const ViewLoopOptions& o);
 
@@ -49,7 +51,8 @@ using XraySceneMaker = std::function<Result<std::unique_ptr<XrayScene>>(Cue)>;
 
 // Reads a scripted input file: one event a line, `FRAME key NAME`, `FRAME move X Y`,
 // `FRAME click`, `FRAME scroll DY`; '#' starts a comment. Key names: up, down, pageup,
-// pagedown, enter, space, backspace, m, n, c, r, escape. Ranges: FRAME 0..1e8, not
+// pagedown, enter, space, backspace, m, n, c, r, escape, and the focus keys f, i, j, k, l, u,
+// o, x, y, z (shift+x, shift+y, shift+z), minus, equal. Ranges: FRAME 0..1e8, not
 // decreasing; X and Y -65536..65536; DY -1e4..1e4. Errors name the file and line.
 [[nodiscard]] Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path);
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "viewer/probe_follower.h"
 #include "viewer/stereo_compose.h"
 
 namespace dc::viewer {
@@ -10,6 +11,9 @@ using namespace dc::volume;
 VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeSceneParams& p)
     : volume_(v), p_(p), roiCentre_(p.technique.roi.centre) {
   viewport_ = eyeViewport(p.display, p.mode, p.eyeWidthPx, p.eyeHeightPx);
+  placement_.centre = p.technique.technique == Technique::kProbe ? p.technique.probe.centre
+                                                                 : p.technique.roi.centre;
+  placement_.shape = {p.technique.probe.size, p.technique.probe.rotationDeg};
   if (p.technique.technique == Technique::kRegion)
     technique_ =
         std::make_unique<FocusContext>(v, tf, raisedOpacity(tf), p.technique.contextThreshold);
@@ -73,7 +77,8 @@ OutputMode VolumeScene::effectiveMode() const {
 }
 
 bool VolumeScene::follows() const {
-  return technique_ && p_.regionFollowsCursor && p_.model != CameraModel::kOnAxis;
+  return ((technique_ && p_.regionFollowsCursor) || (probe_ && p_.probeFollowsCursor)) &&
+         p_.model != CameraModel::kOnAxis;
 }
 
 std::vector<Eye> VolumeScene::shownEyes() const {
@@ -129,6 +134,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
   }
   std::vector<SceneFrame> frames;
   frames.reserve(angles.size());
+  live_.reset();
   follow_.reset();
   regionNote_.clear();
   if (technique_ && p_.regionFollowsCursor && !follows())
@@ -136,7 +142,16 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
         "[view] the region stays at --roi with on-axis cameras (it follows the cursor "
         "with off-axis and toe-in cameras)";
   const int eyes = static_cast<int>(shownEyes().size());
-  if (follows()) {
+  if (probe_ && p_.probeFollowsCursor && !follows())
+    regionNote_ =
+        "[view] the probe stays at --probe-centre with on-axis cameras (it follows the cursor "
+        "with off-axis and toe-in cameras)";
+  if (follows() && probe_) {
+    const ProbeTechnique t{caster_.get(), probe_.get(), renderer_->settings()};
+    auto made = makeProbeFollower(t, static_cast<int>(angles.size()) * eyes, regionNote_);
+    if (!made) return std::unexpected(made.error());
+    follow_ = std::move(*made);
+  } else if (follows()) {
     auto rig = rigAt(angles[0]);
     if (!rig) return std::unexpected(rig.error());
     const RegionTechnique t{caster_.get(), technique_.get(), renderer_->settings(),
@@ -161,6 +176,9 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
     if (!f) return std::unexpected(f.error());
     if (auto ok = composeFrame(*f); !ok) return std::unexpected(ok.error());
     frames.push_back(std::move(*f));
+  }
+  if (follow_ && p_.live) {
+    if (auto ok = makeLive(angles); !ok) return std::unexpected(ok.error());
   }
   if (milliseconds) {
     *milliseconds =
@@ -192,6 +210,7 @@ Result<void> VolumeScene::presentEyes(const SceneFrame& frame, const Cursor3D& c
   std::int64_t rays = 0;
   left = frame.left;
   right = frame.right;
+  if (auto ok = takeLive(frame, cursor); !ok) return ok;
   if (auto ok = updateRegion(frame, *rig, cursor, left, right); !ok) return ok;
   if (!needsSecondEye(p_.cue)) {
     if (auto ok = drawCursors(*rig, Eye::kCentre, cursor, left, rays); !ok) return ok;
@@ -280,6 +299,7 @@ Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D
   if (frame.composedMode != mode) return badInput("volume scene", "the frame is not composed");
   auto rig = rigAt(frame.spinDeg);
   if (!rig) return std::unexpected(rig.error());
+  if (auto ok = takeLive(frame, cursor); !ok) return ok;
   glm::ivec4 region = spriteRegion(*rig, cursor);
   const glm::ivec4 roi = regionFootprint(*rig, cursor);
   if (roi.x < roi.z && roi.y < roi.w)
@@ -342,26 +362,102 @@ Result<void> VolumeScene::presentPatches(const SceneFrame& frame, const Cursor3D
 glm::ivec4 VolumeScene::regionFootprint(const StereoRig& rig, const Cursor3D& cursor) const {
   PixelRect u;
   if (!follow_) return {0, 0, 0, 0};
-  for (Eye eye : shownEyes())
-    u = unite(u, follow_->footprint(rig.renderCamera(eye), cursor.world()));
+  if (live_) {
+    for (const auto& shown : liveShown_)
+      if (shown) u = unite(u, shown->rect);
+  } else {
+    for (Eye eye : shownEyes())
+      u = unite(u, follow_->footprint(rig.renderCamera(eye), focusCentre(cursor)));
+  }
   return {u.x0, u.y0, u.x1, u.y1};
 }
 
 Result<void> VolumeScene::updateRegion(const SceneFrame& frame, const StereoRig& rig,
                                        const Cursor3D& cursor, Image& left, Image& right) const {
   if (!follow_) return {};
-  const auto box = volume_.worldBounds();
   // The cursor's front layer is classified with the region where the image shows it.
-  roiCentre_ = (cursor.world() - box[0]) / glm::max(box[1] - box[0], glm::dvec3(1e-30));
+  focusTechniqueAt(cursor);
   if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
-  int slot = frame.slot;
-  for (Eye eye : shownEyes()) {
-    Image& im = eye == Eye::kRight ? right : left;
+  const std::vector<Eye> eyes = shownEyes();
+  if (!live_) follow_->reshape(placement_.shape);
+  for (std::size_t e = 0; e < eyes.size(); ++e) {
+    Image& im = eyes[e] == Eye::kRight ? right : left;
     if (im.pixels.empty()) return makeError(ErrorCode::kInternal, "a shown eye has no image");
-    auto r = follow_->update(slot++, rig.renderCamera(eye), cursor.world(), im);
+    if (live_) {
+      // The newest finished update of this eye (the plain frame before the first).
+      const auto& u = e < liveShown_.size() ? liveShown_[e] : nullptr;
+      if (!u || u->pixels.width != u->rect.width()) continue;
+      const std::size_t n = static_cast<std::size_t>(u->rect.width()) * 4;
+      for (int y = u->rect.y0; y < u->rect.y1; ++y)
+        std::copy_n(&u->pixels.pixels[static_cast<std::size_t>(y - u->rect.y0) * n], n,
+                    &im.pixels[(static_cast<std::size_t>(y) * im.width + u->rect.x0) * 4]);
+      continue;
+    }
+    auto r = follow_->update(frame.slot + static_cast<int>(e), rig.renderCamera(eyes[e]),
+                             focusCentre(cursor), im);
     if (!r) return std::unexpected(r.error());
   }
   return {};
+}
+
+}  // namespace dc::viewer
+
+namespace dc::viewer {
+using namespace dc::volume;
+
+glm::dvec3 VolumeScene::focusCentre(const Cursor3D& cursor) const {
+  if (placement_.followsCursor) return cursor.world();
+  const auto box = volume_.worldBounds();
+  return box[0] + placement_.centre * (box[1] - box[0]);
+}
+
+void VolumeScene::focusTechniqueAt(const Cursor3D& cursor) const {
+  const auto box = volume_.worldBounds();
+  const glm::dvec3 unit =
+      (focusCentre(cursor) - box[0]) / glm::max(box[1] - box[0], glm::dvec3(1e-30));
+  roiCentre_ = unit;
+  if (!probe_) return;
+  ProbeParams p = probe_->params();
+  p.centre = unit;
+  p.size = placement_.shape.size;
+  p.rotationDeg = placement_.shape.rotationDeg;
+  if (!(p == probe_->params())) probe_ = std::make_unique<FocalProbe>(*probe_, p);
+}
+
+Result<void> VolumeScene::makeLive(const std::vector<double>& angles) const {
+  const std::vector<Eye> eyes = shownEyes();
+  std::vector<Camera> cameras;
+  for (double a : angles) {
+    auto rig = rigAt(a);
+    if (!rig) return std::unexpected(rig.error());
+    for (Eye eye : eyes) cameras.push_back(rig->renderCamera(eye));
+  }
+  // The loop shows frame frameAt(motion, t): a period's frames per period.
+  const double fps = angles.size() > 1 ? static_cast<double>(angles.size()) / p_.motion.periodS : 0;
+  live_ = std::make_unique<LiveRegion>(*follow_, std::move(cameras), static_cast<int>(eyes.size()),
+                                       fps, *p_.live);
+  regionNote_.append(1, '\n').append(live_->describe());
+  return {};
+}
+
+Result<void> VolumeScene::takeLive(const SceneFrame& frame, const Cursor3D& cursor) const {
+  liveShown_.clear();
+  if (!live_) return {};
+  if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
+  const int eyes = static_cast<int>(shownEyes().size());
+  if (auto failed = live_->failure()) return std::unexpected(*failed);
+  live_->request({focusCentre(cursor), placement_.shape}, frame.slot / eyes);
+  for (int e = 0; e < eyes; ++e) {
+    auto u = live_->latest(frame.slot + e);
+    if (u) live_->noteShown(*u);
+    liveShown_.push_back(std::move(u));
+  }
+  return {};
+}
+
+Result<bool> VolumeScene::settle(double timeoutS) const {
+  if (!live_) return true;
+  return live_->waitExact(timeoutS);
 }
 
 }  // namespace dc::viewer

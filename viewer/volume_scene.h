@@ -10,8 +10,10 @@
 #include "viewer/cursor.h"
 #include "viewer/display_profile.h"
 #include "viewer/eye_renderer.h"
+#include "viewer/focus_keys.h"
 #include "viewer/followed_region.h"
 #include "viewer/gl/image_patch.h"
+#include "viewer/live_region.h"
 #include "viewer/motion_cue.h"
 #include "viewer/stereo_camera.h"
 #include "viewer/stereo_pair.h"
@@ -48,6 +50,12 @@ struct VolumeSceneParams {
   bool regionFollowsCursor = false;
   int regionPartialStorage = 0;
   double regionBudgetMiB = kRegionBudgetMiB;
+  // The probe likewise (viewer/probe_follower.h): the plain shaded frames precomputed, its
+  // screen footprint redrawn per move. Not with on-axis cameras.
+  bool probeFollowsCursor = false;
+  // Set: a worker thread makes the followed region's updates (viewer/live_region.h) and
+  // presenting pastes the newest finished one; unset: presenting updates synchronously.
+  std::optional<LiveOptions> live;
   CursorStyle cursorStyle;
   CursorStyle markerStyle{1.5, {0.1f, 0.9f, 1.0f}, 1.0f};
 };
@@ -105,6 +113,23 @@ class VolumeScene {
   // the scene said about it (how updates are made, or why the region stays fixed).
   [[nodiscard]] const FollowedRegion* followedRegion() const { return follow_.get(); }
   [[nodiscard]] const std::string& regionNote() const { return regionNote_; }
+  // The viewer's live mode: the probe follows the cursor too, updates come from a worker.
+  void followLive(const LiveOptions& o) {
+    p_.probeFollowsCursor = true;
+    p_.live = o;
+  }
+  // The live worker once precompute has made it (else null), and waiting for its exact updates
+  // of the newest point (true; false after timeoutS). Without one: true at once.
+  [[nodiscard]] LiveRegion* liveRegion() const { return live_.get(); }
+  [[nodiscard]] Result<bool> settle(double timeoutS) const;
+  // Where the followed region or probe is when keys place it (viewer/focus_keys.h); whether
+  // there is one, and whether it has a shape the keys turn and scale (the probe).
+  [[nodiscard]] bool hasFocus() const { return follows(); }
+  [[nodiscard]] bool focusHasShape() const { return probe_ != nullptr; }
+  [[nodiscard]] const FocusPlacement& placement() const { return placement_; }
+  void setPlacement(const FocusPlacement& p) { placement_ = p; }
+  // The point the region or probe is centred on: the cursor's, or the placed one (world).
+  [[nodiscard]] glm::dvec3 focusCentre(const Cursor3D& cursor) const;
 
  private:
   VolumeScene(const volume::Volume& v, volume::TransferFunction tf, const VolumeSceneParams& p);
@@ -123,6 +148,11 @@ class VolumeScene {
   [[nodiscard]] Result<void> updateRegion(const SceneFrame& frame, const StereoRig& rig,
                                           const Cursor3D& cursor, volume::Image& left,
                                           volume::Image& right) const;
+  // Live: asks the worker for the region at the cursor and takes the frame's newest updates.
+  [[nodiscard]] Result<void> takeLive(const SceneFrame& frame, const Cursor3D& cursor) const;
+  // The cursor layer's technique at the focus (its region centre, or the probe moved there).
+  void focusTechniqueAt(const Cursor3D& cursor) const;
+  [[nodiscard]] Result<void> makeLive(const std::vector<double>& angles) const;
   const volume::Volume& volume_;
   VolumeSceneParams p_;
   EyeViewport viewport_;
@@ -131,8 +161,12 @@ class VolumeScene {
   std::unique_ptr<volume::FocusContext> technique_;  // region enhancement, when set
   mutable glm::dvec3 roiCentre_;                     // the region's centre (unit cube)
   mutable std::unique_ptr<FollowedRegion> follow_;
+  mutable std::unique_ptr<LiveRegion> live_;  // after follow_: it goes first
+  mutable std::vector<std::shared_ptr<const LiveUpdate>> liveShown_;  // the shown eyes'
   mutable std::string regionNote_;
-  std::unique_ptr<volume::FocalProbe> probe_;  // seed 001's focal probe, when set
+  FocusPlacement placement_;
+  // Seed 001's focal probe, when set; moved with the focus for the cursor layer.
+  mutable std::unique_ptr<volume::FocalProbe> probe_;
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 

@@ -183,6 +183,7 @@ int runView(const ViewOpts& o) {
   auto loaded = loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
+  scene.followLive(LiveOptions{});  // the region or probe follows the cursor, updated live
   auto rig = scene.rigAt(0);
   if (!rig) return report(rig.error());
   std::fprintf(stderr, "[view] eye separation %.2f mm%s; %s\n", rig->eyeSeparationMm(),
@@ -213,7 +214,9 @@ void registerView(Registry& r) {
       "view",
       "open the stereo viewer on a volume or phantom (keys: M/N output mode, C cue, "
       "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Esc quit; with "
-      "--technique region the region follows the cursor)");
+      "--technique region or probe the region or probe follows the cursor, F places it by "
+      "keys instead: J/L, K/I, U/O move it along x, y, z, and the probe's X/Y/Z turn it "
+      "(Shift: back), -/= or the wheel size it)");
   sub->add_option("source", o->source,
                   "volume file, folder or phantom:head[:N]; with --system xray also a "
                   "sequence.json of `xray prepare`")
