@@ -13,6 +13,9 @@ double msBetween(LiveClock::time_point a, LiveClock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+// While the point moves, frames redrawn ahead of the one on screen (at the update's lead).
+constexpr int kMovingLookahead = 2;
+
 // A running mean that follows the recent cost (the machine's load changes).
 double follow(double mean, double sample) {
   return mean > 0 ? 0.7 * mean + 0.3 * sample : sample;
@@ -120,7 +123,10 @@ std::optional<LiveRegion::Job> LiveRegion::pick(LiveClock::time_point now) const
   int lead = 0;
   if (framesPerS_ > 0 && frames_ > 1)
     lead = std::min(frames_ - 1, static_cast<int>(std::ceil(frameMs_ * framesPerS_ / 1000.0)));
-  for (int i = 0; i < frames_; ++i) {
+  // Moving: only the frames about to be shown (the rest may never be shown at this point);
+  // resting: every frame, so that the whole motion sequence becomes exact.
+  const int ahead = resting ? frames_ : std::min(frames_, kMovingLookahead);
+  for (int i = 0; i < ahead; ++i) {
     const int f = (shownFrame_ + lead + i) % frames_;
     if (needs(f, newestId_, resting)) return Job{f, newestId_, newest_, resting, changedAt_};
   }

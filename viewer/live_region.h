@@ -1,9 +1,9 @@
 // Live updates of a followed region (seed 000's region or seed 001's probe) over precomputed
 // frames, as an interactive visualisation system makes them: the display loop never waits for
 // the ray caster. One persistent worker thread redraws the footprint for the newest point
-// (a point superseded before its update began is dropped, never queued), starting with the
-// frame about to be shown and going on to the frames after it; the display pastes whatever
-// update each slot has finished last. While the point moves an update may be coarse (every
+// (a point superseded before its update began is dropped, never queued): while it moves only
+// the frame about to be shown and the one after it, once it rests every frame; the display pastes
+// whatever update each slot has finished last. While the point moves an update may be coarse (every
 // 2nd/4th/8th ray, interpolated, as the measured cost allows within a frame budget); once the
 // point rests, every slot is refined to the exact update.
 #pragma once
