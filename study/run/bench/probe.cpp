@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "study/run/bench/bench.h"
+#include "study/run/bench/live_row.h"
 #include "study/run/option_checks.h"
 #include "study/run/render_view.h"
 #include "volume/base/format.h"
@@ -33,6 +35,8 @@ struct ProbeOpts {
   std::string out;  // folder for the renders; empty: none
   double step = 0.5;
   bool json = false;
+  bool live = false;  // the viewer's live row (live_row.h) on the phantom
+  int liveFrames = 30;
 };
 
 struct Case {
@@ -147,6 +151,18 @@ int runProbe(const ProbeOpts& o) {
     if (!r) return report(r.error());
     rows.push_back(*r);
   }
+  std::optional<LiveRow> live;
+  if (o.live) {
+    LiveRowOpts lo;
+    lo.technique = Technique::kProbe;
+    lo.volume = o.phantom > 0 ? o.phantom : 128;
+    lo.eye = o.size;
+    lo.frames = o.liveFrames;
+    lo.threads = o.threads;
+    auto row = liveRow(lo);
+    if (!row) return report(row.error());
+    live = std::move(*row);
+  }
   if (o.json) {
     nlohmann::json j{{"size", o.size},
                      {"step", o.step},
@@ -167,6 +183,7 @@ int runProbe(const ProbeOpts& o) {
                            {"plain_samples", r.plainSamples},
                            {"probe_samples", r.probeSamples},
                            {"footprint_percent", r.footprintPercent}});
+    if (live) j["live"] = liveRowJson(*live);
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -181,6 +198,7 @@ int runProbe(const ProbeOpts& o) {
                 r.plainMs, r.probeMs, r.probeMs / std::max(r.plainMs, 1e-9), r.plainRmse,
                 r.probeRmse, r.probeMax, r.footprintPercent, r.buildMs);
   for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
+  if (live) std::printf("%s", liveRowText("probe", *live).c_str());
   std::printf("peak memory %.0f MiB\n", peakRssMiB());
   return 0;
 }
@@ -209,6 +227,12 @@ void registerProbe(CLI::App& bench, Action& selected) {
       ->check(realIn(0.125, 4))
       ->capture_default_str();
   sub->add_option("--out", o->out, "folder for the plain and probe renders (PNG)");
+  sub->add_flag("--live", o->live,
+                "the viewer's live row: the probe moved by a scripted cursor at 60 Hz over "
+                "--live-frames rocking frames of the phantom at --size per eye, stereo + motion");
+  sub->add_option("--live-frames", o->liveFrames, "rocking frames of the live row")
+      ->check(integerIn(2, 1000))
+      ->capture_default_str();
   sub->add_flag("--json", o->json, "JSON instead of a table");
   sub->callback([o, &selected] { selected = [o] { return runProbe(*o); }; });
 }

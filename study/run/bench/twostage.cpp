@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/run/bench/bench.h"
+#include "study/run/bench/live_row.h"
 #include "study/run/option_checks.h"
 #include "viewer/volume_scene.h"
 #include "volume/base/format.h"
@@ -37,6 +38,7 @@ struct TwoStageOpts {
   int viewerVolume = 256;  // its phantom's edge in voxels
   int viewerEye = 512;     // its eye images' edge in pixels
   int viewerMoves = 60;    // cursor moves simulated
+  bool live = false;       // the viewer row's live updates too (live_row.h)
   bool json = false;
 };
 
@@ -285,6 +287,18 @@ int runTwoStage(const TwoStageOpts& o) {
     if (!row) return report(row.error());
     viewer = std::move(*row);
   }
+  std::optional<LiveRow> live;
+  if (o.live) {
+    LiveRowOpts lo;
+    lo.technique = Technique::kRegion;
+    lo.volume = o.viewerVolume;
+    lo.eye = o.viewerEye;
+    lo.frames = o.viewerFrames > 0 ? o.viewerFrames : 30;
+    lo.threads = o.threads;
+    auto row = liveRow(lo);
+    if (!row) return report(row.error());
+    live = std::move(*row);
+  }
   if (o.json) {
     nlohmann::json j{{"size", o.size},
                      {"image", image},
@@ -327,6 +341,7 @@ int runTwoStage(const TwoStageOpts& o) {
                      {"base_mib", viewer->baseMiB},
                      {"max_error", viewer->maxError},
                      {"how", viewer->how}};
+    if (live) j["live"] = liveRowJson(*live);
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     printText(o, image, cells, times, full, fullSamples);
@@ -339,6 +354,7 @@ int runTwoStage(const TwoStageOpts& o) {
           viewer->frames, o.viewerEye, o.viewerVolume, viewer->how.c_str(), viewer->precomputeMs,
           viewer->moves, viewer->updatesPerS, viewer->medianMs, viewer->updates, viewer->maxError);
     }
+    if (live) std::printf("%s", liveRowText("region", *live).c_str());
     std::printf("peak memory %.0f MiB\n", peakRssMiB());
   }
   return 0;
@@ -380,6 +396,9 @@ void registerTwoStage(CLI::App& bench, Action& selected) {
   sub->add_option("--viewer-moves", o->viewerMoves, "cursor moves the viewer row simulates")
       ->check(integerIn(2, 100000))
       ->capture_default_str();
+  sub->add_flag("--live", o->live,
+                "the viewer's live row: the region moved by a scripted cursor at 60 Hz over "
+                "--viewer-frames rocking frames (30 if 0), updated by the live worker");
   sub->add_flag("--json", o->json, "JSON instead of a table");
   sub->callback([o, &selected] { selected = [o] { return runTwoStage(*o); }; });
 }
