@@ -102,5 +102,29 @@ TEST(ProbeCli, BenchProbeSmall) {
   EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
 }
 
+// bench probe --live at a small size: the probe's live row reports updates presented with
+// their latency, the coarse updates' error and an exact image at rest.
+TEST(ProbeCli, BenchProbeLiveRow) {
+  auto r = runCommand(exe() +
+                      " bench probe --size 48 --phantom 32 --data /nonexistent --frames 1 --live "
+                      "--live-frames 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("live")) << r.out;
+  const auto& live = j["live"];
+  EXPECT_EQ(live["frames"], 3);
+  EXPECT_EQ(live["eye_px"], 48);
+  EXPECT_GT(live["updates_per_s"].get<double>(), 0.0);
+  EXPECT_GT(live["display_fps"].get<double>(), 10.0);
+  EXPECT_GT(live["latency_median_ms"].get<double>(), 0.0);
+  EXPECT_GE(live["latency_p95_ms"].get<double>(), live["latency_median_ms"].get<double>());
+  EXPECT_GT(live["points"].get<long long>(), 10);
+  EXPECT_LT(live["rest_max_error"].get<double>(), 1e-4);
+  EXPECT_NE(live["how"].get<std::string>().find("probe follows the cursor"), std::string::npos);
+  r = runCommand(exe() + " bench probe --live --live-frames 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--live-frames"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace dc

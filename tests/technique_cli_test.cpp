@@ -152,5 +152,23 @@ TEST(TechniqueCli, BenchTwoStageSmall) {
   EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
 }
 
+// bench twostage --live: the region's live row beside the synchronous viewer row, exact at
+// rest, its coarse updates compared with the exact ones of the same point.
+TEST(TechniqueCli, BenchTwoStageLiveRow) {
+  auto r = runCommand(exe() +
+                      " bench twostage --size 16 --frames 1 --json --viewer-frames 3 "
+                      "--viewer-volume 32 --viewer-eye 48 --viewer-moves 4 --live");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("viewer"));
+  ASSERT_TRUE(j.contains("live")) << r.out;
+  const auto& live = j["live"];
+  EXPECT_EQ(live["frames"], 3);
+  EXPECT_GT(live["updates_per_s"].get<double>(), 0.0);
+  EXPECT_GT(live["exact_updates"].get<long long>(), 0);
+  EXPECT_LT(live["rest_max_error"].get<double>(), 1e-4);
+  EXPECT_NE(live["how"].get<std::string>().find("region follows the cursor"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace dc

@@ -251,6 +251,55 @@ TEST(ViewerCli, RegionFollowsTheCursor) {
   EXPECT_GT(rights[1].x - rights[0].x, 12.0);
 }
 
+// With --technique probe the probe follows the cursor (updated live, the screenshot taken once
+// the updates are exact); F leaves it where the cursor was, and the placing keys move, grow and
+// turn it as the log reports.
+TEST(ViewerCli, ProbeFollowsTheCursorAndIsPlacedByKeys) {
+  const fs::path dir = temp("depthcue_view_probe");
+  fs::create_directories(dir);
+  const auto shot = [&](const std::string& name, const std::string& script, std::string* err) {
+    const std::string in = (dir / (name + ".txt")).string();
+    std::ofstream(in) << script;
+    const fs::path png = dir / (name + ".png");
+    auto r = runCommand(kView +
+                        "--headless --mode side-by-side --technique probe --probe-size "
+                        "0.15 --quit-after 4 --input " +
+                        in + " --screenshot " + png.string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    if (err) *err = r.err;
+    auto im = readImage(png.string());
+    EXPECT_TRUE(im) << im.error().str();
+    return im ? *im : Image();
+  };
+  std::string log;
+  const Image at30 = shot("at30", "0 move 30 40\n", &log);
+  EXPECT_NE(log.find("probe follows the cursor"), std::string::npos) << log;
+  EXPECT_NE(log.find("live updates on a worker thread"), std::string::npos) << log;
+  const Image left30 = shot("left30", "0 move 30 40\n1 key f\n2 move 60 40\n", nullptr);
+  const Image at60 = shot("at60", "0 move 60 40\n", nullptr);
+  ASSERT_EQ(at30.width, 192);
+  ASSERT_EQ(left30.width, 192);
+  ASSERT_EQ(at60.width, 192);
+  const auto mass = [](const Image& a, const Image& b, int x0, int x1) {
+    double m = 0;
+    for (int y = 0; y < a.height; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (int c = 0; c < 3; ++c) m += std::abs(double(a.at(x, y, c)) - b.at(x, y, c));
+    return m;
+  };
+  // The probe left at 30 against the probe following the cursor to 60: both places differ.
+  const double near30 = mass(left30, at60, 15, 45), near60 = mass(left30, at60, 45, 80);
+  EXPECT_GT(near30, 1.0);
+  EXPECT_GT(near60, 1.0);
+  // The probe at 30 in both, only the cursor moved: far less changes.
+  EXPECT_LT(mass(at30, left30, 0, 96), 0.5 * (near30 + near60));
+  shot("keys", "0 key f\n1 key l\n1 key equal\n2 key shift+y\n", &log);
+  EXPECT_NE(log.find("probe placed by keys at 0.500,0.500,0.500"), std::string::npos) << log;
+  EXPECT_NE(log.find("probe moved at 0.520,0.500,0.500, size 0.150"), std::string::npos) << log;
+  EXPECT_NE(log.find("size 0.165,0.165,0.165, rotation 0,0,0"), std::string::npos) << log;
+  EXPECT_NE(log.find("rotation 0,-15,0"), std::string::npos) << log;
+}
+
 // Scripted input drives the volume scene's loop headless as the window's events would: the
 // marker is confirmed where the cursor was moved, and a malformed script is named by line.
 TEST(ViewerCli, ScriptedInputPlacesMarkers) {
