@@ -287,12 +287,13 @@ TEST(ViewerCli, ProbeFollowsTheCursorAndIsPlacedByKeys) {
         for (int c = 0; c < 3; ++c) m += std::abs(double(a.at(x, y, c)) - b.at(x, y, c));
     return m;
   };
-  // The probe left at 30 against the probe following the cursor to 60: both places differ.
-  const double near30 = mass(left30, at60, 15, 45), near60 = mass(left30, at60, 45, 80);
-  EXPECT_GT(near30, 1.0);
-  EXPECT_GT(near60, 1.0);
-  // The probe at 30 in both, only the cursor moved: far less changes.
-  EXPECT_LT(mass(at30, left30, 0, 96), 0.5 * (near30 + near60));
+  // The cursor at 60 in both, the probe left at 30 against the probe following it to 60: the
+  // image differs at both places (at 60 around the cursor's sphere, which hides the probe's
+  // middle), and not far from them.
+  EXPECT_GT(mass(left30, at60, 15, 45), 5.0);
+  EXPECT_GT(mass(left30, at60, 45, 80), 5.0);
+  EXPECT_LT(mass(left30, at60, 85, 96), 0.05 * mass(left30, at60, 15, 80));
+  EXPECT_GT(mass(at30, at60, 15, 80), 5.0);  // the probe and the cursor moved together
   shot("keys", "0 key f\n1 key l\n1 key equal\n2 key shift+y\n", &log);
   EXPECT_NE(log.find("probe placed by keys at 0.500,0.500,0.500"), std::string::npos) << log;
   EXPECT_NE(log.find("probe moved at 0.520,0.500,0.500, size 0.150"), std::string::npos) << log;
