@@ -121,6 +121,9 @@ TEST(ProbeCli, BenchProbeLiveRow) {
   EXPECT_GT(live["points"].get<long long>(), 10);
   EXPECT_LT(live["rest_max_error"].get<double>(), 1e-4);
   EXPECT_NE(live["how"].get<std::string>().find("probe follows the cursor"), std::string::npos);
+  // Coarser is further from exact, and never exact.
+  EXPECT_GT(live["stride2_rmse"].get<double>(), 0.0);
+  EXPECT_GT(live["stride4_rmse"].get<double>(), live["stride2_rmse"].get<double>());
   r = runCommand(exe() + " bench probe --live --live-frames 1");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--live-frames"), std::string::npos) << r.err;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "study/run/bench/bench.h"
+#include "viewer/probe_follower.h"
 #include "viewer/volume_scene.h"
 #include "volume/base/format.h"
 #include "volume/image_compare.h"
@@ -37,6 +38,56 @@ VolumeSceneParams sceneParams(const LiveRowOpts& o) {
   p.render.terminationOpacity = 1.0;  // the two-stage base runs whole rays; so does the reference
   p.technique.technique = o.technique;
   return p;
+}
+
+// RMSE and max of RGB over `r` between two camera-sized images.
+std::pair<double, double> rectError(const Image& a, const Image& b, const PixelRect& r) {
+  double sum = 0, worst = 0, n = 0;
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::abs(a.at(x, y, c) - b.at(x, y, c));
+        sum += d * d;
+        worst = std::max(worst, d);
+        n += 1;
+      }
+  return {n > 0 ? std::sqrt(sum / n) : 0.0, worst};
+}
+
+// Coarse against exact footprint updates on a follower of its own (the live worker's is not
+// shared): frame 0's left eye, the technique at `centre`.
+Result<void> strideErrors(const Volume& v, const TransferFunction& tf, const VolumeSceneParams& p,
+                          const Camera& cam, const glm::dvec3& centre, LiveRow& row) {
+  const RayCaster caster(v, tf, p.render.threads);
+  RenderSettings s = p.render;
+  std::string note;
+  std::unique_ptr<FocalProbe> probe;
+  std::unique_ptr<FocusContext> fc;
+  Result<std::unique_ptr<FollowedRegion>> f = nullptr;
+  if (p.technique.technique == Technique::kProbe) {
+    s.shading = true;
+    probe = std::make_unique<FocalProbe>(v, p.technique.probe);
+    f = makeProbeFollower({&caster, probe.get(), s}, 1, note);
+  } else {
+    fc = std::make_unique<FocusContext>(v, tf, raisedOpacity(tf), p.technique.contextThreshold);
+    f = makeRegionFollower({&caster, fc.get(), s, p.technique.roi, &v}, 1, cam, 0, kRegionBudgetMiB,
+                           note);
+  }
+  if (!f) return std::unexpected(f.error());
+  auto base = (*f)->prepare(0, cam);
+  if (!base) return std::unexpected(base.error());
+  Image exact = *base;
+  auto rect = (*f)->update(0, cam, centre, exact);
+  if (!rect) return std::unexpected(rect.error());
+  for (int stride : {2, 4}) {
+    Image coarse = *base;
+    auto r = (*f)->updateCoarse(0, cam, centre, stride, coarse);
+    if (!r) return std::unexpected(r.error());
+    const auto [rmse, worst] = rectError(coarse, exact, unite(*r, *rect));
+    (stride == 2 ? row.stride2Rmse : row.stride4Rmse) = rmse;
+    (stride == 2 ? row.stride2Max : row.stride4Max) = worst;
+  }
+  return {};
 }
 
 }  // namespace
@@ -142,6 +193,12 @@ Result<LiveRow> liveRow(const LiveRowOpts& o) {
     ++row.coarseCompared;
   }
   row.coarseRmse = count > 0 ? std::sqrt(sum / count) : 0.0;
+  auto rig0 = (*scene)->rigAt((*frames)[0].spinDeg);
+  if (!rig0) return std::unexpected(rig0.error());
+  if (auto ok =
+          strideErrors(ph->volume, *tf, p, rig0->renderCamera(Eye::kLeft), cursor.world(), row);
+      !ok)
+    return std::unexpected(ok.error());
   // The rest error: a few frames against the technique fixed at the cursor, in one pass.
   VolumeSceneParams fixed = sceneParams(o);
   const glm::dvec3 unit = (cursor.world() - box[0]) / (box[1] - box[0]);
@@ -183,6 +240,10 @@ nlohmann::json liveRowJson(const LiveRow& r) {
           {"coarse_rmse", r.coarseRmse},
           {"coarse_max_error", r.coarseMax},
           {"coarse_compared", r.coarseCompared},
+          {"stride2_rmse", r.stride2Rmse},
+          {"stride2_max_error", r.stride2Max},
+          {"stride4_rmse", r.stride4Rmse},
+          {"stride4_max_error", r.stride4Max},
           {"rest_max_error", r.restMax},
           {"rest_settle_ms", r.restSettleMs},
           {"how", r.how}};
@@ -194,12 +255,14 @@ std::string liveRowText(const std::string& what, const LiveRow& r) {
       "phantom %d^3\n%s\nprecompute %.0f ms; display %.1f frames/s (median %.2f ms of display "
       "work each); %.1f updates/s presented, latency median %.0f ms, p95 %.0f ms; %lld points "
       "asked, %lld dropped; %lld coarse frame updates (median %.1f ms, stride %.0f), %lld exact "
-      "(median %.1f ms); coarse against exact: RMSE %.2e, max %.2e over %d eye footprints; at "
-      "rest exact after %.0f ms, max error %.2e against the single pass\n",
+      "(median %.1f ms); coarse against exact: RMSE %.2e, max %.2e over %d eye footprints (at "
+      "the resting point, frame 0's left eye: every 2nd ray RMSE %.2e, max %.2e; every 4th RMSE "
+      "%.2e, max %.2e); at rest exact after %.0f ms, max error %.2e against the single pass\n",
       what.c_str(), r.frames, r.eye, r.volume, r.how.c_str(), r.precomputeMs, r.displayFps,
       r.presentMedianMs, r.updatesPerS, r.latencyMedianMs, r.latencyP95Ms, r.poses, r.dropped,
       r.coarse, r.coarseMedianMs, r.medianStride, r.exact, r.exactMedianMs, r.coarseRmse,
-      r.coarseMax, r.coarseCompared, r.restSettleMs, r.restMax);
+      r.coarseMax, r.coarseCompared, r.stride2Rmse, r.stride2Max, r.stride4Rmse, r.stride4Max,
+      r.restSettleMs, r.restMax);
 }
 
 }  // namespace dc::study::cli::bench

@@ -38,6 +38,9 @@ struct LiveRow {
   double coarseMedianMs = 0, exactMedianMs = 0, medianStride = 0;
   double coarseRmse = 0, coarseMax = 0;  // coarse updates against the exact ones, same point
   int coarseCompared = 0;
+  // The same measured apart from the timing, at the resting point in frame 0's left eye:
+  // stride 2 and 4 against the exact update (RGB over the footprint).
+  double stride2Rmse = 0, stride2Max = 0, stride4Rmse = 0, stride4Max = 0;
   double restMax = 0, restSettleMs = 0;  // at rest, against single-pass; time to get exact
 };
 
