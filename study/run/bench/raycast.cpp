@@ -37,6 +37,7 @@ struct BenchOpts {
   std::vector<std::string> isas{std::string(toString(defaultRayIsa()))};
   std::vector<double> steps{1.0, 0.5, 0.25};
   double refStep = 0.125;
+  std::vector<std::string> shading{"off", "on"};
   bool grid = false;
   std::string ct = "auto";
   std::string data;  // --data: the shared data folder (empty: sharedDataDir's search)
@@ -320,6 +321,11 @@ int runBench(BenchOpts o) {
       return report(
           badUsage(strf("bench raycast: --isa: this CPU cannot run '%s'", isa.c_str())).error());
   }
+  for (const std::string& sh : o.shading) {
+    if (sh != "off" && sh != "on")
+      return report(
+          badUsage(strf("bench raycast: --shading: '%s' is not off or on", sh.c_str())).error());
+  }
   std::vector<std::string> notes;
   std::vector<Dataset> data = loadDatasets(o, notes);
   if (!o.exportDir.empty()) {
@@ -340,8 +346,10 @@ int runBench(BenchOpts o) {
                          {"specular", PhongParams{}.specular},
                          {"shininess", PhongParams{}.shininess}}},
                        {"datasets", nlohmann::json::array()}};
-  Progress progress("bench raycast", static_cast<int>(data.size() * o.widths.size()) * 4,
-                    !progressQuiet());
+  Progress progress(
+      "bench raycast",
+      static_cast<int>(data.size() * o.widths.size()) * 2 * static_cast<int>(o.shading.size()),
+      !progressQuiet());
   for (const Dataset& d : data) {
     RayCaster rc(d.volume, d.tf, o.threads.front());
     nlohmann::json cases = nlohmann::json::array();
@@ -349,6 +357,9 @@ int runBench(BenchOpts o) {
       for (double cov : {0.2, 2.0 / 3.0}) {
         const Camera cam = coverageCamera(d.volume, cov, o.widths[w], o.widths[w]);
         for (bool shading : {false, true}) {
+          if (std::find(o.shading.begin(), o.shading.end(), shading ? "on" : "off") ==
+              o.shading.end())
+            continue;
           nlohmann::json others = nlohmann::json::array();  // --export takes the first width
           nlohmann::json& exported = w == 0 ? cases : others;
           if (auto ok = benchCase(d, rc, cam, cov, shading, o, rows, exported); !ok)
@@ -426,6 +437,9 @@ void registerRaycast(CLI::App& bench, Action& selected) {
       ->check(realIn(0.01, 16));
   sub->add_option("--ref-step", o->refStep, "reference sample step in voxels")
       ->check(realIn(0.01, 16))
+      ->capture_default_str();
+  sub->add_option("--shading", o->shading, "shading cases, comma-separated: off, on")
+      ->delimiter(',')
       ->capture_default_str();
   sub->add_flag("--grid", o->grid,
                 "cost growth: sizes 128,256,512 x images 256,512,1024, step 1 against a "
