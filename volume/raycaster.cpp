@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include <time.h>
 #include <vector>
@@ -51,6 +52,9 @@ struct Frame {
   glm::dmat4 cameraFromWorld;
   glm::dvec4 background;
   int width, height;
+  // Pixels [x0, x1) × [y0, y1) hold every ray that can meet the volume's box; the others
+  // show the background without a ray being set up.
+  glm::ivec4 footprint;
 };
 
 struct TileWork {
@@ -83,6 +87,15 @@ void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
     for (int py = y0; py < std::min(y0 + kTile, f.height); ++py) {
       int hits = 0;
       for (int px = x0; px < x1; ++px) {
+        if (px < f.footprint.x || px >= f.footprint.z || py < f.footprint.y ||
+            py >= f.footprint.w) {
+          accs[px - x0] = glm::vec4(0.0f);
+          if constexpr (kHooked) {
+            if (w.setup.hooks->beginRay) w.setup.hooks->beginRay(px, py, thread);
+            if (w.setup.hooks->endRay) w.setup.hooks->endRay(px, py, thread, accs[px - x0]);
+          }
+          continue;
+        }
         // Camera::rayThroughPixel at the pixel centre, without a matrix inverse per pixel.
         const double ndcX = 2.0 * (px + 0.5) / f.width - 1.0;
         const double ndcY = 1.0 - 2.0 * (py + 0.5) / f.height;
@@ -195,6 +208,36 @@ glm::ivec3 interiorCells(const MinMaxGrid& grid, const Dims& dims, bool hiEnd) {
   return out;
 }
 
+// The pixels whose centre rays can meet the volume's box: the bounding rectangle of its
+// projected corners, one pixel wider each way for rounding; the whole image where a corner
+// lies behind the eye (the projection then no longer bounds the box).
+glm::ivec4 boxFootprint(const Camera& camera, const Volume& volume) {
+  const glm::ivec4 whole(0, 0, camera.width, camera.height);
+  const glm::dmat4 clipFromVoxel = camera.clipFromWorld() * volume.worldFromVoxel();
+  const Dims& d = volume.dims();
+  double xLo = std::numeric_limits<double>::infinity(), xHi = -xLo, yLo = xLo, yHi = -xLo;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec4 v((c & 1) ? d[0] - 0.5 : -0.5, (c & 2) ? d[1] - 0.5 : -0.5,
+                       (c & 4) ? d[2] - 0.5 : -0.5, 1.0);
+    const glm::dvec4 h = clipFromVoxel * v;
+    if (!(h.w > 1e-9 * (std::abs(h.x) + std::abs(h.y) + std::abs(h.z)))) return whole;
+    // Pixel-centre coordinates: ndc x = 2·(px + ½)/width − 1, ndc y = 1 − 2·(py + ½)/height.
+    const double px = 0.5 * (h.x / h.w + 1.0) * camera.width - 0.5;
+    const double py = 0.5 * (1.0 - h.y / h.w) * camera.height - 0.5;
+    xLo = std::min(xLo, px);
+    xHi = std::max(xHi, px);
+    yLo = std::min(yLo, py);
+    yHi = std::max(yHi, py);
+  }
+  if (!std::isfinite(xLo + xHi + yLo + yHi)) return whole;
+  const auto clampTo = [](double x, int n) {
+    return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(n)));
+  };
+  return {
+      clampTo(std::floor(xLo) - 1.0, camera.width), clampTo(std::floor(yLo) - 1.0, camera.height),
+      clampTo(std::ceil(xHi) + 2.0, camera.width), clampTo(std::ceil(yHi) + 2.0, camera.height)};
+}
+
 Result<void> checkSettings(const Camera& camera, const RenderSettings& s) {
   if (camera.width <= 0 || camera.height <= 0 || camera.width > 32768 || camera.height > 32768)
     return badUsage(
@@ -276,7 +319,8 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
                     .cameraFromWorld = camera.cameraFromWorld,
                     .background = settings.background,
                     .width = camera.width,
-                    .height = camera.height};
+                    .height = camera.height,
+                    .footprint = boxFootprint(camera, volume_)};
   const glm::dvec2 cueRange = depthCueRange(camera, volume_, settings.depthCue);
   const DepthCueShader cue(settings.depthCue, cueRange);
   // D of the additive mode: the box's extent along the view axis (RenderSettings).

@@ -206,6 +206,49 @@ TEST(RayCaster, OffAxisFrustumMatchesCameraRays) {
     }
 }
 
+// Pixels are culled by the box's projected footprint: every pixel whose ray meets the box is
+// still marched (the ray count equals a brute-force count over all pixels), for a volume off
+// the image's centre, a distant one, an orthographic view and an eye close beside the box.
+TEST(RayCaster, FootprintKeepsEveryRayThatMeetsTheBox) {
+  const Volume v = constantVolume({24, 16, 20}, 0.5f);
+  const glm::dmat4 voxelFromWorld = glm::inverse(v.worldFromVoxel());
+  const auto bruteForce = [&](const Camera& cam) {
+    int hits = 0;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const Ray r = cam.rayThroughPixel(x + 0.5, y + 0.5);
+        const glm::dvec3 o(voxelFromWorld * glm::dvec4(r.origin, 1.0));
+        const glm::dvec3 d(voxelFromWorld * glm::dvec4(r.direction, 0.0));
+        double t0 = 0, t1 = 1e30;
+        for (int a = 0; a < 3; ++a) {
+          double ta = (-0.5 - o[a]) / d[a], tb = (v.dims()[a] - 0.5 - o[a]) / d[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        hits += t1 > t0 ? 1 : 0;
+      }
+    return hits;
+  };
+  const glm::dvec3 c(11.5, 7.5, 9.5);
+  const Camera cams[] = {
+      Camera::lookAt(c + glm::dvec3(30, 20, 60), c + glm::dvec3(12, -9, 0), {0, 1, 0}, 40, 64, 48,
+                     0.1, 500),
+      Camera::lookAt(c + glm::dvec3(-80, 30, 150), c, {0, 1, 0}, 30, 64, 64, 0.1, 500),
+      orthoCamera(c + glm::dvec3(20, 30, 40), c + glm::dvec3(5, 0, 0), {0, 1, 0}, 25.0, 40, 40),
+      Camera::lookAt(glm::dvec3(26, 7, 9), glm::dvec3(26, 7, -20), {0, 1, 0}, 60, 48, 48, 0.1,
+                     500)};
+  for (const Camera& cam : cams) {
+    RenderStats st;
+    const RayCaster rc(v, flatTf(0.02));
+    ASSERT_TRUE(rc.render(cam, exactSettings(1.0), {}, &st));
+    const int want = bruteForce(cam);
+    EXPECT_GT(want, 0);
+    EXPECT_LT(want, cam.width * cam.height);
+    EXPECT_NEAR(static_cast<double>(st.rays), want, 2.0);
+  }
+}
+
 // Constant data has a zero gradient: shading leaves it exactly as unshaded.
 TEST(RayCaster, ZeroGradientIsUnshaded) {
   const Volume v = constantVolume({8, 8, 8}, 0.5f);
