@@ -336,12 +336,35 @@ class Packet {
     x = _mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(s_.table->maxIndex()));
     const VI i = _mm256_cvttps_epi32(x);
     const V f = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
-    const VI off = _mm256_slli_epi32(i, 2);
-    for (int c = 0; c < 4; ++c) {
-      const V lo = _mm256_i32gather_ps(t + c, off, 4);
-      const V hi = _mm256_i32gather_ps(t + 4 + c, off, 4);
-      rgba[c] = lerpV(lo, hi, f);
-    }
+    // Entries i and i + 1 lie side by side: one 8-float load per lane and an 8 × 8 transpose
+    // instead of eight gathers (slow on many cores); the same values, so the same bits.
+    alignas(32) int idx[kLanes];
+    _mm256_store_si256(reinterpret_cast<VI*>(idx), _mm256_slli_epi32(i, 2));
+    V r[kLanes];
+    for (int l = 0; l < kLanes; ++l) r[l] = _mm256_loadu_ps(t + idx[l]);
+    V c[kLanes];
+    transpose8(r, c);
+    for (int k = 0; k < 4; ++k) rgba[k] = lerpV(c[k], c[4 + k], f);
+  }
+
+  // out[j] = (r[0][j], …, r[7][j]).
+  static void transpose8(const V* r, V* out) {
+    const V t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    const V t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    const V t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
+    const V t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+    const V u0 = _mm256_shuffle_ps(t0, t2, 0x44), u1 = _mm256_shuffle_ps(t0, t2, 0xEE);
+    const V u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE);
+    const V u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE);
+    const V u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
+    out[0] = _mm256_permute2f128_ps(u0, u4, 0x20);
+    out[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
+    out[2] = _mm256_permute2f128_ps(u2, u6, 0x20);
+    out[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
+    out[4] = _mm256_permute2f128_ps(u0, u4, 0x31);
+    out[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
+    out[6] = _mm256_permute2f128_ps(u2, u6, 0x31);
+    out[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
   }
 
   // PhongTerms::apply on the lanes of mask m.
