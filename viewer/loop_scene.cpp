@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 
+#include "viewer/packed_frames.h"
 #include "volume/base/format.h"
 
 namespace dc::viewer {
@@ -13,32 +14,6 @@ using namespace dc::xray;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// An image as 8-bit channels (values clamped to [0, 1]): a quarter of the float image's bytes.
-struct PackedImage {
-  int width = 0, height = 0, channels = 0;
-  std::vector<std::uint8_t> bytes;
-};
-
-PackedImage pack(Image& image) {
-  PackedImage p{image.width, image.height, image.channels, {}};
-  p.bytes.resize(image.pixels.size());
-  for (std::size_t i = 0; i < image.pixels.size(); ++i)
-    p.bytes[i] = static_cast<std::uint8_t>(std::clamp(image.pixels[i], 0.0f, 1.0f) * 255.0f + 0.5f);
-  image = Image();
-  return p;
-}
-
-Image unpack(PackedImage& p) {
-  Image out;
-  out.width = p.width;
-  out.height = p.height;
-  out.channels = p.channels;
-  out.pixels.resize(p.bytes.size());
-  for (std::size_t i = 0; i < p.bytes.size(); ++i) out.pixels[i] = p.bytes[i] * (1.0f / 255.0f);
-  p = PackedImage();
-  return out;
-}
 
 std::size_t bytesOf(const Image& i) {
   return i.pixels.size() * sizeof(float);
@@ -52,50 +27,33 @@ class VolumeLoopScene final : public LoopScene {
     double ms = 0;
     auto frames = s_.precompute(&ms);
     if (!frames) return std::unexpected(frames.error());
-    frames_ = std::move(*frames);
-    packed_.clear();
+    frames_ = PackedFrames(std::move(*frames));
     if (auto ok = upload(presenter); !ok) return ok;
-    std::fprintf(log_, "[view] mode %s, cue %s: %zu frame(s) precomputed in %.0f ms\n",
+    std::fprintf(log_,
+                 "[view] mode %s, cue %s: %d frame(s) precomputed in %.0f ms, held as 8-bit: "
+                 "%.1f MiB (%d distinct; as float %.1f MiB), quantisation <= %.4f\n",
                  std::string(toString(s_.params().mode)).c_str(),
-                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms);
+                 std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms,
+                 frames_.bytes() / 1048576.0, frames_.distinct(), frames_.floatBytes() / 1048576.0,
+                 frames_.maxError());
     if (!s_.regionNote().empty()) std::fprintf(log_, "%s\n", s_.regionNote().c_str());
     return {};
   }
   Result<void> upload(GlPresenter& presenter) override {
-    resume();
-    std::vector<const Image*> composed;
-    for (const auto& f : frames_) {
-      if (f.composedMode) composed.push_back(&f.composed);
-    }
-    if (composed.size() == frames_.size()) {
-      if (auto ok = presenter.cacheFrames(composed); !ok) return ok;
+    bool composed = !frames_.empty();
+    for (int i = 0; i < frames_.size(); ++i) composed = composed && frames_.composed(i);
+    if (composed) {
+      auto ok = presenter.cacheFrames(frames_.composedFrames());
+      frames_.releaseExpanded();
+      if (!ok) return ok;
     }
     return {};
   }
-  void suspend() override {
-    if (!packed_.empty()) return;
-    for (SceneFrame& f : frames_)
-      packed_.push_back({pack(f.left), pack(f.right), pack(f.composed)});
-  }
-  void resume() override {
-    if (packed_.empty()) return;
-    for (std::size_t i = 0; i < frames_.size(); ++i) {
-      frames_[i].left = unpack(packed_[i][0]);
-      frames_[i].right = unpack(packed_[i][1]);
-      frames_[i].composed = unpack(packed_[i][2]);
-    }
-    packed_.clear();
-  }
-  std::size_t frameBytes() const override {
-    std::size_t n = 0;
-    for (const SceneFrame& f : frames_)
-      n += bytesOf(f.left) + bytesOf(f.right) + bytesOf(f.composed);
-    for (const auto& p : packed_)
-      for (const PackedImage& i : p) n += i.bytes.size();
-    return n;
-  }
+  // The frames stay 8-bit while shown: only the presented one is expanded.
+  void suspend() override { frames_.releaseExpanded(); }
+  std::size_t frameBytes() const override { return frames_.bytes(); }
   int frameAt(double tS) const override {
-    const int n = static_cast<int>(frames_.size());
+    const int n = frames_.size();
     return n > 1 ? viewer::frameAt(s_.params().motion, tS) % n : 0;
   }
   OutputMode mode() const override { return s_.params().mode; }
@@ -108,23 +66,23 @@ class VolumeLoopScene final : public LoopScene {
     return {};
   }
   Result<void> pointAt(int frame, const EyePixel& hit, Cursor3D& c) override {
-    auto rig = s_.rigAt(frames_[frame].spinDeg);
+    auto rig = s_.rigAt(frames_.spinDeg(frame));
     if (!rig) return std::unexpected(rig.error());
     const bool centre = hit.bothEyes || !needsSecondEye(s_.params().cue);
     c.moveToPixel(*rig, centre ? Eye::kCentre : hit.eye, hit.pixel);
     return {};
   }
   Result<void> moveDepth(int frame, double mm, Cursor3D& c) override {
-    auto rig = s_.rigAt(frames_[frame].spinDeg);
+    auto rig = s_.rigAt(frames_.spinDeg(frame));
     if (!rig) return std::unexpected(rig.error());
     c.moveDepth(*rig, mm);
     return {};
   }
   Result<void> patches(int frame, const Cursor3D& c, std::vector<ImagePatch>& out) override {
-    return s_.presentPatches(frames_[frame], c, out);
+    return s_.presentPatches(frames_.frame(frame), c, out);
   }
   Result<void> eyes(int frame, const Cursor3D& c, Image& l, Image& r) override {
-    return s_.presentEyes(frames_[frame], c, l, r);
+    return s_.presentEyes(frames_.frame(frame), c, l, r);
   }
   MarkerReport marker(int, const glm::dvec3& w) const override {
     MarkerReport m;
@@ -135,8 +93,7 @@ class VolumeLoopScene final : public LoopScene {
  private:
   VolumeScene& s_;
   std::FILE* log_;
-  std::vector<SceneFrame> frames_;
-  std::vector<std::array<PackedImage, 3>> packed_;  // left, right, composed while suspended
+  PackedFrames frames_;
 };
 
 class XrayLoopScene final : public LoopScene {

@@ -16,6 +16,7 @@
 #include "study/run/volume_source.h"
 #include "viewer/gl/gl_presenter.h"
 #include "viewer/gl/render_context.h"
+#include "viewer/packed_frames.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/volume_scene.h"
@@ -98,11 +99,13 @@ Result<void> benchPairs(const VolumeScene& scene, const VolumeSceneParams& sp, i
       reps, [&] { return renderStereoPair(r, *rig, PairStrategy::kShared); }, sharedMs);
   if (!shared) return std::unexpected(shared.error());
   const double pixels = exact->right.width * exact->right.height;
-  out.rows.push_back({strf("stereo pair, shared (depth at 1/%d + warp)", kSharedDepthScale),
-                      sharedMs, 0, sharedMs / monoMs, 0,
-                      "right eye " + rmseMax(shared->right, exact->right) +
-                          strf(", %.2f%% px patched; t = %.0f mm",
-                               100.0 * shared->patchedPixels / pixels, rig->eyeSeparationMm())});
+  out.rows.push_back(
+      {strf("stereo pair, shared (depth at 1/%d + warp)", kSharedDepthScale), sharedMs, 0,
+       sharedMs / monoMs, 0,
+       "right eye " + rmseMax(shared->right, exact->right) +
+           strf(", %.2f%% px patched; t = %.0f mm (seed 004 eq. 21: the "
+                "separation that fills the %.1f deg budget for this scene's depth)",
+                100.0 * shared->patchedPixels / pixels, rig->eyeSeparationMm(), sp.budgetDeg)});
   // The warp's error grows with the eye separation: the same at the viewer's own eyes.
   StereoRigParams ipd = rig->params();
   ipd.eyeSeparationMm = sp.display.interpupillaryMm;
@@ -148,25 +151,32 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
   exactParams.strategy = PairStrategy::kExact;
   auto exactScene = VolumeScene::create(volume, tf, exactParams);
   if (!exactScene) return std::unexpected(exactScene.error());
-  double worstRmse = 0, worstMax = 0;
+  double worstRmse = 0, worstMax = 0, packedRmse = 0, packedMax = 0;
+  std::vector<std::pair<int, SceneFrame>> exactFrames;
   for (int k : {0, p.frames / 4, (3 * p.frames) / 4}) {
     auto exact = (*exactScene)->renderFrame((*frames)[k].spinDeg);
     if (!exact) return std::unexpected(exact.error());
-    for (const auto& [got, want] : {std::pair{&(*frames)[k].left, &exact->left},
-                                    std::pair{&(*frames)[k].right, &exact->right}}) {
-      if (got->pixels.empty() || want->pixels.empty()) continue;
-      const auto [rmse, mx] = rmseAndMax(*got, *want);
-      worstRmse = std::max(worstRmse, rmse);
-      worstMax = std::max(worstMax, mx);
-    }
+    exactFrames.emplace_back(k, std::move(*exact));
   }
-  const std::size_t storedBytes = [&] {
-    std::size_t b = 0;
-    for (const auto& f : *frames)
-      b +=
-          (f.left.pixels.size() + f.right.pixels.size() + f.composed.pixels.size()) * sizeof(float);
-    return b;
-  }();
+  // The worst eye's error of the frames k against the exact ones.
+  const auto worst = [&](const auto& frameOf, double& rmseOut, double& maxOut) {
+    for (const auto& [k, exact] : exactFrames) {
+      const SceneFrame& f = frameOf(k);
+      for (const auto& [got, want] :
+           {std::pair{&f.left, &exact.left}, std::pair{&f.right, &exact.right}}) {
+        if (got->pixels.empty() || want->pixels.empty()) continue;
+        const auto [rmse, mx] = rmseAndMax(*got, *want);
+        rmseOut = std::max(rmseOut, rmse);
+        maxOut = std::max(maxOut, mx);
+      }
+    }
+  };
+  worst([&](int k) -> const SceneFrame& { return (*frames)[k]; }, worstRmse, worstMax);
+  // Stored as the viewer keeps them: 8-bit, each distinct frame once.
+  const auto packStart = Clock::now();
+  const PackedFrames packed(std::move(*frames));
+  const double packMs = msSince(packStart);
+  worst([&](int k) -> const SceneFrame& { return packed.frame(k); }, packedRmse, packedMax);
   out.rows.push_back(
       {strf("precompute rocking 2 x %d frames (%s)", p.frames,
             std::string(toString(sp.strategy)).c_str()),
@@ -175,12 +185,19 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
        preMs / p.frames / monoMs,
        0,
        strf("CPU %.1f s; vs exact frames (3 angles, both eyes): RMSE %.4f, max %.3f; "
-            "stored %.0f MiB",
-            preCpuS, worstRmse, worstMax, storedBytes / 1048576.0),
+            "8-bit: RMSE %.4f, max %.3f (quantisation <= %.4f); stored %.0f MiB as float, "
+            "%.0f MiB as 8-bit (%d distinct frames, packed in %.0f ms)",
+            preCpuS, worstRmse, worstMax, packedRmse, packedMax, packed.maxError(),
+            packed.floatBytes() / 1048576.0, packed.bytes() / 1048576.0, packed.distinct(), packMs),
        {{"precompute_cpu_s", preCpuS},
         {"precompute_rmse", worstRmse},
         {"precompute_max", worstMax},
-        {"stored_mib", storedBytes / 1048576.0}}});
+        {"packed_rmse", packedRmse},
+        {"packed_max", packedMax},
+        {"quantisation_max", packed.maxError()},
+        {"stored_mib", packed.floatBytes() / 1048576.0},
+        {"packed_mib", packed.bytes() / 1048576.0},
+        {"distinct_frames", static_cast<double>(packed.distinct())}}});
   // Present the sequence through GL with the cursor moving every frame.
   const glm::ivec2 size = composedSize((*scene)->effectiveMode(), p.eyeSize, p.eyeSize);
   auto ctx = makeOffscreenContext(size.x, size.y);
@@ -191,10 +208,10 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
   const auto bounds = volume.worldBounds();
   const glm::dvec3 centre = (bounds[0] + bounds[1]) * 0.5, half = (bounds[1] - bounds[0]) * 0.5;
   Cursor3D cursor(centre);
-  std::vector<const Image*> composedFrames;
-  for (const auto& f : *frames) composedFrames.push_back(&f.composed);
   const auto cacheStart = Clock::now();
-  if (auto ok = presenter->cacheFrames(composedFrames); !ok) return std::unexpected(ok.error());
+  auto cached = presenter->cacheFrames(packed.composedFrames());
+  packed.releaseExpanded();
+  if (!cached) return std::unexpected(cached.error());
   const double cacheMs = msSince(cacheStart);
   std::vector<ImagePatch> patches;
   std::vector<double> frameMs, cursorMs;
@@ -206,7 +223,7 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
     cursor.setWorld(centre +
                     half * 0.4 * glm::dvec3(std::cos(s * 3), std::sin(s * 2), std::sin(s)));
     const int index = frameAt(sp.motion, s);
-    if (auto ok = (*scene)->presentPatches((*frames)[index], cursor, patches, &rays); !ok) {
+    if (auto ok = (*scene)->presentPatches(packed.frame(index), cursor, patches, &rays); !ok) {
       return std::unexpected(ok.error());
     }
     cursorMs.push_back(msSince(t));
