@@ -2,7 +2,8 @@
 # DepthCue's CPU ray caster against VTK's vtkFixedPointVolumeRayCastMapper in one run: the
 # same scenes (`depthcue bench raycast --export`), the same threads, back to back. Prints one
 # table per coverage and shading: VTK's RMSE and ms at each of its steps beside our fastest
-# step whose RMSE is at most VTK's (against the same 1/8-voxel reference), and the ratio.
+# step whose RMSE is at most VTK's (against the same 1/8-voxel reference), and the ratios of
+# wall-clock and of CPU time (all threads) per frame.
 #
 # Usage: tests/bench/compare_vtk.sh [DEPTHCUE] [options]
 #   DEPTHCUE      the executable (default: build/depthcue)
@@ -49,17 +50,21 @@ ours = [r for r in json.load(open(d + "/ours.json"))["rows"] if not r["reference
 vtk = json.load(open(d + "/vtk.json"))["rows"]
 print(f"head{size}-u8 at {width}x{width}, {threads} threads, wall-clock medians; RMSE against "
       f"DepthCue's 1/8-voxel reference; load average {load0} before, {load1} after")
-print(f"{'cover':<6}{'shade':<6}{'VTK step':<9}{'VTK RMSE':<10}{'VTK ms':<8}"
-      f"{'our step':<9}{'our RMSE':<10}{'our ms':<8}{'VTK ms / our ms'}")
+print(f"{'cover':<6}{'shade':<6}{'VTK step':<9}{'VTK RMSE':<10}{'VTK ms':<8}{'VTK CPU':<9}"
+      f"{'our step':<9}{'our RMSE':<10}{'our ms':<8}{'our CPU':<9}{'x wall':<8}{'x CPU'}")
 for v in vtk:
     same = [r for r in ours if r["coverage"] == v["coverage"] and r["shading"] == v["shading"]]
     fit = [r for r in same if r["rmse"] <= v["rmse"]]
-    best = min(fit, key=lambda r: r["median_ms"]) if fit else None
     head = (f"{v['coverage']:<6}{'on' if v['shading'] else 'off':<6}{v['step']:<9g}"
-            f"{v['rmse']:<10.5f}{v['median_ms']:<8.1f}")
-    if best is None:
+            f"{v['rmse']:<10.5f}{v['median_ms']:<8.1f}{v['cpu_ms']:<9.1f}")
+    if not fit:
         print(head + "no step of ours has RMSE <= VTK's")
-    else:
-        print(head + f"{best['step']:<9g}{best['rmse']:<10.5f}{best['median_ms']:<8.1f}"
-              f"{v['median_ms'] / best['median_ms']:.2f}x")
+        continue
+    # Our fastest such step by wall clock, and (x CPU) by CPU time: on a loaded host the
+    # CPU time of both sides is the steadier measure.
+    best = min(fit, key=lambda r: r["median_ms"])
+    cheap = min(fit, key=lambda r: r["cpu_ms"])
+    print(head + f"{best['step']:<9g}{best['rmse']:<10.5f}{best['median_ms']:<8.1f}"
+          f"{best['cpu_ms']:<9.1f}{v['median_ms'] / best['median_ms']:<8.2f}"
+          f"{v['cpu_ms'] / cheap['cpu_ms']:.2f} (step {cheap['step']:g})")
 EOF

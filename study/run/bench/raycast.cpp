@@ -68,6 +68,7 @@ struct Row {
   int width = 0, threads = 0;
   std::string isa;
   double speedup = 1;  // the first march/thread combination's time over this row's
+  double heldMiB = 0;  // what the row's render holds: voxels, caster tables, its image
 };
 
 // The head phantom re-quantised to 8 bits (HU = 3500/255·u8 − 1000), the VTK target's type.
@@ -229,14 +230,15 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o) {
       "CPU ray caster, median of %d frames; error vs %g-voxel reference on [0,1] RGB; "
       "x first: the first march/threads combination's time over the row's\n",
       o.frames, o.refStep);
-  std::printf("%-14s %-5s %-5s %-5s %-6s %-3s %-6s %-9s %-9s %-10s %-9s %-7s %-9s %s\n", "dataset",
-              "image", "cover", "shade", "isa", "thr", "step", "RMSE", "max", "median ms", "CPU ms",
-              "x first", "peak MiB", "samples/ray");
+  std::printf("%-14s %-5s %-5s %-5s %-6s %-3s %-6s %-9s %-9s %-10s %-9s %-7s %-9s %-9s %s\n",
+              "dataset", "image", "cover", "shade", "isa", "thr", "step", "RMSE", "max",
+              "median ms", "CPU ms", "x first", "peak MiB", "held MiB", "samples/ray");
   for (const Row& r : rows) {
     std::printf(
-        "%-14s %-5d %-5s %-5s %-6s %-3d %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-7.2f %-9.0f %lld\n",
+        "%-14s %-5d %-5s %-5s %-6s %-3d %-6g %-9.5f %-9.5f %-10.1f %-9.1f %-7.2f %-9.0f %-9.1f "
+        "%lld\n",
         r.dataset.c_str(), r.width, r.coverage.c_str(), r.shading ? "on" : "off", r.isa.c_str(),
-        r.threads, r.step, r.rmse, r.max, r.ms, r.cpuMs, r.speedup, r.peakMiB,
+        r.threads, r.step, r.rmse, r.max, r.ms, r.cpuMs, r.speedup, r.peakMiB, r.heldMiB,
         static_cast<long long>(r.samples));
   }
 }
@@ -256,9 +258,15 @@ Result<void> benchCase(const Dataset& d, RayCaster& rc, const Camera& cam, doubl
   rc.setIsa(defaultRayIsa());
   auto ref = rc.render(cam, s, {}, &st);
   if (!ref) return std::unexpected(ref.error());
+  // The process's peak covers every dataset loaded up front; this is the row's own share.
+  const double heldMiB =
+      static_cast<double>(d.volume.bytes().size() + rc.extraBytes() +
+                          static_cast<std::size_t>(cam.width) * cam.height * 4 * sizeof(float)) /
+      1048576.0;
   rows.push_back({d.name, covName, shading, o.refStep, 0, 0, st.milliseconds, st.cpuMilliseconds,
                   peakRssMiB(), st.samples / std::max<std::int64_t>(1, st.rays), cam.width,
                   maxThreads, std::string(toString(rc.isa()))});
+  rows.back().heldMiB = heldMiB;
   s.terminationOpacity = RenderSettings{}.terminationOpacity;
   for (double step : o.steps) {
     s.sampleStep = step;
@@ -282,6 +290,7 @@ Result<void> benchCase(const Dataset& d, RayCaster& rc, const Camera& cam, doubl
         rows.push_back({d.name, covName, shading, step, e->rmse, e->max, median, upperMedian(cpu),
                         peakRssMiB(), st.samples / std::max<std::int64_t>(1, st.rays), cam.width,
                         threads, isaName, median > 0 ? firstMs / median : 0.0});
+        rows.back().heldMiB = heldMiB;
       }
     }
   }
@@ -394,6 +403,7 @@ int runBench(BenchOpts o) {
                    {"median_ms", r.ms},
                    {"cpu_ms", r.cpuMs},
                    {"peak_mib", r.peakMiB},
+                   {"held_mib", r.heldMiB},
                    {"samples_per_ray", r.samples},
                    {"width", r.width},
                    {"threads", r.threads},
