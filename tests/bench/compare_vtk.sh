@@ -40,7 +40,8 @@ all_steps=$(tr , '\n' <<<"$steps,$vtk_steps" | sort -gu | paste -sd,)
 "$exe" bench --quiet raycast --size "$size" --width "$width" --threads "$threads" \
   --steps "$all_steps" --frames "$frames" --ct none --shading "$shading" \
   --export "$dir" --json >"$dir/ours.json"
-xvfb-run -a /usr/bin/python3 tests/bench/vtk_raycast.py "$dir" --steps "$vtk_steps" \
+# A random first display number: several users of xvfb-run -a on one host collide at :99 on.
+xvfb-run -a -n $((200 + RANDOM % 700)) /usr/bin/python3 tests/bench/vtk_raycast.py "$dir" --steps "$vtk_steps" \
   --frames "$frames" --json >"$dir/vtk.json"
 load1=$(cut -d' ' -f1-3 /proc/loadavg)
 /usr/bin/python3 - "$dir" "$threads" "$size" "$width" "$load0" "$load1" <<'EOF'
