@@ -12,8 +12,16 @@
 #include <zlib.h>
 
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 
 namespace dc::volume {
+
+namespace {
+// Reads of 4 or more MiB go in pieces with a progress line, of at least a MiB each and at most
+// kProgressSteps of them.
+constexpr std::size_t kProgressChunk = std::size_t{1} << 20;
+constexpr std::size_t kProgressSteps = 20;
+}  // namespace
 
 Endian nativeEndian() {
   return std::endian::native == std::endian::little ? Endian::kLittle : Endian::kBig;
@@ -191,7 +199,30 @@ Result<std::size_t> ByteStream::readSome(std::span<std::byte> dst) {
 
 Result<void> ByteStream::readExact(std::span<std::byte> dst, std::string_view what) {
   const std::uint64_t start = position_;
-  auto n = readSome(dst);
+  Result<std::size_t> n = 0;
+  if (dst.size() < kProgressChunk * 4) {
+    n = readSome(dst);
+  } else {
+    // Large reads (a big CT, inflated from gzip) go in pieces with a progress line once the
+    // read has taken a second: "read CT.nii.gz: 6/20 (12 of 40 MiB) (1.2 s, about 2.8 s left)".
+    // At most kProgressSteps steps (lines, off a terminal) of at least kProgressChunk each.
+    const std::size_t piece =
+        std::max(kProgressChunk, (dst.size() + kProgressSteps - 1) / kProgressSteps);
+    const std::size_t pieces = (dst.size() + piece - 1) / piece;
+    Progress progress("read " + std::filesystem::path(path_).filename().string(),
+                      static_cast<int>(pieces), loadProgress());
+    progress.showAfter(1.0);
+    std::size_t got = 0;
+    for (std::size_t c = 0; c < pieces; ++c) {
+      const std::size_t want = std::min(piece, dst.size() - got);
+      auto part = readSome(dst.subspan(got, want));
+      if (!part) return std::unexpected(part.error());
+      got += *part;
+      if (*part < want) break;
+      progress.step(strf("(%zu of %zu MiB)", got >> 20, dst.size() >> 20));
+    }
+    n = got;
+  }
   if (!n) return std::unexpected(n.error());
   if (*n < dst.size()) {
     return badInput(path_, strf("truncated: %.*s needs %llu bytes from byte %llu but only %llu "

@@ -9,6 +9,7 @@
 
 #include "volume/base/format.h"
 #include "volume/base/input_file.h"
+#include "volume/base/progress.h"
 #include "volume/header_fields.h"
 #include "volume/volume_geometry.h"
 
@@ -369,6 +370,8 @@ Result<Volume> readDicomSeries(const std::string& folder, const std::string& ser
       Volume::allocate({a.columns, a.rows, static_cast<std::int64_t>(all->size())}, type, folder);
   if (!vol) return vol;
   const std::size_t sliceBytes = static_cast<std::size_t>(a.pixelBytes);
+  Progress progress("read " + folder, static_cast<int>(all->size()), loadProgress());
+  progress.showAfter(1.0);  // a long series (or a slow disk) only
   for (std::size_t k = 0; k < all->size(); ++k) {
     const auto& e = (*all)[k];
     auto s = ByteStream::open(e.path, Encoding::kRaw, e.slice.pixelOffset);
@@ -377,6 +380,7 @@ Result<Volume> readDicomSeries(const std::string& folder, const std::string& ser
     auto r = s->readExact(dst, "pixel data");
     if (!r) return std::unexpected(r.error());
     toNativeEndian(dst, bytesPerVoxel(type), e.slice.endian);
+    progress.step("slices");
   }
   vol->setWorldFromVoxel(*world);
   vol->setPatientOriented(true);  // ImageOrientationPatient/ImagePositionPatient (LPS)

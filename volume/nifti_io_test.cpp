@@ -2,6 +2,7 @@
 // .nii.gz, and malformed headers refused.
 #include "volume/nifti_io.h"
 
+#include <array>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -81,6 +82,26 @@ TEST(Nifti, SlopeInterceptAndGzip) {
   ASSERT_TRUE(v) << v.error().str();
   EXPECT_EQ(v->valueAt(0, 0, 0), -41);
   EXPECT_EQ(v->valueAt(2, 1, 1), 179);
+}
+
+TEST(Nifti, LargeGzipReadsInPiecesExactly) {
+  // A read of several MiB goes in pieces (for its progress line): every voxel lands where
+  // one read would put it, and a stream cut short is still refused as before.
+  NiftiSpec s;
+  s.dims[0] = 256;
+  s.dims[1] = 128;
+  s.dims[2] = 81;  // 5.06 MiB of int16: not a whole number of pieces
+  const int n = 256 * 128 * 81;
+  const std::string bytes = niftiBytes(s, n);
+  auto v = readBytes("big.nii.gz", gzipped(bytes));
+  ASSERT_TRUE(v) << v.error().str();
+  for (int i : {0, 1, (1 << 19) - 1, 1 << 19, n / 2, n - 1}) {
+    const auto [x, y, z] = std::array{i % 256, (i / 256) % 128, i / (256 * 128)};
+    EXPECT_EQ(v->valueAt(x, y, z), static_cast<std::int16_t>(10 * i - 20)) << i;
+  }
+  auto cut = readBytes("cut.nii", bytes.substr(0, bytes.size() - 1000));
+  ASSERT_FALSE(cut);
+  EXPECT_NE(cut.error().str().find("cut.nii"), std::string::npos) << cut.error().str();
 }
 
 TEST(Nifti, QformQuaternionGivesRotation) {

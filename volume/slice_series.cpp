@@ -11,6 +11,7 @@
 #include <regex>
 
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/header_fields.h"
 #include "volume/raw_io.h"
 #include "volume/volume_geometry.h"
@@ -121,11 +122,14 @@ Result<Volume> readSliceFiles(const std::vector<std::string>& files, std::int64_
   auto vol = Volume::allocate({nx, ny, static_cast<std::int64_t>(files.size())}, type, what);
   if (!vol) return vol;
   const std::size_t sliceBytes = static_cast<std::size_t>(nx * ny) * bytesPerVoxel(type);
+  Progress progress("read " + what, static_cast<int>(files.size()), loadProgress());
+  progress.showAfter(1.0);  // a long series (or a slow disk) only
   for (std::size_t k = 0; k < files.size(); ++k) {
     auto dst = vol->bytes().subspan(k * sliceBytes, sliceBytes);
     auto r = checkDataSize(files[k], 0, Encoding::kRaw, sliceBytes);
     if (r) r = readVoxelData(files[k], 0, Encoding::kRaw, endian, bytesPerVoxel(type), dst);
     if (!r) return std::unexpected(r.error());
+    progress.step("slices");
   }
   return vol;
 }

@@ -29,6 +29,7 @@
 #include "viewer/stereo_options.h"
 #include "viewer/trial_stimulus.h"
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 #include "volume/volume_io.h"
 
 namespace dc::study::cli {
@@ -56,6 +57,7 @@ const char* stopName() {
 }
 
 int runStudy(const RunOpts& o) {
+  setLoadProgress(!o.quiet);
   // From the start Ctrl+C and SIGTERM stop cleanly: before the session is opened nothing is
   // recorded; after it, the session ends after its last committed trial. (Installed later, a
   // signal during a long data check killed the process with no word.)

@@ -77,6 +77,7 @@ Result<WindowChoice> parseWindow(const std::string& text, RadiographMode mode) {
 }
 
 int runDrr(const DrrOpts& o) {
+  setLoadProgress(!o.quiet);
   auto vol = openSource(o.source, o.sourceGeometry);
   if (!vol) return report(vol.error());
   if (auto ok = requireFiniteVoxel(*vol, o.source); !ok) return report(ok.error());

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "volume/base/format.h"
@@ -32,11 +33,24 @@ std::string Progress::duration(double seconds) {
   return strf("%lld h %02lld min", s / 3600, (s % 3600) / 60);
 }
 
+namespace {
+std::atomic<bool> gLoadProgress{true};
+}  // namespace
+
+void setLoadProgress(bool enabled) {
+  gLoadProgress = enabled;
+}
+
+bool loadProgress() {
+  return gLoadProgress;
+}
+
 void Progress::step(std::string_view what) {
   ++done_;
   if (!enabled_ || !out_) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (elapsed < showAfterS_) return;
   // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "literal" + std::string.
   std::string line = strf("%s: %d", task_.c_str(), done_);
   if (total_ > 0) line += strf("/%d", total_);

@@ -26,6 +26,9 @@ class Progress {
   void step(std::string_view what);
   // Ends an in-place line (called by the destructor too).
   void finish();
+  // Prints nothing until `seconds` have passed since the start: work that ends sooner stays
+  // silent (a volume read that takes 0.2 s), longer work shows every step from then on.
+  void showAfter(double seconds) { showAfterS_ = seconds; }
   [[nodiscard]] int done() const { return done_; }
 
   // "0.8 s", "42 s", "3 min 20 s", "1 h 05 min".
@@ -37,6 +40,12 @@ class Progress {
   bool enabled_ = true, terminal_ = false, open_ = false;
   std::FILE* out_ = nullptr;
   std::chrono::steady_clock::time_point start_;
+  double showAfterS_ = 0;
 };
+
+// Whether reading a volume shows progress for reads long enough to need it (default on; the
+// commands' --quiet turns it off for the process). Read by the format readers.
+void setLoadProgress(bool enabled);
+[[nodiscard]] bool loadProgress();
 
 }  // namespace dc

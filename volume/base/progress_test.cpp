@@ -62,6 +62,33 @@ TEST(Progress, DisabledWritesNothingButCounts) {
   std::fclose(f);
 }
 
+TEST(Progress, ShowAfterKeepsQuickWorkSilent) {
+  // Steps before the delay are counted but not written; once it has passed each step is, with
+  // its true count.
+  std::FILE* f = std::tmpfile();
+  {
+    Progress p("read a.nii", 3, true, f, false);
+    p.showAfter(3600);
+    p.step("MiB");
+    p.showAfter(0);
+    p.step("MiB");
+  }
+  const std::string s = written(f);
+  std::fclose(f);
+  EXPECT_EQ(s.find("1/3"), std::string::npos) << s;
+  EXPECT_NE(s.find("read a.nii: 2/3 MiB ("), std::string::npos) << s;
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1) << s;
+}
+
+TEST(Progress, LoadProgressIsOneProcessWideSwitch) {
+  // The readers' switch is on by default; --quiet turns it off and it can be turned back on.
+  EXPECT_TRUE(loadProgress());
+  setLoadProgress(false);
+  EXPECT_FALSE(loadProgress());
+  setLoadProgress(true);
+  EXPECT_TRUE(loadProgress());
+}
+
 TEST(Progress, DurationsReadNaturally) {
   // Durations print as seconds, minutes or hours, and a non-finite one as "?".
   EXPECT_EQ(Progress::duration(0.84), "0.8 s");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "volume/base/format.h"
+#include "volume/base/progress.h"
 
 namespace dc::study::cli {
 
@@ -22,6 +23,7 @@ void registerBenches(Registry& r) {
   // Accepted after the bench's name too (depthcue bench raycast --quiet).
   bench.fallthrough();
   bench.add_flag("--quiet", gQuiet, "no progress lines on stderr");
+  bench.parse_complete_callback([] { setLoadProgress(!gQuiet); });  // volume reads too
   bench::registerRaycast(bench, r.selected);
   bench::registerRender(bench, r.selected);
   bench::registerStereo(bench, r.selected);
