@@ -86,6 +86,19 @@ TEST(StudyWindow, HumanSessionInTheViewerWindow) {
   }
   EXPECT_EQ(xray, 2);
   EXPECT_EQ(volume, 2);
+  // The volume's stereo trial stores the eye separation its pair was made with and the
+  // renderer; motion alone has no pair, and X-ray pairs are shown as they are.
+  for (const TrialRecord& t : *rows) {
+    const bool pair = t.system == "volume" && t.cue == "stereo";
+    EXPECT_EQ(t.eyeSeparationMm.has_value(), pair) << t.system << " " << t.cue;
+    if (pair && t.eyeSeparationMm) {
+      // A 128 px image on a 520 mm, 1920 px screen is 35 mm wide: the budget's separation for
+      // so shallow a scene is hyperstereo (metres), still a finite positive number.
+      EXPECT_GT(*t.eyeSeparationMm, 1.0);
+      EXPECT_LT(*t.eyeSeparationMm, 1e4);
+    }
+    EXPECT_EQ(t.renderer, t.system == "volume" ? "raycast" : "") << t.system;
+  }
   // Every condition was made before the first trial: each trial's stimulus followed its turn
   // within a second (stored per trial).
   auto waits = store->database().queryText(

@@ -101,6 +101,7 @@ class VolumeLoopScene final : public LoopScene {
   OutputMode mode() const override { return s_.params().mode; }
   OutputMode shownMode() const override { return s_.effectiveMode(); }
   Cue cue() const override { return s_.params().cue; }
+  std::optional<double> eyeSeparationMm() const override { return s_.eyeSeparationMm(); }
   glm::ivec2 eyeSize() const override { return {s_.viewport().widthPx, s_.viewport().heightPx}; }
   void setMode(OutputMode m) override { s_.setMode(m); }
   Result<void> setCue(Cue c) override {

@@ -52,6 +52,9 @@ class LoopScene {
   [[nodiscard]] virtual OutputMode mode() const = 0;       // as asked
   [[nodiscard]] virtual OutputMode shownMode() const = 0;  // motion-only: one eye
   [[nodiscard]] virtual Cue cue() const = 0;
+  // The virtual eye separation (mm) the stereo eyes are made with, one value for every frame;
+  // none where the scene makes no stereo pair (motion-only, X-ray images shown as they are).
+  [[nodiscard]] virtual std::optional<double> eyeSeparationMm() const { return std::nullopt; }
   [[nodiscard]] virtual glm::ivec2 eyeSize() const = 0;
   virtual void setMode(OutputMode m) = 0;
   [[nodiscard]] virtual Result<void> setCue(Cue c) = 0;

@@ -66,6 +66,7 @@ Result<StereoRig> StereoRig::create(const StereoRigParams& p) {
   }
   if (p.eyeSeparationMm) {
     rig.t_ = *p.eyeSeparationMm;
+    rig.fallback_ = p.separationIsFallback;
     if (!(rig.t_ >= 0) || !std::isfinite(rig.t_)) {
       return badUsage(strf("eye separation must be a number >= 0 (got %g)", rig.t_));
     }

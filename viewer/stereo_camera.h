@@ -34,6 +34,7 @@ struct StereoRigParams {
   double viewingDistanceMm = 600;
   CameraModel model = CameraModel::kOffAxis;
   std::optional<double> eyeSeparationMm;  // given; otherwise from the budget (eq. 21)
+  bool separationIsFallback = false;      // a given separation came from the 0.028·d rule
   double budgetDeg = kDefaultParallaxBudgetDeg;
   glm::dmat4 displayFromWorld{1.0};  // where the scene sits in display space (mm)
   std::array<glm::dvec3, 2> sceneBoundsWorld{glm::dvec3(0), glm::dvec3(0)};

@@ -794,6 +794,10 @@ Result<const ReferenceRenderer*> TrialView::Impl::reference(const TrialViewParam
   return references.back().second.get();
 }
 
+std::optional<double> TrialView::eyeSeparationMm() const {
+  return impl_->scene ? impl_->scene->eyeSeparationMm() : std::nullopt;
+}
+
 bool TrialView::hasReference() const {
   return impl_->currentTrial && impl_->currentTrial->referenceUnit;
 }

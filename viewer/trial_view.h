@@ -131,6 +131,9 @@ class TrialView {
   [[nodiscard]] Result<ScreenKey> showReference(const ScreenText& text);
   // Whether the current trial has a reference view.
   [[nodiscard]] bool hasReference() const;
+  // The current trial's virtual eye separation (LoopScene::eyeSeparationMm); none before a
+  // trial has begun.
+  [[nodiscard]] std::optional<double> eyeSeparationMm() const;
   // Drawn beside the stimulus in every frame of the trials that follow ("trial 3 of 12").
   void setLabel(const std::string& text);
   void setTitle(const std::string& title);

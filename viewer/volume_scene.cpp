@@ -51,8 +51,47 @@ Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, T
     if (auto ok = validate(p.motion); !ok) return std::unexpected(ok.error());
   }
   std::unique_ptr<VolumeScene> scene(new VolumeScene(volume, std::move(tf), p));
+  if (auto ok = scene->fixEyeSeparation(); !ok) return std::unexpected(ok.error());
   if (auto rig = scene->rigAt(0); !rig) return std::unexpected(rig.error());
   return scene;
+}
+
+Result<void> VolumeScene::fixEyeSeparation() {
+  budgetSeparationMm_.reset();
+  budgetFallback_ = false;
+  if (p_.eyeSeparationMm) return {};
+  std::vector<double> angles{0.0};
+  if (needsSequence(p_.cue)) {
+    angles = sequenceAngles(p_.motion);
+    if (angles.empty()) {  // interactive rotation: any angle may be shown
+      for (int deg = 0; deg < 360; ++deg) angles.push_back(deg);
+    }
+  }
+  // Each angle's own (rigAt derives it while budgetSeparationMm_ is unset), the least kept.
+  std::optional<double> least;
+  bool fallback = false;
+  for (double a : angles) {
+    auto rig = rigAt(a);
+    if (!rig) return std::unexpected(rig.error());
+    if (!least || rig->eyeSeparationMm() < *least) {
+      least = rig->eyeSeparationMm();
+      fallback = rig->usedFallbackSeparation();
+    }
+  }
+  budgetSeparationMm_ = least;
+  budgetFallback_ = fallback;
+  return {};
+}
+
+void VolumeScene::setCue(Cue c) {
+  p_.cue = c;
+  if (!fixEyeSeparation()) budgetSeparationMm_.reset();  // each angle's own, as rigAt finds it
+}
+
+std::optional<double> VolumeScene::eyeSeparationMm() const {
+  if (!needsSecondEye(p_.cue)) return std::nullopt;
+  if (p_.eyeSeparationMm) return p_.eyeSeparationMm;
+  return budgetSeparationMm_;
 }
 
 Result<StereoRig> VolumeScene::rigAt(double spinDeg) const {
@@ -60,7 +99,8 @@ Result<StereoRig> VolumeScene::rigAt(double spinDeg) const {
   r.viewport = viewport_;
   r.viewingDistanceMm = p_.display.viewingDistanceMm;
   r.model = p_.model;
-  r.eyeSeparationMm = p_.eyeSeparationMm;
+  r.eyeSeparationMm = p_.eyeSeparationMm ? p_.eyeSeparationMm : budgetSeparationMm_;
+  r.separationIsFallback = !p_.eyeSeparationMm && budgetFallback_;
   r.budgetDeg = p_.budgetDeg;
   r.sceneBoundsWorld = volume_.worldBounds();
   r.displayFromWorld = fitSceneToDisplay(r.sceneBoundsWorld, viewport_, p_.azimuthDeg,

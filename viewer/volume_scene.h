@@ -95,7 +95,12 @@ class VolumeScene {
 
   [[nodiscard]] const VolumeSceneParams& params() const { return p_; }
   void setMode(OutputMode m) { p_.mode = m; }
-  void setCue(Cue c) { p_.cue = c; }
+  // Changing the cue changes the angles the eye separation must suit (fixEyeSeparation).
+  void setCue(Cue c);
+  // The virtual eye separation of every frame's stereo rig: given, or the budget's (eq. 21) at
+  // the least favourable angle of the motion sequence, so the eyes keep one separation while
+  // the volume rocks; none when the cue shows one eye.
+  [[nodiscard]] std::optional<double> eyeSeparationMm() const;
   [[nodiscard]] const EyeViewport& viewport() const { return viewport_; }
   [[nodiscard]] const EyeRenderer& renderer() const { return *renderer_; }
   [[nodiscard]] std::array<glm::dvec3, 2> boundsWorld() const { return volume_.worldBounds(); }
@@ -113,6 +118,9 @@ class VolumeScene {
   // The union of the sprites' windows in the eyes a frame shows (x0, y0, x1, y1).
   [[nodiscard]] glm::ivec4 spriteRegion(const StereoRig& rig, const Cursor3D& cursor) const;
   [[nodiscard]] Result<void> composeFrame(SceneFrame& f) const;
+  // The budget's eye separation as the smallest over the angles the cue shows (stereo: 0;
+  // a motion sequence: its angles; interactive rotation: every whole degree).
+  [[nodiscard]] Result<void> fixEyeSeparation();
   [[nodiscard]] bool follows() const;
   // The eyes a frame shows, in slot order.
   [[nodiscard]] std::vector<Eye> shownEyes() const;
@@ -125,6 +133,8 @@ class VolumeScene {
                                           volume::Image& right) const;
   const volume::Volume& volume_;
   VolumeSceneParams p_;
+  std::optional<double> budgetSeparationMm_;  // fixEyeSeparation's, when none is given
+  bool budgetFallback_ = false;               // it came from the 0.028·d rule
   EyeViewport viewport_;
   std::unique_ptr<volume::RayCaster> caster_;
   std::unique_ptr<EyeRenderer> renderer_;

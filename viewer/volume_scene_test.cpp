@@ -197,6 +197,58 @@ TEST(VolumeScene, WindowedCursorCompositeEqualsFullComposite) {
 
 // Moving the cursor with the mouse keeps its depth and puts it under the pointer; the wheel
 // moves it in depth; confirming leaves a marker.
+// The largest of |crossed| and uncrossed parallax of a rig, in degrees.
+double worstParallaxDeg(const StereoRig& rig) {
+  const ParallaxReport r = rig.parallaxReport();
+  return std::max(-r.crossedDeg, r.uncrossedDeg);
+}
+
+TEST(VolumeScene, MotionSequenceKeepsOneEyeSeparationWithinTheBudget) {
+  // With the budget's eye separation (none given), every frame of a rocking sequence of a
+  // flat volume uses one separation: the largest that keeps every frame within the budget
+  // (one angle at it). Stereo alone uses its one angle's; a given separation is kept; a cue
+  // showing one eye has none.
+  auto ph = makeBeadsPhantom({96, 64, 16}, glm::dvec3(1), {{{48, 32, 8}, 4, 1000}});
+  ASSERT_TRUE(ph);
+  VolumeSceneParams sp = sceneParams(OutputMode::kAnaglyphDubois);
+  sp.cue = Cue::kStereoMotion;
+  sp.motion.amplitudeDeg = 40;
+  sp.motion.frames = 24;
+  auto scene = VolumeScene::create(ph->volume, beadTf(), sp);
+  ASSERT_TRUE(scene) << scene.error().str();
+  const std::optional<double> t = (*scene)->eyeSeparationMm();
+  ASSERT_TRUE(t);
+  double worst = 0;
+  for (double a : sequenceAngles(sp.motion)) {
+    auto rig = (*scene)->rigAt(a);
+    ASSERT_TRUE(rig);
+    EXPECT_EQ(rig->eyeSeparationMm(), *t) << a;
+    EXPECT_FALSE(rig->parallaxReport().overBudget) << a;
+    worst = std::max(worst, worstParallaxDeg(*rig));
+  }
+  EXPECT_NEAR(worst, sp.budgetDeg, 1e-6);
+  // Face-on, the flat volume alone would allow more separation than the sequence's.
+  sp.cue = Cue::kStereo;
+  auto still = VolumeScene::create(ph->volume, beadTf(), sp);
+  ASSERT_TRUE(still);
+  auto rig0 = (*still)->rigAt(0);
+  ASSERT_TRUE(rig0);
+  EXPECT_EQ((*still)->eyeSeparationMm(), rig0->eyeSeparationMm());
+  EXPECT_NEAR(worstParallaxDeg(*rig0), sp.budgetDeg, 1e-6);
+  EXPECT_GT(*(*still)->eyeSeparationMm(), *t * 1.01);
+  // Switching the cue re-derives it.
+  (*still)->setCue(Cue::kStereoMotion);
+  EXPECT_EQ((*still)->eyeSeparationMm(), t);
+  (*still)->setCue(Cue::kMotion);
+  EXPECT_FALSE((*still)->eyeSeparationMm());
+  sp.eyeSeparationMm = 12.5;
+  sp.cue = Cue::kStereoMotion;
+  auto given = VolumeScene::create(ph->volume, beadTf(), sp);
+  ASSERT_TRUE(given);
+  EXPECT_EQ((*given)->eyeSeparationMm(), 12.5);
+  EXPECT_EQ((*given)->rigAt(sequenceAngles(sp.motion)[3])->eyeSeparationMm(), 12.5);
+}
+
 TEST(Cursor, MouseAndDepthMoves) {
   Phantom ph = bead({32, 32, 32});
   auto scene = VolumeScene::create(ph.volume, beadTf(), sceneParams(OutputMode::kSideBySideFull));

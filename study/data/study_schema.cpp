@@ -164,8 +164,31 @@ CREATE VIEW trial_results AS
   LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
 )sql";
 
-constexpr std::array<Migration, 6> kMigrations{
-    {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}}};
+// Version 7: what a volume trial's stereo image was made with. eye_separation_mm: the virtual
+// eye separation of the trial's stereo rig (from the parallax budget, or given), one value for
+// the whole motion sequence; NULL where no stereo image was made (X-ray trials, motion-only
+// cues, headless runs that draw nothing). renderer: 'raycast' (CPU ray caster, precomputed
+// frames) or 'stack' (the texture stack drawn live); NULL for X-ray trials (and volume trials
+// before version 7 were all 'raycast').
+constexpr const char* kV7 = R"sql(
+ALTER TABLE trials ADD COLUMN eye_separation_mm REAL;
+ALTER TABLE trials ADD COLUMN renderer TEXT CHECK (renderer IS NULL OR renderer IN ('raycast', 'stack'));
+UPDATE trials SET renderer = 'raycast' WHERE system = 'volume';
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+  SELECT p.participant_id, t.session_id, t.system, t.cue, t.trial_index, t.is_practice,
+         t.target_x, t.target_y, t.target_z, t.placed_x, t.placed_y, t.placed_z,
+         t.distance, t.time_s, p.source, t.completed_at,
+         t.dataset, t.feature, t.timed_out, f.frame_count, f.dropped_frames, t.target_cue,
+         t.technique, t.technique_params, s.station, t.eye_separation_mm, t.renderer
+  FROM trials t
+  JOIN sessions s ON s.session_id = t.session_id
+  JOIN participants p ON p.number = s.participant_number
+  LEFT JOIN frame_timing f ON f.session_id = t.session_id AND f.trial_index = t.trial_index;
+)sql";
+
+constexpr std::array<Migration, 7> kMigrations{
+    {{1, kV1}, {2, kV2}, {3, kV3}, {4, kV4}, {5, kV5}, {6, kV6}, {7, kV7}}};
 
 }  // namespace
 

@@ -349,14 +349,16 @@ Result<void> StudyStore::recordTrial(const TrialRecord& t, const FrameTiming& ti
   auto st = db_.prepare(
       "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature, "
       "target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, timed_out, "
-      "completed_at, target_cue, stimulus_wait_s, technique, technique_params) "
-      "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "completed_at, target_cue, stimulus_wait_s, technique, technique_params, "
+      "eye_separation_mm, renderer) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   if (!st) return std::unexpected(fail(st.error()));
   DC_DB_TRY(st->bindAll(t.sessionId, t.trialIndex, t.system, t.cue, t.isPractice ? 1 : 0, t.dataset,
                         t.feature, t.target[0], t.target[1], t.target[2], t.placed[0], t.placed[1],
                         t.placed[2], t.distance, t.timeS, t.timedOut ? 1 : 0, utcNowIso(),
                         t.targetCue, t.stimulusWaitS, t.technique));
   DC_DB_TRY(t.techniqueParams.empty() ? st->bindNull(21) : st->bind(21, t.techniqueParams));
+  DC_DB_TRY(t.eyeSeparationMm ? st->bind(22, *t.eyeSeparationMm) : st->bindNull(22));
+  DC_DB_TRY(t.renderer.empty() ? st->bindNull(23) : st->bind(23, t.renderer));
   DC_DB_TRY(st->run());
   double sum = 0.0, mx = 0.0;
   for (float v : timing.intervalsMs) {
@@ -415,6 +417,9 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
   const std::string technique =
       *version >= 5 ? "technique, technique_params" : "'plain', NULL";  // plain DVR before
   const std::string station = *version >= 6 ? "station" : "''";
+  // Volume trials before version 7 were ray-cast; no eye separation was stored.
+  const std::string made = *version >= 7 ? "eye_separation_mm, renderer"
+                                         : "NULL, CASE WHEN system = 'volume' THEN 'raycast' END";
   // Each session's display, from the protocol it ran (one parse per session).
   std::map<std::int64_t, DisplayProfile> displays;
   {
@@ -431,8 +436,8 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
       "SELECT participant_id, session_id, system, cue, trial_index, is_practice, target_x, "
       "target_y, target_z, placed_x, placed_y, placed_z, distance, time_s, source, completed_at, "
       "dataset, feature, timed_out, " +
-      targetCue + ", " + technique + ", " + station +
-      ", frame_count, dropped_frames FROM trial_results ORDER BY session_id, trial_index");
+      targetCue + ", " + technique + ", " + station + ", frame_count, dropped_frames, " + made +
+      " FROM trial_results ORDER BY session_id, trial_index");
   if (!st) return std::unexpected(fail(st.error()));
   std::vector<TrialRecord> out;
   for (;;) {
@@ -463,6 +468,8 @@ Result<std::vector<TrialRecord>> StudyStore::trialResults() {
     r.station = st->getText(22);
     if (!st->isNull(23)) r.frameCount = static_cast<int>(st->getInt64(23));
     if (!st->isNull(24)) r.droppedFrames = static_cast<int>(st->getInt64(24));
+    if (!st->isNull(25)) r.eyeSeparationMm = st->getDouble(25);
+    r.renderer = st->isNull(26) ? "" : st->getText(26);
     auto d = displays.find(r.sessionId);
     if (d != displays.end()) {
       r.screenWidthMm = d->second.screenWidthMm;

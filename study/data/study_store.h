@@ -16,7 +16,7 @@
 
 namespace dc::study {
 
-inline constexpr int kStudySchemaVersion = 6;
+inline constexpr int kStudySchemaVersion = 7;
 
 struct StoreOptions {
   bool readOnly = false;                     // analysis opens the database read-only

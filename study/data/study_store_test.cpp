@@ -223,7 +223,7 @@ TEST(StudyStore, MigratesVersionFiveToStationsAndProtocolHashes) {
   }
   auto s = StudyStore::open(path);
   ASSERT_TRUE(s) << s.error().str();
-  EXPECT_EQ(s->schemaVersion().value(), 6);
+  EXPECT_EQ(s->schemaVersion().value(), kStudySchemaVersion);
   EXPECT_EQ(s->integrityCheck().value(), "ok");
   EXPECT_FALSE(s->database().queryText("PRAGMA foreign_key_check").value().has_value());
   auto old = s->findSession("old");
@@ -253,6 +253,49 @@ TEST(StudyStore, MigratesVersionFiveToStationsAndProtocolHashes) {
   ASSERT_TRUE(back && *back);
   EXPECT_EQ((*back)->station, "lab-2");
   EXPECT_EQ((*back)->protocolHash, "hash");
+}
+
+TEST(StudyStore, MigratesVersionSixToEyeSeparationAndRenderer) {
+  // Version 7 stores each trial's eye separation and renderer: version-6 volume trials read
+  // back as ray-cast with no separation, X-ray trials with neither; new trials keep theirs, and
+  // an unknown renderer is refused.
+  const std::string path = freshPath("v6-renderer");
+  {
+    auto d = db::Database::open(path, db::OpenMode::kReadWriteCreate);
+    ASSERT_TRUE(d);
+    for (int i = 0; i < 6; ++i) ASSERT_TRUE(d->exec(studyMigrations()[i].sql));
+    ASSERT_TRUE(d->exec("UPDATE schema_version SET version = 6"));
+    ASSERT_TRUE(d->exec(
+        "INSERT INTO participants VALUES (1, 'old', 'human', 't', '');"
+        "INSERT INTO sessions (participant_number, protocol_name, protocol_digest, protocol_text,"
+        " plan, observer, started_at) VALUES (1, 'p', 'd', '{}', '{}', 'viewer', 't');"
+        "INSERT INTO trials (session_id, trial_index, system, cue, is_practice, dataset, feature,"
+        " target_x, target_y, target_z, placed_x, placed_y, placed_z, distance, time_s,"
+        " timed_out, completed_at) VALUES (1, 0, 'volume', 'stereo', 0, 'head', 'bead1', 0.1,"
+        " 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, 30.0, 0, 't'), (1, 1, 'xray', 'stereo', 0, 'head',"
+        " 'bead1', 0.1, 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, 30.0, 0, 't')"));
+  }
+  auto s = StudyStore::open(path);
+  ASSERT_TRUE(s) << s.error().str();
+  EXPECT_EQ(s->schemaVersion().value(), kStudySchemaVersion);
+  EXPECT_EQ(s->integrityCheck().value(), "ok");
+  TrialRecord live = trial(1, 2);  // volume
+  live.renderer = "stack";
+  live.eyeSeparationMm = 41.25;
+  ASSERT_TRUE(s->recordTrial(live, timing(2)));
+  auto rows = s->trialResults();
+  ASSERT_TRUE(rows) << rows.error().str();
+  ASSERT_EQ(rows->size(), 3u);
+  EXPECT_EQ((*rows)[0].renderer, "raycast");
+  EXPECT_FALSE((*rows)[0].eyeSeparationMm);
+  EXPECT_EQ((*rows)[1].renderer, "");
+  EXPECT_FALSE((*rows)[1].eyeSeparationMm);
+  EXPECT_EQ((*rows)[2].renderer, "stack");
+  ASSERT_TRUE((*rows)[2].eyeSeparationMm);
+  EXPECT_EQ(*(*rows)[2].eyeSeparationMm, 41.25);
+  TrialRecord odd = trial(1, 4);
+  odd.renderer = "photon";
+  EXPECT_FALSE(s->recordTrial(odd, timing(2)));
 }
 
 TEST(StudyStore, RefusesANewerSchema) {

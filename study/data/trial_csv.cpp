@@ -11,7 +11,7 @@ namespace {
 
 // The first 19 as before schema 6; later columns are appended so readers by position keep
 // working.
-constexpr std::array<std::string_view, 29> kColumns{"participant_id",
+constexpr std::array<std::string_view, 31> kColumns{"participant_id",
                                                     "session_id",
                                                     "system",
                                                     "cue",
@@ -39,7 +39,9 @@ constexpr std::array<std::string_view, 29> kColumns{"participant_id",
                                                     "viewing_distance_mm",
                                                     "parallax_budget_deg",
                                                     "stereo_output",
-                                                    "station"};
+                                                    "station",
+                                                    "eye_separation_mm",
+                                                    "renderer"};
 
 // Shortest text that reads back to the same double.
 std::string number(double v) {
@@ -84,7 +86,9 @@ void writeTrialCsv(std::ostream& out, std::span<const TrialRecord> trials) {
         << (t.droppedFrames ? std::to_string(*t.droppedFrames) : "") << ','
         << number(t.screenWidthMm) << ',' << number(t.viewingDistanceMm) << ','
         << number(t.parallaxBudgetDeg) << ',' << csvField(t.stereoOutput) << ','
-        << csvField(t.station) << "\n";
+        << csvField(t.station) << ','
+        << (t.eyeSeparationMm ? number(*t.eyeSeparationMm) : std::string()) << ','
+        << csvField(t.renderer) << "\n";
   }
 }
 

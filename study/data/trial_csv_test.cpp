@@ -47,6 +47,8 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   t.parallaxBudgetDeg = 1.5;
   t.stereoOutput = "anaglyph";
   t.station = "north";
+  t.eyeSeparationMm = 63.5;
+  t.renderer = "raycast";
   std::ostringstream out;
   const TrialRecord rows[] = {t};
   writeTrialCsv(out, rows);
@@ -54,13 +56,13 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   const auto nl = s.find('\n');
   const std::string header = s.substr(0, nl);
   EXPECT_EQ(header.rfind("participant_id,session_id,system,cue,trial_index,is_practice,", 0), 0u);
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 28);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 30);
   // The columns of before schema 6 keep their places; the rest an analysis needs follow.
   EXPECT_NE(header.find(",completed_at,target_cue,technique,technique_params,"), std::string::npos)
       << header;
   EXPECT_TRUE(header.ends_with(
       ",technique_params,dataset,feature,timed_out,frame_count,dropped_frames,screen_width_mm,"
-      "viewing_distance_mm,parallax_budget_deg,stereo_output,station"))
+      "viewing_distance_mm,parallax_budget_deg,stereo_output,station,eye_separation_mm,renderer"))
       << header;
   const std::string row = s.substr(nl + 1);
   EXPECT_EQ(row.rfind("\"O'Neil, \"\"J\"\"\",3,xray,stereo_motion,5,1,", 0), 0u) << row;
@@ -70,15 +72,19 @@ TEST(TrialCsv, RowsMatchTheHeader) {
   EXPECT_EQ(std::stod(row.substr(row.find(",0.1234") + 1)), t.distance);
   EXPECT_TRUE(row.ends_with(
       ",2026-12-12T10:00:00.000Z,highlight,region,\"{\"\"r0\"\":0.25,\"\"a0\"\":0.25}\","
-      "head,nasion,1,120,2,520,700,1.5,anaglyph,north\n"))
+      "head,nasion,1,120,2,520,700,1.5,anaglyph,north,63.5,raycast\n"))
       << row;
   // A trial without frame timing leaves its frame columns empty, not 0.
   t.frameCount.reset();
   t.droppedFrames.reset();
+  // ... and one without a stereo image (or an X-ray one) its eye separation and renderer.
+  t.eyeSeparationMm.reset();
+  t.renderer.clear();
   std::ostringstream none;
   const TrialRecord bare[] = {t};
   writeTrialCsv(none, bare);
   EXPECT_NE(none.str().find(",nasion,1,,,520,"), std::string::npos) << none.str();
+  EXPECT_TRUE(none.str().ends_with(",anaglyph,north,,\n")) << none.str();
 }
 
 }  // namespace

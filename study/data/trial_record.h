@@ -28,7 +28,11 @@ struct TrialRecord {
   std::string targetCue = "text";       // "highlight" | "text" | "none" (stored before target cues)
   std::string technique = "plain";      // the volume technique ("plain" before schema 5)
   std::string techniqueParams;          // its parameters as JSON; empty for plain
-  std::string station;                  // the session's station; read back ("" where unnamed)
+  std::string renderer = "raycast";     // the volume renderer used ("raycast" | "stack"; "" X-ray)
+  // The stereo rig's virtual eye separation (one value for a whole motion sequence); none
+  // where no stereo image was made (X-ray, motion-only, a presenter that draws nothing).
+  std::optional<double> eyeSeparationMm;
+  std::string station;  // the session's station; read back ("" where unnamed)
   std::optional<int> frameCount, droppedFrames;  // read back; none without frame timing
   // Read back from the session's protocol: the display the trial was shown on.
   double screenWidthMm = 0, viewingDistanceMm = 0, parallaxBudgetDeg = 0;

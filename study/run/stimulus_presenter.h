@@ -74,6 +74,9 @@ class StimulusPresenter {
   // How long the last beginTrial kept the participant waiting for the stimulus (a screen's
   // prompt not counted); none where no person waits (headless, simulated).
   [[nodiscard]] virtual std::optional<double> lastStimulusWaitS() const { return std::nullopt; }
+  // The virtual eye separation (mm) of the last trial's stereo images; none where no stereo
+  // image was made (X-ray pairs, motion-only cues, presenters that draw nothing).
+  [[nodiscard]] virtual std::optional<double> lastEyeSeparationMm() const { return std::nullopt; }
 };
 
 }  // namespace dc::study

@@ -43,11 +43,12 @@ TEST(StudyExport, WritesAllFiles) {
   auto csv = readCsv((dir / "trials.csv").string());
   ASSERT_TRUE(csv) << csv.error().str();
   EXPECT_EQ(csv->rows(), trials.size());
-  EXPECT_EQ(csv->header().size(), 29u);
+  EXPECT_EQ(csv->header().size(), 31u);
   EXPECT_EQ(csv->header()[16], "target_cue");
   EXPECT_EQ(csv->header()[18], "technique_params");
   EXPECT_EQ(csv->header()[19], "dataset");
-  EXPECT_EQ(csv->header().back(), "station");
+  EXPECT_EQ(csv->header()[28], "station");
+  EXPECT_EQ(csv->header().back(), "renderer");
   auto j = nlohmann::json::parse(slurp(dir / "anova.json"));
   ASSERT_EQ(j["anovas"].size(), 4u);
   EXPECT_EQ(j["anovas"][0]["anova"]["df_between"], 2.0);

@@ -165,8 +165,11 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
     if (r.system == "volume") {
       r.technique = std::string(toName(kVolumeTechniqueNames, stim.system.volume.technique.name));
       r.techniqueParams = stim.system.volume.technique.paramsJson();
+    } else {
+      r.renderer.clear();  // X-ray images are shown as they are
     }
     r.stimulusWaitS = presenter.lastStimulusWaitS();
+    r.eyeSeparationMm = presenter.lastEyeSeparationMm();
     // Committed before the next trial is shown; on failure nothing more is shown.
     if (auto saved = store.recordTrial(r, outcome->timing); !saved) {
       Error e = saved.error();
