@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "volume/base/format.h"
+#include "volume/pixel_window.h"
 #include "volume/tf_table.h"
 
 namespace dc::volume {
@@ -210,22 +211,41 @@ Result<VisibilityResult> VisibilityGuided::render(const Camera& camera,
 }
 
 Result<VisibilityResult> VisibilityGuided::render(const Camera& camera, const RenderSettings& s,
-                                                  const Image& plain) const {
+                                                  const Image& plain,
+                                                  const std::vector<float>* fixedFactors) const {
   if (s.mode != CompositeMode::kDvr)
     return badUsage("--technique visibility renders with --mode dvr only");
+  if (fixedFactors &&
+      (p_.scope != HistogramScope::kRoi || static_cast<int>(fixedFactors->size()) != bins_.count))
+    return badUsage(
+        strf("fixed visibility factors need the ROI-wide histogram and %d bins", bins_.count));
   if (plain.width != camera.width || plain.height != camera.height || plain.channels != 4)
     return badUsage("the plain image does not match the camera");
   const Volume& vol = caster_->volume();
   VisibilityResult res;
   res.bins = bins_;
   Rays rays;
-  rays.width = camera.width;
   rays.bins = bins_.count;
   const auto fp = mask_.footprint(vol, camera);
-  rays.slotOf.assign(fp.size(), -1);
+  // Only the footprint's bounding window is cast again (the same rays through the same pixel
+  // centres): the plain image stands for every other pixel.
+  glm::ivec2 lo(camera.width, camera.height), hi(0, 0);
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x)
+      if (fp[static_cast<std::size_t>(y) * camera.width + x]) {
+        lo = glm::min(lo, glm::ivec2(x, y));
+        hi = glm::max(hi, glm::ivec2(x + 1, y + 1));
+      }
+  if (hi.x <= lo.x) lo = hi = glm::ivec2(0);
+  const glm::ivec2 size = glm::max(hi - lo, glm::ivec2(1));
+  const Camera window = cropCamera(camera, lo, size);
+  rays.width = size.x;
+  rays.slotOf.assign(static_cast<std::size_t>(size.x) * size.y, -1);
   int slots = 0;
-  for (std::size_t i = 0; i < fp.size(); ++i)
-    if (fp[i]) rays.slotOf[i] = slots++;
+  for (int y = lo.y; y < hi.y; ++y)
+    for (int x = lo.x; x < hi.x; ++x)
+      if (fp[static_cast<std::size_t>(y) * camera.width + x])
+        rays.slotOf[static_cast<std::size_t>(y - lo.y) * size.x + (x - lo.x)] = slots++;
   res.footprintPixels = slots;
   rays.kRoi.assign(slots, -1);
   rays.label.assign(slots, 0);
@@ -235,8 +255,10 @@ Result<VisibilityResult> VisibilityGuided::render(const Camera& camera, const Re
   rays.roiFactor.assign(rays.bins, 1.0f);
 
   RenderStats st;
-  if (auto im = caster_->render(camera, s, footprintHooks(rays), &st); !im)
-    return std::unexpected(im.error());
+  if (slots > 0) {
+    if (auto im = caster_->render(window, s, footprintHooks(rays), &st); !im)
+      return std::unexpected(im.error());
+  }
   std::vector<int> roi;  // the slots whose ray meets the ROI
   for (int i = 0; i < slots; ++i)
     if (rays.kRoi[i] >= 0) roi.push_back(i);
@@ -258,9 +280,10 @@ Result<VisibilityResult> VisibilityGuided::render(const Camera& camera, const Re
     return n > 0 ? sum / n : 1.0;
   };
   res.iterations.push_back({meanT(), 1.0, st.milliseconds, st.cpuMilliseconds, st.samples});
+  const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
   if (roi.empty()) {
     res.image = plain;
-    res.visibilityMap.assign(rays.slotOf.size(), -1.0f);
+    res.visibilityMap.assign(pixels, -1.0f);
     return res;
   }
 
@@ -269,7 +292,7 @@ Result<VisibilityResult> VisibilityGuided::render(const Camera& camera, const Re
     std::fill(rays.t.begin(), rays.t.end(), -1.0f);
     std::fill(rays.hist.begin(), rays.hist.end(), 0.0f);
     RenderStats ps;
-    auto im = caster_->render(camera, s, iterationHooks(rays, s), &ps);
+    auto im = caster_->render(window, s, iterationHooks(rays, s), &ps);
     if (!im) return std::unexpected(im.error());
     current = std::move(*im);
     res.iterations.push_back(
@@ -277,7 +300,13 @@ Result<VisibilityResult> VisibilityGuided::render(const Camera& camera, const Re
     return {};
   };
   double v = res.iterations[0].visibility;
-  for (int j = 0;; ++j) {
+  if (fixedFactors) {
+    rays.roiFactor = *fixedFactors;
+    if (auto ok = pass(); !ok) return std::unexpected(ok.error());
+    v = res.iterations.back().visibility;
+    res.reached = v >= p_.visibility;
+  }
+  for (int j = 0; !fixedFactors; ++j) {
     res.reached = v >= p_.visibility;
     if (res.reached || j == p_.iterations) break;
     // eq. 5 with the histogram of the last pass, normalised to sum 1 (each bin's share of the
@@ -334,19 +363,22 @@ Result<VisibilityResult> VisibilityGuided::render(const Camera& camera, const Re
   }
   res.image = plain;
   res.roiFactors = rays.roiFactor;
-  res.visibilityMap.assign(rays.slotOf.size(), -1.0f);
+  res.visibilityMap.assign(pixels, -1.0f);
   double kept = 0;
   std::int64_t keptRays = 0;
-  for (std::size_t px = 0; px < rays.slotOf.size(); ++px) {
-    const int i = rays.slotOf[px];
+  for (std::size_t w = 0; w < rays.slotOf.size(); ++w) {
+    const int i = rays.slotOf[w];
     if (i < 0 || rays.kRoi[i] < 0) continue;
+    const std::size_t px =
+        static_cast<std::size_t>(lo.y + static_cast<int>(w) / size.x) * camera.width + lo.x +
+        static_cast<int>(w) % size.x;
     res.visibilityMap[px] = rays.t[i];
     const int l = rays.label[i];
     if (l > 0 && res.parts[l - 1].discarded) continue;
     kept += rays.t[i];
     ++keptRays;
     if (!current) continue;
-    for (int c = 0; c < 4; ++c) res.image.pixels[px * 4 + c] = current->pixels[px * 4 + c];
+    for (int c = 0; c < 4; ++c) res.image.pixels[px * 4 + c] = current->pixels[w * 4 + c];
   }
   res.finalVisibility = keptRays > 0 ? kept / static_cast<double>(keptRays) : 0.0;
   return res;

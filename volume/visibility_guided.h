@@ -97,8 +97,12 @@ class VisibilityGuided {
 
   // The technique's image for one camera (DVR only), reusing `plain` (the caster's render at
   // these settings without hooks) outside the ROI's rays.
-  [[nodiscard]] Result<VisibilityResult> render(const Camera& camera, const RenderSettings& s,
-                                                const Image& plain) const;
+  // fixedFactors (ROI-wide scope, bins entries): no iteration; the samples in front of the ROI
+  // are modulated by these cumulative (1 − VH)^e factors (another view's roiFactors) in one
+  // pass, so several views share one modulated transfer function.
+  [[nodiscard]] Result<VisibilityResult> render(
+      const Camera& camera, const RenderSettings& s, const Image& plain,
+      const std::vector<float>* fixedFactors = nullptr) const;
   // The same, rendering the plain image first.
   [[nodiscard]] Result<VisibilityResult> render(const Camera& camera,
                                                 const RenderSettings& s) const;

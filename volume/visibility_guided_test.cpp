@@ -3,6 +3,7 @@
 // issue's edge cases.
 #include "volume/visibility_guided.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -380,6 +381,47 @@ TEST(VisibilityGuided, ParameterRanges) {
   q = p;
   q.window.ramp = -1;
   refused(q, "--window");
+}
+
+}  // namespace
+}  // namespace dc::volume
+
+namespace dc::volume {
+namespace {
+
+TEST(VisibilityGuided, FixedFactorsReproduceTheIteratedImageInOnePass) {
+  // Rendering with another render's cumulative factors takes one pass and gives its image; the
+  // per-ray scope or a wrong bin count is refused.
+  const Scene sc;
+  const TransferFunction tf = headTf(0.6);
+  const RayCaster caster(sc.head, tf, 2);
+  VisibilityParams p = petParams(1.0);  // never reached: every iteration runs
+  p.iterations = 2;
+  auto vg = VisibilityGuided::make(caster, &*sc.pair, petTf(), p);
+  ASSERT_TRUE(vg) << vg.error().str();
+  const Camera cam = frontCamera(sc.head);
+  auto plain = caster.render(cam, settings());
+  ASSERT_TRUE(plain);
+  auto iterated = vg->render(cam, settings(), *plain);
+  ASSERT_TRUE(iterated) << iterated.error().str();
+  ASSERT_EQ(iterated->iterationsRun(), 2);
+  auto fixed = vg->render(cam, settings(), *plain, &iterated->roiFactors);
+  ASSERT_TRUE(fixed) << fixed.error().str();
+  EXPECT_EQ(fixed->iterationsRun(), 1);
+  EXPECT_EQ(fixed->roiFactors, iterated->roiFactors);
+  EXPECT_NEAR(fixed->finalVisibility, iterated->finalVisibility, 1e-6);
+  double maxDiff = 0;
+  for (std::size_t i = 0; i < fixed->image.pixels.size(); ++i)
+    maxDiff = std::max(
+        maxDiff, static_cast<double>(std::abs(fixed->image.pixels[i] - iterated->image.pixels[i])));
+  EXPECT_LT(maxDiff, 1e-6);
+  const std::vector<float> wrong(3, 1.0f);
+  EXPECT_FALSE(vg->render(cam, settings(), *plain, &wrong));
+  VisibilityParams ray = p;
+  ray.scope = HistogramScope::kRay;
+  auto perRay = VisibilityGuided::make(caster, &*sc.pair, petTf(), ray);
+  ASSERT_TRUE(perRay);
+  EXPECT_FALSE(perRay->render(cam, settings(), *plain, &iterated->roiFactors));
 }
 
 }  // namespace
