@@ -20,7 +20,9 @@ SampleHooks EyeRenderer::hooksFor(const Camera& camera) const {
 }
 
 Result<Image> EyeRenderer::render(const Camera& camera) const {
-  return caster_.render(camera, settings_, hooksFor(camera));
+  auto image = caster_.render(camera, settings_, hooksFor(camera));
+  if (!image || !imageTechnique_) return image;
+  return imageTechnique_(camera, *image);
 }
 
 namespace {
@@ -85,8 +87,13 @@ Result<EyeImage> EyeRenderer::renderWithDepth(const Camera& camera, int depthSca
     auto depth = depthPass(caster_, settings_, camera, &out.rgba, hooksFor(camera));
     if (!depth) return std::unexpected(depth.error());
     out.depth = std::move(*depth);
+    if (imageTechnique_) {
+      auto image = imageTechnique_(camera, out.rgba);
+      if (!image) return std::unexpected(image.error());
+      out.rgba = std::move(*image);
+    }
   } else {
-    auto image = caster_.render(camera, settings_, hooksFor(camera));
+    auto image = render(camera);
     if (!image) return std::unexpected(image.error());
     out.rgba = std::move(*image);
     Camera coarse = camera;

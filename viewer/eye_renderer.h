@@ -57,6 +57,11 @@ class EyeRenderer {
   // (every eye, depth pass and front layer), so the region's axis follows that camera's eye.
   using TechniqueHooks = std::function<void(const volume::Camera&, volume::SampleHooks&)>;
   void setTechnique(TechniqueHooks technique) { technique_ = std::move(technique); }
+  // A technique that remakes a camera's whole colour image from its plain render (seed 003's
+  // visibility guidance): applied to every eye image render and renderWithDepth make.
+  using ImageTechnique =
+      std::function<Result<volume::Image>(const volume::Camera&, const volume::Image& plain)>;
+  void setImageTechnique(ImageTechnique technique) { imageTechnique_ = std::move(technique); }
 
  private:
   [[nodiscard]] volume::SampleHooks hooksFor(const volume::Camera& camera) const;
@@ -64,6 +69,7 @@ class EyeRenderer {
   const volume::RayCaster& caster_;
   volume::RenderSettings settings_;
   TechniqueHooks technique_;
+  ImageTechnique imageTechnique_;
 };
 
 }  // namespace dc::viewer

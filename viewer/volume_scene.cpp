@@ -42,16 +42,26 @@ VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeScene
 Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, TransferFunction tf,
                                                          const VolumeSceneParams& p) {
   if (volume.empty()) return badInput("volume scene", "the volume is empty");
-  if (p.technique.technique == Technique::kDual || p.technique.technique == Technique::kVisibility)
-    return badUsage(
-        "the volume scene renders plain, region and probe techniques (dual, visibility: "
-        "depthcue render)");
   if (auto ok = checkTechnique(p.technique); !ok) return std::unexpected(ok.error());
   if (needsSequence(p.cue)) {
     if (auto ok = validate(p.motion); !ok) return std::unexpected(ok.error());
   }
   std::unique_ptr<VolumeScene> scene(new VolumeScene(volume, std::move(tf), p));
-  if (auto rig = scene->rigAt(0); !rig) return std::unexpected(rig.error());
+  auto rig = scene->rigAt(0);
+  if (!rig) return std::unexpected(rig.error());
+  if (p.technique.technique == Technique::kDual ||
+      p.technique.technique == Technique::kVisibility) {
+    if (p.render.mode != CompositeMode::kDvr)
+      return badUsage("technique " + std::string(toString(p.technique.technique)) +
+                      " renders with dvr compositing only");
+    auto t = TwoVolumeTechnique::make(*scene->caster_, p.technique, p.second, p.second.firstName);
+    if (!t) return std::unexpected(t.error());
+    scene->twoVolume_ = std::move(*t);
+    if (auto ok = scene->twoVolume_->install(*scene->renderer_, rig->eyeCamera(Eye::kCentre),
+                                             scene->techniqueNote_);
+        !ok)
+      return std::unexpected(ok.error());
+  }
   return scene;
 }
 

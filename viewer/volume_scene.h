@@ -15,6 +15,7 @@
 #include "viewer/motion_cue.h"
 #include "viewer/stereo_camera.h"
 #include "viewer/stereo_pair.h"
+#include "viewer/two_volume_technique.h"
 #include "volume/focus_context.h"
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
@@ -39,9 +40,11 @@ struct VolumeSceneParams {
   MotionParams motion;
   PairStrategy strategy = PairStrategy::kExact;
   volume::RenderSettings render;
-  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI), or
-  // seed 001's focal probe; "dual" needs a second volume and is not a scene technique yet.
+  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI),
+  // seed 001's focal probe, or with `second`: seed 000's dual modality and seed 003's
+  // visibility guidance (viewer/two_volume_technique.h).
   volume::TechniqueParams technique;
+  SecondVolume second;
   // Region: its centre is the 3D cursor in every eye (FollowedRegion: base components per eye
   // frame within regionBudgetMiB, the footprint redrawn per move), instead of technique.roi's
   // fixed centre. Not with on-axis cameras. regionPartialStorage: n; 0 chooses it.
@@ -105,6 +108,9 @@ class VolumeScene {
   // the scene said about it (how updates are made, or why the region stays fixed).
   [[nodiscard]] const FollowedRegion* followedRegion() const { return follow_.get(); }
   [[nodiscard]] const std::string& regionNote() const { return regionNote_; }
+  // Dual or visibility, when set; techniqueNote() says how it is applied (one line).
+  [[nodiscard]] const TwoVolumeTechnique* twoVolume() const { return twoVolume_.get(); }
+  [[nodiscard]] const std::string& techniqueNote() const { return techniqueNote_; }
 
  private:
   VolumeScene(const volume::Volume& v, volume::TransferFunction tf, const VolumeSceneParams& p);
@@ -133,6 +139,8 @@ class VolumeScene {
   mutable std::unique_ptr<FollowedRegion> follow_;
   mutable std::string regionNote_;
   std::unique_ptr<volume::FocalProbe> probe_;  // seed 001's focal probe, when set
+  std::unique_ptr<TwoVolumeTechnique> twoVolume_;
+  std::string techniqueNote_;
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 

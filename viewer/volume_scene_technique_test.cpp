@@ -1,5 +1,6 @@
 // The volume scene with seed 000's region enhancement: both eyes show the enhanced region,
-// each with its own cone axis, and nothing changes away from it; dual is refused here.
+// each with its own cone axis, and nothing changes away from it; dual without its second
+// volume is refused (two_volume_technique_test.cpp renders it).
 #include <gtest/gtest.h>
 
 #include "viewer/volume_scene.h"
