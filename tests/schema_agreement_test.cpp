@@ -333,7 +333,7 @@ json fullProtocol() {
       { "id": "a", "source": "phantom:head:64", "dims": [64, 64, 64], "spacing": [1, 1, 1],
         "orientation": "LPS", "view": "anterior",
         "features": [{ "id": "f1", "name": "one", "instruction": "the first", "unit": [0.5, 0.5, 0.5] }] },
-      { "id": "b", "source": "phantom:head:64",
+      { "id": "b", "source": "phantom:head:64", "second": "phantom:tumour",
         "features": [{ "id": "f2", "voxel": [10, 20, 30] }] },
       { "id": "c", "source": "phantom:head:64", "markups": "../tests/data/markups/ct_avm_targets.fcsv" }
     ],
@@ -372,10 +372,21 @@ TEST(SchemaAgreement, ProtocolLoaderAndSchemaAgreeKeyByKey) {
   json auto_angle = fullProtocol();
   auto_angle["systems"][0]["settings"]["stereo_angle_deg"] = "auto";
   auto_angle["display"]["window"] = "fullscreen";
-  // On a bound, dims of 1 put the other features' voxel outside them; l and h bound each other.
-  a.run({fullProtocol(), auto_angle},
-        {"/datasets/0/dims/0", "/datasets/0/dims/1", "/datasets/0/dims/2",
-         "/systems/1/settings/technique/l", "/systems/1/settings/technique/h"});
+  // The techniques with the data set's second volume: dual, and visibility with a functional
+  // window or a geometric ROI.
+  const std::string tp = "/systems/1/settings/technique";
+  json dual = fullProtocol(), window = fullProtocol(), ellipsoid = fullProtocol();
+  dual[json::json_pointer(tp)] = json::parse(R"({"name": "dual", "focus": "first",
+      "roi": [0.5, 0.5, 0.5], "r0": 0.3, "a0": 0.3, "l": 0.2, "h": 0.2, "context_threshold": 0.1})");
+  window[json::json_pointer(tp)] = json::parse(R"({"name": "visibility", "window": [100, 200, 10],
+      "visibility": 0.7, "iterations": 2, "exponent": 1.5, "discard_below": 0.1, "bins": 8})");
+  ellipsoid[json::json_pointer(tp)] = json::parse(R"({"name": "visibility",
+      "roi": [0.5, 0.5, 0.5], "roi_radii": [0.1, 0.2, 0.1]})");
+  // On a bound, dims of 1 put the other features' voxel outside them; l and h bound each other,
+  // and so do the window's lo and hi (its ramp must not be negative).
+  a.run({fullProtocol(), auto_angle, dual, window, ellipsoid},
+        {"/datasets/0/dims/0", "/datasets/0/dims/1", "/datasets/0/dims/2", tp + "/l", tp + "/h",
+         tp + "/window/0", tp + "/window/1", tp + "/window/2"});
 }
 
 TEST(SchemaAgreement, DisplayProfileLoaderAndSchemaAgree) {

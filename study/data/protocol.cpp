@@ -12,6 +12,7 @@
 #include "study/data/json_lines.h"
 #include "study/data/markups.h"
 #include "study/data/protocol_checker.h"
+#include "study/data/protocol_two_volume.h"
 #include "volume/base/format.h"
 #include "volume/base/input_file.h"
 
@@ -129,8 +130,29 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
     const std::string tp = childPointer(p, "technique");
     TechniqueSetting& s = v.technique;
     if (c.object(*t, tp,
-                 {"name", "roi", "r0", "a0", "l", "h", "context_threshold", "partial_storage",
-                  "probe_centre", "probe_size", "probe_rotation", "p", "q", "rho", "beta"})) {
+                 {"name",
+                  "roi",
+                  "r0",
+                  "a0",
+                  "l",
+                  "h",
+                  "context_threshold",
+                  "partial_storage",
+                  "probe_centre",
+                  "probe_size",
+                  "probe_rotation",
+                  "p",
+                  "q",
+                  "rho",
+                  "beta",
+                  "focus",
+                  "window",
+                  "roi_radii",
+                  "visibility",
+                  "iterations",
+                  "exponent",
+                  "discard_below",
+                  "bins"})) {
       c.choice(*t, tp, "name", s.name, kVolumeTechniqueNames, true);
       if (const json* r = c.member(*t, tp, "roi", false))
         c.numbers(*r, childPointer(tp, "roi"), s.roi, -10.0, 10.0);
@@ -142,6 +164,7 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
       c.number(*t, tp, "context_threshold", s.contextThreshold, 0.0, 1.0);
       c.integer(*t, tp, "partial_storage", s.partialStorage, 1, 1000000);
       readProbe(c, *t, tp, s.probe);
+      readTwoVolumeTechnique(c, *t, tp, s);
     }
   }
   c.choice(j, p, "compositing", v.compositing, kCompositingNames);
@@ -308,9 +331,9 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
   }
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string dp = childPointer(p, i);
-    if (!c.object(
-            j[i], dp,
-            {"id", "source", "features", "markups", "dims", "spacing", "orientation", "view"}))
+    if (!c.object(j[i], dp,
+                  {"id", "source", "features", "markups", "dims", "spacing", "orientation", "view",
+                   "second"}))
       continue;
     DatasetSpec d;
     d.line = c.lineOf(dp);
@@ -347,6 +370,7 @@ void readDatasets(JsonChecker& c, const json& j, const std::string& baseDir, Pro
                   d.orientation + "\"");
     }
     c.choice(j[i], dp, "view", d.view, kDatasetViewNames);
+    readSecondVolume(c, j[i], dp, baseDir, d);
     const json* markups = c.member(j[i], dp, "markups", false);
     if (const json* f = c.member(j[i], dp, "features", !markups); f && markups) {
       c.error(dp, JsonChecker::name(dp) + " needs \"features\" or \"markups\", not both");
@@ -406,6 +430,8 @@ void crossCheck(JsonChecker& c, const Protocol& pr) {
       c.error(childPointer(childPointer("/systems", i), "dataset"),
               "system " + std::string(toString(s.system)) + " names data set \"" + s.dataset +
                   "\", which is not in datasets");
+    } else if (const DatasetSpec* d = pr.dataset(s.dataset)) {
+      checkSecondVolume(c, s, *d, childPointer("/systems", i));
     }
   }
 }
@@ -465,6 +491,8 @@ std::expected<Protocol, ProtocolErrors> loadProtocol(const std::string& path) {
 
 std::string TechniqueSetting::paramsJson() const {
   if (name == VolumeTechnique::kPlain) return "";
+  if (name == VolumeTechnique::kDual || name == VolumeTechnique::kVisibility)
+    return twoVolumeParams(*this).dump();
   if (name == VolumeTechnique::kProbe)
     return json{{"probe_centre", probe.centre},
                 {"probe_size", probe.size},

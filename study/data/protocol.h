@@ -141,6 +141,11 @@ struct DatasetSpec {
   // "orientation": the patient directions of voxel axes i, j, k ("LPI"); empty: the file's.
   std::string orientation;
   DatasetView view = DatasetView::kAuto;
+  // "second": a co-registered volume (dual's other modality, visibility's functional one): a
+  // path as source, or "phantom:tumour" (a synthetic PET tumour on the source's grid). Read only
+  // when a volume system's technique needs it.
+  std::string second;
+  int secondLine = 0;
 };
 
 struct DisplayProfile {
@@ -165,21 +170,35 @@ struct XraySettings {
 };
 
 // volume.settings.technique: the volume renderer's focus+context technique (seed 000's region
-// enhancement, seed 001's focal probe; "dual" and seed 003's "visibility" are refused until
-// the study viewer renders them). Parameters as `depthcue render --technique`: the ROI centre in
-// the data set's unit cube, r0 and a0 as fractions of its largest edge, ω' in [l, h].
-// "probe" (seed 001): probe_centre in the unit cube, probe_size (half-axes as fractions of the
-// largest edge), probe_rotation (degrees about x, y, z), p, q, rho, beta.
-enum class VolumeTechnique { kPlain, kRegion, kProbe };
-inline constexpr EnumNames<VolumeTechnique, 3> kVolumeTechniqueNames{{
+// enhancement and dual modality, seed 001's focal probe, seed 003's visibility guidance; dual
+// and visibility with a functional window need the data set's "second" volume). Parameters as
+// `depthcue render --technique`: the ROI centre in the data set's unit cube, r0 and a0 as fractions
+// of its largest edge, ω' in [l, h]. "probe" (seed 001): probe_centre in the unit cube, probe_size
+// (half-axes as fractions of the largest edge), probe_rotation (degrees about x, y, z), p, q, rho,
+// beta. "dual": the region's keys and "focus" ("second", the default, or "first": which volume is
+// the focus modality). "visibility": "window" [lo, hi] or [lo, hi, ramp] on the second volume's
+// values, or "roi_radii" (an ellipsoid at "roi"); visibility, iterations, exponent,
+// discard_below and bins (study/data/protocol_two_volume.h).
+enum class VolumeTechnique { kPlain, kRegion, kProbe, kDual, kVisibility };
+inline constexpr EnumNames<VolumeTechnique, 5> kVolumeTechniqueNames{{
     {VolumeTechnique::kPlain, "plain"},
     {VolumeTechnique::kRegion, "region"},
     {VolumeTechnique::kProbe, "probe"},
+    {VolumeTechnique::kDual, "dual"},
+    {VolumeTechnique::kVisibility, "visibility"},
 }};
 struct ProbeSetting {
   std::array<double, 3> centre{0.5, 0.5, 0.5}, size{0.25, 0.25, 0.25}, rotationDeg{0, 0, 0};
   double p = 2.0, q = 2.0, rho = 0.55, beta = -2.0;
   bool operator==(const ProbeSetting&) const = default;
+};
+// Seed 003's keys, with the ranges of `depthcue render --technique visibility`.
+struct VisibilitySetting {
+  std::optional<std::array<double, 3>> window;    // lo, hi, ramp (0: a box)
+  std::optional<std::array<double, 3>> roiRadii;  // a geometric ROI at "roi" instead
+  double visibility = 0.8, exponent = 1.0, discardBelow = 0.05;
+  int iterations = 3, bins = 16;
+  bool operator==(const VisibilitySetting&) const = default;
 };
 struct TechniqueSetting {
   VolumeTechnique name = VolumeTechnique::kPlain;
@@ -188,7 +207,14 @@ struct TechniqueSetting {
   double contextThreshold = 0.0;
   int partialStorage = 4;
   ProbeSetting probe;
+  bool focusIsFirst = false;  // dual: "focus": "first"
+  VisibilitySetting visibility;
   bool operator==(const TechniqueSetting&) const = default;
+  // Whether the technique reads the data set's "second" volume.
+  [[nodiscard]] bool needsSecond() const {
+    return name == VolumeTechnique::kDual ||
+           (name == VolumeTechnique::kVisibility && !visibility.roiRadii);
+  }
   // The parameters as stored with each trial (trials.technique_params); empty for plain.
   [[nodiscard]] std::string paramsJson() const;
 };

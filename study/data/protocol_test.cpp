@@ -312,7 +312,7 @@ TEST(Protocol, VolumeTechniqueIsReadAndChecked) {
   EXPECT_EQ(t.partialStorage, 8);
   EXPECT_NE(t.paramsJson().find("\"r0\":0.2"), std::string::npos) << t.paramsJson();
   for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
-           {R"({"name": "blur"})", "is not one of: plain, region, probe"},
+           {R"({"name": "blur"})", "is not one of: plain, region, probe, dual, visibility"},
            {R"({"name": "region", "r0": -1})", "r0"},
            {R"({"name": "region", "l": 0.8, "h": 0.2})", "l must not exceed h"},
            {R"({"name": "region", "radius": 3})", "radius"},
