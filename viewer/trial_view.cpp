@@ -43,6 +43,18 @@ Result<Volume> openTrialVolume(const TrialViewParams& t) {
   return v;
 }
 
+// The trial's second volume (dual, visibility) where its technique reads one, else null; the
+// scene parameters point at it.
+Result<std::unique_ptr<Volume>> secondTrialVolume(const TrialViewParams& t, const Volume& first,
+                                                  VolumeSceneParams& params) {
+  if (t.secondSource.empty() || t.system != StudySystem::kVolume) return nullptr;
+  auto v = openSecondVolume(t.secondSource, first);
+  if (!v) return std::unexpected(v.error());
+  auto out = std::make_unique<Volume>(std::move(*v));
+  params.second = {out.get(), t.secondSource, t.source, std::nullopt};
+  return out;
+}
+
 // The trial's settings as the volume scene's parameters.
 VolumeSceneParams sceneParams(const TrialViewParams& t, const Volume& volume) {
   VolumeSceneParams p;
@@ -193,6 +205,7 @@ struct Prepared {
   TrialViewParams key;
   const Volume* volume = nullptr;
   std::unique_ptr<Volume> highlighted;       // the volume with the trial's target drawn distinct
+  std::unique_ptr<Volume> second;            // dual's other modality, visibility's functional one
   std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
   std::unique_ptr<LoopScene> scene;
 };
@@ -492,7 +505,10 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
   Prepared prep;
   prep.key = sceneKey(p);
   prep.volume = *volume;
-  const VolumeSceneParams params = sceneParams(p, *prep.volume);
+  VolumeSceneParams params = sceneParams(p, *prep.volume);
+  auto second = secondTrialVolume(p, *prep.volume, params);
+  if (!second) return std::unexpected(second.error());
+  prep.second = std::move(*second);
   switch (p.system) {
     case StudySystem::kXray: {
       auto x = xrayScene(*prep.volume, p, params.mode);
@@ -598,7 +614,9 @@ Result<std::vector<StimulusEyes>> renderStimulusEyes(
     const TrialViewParams& p, std::span<const std::array<double, 3>> pointsUnit, int maxFrames) {
   auto volume = openTrialVolume(p);
   if (!volume) return std::unexpected(volume.error());
-  const VolumeSceneParams params = sceneParams(p, *volume);
+  VolumeSceneParams params = sceneParams(p, *volume);
+  auto second = secondTrialVolume(p, *volume, params);
+  if (!second) return std::unexpected(second.error());
   auto world = [&](const std::array<double, 3>& u) {
     const glm::dvec3 voxel = volume->voxelFromUnit({u[0], u[1], u[2]});
     return glm::dvec3(volume->worldFromVoxel() * glm::dvec4(voxel, 1.0));
@@ -669,6 +687,7 @@ void drawRing(Image& image, const glm::dvec2& centre, double radiusPx, const glm
 
 struct ReferenceRenderer::Impl {
   const Volume* volume = nullptr;
+  std::unique_ptr<Volume> second;  // the technique's second volume, when it has one
   std::unique_ptr<XrayScene> xray;
   std::unique_ptr<VolumeScene> vscene;
   std::optional<StereoRig> rig;
@@ -699,10 +718,13 @@ TrialViewParams ReferenceRenderer::key(const TrialViewParams& trial) {
 Result<std::unique_ptr<ReferenceRenderer>> ReferenceRenderer::create(const Volume& volume,
                                                                      const TrialViewParams& trial) {
   const TrialViewParams p = key(trial);
-  const VolumeSceneParams params = sceneParams(p, volume);
+  VolumeSceneParams params = sceneParams(p, volume);
   std::unique_ptr<ReferenceRenderer> out(new ReferenceRenderer());
   Impl& r = *out->impl_;
   r.volume = &volume;
+  auto second = secondTrialVolume(p, volume, params);
+  if (!second) return std::unexpected(second.error());
+  r.second = std::move(*second);
   if (p.system == StudySystem::kXray) {
     auto scene = xrayScene(volume, p, params.mode);
     if (!scene) return std::unexpected(scene.error());

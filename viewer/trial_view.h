@@ -40,6 +40,8 @@ struct XrayTrialParams {
 // Every member is set by the caller: the defaults of a study are the protocol's.
 struct TrialViewParams {
   std::string source;  // data set: file or phantom:head[:N]
+  // The data set's second volume where the technique (dual, visibility) reads it; else empty.
+  std::string secondSource;
   // The data set's voxel size in mm where it overrides the file's.
   std::optional<std::array<double, 3>> spacingMm;
   std::string orientation;  // the data set's voxel axes ("LPI"); empty: the file's

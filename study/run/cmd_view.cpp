@@ -140,6 +140,8 @@ int runXrayView(const ViewOpts& o) {
   req.scene.rockFrames = o.framesGiven ? o.stereo.frames : 24;
   req.scene.rockAmplitudeDeg = o.amplitudeGiven ? o.stereo.amplitudeDeg : 10.0;
   req.scene.rockPeriodS = o.stereo.periodS;
+  if (o.window.size() == 3)
+    return report(badUsage("--window: the X-ray display window is two numbers LO,HI").error());
   if (o.window.size() == 2) req.scene.displayWindow = glm::dvec2(o.window[0], o.window[1]);
   XraySourceCache cache;
   auto view = makeXrayView(req, cache);
@@ -174,15 +176,19 @@ int runView(const ViewOpts& o) {
   if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
   auto lo = loopOptions(o);
   if (!lo) return report(lo.error());
-  auto technique = sceneTechnique(o.technique, true);
+  TechniqueOptions to = o.technique;
+  if (to.technique == "visibility") to.visibility.window = o.window;  // the functional window
+  auto technique = sceneTechnique(to, true, true);
   if (!technique) return report(technique.error());
   StereoOptions stereo = o.stereo;
   stereo.technique = *technique;
   stereo.regionFollowsCursor = true;
   stereo.regionPartialStorage = o.technique.partialStorage;
-  auto loaded = loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view);
+  auto loaded =
+      loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view, to.second, to.secondTf);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
+  if (!scene.techniqueNote().empty()) std::fprintf(stderr, "%s\n", scene.techniqueNote().c_str());
   auto rig = scene.rigAt(0);
   if (!rig) return report(rig.error());
   std::fprintf(stderr, "[view] eye separation %.2f mm%s; %s\n", rig->eyeSeparationMm(),
@@ -240,10 +246,11 @@ void registerView(Registry& r) {
       ->capture_default_str();
   sub->add_option("--window", o->window,
                   "X-ray: line integrals LO,HI shown black to white (default: percentiles 30 "
-                  "and 99.8 of the body's pixels)")
+                  "and 99.8 of the body's pixels); --technique visibility: the ROI's functional "
+                  "values LO,HI[,RAMP]")
       ->check(realIn(-1e30, 1e30))
       ->delimiter(',')
-      ->expected(2);
+      ->expected(2, 3);
   sub->add_option("--frames-apart", o->framesApart,
                   "X-ray sequence: stereo pairs of frames i and i + N")
       ->check(integerIn(1, 100000))
@@ -256,6 +263,7 @@ void registerView(Registry& r) {
   sub->add_option("--screenshot", o->screenshot, "write the last presented frame to this image");
   sub->add_flag("--no-vsync", o->noVsync, "present as fast as possible");
   addTechniqueOptions(sub, o->technique);
+  addVisibilityOptions(sub, o->technique.visibility, false);
   sub->callback([o, sub, &sel = r.selected] {
     o->framesGiven = sub->count("--frames") > 0;
     o->amplitudeGiven = sub->count("--amplitude") > 0;

@@ -4,9 +4,12 @@
 
 #include "study/run/volume_source.h"
 #include "viewer/stereo_options.h"
+#include "viewer/two_volume_technique.h"
 #include "volume/base/format.h"
 #include "volume/transfer_function.h"
+#include "volume/visibility_histogram.h"
 #include "volume/volume_io.h"
+#include "volume/volume_pair.h"
 
 namespace dc::study {
 using namespace dc::volume;
@@ -55,6 +58,44 @@ void placeMarkups(const Volume& vol, DatasetSpec& d, std::vector<Error>& errors)
   }
 }
 
+// The first volume system technique on d that reads its second volume (null: none).
+const TechniqueSetting* secondUser(const Protocol& p, const DatasetSpec& d) {
+  for (const SystemSpec& s : p.systems)
+    if (s.dataset == d.id && s.system == StudySystem::kVolume && s.volume.technique.needsSecond())
+      return &s.volume.technique;
+  return nullptr;
+}
+
+// The data set's second volume, when a technique reads it: it opens, overlaps the first one's
+// box (different grids are resampled through the world transforms), and a visibility window
+// selects some of its voxels. Errors name the second file at its protocol line.
+void checkSecond(const Protocol& p, const DatasetSpec& d, const Volume& first,
+                 std::vector<Error>& errors) {
+  const TechniqueSetting* t = secondUser(p, d);
+  if (!t || d.second.empty()) return;
+  const auto fail = [&](const std::string& what) {
+    errors.push_back(Error{ErrorCode::kBadInput,
+                           "data set \"" + d.id + "\": second volume " + d.second + " " + what,
+                           p.file, d.secondLine});
+  };
+  auto second = viewer::openSecondVolume(d.second, first);
+  if (!second) return fail("cannot be read: " + second.error().str());
+  auto pair = VolumePair::make(first, *second, d.source, d.second);
+  if (!pair) return fail("does not fit the data set: " + pair.error().message);
+  for (const SystemSpec& s : p.systems) {
+    const VisibilitySetting& v = s.volume.technique.visibility;
+    if (s.dataset != d.id || s.system != StudySystem::kVolume ||
+        s.volume.technique.name != VolumeTechnique::kVisibility || !v.window)
+      continue;
+    const FunctionalWindow g{(*v.window)[0], (*v.window)[1], (*v.window)[2]};
+    if (RoiMask::fromFunctional(*pair, g).empty()) {
+      const auto r = second->valueRange();
+      fail(strf("has no voxel in the visibility window [%g, %g] (its values span %g..%g)", g.lo,
+                g.hi, r[0], r[1]));
+    }
+  }
+}
+
 // The data set opened: dims against the given ones, voxel features placed and inside.
 void checkDataset(const Protocol& p, DatasetSpec& d, std::vector<Error>& errors,
                   std::vector<DatasetFacts>* facts) {
@@ -74,6 +115,7 @@ void checkDataset(const Protocol& p, DatasetSpec& d, std::vector<Error>& errors,
     const glm::dvec3 s = vol->spacing();
     facts->push_back({d.id, {n[0], n[1], n[2]}, {s.x, s.y, s.z}});
   }
+  checkSecond(p, d, *vol, errors);
   if (d.dims && *d.dims != fileDims) {
     errors.push_back(Error{ErrorCode::kBadInput,
                            "data set \"" + d.id + "\": dims " + triple(*d.dims) +

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "study/run/option_checks.h"
+#include "viewer/two_volume_technique.h"
 #include "volume/base/format.h"
 #include "volume/raycaster.h"
 #include "volume/two_stage.h"
@@ -102,9 +103,14 @@ Result<TechniqueParams> techniqueParams(const TechniqueOptions& o) {
   return p;
 }
 
-Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o, bool followsCursor) {
+Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o, bool followsCursor,
+                                       bool twoVolumes) {
   auto p = techniqueParams(o);
   if (!p) return p;
+  if (twoVolumes && p->technique == Technique::kDual && o.partialStorage != 0)
+    return badUsage("--partial-storage: the dual scene renders its fixed --roi in one pass");
+  if (twoVolumes && (p->technique == Technique::kDual || p->technique == Technique::kVisibility))
+    return p;
   if (p->technique == Technique::kDual || p->technique == Technique::kVisibility)
     return badUsage("--technique " + std::string(toString(p->technique)) +
                     " renders mono views only (depthcue render without --stereo)");
@@ -137,11 +143,7 @@ Result<TechniqueImage> renderProbe(const ProbeParams& p, const Volume& volume,
 }  // namespace
 
 TransferFunction hotRamp(const Volume& v) {
-  const auto r = v.valueRange();
-  const double lo = r[0], hi = r[1] > r[0] ? r[1] : r[0] + 1.0, w = hi - lo;
-  return TransferFunction(
-      {{lo, {0.5, 0.0, 0.0}}, {lo + 0.5 * w, {1.0, 0.3, 0.0}}, {hi, {1.0, 1.0, 0.3}}},
-      {{lo, 0.0}, {lo + 0.35 * w, 0.0}, {lo + 0.6 * w, 0.3}, {hi, 0.8}});
+  return viewer::secondVolumeRamp(v);
 }
 
 Result<TechniqueImage> renderTechnique(const TechniqueOptions& o, const TechniqueParams& p,

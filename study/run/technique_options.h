@@ -38,9 +38,11 @@ void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o);
 // The technique of a stereo scene (render --stereo, view): plain or region in one pass, with
 // the focus function raised from --tf; the options only a mono render has are refused. Where
 // the region follows the cursor (view), --partial-storage is allowed: the two-stage n of its
-// updates (0: chosen within the memory budget; the caller passes it on).
+// updates (0: chosen within the memory budget; the caller passes it on). twoVolumes: the scene
+// also takes dual and visibility (view), with the second volume the caller opens.
 [[nodiscard]] Result<volume::TechniqueParams> sceneTechnique(const TechniqueOptions& o,
-                                                             bool followsCursor = false);
+                                                             bool followsCursor = false,
+                                                             bool twoVolumes = false);
 
 // A transfer function for a focus modality: a hot (red to yellow) ramp over the data's range.
 [[nodiscard]] volume::TransferFunction hotRamp(const volume::Volume& v);

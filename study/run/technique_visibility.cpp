@@ -16,14 +16,16 @@ namespace {
 constexpr const char* kTumourSource = "phantom:tumour";
 }  // namespace
 
-// On `depthcue render` only: `depthcue view` has its own --window and renders no visibility.
-void addVisibilityOptions(CLI::App* sub, VisibilityOptions& o) {
-  sub->add_option("--window", o.window,
-                  "visibility: the ROI where the functional value lies in LO..HI (box), or "
-                  "falls off over RAMP beyond it (trapezoid): LO,HI[,RAMP]")
-      ->delimiter(',')
-      ->expected(2, 3)
-      ->check(realIn(-1e30, 1e30));
+// `depthcue view` has its own --window (the X-ray display window; visibility's with
+// --technique visibility).
+void addVisibilityOptions(CLI::App* sub, VisibilityOptions& o, bool withWindow) {
+  if (withWindow)
+    sub->add_option("--window", o.window,
+                    "visibility: the ROI where the functional value lies in LO..HI (box), or "
+                    "falls off over RAMP beyond it (trapezoid): LO,HI[,RAMP]")
+        ->delimiter(',')
+        ->expected(2, 3)
+        ->check(realIn(-1e30, 1e30));
   sub->add_option("--roi-radii", o.roiRadii,
                   "visibility: a geometric ellipsoid ROI at --roi instead, radii RX,RY,RZ in the "
                   "unit cube")

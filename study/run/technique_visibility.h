@@ -26,7 +26,9 @@ struct VisibilityOptions {
   std::optional<std::string> histogram;
 };
 
-void addVisibilityOptions(CLI::App* sub, VisibilityOptions& o);
+// withWindow false: the command has its own --window (view), which the caller passes on.
+void addVisibilityOptions(CLI::App* sub, VisibilityOptions& o, bool withWindow = true);
+
 // The checked parameters; `functional` is the --functional (--second) source, `roiCentre` --roi.
 [[nodiscard]] Result<volume::VisibilityParams> visibilityParams(
     const VisibilityOptions& o, volume::Technique technique, const std::string& functional,

@@ -98,6 +98,8 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
   const XraySettings& x = st.system.xray;
   TrialViewParams p;
   p.source = st.dataset.source;
+  if (st.system.system == StudySystem::kVolume && st.system.volume.technique.needsSecond())
+    p.secondSource = st.dataset.second;
   p.spacingMm = st.dataset.spacingMm;
   p.orientation = st.dataset.orientation;
   p.view = anatomicalView(st.dataset);
@@ -123,6 +125,28 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
     p.technique.roi = {{t.roi[0], t.roi[1], t.roi[2]}, t.r0, t.a0, t.l, t.h};
     p.technique.contextThreshold = t.contextThreshold;
     p.technique.partialStorage = t.partialStorage;
+  } else if (v.technique.name == VolumeTechnique::kDual) {
+    const TechniqueSetting& t = v.technique;
+    p.technique.technique = volume::Technique::kDual;
+    p.technique.roi = {{t.roi[0], t.roi[1], t.roi[2]}, t.r0, t.a0, t.l, t.h};
+    p.technique.contextThreshold = t.contextThreshold;
+    p.technique.focusIsFirst = t.focusIsFirst;
+  } else if (v.technique.name == VolumeTechnique::kVisibility) {
+    const VisibilitySetting& t = v.technique.visibility;
+    volume::VisibilityParams& q = p.technique.visibility;
+    p.technique.technique = volume::Technique::kVisibility;
+    if (t.window) q.window = {(*t.window)[0], (*t.window)[1], (*t.window)[2]};
+    q.geometric = t.roiRadii.has_value();
+    if (t.roiRadii) {
+      const auto& c = v.technique.roi;
+      q.centre = {c[0], c[1], c[2]};
+      q.radii = {(*t.roiRadii)[0], (*t.roiRadii)[1], (*t.roiRadii)[2]};
+    }
+    q.visibility = t.visibility;
+    q.iterations = t.iterations;
+    q.exponent = t.exponent;
+    q.discardBelow = t.discardBelow;
+    q.bins = t.bins;
   } else if (v.technique.name == VolumeTechnique::kProbe) {
     const ProbeSetting& t = v.technique.probe;
     p.technique.technique = volume::Technique::kProbe;

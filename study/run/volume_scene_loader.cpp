@@ -8,7 +8,8 @@ using namespace dc::viewer;
 
 Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string& tfName,
                                     const StereoOptions& so, const SourceGeometry& geometry,
-                                    const std::string& view) {
+                                    const std::string& view, const std::string& second,
+                                    const std::string& secondTf) {
   auto params = sceneParamsFromOptions(so);
   if (!params) return std::unexpected(params.error());
   auto anatomical = resolveView(view, source);
@@ -23,6 +24,19 @@ Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string
   if (!tf) return std::unexpected(tf.error());
   LoadedScene l;
   l.volume = std::make_unique<Volume>(std::move(*vol));
+  const Technique t = params->technique.technique;
+  if (t == Technique::kDual ||
+      (t == Technique::kVisibility && !params->technique.visibility.geometric)) {
+    auto s = openSecondVolume(second, *l.volume);
+    if (!s) return std::unexpected(s.error());
+    l.second = std::make_unique<Volume>(std::move(*s));
+    params->second = {l.second.get(), second, source, std::nullopt};
+    if (secondTf != "auto") {
+      auto stf = resolveTransferFunction(secondTf, *l.second);
+      if (!stf) return std::unexpected(stf.error());
+      params->second.tf = std::move(*stf);
+    }
+  }
   auto scene = VolumeScene::create(*l.volume, *tf, *params);
   if (!scene) return std::unexpected(scene.error());
   l.scene = std::move(*scene);

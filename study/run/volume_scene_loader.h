@@ -16,15 +16,18 @@ namespace dc::study::cli {
 
 struct LoadedScene {
   std::unique_ptr<volume::Volume> volume;
+  std::unique_ptr<volume::Volume> second;  // dual's other modality, visibility's functional one
   std::unique_ptr<viewer::VolumeScene> scene;
 };
 
+// second: the source of a dual or visibility technique's second volume (technique_visibility.h's
+// openSecondVolume), opened only when so's technique needs it; secondTf its transfer function
+// (auto: a hot ramp).
 // tfName empty: "phantom-beads" for phantoms, else "ct-bone". geometry: --spacing and
 // --orientation; view: --view (study/run/volume_source.h), so's azimuth and elevation turn from it.
-[[nodiscard]] Result<LoadedScene> loadVolumeScene(const std::string& source,
-                                                  const std::string& tfName,
-                                                  const viewer::StereoOptions& so,
-                                                  const SourceGeometry& geometry = {},
-                                                  const std::string& view = "auto");
+[[nodiscard]] Result<LoadedScene> loadVolumeScene(
+    const std::string& source, const std::string& tfName, const viewer::StereoOptions& so,
+    const SourceGeometry& geometry = {}, const std::string& view = "auto",
+    const std::string& second = "", const std::string& secondTf = "auto");
 
 }  // namespace dc::study::cli
