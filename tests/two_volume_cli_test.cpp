@@ -119,7 +119,8 @@ TEST(TwoVolumeCli, RealDataProtocolsCheckAndRunWithTheSimulatedObserver) {
     text << csv.rdbuf();
     EXPECT_NE(text.str().find(technique), std::string::npos) << text.str();
     EXPECT_NE(text.str().find(key), std::string::npos) << text.str();
-    // The study viewer renders the technique headless (OSMesa) for a scripted participant.
+    // A scripted participant runs the protocol too (the headless presenter draws nothing; study
+    // check above rendered a stimulus through the study window's scene construction).
     const fs::path script = temp(technique + ".txt"), db2 = temp(technique + "_scripted.sqlite");
     std::ofstream(script)
         << "0.2 aim 0 0 0.01\n0.4 confirm\ntrial\n0.2 aim 0 0 0.02\n0.4 confirm\n";

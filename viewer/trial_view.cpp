@@ -529,6 +529,8 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
       auto scene =
           VolumeScene::create(prep.highlighted ? *prep.highlighted : *prep.volume, *tf, params);
       if (!scene) return std::unexpected(scene.error());
+      if (!(*scene)->techniqueNote().empty())
+        std::fprintf(stderr, "[study] %s\n", (*scene)->techniqueNote().c_str());
       prep.volumeScene = std::move(*scene);
       prep.scene = makeVolumeLoopScene(*prep.volumeScene, stderr);
       break;

@@ -77,7 +77,7 @@ Result<void> TwoVolumeTechnique::install(EyeRenderer& renderer, const Camera& ce
       hooks.classify = dual_->hooks(roi, true, renderer.settings()).classify;
       hooks.mayRaiseOpacity = true;
     });
-    note = strf("[view] dual: %s is the focus modality, ROI fixed at %g,%g,%g (r0 %g a0 %g), %s",
+    note = strf("dual: %s is the focus modality, ROI fixed at %g,%g,%g (r0 %g a0 %g), %s",
                 p_.focusIsFirst ? "the first volume" : secondName_.c_str(), p_.roi.centre.x,
                 p_.roi.centre.y, p_.roi.centre.z, p_.roi.r0, p_.roi.a0,
                 pair_->grid() == PairGrid::kSame ? "one grid" : "resampled grid");
@@ -93,7 +93,7 @@ Result<void> TwoVolumeTechnique::install(EyeRenderer& renderer, const Camera& ce
     return Result<Image>(std::move(v->image));
   });
   note =
-      "[view] visibility: the opacity modulation is computed once for the sequence from the "
+      "visibility: the opacity modulation is computed once for the sequence from the "
       "centre view at 0 deg and shared by every eye and frame (the context stays the same "
       "between the eyes and over the motion): " +
       r->summary(p_.visibility.visibility);

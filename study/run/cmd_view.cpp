@@ -188,7 +188,8 @@ int runView(const ViewOpts& o) {
       loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view, to.second, to.secondTf);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
-  if (!scene.techniqueNote().empty()) std::fprintf(stderr, "%s\n", scene.techniqueNote().c_str());
+  if (!scene.techniqueNote().empty())
+    std::fprintf(stderr, "[view] %s\n", scene.techniqueNote().c_str());
   auto rig = scene.rigAt(0);
   if (!rig) return report(rig.error());
   std::fprintf(stderr, "[view] eye separation %.2f mm%s; %s\n", rig->eyeSeparationMm(),
