@@ -161,7 +161,7 @@ TEST(TwoVolumeCli, SecondVolumeIsCheckedOnlyWhereATechniqueReadsIt) {
   };
   auto plain = runCommand(kExe + " study check " + write("broken.nii", R"({"name": "plain"})"));
   EXPECT_EQ(plain.status, 0) << plain.err;
-  for (const std::string& second : {"broken.nii", "far.nrrd"}) {
+  for (const std::string second : {"broken.nii", "far.nrrd"}) {
     auto r = runCommand(kExe + " study check " + write(second, R"({"name": "dual"})"));
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find(second), std::string::npos) << r.err;
