@@ -17,6 +17,7 @@
 #include "viewer/motion_cue.h"
 #include "viewer/stereo_camera.h"
 #include "viewer/stereo_pair.h"
+#include "viewer/two_volume_technique.h"
 #include "volume/focus_context.h"
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
@@ -41,9 +42,11 @@ struct VolumeSceneParams {
   MotionParams motion;
   PairStrategy strategy = PairStrategy::kExact;
   volume::RenderSettings render;
-  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI), or
-  // seed 001's focal probe; "dual" needs a second volume and is not a scene technique yet.
+  // Region enhancement (seed 000) with the region fixed in the data (the protocol's ROI),
+  // seed 001's focal probe, or with `second`: seed 000's dual modality and seed 003's
+  // visibility guidance (viewer/two_volume_technique.h).
   volume::TechniqueParams technique;
+  SecondVolume second;
   // Region: its centre is the 3D cursor in every eye (FollowedRegion: base components per eye
   // frame within regionBudgetMiB, the footprint redrawn per move), instead of technique.roi's
   // fixed centre. Not with on-axis cameras. regionPartialStorage: n; 0 chooses it.
@@ -135,6 +138,9 @@ class VolumeScene {
   void setPlacement(const FocusPlacement& p) { placement_ = p; }
   // The point the region or probe is centred on: the cursor's, or the placed one (world).
   [[nodiscard]] glm::dvec3 focusCentre(const Cursor3D& cursor) const;
+  // Dual or visibility, when set; techniqueNote() says how it is applied (one line).
+  [[nodiscard]] const TwoVolumeTechnique* twoVolume() const { return twoVolume_.get(); }
+  [[nodiscard]] const std::string& techniqueNote() const { return techniqueNote_; }
 
  private:
   VolumeScene(const volume::Volume& v, volume::TransferFunction tf, const VolumeSceneParams& p);
@@ -177,6 +183,8 @@ class VolumeScene {
   FocusPlacement placement_;
   // Seed 001's focal probe, when set; moved with the focus for the cursor layer.
   mutable std::unique_ptr<volume::FocalProbe> probe_;
+  std::unique_ptr<TwoVolumeTechnique> twoVolume_;
+  std::string techniqueNote_;
   mutable volume::Image workLeft_, workRight_, workComposed_;
 };
 
