@@ -268,8 +268,11 @@ class RayMarch {
         acc += rgba;
       }
       if constexpr (kHooked) {
+        // Additive: the sum so far weighted Δs/D as the ray's result will be (a front layer
+        // in front of the cursor is then what the image shows of that stretch).
         if (s_.hooks->composited)
-          s_.hooks->composited(context(r, p, t, stored, frac, 1.0f - acc.a, k), rgba, acc);
+          s_.hooks->composited(context(r, p, t, stored, frac, 1.0f - acc.a, k), rgba,
+                               kDvr ? acc : acc * s_.additiveNorm);
       }
       return kDvr && stopEarly && acc.a >= s_.termination;
     };

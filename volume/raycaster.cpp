@@ -279,15 +279,18 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
                     .height = camera.height};
   const glm::dvec2 cueRange = depthCueRange(camera, volume_, settings.depthCue);
   const DepthCueShader cue(settings.depthCue, cueRange);
-  // D of the additive mode: the box's extent along the view axis (RenderSettings).
+  // D of the additive mode: the box's extent along the view axis (RenderSettings), in world
+  // units as the step is (a viewer's camera may scale the world: cameraFromWorld is not rigid).
   double depthD = settings.additiveDepth;
   if (!(depthD > 0.0)) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     const Dims& d = volume_.dims();
+    const glm::dvec3 forward = glm::normalize(
+        glm::dvec3(glm::inverse(camera.cameraFromWorld) * glm::dvec4(0.0, 0.0, -1.0, 0.0)));
     for (int c = 0; c < 8; ++c) {
       const glm::dvec4 v((c & 1) ? d[0] - 0.5 : -0.5, (c & 2) ? d[1] - 0.5 : -0.5,
                          (c & 4) ? d[2] - 0.5 : -0.5, 1.0);
-      const double z = cameraDepth(camera, glm::dvec3(volume_.worldFromVoxel() * v));
+      const double z = glm::dot(forward, glm::dvec3(volume_.worldFromVoxel() * v));
       lo = std::min(lo, z);
       hi = std::max(hi, z);
     }
