@@ -57,6 +57,16 @@ glm::ivec4 cursorWindow(const Camera& camera, int panPx, const glm::dvec3& world
 Result<std::int64_t> drawCursor(const EyeRenderer& renderer, const Camera& camera, int panPx,
                                 const glm::dvec3& world, const CursorStyle& style,
                                 double pixelsPerMm, double viewingDistanceMm, Image& eyeImage) {
+  const FrontLayerSource front = [&renderer](const Camera& c, glm::ivec2 origin, glm::ivec2 size,
+                                             double depthLimit) {
+    return renderer.frontLayer(c, origin, size, depthLimit);
+  };
+  return drawCursor(front, camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, eyeImage);
+}
+
+Result<std::int64_t> drawCursor(const FrontLayerSource& frontOf, const Camera& camera, int panPx,
+                                const glm::dvec3& world, const CursorStyle& style,
+                                double pixelsPerMm, double viewingDistanceMm, Image& eyeImage) {
   auto sp = sprite(camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, eyeImage.width,
                    eyeImage.height);
   if (!sp) return 0;
@@ -64,7 +74,7 @@ Result<std::int64_t> drawCursor(const EyeRenderer& renderer, const Camera& camer
   const int x0 = sp->window.x, y0 = sp->window.y, x1 = sp->window.z, y1 = sp->window.w;
   const glm::dvec3 p(cx, cy, sp->depth);
   // The volume in front of the cursor's centre over its window, in the eye's own pixels.
-  auto front = renderer.frontLayer(camera, {x0 - panPx, y0}, {x1 - x0, y1 - y0}, p.z);
+  auto front = frontOf(camera, {x0 - panPx, y0}, {x1 - x0, y1 - y0}, p.z);
   if (!front) return std::unexpected(front.error());
   const int channels = eyeImage.channels;
   for (int y = y0; y < y1; ++y) {

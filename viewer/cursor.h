@@ -5,6 +5,7 @@
 // Only the rays under the cursor are cast again; the volume image is never re-rendered.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -25,6 +26,16 @@ struct CursorStyle {
 // Draws a sphere-like disc at `world` into an eye image rendered by `renderer` with `camera`
 // and shifted by panPx (the on-axis pan). Returns the rays cast (0 when it is off-screen).
 [[nodiscard]] Result<std::int64_t> drawCursor(const EyeRenderer& renderer,
+                                              const volume::Camera& camera, int panPx,
+                                              const glm::dvec3& world, const CursorStyle& style,
+                                              double pixelsPerMm, double viewingDistanceMm,
+                                              volume::Image& eyeImage);
+
+// The same over another renderer's volume: `front` gives what lies in front of a camera depth
+// over a window of the eye's own pixels (as EyeRenderer::frontLayer does for the ray caster).
+using FrontLayerSource = std::function<Result<FrontLayer>(
+    const volume::Camera& camera, glm::ivec2 origin, glm::ivec2 size, double depthLimit)>;
+[[nodiscard]] Result<std::int64_t> drawCursor(const FrontLayerSource& front,
                                               const volume::Camera& camera, int panPx,
                                               const glm::dvec3& world, const CursorStyle& style,
                                               double pixelsPerMm, double viewingDistanceMm,
