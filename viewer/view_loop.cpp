@@ -161,7 +161,8 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
   FrameScratch scratch;
   std::size_t next = 0;  // scripted events delivered so far
   const auto start = Clock::now();
-  for (int presented = 0; !s.close; ++presented) {
+  int presented = 0;
+  for (; !s.close; ++presented) {
     if (!ctx.pollEvents()) break;
     for (; next < o.script.size() && o.script[next].frame <= presented; ++next)
       deliver(handlers, o.script[next]);
@@ -186,8 +187,14 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
       std::fprintf(o.log, "[view] wrote %s\n", o.screenshotPath.c_str());
     }
     if (auto ok = ctx.present(); !ok) return ok;
-    if (last) break;
+    if (last) {
+      ++presented;
+      break;
+    }
   }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  std::fprintf(o.log, "[view] presented %d frame(s) in %.2f s: %.1f Hz\n", presented, seconds,
+               seconds > 0 ? presented / seconds : 0.0);
   return {};
 }
 
@@ -197,6 +204,11 @@ Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene, const ViewLoopO
   auto s = makeVolumeLoopScene(scene, o.log);
   const auto b = scene.boundsWorld();
   return loop(ctx, *s, (b[0] + b[1]) * 0.5, o);
+}
+
+Result<void> runViewLoop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursorStart,
+                         const ViewLoopOptions& o) {
+  return loop(ctx, scene, cursorStart, o);
 }
 
 Result<void> runViewLoop(RenderContext& ctx, std::unique_ptr<XrayScene> scene,

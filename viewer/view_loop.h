@@ -15,6 +15,8 @@
 
 namespace dc::viewer {
 
+class LoopScene;
+
 // A scripted input event for headless runs (`depthcue view --input FILE`): delivered through
 // the same handlers as the window's events, before frame `frame` is drawn.
 struct ScriptedInput {
@@ -38,6 +40,11 @@ struct ViewLoopOptions {
 // a marker, Backspace clears them, R pauses the motion, Esc closes.
 [[nodiscard]] Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene,
                                        const ViewLoopOptions& o);
+
+// Any loop scene (the live texture stack's: viewer/stack_loop_scene.h) in the same loop, the
+// cursor starting at `cursorStart` (world coordinates of the scene).
+[[nodiscard]] Result<void> runViewLoop(RenderContext& ctx, LoopScene& scene,
+                                       const glm::dvec3& cursorStart, const ViewLoopOptions& o);
 
 // The X-ray scene in the same loop. The C key asks `remake` for the scene of the next cue
 // (radiographs are synthesised per cue); without it, C does nothing. The cursor starts at
