@@ -344,6 +344,7 @@ json fullProtocol() {
       { "system": "volume", "dataset": "b",
         "settings": { "compositing": "dvr", "transfer_function": "bone", "stereo_camera": "off_axis",
                       "motion_amplitude_deg": 15, "motion_period_s": 4, "image_size": 256,
+                      "renderer": "auto",
                       "technique": { "name": "region", "roi": [0.5, 0.5, 0.5], "r0": 0.25, "a0": 0.25,
                                      "l": 0.5, "h": 0.5, "context_threshold": 0.1, "partial_storage": 4,
                                      "probe_centre": [0.5, 0.5, 0.5], "probe_size": [0.2, 0.2, 0.3],

@@ -123,7 +123,7 @@ void readProbe(JsonChecker& c, const json& t, const std::string& tp, ProbeSettin
 void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSettings& v) {
   if (!c.object(j, p,
                 {"compositing", "transfer_function", "stereo_camera", "motion_amplitude_deg",
-                 "motion_period_s", "image_size", "technique"}))
+                 "motion_period_s", "image_size", "technique", "renderer"}))
     return;
   if (const json* t = c.member(j, p, "technique", false)) {
     const std::string tp = childPointer(p, "technique");
@@ -145,6 +145,12 @@ void readVolume(JsonChecker& c, const json& j, const std::string& p, VolumeSetti
     }
   }
   c.choice(j, p, "compositing", v.compositing, kCompositingNames);
+  c.choice(j, p, "renderer", v.renderer, kVolumeRendererSettingNames);
+  if (v.renderer == VolumeRendererSetting::kStack && v.technique.name != VolumeTechnique::kPlain)
+    c.error(childPointer(p, "renderer"),
+            "renderer \"stack\" draws no focus+context technique (technique \"" +
+                std::string(toName(kVolumeTechniqueNames, v.technique.name)) +
+                "\"): use \"raycast\" or \"auto\"");
   std::string tf;
   c.text(j, p, "transfer_function", tf);
   if (!tf.empty()) {

@@ -193,8 +193,18 @@ struct TechniqueSetting {
   [[nodiscard]] std::string paramsJson() const;
 };
 
+// volume.settings.renderer: the texture stack drawn live (seed 004 §5.2.3) or the CPU ray caster
+// with precomputed frames; auto takes the stack on hardware GL only (viewer/renderer_choice.h).
+enum class VolumeRendererSetting { kAuto, kRaycast, kStack };
+inline constexpr EnumNames<VolumeRendererSetting, 3> kVolumeRendererSettingNames{{
+    {VolumeRendererSetting::kAuto, "auto"},
+    {VolumeRendererSetting::kRaycast, "raycast"},
+    {VolumeRendererSetting::kStack, "stack"},
+}};
+
 struct VolumeSettings {
   Compositing compositing = Compositing::kDvr;
+  VolumeRendererSetting renderer = VolumeRendererSetting::kAuto;
   TechniqueSetting technique;  // "technique": {"name": "region", "roi": [x, y, z], ...}
   TransferFunctionSetting transferFunction;
   int transferFunctionLine = 0;  // in the protocol file

@@ -325,6 +325,38 @@ TEST(Protocol, VolumeTechniqueIsReadAndChecked) {
   }
 }
 
+TEST(Protocol, VolumeRendererIsReadAndChecked) {
+  // volume.settings.renderer: auto by default, raycast and stack read; an unknown name, or the
+  // stack with a focus+context technique it cannot draw, reported on the key's line.
+  auto parse = [](const std::string& settings) {
+    return parseProtocol(R"({"format": "depthcue-protocol", "version": 1, "name": "t",
+      "datasets": [{"id": "d", "source": "phantom:head:10", "features": "phantom"}],
+      "systems": [{"system": "volume", "dataset": "d", "settings": )" +
+                             settings + R"(}],
+      "cues": ["stereo"], "trials": {"per_condition": 1}})",
+                         "t.json", ".");
+  };
+  auto byDefault = parse("{}");
+  ASSERT_TRUE(byDefault) << messages(byDefault.error());
+  EXPECT_EQ(byDefault->systems[0].volume.renderer, VolumeRendererSetting::kAuto);
+  auto stack = parse(R"({"renderer": "stack"})");
+  ASSERT_TRUE(stack) << messages(stack.error());
+  EXPECT_EQ(stack->systems[0].volume.renderer, VolumeRendererSetting::kStack);
+  auto raycast = parse(R"({"renderer": "raycast", "technique": {"name": "region"}})");
+  ASSERT_TRUE(raycast) << messages(raycast.error());
+  EXPECT_EQ(raycast->systems[0].volume.renderer, VolumeRendererSetting::kRaycast);
+  for (const auto& [bad, says] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"renderer": "gpu"})", "is not one of: auto, raycast, stack"},
+           {R"({"renderer": "stack", "technique": {"name": "probe"}})",
+            "renderer \"stack\" draws no focus+context technique (technique \"probe\")"}}) {
+    auto p = parse(bad);
+    ASSERT_FALSE(p) << bad;
+    const std::string m = messages(p.error());
+    EXPECT_NE(m.find("t.json:"), std::string::npos) << m;
+    EXPECT_NE(m.find(says), std::string::npos) << bad << ": " << m;
+  }
+}
+
 TEST(Protocol, ProbeTechniqueIsReadAndChecked) {
   // Seed 001's probe: its keys with the paper's defaults, one number or three for the size,
   // out-of-range values reported on their line, the parameters stored as JSON.

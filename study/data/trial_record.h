@@ -28,6 +28,7 @@ struct TrialRecord {
   std::string targetCue = "text";       // "highlight" | "text" | "none" (stored before target cues)
   std::string technique = "plain";      // the volume technique ("plain" before schema 5)
   std::string techniqueParams;          // its parameters as JSON; empty for plain
+  std::string renderer = "raycast";     // the volume renderer used ("raycast" | "stack"; "" X-ray)
   std::string station;                  // the session's station; read back ("" where unnamed)
   std::optional<int> frameCount, droppedFrames;  // read back; none without frame timing
   // Read back from the session's protocol: the display the trial was shown on.
