@@ -13,8 +13,10 @@
 #include <utility>
 
 #include "viewer/gl/gl_presenter.h"
+#include "viewer/gl/gl_renderer_info.h"
 #include "viewer/gl/glfw_window_context.h"
 #include "viewer/loop_scene.h"
+#include "viewer/stack_loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/trial_stimulus.h"
@@ -194,7 +196,9 @@ struct Prepared {
   const Volume* volume = nullptr;
   std::unique_ptr<Volume> highlighted;       // the volume with the trial's target drawn distinct
   std::unique_ptr<VolumeScene> volumeScene;  // owned here for the volume system's loop scene
+  TransferFunction tf;                       // the volume scene's (the texture stack's too)
   std::unique_ptr<LoopScene> scene;
+  std::string renderer;  // "raycast" or "stack" (volume system), "" (X-ray)
 };
 
 }  // namespace
@@ -235,6 +239,9 @@ struct TrialView::Impl {
   // Makes the scene of one condition: the data set (loaded once), the scene of its system and
   // cue, the frames precomputed and uploaded; it becomes the current scene.
   [[nodiscard]] Result<void> buildScene(const TrialViewParams& p);
+  // The volume condition's renderer (the window's GL decides auto): the live texture stack
+  // replaces prep's precomputing loop scene when chosen.
+  [[nodiscard]] Result<void> chooseRenderer(const TrialViewParams& p, Prepared& prep);
   // Makes `prep` the scene on the GPU; the one shown before keeps its frames compactly.
   [[nodiscard]] Result<void> activate(Prepared& prep);
   // The reference renderer for a trial's settings, made (and kept) on first use.
@@ -514,7 +521,9 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
           VolumeScene::create(prep.highlighted ? *prep.highlighted : *prep.volume, *tf, params);
       if (!scene) return std::unexpected(scene.error());
       prep.volumeScene = std::move(*scene);
+      prep.tf = *tf;
       prep.scene = makeVolumeLoopScene(*prep.volumeScene, stderr);
+      prep.renderer = "raycast";
       break;
     }
   }
@@ -525,7 +534,30 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
   s.volume = s.current->volume;
   const glm::ivec2 eye = s.scene->eyeSize();
   if (auto ok = s.openWindow(p.title, composedSize(s.scene->mode(), eye.x, eye.y)); !ok) return ok;
+  if (p.system == StudySystem::kVolume) {
+    if (auto ok = s.chooseRenderer(p, *s.current); !ok) return ok;
+  }
   return s.scene->prepare(*s.presenter);
+}
+
+Result<void> TrialView::Impl::chooseRenderer(const TrialViewParams& p, Prepared& prep) {
+  RendererSituation where{std::nullopt, false, p.technique.technique};
+  if (p.renderer != VolumeRenderer::kRaycast && ctx) {
+    if (auto ok = ctx->makeCurrent(); !ok) return ok;
+    where.gl = currentGlRenderer();
+  }
+  auto choice = viewer::chooseRenderer(p.renderer, where, "renderer");
+  if (!choice) return std::unexpected(choice.error());
+  std::fprintf(stderr, "[study] renderer %s: %s\n", std::string(toString(choice->renderer)).c_str(),
+               choice->why.c_str());
+  if (choice->renderer != VolumeRenderer::kStack) return {};
+  const Volume& shown = prep.highlighted ? *prep.highlighted : *prep.volume;
+  auto live = LiveStackScene::create(*prep.volumeScene, shown, prep.tf);
+  if (!live) return std::unexpected(live.error());
+  prep.scene = makeStackLoopScene(*prep.volumeScene, std::move(*live), stderr);
+  prep.renderer = "stack";
+  if (current == &prep) scene = prep.scene.get();
+  return {};
 }
 
 Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursorUnit) {
@@ -796,6 +828,10 @@ Result<const ReferenceRenderer*> TrialView::Impl::reference(const TrialViewParam
 
 bool TrialView::hasReference() const {
   return impl_->currentTrial && impl_->currentTrial->referenceUnit;
+}
+
+std::string TrialView::renderer() const {
+  return impl_->current ? impl_->current->renderer : std::string();
 }
 
 Result<ScreenKey> TrialView::showReference(const ScreenText& text) {

@@ -14,6 +14,7 @@
 #include "viewer/display_profile.h"
 #include "viewer/motion_cue.h"
 #include "viewer/output_mode.h"
+#include "viewer/renderer_choice.h"
 #include "viewer/screen_text.h"
 #include "viewer/stereo_camera.h"
 #include "volume/base/conditions.h"
@@ -57,6 +58,8 @@ struct TrialViewParams {
   // The volume system's focus+context technique (seed 000 region enhancement).
   volume::TechniqueParams technique;
   std::string transferFunction;  // a preset name (TransferFunction::presetNames) or a JSON file
+  // The volume system's renderer: the texture stack live or the ray caster's precomputed frames.
+  VolumeRenderer renderer = VolumeRenderer::kAuto;
   XrayTrialParams xray;
   std::string title;  // the window's, set once the trial is ready
   // The target cue (issue 12): the feature's instruction shown to the participant, and with
@@ -131,6 +134,8 @@ class TrialView {
   [[nodiscard]] Result<ScreenKey> showReference(const ScreenText& text);
   // Whether the current trial has a reference view.
   [[nodiscard]] bool hasReference() const;
+  // The current trial's volume renderer ("raycast" or "stack"; "" for the X-ray system).
+  [[nodiscard]] std::string renderer() const;
   // Drawn beside the stimulus in every frame of the trials that follow ("trial 3 of 12").
   void setLabel(const std::string& text);
   void setTitle(const std::string& title);

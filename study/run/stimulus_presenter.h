@@ -74,6 +74,9 @@ class StimulusPresenter {
   // How long the last beginTrial kept the participant waiting for the stimulus (a screen's
   // prompt not counted); none where no person waits (headless, simulated).
   [[nodiscard]] virtual std::optional<double> lastStimulusWaitS() const { return std::nullopt; }
+  // The volume renderer the last trial was drawn with ("raycast" | "stack"); none where
+  // nothing is drawn (headless, simulated).
+  [[nodiscard]] virtual std::optional<std::string> lastRenderer() const { return std::nullopt; }
 };
 
 }  // namespace dc::study

@@ -165,6 +165,9 @@ Result<RunSummary> runSession(StudyStore& store, ActiveSession& session, const P
     if (r.system == "volume") {
       r.technique = std::string(toName(kVolumeTechniqueNames, stim.system.volume.technique.name));
       r.techniqueParams = stim.system.volume.technique.paramsJson();
+      if (auto used = presenter.lastRenderer(); used && !used->empty()) r.renderer = *used;
+    } else {
+      r.renderer.clear();
     }
     r.stimulusWaitS = presenter.lastStimulusWaitS();
     // Committed before the next trial is shown; on failure nothing more is shown.

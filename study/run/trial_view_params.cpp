@@ -117,6 +117,9 @@ TrialViewParams trialViewParams(const TrialStimulus& st) {
   p.motion.amplitudeDeg = v.motionAmplitudeDeg;
   p.motion.periodS = v.motionPeriodS;
   p.render.mode = compositeMode(v.compositing);
+  p.renderer = v.renderer == VolumeRendererSetting::kStack     ? viewer::VolumeRenderer::kStack
+               : v.renderer == VolumeRendererSetting::kRaycast ? viewer::VolumeRenderer::kRaycast
+                                                               : viewer::VolumeRenderer::kAuto;
   if (v.technique.name == VolumeTechnique::kRegion) {
     const TechniqueSetting& t = v.technique;
     p.technique.technique = volume::Technique::kRegion;

@@ -52,6 +52,16 @@ TEST(TrialViewParams, TechniqueReachesTheVolumeScene) {
   EXPECT_EQ(region.technique.partialStorage, 2);
 }
 
+TEST(TrialViewParams, RendererReachesTheTrialView) {
+  // The protocol's volume renderer becomes the viewer's: auto by default, raycast, stack.
+  EXPECT_EQ(mapped(protocolWith("phantom:head:8", "{}", "{}")).renderer,
+            viewer::VolumeRenderer::kAuto);
+  EXPECT_EQ(mapped(protocolWith("phantom:head:8", "{}", R"({"renderer": "raycast"})")).renderer,
+            viewer::VolumeRenderer::kRaycast);
+  EXPECT_EQ(mapped(protocolWith("phantom:head:8", "{}", R"({"renderer": "stack"})")).renderer,
+            viewer::VolumeRenderer::kStack);
+}
+
 TEST(TrialViewParams, ProtocolWordsMapToTheViewersValues) {
   // anaglyph is Dubois, interlaced is row-interlaced, wap is additive, off_axis is off-axis.
   const std::pair<const char*, const char*> outputs[] = {{"anaglyph", "anaglyph-dubois"},

@@ -87,6 +87,7 @@ class ViewerPresenter final : public StimulusPresenter {
 
   bool endRequested() const override { return ended_; }
   std::optional<double> lastStimulusWaitS() const override { return lastBeginS_; }
+  std::optional<std::string> lastRenderer() const override { return view_.renderer(); }
 
   Result<std::chrono::steady_clock::time_point> presentFrame(
       const std::array<double, 3>& cursorUnit) override {
