@@ -12,6 +12,8 @@
 #include "study/run/volume_scene_loader.h"
 #include "study/run/volume_source.h"
 #include "viewer/gl/glfw_window_context.h"
+#include "viewer/renderer_choice.h"
+#include "viewer/stack_loop_scene.h"
 #include "viewer/stereo_compose.h"
 #include "viewer/stereo_options.h"
 #include "viewer/view_loop.h"
@@ -42,7 +44,9 @@ struct ViewOpts {
   int framesApart = 1;
   std::vector<double> window;  // X-ray display window LO,HI
   bool framesGiven = false, amplitudeGiven = false;
-  TechniqueOptions technique;  // seed 000's region enhancement (volume system)
+  TechniqueOptions technique;       // seed 000's region enhancement (volume system)
+  std::string renderer = "auto";    // --renderer (viewer/renderer_choice.h)
+  std::string compositing = "dvr";  // --compositing (volume system)
 };
 
 void addStereoOptions(CLI::App* sub, StereoOptions& s) {
@@ -170,6 +174,11 @@ int runView(const ViewOpts& o) {
     return report(badUsage("--view is for --system volume (the X-ray system's --theta 0 is "
                            "antero-posterior)")
                       .error());
+  if (o.system == "xray" && (o.renderer != "auto" || o.compositing != "dvr"))
+    return report(
+        badUsage("--renderer and --compositing are for --system volume (the X-ray system shows "
+                 "radiographs)")
+            .error());
   if (o.system == "xray") return runXrayView(o);
   if (!o.geometry.empty()) return report(badUsage("--geometry is for --system xray").error());
   auto lo = loopOptions(o);
@@ -180,7 +189,15 @@ int runView(const ViewOpts& o) {
   stereo.technique = *technique;
   stereo.regionFollowsCursor = true;
   stereo.regionPartialStorage = o.technique.partialStorage;
-  auto loaded = loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view);
+  const VolumeRenderer asked = parseVolumeRenderer(o.renderer).value_or(VolumeRenderer::kAuto);
+  if (asked == VolumeRenderer::kStack && o.technique.technique != "plain") {
+    // Refused before any work: the stack draws no focus+context technique.
+    const RendererSituation where{std::nullopt, o.headless,
+                                  parseTechnique(o.technique.technique).value_or(Technique::kDual)};
+    if (auto c = chooseRenderer(asked, where); !c) return report(c.error());
+  }
+  const CompositeMode compositing = parseCompositeMode(o.compositing).value_or(CompositeMode::kDvr);
+  auto loaded = loadVolumeScene(o.source, o.tf, stereo, o.sourceGeometry, o.view, compositing);
   if (!loaded) return report(loaded.error());
   VolumeScene& scene = *loaded->scene;
   auto rig = scene.rigAt(0);
@@ -201,6 +218,24 @@ int runView(const ViewOpts& o) {
   auto ctx = openContext(o, size.x, size.y, mode == OutputMode::kQuadBuffer);
   if (!ctx) return report(ctx.error());
   std::fprintf(stderr, "[view] %s\n", (*ctx)->description().c_str());
+  RendererSituation where{std::nullopt, o.headless, technique->technique};
+  if (asked != VolumeRenderer::kRaycast) {
+    if (auto ok = (*ctx)->makeCurrent(); !ok) return report(ok.error());
+    where.gl = currentGlRenderer();
+  }
+  auto choice = chooseRenderer(asked, where);
+  if (!choice) return report(choice.error());
+  std::fprintf(stderr, "[view] renderer %s: %s\n", std::string(toString(choice->renderer)).c_str(),
+               choice->why.c_str());
+  if (choice->renderer == VolumeRenderer::kStack) {
+    auto live = LiveStackScene::create(scene, *loaded->volume, loaded->tf);
+    if (!live) return report(live.error());
+    auto loopScene = makeStackLoopScene(scene, std::move(*live), stderr);
+    const auto b = scene.boundsWorld();
+    if (auto ok = runViewLoop(**ctx, *loopScene, (b[0] + b[1]) * 0.5, *lo); !ok)
+      return report(ok.error());
+    return 0;
+  }
   if (auto ok = runViewLoop(**ctx, scene, *lo); !ok) return report(ok.error());
   return 0;
 }
@@ -256,6 +291,15 @@ void registerView(Registry& r) {
   sub->add_option("--screenshot", o->screenshot, "write the last presented frame to this image");
   sub->add_flag("--no-vsync", o->noVsync, "present as fast as possible");
   addTechniqueOptions(sub, o->technique);
+  sub->add_option("--renderer", o->renderer,
+                  "volume renderer: auto (the texture stack live on hardware GL, else the CPU "
+                  "ray caster with precomputed frames), raycast or stack")
+      ->check(CLI::IsMember({"auto", "raycast", "stack"}))
+      ->capture_default_str();
+  sub->add_option("--compositing", o->compositing,
+                  "volume compositing: " + nameList(kCompositeModeNames))
+      ->check(CLI::IsMember({"dvr", "mip", "minip", "additive"}))
+      ->capture_default_str();
   sub->callback([o, sub, &sel = r.selected] {
     o->framesGiven = sub->count("--frames") > 0;
     o->amplitudeGiven = sub->count("--amplitude") > 0;

@@ -8,9 +8,10 @@ using namespace dc::viewer;
 
 Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string& tfName,
                                     const StereoOptions& so, const SourceGeometry& geometry,
-                                    const std::string& view) {
+                                    const std::string& view, CompositeMode compositing) {
   auto params = sceneParamsFromOptions(so);
   if (!params) return std::unexpected(params.error());
+  params->render.mode = compositing;
   auto anatomical = resolveView(view, source);
   if (!anatomical) return std::unexpected(anatomical.error());
   auto vol = openSource(source, geometry);
@@ -19,13 +20,14 @@ Result<LoadedScene> loadVolumeScene(const std::string& source, const std::string
   if (auto ok = requireFiniteVoxel(*vol, source); !ok) return std::unexpected(ok.error());
   const std::string name =
       !tfName.empty() ? tfName : (source.rfind("phantom:", 0) == 0 ? "phantom-beads" : "auto");
-  auto tf = resolveTransferFunction(name, *vol);
+  auto tf = resolveTransferFunction(name, *vol, compositing);
   if (!tf) return std::unexpected(tf.error());
   LoadedScene l;
   l.volume = std::make_unique<Volume>(std::move(*vol));
   auto scene = VolumeScene::create(*l.volume, *tf, *params);
   if (!scene) return std::unexpected(scene.error());
   l.scene = std::move(*scene);
+  l.tf = std::move(*tf);
   return l;
 }
 

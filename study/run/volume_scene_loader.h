@@ -17,14 +17,15 @@ namespace dc::study::cli {
 struct LoadedScene {
   std::unique_ptr<volume::Volume> volume;
   std::unique_ptr<viewer::VolumeScene> scene;
+  volume::TransferFunction tf;  // the scene's (the texture stack is made from it too)
 };
 
 // tfName empty: "phantom-beads" for phantoms, else "ct-bone". geometry: --spacing and
 // --orientation; view: --view (study/run/volume_source.h), so's azimuth and elevation turn from it.
-[[nodiscard]] Result<LoadedScene> loadVolumeScene(const std::string& source,
-                                                  const std::string& tfName,
-                                                  const viewer::StereoOptions& so,
-                                                  const SourceGeometry& geometry = {},
-                                                  const std::string& view = "auto");
+// compositing: the scene's compositing mode (the transfer function is fitted for it).
+[[nodiscard]] Result<LoadedScene> loadVolumeScene(
+    const std::string& source, const std::string& tfName, const viewer::StereoOptions& so,
+    const SourceGeometry& geometry = {}, const std::string& view = "auto",
+    volume::CompositeMode compositing = volume::CompositeMode::kDvr);
 
 }  // namespace dc::study::cli
