@@ -57,7 +57,7 @@ TEST(RendererCli, ForcedStackInAWindowRocksLive) {
   EXPECT_NE(a.err.find("slow"), std::string::npos) << a.err;
   EXPECT_NE(a.err.find("each eye drawn live every frame"), std::string::npos) << a.err;
   EXPECT_EQ(a.err.find("precomputed in"), std::string::npos) << "nothing is precomputed";
-  EXPECT_NE(a.err.find("[view] presented 2 frame(s) in"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("[view] presented 2 frame(s): "), std::string::npos) << a.err;
   auto atRest = readImage(rest.string());
   ASSERT_TRUE(atRest) << atRest.error().str();
   EXPECT_EQ(atRest->width, 192);

@@ -161,6 +161,7 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
   FrameScratch scratch;
   std::size_t next = 0;  // scripted events delivered so far
   const auto start = Clock::now();
+  std::optional<Clock::time_point> firstShown;  // the rate is the loop's, not the precompute's
   int presented = 0;
   for (; !s.close; ++presented) {
     if (!ctx.pollEvents()) break;
@@ -187,14 +188,16 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
       std::fprintf(o.log, "[view] wrote %s\n", o.screenshotPath.c_str());
     }
     if (auto ok = ctx.present(); !ok) return ok;
+    if (!firstShown) firstShown = Clock::now();
     if (last) {
       ++presented;
       break;
     }
   }
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  std::fprintf(o.log, "[view] presented %d frame(s) in %.2f s: %.1f Hz\n", presented, seconds,
-               seconds > 0 ? presented / seconds : 0.0);
+  const double seconds =
+      firstShown ? std::chrono::duration<double>(Clock::now() - *firstShown).count() : 0.0;
+  std::fprintf(o.log, "[view] presented %d frame(s): %.1f Hz after the first\n", presented,
+               presented > 1 && seconds > 0 ? (presented - 1) / seconds : 0.0);
   return {};
 }
 
