@@ -77,6 +77,9 @@ class StimulusPresenter {
   // The virtual eye separation (mm) of the last trial's stereo images; none where no stereo
   // image was made (X-ray pairs, motion-only cues, presenters that draw nothing).
   [[nodiscard]] virtual std::optional<double> lastEyeSeparationMm() const { return std::nullopt; }
+  // The volume renderer the last trial was drawn with ("raycast" | "stack"); none where
+  // nothing is drawn (headless, simulated).
+  [[nodiscard]] virtual std::optional<std::string> lastRenderer() const { return std::nullopt; }
 };
 
 }  // namespace dc::study

@@ -18,6 +18,7 @@ struct LoadedScene {
   std::unique_ptr<volume::Volume> volume;
   std::unique_ptr<volume::Volume> second;  // dual's other modality, visibility's functional one
   std::unique_ptr<viewer::VolumeScene> scene;
+  volume::TransferFunction tf;  // the scene's (the texture stack is made from it too)
 };
 
 // second: the source of a dual or visibility technique's second volume (technique_visibility.h's
@@ -25,9 +26,11 @@ struct LoadedScene {
 // (auto: a hot ramp).
 // tfName empty: "phantom-beads" for phantoms, else "ct-bone". geometry: --spacing and
 // --orientation; view: --view (study/run/volume_source.h), so's azimuth and elevation turn from it.
+// compositing: the scene's compositing mode (the transfer function is fitted for it).
 [[nodiscard]] Result<LoadedScene> loadVolumeScene(
     const std::string& source, const std::string& tfName, const viewer::StereoOptions& so,
     const SourceGeometry& geometry = {}, const std::string& view = "auto",
-    const std::string& second = "", const std::string& secondTf = "auto");
+    volume::CompositeMode compositing = volume::CompositeMode::kDvr, const std::string& second = "",
+    const std::string& secondTf = "auto");
 
 }  // namespace dc::study::cli
