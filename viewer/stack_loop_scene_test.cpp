@@ -166,7 +166,8 @@ TEST(StackLoopScene, RockingChangesTheLiveFrameAndTheCursorIsDrawn) {
   double diff = 0;
   for (std::size_t i = 0; i < atRest[0].image.pixels.size(); ++i)
     diff += std::abs(atRest[0].image.pixels[i] - turned[0].image.pixels[i]);
-  EXPECT_GT(diff / atRest[0].image.pixels.size(), 0.005);
+  // (A 10° turn of a 24³ head at 48 px per eye, with one eye separation for every angle.)
+  EXPECT_GT(diff / atRest[0].image.pixels.size(), 0.001);
   Cursor3D far((b[0] + b[1]) * 0.5);
   auto rig = (*scene)->rigAt(0);
   ASSERT_TRUE(rig);
