@@ -99,7 +99,8 @@ Result<void> VolumeScene::fixEyeSeparation() {
 
 void VolumeScene::setCue(Cue c) {
   p_.cue = c;
-  if (!fixEyeSeparation()) budgetSeparationMm_.reset();  // each angle's own, as rigAt finds it
+  // On failure fixEyeSeparation leaves none fixed: each angle's own, as rigAt finds it.
+  (void)fixEyeSeparation();
 }
 
 std::optional<double> VolumeScene::eyeSeparationMm() const {

@@ -99,9 +99,11 @@ TEST(Nifti, LargeGzipReadsInPiecesExactly) {
     const auto [x, y, z] = std::array{i % 256, (i / 256) % 128, i / (256 * 128)};
     EXPECT_EQ(v->valueAt(x, y, z), static_cast<std::int16_t>(10 * i - 20)) << i;
   }
-  auto cut = readBytes("cut.nii", bytes.substr(0, bytes.size() - 1000));
+  // Cut inside the gzip stream, so the shortfall shows inside the pieces' loop.
+  const std::string packed = gzipped(bytes);
+  auto cut = readBytes("cut.nii.gz", packed.substr(0, packed.size() / 2));
   ASSERT_FALSE(cut);
-  EXPECT_NE(cut.error().str().find("cut.nii"), std::string::npos) << cut.error().str();
+  EXPECT_NE(cut.error().str().find("cut.nii.gz"), std::string::npos) << cut.error().str();
 }
 
 TEST(Nifti, QformQuaternionGivesRotation) {
