@@ -37,6 +37,24 @@ void cellRange(std::span<const T> vox, const Dims& d, int a, int b, int c, float
   hi = static_cast<float>(mx);
 }
 
+// One line of the separable chessboard transform: d[i] ← min over j of max(|i − j|, d[j]),
+// searching outwards only while the offset can still beat the best found.
+void minMaxLine(std::uint8_t* d, std::int64_t n, std::int64_t stride, std::vector<int>& tmp) {
+  tmp.resize(static_cast<std::size_t>(n));
+  for (std::int64_t i = 0; i < n; ++i) {
+    int best = d[i * stride];
+    for (std::int64_t r = 1; r < best; ++r) {
+      if (i - r >= 0)
+        best = std::min(best, std::max(static_cast<int>(r), int{d[(i - r) * stride]}));
+      if (i + r < n) best = std::min(best, std::max(static_cast<int>(r), int{d[(i + r) * stride]}));
+      if (i - r < 0 && i + r >= n) break;
+    }
+    tmp[static_cast<std::size_t>(i)] = best;
+  }
+  for (std::int64_t i = 0; i < n; ++i)
+    d[i * stride] = static_cast<std::uint8_t>(tmp[static_cast<std::size_t>(i)]);
+}
+
 }  // namespace
 
 MinMaxGrid::MinMaxGrid(const Volume& volume, int threads) {
@@ -66,6 +84,22 @@ std::vector<std::uint8_t> MinMaxGrid::visibleCells(const TfTable& table) const {
   for (std::size_t i = 0; i < v.size(); ++i)
     v[i] = min_[i] <= max_[i] && table.anyVisible(min_[i], max_[i]) ? 1 : 0;
   return v;
+}
+
+std::vector<std::uint8_t> MinMaxGrid::emptyDistance(
+    const std::vector<std::uint8_t>& visible) const {
+  std::vector<std::uint8_t> d(visible.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = visible[i] ? 0 : kMaxDistance;
+  // L∞ distance is separable: min over q of max(|Δx|, |Δy|, |Δz|) taken one axis at a time.
+  const std::int64_t nx = cells_.x, ny = cells_.y, nz = cells_.z;
+  std::vector<int> tmp;
+  for (std::int64_t z = 0; z < nz; ++z)
+    for (std::int64_t y = 0; y < ny; ++y) minMaxLine(d.data() + nx * (y + ny * z), nx, 1, tmp);
+  for (std::int64_t z = 0; z < nz; ++z)
+    for (std::int64_t x = 0; x < nx; ++x) minMaxLine(d.data() + x + nx * ny * z, ny, nx, tmp);
+  for (std::int64_t y = 0; y < ny; ++y)
+    for (std::int64_t x = 0; x < nx; ++x) minMaxLine(d.data() + x + nx * y, nz, nx * ny, tmp);
+  return d;
 }
 
 }  // namespace dc::volume

@@ -32,6 +32,12 @@ class MinMaxGrid {
   [[nodiscard]] float maxAt(int i) const { return max_[i]; }
   // One byte per cell: 1 where the transfer function gives some sample in it opacity.
   [[nodiscard]] std::vector<std::uint8_t> visibleCells(const TfTable& table) const;
+  // Per cell, the chessboard distance in cells to the nearest visible one (0 for a visible
+  // cell, at most kMaxDistance, also where none is visible): every cell less than d away is
+  // empty, so a ray may jump over the whole (2d − 1)³ block of cells around it at once.
+  static constexpr int kMaxDistance = 255;
+  [[nodiscard]] std::vector<std::uint8_t> emptyDistance(
+      const std::vector<std::uint8_t>& visible) const;
   [[nodiscard]] std::size_t byteSize() const { return (min_.size() + max_.size()) * sizeof(float); }
 
  private:

@@ -26,8 +26,11 @@ struct MarchSetup {
   const TfTable* table;
   const MinMaxGrid* grid;
   const std::uint8_t* visible;  // per cell for DVR/additive; null: no skipping
-  bool skipExtremes;            // MIP/MinIP may skip cells that cannot beat the running extreme
-  bool invertExtremes;          // value slope < 0: the stored extreme is the opposite one
+  // Per cell, MinMaxGrid::emptyDistance of `visible` (the packet march's block jumps); null
+  // where visible is.
+  const std::uint8_t* distance;
+  bool skipExtremes;    // MIP/MinIP may skip cells that cannot beat the running extreme
+  bool invertExtremes;  // value slope < 0: the stored extreme is the opposite one
   bool shading;
   bool pre;
   float dt;  // world units

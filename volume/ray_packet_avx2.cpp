@@ -228,20 +228,26 @@ class Packet {
     _mm256_storeu_si256(reinterpret_cast<VI*>(cz), az);
   }
 
-  // The first sample of lane l beyond the macro-cell (cx, cy, cz) it is in at sample k: at
-  // least k + 1, at most full.
-  int sampleAfterCell(int l, int k, int cx, int cy, int cz) const {
+  // The first sample of lane l beyond the block of cells within `reach` of the macro-cell
+  // (cx, cy, cz) it is in at sample k: at least k + 1, at most full. Cells at the grid's edge
+  // reach to infinity (their ranges hold the clamped rim). A block wider than the cell is
+  // shrunk by one voxel, so every sample it skips lies well inside it: those samples read only
+  // its (empty) cells' voxels, whatever the rounding of their positions.
+  int sampleAfterBlock(int l, int k, int cx, int cy, int cz, int reach) const {
     const RayInput& r = rays_[l];
     const glm::ivec3 nc = s_.grid->cells();
     const int c[3] = {cx, cy, cz};
     constexpr float kCell = static_cast<float>(MinMaxGrid::kCell);
+    const float margin = reach > 0 ? 1.0f : 0.0f;
     float tOut = std::numeric_limits<float>::infinity();
     for (int a = 0; a < 3; ++a) {
       const float d = r.dirVoxel[a];
-      if (d > 0.0f && c[a] < nc[a] - 1) {
-        tOut = std::min(tOut, (static_cast<float>(c[a] + 1) * kCell - r.originVoxel[a]) / d);
-      } else if (d < 0.0f && c[a] > 0) {
-        tOut = std::min(tOut, (static_cast<float>(c[a]) * kCell - r.originVoxel[a]) / d);
+      if (d > 0.0f && c[a] + reach < nc[a] - 1) {
+        const float bound = static_cast<float>(c[a] + reach + 1) * kCell - margin;
+        tOut = std::min(tOut, (bound - r.originVoxel[a]) / d);
+      } else if (d < 0.0f && c[a] - reach > 0) {
+        const float bound = static_cast<float>(c[a] - reach) * kCell + margin;
+        tOut = std::min(tOut, (bound - r.originVoxel[a]) / d);
       }
     }
     const int full = full_[l];
@@ -253,6 +259,21 @@ class Packet {
       next = static_cast<float>(i) < x ? i + 1 : i;
     }
     return std::clamp(next, k + 1, full);
+  }
+
+  // Whether lane l's last, partial sample lies in a cell the transfer function leaves empty
+  // (its cell from the very position it would sample, so the test is exact).
+  [[nodiscard]] bool lastSampleEmpty(int l) const {
+    if (!s_.visible) return false;
+    const RayInput& r = rays_[l];
+    const glm::vec3 p = r.originVoxel + r.dirVoxel * lastT(l);
+    const glm::ivec3 nc = s_.grid->cells();
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+      const float x = std::max(p[a] * (1.0f / static_cast<float>(MinMaxGrid::kCell)), 0.0f);
+      c[a] = std::min(static_cast<int>(x), nc[a] - 1);
+    }
+    return !s_.visible[s_.grid->cellIndex(c[0], c[1], c[2])];
   }
 
   // Lanes whose sample lies inside [2, n − 3) on every axis: trilinear corners and the
@@ -425,7 +446,8 @@ class Packet {
     return _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(b, sel), sel));
   }
 
-  // Lanes of `active` that pass the skip test at their cell jump past it; returns the lanes
+  // Lanes of `active` whose cell passes the skip test jump past it, or past the empty block
+  // around it (skip returns the block's reach in cells, or −1 to sample); returns the lanes
   // that take a sample now.
   template <class Skip>
   unsigned skipCells(unsigned active, const Vec3V& p, MarchCounters& n, Skip&& skip) {
@@ -434,10 +456,11 @@ class Packet {
     unsigned sampling = active;
     for (unsigned bits = active; bits != 0; bits &= bits - 1) {
       const int l = std::countr_zero(bits);
-      if (!skip(l, cell[l])) continue;
+      const int reach = skip(l, cell[l]);
+      if (reach < 0) continue;
       ++n.skippedCells;
       sampling &= ~(1u << l);
-      k_[l] = sampleAfterCell(l, k_[l], cx[l], cy[l], cz[l]);
+      k_[l] = sampleAfterBlock(l, k_[l], cx[l], cy[l], cz[l], reach);
     }
     return sampling;
   }
@@ -453,7 +476,8 @@ class Packet {
         const int l = std::countr_zero(bits);
         if (k_[l] < full_[l]) continue;
         active &= ~(1u << l);
-        if (!(lastFrac_[l] > 0.0f)) continue;
+        // An empty cell's sample adds exactly nothing (α = 0): not taken.
+        if (!(lastFrac_[l] > 0.0f) || lastSampleEmpty(l)) continue;
         for (int c = 0; c < 4; ++c) _mm256_store_ps(accLane[c], acc[c]);
         glm::vec4 a(accLane[0][l], accLane[1][l], accLane[2][l], accLane[3][l]);
         const glm::vec4 rgba = laneSample(l, lastT(l), lastFrac_[l]);
@@ -466,7 +490,10 @@ class Packet {
       const Vec3V p = positions(sampleTs());
       unsigned sampling = active;
       if (s_.visible) {
-        sampling = skipCells(active, p, n, [&](int, int cell) { return !s_.visible[cell]; });
+        // An empty cell d cells from the nearest visible one: the block within d − 1 is empty.
+        sampling = skipCells(active, p, n, [&](int, int cell) {
+          return s_.visible[cell] ? -1 : (s_.distance ? s_.distance[cell] - 1 : 0);
+        });
         if (sampling == 0) continue;
       }
       const V t = sampleTs();
@@ -565,7 +592,9 @@ class Packet {
       unsigned sampling = active;
       if (s_.skipExtremes) {
         sampling = skipCells(active, p, n, [&](int l, int cell) {
-          return kMax ? s_.grid->maxAt(cell) <= best[l] : s_.grid->minAt(cell) >= best[l];
+          const bool beaten =
+              kMax ? s_.grid->maxAt(cell) <= best[l] : s_.grid->minAt(cell) >= best[l];
+          return beaten ? 0 : -1;
         });
         if (sampling == 0) continue;
       }

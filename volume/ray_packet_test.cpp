@@ -190,6 +190,51 @@ TEST(RayPacket, SkippingAndTerminationAsScalar) {
   EXPECT_GT(on.skippedCells, 0);
 }
 
+// A sparse scene (a few small bright blobs in a 128³ volume, mostly empty space): the packet
+// march's block jumps over empty cells leave the image bit for bit the scalar march's, in
+// DVR and additive, shaded and not, and take far fewer jumps than there are empty cells.
+TEST(RayPacket, BlockJumpsOverEmptySpaceKeepTheImage) {
+  if (!isaSupported(RayIsa::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2+FMA";
+  const int n = 128;
+  auto v = Volume::allocate({n, n, n}, ScalarType::kU8, "blobs");
+  ASSERT_TRUE(v);
+  auto vox = v->voxels<std::uint8_t>();
+  const glm::vec3 centres[] = {{30, 40, 50}, {90, 70, 60}, {64, 100, 20}, {2, 64, 125}};
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        for (const glm::vec3& c : centres) {
+          const float r = glm::length(glm::vec3(x, y, z) - c);
+          if (r < 6.0f)
+            vox[x + n * (y + static_cast<std::size_t>(n) * z)] =
+                static_cast<std::uint8_t>(255.0f * (1.0f - r / 6.0f));
+        }
+  const TransferFunction tf({{0, glm::dvec3(1, 0.8, 0.6)}, {255, glm::dvec3(1)}},
+                            {{0, 0}, {40, 0}, {120, 0.4}, {255, 0.9}});
+  RayCaster rc(*v, tf);
+  for (auto mode : {CompositeMode::kDvr, CompositeMode::kAdditive}) {
+    for (bool shading : {false, true}) {
+      for (double azimuth : {0.0, 33.0, 101.0}) {
+        const Camera cam = orbitCamera({63.5, 63.5, 63.5}, 260.0, azimuth, 27.0, 30.0, 96, 80);
+        RenderSettings s = settingsFor({mode, shading, DepthCue::kNone, azimuth});
+        s.sampleStep = azimuth == 33.0 ? 2.5 : 1.0;
+        RenderStats scalarStats, packetStats;
+        rc.setIsa(RayIsa::kScalar);
+        auto scalar = rc.render(cam, s, {}, &scalarStats);
+        rc.setIsa(RayIsa::kAvx2);
+        auto packet = rc.render(cam, s, {}, &packetStats);
+        ASSERT_TRUE(scalar && packet);
+        EXPECT_EQ(maxDiff(*scalar, *packet), 0.0) << toString(mode) << shading << azimuth;
+        double alpha = 0;
+        for (std::size_t i = 3; i < packet->pixels.size(); i += 4) alpha += packet->pixels[i];
+        EXPECT_GT(alpha, 1.0) << "the blobs are seen";
+        EXPECT_LT(3 * packetStats.skippedCells, scalarStats.skippedCells)
+            << toString(mode) << shading << azimuth;
+      }
+    }
+  }
+}
+
 // The ISA names parse back, unknown ones are refused, and the scalar march is always there.
 TEST(RayPacket, IsaNames) {
   for (auto isa : {RayIsa::kScalar, RayIsa::kAvx2}) EXPECT_EQ(parseRayIsa(toString(isa)), isa);

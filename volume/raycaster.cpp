@@ -291,10 +291,12 @@ void RayCaster::setTransferFunction(TransferFunction tf) {
   tf_ = std::move(tf);
   const TfTable table(tf_, volume_.scaling(), range_[0], range_[1], 1.0);
   visible_ = grid_.visibleCells(table);
+  distance_ = grid_.emptyDistance(visible_);
 }
 
 std::size_t RayCaster::extraBytes() const {
-  return grid_.byteSize() + visible_.size() + 2 * (TfTable::kDefaultSize + 1) * sizeof(glm::vec4);
+  return grid_.byteSize() + visible_.size() + distance_.size() +
+         2 * (TfTable::kDefaultSize + 1) * sizeof(glm::vec4);
 }
 
 Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& settings,
@@ -350,6 +352,7 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       .table = &table,
       .grid = &grid_,
       .visible = skip && !extremes ? visible_.data() : nullptr,
+      .distance = skip && !extremes ? distance_.data() : nullptr,
       .skipExtremes = skip && extremes,
       .invertExtremes = volume_.scaling().slope < 0.0,
       .shading = settings.shading,

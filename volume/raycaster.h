@@ -139,7 +139,8 @@ class RayCaster {
   const Volume& volume_;
   TransferFunction tf_;
   MinMaxGrid grid_;
-  std::vector<std::uint8_t> visible_;  // per cell, for tf_
+  std::vector<std::uint8_t> visible_;   // per cell, for tf_
+  std::vector<std::uint8_t> distance_;  // per cell, to the nearest visible one
   std::array<double, 2> range_{0, 1};
   RayIsa isa_ = defaultRayIsa();
 };
