@@ -25,9 +25,10 @@ class VolumeLoopScene final : public LoopScene {
 
   Result<void> prepare(GlPresenter& presenter) override {
     double ms = 0;
-    auto frames = s_.precompute(&ms);
+    // Packed as they are made: the float frames are never all held at once.
+    frames_ = PackedFrames();
+    auto frames = s_.precompute(&ms, [&](SceneFrame& f) { frames_.add(f); });
     if (!frames) return std::unexpected(frames.error());
-    frames_ = PackedFrames(std::move(*frames));
     if (auto ok = upload(presenter); !ok) return ok;
     std::fprintf(log_,
                  "[view] mode %s, cue %s: %d frame(s) precomputed in %.0f ms, held as 8-bit: "

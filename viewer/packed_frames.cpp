@@ -55,23 +55,30 @@ void unpackImage(const PackedImage& p, Image& out) {
 }
 
 PackedFrames::PackedFrames(std::vector<SceneFrame> frames) {
-  for (SceneFrame& f : frames) {
-    floatBytes_ += floatBytesOf(f.left) + floatBytesOf(f.right) + floatBytesOf(f.composed);
-    int same = -1;
-    for (std::size_t j = 0; j < meta_.size() && same < 0; ++j) {
-      if (meta_[j].spinDeg == f.spinDeg && meta_[j].slot == f.slot &&
-          meta_[j].composedMode == f.composedMode)
-        same = storedOf_[j];
-    }
-    if (same < 0) {
-      same = static_cast<int>(stored_.size());
-      stored_.push_back({packAndFree(f.left, maxError_), packAndFree(f.right, maxError_),
-                         packAndFree(f.composed, maxError_)});
-    }
-    storedOf_.push_back(same);
-    meta_.push_back({f.spinDeg, Image(), Image(), Image(), f.composedMode, f.slot});
-    f = SceneFrame();
+  for (SceneFrame& f : frames) add(f);
+}
+
+void PackedFrames::add(SceneFrame& f) {
+  int same = -1;
+  for (std::size_t j = 0; j < meta_.size() && same < 0; ++j) {
+    if (meta_[j].spinDeg == f.spinDeg && meta_[j].slot == f.slot &&
+        meta_[j].composedMode == f.composedMode)
+      same = storedOf_[j];
   }
+  if (same < 0) {
+    same = static_cast<int>(stored_.size());
+    const std::size_t floats =
+        floatBytesOf(f.left) + floatBytesOf(f.right) + floatBytesOf(f.composed);
+    stored_.push_back({packAndFree(f.left, maxError_), packAndFree(f.right, maxError_),
+                       packAndFree(f.composed, maxError_), floats});
+  }
+  // A copy counts as the float frame it would have been (its images may be gone already).
+  floatBytes_ += stored_[same].floatBytes;
+  storedOf_.push_back(same);
+  meta_.push_back({f.spinDeg, Image(), Image(), Image(), f.composedMode, f.slot});
+  f.left = Image();
+  f.right = Image();
+  f.composed = Image();
 }
 
 const SceneFrame& PackedFrames::frame(int i) const {

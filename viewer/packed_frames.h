@@ -29,6 +29,9 @@ class PackedFrames {
   // Packs the frames, freeing their float images as it goes; a frame with the angle and slot
   // of an earlier one (a copy) shares its images.
   explicit PackedFrames(std::vector<SceneFrame> frames);
+  // Appends one frame, packing its images and leaving it without them (VolumeScene::precompute
+  // hands each frame over as it is made, so the float frames are never all held at once).
+  void add(SceneFrame& frame);
 
   [[nodiscard]] int size() const { return static_cast<int>(meta_.size()); }
   [[nodiscard]] bool empty() const { return meta_.empty(); }
@@ -51,6 +54,7 @@ class PackedFrames {
  private:
   struct Stored {
     PackedImage left, right, composed;
+    std::size_t floatBytes = 0;  // the float images packed
   };
   std::vector<Stored> stored_;
   std::vector<int> storedOf_;     // per frame

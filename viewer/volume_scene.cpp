@@ -177,7 +177,8 @@ Result<SceneFrame> VolumeScene::renderFrame(double spinDeg) const {
   return f;
 }
 
-Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) const {
+Result<std::vector<SceneFrame>> VolumeScene::precompute(
+    double* milliseconds, const std::function<void(SceneFrame&)>& eachFrame) const {
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> angles{0.0};
   if (needsSequence(p_.cue) && p_.motion.kind != MotionKind::kInteractive) {
@@ -220,6 +221,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
     if (!follow_ && first[i] != static_cast<int>(i)) {
       SceneFrame copy = frames[first[i]];
       frames.push_back(std::move(copy));
+      if (eachFrame) eachFrame(frames.back());
       continue;
     }
     auto f = follow_ ? renderFollowedFrame(angles[i], static_cast<int>(frames.size()) * eyes)
@@ -227,6 +229,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
     if (!f) return std::unexpected(f.error());
     if (auto ok = composeFrame(*f); !ok) return std::unexpected(ok.error());
     frames.push_back(std::move(*f));
+    if (eachFrame) eachFrame(frames.back());
   }
   if (follow_ && p_.live) {
     if (auto ok = makeLive(angles); !ok) return std::unexpected(ok.error());

@@ -3,6 +3,7 @@
 // in and the eyes composed for an output mode. A RenderContext presents what it makes.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -86,8 +87,12 @@ class VolumeScene {
 
   [[nodiscard]] Result<StereoRig> rigAt(double spinDeg) const;
   [[nodiscard]] Result<SceneFrame> renderFrame(double spinDeg) const;
-  // Stereo-only: the one frame; motion cues: one period of frames (sequenceAngles).
-  [[nodiscard]] Result<std::vector<SceneFrame>> precompute(double* milliseconds = nullptr) const;
+  // Stereo-only: the one frame; motion cues: one period of frames (sequenceAngles). With
+  // eachFrame set, it is called on every frame as soon as it is made (a repeated angle's copy
+  // too) and may take its images (PackedFrames::add), so that only one frame's float images
+  // are held at a time; the frames returned then keep what it left.
+  [[nodiscard]] Result<std::vector<SceneFrame>> precompute(
+      double* milliseconds = nullptr, const std::function<void(SceneFrame&)>& eachFrame = {}) const;
   // Draws the cursor (may be null) and its markers into the frame's eyes and composes them:
   // the frame's cached composition is copied and only the sprites' window is recomposed.
   // cursorRays (optional) counts the rays cast for the cursor: the volume is not re-rendered.

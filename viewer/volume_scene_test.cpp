@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "viewer/packed_frames.h"
 #include "viewer/stereo_compose.h"
 #include "volume/phantom.h"
 
@@ -167,6 +168,42 @@ TEST(VolumeScene, ConditionsRenderOnlyWhatTheyNeed) {
   p.cue = Cue::kStereoMotion;
   p.motion.periodS = -1;
   EXPECT_FALSE(VolumeScene::create(ph.volume, beadTf(), p));
+}
+
+// Packing the frames as precompute makes them gives the store packing them afterwards gives,
+// byte for byte, while never more than one new frame's float images are held: each frame
+// reaches the callback as it is made, and a repeated angle's copy arrives without images.
+TEST(VolumeScene, PrecomputePacksFramesAsTheyAreMade) {
+  Phantom ph = bead({32, 32, 32});
+  VolumeSceneParams p = sceneParams(OutputMode::kAnaglyphDubois);
+  p.eyeWidthPx = p.eyeHeightPx = 32;
+  p.cue = Cue::kStereoMotion;
+  p.motion.frames = 8;
+  auto scene = VolumeScene::create(ph.volume, beadTf(), p);
+  ASSERT_TRUE(scene);
+  auto whole = (*scene)->precompute();
+  ASSERT_TRUE(whole);
+  const PackedFrames after(std::move(*whole));
+  PackedFrames asMade;
+  int withImages = 0;
+  auto frames = (*scene)->precompute(nullptr, [&](SceneFrame& f) {
+    withImages += f.left.pixels.empty() ? 0 : 1;
+    asMade.add(f);
+    EXPECT_TRUE(f.left.pixels.empty() && f.right.pixels.empty() && f.composed.pixels.empty());
+  });
+  ASSERT_TRUE(frames);
+  ASSERT_EQ(frames->size(), 8u);
+  EXPECT_EQ(withImages, after.distinct());
+  EXPECT_LT(after.distinct(), 8) << "a rocking period repeats angles";
+  ASSERT_EQ(asMade.size(), after.size());
+  EXPECT_EQ(asMade.distinct(), after.distinct());
+  EXPECT_EQ(asMade.bytes(), after.bytes());
+  EXPECT_EQ(asMade.floatBytes(), after.floatBytes());
+  for (int i = 0; i < after.size(); ++i) {
+    const std::vector<float> want = after.frame(i).composed.pixels;
+    EXPECT_EQ(asMade.frame(i).composed.pixels, want) << i;
+    EXPECT_EQ(asMade.spinDeg(i), after.spinDeg(i));
+  }
 }
 
 // Recomposing only the cursor's window of a cached frame gives the same image as drawing the

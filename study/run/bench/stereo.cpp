@@ -138,12 +138,25 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
   if (auto ok = benchPairs(**scene, sp, p.reps, out, monoMs); !ok)
     return std::unexpected(ok.error());
   progress.step("mono frame and stereo pairs");
-  // Precompute one rocking period for both eyes with the configured strategy.
-  double preMs = 0;
+  // Precompute one rocking period for both eyes with the configured strategy, packed to 8 bits
+  // as the frames are made (as the viewer does); the float frames at the centre and both
+  // turning points are kept aside for their error against exact renders.
+  const std::vector<int> checked{0, p.frames / 4, (3 * p.frames) / 4};
+  std::vector<std::pair<int, SceneFrame>> floatFrames;
+  PackedFrames packed;
+  double preMs = 0, packMs = 0;
   const double cpu0 = processCpuS();
-  auto frames = (*scene)->precompute(&preMs);
+  auto frames = (*scene)->precompute(&preMs, [&](SceneFrame& f) {
+    const int k = packed.size();
+    if (std::find(checked.begin(), checked.end(), k) != checked.end())
+      floatFrames.emplace_back(k, f);
+    const auto packStart = Clock::now();
+    packed.add(f);
+    packMs += msSince(packStart);
+  });
   const double preCpuS = processCpuS() - cpu0;  // less noisy than the wall time when loaded
   if (!frames) return std::unexpected(frames.error());
+  const double peakMiB = peakRssMiB();
   progress.step("rocking sequence precomputed");
   // The stored frames against exact renders (both eyes, no sharing) at the centre and both
   // turning points of the period.
@@ -153,8 +166,8 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
   if (!exactScene) return std::unexpected(exactScene.error());
   double worstRmse = 0, worstMax = 0, packedRmse = 0, packedMax = 0;
   std::vector<std::pair<int, SceneFrame>> exactFrames;
-  for (int k : {0, p.frames / 4, (3 * p.frames) / 4}) {
-    auto exact = (*exactScene)->renderFrame((*frames)[k].spinDeg);
+  for (int k : checked) {
+    auto exact = (*exactScene)->renderFrame(packed.spinDeg(k));
     if (!exact) return std::unexpected(exact.error());
     exactFrames.emplace_back(k, std::move(*exact));
   }
@@ -171,11 +184,15 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
       }
     }
   };
-  worst([&](int k) -> const SceneFrame& { return (*frames)[k]; }, worstRmse, worstMax);
-  // Stored as the viewer keeps them: 8-bit, each distinct frame once.
-  const auto packStart = Clock::now();
-  const PackedFrames packed(std::move(*frames));
-  const double packMs = msSince(packStart);
+  // A repeated angle's frame is a copy without images: its first visit's float frame stands in.
+  const auto floatFrame = [&](int k) -> const SceneFrame& {
+    for (const auto& [j, f] : floatFrames)
+      if (j == k && !f.left.pixels.empty()) return f;
+    for (const auto& [j, f] : floatFrames)
+      if (f.spinDeg == packed.spinDeg(k) && !f.left.pixels.empty()) return f;
+    return floatFrames.front().second;
+  };
+  worst(floatFrame, worstRmse, worstMax);
   worst([&](int k) -> const SceneFrame& { return packed.frame(k); }, packedRmse, packedMax);
   out.rows.push_back(
       {strf("precompute rocking 2 x %d frames (%s)", p.frames,
@@ -186,9 +203,11 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
        0,
        strf("CPU %.1f s; vs exact frames (3 angles, both eyes): RMSE %.4f, max %.3f; "
             "8-bit: RMSE %.4f, max %.3f (quantisation <= %.4f); stored %.0f MiB as float, "
-            "%.0f MiB as 8-bit (%d distinct frames, packed in %.0f ms)",
+            "%.0f MiB as 8-bit (%d distinct frames, packed as made in %.0f ms); process peak "
+            "%.0f MiB",
             preCpuS, worstRmse, worstMax, packedRmse, packedMax, packed.maxError(),
-            packed.floatBytes() / 1048576.0, packed.bytes() / 1048576.0, packed.distinct(), packMs),
+            packed.floatBytes() / 1048576.0, packed.bytes() / 1048576.0, packed.distinct(), packMs,
+            peakMiB),
        {{"precompute_cpu_s", preCpuS},
         {"precompute_rmse", worstRmse},
         {"precompute_max", worstMax},
@@ -197,7 +216,8 @@ Result<ViewerBenchResult> runStereoBench(const Volume& volume, const TransferFun
         {"quantisation_max", packed.maxError()},
         {"stored_mib", packed.floatBytes() / 1048576.0},
         {"packed_mib", packed.bytes() / 1048576.0},
-        {"distinct_frames", static_cast<double>(packed.distinct())}}});
+        {"distinct_frames", static_cast<double>(packed.distinct())},
+        {"peak_mib", peakMiB}}});
   // Present the sequence through GL with the cursor moving every frame.
   const glm::ivec2 size = composedSize((*scene)->effectiveMode(), p.eyeSize, p.eyeSize);
   auto ctx = makeOffscreenContext(size.x, size.y);
