@@ -193,6 +193,46 @@ TEST(ViewerCli, BenchStereoJson) {
   EXPECT_GT(j["rows"].back()["fps"].get<double>(), 0.0);
 }
 
+// Left/Right turn the volume (the ray caster's frames made again, the log says so twice), a
+// turn shows another image, and turning back gives the first image again; the texture stack
+// draws the turn live without making anything again.
+TEST(ViewerCli, LeftRightTurnTheVolume) {
+  const fs::path dir = temp("depthcue_view_turn");
+  fs::create_directories(dir);
+  std::ofstream(dir / "turn.txt") << "1 key right\n1 key right\n2 key shift+left\n";
+  std::ofstream(dir / "back.txt") << "1 key right\n2 key left\n";
+  const auto shotOf = [&](const std::string& script, const std::string& extra, std::string& err) {
+    const fs::path shot =
+        dir / (script.empty() ? "none.png" : script + std::to_string(extra.size()) + ".png");
+    fs::remove(shot);
+    const std::string input = script.empty() ? "" : "--input " + (dir / script).string() + " ";
+    auto r = runCommand(kView + "--headless --mode mono-left --quit-after 4 " + input + extra +
+                        "--screenshot " + shot.string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    err = r.err;
+    auto im = readImage(shot.string());
+    EXPECT_TRUE(im) << shot;
+    return im ? *im : Image{};
+  };
+  std::string err;
+  const Image none = shotOf("", "", err);
+  const Image turned = shotOf("turn.txt", "", err);
+  std::size_t precomputes = 0;
+  for (std::size_t at = err.find("precomputed in"); at != std::string::npos;
+       at = err.find("precomputed in", at + 1))
+    ++precomputes;
+  EXPECT_EQ(precomputes, 3u) << "the first frames and one per frame with turns: " << err;
+  const Image back = shotOf("back.txt", "", err);
+  ASSERT_EQ(turned.width, none.width);
+  EXPECT_GT(maxDiff(turned, none), 0.05) << "a turn of 10 and a tilt of 5 degrees shows";
+  EXPECT_EQ(maxDiff(back, none), 0.0) << "turning back gives the same frames";
+  const Image stackNone = shotOf("", "--renderer stack ", err);
+  const Image stackTurned = shotOf("turn.txt", "--renderer stack ", err);
+  EXPECT_EQ(err.find("precomputed in"), std::string::npos) << err;
+  ASSERT_EQ(stackTurned.width, stackNone.width);
+  EXPECT_GT(maxDiff(stackTurned, stackNone), 0.05) << "the stack turns live";
+}
+
 }  // namespace
 }  // namespace dc
 

@@ -50,6 +50,12 @@ class VolumeLoopScene final : public LoopScene {
     }
     return {};
   }
+  // The ray caster's frames are precomputed: a turn makes them again.
+  bool turn(double azimuthDeg, double elevationDeg) override {
+    s_.turn(azimuthDeg, elevationDeg);
+    return true;
+  }
+  bool canTurn() const override { return true; }
   // The frames stay 8-bit while shown: only the presented one is expanded.
   void suspend() override { frames_.releaseExpanded(); }
   std::size_t frameBytes() const override { return frames_.bytes(); }

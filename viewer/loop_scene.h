@@ -70,6 +70,10 @@ class LoopScene {
   // the scene used the event (else the loop's own bindings apply).
   virtual bool focusKey(Key /*key*/, KeyMods /*mods*/, const Cursor3D& /*cursor*/) { return false; }
   virtual bool focusScroll(double /*dy*/) { return false; }
+  // Turns the scene by azimuth/elevation degrees (the Left/Right keys); true where its frames
+  // must be made again (precomputed ones), false where it draws live or cannot turn (X-ray).
+  virtual bool turn(double /*azimuthDeg*/, double /*elevationDeg*/) { return false; }
+  [[nodiscard]] virtual bool canTurn() const { return false; }
   // Live updates: waits (up to timeoutS) until what the scene shows is exact for the cursor.
   [[nodiscard]] virtual Result<void> settle(double /*timeoutS*/) { return {}; }
   // The keys beyond the loop's own, for the window title ("" when none).

@@ -140,6 +140,12 @@ class StackLoopScene final : public LoopScene {
   std::optional<double> eyeSeparationMm() const override { return s_.eyeSeparationMm(); }
   glm::ivec2 eyeSize() const override { return {s_.viewport().widthPx, s_.viewport().heightPx}; }
   void setMode(OutputMode m) override { s_.setMode(m); }
+  // Live: the next frame is drawn with the turned view, nothing is made again.
+  bool turn(double azimuthDeg, double elevationDeg) override {
+    s_.turn(azimuthDeg, elevationDeg);
+    return false;
+  }
+  bool canTurn() const override { return true; }
   Result<void> setCue(Cue c) override {
     s_.setCue(c);
     return {};

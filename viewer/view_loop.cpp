@@ -21,6 +21,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// One press of Left/Right turns the scene this far.
+constexpr double kTurnStepDeg = 5.0;
+
 // Mouse positions in a view script: beyond any window (16384 px at most) on either side.
 constexpr double kMaxWindowPx = 65536;
 
@@ -87,6 +90,12 @@ InputHandlers makeInput(LoopScene& scene, LoopState& s) {
       case Key::kR:
         s.paused = !s.paused;
         break;
+      case Key::kLeft:
+      case Key::kRight: {
+        const double deg = key == Key::kRight ? kTurnStepDeg : -kTurnStepDeg;
+        if (scene.turn(mods.shift ? 0.0 : deg, mods.shift ? deg : 0.0)) s.dirty = true;
+        break;
+      }
       case Key::kEscape:
         s.close = true;
         break;
@@ -178,8 +187,11 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
     if (s.dirty) {
       if (auto ok = scene.prepare(*presenter); !ok) return ok;
       s.dirty = false;
-      if (const std::string keys = scene.focusHelp(); !keys.empty())
-        ctx.setTitle("DepthCue view (" + keys + ")");
+      // The window title lists the keys beyond the basic ones (view --help has them all).
+      std::string keys = scene.canTurn() ? "Left/Right turn, Shift+Left/Right tilt" : "";
+      if (const std::string focus = scene.focusHelp(); !focus.empty())
+        keys += (keys.empty() ? "" : "; ") + focus;
+      if (!keys.empty()) ctx.setTitle("DepthCue view (" + keys + ")");
     }
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     if (!s.paused) s.pausedAt = t;
@@ -261,6 +273,10 @@ Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path) {
                                                   {"shift+y", Key::kY},
                                                   {"shift+z", Key::kZ},
                                                   {"minus", Key::kMinus},
+                                                  {"left", Key::kLeft},
+                                                  {"right", Key::kRight},
+                                                  {"shift+left", Key::kLeft},
+                                                  {"shift+right", Key::kRight},
                                                   {"equal", Key::kEqual}};
   std::vector<ScriptedInput> out;
   std::string line;

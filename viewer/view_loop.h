@@ -38,7 +38,9 @@ struct ViewLoopOptions {
 
 // Keys: M / N next / previous output mode, C next cue, Up/Down or PageUp/PageDown or the
 // wheel move the cursor in depth, the mouse moves it in x/y, Enter/Space/left click confirm
-// a marker, Backspace clears them, R pauses the motion, Esc closes; with a region or probe,
+// a marker, Backspace clears them, R pauses the motion, Left/Right turn the volume about the
+// vertical axis by 5° (Shift: about the horizontal axis; the ray caster's frames are made
+// again, the texture stack draws the turn live), Esc closes; with a region or probe,
 // F and the placing keys of viewer/focus_keys.h (the window title lists them).
 [[nodiscard]] Result<void> runViewLoop(RenderContext& ctx, VolumeScene& scene,
                                        const ViewLoopOptions& o);
@@ -58,8 +60,9 @@ using XraySceneMaker = std::function<Result<std::unique_ptr<XrayScene>>(Cue)>;
 
 // Reads a scripted input file: one event a line, `FRAME key NAME`, `FRAME move X Y`,
 // `FRAME click`, `FRAME scroll DY`; '#' starts a comment. Key names: up, down, pageup,
-// pagedown, enter, space, backspace, m, n, c, r, escape, and the focus keys f, i, j, k, l, u,
-// o, x, y, z (shift+x, shift+y, shift+z), minus, equal. Ranges: FRAME 0..1e8, not
+// pagedown, enter, space, backspace, m, n, c, r, escape, left, right (shift+left,
+// shift+right), and the focus keys f, i, j, k, l, u, o, x, y, z (shift+x, shift+y,
+// shift+z), minus, equal. Ranges: FRAME 0..1e8, not
 // decreasing; X and Y -65536..65536; DY -1e4..1e4. Errors name the file and line.
 [[nodiscard]] Result<std::vector<ScriptedInput>> loadScriptedInput(const std::string& path);
 

@@ -1,6 +1,8 @@
 #include "viewer/volume_scene.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "viewer/probe_follower.h"
 #include "viewer/stereo_compose.h"
@@ -100,6 +102,12 @@ Result<void> VolumeScene::fixEyeSeparation() {
 void VolumeScene::setCue(Cue c) {
   p_.cue = c;
   // On failure fixEyeSeparation leaves none fixed: each angle's own, as rigAt finds it.
+  (void)fixEyeSeparation();
+}
+
+void VolumeScene::turn(double azimuthDeg, double elevationDeg) {
+  p_.azimuthDeg = std::remainder(p_.azimuthDeg + azimuthDeg, 360.0);
+  p_.elevationDeg = std::clamp(p_.elevationDeg + elevationDeg, -85.0, 85.0);
   (void)fixEyeSeparation();
 }
 

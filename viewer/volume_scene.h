@@ -113,6 +113,9 @@ class VolumeScene {
   void setMode(OutputMode m) { p_.mode = m; }
   // Changing the cue changes the angles the eye separation must suit (fixEyeSeparation).
   void setCue(Cue c);
+  // Turns the view: azimuth and elevation offsets in degrees (elevation kept within ±85°);
+  // the eye separation is fitted again, as for a new cue.
+  void turn(double azimuthDeg, double elevationDeg);
   // The virtual eye separation of every frame's stereo rig: given, or the budget's (eq. 21) at
   // the least favourable angle of the motion sequence, so the eyes keep one separation while
   // the volume rocks; none when the cue shows one eye.

@@ -255,7 +255,8 @@ void registerView(Registry& r) {
   CLI::App* sub = r.app.add_subcommand(
       "view",
       "open the stereo viewer on a volume or phantom (keys: M/N output mode, C cue, "
-      "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Esc quit; with "
+      "mouse/wheel/Up/Down cursor, Enter marker, Backspace clear, R pause, Left/Right turn "
+      "the volume 5 degrees about the vertical axis (Shift: horizontal), Esc quit; with "
       "--technique region or probe the region or probe follows the cursor, F places it by "
       "keys instead: J/L, K/I, U/O move it along x, y, z, and the probe's X/Y/Z turn it "
       "(Shift: back), -/= or the wheel size it)");

@@ -145,6 +145,10 @@ Key keyFromGlfw(int glfwKey) {
       return Key::kEscape;
     case GLFW_KEY_UP:
       return Key::kUp;
+    case GLFW_KEY_LEFT:
+      return Key::kLeft;
+    case GLFW_KEY_RIGHT:
+      return Key::kRight;
     case GLFW_KEY_DOWN:
       return Key::kDown;
     case GLFW_KEY_PAGE_UP:

@@ -31,6 +31,8 @@ TEST(GlfwWindowContext, TranslatesTheKeysTheViewerUses) {
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_BACKSPACE), Key::kBackspace);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_ESCAPE), Key::kEscape);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_UP), Key::kUp);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_LEFT), Key::kLeft);
+  EXPECT_EQ(keyFromGlfw(GLFW_KEY_RIGHT), Key::kRight);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_DOWN), Key::kDown);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_PAGE_UP), Key::kPageUp);
   EXPECT_EQ(keyFromGlfw(GLFW_KEY_PAGE_DOWN), Key::kPageDown);

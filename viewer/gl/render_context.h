@@ -41,6 +41,9 @@ enum class Key {
   kZ,
   kMinus,
   kEqual,
+  // Turning the scene (view): about the vertical axis, with Shift the horizontal one.
+  kLeft,
+  kRight,
 };
 
 struct KeyMods {
