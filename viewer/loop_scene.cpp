@@ -25,9 +25,10 @@ class VolumeLoopScene final : public LoopScene {
 
   Result<void> prepare(GlPresenter& presenter) override {
     double ms = 0;
-    auto frames = s_.precompute(&ms);
+    // Packed as they are made: the float frames are never all held at once.
+    frames_ = PackedFrames();
+    auto frames = s_.precompute(&ms, [&](SceneFrame& f) { frames_.add(f); });
     if (!frames) return std::unexpected(frames.error());
-    frames_ = PackedFrames(std::move(*frames));
     if (auto ok = upload(presenter); !ok) return ok;
     std::fprintf(log_,
                  "[view] mode %s, cue %s: %d frame(s) precomputed in %.0f ms, held as 8-bit: "
@@ -49,6 +50,12 @@ class VolumeLoopScene final : public LoopScene {
     }
     return {};
   }
+  // The ray caster's frames are precomputed: a turn makes them again.
+  bool turn(double azimuthDeg, double elevationDeg) override {
+    s_.turn(azimuthDeg, elevationDeg);
+    return true;
+  }
+  bool canTurn() const override { return true; }
   // The frames stay 8-bit while shown: only the presented one is expanded.
   void suspend() override { frames_.releaseExpanded(); }
   std::size_t frameBytes() const override { return frames_.bytes(); }
