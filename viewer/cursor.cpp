@@ -64,18 +64,25 @@ Result<std::int64_t> drawCursor(const EyeRenderer& renderer, const Camera& camer
   return drawCursor(front, camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, eyeImage);
 }
 
-Result<std::int64_t> drawCursor(const FrontLayerSource& frontOf, const Camera& camera, int panPx,
-                                const glm::dvec3& world, const CursorStyle& style,
-                                double pixelsPerMm, double viewingDistanceMm, Image& eyeImage) {
+Result<FrontLayer> cursorFrontLayer(const FrontLayerSource& frontOf, const Camera& camera,
+                                    int panPx, const glm::dvec3& world, const CursorStyle& style,
+                                    double pixelsPerMm, double viewingDistanceMm, int width,
+                                    int height) {
+  auto sp = sprite(camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, width, height);
+  if (!sp) return FrontLayer{};
+  const int x0 = sp->window.x, y0 = sp->window.y, x1 = sp->window.z, y1 = sp->window.w;
+  // The volume in front of the cursor's centre over its window, in the eye's own pixels.
+  return frontOf(camera, {x0 - panPx, y0}, {x1 - x0, y1 - y0}, sp->depth);
+}
+
+void drawCursorOver(const FrontLayer& front, const Camera& camera, int panPx,
+                    const glm::dvec3& world, const CursorStyle& style, double pixelsPerMm,
+                    double viewingDistanceMm, Image& eyeImage) {
   auto sp = sprite(camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, eyeImage.width,
                    eyeImage.height);
-  if (!sp) return 0;
+  if (!sp) return;
   const double cx = sp->cx, cy = sp->cy, r = sp->r;
   const int x0 = sp->window.x, y0 = sp->window.y, x1 = sp->window.z, y1 = sp->window.w;
-  const glm::dvec3 p(cx, cy, sp->depth);
-  // The volume in front of the cursor's centre over its window, in the eye's own pixels.
-  auto front = frontOf(camera, {x0 - panPx, y0}, {x1 - x0, y1 - y0}, p.z);
-  if (!front) return std::unexpected(front.error());
   const int channels = eyeImage.channels;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
@@ -83,9 +90,9 @@ Result<std::int64_t> drawCursor(const FrontLayerSource& frontOf, const Camera& c
       const float a = static_cast<float>(std::clamp(r + 0.5 - rho, 0.0, 1.0)) * style.opacity;
       if (a <= 0.0f) continue;
       glm::vec4 f(0.0f);
-      const glm::ivec2 q = glm::ivec2(x - panPx, y) - front->origin;
-      if (q.x >= 0 && q.y >= 0 && q.x < front->size.x && q.y < front->size.y) {
-        f = front->accum[static_cast<std::size_t>(q.y) * front->size.x + q.x];
+      const glm::ivec2 q = glm::ivec2(x - panPx, y) - front.origin;
+      if (q.x >= 0 && q.y >= 0 && q.x < front.size.x && q.y < front.size.y) {
+        f = front.accum[static_cast<std::size_t>(q.y) * front.size.x + q.x];
       }
       const glm::vec3 c = discColour(style, std::min(1.0, rho / r), r);
       // Over what lies behind it, under what lies in front: (1 − a)·image + a·(F + T_F·c).
@@ -97,6 +104,15 @@ Result<std::int64_t> drawCursor(const FrontLayerSource& frontOf, const Camera& c
       if (channels == 4) eyeImage.at(x, y, 3) = 1.0f - (1.0f - a) * (1.0f - eyeImage.at(x, y, 3));
     }
   }
+}
+
+Result<std::int64_t> drawCursor(const FrontLayerSource& frontOf, const Camera& camera, int panPx,
+                                const glm::dvec3& world, const CursorStyle& style,
+                                double pixelsPerMm, double viewingDistanceMm, Image& eyeImage) {
+  auto front = cursorFrontLayer(frontOf, camera, panPx, world, style, pixelsPerMm,
+                                viewingDistanceMm, eyeImage.width, eyeImage.height);
+  if (!front) return std::unexpected(front.error());
+  drawCursorOver(*front, camera, panPx, world, style, pixelsPerMm, viewingDistanceMm, eyeImage);
   return front->rays;
 }
 

@@ -41,6 +41,18 @@ using FrontLayerSource = std::function<Result<FrontLayer>(
                                               double pixelsPerMm, double viewingDistanceMm,
                                               volume::Image& eyeImage);
 
+// drawCursor in two halves, so that the front layer can be made elsewhere (a live worker) and
+// drawn later: the layer a sprite at `world` needs (size 0 when it is off-screen), and the
+// sprite drawn over a layer made for the same camera, point and style.
+[[nodiscard]] Result<FrontLayer> cursorFrontLayer(const FrontLayerSource& front,
+                                                  const volume::Camera& camera, int panPx,
+                                                  const glm::dvec3& world, const CursorStyle& style,
+                                                  double pixelsPerMm, double viewingDistanceMm,
+                                                  int width, int height);
+void drawCursorOver(const FrontLayer& front, const volume::Camera& camera, int panPx,
+                    const glm::dvec3& world, const CursorStyle& style, double pixelsPerMm,
+                    double viewingDistanceMm, volume::Image& eyeImage);
+
 // The pixel rectangle (x0, y0, x1, y1) drawCursor may change; empty (x0 >= x1) off-screen.
 [[nodiscard]] glm::ivec4 cursorWindow(const volume::Camera& camera, int panPx,
                                       const glm::dvec3& world, const CursorStyle& style,

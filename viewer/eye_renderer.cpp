@@ -108,19 +108,19 @@ Result<EyeImage> EyeRenderer::renderWithDepth(const Camera& camera, int depthSca
   return out;
 }
 
-Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 origin, glm::ivec2 size,
-                                           double depthLimit) const {
+Result<FrontLayer> castFrontLayer(const RayCaster& caster, const RenderSettings& settings,
+                                  SampleHooks hooks, const Camera& camera, glm::ivec2 origin,
+                                  glm::ivec2 size, double depthLimit) {
   const glm::ivec2 lo = glm::clamp(origin, glm::ivec2(0), glm::ivec2(camera.width, camera.height));
   const glm::ivec2 hi =
       glm::clamp(origin + size, glm::ivec2(0), glm::ivec2(camera.width, camera.height));
   FrontLayer layer{lo, hi - lo, depthLimit, {}, 0};
   if (layer.size.x <= 0 || layer.size.y <= 0) return layer;
   layer.accum.assign(static_cast<std::size_t>(layer.size.x) * layer.size.y, glm::vec4(0.0f));
-  RenderSettings s = settings_;
+  RenderSettings s = settings;
   // A handful of rays: threads would cost more than they save; a large cursor has enough.
   if (layer.size.x * layer.size.y < 512) s.threads = 1;
   const float limit = static_cast<float>(depthLimit);
-  SampleHooks hooks = hooksFor(camera);
   hooks.composited = [&](const SampleContext& c, const glm::vec4&, const glm::vec4& acc) {
     if (c.depth < limit) layer.accum[static_cast<std::size_t>(c.py) * layer.size.x + c.px] = acc;
   };
@@ -130,10 +130,15 @@ Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 orig
   if (!camera.isOrthographic() && depthLimit <= nearDist) return layer;
   RenderStats stats;
   auto image =
-      caster_.render(cropCamera(camera, layer.origin, layer.size, depthLimit), s, hooks, &stats);
+      caster.render(cropCamera(camera, layer.origin, layer.size, depthLimit), s, hooks, &stats);
   if (!image) return std::unexpected(image.error());
   layer.rays = stats.rays;
   return layer;
+}
+
+Result<FrontLayer> EyeRenderer::frontLayer(const Camera& camera, glm::ivec2 origin, glm::ivec2 size,
+                                           double depthLimit) const {
+  return castFrontLayer(caster_, settings_, hooksFor(camera), camera, origin, size, depthLimit);
 }
 
 }  // namespace dc::viewer

@@ -37,6 +37,14 @@ struct FrontLayer {
   std::int64_t rays = 0;         // rays the ray caster cast for it
 };
 
+// The accumulation in front of camera depth `depthLimit` over a window (clamped to the
+// image) with `hooks` on every sample: only the window's rays are cast, each ends at the limit.
+[[nodiscard]] Result<FrontLayer> castFrontLayer(const volume::RayCaster& caster,
+                                                const volume::RenderSettings& settings,
+                                                volume::SampleHooks hooks,
+                                                const volume::Camera& camera, glm::ivec2 origin,
+                                                glm::ivec2 size, double depthLimit);
+
 class EyeRenderer {
  public:
   // The caster (and the volume behind it) must outlive the renderer.

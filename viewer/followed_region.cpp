@@ -76,6 +76,16 @@ class RegionBase : public FollowedRegion {
     return r;
   }
 
+  // The region's classification, as the scene's eye renderer applies it (viewer/volume_scene.cpp).
+  Result<FrontLayer> frontLayer(const Camera& camera, const glm::dvec3& centreWorld,
+                                glm::ivec2 origin, glm::ivec2 size,
+                                double depthLimit) const override {
+    SampleHooks h;
+    h.classify = t_.technique->hooks(roiAt(camera, centreWorld), true, t_.settings).classify;
+    h.mayRaiseOpacity = true;
+    return castFrontLayer(*t_.caster, t_.settings, h, camera, origin, size, depthLimit);
+  }
+
  protected:
   // The region at a world point, its axis towards this camera's eye.
   DoubleConeRoi roiAt(const Camera& camera, const glm::dvec3& centreWorld) const {

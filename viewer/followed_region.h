@@ -13,6 +13,7 @@
 
 #include <glm/glm.hpp>
 
+#include "viewer/eye_renderer.h"
 #include "volume/base/result.h"
 #include "volume/camera.h"
 #include "volume/focus_context.h"
@@ -53,6 +54,12 @@ class FollowedRegion {
                                                                const volume::Camera& camera,
                                                                const glm::dvec3& centreWorld,
                                                                int stride, volume::Image& out) = 0;
+  // What lies in front of camera depth `depthLimit` over a window of the camera's pixels with
+  // the region around `centreWorld` applied (the 3D cursor's layer, viewer/cursor.h).
+  [[nodiscard]] virtual Result<FrontLayer> frontLayer(const volume::Camera& camera,
+                                                      const glm::dvec3& centreWorld,
+                                                      glm::ivec2 origin, glm::ivec2 size,
+                                                      double depthLimit) const = 0;
   // Turns and scales the region (forgetting the slots' last updates); a region without a shape
   // of its own (seed 000's double cone, sized by r0 and a0) ignores it.
   virtual void reshape(const FocusShape& /*shape*/) {}

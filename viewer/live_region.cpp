@@ -24,13 +24,14 @@ double follow(double mean, double sample) {
 }  // namespace
 
 LiveRegion::LiveRegion(FollowedRegion& region, std::vector<Camera> slotCameras, int eyesPerFrame,
-                       double framesPerS, const LiveOptions& o)
+                       double framesPerS, const LiveOptions& o, LayerSource layers)
     : region_(region),
       cameras_(std::move(slotCameras)),
       eyes_(std::max(1, eyesPerFrame)),
       frames_(std::max(1, static_cast<int>(cameras_.size()) / std::max(1, eyesPerFrame))),
       framesPerS_(framesPerS),
       o_(o),
+      layers_(std::move(layers)),
       slots_(cameras_.size()) {
   worker_ = std::thread([this] { run(); });
 }
@@ -48,6 +49,7 @@ void LiveRegion::request(const FocusPose& pose, int shownFrame) {
   {
     const std::lock_guard lock(m_);
     shownFrame_ = ((shownFrame % frames_) + frames_) % frames_;
+    shownAt_ = LiveClock::now();
     if (newestId_ == 0 || !(pose == newest_)) {
       if (newestId_ > startedId_) ++stats_.dropped;  // superseded before its update began
       newest_ = pose;
@@ -119,10 +121,12 @@ bool LiveRegion::needs(int frame, std::uint64_t pose, bool exact) const {
 std::optional<LiveRegion::Job> LiveRegion::pick(LiveClock::time_point now) const {
   if (newestId_ == 0 || error_) return std::nullopt;
   const bool resting = !o_.coarseWhileMoving || msBetween(changedAt_, now) >= o_.restMs;
-  // The frame that will be on screen when this update is done, then the ones after it.
+  // The frame that will be on screen when this update is done (the display's last frame
+  // advanced by the time since it asked, and by the update's own time), then the ones after it.
   int lead = 0;
   if (framesPerS_ > 0 && frames_ > 1)
-    lead = std::min(frames_ - 1, static_cast<int>(std::ceil(frameMs_ * framesPerS_ / 1000.0)));
+    lead = static_cast<int>(std::floor(msBetween(shownAt_, now) * framesPerS_ / 1000.0)) +
+           std::min(frames_ - 1, static_cast<int>(std::ceil(frameMs_ * framesPerS_ / 1000.0)));
   // Moving: only the frames about to be shown (the rest may never be shown at this point);
   // resting: every frame, so that the whole motion sequence becomes exact.
   const int ahead = resting ? frames_ : std::min(frames_, kMovingLookahead);
@@ -168,6 +172,18 @@ Result<void> LiveRegion::redraw(const Job& job, int& stride,
     u->stride = stride;
     u->rect = *r;
     u->asked = job.asked;
+    u->where = job.where;
+    if (layers_) {
+      // The layers depend on the pose only, not the stride: a refinement keeps them.
+      const auto before = latest(slot);
+      if (before && before->pose == job.pose) {
+        u->layers = before->layers;
+      } else {
+        auto made = layers_(slot, cam, job.where);
+        if (!made) return std::unexpected(made.error());
+        u->layers = std::move(*made);
+      }
+    }
     u->pixels = Image(r->width(), r->height(), 4);
     const std::size_t n = static_cast<std::size_t>(r->width()) * 4;
     for (int y = r->y0; y < r->y1; ++y)

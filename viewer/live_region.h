@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -28,10 +29,13 @@ struct LiveOptions {
   double frameBudgetMs = 25;  // a moving update of one frame's eyes aims at this
 };
 
-// Where the region is: its centre (world) and, for the probe, its shape.
+// Where the region is: its centre (world) and, for the probe, its shape; and the points whose
+// front layers (viewer/cursor.h) each update carries, drawn with it (the markers, then the
+// cursor), so that the display casts no ray of its own.
 struct FocusPose {
   glm::dvec3 centreWorld{0.0};
   FocusShape shape;
+  std::vector<glm::dvec3> sprites;
   bool operator==(const FocusPose&) const = default;
 };
 
@@ -44,7 +48,16 @@ struct LiveUpdate {
   volume::PixelRect rect;
   volume::Image pixels;         // rect-sized RGBA
   LiveClock::time_point asked;  // when its pose was first asked for
+  FocusPose where;              // the pose it shows
+  // The front layer of each of where.sprites with the region at where.centreWorld (in the
+  // slot's camera); empty without a layer source.
+  std::vector<FrontLayer> layers;
 };
+
+// Makes the front layers of pose.sprites for one slot, on the worker thread (so it may use the
+// FollowedRegion, which only the worker calls while the LiveRegion lives).
+using LayerSource = std::function<Result<std::vector<FrontLayer>>(
+    int slot, const volume::Camera& camera, const FocusPose& pose)>;
 
 struct LiveStats {
   std::int64_t posesAsked = 0;                       // distinct points (and shapes) asked for
@@ -61,8 +74,9 @@ class LiveRegion {
   // slotCameras: frame f's eyes are slots f·eyesPerFrame .. f·eyesPerFrame + eyesPerFrame − 1
   // (as FollowedRegion's slots, already prepared); framesPerS: how fast the shown frame
   // advances (0: one frame). The region must outlive this; nothing else may call it meanwhile.
+  // layers (optional): each update's front layers, made with it.
   LiveRegion(FollowedRegion& region, std::vector<volume::Camera> slotCameras, int eyesPerFrame,
-             double framesPerS, const LiveOptions& o);
+             double framesPerS, const LiveOptions& o, LayerSource layers = {});
   ~LiveRegion();
   LiveRegion(const LiveRegion&) = delete;
   LiveRegion& operator=(const LiveRegion&) = delete;
@@ -103,6 +117,7 @@ class LiveRegion {
   const int eyes_, frames_;
   const double framesPerS_;
   const LiveOptions o_;
+  const LayerSource layers_;
 
   mutable std::mutex m_;
   std::condition_variable wake_, done_;
@@ -112,6 +127,7 @@ class LiveRegion {
   std::uint64_t newestId_ = 0, startedId_ = 0;
   LiveClock::time_point changedAt_;
   int shownFrame_ = 0;
+  LiveClock::time_point shownAt_;  // when the display last said which frame it shows
   std::vector<std::shared_ptr<const LiveUpdate>> slots_;
   std::uint64_t shownId_ = 0;  // the newest pose the display has shown
   LiveStats stats_;

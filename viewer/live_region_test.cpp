@@ -37,6 +37,10 @@ class GatedRegion final : public FollowedRegion {
                                  Image& out) override {
     return update(slot, c, centre, out);
   }
+  Result<FrontLayer> frontLayer(const Camera&, const glm::dvec3&, glm::ivec2, glm::ivec2,
+                                double) const override {
+    return FrontLayer{};
+  }
   std::size_t bytes() const override { return 0; }
   std::string describe() const override { return "gated"; }
 
@@ -71,11 +75,11 @@ TEST(LiveRegion, DropsPointsSupersededBeforeTheirUpdate) {
   o.coarseWhileMoving = false;
   LiveRegion live(region, {cam}, 1, 0.0, o);
   const glm::dvec3 a(1, 0, 0), b(2, 0, 0), c(3, 0, 0);
-  live.request({a, {}}, 0);
+  live.request({a, {}, {}}, 0);
   region.waitDrawn(1);  // the worker is inside a's update
-  live.request({b, {}}, 0);
-  live.request({c, {}}, 0);
-  live.request({c, {}}, 0);  // the same point again asks for nothing new
+  live.request({b, {}, {}}, 0);
+  live.request({c, {}, {}}, 0);
+  live.request({c, {}, {}}, 0);  // the same point again asks for nothing new
   region.open();
   auto exact = live.waitExact(30.0);
   ASSERT_TRUE(exact) << exact.error().str();
@@ -224,6 +228,61 @@ TEST(LiveRegion, AtRestEveryEyeEqualsTheTechniqueAtTheCursor) {
   }
 }
 
+TEST(LiveRegion, ACursorIsDrawnOverTheLayerOfTheUpdateItShows) {
+  // While the worker lags behind the cursor, a presented frame shows the region (or probe) and
+  // the cursor together at one point the worker finished, as a single-pass render with both
+  // there, never a cursor layer of another region position; the display casts no ray.
+  auto ph = makeHeadPhantom({40, 40, 40});
+  ASSERT_TRUE(ph);
+  const auto box = ph->volume.worldBounds();
+  const auto at = [&](const glm::dvec3& unit) { return box[0] + unit * (box[1] - box[0]); };
+  const glm::dvec3 a(0.4, 0.45, 0.5), b(0.62, 0.55, 0.45);
+  for (const Technique t : {Technique::kRegion, Technique::kProbe}) {
+    VolumeSceneParams p = liveParams(t, OutputMode::kSideBySideFull, Cue::kStereo);
+    p.regionFollowsCursor = true;
+    auto scene = VolumeScene::create(ph->volume, faintTf(), p);
+    ASSERT_TRUE(scene) << scene.error().str();
+    LiveOptions o;
+    o.restMs = 50;
+    (*scene)->followLive(o);
+    auto frames = (*scene)->precompute();
+    ASSERT_TRUE(frames) << frames.error().str();
+    const auto want = [&](const glm::dvec3& unit, const Cursor3D& cursor) {
+      VolumeSceneParams fixed = liveParams(t, OutputMode::kSideBySideFull, Cue::kStereo);
+      fixed.technique.roi.centre = fixed.technique.probe.centre = unit;
+      auto ref = VolumeScene::create(ph->volume, faintTf(), fixed);
+      EXPECT_TRUE(ref);
+      auto f = (*ref)->precompute();
+      EXPECT_TRUE(f);
+      Image im;
+      EXPECT_TRUE((*ref)->present(f->at(0), &cursor, im));
+      return im;
+    };
+    Cursor3D cursorA, cursorB;
+    cursorA.setWorld(at(a));
+    cursorB.setWorld(at(b));
+    const Image wantA = want(a, cursorA), wantB = want(b, cursorB);
+    ASSERT_GT(maxDiff(wantA, wantB), 1e-2);
+    Image shown;
+    std::int64_t rays = -1;
+    ASSERT_TRUE((*scene)->present(frames->at(0), &cursorA, shown, &rays));
+    auto exact = (*scene)->settle(60.0);
+    ASSERT_TRUE(exact && *exact);
+    ASSERT_TRUE((*scene)->present(frames->at(0), &cursorA, shown, &rays));
+    EXPECT_EQ(rays, 0);
+    EXPECT_LT(maxDiff(shown, wantA), 1e-4);
+    // The cursor jumps: the worker has not finished b when this frame is presented (or has).
+    ASSERT_TRUE((*scene)->present(frames->at(0), &cursorB, shown, &rays));
+    EXPECT_EQ(rays, 0);
+    EXPECT_LT(std::min(maxDiff(shown, wantA), maxDiff(shown, wantB)), 1e-4);
+    exact = (*scene)->settle(60.0);
+    ASSERT_TRUE(exact && *exact);
+    ASSERT_TRUE((*scene)->present(frames->at(0), &cursorB, shown, &rays));
+    EXPECT_EQ(rays, 0);
+    EXPECT_LT(maxDiff(shown, wantB), 1e-4);
+  }
+}
+
 TEST(LiveRegion, CoarseWhileMovingIsRefinedAtRest) {
   // With a tiny frame budget a moving point's updates are coarse (stride > 1) and near the
   // exact one; once the point rests the same slots are exact.
@@ -246,7 +305,7 @@ TEST(LiveRegion, CoarseWhileMovingIsRefinedAtRest) {
   o.frameBudgetMs = 1e-6;
   o.restMs = 400;
   LiveRegion live(**follower, {cam}, 1, 0.0, o);
-  live.request({mid, {}}, 0);
+  live.request({mid, {}, {}}, 0);
   std::shared_ptr<const LiveUpdate> first;
   for (int i = 0; i < 4000 && !first; ++i) {
     first = live.latest(0);

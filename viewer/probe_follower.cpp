@@ -64,6 +64,18 @@ class ProbeFollower final : public FollowedRegion {
     return draw(camera, centreWorld, stride, out);
   }
 
+  // The probe's clipping and styles, as the scene's eye renderer applies them.
+  Result<FrontLayer> frontLayer(const Camera& camera, const glm::dvec3& centreWorld,
+                                glm::ivec2 origin, glm::ivec2 size,
+                                double depthLimit) const override {
+    const FocalProbe probe = probeAt(centreWorld);
+    const SampleHooks all = probe.hooks(camera, settings_);
+    SampleHooks h;
+    h.samples = all.samples;
+    h.shade = all.shade;
+    return castFrontLayer(caster_, settings_, h, camera, origin, size, depthLimit);
+  }
+
   void reshape(const FocusShape& shape) override {
     ProbeParams p = proto_->params();
     if (p.size == shape.size && p.rotationDeg == shape.rotationDeg) return;

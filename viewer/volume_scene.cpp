@@ -243,6 +243,17 @@ Result<void> VolumeScene::drawCursors(const StereoRig& rig, Eye eye, const Curso
   const Camera cam = rig.eyeCamera(eye);
   const int pan = rig.panPixels(eye);
   const double ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm;
+  if (live_) {
+    // The sprites where the eye's shown update has them, over the layers made with it: the
+    // display casts no ray, and no layer belongs to another region position than the image.
+    const LiveUpdate* u = shownUpdate(eye);
+    if (!u) return {};
+    for (std::size_t i = 0; i < u->where.sprites.size() && i < u->layers.size(); ++i) {
+      const CursorStyle& style = i + 1 == u->where.sprites.size() ? p_.cursorStyle : p_.markerStyle;
+      drawCursorOver(u->layers[i], cam, pan, u->where.sprites[i], style, ppm, d, image);
+    }
+    return {};
+  }
   for (const auto& m : cursor.markers()) {
     auto n = drawCursor(*renderer_, cam, pan, m, p_.markerStyle, ppm, d, image);
     if (!n) return std::unexpected(n.error());
@@ -300,6 +311,14 @@ glm::ivec4 VolumeScene::spriteRegion(const StereoRig& rig, const Cursor3D& curso
       u = glm::ivec4(std::min(u.x, r.x), std::min(u.y, r.y), std::max(u.z, r.z),
                      std::max(u.w, r.w));
     };
+    if (live_) {
+      if (const LiveUpdate* shown = shownUpdate(eye)) {
+        const auto& at = shown->where.sprites;
+        for (std::size_t i = 0; i < at.size(); ++i)
+          add(at[i], i + 1 == at.size() ? p_.cursorStyle : p_.markerStyle);
+      }
+      continue;
+    }
     for (const auto& m : cursor.markers()) add(m, p_.markerStyle);
     add(cursor.world(), p_.cursorStyle);
   }
@@ -426,8 +445,9 @@ glm::ivec4 VolumeScene::regionFootprint(const StereoRig& rig, const Cursor3D& cu
 Result<void> VolumeScene::updateRegion(const SceneFrame& frame, const StereoRig& rig,
                                        const Cursor3D& cursor, Image& left, Image& right) const {
   if (!follow_) return {};
-  // The cursor's front layer is classified with the region where the image shows it.
-  focusTechniqueAt(cursor);
+  // The cursor's front layer is classified with the region where the image shows it (live:
+  // the worker made it with the update).
+  if (!live_) focusTechniqueAt(cursor);
   if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
   const std::vector<Eye> eyes = shownEyes();
   if (!live_) follow_->reshape(placement_.shape);
@@ -485,8 +505,34 @@ Result<void> VolumeScene::makeLive(const std::vector<double>& angles) const {
   }
   // The loop shows frame frameAt(motion, t): a period's frames per period.
   const double fps = angles.size() > 1 ? static_cast<double>(angles.size()) / p_.motion.periodS : 0;
+  std::vector<int> pans;
+  for (double a : angles) {
+    auto rig = rigAt(a);
+    if (!rig) return std::unexpected(rig.error());
+    for (Eye eye : eyes) pans.push_back(rig->panPixels(eye));
+  }
+  // The worker's own copies: the display may change the scene's parameters meanwhile.
+  LayerSource layers = [region = follow_.get(), pans = std::move(pans),
+                        cursorStyle = p_.cursorStyle, markerStyle = p_.markerStyle,
+                        ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm](
+                           int slot, const Camera& camera,
+                           const FocusPose& pose) -> Result<std::vector<FrontLayer>> {
+    const FrontLayerSource front = [&](const Camera& c, glm::ivec2 origin, glm::ivec2 size,
+                                       double depthLimit) {
+      return region->frontLayer(c, pose.centreWorld, origin, size, depthLimit);
+    };
+    std::vector<FrontLayer> out;
+    for (std::size_t i = 0; i < pose.sprites.size(); ++i) {
+      const CursorStyle& style = i + 1 == pose.sprites.size() ? cursorStyle : markerStyle;
+      auto layer = cursorFrontLayer(front, camera, pans.at(slot), pose.sprites[i], style, ppm, d,
+                                    camera.width, camera.height);
+      if (!layer) return std::unexpected(layer.error());
+      out.push_back(std::move(*layer));
+    }
+    return out;
+  };
   live_ = std::make_unique<LiveRegion>(*follow_, std::move(cameras), static_cast<int>(eyes.size()),
-                                       fps, *p_.live);
+                                       fps, *p_.live, std::move(layers));
   regionNote_.append(1, '\n').append(live_->describe());
   return {};
 }
@@ -497,13 +543,22 @@ Result<void> VolumeScene::takeLive(const SceneFrame& frame, const Cursor3D& curs
   if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
   const int eyes = static_cast<int>(shownEyes().size());
   if (auto failed = live_->failure()) return std::unexpected(*failed);
-  live_->request({focusCentre(cursor), placement_.shape}, frame.slot / eyes);
+  FocusPose pose{focusCentre(cursor), placement_.shape, cursor.markers()};
+  pose.sprites.push_back(cursor.world());
+  live_->request(pose, frame.slot / eyes);
   for (int e = 0; e < eyes; ++e) {
     auto u = live_->latest(frame.slot + e);
     if (u) live_->noteShown(*u);
     liveShown_.push_back(std::move(u));
   }
   return {};
+}
+
+const LiveUpdate* VolumeScene::shownUpdate(Eye eye) const {
+  const std::vector<Eye> eyes = shownEyes();
+  for (std::size_t e = 0; e < eyes.size() && e < liveShown_.size(); ++e)
+    if (eyes[e] == eye) return liveShown_[e].get();
+  return nullptr;
 }
 
 Result<bool> VolumeScene::settle(double timeoutS) const {

@@ -164,6 +164,8 @@ class VolumeScene {
                                           volume::Image& right) const;
   // Live: asks the worker for the region at the cursor and takes the frame's newest updates.
   [[nodiscard]] Result<void> takeLive(const SceneFrame& frame, const Cursor3D& cursor) const;
+  // The update takeLive took for a shown eye (null: none yet, or the eye is not shown).
+  [[nodiscard]] const LiveUpdate* shownUpdate(Eye eye) const;
   // The cursor layer's technique at the focus (its region centre, or the probe moved there).
   void focusTechniqueAt(const Cursor3D& cursor) const;
   [[nodiscard]] Result<void> makeLive(const std::vector<double>& angles) const;
