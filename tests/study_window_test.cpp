@@ -205,6 +205,49 @@ TEST(StudyWindow, RealVolumeSessionWithReferenceCue) {
   EXPECT_TRUE(fs::exists(dir / "shots" / "trial-1.png"));
 }
 
+// A region-enhanced volume condition in the study window: the region follows the participant's
+// cursor with live updates from a worker (as in `view`), the placing keys reach it (F detaches
+// it, L moves it, logged), the keys are named on screen, and the trials are recorded with the
+// technique and its parameters as before.
+TEST(StudyWindow, RegionTechniqueFollowsTheCursorLiveAndTakesThePlacingKeys) {
+  if (!haveWindowTools()) GTEST_SKIP() << "xvfb-run or xdotool is not installed";
+  const fs::path dir =
+      fs::temp_directory_path() / ("depthcue_study_window_live_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "p.json") << R"({
+  "format": "depthcue-protocol", "version": 1, "name": "live-region-test",
+  "datasets": [ { "id": "head", "source": "phantom:head:40", "features": "phantom" } ],
+  "systems": [ { "system": "volume", "dataset": "head", "settings": { "image_size": 96,
+    "technique": { "name": "region", "roi": [0.5, 0.5, 0.5], "r0": 0.3, "a0": 0.3, "l": 0.1, "h": 1.0 } } } ],
+  "cues": ["stereo"],
+  "trials": { "per_condition": 2, "practice_per_condition": 0, "time_limit_s": 30 },
+  "counterbalancing": { "cue_order": "latin_square", "system_order": "alternate", "seed": 1 }
+})";
+  fs::create_directories(dir / "shots");
+  std::ofstream(dir / "feedback.txt") << "ok\n";
+  const std::string db = (dir / "s.sqlite").string();
+  auto r = runCommand("xvfb-run -a -s '-screen 0 1280x1024x24' env 'FOCUS_KEYS=f l l' " + kDriver +
+                      " 2 " + (dir / "feedback.txt").string() + " -- " + kExe + " study run " +
+                      (dir / "p.json").string() + " --participant live --db " + db +
+                      " --screenshots " + (dir / "shots").string());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("live updates on a worker thread"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("region placed by keys at"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("region moved at"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "shots" / "trial-1.png"));
+  auto store = StudyStore::open(db);
+  ASSERT_TRUE(store) << store.error().str();
+  const auto rows = store->trialResults().value();
+  ASSERT_EQ(rows.size(), 2u);
+  for (const TrialRecord& t : rows) {
+    EXPECT_EQ(t.technique, "region");
+    EXPECT_NE(t.techniqueParams.find("\"r0\""), std::string::npos) << t.techniqueParams;
+    EXPECT_FALSE(t.timedOut);
+    EXPECT_GT(t.timeS, 0.9);
+  }
+}
+
 // Esc in a trial asks first (another key goes on), a second Esc ends the session: the trials
 // before it are kept, the session is marked aborted and unfinished, and --resume runs the rest.
 TEST(StudyWindow, EscEndsTheSessionCleanlyAndItResumes) {

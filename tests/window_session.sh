@@ -11,6 +11,8 @@
 # A trial's reference screen (title "... the target; press Enter") gets Return after half a
 # second; with REF_AGAIN=k the participant presses R in trial k, looks for half a second, and
 # presses Return to go back before answering.
+# With FOCUS_KEYS="f l ..." it presses those keys in each trial after the Up keys (placing a
+# followed region or probe).
 # FIRST=k starts at trial k (a resumed session). With SHOTS=DIR it saves the screen (import) at the first preparing screen and trial 1.
 # It reports "window_session: N inputs while preparing" on stderr; COMMAND's exit status is
 # its own.
@@ -69,6 +71,8 @@ while kill -0 "$pid" 2>/dev/null && [ $SECONDS -lt $deadline ]; do
     sleep 0.2
     for ((i = 0; i < k; i++)); do xdotool key Up; done
     sleep 0.2
+    for key in ${FOCUS_KEYS:-}; do xdotool key "$key"; done
+    [ -n "${FOCUS_KEYS:-}" ] && sleep 0.5
     if [ "${REF_AGAIN:-0}" = "$k" ]; then
       xdotool key r
       sleep 0.5

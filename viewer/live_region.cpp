@@ -90,6 +90,17 @@ Result<bool> LiveRegion::waitExact(double timeoutS) {
   return ok;
 }
 
+Result<bool> LiveRegion::waitShown(int frame, double timeoutS) {
+  std::unique_lock lock(m_);
+  const int f = ((frame % frames_) + frames_) % frames_;
+  const auto until = LiveClock::now() + std::chrono::duration_cast<LiveClock::duration>(
+                                            std::chrono::duration<double>(timeoutS));
+  const bool ok =
+      done_.wait_until(lock, until, [&] { return error_ || !needs(f, newestId_, false); });
+  if (error_) return std::unexpected(*error_);
+  return ok;
+}
+
 LiveStats LiveRegion::stats() const {
   const std::lock_guard lock(m_);
   return stats_;

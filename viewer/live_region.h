@@ -90,6 +90,10 @@ class LiveRegion {
   // Blocks until every slot holds the exact update of the newest pose (true), the worker
   // failed (its error), or the timeout passed (false).
   [[nodiscard]] Result<bool> waitExact(double timeoutS);
+  // Blocks until frame `frame`'s shown eyes hold an update (coarse or exact) of the newest
+  // pose (true), the worker failed (its error), or the timeout passed (false): a trial's first
+  // frame waits for it so that the participant's first stimulus shows the region and cursor.
+  [[nodiscard]] Result<bool> waitShown(int frame, double timeoutS);
   [[nodiscard]] LiveStats stats() const;
   // The worker's error, once an update failed (it makes no more).
   [[nodiscard]] std::optional<Error> failure() const;

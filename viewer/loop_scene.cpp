@@ -114,6 +114,12 @@ class VolumeLoopScene final : public LoopScene {
     if (!*ok) std::fprintf(log_, "[view] live updates not exact after %.0f s\n", timeoutS);
     return {};
   }
+  Result<void> awaitFocus(int frame, const Cursor3D& c, double timeoutS) override {
+    auto ok = s_.awaitShown(frames_.frame(frame), c, timeoutS);
+    if (!ok) return std::unexpected(ok.error());
+    if (!*ok) std::fprintf(log_, "[view] no live update of the cursor after %.0f s\n", timeoutS);
+    return {};
+  }
   std::string focusHelp() const override {
     if (!s_.hasFocus()) return "";
     return s_.focusHasShape()

@@ -72,6 +72,12 @@ class LoopScene {
   virtual bool focusScroll(double /*dy*/) { return false; }
   // Live updates: waits (up to timeoutS) until what the scene shows is exact for the cursor.
   [[nodiscard]] virtual Result<void> settle(double /*timeoutS*/) { return {}; }
+  // Waits (at most timeoutS) until frame `frame` has the live focus at the cursor to show: a
+  // trial's first stimulus frame shows the region and cursor the participant then moves.
+  [[nodiscard]] virtual Result<void> awaitFocus(int /*frame*/, const Cursor3D& /*cursor*/,
+                                                double /*timeoutS*/) {
+    return {};
+  }
   // The keys beyond the loop's own, for the window title ("" when none).
   [[nodiscard]] virtual std::string focusHelp() const { return ""; }
 };

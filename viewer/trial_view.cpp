@@ -57,6 +57,14 @@ Result<std::unique_ptr<Volume>> secondTrialVolume(const TrialViewParams& t, cons
   return out;
 }
 
+// The techniques whose focus follows the cursor, updated live.
+bool follows(Technique t) {
+  return t == Technique::kRegion || t == Technique::kProbe;
+}
+
+// The first stimulus frame waits at most this long for the live focus at the cursor.
+constexpr double kFirstFocusWaitS = 10.0;
+
 // The trial's settings as the volume scene's parameters.
 VolumeSceneParams sceneParams(const TrialViewParams& t, const Volume& volume) {
   VolumeSceneParams p;
@@ -151,6 +159,10 @@ struct Input {
   std::string typed;  // characters, for a text box
   int backspaces = 0;
   bool reference = false;  // R
+  // Keys and wheel steps that may place a followed region or probe (viewer/focus_keys.h),
+  // applied by poll() once the trial's first frame is shown.
+  std::vector<std::pair<Key, KeyMods>> keys;
+  std::vector<double> scrolls;
 };
 
 // The parameters a scene depends on: the window title does not.
@@ -302,8 +314,9 @@ struct TrialView::Impl {
       input.mouse = {x, y};
       input.mouseMoved = true;
     };
-    h.scroll = [this](double dy) { input.depthMm += 2.0 * dy; };
-    h.key = [this](Key key, KeyMods) {
+    h.scroll = [this](double dy) { input.scrolls.push_back(dy); };
+    h.key = [this](Key key, KeyMods mods) {
+      input.keys.emplace_back(key, mods);
       if (key == Key::kUp || key == Key::kPageUp) input.depthMm += 2.0;
       if (key == Key::kDown || key == Key::kPageDown) input.depthMm -= 2.0;
       input.enter = input.enter || key == Key::kEnter;
@@ -352,17 +365,26 @@ struct TrialView::Impl {
   }
 
   // The label beside the stimulus: centred above the image where there is room, else over its
-  // top; smaller where a long one would not fit the window.
+  // top; smaller where a long one would not fit the window. The keys that place a followed
+  // region or probe, when the trial's technique has them, go below the image likewise.
   Result<void> drawLabel() {
-    if (label.empty()) return {};
-    const int fitScale = (ctx->width() - 8) / std::max(1, textWidthPx(label, 1) + 4);
-    const int scale = std::clamp(std::min(ctx->height() / 300, fitScale), 1, 4);
-    const Image l = textLabel(label, scale);
     const glm::dvec4 r = presenter->imageRect();
-    const int x = std::clamp(static_cast<int>(r.x + r.z / 2) - l.width / 2, 0,
-                             std::max(0, ctx->width() - l.width));
-    const int y = std::max(0, static_cast<int>(r.y) - l.height - 4);
-    return presenter->drawOverlay(l, x, y, ctx->height());
+    const auto place = [&](const std::string& text, bool above) -> Result<void> {
+      const int fitScale = (ctx->width() - 8) / std::max(1, textWidthPx(text, 1) + 4);
+      const int scale = std::clamp(std::min(ctx->height() / 300, fitScale), 1, 4);
+      const Image l = textLabel(text, scale);
+      const int x = std::clamp(static_cast<int>(r.x + r.z / 2) - l.width / 2, 0,
+                               std::max(0, ctx->width() - l.width));
+      const int y = above ? std::max(0, static_cast<int>(r.y) - l.height - 4)
+                          : std::clamp(static_cast<int>(r.y + r.w) + 4, 0,
+                                       std::max(0, ctx->height() - l.height));
+      return presenter->drawOverlay(l, x, y, ctx->height());
+    };
+    if (!label.empty())
+      if (auto ok = place(label, true); !ok) return ok;
+    if (const std::string keys = scene ? scene->focusHelp() : ""; !keys.empty())
+      return place(keys, false);
+    return {};
   }
 
   // The frame drawn so far, as shotDir/kind.png, once per kind (before the swap).
@@ -538,6 +560,8 @@ Result<void> TrialView::Impl::buildScene(const TrialViewParams& p) {
       if (!scene) return std::unexpected(scene.error());
       if (!(*scene)->techniqueNote().empty())
         std::fprintf(stderr, "[study] %s\n", (*scene)->techniqueNote().c_str());
+      // A region or probe follows the participant's cursor live, as in `view`.
+      if (follows(p.technique.technique)) (*scene)->followLive(LiveOptions{});
       prep.volumeScene = std::move(*scene);
       prep.tf = *tf;
       prep.scene = makeVolumeLoopScene(*prep.volumeScene, stderr);
@@ -591,6 +615,11 @@ Result<Clock::time_point> TrialView::present(const std::array<double, 3>& cursor
   const double t = s.started ? std::chrono::duration<double>(Clock::now() - s.first).count() : 0.0;
   s.cursor.setWorld(s.worldFromUnit(cursorUnit));
   s.frame = s.scene->frameAt(t);
+  // The first stimulus frame shows the live region or probe at the cursor (its time starts
+  // at this frame's swap); later frames never wait for the worker.
+  if (!s.started)
+    if (auto ok = s.scene->awaitFocus(s.frame, s.cursor, kFirstFocusWaitS); !ok)
+      return std::unexpected(ok.error());
   if (auto ok = drawFrame(*s.scene, *s.presenter, *s.ctx, s.frame, s.cursor, s.scratch); !ok)
     return std::unexpected(ok.error());
   if (auto ok = s.drawLabel(); !ok) return std::unexpected(ok.error());
@@ -611,6 +640,11 @@ std::vector<TrialViewAction> TrialView::poll() {
   std::vector<TrialViewAction> out;
   if (!s.scene || !s.started) return out;
   const double t = std::chrono::duration<double>(Clock::now() - s.first).count();
+  // The region or probe placed by keys, as in `view`; the wheel sizes a placed probe, else it
+  // moves the cursor in depth.
+  for (const auto& [key, mods] : s.input.keys) (void)s.scene->focusKey(key, mods, s.cursor);
+  for (double dy : s.input.scrolls)
+    if (!s.scene->focusScroll(dy)) s.input.depthMm += 2.0 * dy;
   const bool moved = s.input.mouseMoved || s.input.depthMm != 0;
   if (s.input.mouseMoved)
     (void)pointCursorAt(*s.scene, *s.presenter, s.frame, s.input.mouse, s.cursor);

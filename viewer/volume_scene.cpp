@@ -561,6 +561,13 @@ const LiveUpdate* VolumeScene::shownUpdate(Eye eye) const {
   return nullptr;
 }
 
+Result<bool> VolumeScene::awaitShown(const SceneFrame& frame, const Cursor3D& cursor,
+                                     double timeoutS) const {
+  if (!live_) return true;
+  if (auto ok = takeLive(frame, cursor); !ok) return std::unexpected(ok.error());
+  return live_->waitShown(frame.slot / static_cast<int>(shownEyes().size()), timeoutS);
+}
+
 Result<bool> VolumeScene::settle(double timeoutS) const {
   if (!live_) return true;
   return live_->waitExact(timeoutS);

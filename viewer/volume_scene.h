@@ -130,6 +130,10 @@ class VolumeScene {
   // of the newest point (true; false after timeoutS). Without one: true at once.
   [[nodiscard]] LiveRegion* liveRegion() const { return live_.get(); }
   [[nodiscard]] Result<bool> settle(double timeoutS) const;
+  // Asks the worker for the focus at the cursor and waits until `frame`'s shown eyes have an
+  // update of it (true; false after timeoutS). Without one: true at once.
+  [[nodiscard]] Result<bool> awaitShown(const SceneFrame& frame, const Cursor3D& cursor,
+                                        double timeoutS) const;
   // Where the followed region or probe is when keys place it (viewer/focus_keys.h); whether
   // there is one, and whether it has a shape the keys turn and scale (the probe).
   [[nodiscard]] bool hasFocus() const { return follows(); }
