@@ -1,7 +1,11 @@
 // depthcue bench probe: seed 001's focal probe against plain shaded DVR at the same step, on
 // the head phantom, CThead and LIDC2 (anterior views): the median time of each and their
 // ratio, and each render's error against its own reference at 1/8 voxel per step, beside the
-// probe's screen footprint. --out writes the renders for looking at.
+// probe's screen footprint. --out writes the renders for looking at. The probe's render hooks
+// every sample, so it takes the ray caster's scalar march; plain DVR takes the packet march
+// where the CPU has it. Two more columns say what that does to the ratio: plain on the scalar
+// march (the same march as the probe), and the probe as the viewer draws it, the plain frame
+// with only the probe's screen footprint re-rendered (viewer/window_render.h; the same image).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +20,7 @@
 #include "study/run/bench/live_row.h"
 #include "study/run/option_checks.h"
 #include "study/run/render_view.h"
+#include "viewer/window_render.h"
 #include "volume/base/format.h"
 #include "volume/focal_probe.h"
 #include "volume/image.h"
@@ -48,6 +53,9 @@ struct Case {
 struct Row {
   std::string name;
   double plainMs = 0, probeMs = 0, buildMs = 0;
+  double plainScalarMs = 0;  // plain on the scalar march, as the probe's hooked render
+  double windowMs = 0;       // plain frame + the probe's footprint re-rendered
+  double windowMaxDiff = 0;  // that image against the probe's whole render
   double plainRmse = 0, probeRmse = 0, probeMax = 0;
   double footprintPercent = 0;
   std::int64_t plainSamples = 0, probeSamples = 0;
@@ -94,14 +102,30 @@ Result<Row> runCase(const ProbeOpts& o, const Case& c) {
   row.buildMs = msSince(t0);
   const Camera& cam = view->camera;
   RenderSettings s = view->settings;
-  std::vector<double> plainMs, probeMs;
-  Image plain, withProbe;
-  for (int f = 0; f < o.frames; ++f) {  // interleaved, so load changes hit both alike
-    RenderStats a, b;
+  RayCaster scalar(*vol, view->tf, o.threads);
+  scalar.setIsa(RayIsa::kScalar);
+  const glm::ivec4 fp = probe.screenFootprint(cam);
+  const PixelRect rect{fp.x, fp.y, fp.z, fp.w};
+  std::vector<double> plainMs, probeMs, scalarMs, windowMs;
+  Image plain, withProbe, windowed;
+  for (int f = 0; f < o.frames; ++f) {  // interleaved, so load changes hit all alike
+    RenderStats a, b, c;
     auto p = caster.render(cam, s, {}, &a);
     if (!p) return std::unexpected(p.error());
     auto q = caster.render(cam, s, probe.hooks(cam, s), &b);
     if (!q) return std::unexpected(q.error());
+    auto ps = scalar.render(cam, s, {}, &c);
+    if (!ps) return std::unexpected(ps.error());
+    const auto w0 = Clock::now();
+    auto w = caster.render(cam, s);
+    if (!w) return std::unexpected(w.error());
+    if (!rect.empty()) {
+      auto rays = viewer::renderWindow(caster, cam, rect, 1, s, probe.hooks(cam, s), *w);
+      if (!rays) return std::unexpected(rays.error());
+    }
+    windowMs.push_back(msSince(w0));
+    scalarMs.push_back(c.milliseconds);
+    windowed = std::move(*w);
     plainMs.push_back(a.milliseconds);
     probeMs.push_back(b.milliseconds);
     row.plainSamples = a.samples;
@@ -111,6 +135,11 @@ Result<Row> runCase(const ProbeOpts& o, const Case& c) {
   }
   row.plainMs = median(plainMs);
   row.probeMs = median(probeMs);
+  row.plainScalarMs = median(scalarMs);
+  row.windowMs = median(windowMs);
+  for (std::size_t i = 0; i < windowed.pixels.size() && i < withProbe.pixels.size(); ++i)
+    row.windowMaxDiff = std::max(
+        row.windowMaxDiff, static_cast<double>(std::abs(windowed.pixels[i] - withProbe.pixels[i])));
   RenderSettings ref = s;
   ref.sampleStep = 0.125;  // the 1/8-voxel reference of each
   auto plainRef = caster.render(cam, ref);
@@ -123,7 +152,6 @@ Result<Row> runCase(const ProbeOpts& o, const Case& c) {
   row.plainRmse = e1->rmse;
   row.probeRmse = e2->rmse;
   row.probeMax = e2->max;
-  const glm::ivec4 fp = probe.screenFootprint(cam);
   row.footprintPercent =
       100.0 * (fp.z - fp.x) * (fp.w - fp.y) / std::max(1.0, 1.0 * cam.width * cam.height);
   if (!o.out.empty()) {
@@ -182,7 +210,12 @@ int runProbe(const ProbeOpts& o) {
                            {"probe_max_error", r.probeMax},
                            {"plain_samples", r.plainSamples},
                            {"probe_samples", r.probeSamples},
-                           {"footprint_percent", r.footprintPercent}});
+                           {"footprint_percent", r.footprintPercent},
+                           {"plain_scalar_ms", r.plainScalarMs},
+                           {"ratio_same_march", r.probeMs / std::max(r.plainScalarMs, 1e-9)},
+                           {"probe_window_ms", r.windowMs},
+                           {"ratio_window", r.windowMs / std::max(r.plainMs, 1e-9)},
+                           {"window_max_diff", r.windowMaxDiff}});
     if (live) j["live"] = liveRowJson(*live);
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
@@ -197,6 +230,15 @@ int runProbe(const ProbeOpts& o) {
     std::printf("%-9s %10.1f %10.1f %7.2f %11.2e %11.2e %11.2e %9.1f%% %9.1f\n", r.name.c_str(),
                 r.plainMs, r.probeMs, r.probeMs / std::max(r.plainMs, 1e-9), r.plainRmse,
                 r.probeRmse, r.probeMax, r.footprintPercent, r.buildMs);
+  std::printf(
+      "\nthe probe hooks every sample (scalar march); plain takes the packet march where the CPU "
+      "has it:\n%-9s %15s %11s %16s %13s %16s\n",
+      "case", "plain scalar ms", "same-march", "plain+window ms", "window ratio",
+      "window max diff");
+  for (const Row& r : rows)
+    std::printf("%-9s %15.1f %11.2f %16.1f %13.2f %16.2e\n", r.name.c_str(), r.plainScalarMs,
+                r.probeMs / std::max(r.plainScalarMs, 1e-9), r.windowMs,
+                r.windowMs / std::max(r.plainMs, 1e-9), r.windowMaxDiff);
   for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
   if (live) std::printf("%s", liveRowText("probe", *live).c_str());
   std::printf("peak memory %.0f MiB\n", peakRssMiB());
