@@ -169,10 +169,13 @@ VolumeSceneParams liveParams(Technique t, OutputMode mode, Cue cue) {
 
 TEST(LiveRegion, AtRestEveryEyeEqualsTheTechniqueAtTheCursor) {
   // After the cursor moves along a path and stops, once the worker is done every frame of the
-  // motion sequence shows the region or probe at the cursor in each eye and output mode, as a
-  // single-pass render with it fixed there does.
+  // motion sequence shows the region, dual's region or the probe at the cursor in each eye and
+  // output mode, as a single-pass render with it fixed there does.
   auto ph = makeHeadPhantom({40, 40, 40});
   ASSERT_TRUE(ph);
+  auto second = openSecondVolume(kTumourSource, ph->volume);
+  ASSERT_TRUE(second) << second.error().str();
+  const Volume& tumour = *second;
   const auto box = ph->volume.worldBounds();
   struct Case {
     Technique t;
@@ -183,11 +186,14 @@ TEST(LiveRegion, AtRestEveryEyeEqualsTheTechniqueAtTheCursor) {
                        Case{Technique::kProbe, OutputMode::kAnaglyphDubois, Cue::kStereoMotion},
                        Case{Technique::kProbe, OutputMode::kMonoRight, Cue::kStereoMotion},
                        Case{Technique::kProbe, OutputMode::kRowInterlaced, Cue::kMotion},
-                       Case{Technique::kRegion, OutputMode::kSideBySideFull, Cue::kStereoMotion}}) {
+                       Case{Technique::kRegion, OutputMode::kSideBySideFull, Cue::kStereoMotion},
+                       Case{Technique::kDual, OutputMode::kSideBySideFull, Cue::kStereoMotion}}) {
     const std::string what =
         strf("technique %d mode %s cue %s", static_cast<int>(c.t),
              std::string(toString(c.mode)).c_str(), std::string(toString(c.cue)).c_str());
     VolumeSceneParams p = liveParams(c.t, c.mode, c.cue);
+    // Dual's other modality: seed 003's tumour on the phantom's grid.
+    if (c.t == Technique::kDual) p.second = {&tumour, "tumour", "head", std::nullopt};
     p.regionFollowsCursor = true;
     auto scene = VolumeScene::create(ph->volume, faintTf(), p);
     ASSERT_TRUE(scene) << scene.error().str();
@@ -209,6 +215,7 @@ TEST(LiveRegion, AtRestEveryEyeEqualsTheTechniqueAtTheCursor) {
     ASSERT_TRUE(exact) << exact.error().str();
     ASSERT_TRUE(*exact) << what;
     VolumeSceneParams fixed = liveParams(c.t, c.mode, c.cue);
+    fixed.second = p.second;
     const glm::dvec3 unit = (cursor.world() - box[0]) / (box[1] - box[0]);
     fixed.technique.roi.centre = fixed.technique.probe.centre = unit;
     auto ref = VolumeScene::create(ph->volume, faintTf(), fixed);

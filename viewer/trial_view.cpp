@@ -59,7 +59,7 @@ Result<std::unique_ptr<Volume>> secondTrialVolume(const TrialViewParams& t, cons
 
 // The techniques whose focus follows the cursor, updated live.
 bool follows(Technique t) {
-  return t == Technique::kRegion || t == Technique::kProbe;
+  return t == Technique::kRegion || t == Technique::kProbe || t == Technique::kDual;
 }
 
 // The first stimulus frame waits at most this long for the live focus at the cursor.

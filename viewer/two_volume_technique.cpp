@@ -69,7 +69,7 @@ Result<std::unique_ptr<TwoVolumeTechnique>> TwoVolumeTechnique::make(const RayCa
 }
 
 Result<void> TwoVolumeTechnique::install(EyeRenderer& renderer, const Camera& centreCamera,
-                                         std::string& note) {
+                                         std::string& note, bool roiFollows) {
   if (dual_) {
     renderer.setTechnique([this, &renderer](const Camera& camera, SampleHooks& hooks) {
       // Each eye's region has its axis towards that eye (seed 000 Figure 1).
@@ -77,8 +77,9 @@ Result<void> TwoVolumeTechnique::install(EyeRenderer& renderer, const Camera& ce
       hooks.classify = dual_->hooks(roi, true, renderer.settings()).classify;
       hooks.mayRaiseOpacity = true;
     });
-    note = strf("dual: %s is the focus modality, ROI fixed at %g,%g,%g (r0 %g a0 %g), %s",
-                p_.focusIsFirst ? "the first volume" : secondName_.c_str(), p_.roi.centre.x,
+    note = strf("dual: %s is the focus modality, ROI %s %g,%g,%g (r0 %g a0 %g), %s",
+                p_.focusIsFirst ? "the first volume" : secondName_.c_str(),
+                roiFollows ? "following the cursor from" : "fixed at", p_.roi.centre.x,
                 p_.roi.centre.y, p_.roi.centre.z, p_.roi.r0, p_.roi.a0,
                 pair_->grid() == PairGrid::kSame ? "one grid" : "resampled grid");
     return {};

@@ -51,9 +51,12 @@ class TwoVolumeTechnique {
       const std::string& firstName);
 
   // Sets the renderer's hooks (dual) or image technique (visibility); visibility first
-  // modulates at centreCamera. note: one line saying how the technique is applied.
+  // modulates at centreCamera. note: one line saying how the technique is applied (dual:
+  // roiFollows says its ROI follows the cursor from the technique's centre).
   [[nodiscard]] Result<void> install(EyeRenderer& renderer, const volume::Camera& centreCamera,
-                                     std::string& note);
+                                     std::string& note, bool roiFollows = false);
+  // Dual: the two modalities' classification, as a region follower uses it (else null).
+  [[nodiscard]] const volume::FocusContext* dual() const { return dual_.get(); }
 
   // Visibility: the cumulative per-bin factors every view uses (empty before install).
   [[nodiscard]] const std::vector<float>& sequenceFactors() const { return factors_; }

@@ -62,10 +62,24 @@ Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, T
     auto t = TwoVolumeTechnique::make(*scene->caster_, p.technique, p.second, p.second.firstName);
     if (!t) return std::unexpected(t.error());
     scene->twoVolume_ = std::move(*t);
-    if (auto ok = scene->twoVolume_->install(*scene->renderer_, rig->eyeCamera(Eye::kCentre),
-                                             scene->techniqueNote_);
+    VolumeScene* s = scene.get();
+    const bool dualFollows =
+        s->twoVolume_->dual() && p.regionFollowsCursor && p.model != CameraModel::kOnAxis;
+    if (auto ok = s->twoVolume_->install(*s->renderer_, rig->eyeCamera(Eye::kCentre),
+                                         s->techniqueNote_, dualFollows);
         !ok)
       return std::unexpected(ok.error());
+    if (dualFollows) {
+      // Dual's ROI follows the cursor as the region does (seed 000 eq. 5 with its centre
+      // moved): the cursor layer and synchronous updates classify with it where it is.
+      s->renderer_->setTechnique([s](const Camera& camera, SampleHooks& hooks) {
+        RoiParams r = s->p_.technique.roi;
+        r.centre = s->roiCentre_;
+        const auto roi = DoubleConeRoi::forCamera(r, s->volume_, camera);
+        hooks.classify = s->twoVolume_->dual()->hooks(roi, true, s->renderer_->settings()).classify;
+        hooks.mayRaiseOpacity = true;
+      });
+    }
   }
   return scene;
 }
@@ -127,8 +141,13 @@ OutputMode VolumeScene::effectiveMode() const {
   return needsSecondEye(p_.cue) ? p_.mode : OutputMode::kMonoLeft;
 }
 
+const FocusContext* VolumeScene::regionTechnique() const {
+  if (technique_) return technique_.get();
+  return twoVolume_ ? twoVolume_->dual() : nullptr;
+}
+
 bool VolumeScene::follows() const {
-  return ((technique_ && p_.regionFollowsCursor) || (probe_ && p_.probeFollowsCursor)) &&
+  return ((regionTechnique() && p_.regionFollowsCursor) || (probe_ && p_.probeFollowsCursor)) &&
          p_.model != CameraModel::kOnAxis;
 }
 
@@ -188,7 +207,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
   live_.reset();
   follow_.reset();
   regionNote_.clear();
-  if (technique_ && p_.regionFollowsCursor && !follows())
+  if (regionTechnique() && p_.regionFollowsCursor && !follows())
     regionNote_ =
         "[view] the region stays at --roi with on-axis cameras (it follows the cursor "
         "with off-axis and toe-in cameras)";
@@ -205,7 +224,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(double* milliseconds) co
   } else if (follows()) {
     auto rig = rigAt(angles[0]);
     if (!rig) return std::unexpected(rig.error());
-    const RegionTechnique t{caster_.get(), technique_.get(), renderer_->settings(),
+    const RegionTechnique t{caster_.get(), regionTechnique(), renderer_->settings(),
                             p_.technique.roi, &volume_};
     auto made = makeRegionFollower(t, static_cast<int>(angles.size()) * eyes,
                                    rig->renderCamera(shownEyes()[0]), p_.regionPartialStorage,

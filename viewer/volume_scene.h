@@ -157,6 +157,8 @@ class VolumeScene {
   // a motion sequence: its angles; interactive rotation: every whole degree).
   [[nodiscard]] Result<void> fixEyeSeparation();
   [[nodiscard]] bool follows() const;
+  // Seed 000's classification a followed region uses: region enhancement's, or dual's.
+  [[nodiscard]] const volume::FocusContext* regionTechnique() const;
   // The eyes a frame shows, in slot order.
   [[nodiscard]] std::vector<Eye> shownEyes() const;
   [[nodiscard]] Result<SceneFrame> renderFollowedFrame(double spinDeg, int slot) const;
