@@ -132,12 +132,13 @@ bool LiveRegion::needs(int frame, std::uint64_t pose, bool exact) const {
 std::optional<LiveRegion::Job> LiveRegion::pick(LiveClock::time_point now) const {
   if (newestId_ == 0 || error_) return std::nullopt;
   const bool resting = !o_.coarseWhileMoving || msBetween(changedAt_, now) >= o_.restMs;
-  // The frame that will be on screen when this update is done (the display's last frame
-  // advanced by the time since it asked, and by the update's own time), then the ones after it.
+  // The frame most likely on screen when this update is done: the display's last frame
+  // advanced by the time since it said so and by the update's own time, to the nearest frame
+  // (an update much shorter than a frame lands on the frame shown now); then the ones after it.
   int lead = 0;
   if (framesPerS_ > 0 && frames_ > 1)
-    lead = static_cast<int>(std::floor(msBetween(shownAt_, now) * framesPerS_ / 1000.0)) +
-           std::min(frames_ - 1, static_cast<int>(std::ceil(frameMs_ * framesPerS_ / 1000.0)));
+    lead = static_cast<int>(
+        std::lround((msBetween(shownAt_, now) + frameMs_) * framesPerS_ / 1000.0) % frames_);
   // Moving: only the frames about to be shown (the rest may never be shown at this point);
   // resting: every frame, so that the whole motion sequence becomes exact.
   const int ahead = resting ? frames_ : std::min(frames_, kMovingLookahead);
