@@ -64,10 +64,24 @@ Result<std::unique_ptr<VolumeScene>> VolumeScene::create(const Volume& volume, T
     auto t = TwoVolumeTechnique::make(*scene->caster_, p.technique, p.second, p.second.firstName);
     if (!t) return std::unexpected(t.error());
     scene->twoVolume_ = std::move(*t);
-    if (auto ok = scene->twoVolume_->install(*scene->renderer_, rig->eyeCamera(Eye::kCentre),
-                                             scene->techniqueNote_);
+    VolumeScene* s = scene.get();
+    const bool dualFollows =
+        s->twoVolume_->dual() && p.regionFollowsCursor && p.model != CameraModel::kOnAxis;
+    if (auto ok = s->twoVolume_->install(*s->renderer_, rig->eyeCamera(Eye::kCentre),
+                                         s->techniqueNote_, dualFollows);
         !ok)
       return std::unexpected(ok.error());
+    if (dualFollows) {
+      // Dual's ROI follows the cursor as the region does (seed 000 eq. 5 with its centre
+      // moved): the cursor layer and synchronous updates classify with it where it is.
+      s->renderer_->setTechnique([s](const Camera& camera, SampleHooks& hooks) {
+        RoiParams r = s->p_.technique.roi;
+        r.centre = s->roiCentre_;
+        const auto roi = DoubleConeRoi::forCamera(r, s->volume_, camera);
+        hooks.classify = s->twoVolume_->dual()->hooks(roi, true, s->renderer_->settings()).classify;
+        hooks.mayRaiseOpacity = true;
+      });
+    }
   }
   return scene;
 }
@@ -135,8 +149,13 @@ OutputMode VolumeScene::effectiveMode() const {
   return needsSecondEye(p_.cue) ? p_.mode : OutputMode::kMonoLeft;
 }
 
+const FocusContext* VolumeScene::regionTechnique() const {
+  if (technique_) return technique_.get();
+  return twoVolume_ ? twoVolume_->dual() : nullptr;
+}
+
 bool VolumeScene::follows() const {
-  return ((technique_ && p_.regionFollowsCursor) || (probe_ && p_.probeFollowsCursor)) &&
+  return ((regionTechnique() && p_.regionFollowsCursor) || (probe_ && p_.probeFollowsCursor)) &&
          p_.model != CameraModel::kOnAxis;
 }
 
@@ -197,7 +216,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(
   live_.reset();
   follow_.reset();
   regionNote_.clear();
-  if (technique_ && p_.regionFollowsCursor && !follows())
+  if (regionTechnique() && p_.regionFollowsCursor && !follows())
     regionNote_ =
         "[view] the region stays at --roi with on-axis cameras (it follows the cursor "
         "with off-axis and toe-in cameras)";
@@ -214,7 +233,7 @@ Result<std::vector<SceneFrame>> VolumeScene::precompute(
   } else if (follows()) {
     auto rig = rigAt(angles[0]);
     if (!rig) return std::unexpected(rig.error());
-    const RegionTechnique t{caster_.get(), technique_.get(), renderer_->settings(),
+    const RegionTechnique t{caster_.get(), regionTechnique(), renderer_->settings(),
                             p_.technique.roi, &volume_};
     auto made = makeRegionFollower(t, static_cast<int>(angles.size()) * eyes,
                                    rig->renderCamera(shownEyes()[0]), p_.regionPartialStorage,
@@ -254,6 +273,17 @@ Result<void> VolumeScene::drawCursors(const StereoRig& rig, Eye eye, const Curso
   const Camera cam = rig.eyeCamera(eye);
   const int pan = rig.panPixels(eye);
   const double ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm;
+  if (live_) {
+    // The sprites where the eye's shown update has them, over the layers made with it: the
+    // display casts no ray, and no layer belongs to another region position than the image.
+    const LiveUpdate* u = shownUpdate(eye);
+    if (!u) return {};
+    for (std::size_t i = 0; i < u->where.sprites.size() && i < u->layers.size(); ++i) {
+      const CursorStyle& style = i + 1 == u->where.sprites.size() ? p_.cursorStyle : p_.markerStyle;
+      drawCursorOver(u->layers[i], cam, pan, u->where.sprites[i], style, ppm, d, image);
+    }
+    return {};
+  }
   for (const auto& m : cursor.markers()) {
     auto n = drawCursor(*renderer_, cam, pan, m, p_.markerStyle, ppm, d, image);
     if (!n) return std::unexpected(n.error());
@@ -311,6 +341,14 @@ glm::ivec4 VolumeScene::spriteRegion(const StereoRig& rig, const Cursor3D& curso
       u = glm::ivec4(std::min(u.x, r.x), std::min(u.y, r.y), std::max(u.z, r.z),
                      std::max(u.w, r.w));
     };
+    if (live_) {
+      if (const LiveUpdate* shown = shownUpdate(eye)) {
+        const auto& at = shown->where.sprites;
+        for (std::size_t i = 0; i < at.size(); ++i)
+          add(at[i], i + 1 == at.size() ? p_.cursorStyle : p_.markerStyle);
+      }
+      continue;
+    }
     for (const auto& m : cursor.markers()) add(m, p_.markerStyle);
     add(cursor.world(), p_.cursorStyle);
   }
@@ -437,8 +475,9 @@ glm::ivec4 VolumeScene::regionFootprint(const StereoRig& rig, const Cursor3D& cu
 Result<void> VolumeScene::updateRegion(const SceneFrame& frame, const StereoRig& rig,
                                        const Cursor3D& cursor, Image& left, Image& right) const {
   if (!follow_) return {};
-  // The cursor's front layer is classified with the region where the image shows it.
-  focusTechniqueAt(cursor);
+  // The cursor's front layer is classified with the region where the image shows it (live:
+  // the worker made it with the update).
+  if (!live_) focusTechniqueAt(cursor);
   if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
   const std::vector<Eye> eyes = shownEyes();
   if (!live_) follow_->reshape(placement_.shape);
@@ -496,8 +535,34 @@ Result<void> VolumeScene::makeLive(const std::vector<double>& angles) const {
   }
   // The loop shows frame frameAt(motion, t): a period's frames per period.
   const double fps = angles.size() > 1 ? static_cast<double>(angles.size()) / p_.motion.periodS : 0;
+  std::vector<int> pans;
+  for (double a : angles) {
+    auto rig = rigAt(a);
+    if (!rig) return std::unexpected(rig.error());
+    for (Eye eye : eyes) pans.push_back(rig->panPixels(eye));
+  }
+  // The worker's own copies: the display may change the scene's parameters meanwhile.
+  LayerSource layers = [region = follow_.get(), pans = std::move(pans),
+                        cursorStyle = p_.cursorStyle, markerStyle = p_.markerStyle,
+                        ppm = viewport_.pixelsPerMm(), d = p_.display.viewingDistanceMm](
+                           int slot, const Camera& camera,
+                           const FocusPose& pose) -> Result<std::vector<FrontLayer>> {
+    const FrontLayerSource front = [&](const Camera& c, glm::ivec2 origin, glm::ivec2 size,
+                                       double depthLimit) {
+      return region->frontLayer(c, pose.centreWorld, origin, size, depthLimit);
+    };
+    std::vector<FrontLayer> out;
+    for (std::size_t i = 0; i < pose.sprites.size(); ++i) {
+      const CursorStyle& style = i + 1 == pose.sprites.size() ? cursorStyle : markerStyle;
+      auto layer = cursorFrontLayer(front, camera, pans.at(slot), pose.sprites[i], style, ppm, d,
+                                    camera.width, camera.height);
+      if (!layer) return std::unexpected(layer.error());
+      out.push_back(std::move(*layer));
+    }
+    return out;
+  };
   live_ = std::make_unique<LiveRegion>(*follow_, std::move(cameras), static_cast<int>(eyes.size()),
-                                       fps, *p_.live);
+                                       fps, *p_.live, std::move(layers));
   regionNote_.append(1, '\n').append(live_->describe());
   return {};
 }
@@ -508,13 +573,29 @@ Result<void> VolumeScene::takeLive(const SceneFrame& frame, const Cursor3D& curs
   if (frame.slot < 0) return makeError(ErrorCode::kInternal, "the frame has no region slots");
   const int eyes = static_cast<int>(shownEyes().size());
   if (auto failed = live_->failure()) return std::unexpected(*failed);
-  live_->request({focusCentre(cursor), placement_.shape}, frame.slot / eyes);
+  FocusPose pose{focusCentre(cursor), placement_.shape, cursor.markers()};
+  pose.sprites.push_back(cursor.world());
+  live_->request(pose, frame.slot / eyes);
   for (int e = 0; e < eyes; ++e) {
     auto u = live_->latest(frame.slot + e);
     if (u) live_->noteShown(*u);
     liveShown_.push_back(std::move(u));
   }
   return {};
+}
+
+const LiveUpdate* VolumeScene::shownUpdate(Eye eye) const {
+  const std::vector<Eye> eyes = shownEyes();
+  for (std::size_t e = 0; e < eyes.size() && e < liveShown_.size(); ++e)
+    if (eyes[e] == eye) return liveShown_[e].get();
+  return nullptr;
+}
+
+Result<bool> VolumeScene::awaitShown(const SceneFrame& frame, const Cursor3D& cursor,
+                                     double timeoutS) const {
+  if (!live_) return true;
+  if (auto ok = takeLive(frame, cursor); !ok) return std::unexpected(ok.error());
+  return live_->waitShown(frame.slot / static_cast<int>(shownEyes().size()), timeoutS);
 }
 
 Result<bool> VolumeScene::settle(double timeoutS) const {

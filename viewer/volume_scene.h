@@ -138,6 +138,10 @@ class VolumeScene {
   // of the newest point (true; false after timeoutS). Without one: true at once.
   [[nodiscard]] LiveRegion* liveRegion() const { return live_.get(); }
   [[nodiscard]] Result<bool> settle(double timeoutS) const;
+  // Asks the worker for the focus at the cursor and waits until `frame`'s shown eyes have an
+  // update of it (true; false after timeoutS). Without one: true at once.
+  [[nodiscard]] Result<bool> awaitShown(const SceneFrame& frame, const Cursor3D& cursor,
+                                        double timeoutS) const;
   // Where the followed region or probe is when keys place it (viewer/focus_keys.h); whether
   // there is one, and whether it has a shape the keys turn and scale (the probe).
   [[nodiscard]] bool hasFocus() const { return follows(); }
@@ -161,6 +165,8 @@ class VolumeScene {
   // a motion sequence: its angles; interactive rotation: every whole degree).
   [[nodiscard]] Result<void> fixEyeSeparation();
   [[nodiscard]] bool follows() const;
+  // Seed 000's classification a followed region uses: region enhancement's, or dual's.
+  [[nodiscard]] const volume::FocusContext* regionTechnique() const;
   // The eyes a frame shows, in slot order.
   [[nodiscard]] std::vector<Eye> shownEyes() const;
   [[nodiscard]] Result<SceneFrame> renderFollowedFrame(double spinDeg, int slot) const;
@@ -172,6 +178,8 @@ class VolumeScene {
                                           volume::Image& right) const;
   // Live: asks the worker for the region at the cursor and takes the frame's newest updates.
   [[nodiscard]] Result<void> takeLive(const SceneFrame& frame, const Cursor3D& cursor) const;
+  // The update takeLive took for a shown eye (null: none yet, or the eye is not shown).
+  [[nodiscard]] const LiveUpdate* shownUpdate(Eye eye) const;
   // The cursor layer's technique at the focus (its region centre, or the probe moved there).
   void focusTechniqueAt(const Cursor3D& cursor) const;
   [[nodiscard]] Result<void> makeLive(const std::vector<double>& angles) const;
