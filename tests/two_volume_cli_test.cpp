@@ -83,7 +83,7 @@ TEST(TwoVolumeCli, ViewRefusesBadTwoVolumeOptionsWithOneLine) {
             "--window 5000,6000"},
            {"--technique visibility --functional phantom:tumour --window 500,2000 --exponent -1",
             "--exponent"},
-           {"--technique dual --second phantom:tumour --partial-storage 4", "--partial-storage"},
+           {"--technique dual --second phantom:tumour --partial-storage -3", "--partial-storage"},
            {"--system xray --window 1,2,3", "--window"},
        }) {
     auto r = runCommand(kView + opts);
@@ -91,6 +91,15 @@ TEST(TwoVolumeCli, ViewRefusesBadTwoVolumeOptionsWithOneLine) {
     EXPECT_NE(r.err.find(says), std::string::npos) << opts << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << opts << ": " << r.err;
   }
+}
+
+TEST(TwoVolumeCli, ViewDualFollowsTheCursorWithTheGivenPartialStorage) {
+  // Dual's ROI follows the cursor two-stage, so view takes --partial-storage for it and says
+  // the factor it keeps.
+  const std::string dual = "--technique dual --second phantom:tumour --partial-storage 4 ";
+  auto r = runCommand(kView + "--tf phantom --mode side-by-side " + dual);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("two-stage, n = 4"), std::string::npos) << r.err;
 }
 
 TEST(TwoVolumeCli, RealDataProtocolsCheckAndRunWithTheSimulatedObserver) {

@@ -107,7 +107,7 @@ Result<TechniqueParams> sceneTechnique(const TechniqueOptions& o, bool followsCu
                                        bool twoVolumes) {
   auto p = techniqueParams(o);
   if (!p) return p;
-  if (twoVolumes && p->technique == Technique::kDual && o.partialStorage != 0)
+  if (twoVolumes && p->technique == Technique::kDual && o.partialStorage != 0 && !followsCursor)
     return badUsage("--partial-storage: the dual scene renders its fixed --roi in one pass");
   if (twoVolumes && (p->technique == Technique::kDual || p->technique == Technique::kVisibility))
     return p;
