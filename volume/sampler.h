@@ -12,8 +12,16 @@
 #include "volume/volume.h"
 
 // Hot per-sample helpers must inline into the ray loop (GCC otherwise keeps some out of line).
+// Only where the compiler optimises: forced inlining at -O0 gains nothing, and under the
+// sanitizers it makes the ray caster's instantiations one huge instrumented body each (the
+// sanitizer build compiled volume/raycaster.cpp 3× slower with it).
+#if defined(__OPTIMIZE__)
 #define DC_HOT_INLINE inline __attribute__((always_inline))
 #define DC_HOT_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define DC_HOT_INLINE inline
+#define DC_HOT_INLINE_LAMBDA
+#endif
 
 namespace dc::volume {
 
