@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "volume/base/format.h"
+#include "volume/base/sanitized.h"
 #include "volume/phantom.h"
 #include "volume/raycaster.h"
 
@@ -109,6 +110,8 @@ TEST(RayPacket, MatchesScalarOnGoldenScenes) {
     const double c = 0.5 * (n - 1);
     for (const Case& k : cases()) {
       for (auto type : {ScalarType::kI16, ScalarType::kU8, ScalarType::kU16, ScalarType::kF32}) {
+        // Under the sanitizers the finer scene runs for one type (the golden one has all four).
+        if (kSanitizedBuild && n == 64 && type != ScalarType::kI16) continue;
         Scene sc = goldenScene(n, k.mode, type);
         RayCaster rc(sc.volume, sc.tf);
         const Camera cam = orbitCamera({c, c, c}, 62.0 * n / 32.0, k.azimuth, 20.0, 30.0, px, px);

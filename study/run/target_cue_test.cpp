@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <set>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +17,7 @@
 #include "study/run/trial_view_params.h"
 #include "viewer/trial_stimulus.h"
 #include "volume/base/format.h"
+#include "volume/base/sanitized.h"
 
 namespace dc::study {
 namespace {
@@ -28,6 +31,17 @@ double redness(const volume::Image& im, const glm::dvec2& px) {
   const int y = std::clamp(static_cast<int>(std::floor(px.y)), 0, im.height - 1);
   const float* p = &im.pixels[(static_cast<std::size_t>(y) * im.width + x) * im.channels];
   return p[0] / std::max({p[1], p[2], 1e-3f});
+}
+
+// The trials to check: all of them, or under the sanitizers the first of each condition
+// (system × cue), which runs every code path at a sixth of the demo's rendering.
+std::vector<PlannedTrial> trialsToCheck(const SessionPlan& plan) {
+  if (!kSanitizedBuild) return plan.trials;
+  std::vector<PlannedTrial> out;
+  std::set<std::pair<StudySystem, Cue>> seen;
+  for (const PlannedTrial& t : plan.trials)
+    if (seen.insert({t.system, t.cue}).second) out.push_back(t);
+  return out;
 }
 
 // The trial as the window's presenter is given it: its system's settings and data set.
@@ -52,7 +66,7 @@ TEST(TargetCue, EveryDemoTrialShowsItsTargetBeadAloneInRed) {
   ASSERT_TRUE(plan) << plan.error().str();
   const char* shots = std::getenv("DEPTHCUE_TARGET_CUE_SHOTS");  // optional: the stimuli as PNG
   const int n = static_cast<int>(plan->trials.size());
-  for (const PlannedTrial& trial : plan->trials) {
+  for (const PlannedTrial& trial : trialsToCheck(*plan)) {
     auto st = stimulusOf(*protocol, trial, trial.index + 1, n);
     ASSERT_TRUE(st);
     const viewer::TrialViewParams p = trialViewParams(*st);
@@ -120,7 +134,7 @@ TEST(TargetCue, ReferenceRingIsCentredOnTheTargetWithinOnePixel) {
   auto plan = makeSessionPlan(*protocol, 1);
   ASSERT_TRUE(plan) << plan.error().str();
   const char* shots = std::getenv("DEPTHCUE_TARGET_CUE_SHOTS");
-  for (const PlannedTrial& trial : plan->trials) {
+  for (const PlannedTrial& trial : trialsToCheck(*plan)) {
     auto st = stimulusOf(*protocol, trial, 1, 1);
     ASSERT_TRUE(st);
     viewer::TrialViewParams p = trialViewParams(*st);
