@@ -9,23 +9,6 @@ if(DEPTHCUE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Precompiled headers: the standard, glm and GoogleTest headers that most files include take
-# half of a typical file's compile time to parse; each target parses them once instead.
-# Files that must see their own settings before these headers (GLM_FORCE_INLINE, a target
-# pragma) skip them: set_source_files_properties(... SKIP_PRECOMPILE_HEADERS ON).
-option(DEPTHCUE_PCH "Precompile the standard, glm and GoogleTest headers" ON)
-set(DEPTHCUE_PCH_STD <algorithm> <array> <cmath> <cstdint> <cstdio> <expected> <filesystem>
-                     <fstream> <functional> <limits> <memory> <optional> <string>
-                     <string_view> <vector>)
-
-# dc_precompile(TARGET [HEADER...]) precompiles DEPTHCUE_PCH_STD and the given headers for
-# TARGET (its C files, such as the GL loader, skip them).
-function(dc_precompile target)
-  if(DEPTHCUE_PCH)
-    target_precompile_headers(${target} PRIVATE ${DEPTHCUE_PCH_STD} ${ARGN})
-  endif()
-endfunction()
-
 # dc_module_include_root(NAME OUT_VAR) makes the include root of the current folder's target:
 # build/include/NAME/<folder>/ holds a link to every header (*.h, *.hpp, *.inl) and subfolder
 # of the source folder but the subfolders that are targets of their own (volume/ leaves out
@@ -65,17 +48,11 @@ function(dc_add_module name)
     list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${excluded})
   endforeach()
   dc_module_include_root(${name} include_root)
-  # glm is precompiled for the modules that build on volume/ (not base/, not study/data/).
-  set(pch_glm "")
-  if(NOT name MATCHES "^dc_(base|study_data)$")
-    set(pch_glm <glm/glm.hpp>)
-  endif()
   if(sources)
     add_library(${name} STATIC ${sources})
     target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE depthcue_warnings)
     # Headers are included by their path from the repository root: "volume/volume.h".
     target_include_directories(${name} PUBLIC ${include_root})
-    dc_precompile(${name} ${pch_glm})
   else()
     # A module whose code is still to come: keep the target so the graph stays whole.
     add_library(${name} INTERFACE)
@@ -89,7 +66,6 @@ function(dc_add_module name)
     target_compile_definitions(${name}_tests
                                PRIVATE DEPTHCUE_SHARED_DIR="${DEPTHCUE_SHARED_DIR}"
                                        DEPTHCUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    dc_precompile(${name}_tests ${pch_glm} <gtest/gtest.h>)
     gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
     set_property(GLOBAL APPEND PROPERTY DEPTHCUE_UNIT_TEST_TARGETS ${name}_tests)
   endif()

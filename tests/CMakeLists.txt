@@ -11,7 +11,6 @@ if(integration_tests)
   dc_module_include_root(integration_tests tests_include_root)
   target_include_directories(integration_tests PRIVATE ${tests_include_root})
   add_dependencies(integration_tests depthcue)
-  dc_precompile(integration_tests <glm/glm.hpp> <gtest/gtest.h>)
   gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 

@@ -173,8 +173,7 @@ TEST(SliceSeries, StanfordInfoBesideTheSlicesGivesTheVoxelShape) {
   LoadOptions opts;
   opts.spacing = glm::dvec3(0.5, 0.5, 0.5);
   EXPECT_EQ(openVolume(dir.string(), opts).value().spacing(), glm::dvec3(0.5, 0.5, 0.5));
-  const std::vector<std::string> absurd{"0:1:2", std::string("1:1:").append(400, '9')};
-  for (const std::string& bad : absurd) {
+  for (const std::string& bad : {std::string("0:1:2"), "1:1:" + std::string(400, '9')}) {
     writeFile(dir / "head.info", "X:Y:Z shape of each voxel is " + bad + "\n");
     auto b = openVolume(dir.string());
     ASSERT_FALSE(b) << bad;

@@ -23,8 +23,7 @@ add_custom_command(
           --out-path ${dc_glad_dir} --quiet --reproducible c
   COMMENT "Generating the glad2 GL 4.5 core loader"
   VERBATIM)
-set_source_files_properties(${dc_glad_dir}/src/gl.c PROPERTIES COMPILE_OPTIONS "-w"
-                                                            SKIP_PRECOMPILE_HEADERS ON)
+set_source_files_properties(${dc_glad_dir}/src/gl.c PROPERTIES COMPILE_OPTIONS "-w")
 
 # OSMesa is loaded with dlopen on the first offscreen context: only its header is used here.
 dc_add_module(dc_volume_gl DEPS dc_volume)
