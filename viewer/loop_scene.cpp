@@ -32,11 +32,16 @@ class VolumeLoopScene final : public LoopScene {
     if (auto ok = upload(presenter); !ok) return ok;
     std::fprintf(log_,
                  "[view] mode %s, cue %s: %d frame(s) precomputed in %.0f ms, held as 8-bit: "
-                 "%.1f MiB (%d distinct; as float %.1f MiB), quantisation <= %.4f\n",
+                 "%.1f MiB (%d distinct; as float %.1f MiB), quantisation <= %.4f%s\n",
                  std::string(toString(s_.params().mode)).c_str(),
                  std::string(toString(s_.params().cue)).c_str(), frames_.size(), ms,
                  frames_.bytes() / 1048576.0, frames_.distinct(), frames_.floatBytes() / 1048576.0,
-                 frames_.maxError());
+                 frames_.maxError(),
+                 frames_.clamped() > 0
+                     ? strf("; %lld values outside [0, 1] clamped, as the display does",
+                            static_cast<long long>(frames_.clamped()))
+                           .c_str()
+                     : "");
     if (!s_.regionNote().empty()) std::fprintf(log_, "%s\n", s_.regionNote().c_str());
     return {};
   }

@@ -21,12 +21,17 @@ std::size_t floatBytesOf(const Image& i) {
   return i.pixels.size() * sizeof(float);
 }
 
-// Packs and frees the float image; raises maxError to the largest quantisation error.
-PackedImage packAndFree(Image& image, double& maxError) {
+// Packs and frees the float image; raises maxError to the largest quantisation error of the
+// values in [0, 1] and counts those outside, which packing clamps as an 8-bit display does.
+PackedImage packAndFree(Image& image, double& maxError, std::int64_t& clamped) {
   PackedImage p = packImage(image);
   const auto& lut = byteValues();
-  for (std::size_t i = 0; i < p.bytes.size(); ++i)
-    maxError = std::max(maxError, static_cast<double>(std::abs(image.pixels[i] - lut[p.bytes[i]])));
+  for (std::size_t i = 0; i < p.bytes.size(); ++i) {
+    const float v = image.pixels[i];
+    if (!(v >= 0.0f && v <= 1.0f)) ++clamped;
+    maxError = std::max(maxError,
+                        static_cast<double>(std::abs(std::clamp(v, 0.0f, 1.0f) - lut[p.bytes[i]])));
+  }
   image = Image();
   return p;
 }
@@ -69,8 +74,9 @@ void PackedFrames::add(SceneFrame& f) {
     same = static_cast<int>(stored_.size());
     const std::size_t floats =
         floatBytesOf(f.left) + floatBytesOf(f.right) + floatBytesOf(f.composed);
-    stored_.push_back({packAndFree(f.left, maxError_), packAndFree(f.right, maxError_),
-                       packAndFree(f.composed, maxError_), floats});
+    stored_.push_back({packAndFree(f.left, maxError_, clamped_),
+                       packAndFree(f.right, maxError_, clamped_),
+                       packAndFree(f.composed, maxError_, clamped_), floats});
   }
   // A copy counts as the float frame it would have been (its images may be gone already).
   floatBytes_ += stored_[same].floatBytes;

@@ -48,8 +48,10 @@ class PackedFrames {
 
   [[nodiscard]] std::size_t bytes() const;                              // the 8-bit images held
   [[nodiscard]] std::size_t floatBytes() const { return floatBytes_; }  // what the frames held
-  // The largest |8-bit value − float value| over every channel packed.
+  // The largest |8-bit value − float value| over every channel packed, the float value
+  // clamped to [0, 1] first (as the display shows it); clamped() counts the channels outside.
   [[nodiscard]] double maxError() const { return maxError_; }
+  [[nodiscard]] std::int64_t clamped() const { return clamped_; }
 
  private:
   struct Stored {
@@ -61,6 +63,7 @@ class PackedFrames {
   std::vector<SceneFrame> meta_;  // per frame, without images
   std::size_t floatBytes_ = 0;
   double maxError_ = 0;
+  std::int64_t clamped_ = 0;
   mutable SceneFrame current_;
   mutable int currentStored_ = -1;
   mutable std::vector<volume::Image> composed_;

@@ -40,6 +40,20 @@ TEST(PackedFrames, EightBitsWithinHalfAStep) {
   EXPECT_EQ(packImage(back).bytes, p.bytes);
 }
 
+// A value outside [0, 1] (a shading highlight above 1, say) is clamped as the display does:
+// it counts as clamped, not as a quantisation error.
+TEST(PackedFrames, OutOfRangeValuesCountAsClampedNotAsQuantisation) {
+  SceneFrame f = frameAt(0, 0.1f);
+  f.left.pixels[0] = 1.3f;
+  f.right.pixels[5] = -0.2f;
+  PackedFrames packed;
+  packed.add(f);
+  EXPECT_EQ(packed.clamped(), 2);
+  EXPECT_LE(packed.maxError(), 1.0 / 510.0 + 1e-7);
+  EXPECT_EQ(packed.frame(0).left.pixels[0], 1.0f);
+  EXPECT_EQ(packed.frame(0).right.pixels[5], 0.0f);
+}
+
 // Frames repeating an earlier angle share its images; each frame expands to its own images,
 // and the store holds a quarter of the distinct frames' float bytes.
 TEST(PackedFrames, RepeatedAnglesStoredOnce) {
