@@ -69,9 +69,12 @@ TEST(TargetCue, EveryDemoTrialShowsItsTargetBeadAloneInRed) {
   for (const PlannedTrial& trial : trialsToCheck(*plan)) {
     auto st = stimulusOf(*protocol, trial, trial.index + 1, n);
     ASSERT_TRUE(st);
-    const viewer::TrialViewParams p = trialViewParams(*st);
+    viewer::TrialViewParams p = trialViewParams(*st);
     ASSERT_TRUE(p.highlightUnit);
     EXPECT_EQ(p.instruction, "the red bead");
+    // Under the sanitizers at half the edge (a quarter of the rays): the beads stay several
+    // pixels wide, and the same code runs.
+    if (kSanitizedBuild) p.imageSize /= 2;
     std::vector<std::array<double, 3>> beads;
     int target = -1;
     for (const FeaturePoint& f : st->dataset.features) {
