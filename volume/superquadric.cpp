@@ -56,6 +56,22 @@ std::optional<ProbeChord> Superquadric::chord(const glm::vec3& o, const glm::vec
     t1 = std::min(t1, std::max(u, v));
   }
   if (!(t0 <= t1) || !std::isfinite(t0) || !std::isfinite(t1)) return std::nullopt;
+  if (p_ == 2.0f && q_ == 2.0f) {
+    // An ellipsoid (a sphere in the probe's frame): |o + t·d|² = level² in closed form, in
+    // double, with the root formula that does not cancel.
+    const glm::dvec3 od(o), dd(d);
+    const double a = glm::dot(dd, dd), b = glm::dot(od, dd), c = glm::dot(od, od);
+    const double lv = static_cast<double>(level);
+    const double tMin = -b / a;
+    const double m2 = std::max(0.0, c - b * b / a);
+    const double disc = b * b - a * (c - lv * lv);
+    if (!(disc >= 0.0) || !std::isfinite(tMin)) return std::nullopt;
+    const double qr = -(b + std::copysign(std::sqrt(disc), b));
+    double tA = qr / a, tB = qr != 0.0 ? (c - lv * lv) / qr : tMin;
+    if (tA > tB) std::swap(tA, tB);
+    return ProbeChord{static_cast<float>(tA), static_cast<float>(tB), static_cast<float>(tMin),
+                      static_cast<float>(std::sqrt(m2))};
+  }
   const auto f = [&](float t) { return norm(o + t * d); };
   // Golden-section search for the minimum of the convex norm on [t0, t1].
   constexpr float kPhi = 0.618033988749895f;

@@ -83,6 +83,58 @@ TEST(Superquadric, ChordOfALine) {
   EXPECT_NEAR(cs->tOut, 4.0f, 1e-3);
 }
 
+// The ellipsoid's chord in closed form (p = q = 2) agrees with the search that every other
+// shape takes (here p = q = 2.0002, the same shape to 1e-4), on lines through the centre,
+// grazing ones, misses and lines from far away, and a tangent line stays finite.
+TEST(Superquadric, EllipsoidChordInClosedFormMatchesTheSearch) {
+  const glm::dmat3 turn =
+      glm::dmat3(glm::vec3(0.36, 0.48, -0.8), glm::vec3(-0.8, 0.6, 0), glm::vec3(0.48, 0.64, 0.6));
+  const Superquadric closed({1, 2, 3}, turn, {2, 1, 0.5}, 2, 2);
+  const Superquadric search({1, 2, 3}, turn, {2, 1, 0.5}, 2.0002, 2.0002);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double a = 0.7 * i, b = 1.3 * i;
+    const double far = i % 4 == 0 ? 1e4 : 20.0;
+    const glm::dvec3 dir(std::cos(a) * std::sin(b), std::sin(a) * std::sin(b), std::cos(b));
+    const glm::dvec3 offset = 0.02 * (i % 60) * glm::dvec3(std::sin(b), -std::cos(a), 0.3);
+    const glm::vec3 origin = glm::vec3(glm::dvec3(1, 2, 3) - far * dir + offset);
+    const glm::vec3 o = closed.probeFromWorld(origin), d = closed.probeFromWorldDir(dir);
+    const auto c = closed.chord(o, d);
+    const auto s2 = search.chord(search.probeFromWorld(origin), search.probeFromWorldDir(dir));
+    if (!c || !s2) {
+      // Only a grazing line may meet one shape and not the other.
+      if (c || s2) {
+        EXPECT_GT((c ? c->mMin : s2->mMin), 0.999f) << i;
+      }
+      ++misses;
+      continue;
+    }
+    ++hits;
+    // Float positions 10^4 away from the probe carry about 10^-3 of its half-axes.
+    const float tol = 2e-3f * (static_cast<float>(far) + 1.0f) * 1e-2f + 2e-3f;
+    const float normTol = 1e-3f + 4e-7f * static_cast<float>(far);
+    EXPECT_NEAR(c->mMin, s2->mMin, normTol) << i;
+    if (c->mMin < 0.99f) {
+      EXPECT_NEAR(c->tIn, s2->tIn, tol) << i;
+      EXPECT_NEAR(c->tOut, s2->tOut, tol) << i;
+    }
+    EXPECT_LE(c->tIn, c->tMin) << i;
+    EXPECT_LE(c->tMin, c->tOut) << i;
+    // The crossings lie on the rim.
+    EXPECT_NEAR(closed.norm(o + c->tIn * d), 1.0f, normTol) << i;
+    EXPECT_NEAR(closed.norm(o + c->tOut * d), 1.0f, normTol) << i;
+  }
+  EXPECT_GT(hits, 40);
+  EXPECT_GT(misses, 10);
+  // Tangent to the unit sphere of the probe frame: a chord of one point.
+  const Superquadric unit({0, 0, 0}, glm::dmat3(1.0), {1, 1, 1}, 2, 2);
+  const auto t = unit.chord({-5, 1, 0}, {1, 0, 0});
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(t->tIn, 5.0f, 1e-3f);
+  EXPECT_NEAR(t->tOut, 5.0f, 1e-3f);
+  EXPECT_NEAR(t->mMin, 1.0f, 1e-6f);
+}
+
 // The footprint holds the probe's projection, is empty for a probe beside the view and the
 // whole image when the probe reaches behind the near plane (the eye inside it).
 TEST(Superquadric, ScreenFootprint) {
