@@ -41,6 +41,7 @@ VolumeScene::VolumeScene(const Volume& v, TransferFunction tf, const VolumeScene
       const SampleHooks probe = probe_->hooks(camera, renderer_->settings());
       hooks.samples = probe.samples;
       hooks.shade = probe.shade;
+      hooks.probe = probe.probe;
     });
   }
 }

@@ -7,6 +7,7 @@
 
 #include "volume/base/format.h"
 #include "volume/base/parallel_for.h"
+#include "volume/probe_shading.h"
 #include "volume/sampler.h"
 #include "volume/shading.h"
 
@@ -29,6 +30,13 @@ Superquadric shapeFor(const Volume& v, const ProbeParams& p) {
   const double edge = std::max({extent.x, extent.y, extent.z, 1e-30});
   return Superquadric(box[0] + p.centre * extent, rotationFromDeg(p.rotationDeg), p.size * edge,
                       p.p, p.q);
+}
+
+// eq. 2 in float, with a ≥ b a step at a.
+float smoothstepF(float t, float a, float b) {
+  if (!(b > a)) return t >= a ? 1.0f : 0.0f;
+  const float x = std::clamp((t - a) / (b - a), 0.0f, 1.0f);
+  return x * x * (3.0f - 2.0f * x);
 }
 
 // 1 − (1 − α)^f: an opacity factor on extinction, so that it composes with the step.
@@ -174,31 +182,29 @@ FocalProbe::FocalProbe(const FocalProbe& other, const ProbeParams& p)
       normalToWorld_(other.normalToWorld_),
       sampler_(other.sampler_) {}
 
-glm::vec4 FocalProbe::shadeSample(const glm::vec4& rgba, const glm::vec3& gradient,
-                                  const glm::vec3& smoothNormal, const glm::vec3& toEye, float d,
-                                  float h, const RenderSettings& settings) const {
+glm::vec4 shadeProbeSample(const ProbeStyle& st, const glm::vec4& rgba, const glm::vec3& gradient,
+                           const glm::vec3& smoothNormal, const glm::vec3& toEye, float d,
+                           float h) {
   const float alpha = rgba.a;
   if (!(alpha > 0.0f)) return glm::vec4(0.0f);
   const glm::vec3 colour = glm::vec3(rgba) / alpha;
-  const auto ka = static_cast<float>(settings.phong.ambient);
-  const auto kd = static_cast<float>(settings.phong.diffuse);
+  const float ka = st.ambient, kd = st.diffuse;
   const float len = glm::length(gradient);
-  const float eps = static_cast<float>(settings.phong.gradientEpsilon) *
-                    static_cast<float>(std::max(gradientMax_, 1e-30));
   float lambda = 1.0f, diffuse = 1.0f, spec = 0.0f, s = 0.0f, r = 1.0f;
-  if (len > eps && std::isfinite(len)) {  // no normal: unshaded, no silhouette (never NaN)
+  if (len > st.epsilon && std::isfinite(len)) {  // no normal: unshaded, no silhouette (never NaN)
     const glm::vec3 g = gradient / len;
     const float gl = glm::dot(g, toEye);
     const float ndl = std::min(std::abs(gl), 1.0f);
-    spec = static_cast<float>(settings.phong.specular *
-                              std::pow(static_cast<double>(ndl), settings.phong.shininess));
+    // PhongTerms::apply's specular term, so that the probe's rim meets the plain Phong outside.
+    const float x = ndl * static_cast<float>(PhongTerms::kLut);
+    const int i = static_cast<int>(x);
+    spec = st.spec[i] + (st.spec[i + 1] - st.spec[i]) * (x - static_cast<float>(i));
     diffuse = ka + kd * ndl;
     lambda = diffuse + spec;  // eq. 5 with the headlight
-    const double w = gradientMax_ > 0.0 ? smoothstep(len / gradientMax_, p_.gradientLow,
-                                                     p_.gradientHigh)
-                                        : 0.0;  // eq. 1
-    s = static_cast<float>(w *
-                           smoothstep(1.0 - ndl, p_.silhouetteLow, p_.silhouetteHigh));  // eq. 11
+    const float w = st.gradientMax > 0.0f
+                        ? smoothstepF(len / st.gradientMax, st.gradientLow, st.gradientHigh)
+                        : 0.0f;                                            // eq. 1
+    s = w * smoothstepF(1.0f - ndl, st.silhouetteLow, st.silhouetteHigh);  // eq. 11
     // eq. 13–14: the light turned perpendicular to the smoothed normal; two-sided, so the
     // gradient faces the eye.
     const glm::vec3 gf = gl < 0.0f ? -g : g;
@@ -210,7 +216,7 @@ glm::vec4 FocalProbe::shadeSample(const glm::vec4& rgba, const glm::vec3& gradie
       const float lLen = glm::length(lStar);
       if (lLen > 1e-6f) relief = std::clamp(glm::dot(lStar / lLen, gf), 0.0f, 1.0f);
     }
-    r = ka + kd * (ndl + static_cast<float>(p_.toon) * relief);
+    r = ka + kd * (ndl + st.toon * relief);
   }
   // eq. 12 (focus) and eq. 15 (context), colours straight and clamped to [0, 1].
   const glm::vec3 cFocus = glm::clamp((1.0f - s) * r * colour, 0.0f, 1.0f);
@@ -222,13 +228,38 @@ glm::vec4 FocalProbe::shadeSample(const glm::vec4& rgba, const glm::vec3& gradie
   return {c * a, a};
 }
 
+ProbeStyle FocalProbe::style(const RenderSettings& settings, const PhongTerms& phong) const {
+  ProbeStyle st;
+  st.gradientMax = static_cast<float>(gradientMax_);
+  st.epsilon = static_cast<float>(settings.phong.gradientEpsilon) *
+               static_cast<float>(std::max(gradientMax_, 1e-30));
+  st.gradientLow = static_cast<float>(p_.gradientLow);
+  st.gradientHigh = static_cast<float>(p_.gradientHigh);
+  st.silhouetteLow = static_cast<float>(p_.silhouetteLow);
+  st.silhouetteHigh = static_cast<float>(p_.silhouetteHigh);
+  st.toon = static_cast<float>(p_.toon);
+  st.ambient = static_cast<float>(settings.phong.ambient);
+  st.diffuse = static_cast<float>(settings.phong.diffuse);
+  st.spec = phong.spec.data();
+  return st;
+}
+
+glm::vec4 FocalProbe::shadeSample(const glm::vec4& rgba, const glm::vec3& gradient,
+                                  const glm::vec3& smoothNormal, const glm::vec3& toEye, float d,
+                                  float h, const RenderSettings& settings) const {
+  const PhongTerms phong = PhongTerms::from(settings.phong, 1.0);
+  return shadeProbeSample(style(settings, phong), rgba, gradient, smoothNormal, toEye, d, h);
+}
+
+namespace {
+// The probe's per-ray and per-sample state for both marches, and the Phong terms its style's
+// specular table points into (never copied, so the pointer stays valid).
+struct OwnedProbe final : NativeProbe {
+  PhongTerms phong{};
+};
+}  // namespace
+
 SampleHooks FocalProbe::hooks(const Camera& camera, const RenderSettings& settings) const {
-  struct alignas(64) RayState {
-    glm::vec3 origin{0.0f}, dir{0.0f}, dirWorld{0.0f};  // the ray in the probe's frame; world
-    float tIn = 0.0f, tOut = -1.0f, h = 1.0f;
-  };
-  auto rays = std::make_shared<std::vector<RayState>>(
-      static_cast<std::size_t>(parallelWorkers(std::int64_t{1} << 40, settings.threads)));
   // k = sin φ_o of eq. 16: the probe as a sphere of its largest half-axis seen from the eye.
   double k = 0.0;
   if (!camera.isOrthographic()) {
@@ -237,54 +268,73 @@ SampleHooks FocalProbe::hooks(const Camera& camera, const RenderSettings& settin
   }
   const auto spacing = volume_.spacing();
   const auto range = volume_.valueRange();
-  const PhongTerms phong =
-      PhongTerms::from(settings.phong, std::max(range[1] - range[0], 1e-30) /
-                                           std::min({spacing.x, spacing.y, spacing.z}));
-  const auto rho = static_cast<float>(p_.rho);
-  const auto expBeta = static_cast<float>(std::exp(p_.beta));
-  SampleHooks hooks;
-  hooks.samples = [this, rays, k](const RaySamples& r) -> std::pair<int, int> {
-    RayState& s = (*rays)[static_cast<std::size_t>(r.thread)];
-    s.dirWorld = r.dirWorld;
-    s.origin = shape_.probeFromWorld(r.originWorld);
-    s.dir = shape_.probeFromWorldDir(r.dirWorld);
-    s.tIn = 0.0f;
-    s.tOut = -1.0f;
-    const auto c = shape_.chord(s.origin, s.dir);
+  auto probe = std::make_shared<OwnedProbe>();
+  probe->phong = PhongTerms::from(settings.phong, std::max(range[1] - range[0], 1e-30) /
+                                                      std::min({spacing.x, spacing.y, spacing.z}));
+  probe->p = static_cast<float>(p_.p);
+  probe->q = static_cast<float>(p_.q);
+  probe->rho = static_cast<float>(p_.rho);
+  probe->expBeta = static_cast<float>(std::exp(p_.beta));
+  probe->style = style(settings, probe->phong);
+  probe->normalToWorld = normalToWorld_;
+  const Superquadric shape = shape_;
+  const double rhoD = p_.rho;
+  probe->ray = [shape, rhoD, k](const RaySamples& r) {
+    ProbeRay s;
+    s.origin = shape.probeFromWorld(r.originWorld);
+    s.dir = shape.probeFromWorldDir(r.dirWorld);
+    const auto c = shape.chord(s.origin, s.dir);
     // A probe wholly in front of or behind the ray's stretch in the volume changes nothing.
-    if (!c || c->tIn > r.tExit || c->tOut < r.tEnter) return {0, r.count};
+    if (!c || c->tIn > r.tExit || c->tOut < r.tEnter) return s;
     s.tIn = c->tIn;
     s.tOut = c->tOut;
-    s.h = static_cast<float>(viewTransparency(c->mMin, p_.rho, k));
+    s.h = static_cast<float>(viewTransparency(c->mMin, rhoD, k));
     // Clipping (seed 001 §3.5): the samples in front of the probe are left out.
-    int first = 0;
     if (c->tIn > r.tEnter) {
-      first = std::clamp(static_cast<int>((c->tIn - r.tEnter) / r.dt - 0.5f), 0, r.count);
+      int first = std::clamp(static_cast<int>((c->tIn - r.tEnter) / r.dt - 0.5f), 0, r.count);
       while (first > 0 && r.sampleT(first - 1) >= c->tIn) --first;
       while (first < r.count && r.sampleT(first) < c->tIn) ++first;
+      s.first = first;
     }
-    return {first, r.count};
+    return s;
   };
-  hooks.shade = [this, rays, phong, rho, expBeta, settings](
-                    const SampleContext& c, const glm::vec3& gradient, glm::vec4& rgba) {
-    const RayState& s = (*rays)[static_cast<std::size_t>(c.thread)];
-    const glm::vec3 toEye = -s.dirWorld;
-    if (c.t >= s.tIn && c.t <= s.tOut) {
-      const float m = shape_.norm(s.origin + c.t * s.dir);
+  const OwnedProbe* self = probe.get();  // the lambda lives in *probe: no cycle of owners
+  probe->shade = [this, self](const ProbeRay& s, const glm::vec3& voxel, float t,
+                              const glm::vec3& gradient, const glm::vec3& toEye, glm::vec4& rgba) {
+    if (t >= s.tIn && t <= s.tOut) {
+      const float m = shape_.norm(s.origin + t * s.dir);
       if (m <= 1.0f) {
         float d = 1.0f;  // eq. 8–9
-        if (m > rho) {
-          const float t = (m - rho) / (1.0f - rho);
-          d = 1.0f - t / (expBeta * (1.0f - t) + t);
+        if (m > self->rho) {
+          const float u = (m - self->rho) / (1.0f - self->rho);
+          d = 1.0f - u / (self->expBeta * (1.0f - u) + u);
         }
         const glm::vec3 n =
-            d > 0.0f ? normalToWorld_ * sampler_->smoothNormal(c.voxel) : glm::vec3(0.0f);
-        rgba = shadeSample(rgba, gradient, n, toEye, d, s.h, settings);
+            d > 0.0f ? normalToWorld_ * sampler_->smoothNormal(voxel) : glm::vec3(0.0f);
+        rgba = shadeProbeSample(self->style, rgba, gradient, n, toEye, d, s.h);
         return;
       }
     }
-    rgba = phong.apply(rgba, gradient, toEye);  // outside the probe: the built-in Phong
+    rgba = self->phong.apply(rgba, gradient, toEye);  // outside the probe: the built-in Phong
   };
+  struct alignas(64) RayState {
+    ProbeRay ray;
+    glm::vec3 toEye{0.0f};
+  };
+  auto rays = std::make_shared<std::vector<RayState>>(
+      static_cast<std::size_t>(parallelWorkers(std::int64_t{1} << 40, settings.threads)));
+  SampleHooks hooks;
+  hooks.samples = [probe, rays](const RaySamples& r) -> std::pair<int, int> {
+    RayState& s = (*rays)[static_cast<std::size_t>(r.thread)];
+    s.ray = probe->ray(r);
+    s.toEye = -r.dirWorld;
+    return {s.ray.first, r.count};
+  };
+  hooks.shade = [probe, rays](const SampleContext& c, const glm::vec3& gradient, glm::vec4& rgba) {
+    const RayState& s = (*rays)[static_cast<std::size_t>(c.thread)];
+    probe->shade(s.ray, c.voxel, c.t, gradient, s.toEye, rgba);
+  };
+  hooks.probe = probe;
   return hooks;
 }
 

@@ -13,8 +13,10 @@
 
 #include "volume/base/result.h"
 #include "volume/camera.h"
+#include "volume/probe_shading.h"
 #include "volume/raycaster.h"
 #include "volume/render_settings.h"
+#include "volume/shading.h"
 #include "volume/superquadric.h"
 #include "volume/volume.h"
 
@@ -62,7 +64,8 @@ class FocalProbe {
   [[nodiscard]] double gradientMax() const { return gradientMax_; }
 
   // Hooks of a shaded DVR render through `camera` (each eye of a stereo pair its own) on a
-  // RayCaster over the volume; settings must have shading on.
+  // RayCaster over the volume; settings must have shading on. They carry the probe natively
+  // too (SampleHooks::probe), so the packet march renders it where the CPU has AVX2.
   [[nodiscard]] SampleHooks hooks(const Camera& camera, const RenderSettings& settings) const;
   // Pixels outside this rectangle (x0, y0, x1, y1) equal the plain shaded render's.
   [[nodiscard]] glm::ivec4 screenFootprint(const Camera& camera) const {
@@ -78,6 +81,8 @@ class FocalProbe {
                                       float d, float h, const RenderSettings& settings) const;
 
  private:
+  [[nodiscard]] ProbeStyle style(const RenderSettings& settings, const PhongTerms& phong) const;
+
   const Volume& volume_;
   ProbeParams p_;
   Superquadric shape_;

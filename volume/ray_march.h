@@ -46,6 +46,8 @@ struct MarchSetup {
   PhongTerms phong;
   const DepthCueShader* cue;
   const SampleHooks* hooks;
+  // Seed 001's probe for the packet march (hooks->probe where the packet takes it), else null.
+  const NativeProbe* probe = nullptr;
 };
 
 struct RayInput {
@@ -58,7 +60,7 @@ struct RayInput {
 };
 
 struct MarchCounters {
-  std::int64_t samples = 0, skippedCells = 0;
+  std::int64_t samples = 0, skippedCells = 0, packetRays = 0;
 };
 
 // α of a sample whose segment is w times the full step: 1 − (1 − α)^w on premultiplied RGBA.

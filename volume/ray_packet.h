@@ -23,6 +23,11 @@ using PacketMarch = void (*)(const MarchSetup& setup, const Volume& volume, cons
 [[nodiscard]] PacketMarch packetMarchAvx2(ScalarType type, CompositeMode mode,
                                           Classification classification, const Volume& volume);
 
+// Test entry points to the probe's lane arithmetic (false, nothing written, without AVX2):
+// seed 001's pq-norm of n points (superquadric.h's pqNorm), and 1 − (1 − a)^f for a > 0, f ≥ 0.
+bool pqNormAvx2(const glm::vec3* pts, int n, float p, float q, float* out);
+bool scaleOpacityAvx2(const float* a, const float* f, int n, float* out);
+
 // Whether this CPU runs AVX2 and FMA (__builtin_cpu_supports).
 [[nodiscard]] bool cpuHasAvx2();
 

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "volume/probe_shading.h"
 #include "volume/sampler.h"
 #include "volume/shading.h"
 #include "volume/tf_table.h"
@@ -50,6 +51,133 @@ inline V mulAdd(V a, V b, V c) {
 inline V dot3(V ax, V ay, V az, V bx, V by, V bz) {
   return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)),
                        _mm256_mul_ps(az, bz));
+}
+
+inline V set1(float x) {
+  return _mm256_set1_ps(x);
+}
+inline V absV(V x) {
+  return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), x);
+}
+inline V clampV(V x, V lo, V hi) {
+  return _mm256_min_ps(_mm256_max_ps(x, lo), hi);
+}
+inline bool anyLane(V m) {
+  return _mm256_movemask_ps(m) != 0;
+}
+
+// e^x for x ≤ 88 (Cephes' expf: Cody–Waite reduction by ln 2 and a degree-7 polynomial, within
+// 2 ulp); arguments below −87.3 give 2^−126, not 0.
+inline V expV(V x) {
+  x = clampV(x, set1(-87.3365448f), set1(88.0f));
+  const V fx = _mm256_floor_ps(mulAdd(x, set1(1.44269504088896341f), set1(0.5f)));
+  x = _mm256_sub_ps(x, _mm256_mul_ps(fx, set1(0.693359375f)));
+  x = _mm256_sub_ps(x, _mm256_mul_ps(fx, set1(-2.12194440e-4f)));
+  const V z = _mm256_mul_ps(x, x);
+  V y = set1(1.9875691500e-4f);
+  y = mulAdd(y, x, set1(1.3981999507e-3f));
+  y = mulAdd(y, x, set1(8.3334519073e-3f));
+  y = mulAdd(y, x, set1(4.1665795894e-2f));
+  y = mulAdd(y, x, set1(1.6666665459e-1f));
+  y = mulAdd(y, x, set1(5.0000001201e-1f));
+  y = mulAdd(y, z, _mm256_add_ps(x, set1(1.0f)));
+  const VI e =
+      _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvttps_epi32(fx), _mm256_set1_epi32(127)), 23);
+  return _mm256_mul_ps(y, _mm256_castsi256_ps(e));
+}
+
+// ln x for finite x > 0 (Cephes' logf: the mantissa in [√½, √2) and a degree-9 polynomial,
+// within 2 ulp); x below the smallest normal float counts as it.
+inline V logV(V x) {
+  x = _mm256_max_ps(x, set1(std::numeric_limits<float>::min()));
+  VI ix = _mm256_castps_si256(x);
+  V e = _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_srli_epi32(ix, 23), _mm256_set1_epi32(126)));
+  ix = _mm256_or_si256(_mm256_and_si256(ix, _mm256_set1_epi32(~0x7f800000)),
+                       _mm256_set1_epi32(0x3f000000));
+  x = _mm256_castsi256_ps(ix);  // in [½, 1)
+  const V small = _mm256_cmp_ps(x, set1(0.707106781186547524f), _CMP_LT_OQ);
+  e = _mm256_sub_ps(e, _mm256_and_ps(set1(1.0f), small));
+  x = _mm256_add_ps(_mm256_sub_ps(x, set1(1.0f)), _mm256_and_ps(x, small));
+  const V z = _mm256_mul_ps(x, x);
+  V y = set1(7.0376836292e-2f);
+  y = mulAdd(y, x, set1(-1.1514610310e-1f));
+  y = mulAdd(y, x, set1(1.1676998740e-1f));
+  y = mulAdd(y, x, set1(-1.2420140846e-1f));
+  y = mulAdd(y, x, set1(1.4249322787e-1f));
+  y = mulAdd(y, x, set1(-1.6668057665e-1f));
+  y = mulAdd(y, x, set1(2.0000714765e-1f));
+  y = mulAdd(y, x, set1(-2.4999993993e-1f));
+  y = mulAdd(y, x, set1(3.3333331174e-1f));
+  y = _mm256_mul_ps(_mm256_mul_ps(y, x), z);
+  y = mulAdd(e, set1(-2.12194440e-4f), y);
+  y = _mm256_sub_ps(y, _mm256_mul_ps(z, set1(0.5f)));
+  return mulAdd(e, set1(0.693359375f), _mm256_add_ps(x, y));
+}
+
+// ln(1 + x) for x > −1, accurate for small x too: ln(u)·x/(u − 1) with u = 1 + x rounded
+// (Goldberg's correction), x itself where u rounds to 1.
+inline V log1pV(V x) {
+  const V u = _mm256_add_ps(set1(1.0f), x);
+  const V um1 = _mm256_sub_ps(u, set1(1.0f));
+  const V r = _mm256_div_ps(_mm256_mul_ps(logV(u), x), um1);
+  return _mm256_blendv_ps(r, x, _mm256_cmp_ps(um1, _mm256_setzero_ps(), _CMP_EQ_OQ));
+}
+
+// e^x − 1, accurate for small x too: the Taylor series to x⁸ where |x| < ½ (truncation below
+// 1.4e−8 relative), e^x − 1 beyond (where |e^x − 1| > 0.39 has no cancellation).
+inline V expm1V(V x) {
+  V y = set1(1.0f / 40320.0f);
+  for (const float c :
+       {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f, 1.0f / 6.0f, 0.5f, 1.0f})
+    y = mulAdd(y, x, set1(c));
+  const V series = _mm256_mul_ps(y, x);
+  const V small = _mm256_cmp_ps(absV(x), set1(0.5f), _CMP_LT_OQ);
+  if (_mm256_movemask_ps(small) == 0xFF) return series;
+  return _mm256_blendv_ps(_mm256_sub_ps(expV(x), set1(1.0f)), series, small);
+}
+
+// pNorm2 (superquadric.h) in lanes: m·(1 + (lo/m)^p)^(1/p), so no power overflows.
+inline V pNorm2V(V a, V b, float p) {
+  a = absV(a);
+  b = absV(b);
+  const V m = _mm256_max_ps(a, b);
+  const V lo = _mm256_div_ps(_mm256_min_ps(a, b), m);  // in [0, 1] where m > 0
+  V r;
+  if (p == 2.0f) {
+    r = _mm256_mul_ps(m, _mm256_sqrt_ps(mulAdd(lo, lo, set1(1.0f))));
+  } else if (p == 1.0f) {
+    r = _mm256_mul_ps(m, _mm256_add_ps(set1(1.0f), lo));
+  } else {
+    const V pow = _mm256_and_ps(expV(_mm256_mul_ps(set1(p), logV(lo))),
+                                _mm256_cmp_ps(lo, _mm256_setzero_ps(), _CMP_GT_OQ));
+    r = _mm256_mul_ps(m, expV(_mm256_mul_ps(log1pV(pow), set1(1.0f / p))));
+  }
+  // 0, or inf/NaN passed on, as the scalar pNorm2.
+  const V ok =
+      _mm256_and_ps(_mm256_cmp_ps(m, _mm256_setzero_ps(), _CMP_GT_OQ),
+                    _mm256_cmp_ps(m, set1(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+  return _mm256_blendv_ps(m, r, ok);
+}
+
+// 1 − (1 − α)^f for α > 0, f ≥ 0 (focal_probe.cpp's scaleOpacity) as −expm1(f·L), given
+// L = log1p(−α) (one L serves several factors of the same α).
+inline V scaleOpacityV(V a, V logTransparency, V f) {
+  const V r = _mm256_sub_ps(_mm256_setzero_ps(), expm1V(_mm256_mul_ps(f, logTransparency)));
+  const V whole = _mm256_and_ps(set1(1.0f), _mm256_cmp_ps(f, _mm256_setzero_ps(), _CMP_GT_OQ));
+  return _mm256_blendv_ps(r, whole, _mm256_cmp_ps(a, set1(1.0f), _CMP_GE_OQ));
+}
+inline V logTransparencyV(V a) {
+  // α ≥ 1 has no logarithm; scaleOpacityV answers those lanes without it.
+  const V usable = _mm256_blendv_ps(a, set1(0.5f), _mm256_cmp_ps(a, set1(1.0f), _CMP_GE_OQ));
+  return log1pV(_mm256_sub_ps(_mm256_setzero_ps(), usable));
+}
+
+// eq. 2 in lanes, a ≥ b a step at a (focal_probe.cpp's smoothstepF).
+inline V smoothstepV(V t, float a, float b) {
+  if (!(b > a)) return _mm256_and_ps(set1(1.0f), _mm256_cmp_ps(t, set1(a), _CMP_GE_OQ));
+  const V x = clampV(_mm256_div_ps(_mm256_sub_ps(t, set1(a)), set1(b - a)), _mm256_setzero_ps(),
+                     set1(1.0f));
+  return _mm256_mul_ps(_mm256_mul_ps(x, x), _mm256_sub_ps(set1(3.0f), _mm256_add_ps(x, x)));
 }
 
 // Loads of the stored type at element indices (32-bit): pairs (x, x + 1) and rows of four
@@ -125,7 +253,12 @@ class Packet {
   static constexpr bool kExtremes = kMode == CompositeMode::kMip || kMode == CompositeMode::kMinip;
 
   Packet(const MarchSetup& s, const Volume& volume, const RayInput* rays, int n)
-      : s_(s), v_(volume), data_(volume.voxels<T>().data()), rays_(rays), n_(n) {
+      : s_(s),
+        v_(volume),
+        data_(volume.voxels<T>().data()),
+        rays_(rays),
+        n_(n),
+        probe_(kExtremes ? nullptr : s.probe) {
     const Dims& d = volume.dims();
     sy_ = static_cast<int>(d[0]);
     sz_ = static_cast<int>(d[0] * d[1]);
@@ -144,6 +277,31 @@ class Packet {
       full_[l] = count - 1;
       lastFrac_[l] = std::clamp((len - static_cast<float>(full_[l]) * s.dt) / s.dt, 0.0f, 1.0f);
       k_[l] = 0;
+      if (probe_ && l < n) {
+        // The probe's samples hook: its chord, h and clipping, once per ray.
+        probeRay_[l] = probe_->ray(
+            {r.originWorld, r.dirWorld, r.tEnter, r.tExit, s.dt, count, r.px, r.py, r.thread});
+        first_[l] = std::clamp(probeRay_[l].first, 0, count);
+        k_[l] = first_[l];
+      }
+    }
+    if (probe_) {
+      alignas(32) float po[3][kLanes], pd[3][kLanes], tIn[kLanes], tOut[kLanes], h[kLanes];
+      for (int l = 0; l < kLanes; ++l) {
+        const ProbeRay& pr = probeRay_[l];  // lanes past n: no chord (tOut < tIn)
+        for (int a = 0; a < 3; ++a) {
+          po[a][l] = pr.origin[a];
+          pd[a][l] = pr.dir[a];
+        }
+        tIn[l] = pr.tIn;
+        tOut[l] = pr.tOut;
+        h[l] = pr.h;
+      }
+      po_ = {_mm256_load_ps(po[0]), _mm256_load_ps(po[1]), _mm256_load_ps(po[2])};
+      pd_ = {_mm256_load_ps(pd[0]), _mm256_load_ps(pd[1]), _mm256_load_ps(pd[2])};
+      tIn_ = _mm256_load_ps(tIn);
+      tOut_ = _mm256_load_ps(tOut);
+      h_ = _mm256_load_ps(h);
     }
     o_ = {_mm256_load_ps(o[0]), _mm256_load_ps(o[1]), _mm256_load_ps(o[2])};
     d_ = {_mm256_load_ps(dir[0]), _mm256_load_ps(dir[1]), _mm256_load_ps(dir[2])};
@@ -191,7 +349,14 @@ class Packet {
     glm::vec4 rgba = kDvr ? s_.table->corrected(i) : s_.table->reference(i);
     if (frac != 1.0f) rgba = kDvr ? scaleSegment(rgba, frac) : rgba * frac;
     if (!(rgba.a > 0.0f)) return glm::vec4(0.0f);
-    if (s_.shading) rgba = s_.phong.apply(rgba, s_.gradientToWorld * v_.gradient(p), -r.dirWorld);
+    if (s_.shading) {
+      const glm::vec3 g = s_.gradientToWorld * v_.gradient(p);
+      if (probe_) {
+        probe_->shade(probeRay_[l], p, t, g, -r.dirWorld, rgba);
+      } else {
+        rgba = s_.phong.apply(rgba, g, -r.dirWorld);
+      }
+    }
     return s_.cue->apply(rgba, r.depth0 + t * r.depthSlope);
   }
 
@@ -388,16 +553,19 @@ class Packet {
     out[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
   }
 
-  // PhongTerms::apply on the lanes of mask m.
-  void phong(const Vec3V& gVoxel, V m, V* rgba) const {
-    const glm::mat3& g = s_.gradientToWorld;
-    // glm's mat3 · vec3: (m[0]·x + m[1]·y) + m[2]·z.
+  // glm's mat3 · vec3 in lanes: (m[0]·x + m[1]·y) + m[2]·z.
+  static Vec3V times(const glm::mat3& g, const Vec3V& v) {
     const auto row = [&](int r) {
-      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(g[0][r]), gVoxel.x),
-                                         _mm256_mul_ps(_mm256_set1_ps(g[1][r]), gVoxel.y)),
-                           _mm256_mul_ps(_mm256_set1_ps(g[2][r]), gVoxel.z));
+      return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(g[0][r]), v.x),
+                                         _mm256_mul_ps(_mm256_set1_ps(g[1][r]), v.y)),
+                           _mm256_mul_ps(_mm256_set1_ps(g[2][r]), v.z));
     };
-    const V gx = row(0), gy = row(1), gz = row(2);
+    return {row(0), row(1), row(2)};
+  }
+
+  // PhongTerms::apply on the lanes of mask m; g: the gradient in world units.
+  void phong(const Vec3V& g, V m, V* rgba) const {
+    const V gx = g.x, gy = g.y, gz = g.z;
     const V len = _mm256_sqrt_ps(dot3(gx, gy, gz, gx, gy, gz));
     const PhongTerms& ph = s_.phong;
     const V ok = _mm256_and_ps(
@@ -418,6 +586,120 @@ class Packet {
         _mm256_add_ps(_mm256_set1_ps(ph.ambient), _mm256_mul_ps(_mm256_set1_ps(ph.diffuse), ndl));
     for (int c = 0; c < 3; ++c)
       rgba[c] = _mm256_blendv_ps(rgba[c], mulAdd(rgba[c], k, _mm256_mul_ps(rgba[3], spec)), ok);
+  }
+
+  // Lanes of `m` whose sample (parameter t, voxel position p) lies in the probe, with their
+  // pq-norm in `norm` (the probe's shade hook's test: in the chord, then ‖·‖pq ≤ 1).
+  V probeLanes(V t, V m, V& norm) const {
+    const V chord = _mm256_and_ps(
+        m, _mm256_and_ps(_mm256_cmp_ps(t, tIn_, _CMP_GE_OQ), _mm256_cmp_ps(t, tOut_, _CMP_LE_OQ)));
+    if (!anyLane(chord)) return chord;
+    const Vec3V q{_mm256_add_ps(po_.x, _mm256_mul_ps(t, pd_.x)),
+                  _mm256_add_ps(po_.y, _mm256_mul_ps(t, pd_.y)),
+                  _mm256_add_ps(po_.z, _mm256_mul_ps(t, pd_.z))};
+    norm = pNorm2V(pNorm2V(q.x, q.y, probe_->p), q.z, probe_->q);  // seed 001 eq. 6–7
+    return _mm256_and_ps(chord, _mm256_cmp_ps(norm, set1(1.0f), _CMP_LE_OQ));
+  }
+
+  // The trilinear stored value at p on lanes of m (interior positions).
+  V trilinear(const Vec3V& p, V m) const {
+    VI base;
+    Vec3V f;
+    return sampleInterior(p, m, base, f);
+  }
+
+  // Seed 001's styles (shadeProbeSample, eq. 1–2, 5, 8–15) on the lanes of m: voxel position
+  // p (interior: its ±2-voxel stencil stays in the grid), world gradient g, pq-norm `norm`.
+  void shadeProbe(const Vec3V& p, const Vec3V& g, V norm, V m, V* rgba) const {
+    const NativeProbe& pr = *probe_;
+    const ProbeStyle& st = pr.style;
+    const V one = set1(1.0f), zero = _mm256_setzero_ps();
+    // eq. 8–9: d = 1 on the plateau, 1 − g_β((m − ρ)/(1 − ρ)) beyond it.
+    const V u = _mm256_div_ps(_mm256_sub_ps(norm, set1(pr.rho)), set1(1.0f - pr.rho));
+    const V ramp =
+        _mm256_sub_ps(one, _mm256_div_ps(u, mulAdd(set1(pr.expBeta), _mm256_sub_ps(one, u), u)));
+    const V d = _mm256_blendv_ps(ramp, one, _mm256_cmp_ps(norm, set1(pr.rho), _CMP_LE_OQ));
+    // eq. 13's smoothed normal: central differences two voxels each way.
+    const V two = set1(2.0f);
+    const auto diff = [&](int a) {
+      Vec3V lo = p, hi = p;
+      V* l = a == 0 ? &lo.x : (a == 1 ? &lo.y : &lo.z);
+      V* h = a == 0 ? &hi.x : (a == 1 ? &hi.y : &hi.z);
+      *l = _mm256_sub_ps(*l, two);
+      *h = _mm256_add_ps(*h, two);
+      return _mm256_sub_ps(trilinear(hi, m), trilinear(lo, m));
+    };
+    const Vec3V n = times(pr.normalToWorld, Vec3V{diff(0), diff(1), diff(2)});
+
+    const V alpha = rgba[3];
+    const V invAlpha = _mm256_div_ps(one, _mm256_blendv_ps(one, alpha, m));
+    const V colour[3] = {_mm256_mul_ps(rgba[0], invAlpha), _mm256_mul_ps(rgba[1], invAlpha),
+                         _mm256_mul_ps(rgba[2], invAlpha)};
+    const V ka = set1(st.ambient), kd = set1(st.diffuse);
+    const V len = _mm256_sqrt_ps(dot3(g.x, g.y, g.z, g.x, g.y, g.z));
+    const V hasNormal =
+        _mm256_and_ps(_mm256_cmp_ps(len, set1(st.epsilon), _CMP_GT_OQ),
+                      _mm256_cmp_ps(len, set1(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+    const V invLen = _mm256_div_ps(one, _mm256_blendv_ps(one, len, hasNormal));
+    const Vec3V gn{_mm256_mul_ps(g.x, invLen), _mm256_mul_ps(g.y, invLen),
+                   _mm256_mul_ps(g.z, invLen)};
+    const V gl = dot3(gn.x, gn.y, gn.z, toEye_.x, toEye_.y, toEye_.z);
+    const V ndl = _mm256_min_ps(absV(gl), one);
+    // PhongTerms::apply's specular table, linear between entries.
+    const V x = _mm256_mul_ps(ndl, set1(static_cast<float>(PhongTerms::kLut)));
+    const VI i = _mm256_cvttps_epi32(x);
+    const V s0 = _mm256_i32gather_ps(st.spec, i, 4), s1 = _mm256_i32gather_ps(st.spec + 1, i, 4);
+    V spec = lerpV(s0, s1, _mm256_sub_ps(x, _mm256_cvtepi32_ps(i)));
+    V diffuse = mulAdd(kd, ndl, ka);
+    V lambda = _mm256_add_ps(diffuse, spec);  // eq. 5 with the headlight
+    const V w = st.gradientMax > 0.0f
+                    ? smoothstepV(_mm256_div_ps(len, set1(st.gradientMax)), st.gradientLow,
+                                  st.gradientHigh)
+                    : zero;  // eq. 1
+    V s = _mm256_mul_ps(
+        w, smoothstepV(_mm256_sub_ps(one, ndl), st.silhouetteLow, st.silhouetteHigh));  // eq. 11
+    // eq. 13–14: the light turned perpendicular to the smoothed normal, the gradient facing the
+    // eye.
+    const V flip = _mm256_and_ps(_mm256_cmp_ps(gl, zero, _CMP_LT_OQ), set1(-0.0f));
+    const Vec3V gf{_mm256_xor_ps(gn.x, flip), _mm256_xor_ps(gn.y, flip), _mm256_xor_ps(gn.z, flip)};
+    const V nLen = _mm256_sqrt_ps(dot3(n.x, n.y, n.z, n.x, n.y, n.z));
+    const V nOk = _mm256_and_ps(
+        _mm256_cmp_ps(nLen, zero, _CMP_GT_OQ),
+        _mm256_cmp_ps(nLen, set1(std::numeric_limits<float>::infinity()), _CMP_LT_OQ));
+    const V invNLen = _mm256_div_ps(one, _mm256_blendv_ps(one, nLen, nOk));
+    const Vec3V nn{_mm256_mul_ps(n.x, invNLen), _mm256_mul_ps(n.y, invNLen),
+                   _mm256_mul_ps(n.z, invNLen)};
+    const V nDotE = dot3(nn.x, nn.y, nn.z, toEye_.x, toEye_.y, toEye_.z);
+    const Vec3V ls{_mm256_sub_ps(toEye_.x, _mm256_mul_ps(nn.x, nDotE)),
+                   _mm256_sub_ps(toEye_.y, _mm256_mul_ps(nn.y, nDotE)),
+                   _mm256_sub_ps(toEye_.z, _mm256_mul_ps(nn.z, nDotE))};
+    const V lLen = _mm256_sqrt_ps(dot3(ls.x, ls.y, ls.z, ls.x, ls.y, ls.z));
+    const V lOk = _mm256_and_ps(nOk, _mm256_cmp_ps(lLen, set1(1e-6f), _CMP_GT_OQ));
+    const V invLLen = _mm256_div_ps(one, _mm256_blendv_ps(one, lLen, lOk));
+    const V reliefDot = dot3(_mm256_mul_ps(ls.x, invLLen), _mm256_mul_ps(ls.y, invLLen),
+                             _mm256_mul_ps(ls.z, invLLen), gf.x, gf.y, gf.z);
+    const V relief = _mm256_and_ps(clampV(reliefDot, zero, one), lOk);
+    V r = mulAdd(kd, mulAdd(set1(st.toon), relief, ndl), ka);
+    // No normal: unshaded, no silhouette.
+    lambda = _mm256_blendv_ps(one, lambda, hasNormal);
+    diffuse = _mm256_blendv_ps(one, diffuse, hasNormal);
+    spec = _mm256_and_ps(spec, hasNormal);
+    s = _mm256_and_ps(s, hasNormal);
+    r = _mm256_blendv_ps(one, r, hasNormal);
+    // eq. 12 (focus) and eq. 15 (context), colours straight and clamped to [0, 1]; eq. 10.
+    const V logT = logTransparencyV(_mm256_blendv_ps(set1(0.5f), alpha, m));
+    const V aFocus = scaleOpacityV(alpha, logT, r);
+    const V aContext = scaleOpacityV(alpha, logT, _mm256_mul_ps(_mm256_mul_ps(h_, s), lambda));
+    const V oneMinusD = _mm256_sub_ps(one, d);
+    const V a = _mm256_add_ps(_mm256_mul_ps(d, aFocus), _mm256_mul_ps(oneMinusD, aContext));
+    const V focusGain = _mm256_mul_ps(_mm256_sub_ps(one, s), r);
+    for (int c = 0; c < 3; ++c) {
+      const V cFocus = clampV(_mm256_mul_ps(focusGain, colour[c]), zero, one);
+      const V cContext = clampV(mulAdd(colour[c], diffuse, spec), zero, one);
+      const V cc = _mm256_add_ps(_mm256_mul_ps(d, cFocus), _mm256_mul_ps(oneMinusD, cContext));
+      rgba[c] = _mm256_blendv_ps(rgba[c], _mm256_mul_ps(cc, a), m);
+    }
+    rgba[3] = _mm256_blendv_ps(rgba[3], a, m);
   }
 
   [[nodiscard]] Vec3V positions(V t) const {
@@ -476,8 +758,8 @@ class Packet {
         const int l = std::countr_zero(bits);
         if (k_[l] < full_[l]) continue;
         active &= ~(1u << l);
-        // An empty cell's sample adds exactly nothing (α = 0): not taken.
-        if (!(lastFrac_[l] > 0.0f) || lastSampleEmpty(l)) continue;
+        // An empty cell's sample adds exactly nothing (α = 0): not taken; nor a clipped one.
+        if (!(lastFrac_[l] > 0.0f) || first_[l] > full_[l] || lastSampleEmpty(l)) continue;
         for (int c = 0; c < 4; ++c) _mm256_store_ps(accLane[c], acc[c]);
         glm::vec4 a(accLane[0][l], accLane[1][l], accLane[2][l], accLane[3][l]);
         const glm::vec4 rgba = laneSample(l, lastT(l), lastFrac_[l]);
@@ -511,8 +793,19 @@ class Packet {
             _mm256_and_ps(_mm256_and_ps(inside, finiteMask(stored)),
                           _mm256_cmp_ps(rgba[3], _mm256_setzero_ps(), _CMP_GT_OQ));
         for (auto& c : rgba) c = _mm256_and_ps(c, contributes);
-        if (s_.shading && _mm256_movemask_ps(contributes) != 0)
-          phong(gradientInterior(base, f), contributes, rgba);
+        if (s_.shading && _mm256_movemask_ps(contributes) != 0) {
+          const Vec3V g = times(s_.gradientToWorld, gradientInterior(base, f));
+          V plain = contributes;
+          if (probe_) {
+            V m = _mm256_setzero_ps();
+            const V inProbe = probeLanes(t, contributes, m);
+            if (anyLane(inProbe)) {
+              shadeProbe(p, g, m, inProbe, rgba);
+              plain = _mm256_andnot_ps(inProbe, contributes);
+            }
+          }
+          phong(g, plain, rgba);
+        }
         if (s_.cue->active()) {
           alignas(32) float lane[4][kLanes], ts[kLanes];
           for (int c = 0; c < 4; ++c) _mm256_store_ps(lane[c], rgba[c]);
@@ -632,6 +925,7 @@ class Packet {
   const T* data_;
   const RayInput* rays_;
   int n_;
+  const NativeProbe* probe_;  // seed 001's probe (DVR/additive), or null
   int sy_ = 0, sz_ = 0;
   float hiBound_[3] = {};
   Vec3V o_{}, d_{}, toEye_{};
@@ -639,6 +933,12 @@ class Packet {
   alignas(32) int k_[kLanes] = {};
   int full_[kLanes] = {};
   float lastFrac_[kLanes] = {};
+  // The probe's rays: in its frame (po_ + t·pd_), chords [tIn_, tOut_], h_; the first sample
+  // of each lane after clipping.
+  ProbeRay probeRay_[kLanes] = {};
+  int first_[kLanes] = {};
+  Vec3V po_{}, pd_{};
+  V tIn_{}, tOut_{}, h_{};
 };
 
 template <class T, CompositeMode kMode>
@@ -663,12 +963,49 @@ PacketMarch pickMode(CompositeMode m) {
   return marchPacket<T, CompositeMode::kAdditive>;
 }
 
+// The test entry points' lanes (ray_packet.h).
+void pqNormLanes(const glm::vec3* pts, int n, float p, float q, float* out) {
+  for (int i = 0; i < n; i += kLanes) {
+    alignas(32) float c[3][kLanes] = {}, r[kLanes];
+    for (int l = 0; l < kLanes && i + l < n; ++l)
+      for (int a = 0; a < 3; ++a) c[a][l] = pts[i + l][a];
+    _mm256_store_ps(r, pNorm2V(pNorm2V(_mm256_load_ps(c[0]), _mm256_load_ps(c[1]), p),
+                               _mm256_load_ps(c[2]), q));
+    for (int l = 0; l < kLanes && i + l < n; ++l) out[i + l] = r[l];
+  }
+}
+
+void scaleOpacityLanes(const float* a, const float* f, int n, float* out) {
+  for (int i = 0; i < n; i += kLanes) {
+    alignas(32) float x[kLanes] = {}, y[kLanes] = {}, r[kLanes];
+    for (int l = 0; l < kLanes && i + l < n; ++l) {
+      x[l] = a[i + l];
+      y[l] = f[i + l];
+    }
+    const V av = _mm256_load_ps(x);
+    _mm256_store_ps(r, scaleOpacityV(av, logTransparencyV(av), _mm256_load_ps(y)));
+    for (int l = 0; l < kLanes && i + l < n; ++l) out[i + l] = r[l];
+  }
+}
+
 }  // namespace
 }  // namespace dc::volume::detail
 
 #pragma GCC pop_options
 
 namespace dc::volume::detail {
+
+bool pqNormAvx2(const glm::vec3* pts, int n, float p, float q, float* out) {
+  if (!cpuHasAvx2()) return false;
+  pqNormLanes(pts, n, p, q, out);
+  return true;
+}
+
+bool scaleOpacityAvx2(const float* a, const float* f, int n, float* out) {
+  if (!cpuHasAvx2()) return false;
+  scaleOpacityLanes(a, f, n, out);
+  return true;
+}
 
 PacketMarch packetMarchAvx2(ScalarType type, CompositeMode mode, Classification classification,
                             const Volume& volume) {

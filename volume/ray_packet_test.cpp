@@ -4,15 +4,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "volume/base/format.h"
 #include "volume/base/sanitized.h"
+#include "volume/focal_probe.h"
 #include "volume/phantom.h"
+#include "volume/ray_packet.h"
 #include "volume/raycaster.h"
+#include "volume/superquadric.h"
 
 namespace dc::volume {
 namespace {
@@ -235,6 +241,162 @@ TEST(RayPacket, BlockJumpsOverEmptySpaceKeepTheImage) {
             << toString(mode) << shading << azimuth;
       }
     }
+  }
+}
+
+double rmse(const Image& a, const Image& b) {
+  double sum = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const double d = a.pixels[i] - b.pixels[i];
+    sum += d * d;
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(a.pixels.size(), 1)));
+}
+
+bool allFinite(const Image& im) {
+  return std::all_of(im.pixels.begin(), im.pixels.end(), [](float v) { return std::isfinite(v); });
+}
+
+// Seed 001's probe in the packet's lanes against the scalar march's hooks, for every stored
+// type, in DVR and additive, over issue 18's edge cases: ρ = 0 and 1, β = 0 and −100,
+// p = q = 64, p = 1 with q = 200, a sub-voxel probe, a turned ellipsoid, the eye inside the
+// probe and a probe outside the volume. The lanes evaluate the powers with polynomials where
+// the scalar code calls libm, so the images agree to float rounding almost everywhere; a
+// sample whose pq-norm rounds to the other side of the rim may change one pixel more.
+TEST(RayPacket, FocalProbeInLanesMatchesTheScalarProbe) {
+  if (!isaSupported(RayIsa::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2+FMA";
+  std::vector<ProbeParams> probes(11);
+  probes[0].centre = {0.5, 0.55, 0.5};
+  probes[1].rho = 0.0;
+  probes[2].rho = 1.0;
+  probes[3].beta = 0.0;
+  probes[4].beta = -100.0;
+  probes[5].p = probes[5].q = 64.0;
+  probes[6].p = 1.0;
+  probes[6].q = 200.0;
+  probes[7].size = glm::dvec3(4e-3);  // a fifth of a voxel
+  probes[8].size = {0.35, 0.15, 0.25};
+  probes[8].rotationDeg = {20, -35, 60};
+  probes[8].p = 3.0;
+  probes[9].size = glm::dvec3(2.5);  // the eye, 93 units from the centre, is inside
+  probes[10].centre = {3.0, 0.5, 0.5};
+  double worstRmse = 0, worstMax = 0;
+  for (auto type : {ScalarType::kI16, ScalarType::kU8, ScalarType::kU16, ScalarType::kF32}) {
+    for (auto mode : {CompositeMode::kDvr, CompositeMode::kAdditive}) {
+      if (kSanitizedBuild && type != ScalarType::kI16 && mode != CompositeMode::kDvr) continue;
+      Scene sc = goldenScene(48, mode, type);
+      RayCaster rc(sc.volume, sc.tf);
+      const Camera cam = orbitCamera({23.5, 23.5, 23.5}, 93.0, 40.0, 20.0, 30.0, 80, 80);
+      RenderSettings s = settingsFor({mode, true, DepthCue::kNone, 40.0});
+      s.sampleStep = 0.7;
+      auto plain = rc.render(cam, s);
+      ASSERT_TRUE(plain);
+      for (std::size_t i = 0; i < probes.size(); ++i) {
+        const FocalProbe probe(sc.volume, probes[i]);
+        const SampleHooks hooks = probe.hooks(cam, s);
+        RenderStats scalarStats, packetStats;
+        rc.setIsa(RayIsa::kScalar);
+        auto scalar = rc.render(cam, s, hooks, &scalarStats);
+        rc.setIsa(RayIsa::kAvx2);
+        auto packet = rc.render(cam, s, hooks, &packetStats);
+        ASSERT_TRUE(scalar && packet);
+        const std::string what = strf("probe %zu, %s, %s", i, std::string(toString(type)).c_str(),
+                                      std::string(toString(mode)).c_str());
+        ASSERT_TRUE(allFinite(*packet)) << what;
+        EXPECT_EQ(scalarStats.packetRays, 0) << what;
+        EXPECT_EQ(packetStats.packetRays, packetStats.rays) << what;
+        // The packet leaves out last partial samples in empty cells (they add nothing).
+        EXPECT_LE(packetStats.samples, scalarStats.samples) << what;
+        EXPECT_GT(packetStats.samples, scalarStats.samples * 9 / 10) << what;
+        const double e = rmse(*scalar, *packet), m = maxDiff(*scalar, *packet);
+        worstRmse = std::max(worstRmse, e);
+        worstMax = std::max(worstMax, m);
+        EXPECT_LE(e, 1e-5) << what;
+        EXPECT_LE(m, 0.02) << what;
+        // The probe shows: every one but the sub-voxel one changes the image, and the one
+        // outside the volume changes nothing.
+        if (i == 10) {
+          EXPECT_EQ(maxDiff(*packet, *plain), 0.0) << what;
+        } else if (i != 7) {
+          EXPECT_GT(maxDiff(*packet, *plain), 0.02) << what;
+        }
+      }
+    }
+  }
+  RecordProperty("worst_rmse", strf("%.3e", worstRmse));
+  std::printf("probe in lanes vs scalar hooks: worst RMSE %.3e, worst max |diff| %.3e\n", worstRmse,
+              worstMax);
+}
+
+// The probe with any other hook (here a composited callback, as the viewer's cursor layer
+// adds) and with MIP take the scalar march: the image is the scalar one's exactly.
+TEST(RayPacket, FocalProbeWithOtherHooksKeepsTheScalarMarch) {
+  if (!isaSupported(RayIsa::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2+FMA";
+  for (auto mode : {CompositeMode::kDvr, CompositeMode::kMip}) {
+    Scene sc = goldenScene(40, mode, ScalarType::kI16);
+    RayCaster rc(sc.volume, sc.tf);
+    const Camera cam = orbitCamera({19.5, 19.5, 19.5}, 80.0, 30.0, 20.0, 30.0, 64, 64);
+    const RenderSettings s = settingsFor({mode, true, DepthCue::kNone, 30.0});
+    const FocalProbe probe(sc.volume, ProbeParams{});
+    SampleHooks hooks = probe.hooks(cam, s);
+    if (mode == CompositeMode::kDvr) hooks.composited = [](auto&&...) {};
+    rc.setIsa(RayIsa::kScalar);
+    auto scalar = rc.render(cam, s, hooks);
+    rc.setIsa(RayIsa::kAvx2);
+    RenderStats st;
+    auto packet = rc.render(cam, s, hooks, &st);
+    ASSERT_TRUE(scalar && packet);
+    EXPECT_EQ(st.packetRays, 0) << toString(mode);
+    EXPECT_EQ(maxDiff(*scalar, *packet), 0.0) << toString(mode);
+  }
+}
+
+// The lanes' pq-norm and opacity factor against the scalar formulas at their edges: p and q
+// from 1 to 1000, points at the origin, sub-normal, huge and non-finite; opacities from 1e-9
+// to 1 and factors from 0 to 1000.
+TEST(RayPacket, ProbeLaneArithmeticAtTheExtremes) {
+  if (!isaSupported(RayIsa::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2+FMA";
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<glm::vec3> pts{{0, 0, 0},
+                                   {1, 0, 0},
+                                   {0.3f, -0.4f, 0.5f},
+                                   {1e-30f, 2e-30f, -1e-30f},
+                                   {1e-40f, 0, 0},
+                                   {1e30f, -2e30f, 3e30f},
+                                   {0.999f, 0.999f, 0.999f},
+                                   {-2, 5, 1e-3f},
+                                   {0.5f, 0.5f, 0},
+                                   {inf, 0, 0},
+                                   {0, 0, 7},
+                                   {1e-20f, 1, 1e20f}};
+  const std::pair<float, float> pqs[] = {{2, 2},   {1, 1},    {64, 64},
+                                         {1, 200}, {3, 1.5f}, {1000, 1000}};
+  for (const auto& [p, q] : pqs) {
+    std::vector<float> out(pts.size());
+    ASSERT_TRUE(detail::pqNormAvx2(pts.data(), static_cast<int>(pts.size()), p, q, out.data()));
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const float want = pqNorm(pts[i], p, q);
+      if (!std::isfinite(want)) {
+        EXPECT_EQ(out[i], want) << p << "," << q << " point " << i;
+        continue;
+      }
+      EXPECT_TRUE(std::isfinite(out[i])) << p << "," << q << " point " << i;
+      EXPECT_NEAR(out[i], want, 2e-6 * want + 1e-44) << p << "," << q << " point " << i;
+    }
+  }
+  std::vector<float> a, f;
+  for (float x : {1e-9f, 1e-6f, 1e-4f, 0.01f, 0.3f, 0.5f, 0.9f, 0.999f, 0.9999999f, 1.0f})
+    for (float y : {0.0f, 1e-6f, 1e-3f, 0.5f, 1.0f, 3.0f, 40.0f, 1000.0f}) {
+      a.push_back(x);
+      f.push_back(y);
+    }
+  std::vector<float> out(a.size());
+  ASSERT_TRUE(detail::scaleOpacityAvx2(a.data(), f.data(), static_cast<int>(a.size()), out.data()));
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double want =
+        a[i] >= 1.0f ? (f[i] > 0.0f ? 1.0 : 0.0) : -std::expm1(f[i] * std::log1p(-double{a[i]}));
+    EXPECT_TRUE(std::isfinite(out[i]));
+    EXPECT_NEAR(out[i], want, 1e-6 * want + 1e-12) << "a " << a[i] << " f " << f[i];
   }
 }
 

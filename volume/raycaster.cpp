@@ -71,7 +71,7 @@ template <class T, CompositeMode kMode, bool kHooked>
 void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
                  detail::MarchCounters& totals, std::int64_t& rayTotal) {
   detail::MarchCounters counters;
-  std::int64_t rays = 0;
+  std::int64_t rays = 0, packetRays = 0;
   const VoxelSampler<T> sampler(w.volume);
   const detail::RayMarch<T, kMode, kHooked> march(w.setup, sampler);
   const Frame& f = w.frame;
@@ -138,6 +138,7 @@ void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
           if (w.setup.hooks->endRay) w.setup.hooks->endRay(px, py, thread, acc);
         }
       }
+      packetRays += hits;
       for (int i = 0; i < hits; i += detail::kPacketLanes) {
         const int n = std::min(detail::kPacketLanes, hits - i);
         glm::vec4 out[detail::kPacketLanes];
@@ -160,6 +161,7 @@ void renderTiles(const TileWork& w, int tileBegin, int tileEnd, int thread,
   }
   totals.samples += counters.samples;
   totals.skippedCells += counters.skippedCells;
+  totals.packetRays += packetRays;
   rayTotal += rays;
 }
 
@@ -348,7 +350,7 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       settings.mode == CompositeMode::kMip || settings.mode == CompositeMode::kMinip;
   const bool skip = settings.emptySpaceSkipping && !hooks.mayRaiseOpacity;
   const double range = std::max(range_[1] - range_[0], 1e-30);
-  const detail::MarchSetup setup{
+  detail::MarchSetup setup{
       .table = &table,
       .grid = &grid_,
       .visible = skip && !extremes ? visible_.data() : nullptr,
@@ -371,13 +373,21 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       .hooks = &hooks};
 
   Image image(camera.width, camera.height, 4);
-  const bool packets = !hooks.any() && isa_ == RayIsa::kAvx2;
-  const TileWork work{frame, volume_, setup, image,
-                      packets ? detail::packetMarchAvx2(volume_.type(), settings.mode,
-                                                        settings.classification, volume_)
-                              : nullptr};
-  const TileFn fn = hooks.any() ? pickType<true>(volume_.type(), settings.mode)
-                                : pickType<false>(volume_.type(), settings.mode);
+  // Packets take hook-free renders and seed 001's probe alone (its own samples and shade);
+  // every other hook, and MIP/MinIP with the probe, take the scalar march.
+  const bool probeOnly = hooks.probe && !hooks.classify && !hooks.weight && !hooks.composited &&
+                         !hooks.beginRay && !hooks.endRay && !hooks.mayRaiseOpacity &&
+                         !hooks.needsGradient && !hooks.wholeRay && !extremes;
+  const bool packets = (!hooks.any() || probeOnly) && isa_ == RayIsa::kAvx2;
+  const detail::PacketMarch packet =
+      packets
+          ? detail::packetMarchAvx2(volume_.type(), settings.mode, settings.classification, volume_)
+          : nullptr;
+  const bool hooked = hooks.any() && !(probeOnly && packet);
+  if (!hooked && hooks.probe) setup.probe = hooks.probe.get();
+  const TileWork work{frame, volume_, setup, image, packet};
+  const TileFn fn = hooked ? pickType<true>(volume_.type(), settings.mode)
+                           : pickType<false>(volume_.type(), settings.mode);
   const int tiles = ((camera.width + kTile - 1) / kTile) * ((camera.height + kTile - 1) / kTile);
   const int threads = parallelWorkers(tiles, settings.threads);
   // One cache line per worker: totals written by two cores must not share one.
@@ -401,6 +411,7 @@ Result<Image> RayCaster::render(const Camera& camera, const RenderSettings& sett
       stats->rays += w.rays;
       stats->samples += w.counters.samples;
       stats->skippedCells += w.counters.skippedCells;
+      stats->packetRays += w.counters.packetRays;
       stats->cpuMilliseconds += w.cpuMs;
     }
     stats->milliseconds =

@@ -26,6 +26,8 @@
 
 namespace dc::volume {
 
+struct NativeProbe;  // volume/probe_shading.h
+
 // What a hook sees at one sample. Colours are premultiplied: (α·r, α·g, α·b, α).
 struct SampleContext {
   glm::vec3 voxel;      // position in voxel coordinates (voxel centres at integers)
@@ -86,6 +88,9 @@ struct SampleHooks {
   bool needsGradient = false;  // call shade with a gradient even when shading is off
   // Never stop a ray early (seed 000's base pass stores what lies behind opaque samples).
   bool wholeRay = false;
+  // Seed 001's probe, whose own `samples` and `shade` these hooks carry: with no other
+  // callable set (and DVR or additive), the packet march evaluates it in its lanes.
+  std::shared_ptr<const NativeProbe> probe;
   // Whether any callable is set (the fast path runs otherwise).
   [[nodiscard]] bool any() const {
     return classify || weight || shade || composited || beginRay || endRay || samples;
@@ -96,13 +101,14 @@ struct RenderStats {
   std::int64_t rays = 0;     // rays that met the volume
   std::int64_t samples = 0;  // samples taken (skipped ones not counted)
   std::int64_t skippedCells = 0;
-  double milliseconds = 0;     // wall clock of render()
-  double cpuMilliseconds = 0;  // CPU time of the worker threads, summed (less noisy)
+  std::int64_t packetRays = 0;  // of those, the rays marched in packets (RayIsa::kAvx2)
+  double milliseconds = 0;      // wall clock of render()
+  double cpuMilliseconds = 0;   // CPU time of the worker threads, summed (less noisy)
 };
 
-// Which march renders hook-free frames: the scalar one (the reference and the fallback) or
-// packets of 8 rays in AVX2+FMA lanes. Hooks always take the scalar march; so do
-// pre-classification and CPUs without AVX2+FMA.
+// Which march renders hook-free frames and seed 001's probe (SampleHooks::probe): the scalar
+// one (the reference and the fallback) or packets of 8 rays in AVX2+FMA lanes. Other hooks
+// always take the scalar march; so do pre-classification and CPUs without AVX2+FMA.
 enum class RayIsa { kScalar, kAvx2 };
 [[nodiscard]] std::string_view toString(RayIsa isa);
 // "scalar" or "avx2"; nullopt otherwise.

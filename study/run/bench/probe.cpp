@@ -1,11 +1,11 @@
 // depthcue bench probe: seed 001's focal probe against plain shaded DVR at the same step, on
 // the head phantom, CThead and LIDC2 (anterior views): the median time of each and their
 // ratio, and each render's error against its own reference at 1/8 voxel per step, beside the
-// probe's screen footprint. --out writes the renders for looking at. The probe's render hooks
-// every sample, so it takes the ray caster's scalar march; plain DVR takes the packet march
-// where the CPU has it. Two more columns say what that does to the ratio: plain on the scalar
-// march (the same march as the probe), and the probe as the viewer draws it, the plain frame
-// with only the probe's screen footprint re-rendered (viewer/window_render.h; the same image).
+// probe's screen footprint. --out writes the renders for looking at. Both take the packet march
+// where the CPU has AVX2 (the probe evaluated in its lanes); more columns give both on the
+// scalar march (the probe through its hooks), how far the lanes' probe is from the scalar one,
+// and the probe as the viewer draws it, the plain frame with only the probe's screen footprint
+// re-rendered (viewer/window_render.h; the same image).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -53,9 +53,11 @@ struct Case {
 struct Row {
   std::string name;
   double plainMs = 0, probeMs = 0, buildMs = 0;
-  double plainScalarMs = 0;  // plain on the scalar march, as the probe's hooked render
-  double windowMs = 0;       // plain frame + the probe's footprint re-rendered
-  double windowMaxDiff = 0;  // that image against the probe's whole render
+  double plainScalarMs = 0, probeScalarMs = 0;  // both on the scalar march
+  double lanesMaxDiff = 0;                      // the packet's probe against the scalar one
+  std::string march = "scalar";                 // the march of the probe's render
+  double windowMs = 0;                          // plain frame + the probe's footprint re-rendered
+  double windowMaxDiff = 0;                     // that image against the probe's whole render
   double plainRmse = 0, probeRmse = 0, probeMax = 0;
   double footprintPercent = 0;
   std::int64_t plainSamples = 0, probeSamples = 0;
@@ -106,16 +108,21 @@ Result<Row> runCase(const ProbeOpts& o, const Case& c) {
   scalar.setIsa(RayIsa::kScalar);
   const glm::ivec4 fp = probe.screenFootprint(cam);
   const PixelRect rect{fp.x, fp.y, fp.z, fp.w};
-  std::vector<double> plainMs, probeMs, scalarMs, windowMs;
-  Image plain, withProbe, windowed;
+  std::vector<double> plainMs, probeMs, scalarMs, probeScalarMs, windowMs;
+  Image plain, withProbe, windowed, probeScalar;
   for (int f = 0; f < o.frames; ++f) {  // interleaved, so load changes hit all alike
-    RenderStats a, b, c;
+    RenderStats a, b, c, d;
     auto p = caster.render(cam, s, {}, &a);
     if (!p) return std::unexpected(p.error());
     auto q = caster.render(cam, s, probe.hooks(cam, s), &b);
     if (!q) return std::unexpected(q.error());
     auto ps = scalar.render(cam, s, {}, &c);
     if (!ps) return std::unexpected(ps.error());
+    auto qs = scalar.render(cam, s, probe.hooks(cam, s), &d);
+    if (!qs) return std::unexpected(qs.error());
+    probeScalarMs.push_back(d.milliseconds);
+    probeScalar = std::move(*qs);
+    row.march = b.packetRays > 0 ? "avx2" : "scalar";
     const auto w0 = Clock::now();
     auto w = caster.render(cam, s);
     if (!w) return std::unexpected(w.error());
@@ -136,6 +143,11 @@ Result<Row> runCase(const ProbeOpts& o, const Case& c) {
   row.plainMs = median(plainMs);
   row.probeMs = median(probeMs);
   row.plainScalarMs = median(scalarMs);
+  row.probeScalarMs = median(probeScalarMs);
+  for (std::size_t i = 0; i < probeScalar.pixels.size() && i < withProbe.pixels.size(); ++i)
+    row.lanesMaxDiff =
+        std::max(row.lanesMaxDiff,
+                 static_cast<double>(std::abs(probeScalar.pixels[i] - withProbe.pixels[i])));
   row.windowMs = median(windowMs);
   for (std::size_t i = 0; i < windowed.pixels.size() && i < withProbe.pixels.size(); ++i)
     row.windowMaxDiff = std::max(
@@ -211,8 +223,11 @@ int runProbe(const ProbeOpts& o) {
                            {"plain_samples", r.plainSamples},
                            {"probe_samples", r.probeSamples},
                            {"footprint_percent", r.footprintPercent},
+                           {"probe_march", r.march},
                            {"plain_scalar_ms", r.plainScalarMs},
-                           {"ratio_same_march", r.probeMs / std::max(r.plainScalarMs, 1e-9)},
+                           {"probe_scalar_ms", r.probeScalarMs},
+                           {"ratio_scalar", r.probeScalarMs / std::max(r.plainScalarMs, 1e-9)},
+                           {"probe_lanes_vs_scalar_max_diff", r.lanesMaxDiff},
                            {"probe_window_ms", r.windowMs},
                            {"ratio_window", r.windowMs / std::max(r.plainMs, 1e-9)},
                            {"window_max_diff", r.windowMaxDiff}});
@@ -231,13 +246,15 @@ int runProbe(const ProbeOpts& o) {
                 r.plainMs, r.probeMs, r.probeMs / std::max(r.plainMs, 1e-9), r.plainRmse,
                 r.probeRmse, r.probeMax, r.footprintPercent, r.buildMs);
   std::printf(
-      "\nthe probe hooks every sample (scalar march); plain takes the packet march where the CPU "
-      "has it:\n%-9s %15s %11s %16s %13s %16s\n",
-      "case", "plain scalar ms", "same-march", "plain+window ms", "window ratio",
-      "window max diff");
+      "\nthe probe's march (avx2: in the packet's lanes); both on the scalar march (the probe "
+      "through its hooks), the lanes' probe against that; plain + the footprint re-rendered:\n"
+      "%-9s %6s %9s %9s %7s %12s %16s %13s %16s\n",
+      "case", "march", "plain sc", "probe sc", "ratio", "lanes diff", "plain+window ms",
+      "window ratio", "window max diff");
   for (const Row& r : rows)
-    std::printf("%-9s %15.1f %11.2f %16.1f %13.2f %16.2e\n", r.name.c_str(), r.plainScalarMs,
-                r.probeMs / std::max(r.plainScalarMs, 1e-9), r.windowMs,
+    std::printf("%-9s %6s %9.1f %9.1f %7.2f %12.2e %16.1f %13.2f %16.2e\n", r.name.c_str(),
+                r.march.c_str(), r.plainScalarMs, r.probeScalarMs,
+                r.probeScalarMs / std::max(r.plainScalarMs, 1e-9), r.lanesMaxDiff, r.windowMs,
                 r.windowMs / std::max(r.plainMs, 1e-9), r.windowMaxDiff);
   for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
   if (live) std::printf("%s", liveRowText("probe", *live).c_str());
