@@ -66,6 +66,9 @@ inline bool anyLane(V m) {
   return _mm256_movemask_ps(m) != 0;
 }
 
+// The coefficients of expV and logV are those of the Cephes Mathematical Library's
+// single-precision expf and logf (S. L. Moshier, distributed free of charge from netlib), as
+// J. Pommier's sse_mathfun (zlib licence) also uses them; the code here is ours.
 // e^x for x ≤ 88 (Cephes' expf: Cody–Waite reduction by ln 2 and a degree-7 polynomial, within
 // 2 ulp); arguments below −87.3 give 2^−126, not 0.
 inline V expV(V x) {
