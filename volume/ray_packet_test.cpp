@@ -283,10 +283,15 @@ TEST(RayPacket, FocalProbeInLanesMatchesTheScalarProbe) {
   double worstRmse = 0, worstMax = 0;
   for (auto type : {ScalarType::kI16, ScalarType::kU8, ScalarType::kU16, ScalarType::kF32}) {
     for (auto mode : {CompositeMode::kDvr, CompositeMode::kAdditive}) {
-      if (kSanitizedBuild && type != ScalarType::kI16 && mode != CompositeMode::kDvr) continue;
+      // Under the sanitizers: i16 in both modes and u8 in DVR, at a smaller image (the
+      // types differ only in their gathers, which the golden scenes cover).
+      const bool few =
+          type == ScalarType::kI16 || (type == ScalarType::kU8 && mode == CompositeMode::kDvr);
+      if (kSanitizedBuild && !few) continue;
+      const int px = kSanitizedBuild ? 48 : 80;
       Scene sc = goldenScene(48, mode, type);
       RayCaster rc(sc.volume, sc.tf);
-      const Camera cam = orbitCamera({23.5, 23.5, 23.5}, 93.0, 40.0, 20.0, 30.0, 80, 80);
+      const Camera cam = orbitCamera({23.5, 23.5, 23.5}, 93.0, 40.0, 20.0, 30.0, px, px);
       RenderSettings s = settingsFor({mode, true, DepthCue::kNone, 40.0});
       s.sampleStep = 0.7;
       auto plain = rc.render(cam, s);
