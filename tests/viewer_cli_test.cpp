@@ -315,6 +315,8 @@ TEST(ViewerCli, ProbeFollowsTheCursorAndIsPlacedByKeys) {
   const Image at30 = shot("at30", "0 move 30 40\n", &log);
   EXPECT_NE(log.find("probe follows the cursor"), std::string::npos) << log;
   EXPECT_NE(log.find("live updates on a worker thread"), std::string::npos) << log;
+  // The closing rate leaves out the screenshot's wait for the exact updates.
+  EXPECT_NE(log.find("Hz after the first (the screenshot's"), std::string::npos) << log;
   const Image left30 = shot("left30", "0 move 30 40\n1 key f\n2 move 60 40\n", nullptr);
   const Image at60 = shot("at60", "0 move 60 40\n", nullptr);
   ASSERT_EQ(at30.width, 192);

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "viewer/gl/gl_presenter.h"
@@ -174,6 +175,7 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
   std::size_t next = 0;  // scripted events delivered so far
   const auto start = Clock::now();
   std::optional<Clock::time_point> firstShown;  // the rate is the loop's, not the precompute's
+  double screenshotSeconds = 0;  // the wait for exact updates and the screenshot's writing
   int presented = 0;
   for (; !s.close; ++presented) {
     if (!ctx.pollEvents()) break;
@@ -200,13 +202,18 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
     applyInput(scene, *presenter, s, o);
     const bool last = o.quitAfterFrames > 0 && presented + 1 >= o.quitAfterFrames;
     // The screenshot shows the rested state: live updates finished for the cursor.
-    if (last && !o.screenshotPath.empty()) {
+    const bool screenshot = last && !o.screenshotPath.empty();
+    auto waitStart = Clock::now();
+    if (screenshot) {
       if (auto ok = scene.settle(60.0); !ok) return ok;
     }
+    screenshotSeconds += std::chrono::duration<double>(Clock::now() - waitStart).count();
     if (auto ok = drawFrame(scene, *presenter, ctx, s.frame, s.cursor, scratch); !ok) return ok;
-    if (last && !o.screenshotPath.empty()) {
+    if (screenshot) {
+      waitStart = Clock::now();
       if (auto ok = writeImage(o.screenshotPath, ctx.readPixels()); !ok) return ok;
       std::fprintf(o.log, "[view] wrote %s\n", o.screenshotPath.c_str());
+      screenshotSeconds += std::chrono::duration<double>(Clock::now() - waitStart).count();
     }
     if (auto ok = ctx.present(); !ok) return ok;
     if (!firstShown) firstShown = Clock::now();
@@ -215,10 +222,18 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
       break;
     }
   }
+  // The rate leaves out the screenshot's wait for exact updates and its writing.
   const double seconds =
-      firstShown ? std::chrono::duration<double>(Clock::now() - *firstShown).count() : 0.0;
-  std::fprintf(o.log, "[view] presented %d frame(s): %.1f Hz after the first\n", presented,
-               presented > 1 && seconds > 0 ? (presented - 1) / seconds : 0.0);
+      firstShown
+          ? std::chrono::duration<double>(Clock::now() - *firstShown).count() - screenshotSeconds
+          : 0.0;
+  const std::string left =
+      screenshotSeconds > 0.0005
+          ? strf(" (the screenshot's %.0f ms of waiting for exact updates and writing left out)",
+                 1e3 * screenshotSeconds)
+          : "";
+  std::fprintf(o.log, "[view] presented %d frame(s): %.1f Hz after the first%s\n", presented,
+               presented > 1 && seconds > 0 ? (presented - 1) / seconds : 0.0, left.c_str());
   return {};
 }
 
