@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "volume/probe_test_cases.h"
 #include "volume/seed000_test_scene.h"
 
 namespace dc::volume {
@@ -184,14 +185,8 @@ TEST(FocalProbe, EdgeCasesRenderFinite) {
   ProbeParams behind;  // behind the volume on the view axis: nothing to clip towards
   behind.centre = {0.5, 0.5, -2.0};
   EXPECT_EQ(testing::maxDiff(renderProbe(rc, FocalProbe(v, behind), cam, s), plain), 0.0);
-  std::vector<ProbeParams> cases(8);
-  cases[0].rho = 0.0;
-  cases[1].rho = 1.0;
-  cases[2].beta = 0.0;
-  cases[3].beta = -100.0;
-  cases[4].p = cases[4].q = 64.0;
-  cases[5].p = 1.0;
-  cases[5].q = 200.0;
+  std::vector<ProbeParams> cases = testing::probeEdgeCases();
+  cases.resize(8);
   cases[6].size = {1e-3, 1e-3, 1e-3};  // 1/40 of a voxel
   // faceOnCamera's eye is 0.5/tan 20° = 1.37 edges in front of the box: inside this probe,
   // which reaches into the volume's front half.

@@ -16,6 +16,7 @@
 #include "volume/base/sanitized.h"
 #include "volume/focal_probe.h"
 #include "volume/phantom.h"
+#include "volume/probe_test_cases.h"
 #include "volume/ray_packet.h"
 #include "volume/raycaster.h"
 #include "volume/superquadric.h"
@@ -265,15 +266,10 @@ bool allFinite(const Image& im) {
 // sample whose pq-norm rounds to the other side of the rim may change one pixel more.
 TEST(RayPacket, FocalProbeInLanesMatchesTheScalarProbe) {
   if (!isaSupported(RayIsa::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2+FMA";
-  std::vector<ProbeParams> probes(11);
+  std::vector<ProbeParams> probes(1);
   probes[0].centre = {0.5, 0.55, 0.5};
-  probes[1].rho = 0.0;
-  probes[2].rho = 1.0;
-  probes[3].beta = 0.0;
-  probes[4].beta = -100.0;
-  probes[5].p = probes[5].q = 64.0;
-  probes[6].p = 1.0;
-  probes[6].q = 200.0;
+  for (const ProbeParams& p : testing::probeEdgeCases()) probes.push_back(p);  // 1 … 6
+  probes.resize(11);
   probes[7].size = glm::dvec3(4e-3);  // a fifth of a voxel
   probes[8].size = {0.35, 0.15, 0.25};
   probes[8].rotationDeg = {20, -35, 60};
