@@ -17,7 +17,7 @@ using namespace dc::volume;
 
 void addTechniqueOptions(CLI::App* sub, TechniqueOptions& o) {
   sub->add_option("--technique", o.technique,
-                  "volume technique: " + nameList(kTechniqueNames, "|") + " (seeds 000, 003)")
+                  "volume technique: " + nameList(kTechniqueNames, "|") + " (seeds 000, 001, 003)")
       ->capture_default_str();
   sub->add_option("--roi", o.roi, "region centre X,Y,Z in the volume's unit cube")
       ->delimiter(',')
