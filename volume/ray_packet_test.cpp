@@ -329,6 +329,34 @@ TEST(RayPacket, FocalProbeInLanesMatchesTheScalarProbe) {
               worstMax);
 }
 
+// The lanes' probe under a depth cue (applied after its styles, as the scalar march does) and
+// unshaded (only the clipping then acts, in both marches).
+TEST(RayPacket, FocalProbeInLanesWithDepthCueOrUnshaded) {
+  if (!isaSupported(RayIsa::kAvx2)) GTEST_SKIP() << "this CPU has no AVX2+FMA";
+  Scene sc = goldenScene(40, CompositeMode::kDvr, ScalarType::kI16);
+  RayCaster rc(sc.volume, sc.tf);
+  const Camera cam = orbitCamera({19.5, 19.5, 19.5}, 80.0, 30.0, 20.0, 30.0, 64, 64);
+  const FocalProbe probe(sc.volume, ProbeParams{});
+  for (const Case& k : {Case{CompositeMode::kDvr, true, DepthCue::kChromo, 30.0},
+                        Case{CompositeMode::kDvr, true, DepthCue::kAtmos, 30.0},
+                        Case{CompositeMode::kDvr, false, DepthCue::kNone, 30.0}}) {
+    const RenderSettings s = settingsFor(k);
+    const SampleHooks hooks = probe.hooks(cam, s);
+    rc.setIsa(RayIsa::kScalar);
+    auto scalar = rc.render(cam, s, hooks);
+    rc.setIsa(RayIsa::kAvx2);
+    RenderStats st;
+    auto packet = rc.render(cam, s, hooks, &st);
+    auto plain = rc.render(cam, s);
+    ASSERT_TRUE(scalar && packet && plain);
+    const std::string what = strf("cue %d shading %d", static_cast<int>(k.cue), k.shading);
+    EXPECT_EQ(st.packetRays, st.rays) << what;
+    EXPECT_LE(rmse(*scalar, *packet), 1e-5) << what;
+    EXPECT_LE(maxDiff(*scalar, *packet), 0.02) << what;
+    EXPECT_GT(maxDiff(*packet, *plain), 0.02) << what;  // the probe (or its clipping) shows
+  }
+}
+
 // The probe with any other hook (here a composited callback, as the viewer's cursor layer
 // adds) and with MIP take the scalar march: the image is the scalar one's exactly.
 TEST(RayPacket, FocalProbeWithOtherHooksKeepsTheScalarMarch) {
