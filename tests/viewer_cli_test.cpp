@@ -376,5 +376,19 @@ TEST(ViewerCli, ScriptedInputPlacesMarkers) {
   EXPECT_NE(bad.err.find("bad.txt:2: frames must not decrease"), std::string::npos) << bad.err;
 }
 
+// A budget eye separation far beyond a person's eyes (a small image of a shallow scene) is
+// named as hyperstereo with what narrows it; a given separation, or a cue without a second
+// eye, draws no such note.
+TEST(ViewerCli, HyperstereoFromTheBudgetIsNamed) {
+  const auto note = [](const std::string& args) {
+    auto r = runCommand(kView + "--headless --mode side-by-side --quit-after 1 " + args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.err.find("interocular distance (hyperstereo") != std::string::npos;
+  };
+  EXPECT_TRUE(note("--cue stereo"));
+  EXPECT_FALSE(note("--cue stereo --eye-separation 65"));
+  EXPECT_FALSE(note("--cue motion"));
+}
+
 }  // namespace
 }  // namespace dc

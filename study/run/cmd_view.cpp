@@ -213,6 +213,17 @@ int runView(const ViewOpts& o) {
   std::fprintf(stderr, "[view] eye separation %.2f mm%s; %s\n", rig->eyeSeparationMm(),
                rig->usedFallbackSeparation() ? " (0.028 d fallback)" : "",
                rig->parallaxReport().summary().c_str());
+  // The budget's rule (eq. 21) widens the eyes as the scene's depth on the display shrinks:
+  // say so where that is far beyond a person's eyes, and what narrows it.
+  constexpr double kInterocularMm = 65.0;
+  if (needsSecondEye(scene.params().cue) && o.stereo.eyeSeparationMm < 0 &&
+      rig->eyeSeparationMm() > 2.0 * kInterocularMm)
+    std::fprintf(
+        stderr,
+        "[view] note: the parallax budget's eye separation is %.1fx a %.0f mm "
+        "interocular distance (hyperstereo: the two views differ more than in natural "
+        "viewing); --eye-separation MM, a smaller --budget or a larger --size narrows it\n",
+        rig->eyeSeparationMm() / kInterocularMm, kInterocularMm);
   const EyeViewport& v = scene.viewport();
   const OutputMode mode = scene.params().mode;
   const glm::ivec2 size = mode == OutputMode::kQuadBuffer
