@@ -23,13 +23,13 @@ VolumeSceneParams sceneParams(Cue cue) {
   return p;
 }
 
-double diffSum(const Image& a, const Image& b) {
+double wholeDiffSum(const Image& a, const Image& b) {
   double s = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) s += std::abs(a.pixels[i] - b.pixels[i]);
   return s;
 }
 
-double maxDiff(const Image& a, const Image& b) {
+double maxPixelDiff(const Image& a, const Image& b) {
   double m = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i)
     m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
@@ -66,8 +66,8 @@ TEST(TwoVolumeTechnique, DualShowsTheSecondModalityInBothEyes) {
   ASSERT_EQ(a->size(), b->size());
   ASSERT_GE(b->size(), 2u);
   for (std::size_t i = 0; i < a->size(); ++i) {
-    EXPECT_GT(diffSum((*a)[i].left, (*b)[i].left), 0.5) << "frame " << i;
-    EXPECT_GT(diffSum((*a)[i].right, (*b)[i].right), 0.5) << "frame " << i;
+    EXPECT_GT(wholeDiffSum((*a)[i].left, (*b)[i].left), 0.5) << "frame " << i;
+    EXPECT_GT(wholeDiffSum((*a)[i].right, (*b)[i].right), 0.5) << "frame " << i;
   }
   VolumeSceneParams none = dualP;
   none.second = {};
@@ -122,7 +122,7 @@ TEST(TwoVolumeTechnique, VisibilityModulatesOnceForTheWholeSequence) {
       ASSERT_TRUE(plain);
       auto fixed = vg->render(cam, s, *plain, &factors);
       ASSERT_TRUE(fixed);
-      EXPECT_LT(maxDiff(eye == Eye::kLeft ? f.left : f.right, fixed->image), 1e-5)
+      EXPECT_LT(maxPixelDiff(eye == Eye::kLeft ? f.left : f.right, fixed->image), 1e-5)
           << "frame at " << f.spinDeg << " deg";
       auto own = vg->render(cam, s, *plain);  // what a per-view modulation would use
       ASSERT_TRUE(own);

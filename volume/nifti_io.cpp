@@ -11,7 +11,7 @@ namespace dc::volume {
 namespace {
 
 // Field reader over the header bytes in the file's byte order.
-struct Fields {
+struct NiftiFields {
   std::span<const std::byte> b;
   bool swap = false;
   template <class T>
@@ -36,7 +36,7 @@ struct Fields {
   double f(std::size_t offset) const { return static_cast<double>(get<float>(offset)); }
 };
 
-Result<ScalarType> niftiType(const Fields& f, const std::string& path) {
+Result<ScalarType> niftiType(const NiftiFields& f, const std::string& path) {
   const auto datatype = f.get<std::int16_t>(70);
   switch (datatype) {
     case 2:
@@ -55,7 +55,7 @@ Result<ScalarType> niftiType(const Fields& f, const std::string& path) {
 }
 
 // NIfTI-1 method 2: rotation from the quaternion (b, c, d), qfac from pixdim[0].
-glm::dmat4 qformMatrix(const Fields& f, const glm::dvec3& pixdim) {
+glm::dmat4 qformMatrix(const NiftiFields& f, const glm::dvec3& pixdim) {
   const double b = f.f(256), c = f.f(260), d = f.f(264);
   const double a = std::sqrt(std::max(0.0, 1.0 - (b * b + c * c + d * d)));
   const double qfac = f.f(76) < 0.0 ? -1.0 : 1.0;
@@ -66,7 +66,7 @@ glm::dmat4 qformMatrix(const Fields& f, const glm::dvec3& pixdim) {
                        {f.f(268), f.f(272), f.f(276)});
 }
 
-Result<glm::dmat4> niftiGeometry(const Fields& f, const std::string& path) {
+Result<glm::dmat4> niftiGeometry(const NiftiFields& f, const std::string& path) {
   const glm::dvec3 pixdim(f.f(80), f.f(84), f.f(88));
   const auto qformCode = f.get<std::int16_t>(252);
   const auto sformCode = f.get<std::int16_t>(254);
@@ -96,7 +96,7 @@ Result<glm::dmat4> niftiGeometry(const Fields& f, const std::string& path) {
 
 Result<NiftiHeader> parseNiftiHeader(std::span<const std::byte> bytes, const std::string& path) {
   if (bytes.size() < kNiftiHeaderBytes) return badInput(path, "truncated NIfTI header");
-  Fields f{bytes, false};
+  NiftiFields f{bytes, false};
   NiftiHeader h;
   if (f.get<std::int32_t>(0) != 348) {
     f.swap = true;

@@ -13,7 +13,7 @@
 namespace dc::volume {
 namespace {
 
-constexpr std::size_t kMaxHeaderBytes = 1u << 20;
+constexpr std::size_t kMaxNrrdHeaderBytes = 1u << 20;
 
 std::optional<ScalarType> nrrdType(std::string_view name) {
   const std::string n = toLower(name);
@@ -62,7 +62,7 @@ std::optional<std::vector<glm::dvec3>> parseVectors(std::string_view s) {
   return out;
 }
 
-struct Fields {
+struct NrrdFields {
   std::optional<ScalarType> type;
   std::optional<std::int64_t> dimension;
   std::optional<Dims> sizes;
@@ -77,7 +77,7 @@ struct Fields {
 };
 
 Result<void> parseField(const std::string& path, int line, std::string_view key,
-                        std::string_view value, Fields& f, NrrdHeader& h) {
+                        std::string_view value, NrrdFields& f, NrrdHeader& h) {
   const auto bad = [&](const std::string& msg) { return badInput(path, msg, line); };
   const std::string k = toLower(key);
   if (k == "type") {
@@ -160,7 +160,7 @@ Result<void> parseField(const std::string& path, int line, std::string_view key,
   return {};  // other fields (content, kinds, units, ...) do not change the voxels
 }
 
-Result<void> finish(const std::string& path, Fields& f, NrrdHeader& h) {
+Result<void> finish(const std::string& path, NrrdFields& f, NrrdHeader& h) {
   if (!f.type) return badInput(path, "header has no type field");
   if (!f.dimension) return badInput(path, "header has no dimension field");
   if (!f.sizes) return badInput(path, "header has no sizes field");
@@ -205,7 +205,7 @@ Result<void> parseKeyValue(const std::string& path, int line, std::string_view k
 
 Result<NrrdHeader> parseNrrdHeader(std::string_view text, const std::string& path) {
   NrrdHeader h;
-  Fields f;
+  NrrdFields f;
   std::size_t pos = 0;
   int line = 0;
   bool ended = false;
@@ -250,7 +250,7 @@ Result<NrrdHeader> parseNrrdHeader(std::string_view text, const std::string& pat
 }
 
 Result<Volume> readNrrd(const std::string& path) {
-  auto head = readFileHead(path, kMaxHeaderBytes);
+  auto head = readFileHead(path, kMaxNrrdHeaderBytes);
   if (!head) return std::unexpected(head.error());
   auto h = parseNrrdHeader(*head, path);
   if (!h) return std::unexpected(h.error());

@@ -24,7 +24,7 @@ HeadScene head(int n, int px) {
   return s;
 }
 
-double rmse(const Image& a, const Image& b) {
+double rgbRmse(const Image& a, const Image& b) {
   double sum = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) {
     if (i % 4 == 3) continue;
@@ -34,7 +34,7 @@ double rmse(const Image& a, const Image& b) {
   return std::sqrt(sum / (a.pixels.size() * 3 / 4));
 }
 
-double maxDiff(const Image& a, const Image& b) {
+double maxPixelDiff(const Image& a, const Image& b) {
   double m = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i)
     m = std::max(m, static_cast<double>(std::abs(a.pixels[i] - b.pixels[i])));
@@ -56,7 +56,7 @@ TEST(RayCasterPaths, EmptySpaceSkippingChangesNothing) {
     st.emptySpaceSkipping = false;
     auto b = rc.render(s.cam, st, {}, &off);
     ASSERT_TRUE(a && b);
-    EXPECT_LT(maxDiff(*a, *b), 2e-5) << toString(mode);
+    EXPECT_LT(maxPixelDiff(*a, *b), 2e-5) << toString(mode);
     EXPECT_LT(on.samples, off.samples) << toString(mode);
   }
 }
@@ -72,7 +72,7 @@ TEST(RayCasterPaths, EarlyTerminationErrorIsBounded) {
   st.terminationOpacity = 0.95;
   auto b = rc.render(s.cam, st, {}, &cut);
   ASSERT_TRUE(a && b);
-  EXPECT_LE(maxDiff(*a, *b), 0.05 + 1e-5);
+  EXPECT_LE(maxPixelDiff(*a, *b), 0.05 + 1e-5);
   EXPECT_LE(cut.samples, full.samples);
 }
 
@@ -163,8 +163,8 @@ TEST(RayCasterPaths, PreAndPostClassificationAgree) {
   st.classification = Classification::kPre;
   auto pre = rc.render(s.cam, st);
   ASSERT_TRUE(post && pre);
-  EXPECT_LT(rmse(*post, *pre), 0.03);
-  EXPECT_GT(rmse(*post, *pre), 0.0);  // they are different paths
+  EXPECT_LT(rgbRmse(*post, *pre), 0.03);
+  EXPECT_GT(rgbRmse(*post, *pre), 0.0);  // they are different paths
 }
 
 // Coarser steps converge towards the 1/8-voxel reference.
@@ -180,7 +180,7 @@ TEST(RayCasterPaths, StepConvergesToReference) {
     st.sampleStep = step;
     auto im = rc.render(s.cam, st);
     ASSERT_TRUE(im);
-    const double e = rmse(*im, *ref);
+    const double e = rgbRmse(*im, *ref);
     EXPECT_LT(e, last) << "step " << step;
     EXPECT_LT(e, 0.03) << "step " << step;
     last = e;

@@ -31,7 +31,7 @@ auto interpolate(const std::vector<P>& pts, double v, Get get) {
 // double range that spans between points stay finite.
 constexpr double kMaxValue = 1e30;
 // Its reference spacing, in the range of a volume's spacings.
-constexpr double kMinSpacing = 1e-6, kMaxSpacing = 1e6;
+constexpr double kMinReferenceSpacing = 1e-6, kMaxReferenceSpacing = 1e6;
 std::string presetNameList() {
   std::string s;
   for (const PresetInfo& p : presetInfos()) s += (s.empty() ? "" : ", ") + p.name;
@@ -119,7 +119,7 @@ Result<TransferFunction> TransferFunction::fromJson(std::string_view text, std::
   auto num = [](const nlohmann::json& x) { return x.is_number(); };
   if (j.contains("reference_spacing")) {
     const double ds = num(j["reference_spacing"]) ? j["reference_spacing"].get<double>() : 0;
-    if (!(ds >= kMinSpacing && ds <= kMaxSpacing)) {
+    if (!(ds >= kMinReferenceSpacing && ds <= kMaxReferenceSpacing)) {
       return badInput(file, "reference_spacing must be a number in [1e-6, 1e6]");
     }
     ds0 = j["reference_spacing"].get<double>();

@@ -44,10 +44,10 @@ TransferFunction petTf() {
   return TransferFunction({{0, {0, 1, 0}}, {1000, {0, 1, 0}}}, {{0, 0}, {400, 0.5}, {1000, 0.9}});
 }
 
-struct Scene {
+struct GuidedScene {
   Volume head, pet;
   std::optional<VolumePair> pair;
-  Scene() {
+  GuidedScene() {
     head = std::move(makeHeadPhantom({kN, kN, kN})->volume);
     pet = *makeTumourPet(head);
     pair.emplace(*VolumePair::make(head, pet, "head", "pet"));
@@ -71,9 +71,10 @@ VisibilityParams petParams(double visibility = 0.6) {
 // A fine reference of one pixel's ROI visibility: a march at `step` voxels with no skipping
 // and no early termination, the reference opacity scaled by factors[bin] (eq. 5) in front of
 // the first sample whose functional value passes g ≥ ½.
-double referenceVisibility(const Scene& sc, const TransferFunction& tf, const HistogramBins& bins,
-                           const std::vector<float>& factors, const Camera& cam, int px, int py,
-                           const FunctionalWindow& g, double step) {
+double referenceVisibility(const GuidedScene& sc, const TransferFunction& tf,
+                           const HistogramBins& bins, const std::vector<float>& factors,
+                           const Camera& cam, int px, int py, const FunctionalWindow& g,
+                           double step) {
   const Ray ray = cam.rayThroughPixel(px + 0.5, py + 0.5);
   const glm::dmat4 voxelFromWorld = glm::inverse(sc.head.worldFromVoxel());
   const VoxelSampler<std::int16_t> ct(sc.head);
@@ -132,7 +133,7 @@ TEST(VisibilityModulation, FactorEdgesAndStepConsistency) {
 // The mask finds the tumour as one part of about its analytic volume; two separate spheres are
 // two parts.
 TEST(VisibilityRoi, MaskPartsFromTheFunctionalWindow) {
-  const Scene sc;
+  const GuidedScene sc;
   const RoiMask m = RoiMask::fromFunctional(*sc.pair, {500, 1e6, 0});
   ASSERT_EQ(m.parts(), 1);
   const double r = kTumourRadiusUnit * kN;
@@ -151,7 +152,7 @@ TEST(VisibilityRoi, MaskPartsFromTheFunctionalWindow) {
 // Empty ROI: a window that selects no functional voxel (or an ellipsoid outside the volume)
 // is refused, naming the option.
 TEST(VisibilityRoi, EmptyRoiRefused) {
-  const Scene sc;
+  const GuidedScene sc;
   const RayCaster caster(sc.head, headTf(0.3), 2);
   auto vg = VisibilityGuided::make(caster, &*sc.pair, petTf(), [] {
     VisibilityParams p = petParams();
@@ -171,7 +172,7 @@ TEST(VisibilityRoi, EmptyRoiRefused) {
 
 // The footprint holds every pixel whose ray meets the ROI and leaves out the image corners.
 TEST(VisibilityRoi, FootprintCoversTheRoiRays) {
-  const Scene sc;
+  const GuidedScene sc;
   const RayCaster caster(sc.head, headTf(0.3), 2);
   const Camera cam = frontCamera(sc.head);
   auto vg = VisibilityGuided::make(caster, &*sc.pair, petTf(), petParams(0.0));
@@ -194,7 +195,7 @@ TEST(VisibilityRoi, FootprintCoversTheRoiRays) {
 // requested 0.6 is reached within 3 iterations, visibility rises with each and part of the
 // context stays.
 TEST(VisibilityGuided, PhantomTumourMatchesFineReference) {
-  const Scene sc;
+  const GuidedScene sc;
   const TransferFunction tf = headTf(0.3);
   const RayCaster caster(sc.head, tf, 2);
   const Camera cam = frontCamera(sc.head);
@@ -235,7 +236,7 @@ TEST(VisibilityGuided, PhantomTumourMatchesFineReference) {
 // Per-ray histograms also reach the requested visibility, with a different image from the
 // ROI-wide one; pixels outside the ROI's rays are the plain image's.
 TEST(VisibilityGuided, PerRayScopeAndPlainOutside) {
-  const Scene sc;
+  const GuidedScene sc;
   const RayCaster caster(sc.head, headTf(0.3), 2);
   const Camera cam = frontCamera(sc.head);
   VisibilityParams p = petParams(0.6);
@@ -267,7 +268,7 @@ TEST(VisibilityGuided, PerRayScopeAndPlainOutside) {
 // it; with e = 0 nothing changes, the requested level is not reached (said so after the
 // maximum of iterations) and the part is discarded, its pixels the plain image's.
 TEST(VisibilityGuided, BehindOpaqueBoneAndExponentZero) {
-  const Scene sc;
+  const GuidedScene sc;
   const RayCaster caster(sc.head, headTf(1.0), 2);
   const Camera cam = frontCamera(sc.head);
   VisibilityParams p = petParams(0.5);
@@ -301,7 +302,7 @@ TEST(VisibilityGuided, BehindOpaqueBoneAndExponentZero) {
 // A requested visibility that cannot be reached (1 behind a skull and brain) stops at the
 // maximum of iterations and says so.
 TEST(VisibilityGuided, UnreachableStopsAtMaximum) {
-  const Scene sc;
+  const GuidedScene sc;
   const RayCaster caster(sc.head, headTf(0.3), 2);
   VisibilityParams p = petParams(1.0);
   p.iterations = 2;
@@ -338,7 +339,7 @@ TEST(VisibilityGuided, AllBinsZeroNeedsNoIteration) {
 // An ROI covering the whole screen (a close view into a geometric ROI around the brain): every
 // pixel is an ROI ray, and the modulation raises the visibility everywhere.
 TEST(VisibilityGuided, RoiCoveringTheWholeScreen) {
-  const Scene sc;
+  const GuidedScene sc;
   const RayCaster caster(sc.head, headTf(0.3), 2);
   VisibilityParams p;
   p.geometric = true;
@@ -392,7 +393,7 @@ namespace {
 TEST(VisibilityGuided, FixedFactorsReproduceTheIteratedImageInOnePass) {
   // Rendering with another render's cumulative factors takes one pass and gives its image; the
   // per-ray scope or a wrong bin count is refused.
-  const Scene sc;
+  const GuidedScene sc;
   const TransferFunction tf = headTf(0.6);
   const RayCaster caster(sc.head, tf, 2);
   VisibilityParams p = petParams(1.0);  // never reached: every iteration runs

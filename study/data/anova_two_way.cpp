@@ -11,7 +11,7 @@ namespace dc::study {
 namespace {
 
 using Matrix = std::vector<std::vector<double>>;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kTwoWayNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Orthonormal Helmert contrasts of k >= 2 levels (k × k−1).
 Matrix helmert(std::size_t k) {
@@ -80,8 +80,8 @@ void test(WithinEffect& e) {
   e.msError = e.ssError / e.dfError;
   e.partialEtaSquared = e.ss / (e.ss + e.ssError);
   if (e.ssError == 0.0 && e.ss == 0.0) {
-    e.f = kNaN;
-    e.p = e.pGG = e.pHF = {kNaN, 0.0};
+    e.f = kTwoWayNaN;
+    e.p = e.pGG = e.pHF = {kTwoWayNaN, 0.0};
     e.note = "no variation in the effect or its error term: F is undefined (NaN)";
     return;
   }

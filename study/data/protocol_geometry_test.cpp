@@ -17,7 +17,7 @@ std::expected<Protocol, ProtocolErrors> withDataset(const std::string& extra) {
                        "g.json", ".");
 }
 
-std::string messages(const ProtocolErrors& errors) {
+std::string geometryMessages(const ProtocolErrors& errors) {
   std::string s;
   for (const auto& e : errors) s += e.str() + "\n";
   return s;
@@ -27,13 +27,13 @@ TEST(ProtocolGeometry, SpacingAndViewAreRead) {
   // "spacing" gives three millimetre sizes, "orientation" three axis letters and "view" one of
   // the anatomical views; they default to none, the file's and auto.
   auto p = withDataset(R"( "spacing": [1, 1, 2], "orientation": "LPI", "view": "left",)");
-  ASSERT_TRUE(p) << messages(p.error());
+  ASSERT_TRUE(p) << geometryMessages(p.error());
   EXPECT_EQ(p->datasets[0].orientation, "LPI");
   ASSERT_TRUE(p->datasets[0].spacingMm);
   EXPECT_EQ(*p->datasets[0].spacingMm, (std::array<double, 3>{1, 1, 2}));
   EXPECT_EQ(p->datasets[0].view, DatasetView::kLeft);
   auto plain = withDataset("");
-  ASSERT_TRUE(plain) << messages(plain.error());
+  ASSERT_TRUE(plain) << geometryMessages(plain.error());
   EXPECT_FALSE(plain->datasets[0].spacingMm);
   EXPECT_EQ(plain->datasets[0].view, DatasetView::kAuto);
 }
@@ -46,7 +46,7 @@ TEST(ProtocolGeometry, AbsurdSpacingAndUnknownViewsAreRefusedOnTheirLine) {
         R"( "spacing": [1, "a", 2],)", R"( "spacing": [1, 2],)", R"( "view": "front",)"}) {
     auto p = withDataset(bad);
     ASSERT_FALSE(p) << bad;
-    ASSERT_EQ(p.error().size(), 1u) << bad << "\n" << messages(p.error());
+    ASSERT_EQ(p.error().size(), 1u) << bad << "\n" << geometryMessages(p.error());
     const std::string m = p.error()[0].str();
     const std::string key = std::string(bad).substr(2, std::string(bad).find('"', 2) - 2);
     EXPECT_NE(m.find(key), std::string::npos) << m;

@@ -8,7 +8,7 @@
 namespace dc::study {
 namespace {
 
-std::string messages(const ProtocolErrors& errors) {
+std::string twoVolumeMessages(const ProtocolErrors& errors) {
   std::string s;
   for (const Error& e : errors) s += e.str() + "\n";
   return s;
@@ -31,7 +31,7 @@ TEST(ProtocolTwoVolume, DualAndVisibilityAreReadAndStored) {
   // modulation is shared by the sequence.
   auto dual = parse(R"({"name": "dual", "focus": "first", "roi": [0.4, 0.5, 0.6], "r0": 0.2,
                         "l": 0.1, "context_threshold": 0.05})");
-  ASSERT_TRUE(dual) << messages(dual.error());
+  ASSERT_TRUE(dual) << twoVolumeMessages(dual.error());
   const TechniqueSetting& d = dual->systems[0].volume.technique;
   EXPECT_EQ(d.name, VolumeTechnique::kDual);
   EXPECT_TRUE(d.focusIsFirst);
@@ -44,7 +44,7 @@ TEST(ProtocolTwoVolume, DualAndVisibilityAreReadAndStored) {
 
   auto vis = parse(R"({"name": "visibility", "window": [0.8, 1.0, 0.05], "visibility": 0.7,
                        "iterations": 2, "exponent": 2, "discard_below": 0.1, "bins": 8})");
-  ASSERT_TRUE(vis) << messages(vis.error());
+  ASSERT_TRUE(vis) << twoVolumeMessages(vis.error());
   const VisibilitySetting& v = vis->systems[0].volume.technique.visibility;
   ASSERT_TRUE(v.window);
   EXPECT_EQ(*v.window, (std::array<double, 3>{0.8, 1.0, 0.05}));
@@ -58,11 +58,11 @@ TEST(ProtocolTwoVolume, DualAndVisibilityAreReadAndStored) {
 
   // A two-number window is a box; an ellipsoid needs no second volume at all.
   auto box = parse(R"({"name": "visibility", "window": [1, 2]})");
-  ASSERT_TRUE(box) << messages(box.error());
+  ASSERT_TRUE(box) << twoVolumeMessages(box.error());
   EXPECT_EQ(*box->systems[0].volume.technique.visibility.window, (std::array<double, 3>{1, 2, 0}));
   auto ellipsoid =
       parse(R"({"name": "visibility", "roi": [0.5, 0.4, 0.5], "roi_radii": [0.1, 0.2, 0.1]})", "");
-  ASSERT_TRUE(ellipsoid) << messages(ellipsoid.error());
+  ASSERT_TRUE(ellipsoid) << twoVolumeMessages(ellipsoid.error());
   EXPECT_FALSE(ellipsoid->systems[0].volume.technique.needsSecond());
   const auto ej = nlohmann::json::parse(ellipsoid->systems[0].volume.technique.paramsJson());
   EXPECT_EQ(ej.at("roi_radii").size(), 3u);
@@ -94,7 +94,7 @@ TEST(ProtocolTwoVolume, MistakesAreNamedOnTheirLine) {
   for (const auto& [technique, second, says] : cases) {
     auto p = parse(technique, second);
     ASSERT_FALSE(p) << technique;
-    const std::string m = messages(p.error());
+    const std::string m = twoVolumeMessages(p.error());
     EXPECT_NE(m.find("t.json:"), std::string::npos) << m;
     EXPECT_NE(m.find(says), std::string::npos) << technique << ": " << m;
   }

@@ -29,7 +29,7 @@ Protocol testProtocol(int perCondition = 3, int practice = 1) {
   return *p;
 }
 
-std::string freshPath(const std::string& name) {
+std::string freshSessionPath(const std::string& name) {
   const auto p = std::filesystem::path(::testing::TempDir()) /
                  ("dc_session_" + std::to_string(getpid()) + "_" + name + ".sqlite");
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + suffix);
@@ -90,7 +90,7 @@ TEST(SessionPlan, RoundTripsThroughJson) {
 
 TEST(Session, ResumeStartsAtTheFirstUnfinishedTrial) {
   // After trials 0, 1 and 3 are stored, a resume runs 2, 4, 5, ...; then it finishes.
-  auto store = StudyStore::open(freshPath("resume"));
+  auto store = StudyStore::open(freshSessionPath("resume"));
   ASSERT_TRUE(store);
   const Protocol p = testProtocol();
   auto s = openSession(*store, p, {"p1", "scripted", "simulated:seed=1", false});
@@ -115,7 +115,7 @@ TEST(Session, ResumeStartsAtTheFirstUnfinishedTrial) {
 
 TEST(Session, ResumeRefusesAnotherSourceOrProtocol) {
   // Human and scripted data never mix; a changed protocol cannot continue a session.
-  auto store = StudyStore::open(freshPath("mix"));
+  auto store = StudyStore::open(freshSessionPath("mix"));
   ASSERT_TRUE(store);
   const Protocol p = testProtocol();
   ASSERT_TRUE(openSession(*store, p, {"p1", "human", "viewer", false}));
@@ -145,7 +145,7 @@ int lockInChild(const std::string& path, std::int64_t sessionId) {
 TEST(Session, OneProcessHoldsASession) {
   // While this process holds a session (openSession took its lock), another process cannot
   // take it, but can take another session; this process shares it; once released it is free.
-  auto store = StudyStore::open(freshPath("lock"));
+  auto store = StudyStore::open(freshSessionPath("lock"));
   ASSERT_TRUE(store);
   const Protocol p = testProtocol();
   auto s = openSession(*store, p, {"p1", "scripted", "simulated:seed=1", false});

@@ -11,7 +11,7 @@
 namespace dc::study {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRangeNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInvSqrt2 = 0.70710678118654752440;
 constexpr double kInvSqrt2Pi = 0.39894228040143267794;
 constexpr double kInfiniteDf = 1e15;  // 1/df below double rounding: use the df = ∞ limit
@@ -108,7 +108,7 @@ bool validArgs(double q, int k, double df) {
 }  // namespace
 
 double studentizedRangeSf(double q, int k, double df) {
-  if (!validArgs(q, k, df)) return kNaN;
+  if (!validArgs(q, k, df)) return kRangeNaN;
   if (q <= 0.0) return 1.0;
   if (std::isinf(q)) return 0.0;
   if (df > kInfiniteDf) return rangeSfInfinite(q, k);
@@ -117,7 +117,7 @@ double studentizedRangeSf(double q, int k, double df) {
 }
 
 double studentizedRangeCdf(double q, int k, double df) {
-  if (!validArgs(q, k, df)) return kNaN;
+  if (!validArgs(q, k, df)) return kRangeNaN;
   if (q <= 0.0) return 0.0;
   if (std::isinf(q)) return 1.0;
   const double sf = studentizedRangeSf(q, k, df);
@@ -128,7 +128,7 @@ double studentizedRangeCdf(double q, int k, double df) {
 }
 
 double studentizedRangeUpperQuantile(double upperTail, int k, double df) {
-  if (!(upperTail > 0.0 && upperTail < 1.0) || k < 2 || !(df >= 1.0)) return kNaN;
+  if (!(upperTail > 0.0 && upperTail < 1.0) || k < 2 || !(df >= 1.0)) return kRangeNaN;
   // sf falls from 1 at q = 0; bracket, then TOMS 748 on log(sf) − log(upperTail).
   auto f = [&](double q) { return std::log(studentizedRangeSf(q, k, df)) - std::log(upperTail); };
   double lo = 0.01, hi = 8.0;

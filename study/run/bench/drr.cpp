@@ -18,14 +18,14 @@ using namespace dc::volume;
 using namespace dc::xray;
 namespace {
 
-struct BenchOpts {
+struct DrrOpts {
   int size = 96, widthPx = 192, repeats = 3;
   double theta = 30;
   bool json = false;
 };
 
 // Renders the phantom at each step and at a fine reference step; one JSON row per step.
-Result<nlohmann::json> measureBench(const BenchOpts& o) {
+Result<nlohmann::json> measureBench(const DrrOpts& o) {
   const std::string source = strf("phantom:head:%d", o.size);
   auto vol = openVolume(source);
   if (!vol) return std::unexpected(vol.error());
@@ -101,7 +101,7 @@ void printBenchTable(const nlohmann::json& j) {
               j["repeats"].get<int>(), j["peak_rss_mib"].get<double>());
 }
 
-int runBench(const BenchOpts& o) {
+int runDrrBench(const DrrOpts& o) {
   auto j = measureBench(o);
   if (!j) return report(j.error());
   if (o.json) {
@@ -115,14 +115,14 @@ int runBench(const BenchOpts& o) {
 }  // namespace
 
 void registerDrr(CLI::App& bench, Action& selected) {
-  auto b = std::make_shared<BenchOpts>();
+  auto b = std::make_shared<DrrOpts>();
   CLI::App* sub = bench.add_subcommand("drr", "DRR step size against a fine reference");
   sub->add_option("--size", b->size, "phantom:head:N")->check(CLI::Range(8, 512));
   sub->add_option("--width-px", b->widthPx, "detector columns")->check(CLI::Range(8, 4096));
   sub->add_option("--theta", b->theta, "gantry angle in degrees")->check(realIn(-180, 180));
   sub->add_option("--repeats", b->repeats, "timed runs per step")->check(CLI::Range(1, 100));
   sub->add_flag("--json", b->json, "JSON instead of a table");
-  sub->callback([b, &selected] { selected = [b] { return runBench(*b); }; });
+  sub->callback([b, &selected] { selected = [b] { return runDrrBench(*b); }; });
 }
 
 }  // namespace dc::study::cli::bench

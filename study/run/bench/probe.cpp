@@ -50,7 +50,7 @@ struct Case {
   ProbeParams probe;
 };
 
-struct Row {
+struct ProbeRow {
   std::string name;
   double plainMs = 0, probeMs = 0, buildMs = 0;
   double plainScalarMs = 0, probeScalarMs = 0;  // both on the scalar march
@@ -84,7 +84,7 @@ std::vector<Case> cases(const ProbeOpts& o, std::vector<std::string>& notes) {
   return out;
 }
 
-Result<Row> runCase(const ProbeOpts& o, const Case& c) {
+Result<ProbeRow> runCase(const ProbeOpts& o, const Case& c) {
   auto vol = openSource(c.source, c.geometry);
   if (!vol) return std::unexpected(vol.error());
   RenderOptions ro;
@@ -98,7 +98,7 @@ Result<Row> runCase(const ProbeOpts& o, const Case& c) {
   auto view = buildRenderView(ro, *vol);
   if (!view) return std::unexpected(view.error());
   const RayCaster caster(*vol, view->tf, o.threads);
-  Row row{.name = c.name};
+  ProbeRow row{.name = c.name};
   const auto t0 = Clock::now();
   const FocalProbe probe(*vol, c.probe);
   row.buildMs = msSince(t0);
@@ -185,7 +185,7 @@ int runProbe(const ProbeOpts& o) {
     if (ec) return report(badInput(o.out, "cannot create the folder: " + ec.message()).error());
   }
   std::vector<std::string> notes;
-  std::vector<Row> rows;
+  std::vector<ProbeRow> rows;
   for (const Case& c : cases(o, notes)) {
     auto r = runCase(o, c);
     if (!r) return report(r.error());
@@ -211,7 +211,7 @@ int runProbe(const ProbeOpts& o) {
                      {"peak_mib", peakRssMiB()},
                      {"notes", notes},
                      {"rows", nlohmann::json::array()}};
-    for (const Row& r : rows)
+    for (const ProbeRow& r : rows)
       j["rows"].push_back({{"case", r.name},
                            {"plain_ms", r.plainMs},
                            {"probe_ms", r.probeMs},
@@ -241,7 +241,7 @@ int runProbe(const ProbeOpts& o) {
       o.size, o.step, o.threads, o.frames);
   std::printf("%-9s %10s %10s %7s %11s %11s %11s %10s %9s\n", "case", "plain ms", "probe ms",
               "ratio", "plain RMSE", "probe RMSE", "probe max", "footprint", "build ms");
-  for (const Row& r : rows)
+  for (const ProbeRow& r : rows)
     std::printf("%-9s %10.1f %10.1f %7.2f %11.2e %11.2e %11.2e %9.1f%% %9.1f\n", r.name.c_str(),
                 r.plainMs, r.probeMs, r.probeMs / std::max(r.plainMs, 1e-9), r.plainRmse,
                 r.probeRmse, r.probeMax, r.footprintPercent, r.buildMs);
@@ -251,7 +251,7 @@ int runProbe(const ProbeOpts& o) {
       "%-9s %6s %9s %9s %7s %12s %16s %13s %16s\n",
       "case", "march", "plain sc", "probe sc", "ratio", "lanes diff", "plain+window ms",
       "window ratio", "window max diff");
-  for (const Row& r : rows)
+  for (const ProbeRow& r : rows)
     std::printf("%-9s %6s %9.1f %9.1f %7.2f %12.2e %16.1f %13.2f %16.2e\n", r.name.c_str(),
                 r.march.c_str(), r.plainScalarMs, r.probeScalarMs,
                 r.probeScalarMs / std::max(r.plainScalarMs, 1e-9), r.lanesMaxDiff, r.windowMs,

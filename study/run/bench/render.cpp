@@ -25,7 +25,7 @@ namespace dc::study::cli::bench {
 using namespace dc::volume;
 namespace {
 
-struct BenchOpts {
+struct RenderOpts {
   int size = 512;
   int phantomSize = 256;
   std::string ct = "auto";  // auto: volumes/CThead of the shared data folder
@@ -46,14 +46,14 @@ struct Setting {
   double step;  // RenderSettings::sampleStep
 };
 
-struct Row {
+struct RenderRow {
   std::string dataset, method;
   Setting setting;
   int slices = 0;  // texture stack: slices drawn; 0 for the ray caster
   double rmse = 0, maxErr = 0, medianMs = 0, firstMs = 0, textureMiB = 0, peakRssMiB = 0;
 };
 
-struct Dataset {
+struct RenderDataset {
   std::string name;
   Volume volume;
   TransferFunction tf;
@@ -128,8 +128,8 @@ Result<Image> reference(const RayCaster& rc, const Camera& cam, const Setting& s
 // Renders `frames` times: the median of all (the first, which builds what the setting needs,
 // is also reported on its own) and the first image.
 template <class F>
-Result<std::pair<Image, Row>> timeFrames(int frames, F&& renderOnce) {
-  Row row;
+Result<std::pair<Image, RenderRow>> timeFrames(int frames, F&& renderOnce) {
+  RenderRow row;
   std::vector<double> ms;
   Image first;
   for (int i = 0; i < frames; ++i) {
@@ -144,14 +144,15 @@ Result<std::pair<Image, Row>> timeFrames(int frames, F&& renderOnce) {
   return std::pair{std::move(first), row};
 }
 
-void progress(const Row& r) {
+void progress(const RenderRow& r) {
   std::fprintf(stderr, "bench render: %s %s %s %s shading %s step %g: %.1f ms\n", r.dataset.c_str(),
                r.method.c_str(), std::string(toString(r.setting.mode)).c_str(),
                std::string(toString(r.setting.cls)).c_str(), r.setting.shading ? "on" : "off",
                r.setting.step, r.medianMs);
 }
 
-Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row>& rows) {
+Result<void> benchDataset(const RenderDataset& ds, const RenderOpts& o,
+                          std::vector<RenderRow>& rows) {
   const Camera cam = benchCamera(ds.volume, o.size);
   RayCaster rc(ds.volume, ds.tf);
   std::map<RefKey, Image> refs;
@@ -165,7 +166,7 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     const RenderSettings rs = toSettings(s);
     auto res = timeFrames(o.frames, [&] { return r.render(cam, rs); });
     if (!res) return std::unexpected(res.error());
-    Row row = res->second;
+    RenderRow row = res->second;
     row.dataset = ds.name;
     row.method = method;
     row.setting = s;
@@ -198,7 +199,7 @@ Result<void> benchDataset(const Dataset& ds, const BenchOpts& o, std::vector<Row
     const RenderSettings rs = toSettings(s);
     auto res = timeFrames(o.frames, [&] { return rc.render(cam, rs); });
     if (!res) return std::unexpected(res.error());
-    Row row = res->second;
+    RenderRow row = res->second;
     row.dataset = ds.name;
     row.method = "raycast-cpu";
     row.setting = s;
@@ -219,8 +220,8 @@ TransferFunction ctheadTf() {
       {{900, 0.0}, {1050, 0.02}, {1300, 0.1}, {1800, 0.6}, {3000, 0.8}});
 }
 
-Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
-  std::vector<Dataset> out;
+Result<std::vector<RenderDataset>> loadRenderDatasets(const RenderOpts& o) {
+  std::vector<RenderDataset> out;
   if (o.phantomSize > 0) {
     auto ph = makeHeadPhantom({o.phantomSize, o.phantomSize, o.phantomSize});
     if (!ph) return std::unexpected(ph.error());
@@ -261,12 +262,13 @@ Result<std::vector<Dataset>> loadDatasets(const BenchOpts& o) {
   return out;
 }
 
-std::string settingName(const Row& r) {
+std::string settingName(const RenderRow& r) {
   return r.method.starts_with("stack-gl") ? strf("slices %d", r.slices)
                                           : strf("step %.3g", r.setting.step);
 }
 
-void printTable(const std::vector<Row>& rows, const BenchOpts& o, const std::string& device) {
+void printRenderTable(const std::vector<RenderRow>& rows, const RenderOpts& o,
+                      const std::string& device) {
   std::printf(
       "bench render: %d² output, error vs CPU ray caster at 1/8-voxel steps (RGB on [0,1])\n",
       o.size);
@@ -275,7 +277,7 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o, const std::str
   std::printf("%-18s %-18s %-8s %-5s %-5s %-12s %8s %8s %10s %10s %9s %9s\n", "dataset", "method",
               "mode", "class", "shade", "setting", "rmse", "max", "median_ms", "first_ms",
               "tex_MiB", "rss_MiB");
-  for (const Row& r : rows) {
+  for (const RenderRow& r : rows) {
     std::printf("%-18s %-18s %-8s %-5s %-5s %-12s %8.4f %8.4f %10.1f %10.1f %9.1f %9.1f\n",
                 r.dataset.c_str(), r.method.c_str(), std::string(toString(r.setting.mode)).c_str(),
                 std::string(toString(r.setting.cls)).c_str(), r.setting.shading ? "on" : "off",
@@ -284,7 +286,7 @@ void printTable(const std::vector<Row>& rows, const BenchOpts& o, const std::str
   }
 }
 
-void printJson(const std::vector<Row>& rows, const BenchOpts& o, const std::string& device) {
+void printJson(const std::vector<RenderRow>& rows, const RenderOpts& o, const std::string& device) {
   nlohmann::json j;
   j["bench"] = "render";
   j["size"] = o.size;
@@ -292,7 +294,7 @@ void printJson(const std::vector<Row>& rows, const BenchOpts& o, const std::stri
   j["gl"] = device;
   j["reference"] = "raycast-cpu step 0.125, no early termination";
   j["rows"] = nlohmann::json::array();
-  for (const Row& r : rows) {
+  for (const RenderRow& r : rows) {
     j["rows"].push_back({{"dataset", r.dataset},
                          {"method", r.method},
                          {"mode", toString(r.setting.mode)},
@@ -310,7 +312,7 @@ void printJson(const std::vector<Row>& rows, const BenchOpts& o, const std::stri
   std::printf("%s\n", j.dump(2).c_str());
 }
 
-int runBench(const BenchOpts& o) {
+int runRenderBench(const RenderOpts& o) {
   if (o.size < 1 || o.size > 8192) return report(badUsage("--size must be in 1..8192").error());
   if (o.phantomSize < 0 || o.phantomSize > 1024) {
     return report(badUsage("--phantom-size must be in 0..1024").error());
@@ -318,16 +320,16 @@ int runBench(const BenchOpts& o) {
   if (o.frames < 1) return report(badUsage("--frames must be at least 1").error());
   auto ctx = gl::OffscreenContext::create(16, 16);
   if (!ctx) return report(ctx.error());
-  auto datasets = loadDatasets(o);
+  auto datasets = loadRenderDatasets(o);
   if (!datasets) return report(datasets.error());
-  std::vector<Row> rows;
-  for (const Dataset& ds : *datasets) {
+  std::vector<RenderRow> rows;
+  for (const RenderDataset& ds : *datasets) {
     if (auto ok = benchDataset(ds, o, rows); !ok) return report(ok.error());
   }
   if (o.json) {
     printJson(rows, o, ctx->description());
   } else {
-    printTable(rows, o, ctx->description());
+    printRenderTable(rows, o, ctx->description());
   }
   return 0;
 }
@@ -335,7 +337,7 @@ int runBench(const BenchOpts& o) {
 }  // namespace
 
 void registerRender(CLI::App& bench, Action& selected) {
-  auto o = std::make_shared<BenchOpts>();
+  auto o = std::make_shared<RenderOpts>();
   CLI::App* sub = bench.add_subcommand(
       "render",
       "texture stack (GL) and CPU ray caster: error vs the 1/8-voxel ray caster "
@@ -370,7 +372,7 @@ void registerRender(CLI::App& bench, Action& selected) {
   sub->add_flag("--json", o->json, "JSON instead of a table");
   sub->callback([o, ct, &selected] {
     o->ctGiven = ct->count() > 0 && !o->ct.empty() && o->ct != "auto";
-    selected = [o] { return runBench(*o); };
+    selected = [o] { return runRenderBench(*o); };
   });
 }
 

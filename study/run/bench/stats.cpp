@@ -23,7 +23,7 @@
 namespace dc::study::cli::bench {
 namespace {
 
-struct Row {
+struct StatsRow {
   std::string name, statistic;
   double digits = 0, naiveDigits = NAN;  // LRE against the certified / reference value
   double medianMs = 0, peakMiB = 0;
@@ -54,7 +54,7 @@ Timing medianMs(int reps, const std::function<void()>& f) {
   return {upperMedian(wall), upperMedian(cpu)};
 }
 
-void nistAnova(const std::string& dir, std::vector<Row>& rows, Progress& progress) {
+void nistAnova(const std::string& dir, std::vector<StatsRow>& rows, Progress& progress) {
   for (const char* name : {"SiRstv", "SmLs01", "SmLs02", "SmLs03", "SmLs04", "SmLs05", "SmLs06",
                            "SmLs07", "SmLs08", "SmLs09", "AtmWtAg"}) {
     progress.step(name);
@@ -65,7 +65,7 @@ void nistAnova(const std::string& dir, std::vector<Row>& rows, Progress& progres
       reportSkipped("stats", name, a.error().str());
       continue;
     }
-    Row r{name, "F", 0, 0, 0, 0, 0};
+    StatsRow r{name, "F", 0, 0, 0, 0, 0};
     double f = 0;
     const Timing tm = medianMs(5, [&] {
       auto again = readStrdAnova(path);  // timed from text, as a user would run it
@@ -80,7 +80,7 @@ void nistAnova(const std::string& dir, std::vector<Row>& rows, Progress& progres
   }
 }
 
-void nistUnivariate(const std::string& dir, std::vector<Row>& rows, Progress& progress) {
+void nistUnivariate(const std::string& dir, std::vector<StatsRow>& rows, Progress& progress) {
   for (const char* name : {"NumAcc1", "NumAcc2", "NumAcc3", "NumAcc4"}) {
     progress.step(name);
     if (dir.empty()) continue;
@@ -111,7 +111,7 @@ void nistUnivariate(const std::string& dir, std::vector<Row>& rows, Progress& pr
 // a 113-bit (__float128) two-pass reference on the same text.
 __extension__ typedef __float128 Quad;
 
-void millionTrials(std::vector<Row>& rows, std::size_t n) {
+void millionTrials(std::vector<StatsRow>& rows, std::size_t n) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
   const char* cues[] = {"stereo", "motion", "stereo_motion"};
@@ -168,7 +168,7 @@ void millionTrials(std::vector<Row>& rows, std::size_t n) {
       {name, "Pearson r", logRelativeError(pearsonResult.r, rRef), NAN, ms.wallMs, peak, ms.cpuMs});
 }
 
-void printTable(const std::vector<Row>& rows) {
+void printStatsTable(const std::vector<StatsRow>& rows) {
   std::printf(
       "| case | statistic | digits (LRE) | naive digits | median wall ms | median CPU ms | peak "
       "RSS MiB |\n");
@@ -212,7 +212,7 @@ void registerStats(CLI::App& bench, Action& selected) {
                       o->data.empty() ? "no ../shared/data beside the source tree or the current "
                                         "directory; give --data DIR"
                                       : "--data " + o->data + " is not a folder");
-      std::vector<Row> rows;
+      std::vector<StatsRow> rows;
       Progress progress("bench stats", 16, !progressQuiet());
       nistAnova(data, rows, progress);
       nistUnivariate(data, rows, progress);
@@ -220,7 +220,7 @@ void registerStats(CLI::App& bench, Action& selected) {
       progress.step("10^6 simulated trials");
       progress.finish();
       if (!o->json) {
-        printTable(rows);
+        printStatsTable(rows);
         return 0;
       }
       nlohmann::json j = nlohmann::json::array();

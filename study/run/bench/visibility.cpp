@@ -34,12 +34,12 @@ struct VisibilityOpts {
 };
 
 // seed 003 Tables I–III, frame-rate ratios plain / N iterations (lymphoma, mouse, breast).
-constexpr double kPaper[2][3][3] = {{{26.7 / 17.0, 26.7 / 14.0, 26.7 / 13.0},
-                                     {25.0 / 17.8, 25.0 / 17.4, 25.0 / 16.8},
-                                     {24.3 / 18.1, 24.3 / 14.2, 24.3 / 13.3}},
-                                    {{8.9 / 6.1, 8.9 / 5.1, 8.9 / 4.8},
-                                     {10.3 / 7.0, 10.3 / 6.3, 10.3 / 5.8},
-                                     {8.5 / 7.6, 8.5 / 5.9, 8.5 / 4.9}}};
+constexpr double kVisibilityPaper[2][3][3] = {{{26.7 / 17.0, 26.7 / 14.0, 26.7 / 13.0},
+                                               {25.0 / 17.8, 25.0 / 17.4, 25.0 / 16.8},
+                                               {24.3 / 18.1, 24.3 / 14.2, 24.3 / 13.3}},
+                                              {{8.9 / 6.1, 8.9 / 5.1, 8.9 / 4.8},
+                                               {10.3 / 7.0, 10.3 / 6.3, 10.3 / 5.8},
+                                               {8.5 / 7.6, 8.5 / 5.9, 8.5 / 4.9}}};
 constexpr double kSteps[2] = {1.0, 0.2};  // voxels: 5 to 1 as the paper's 0.01 and 0.002
 constexpr double kFineStep = 0.04;
 
@@ -148,8 +148,10 @@ int runVisibility(const VisibilityOpts& o) {
       row.ms = base.ms + median(ms);  // the plain pass is part of the technique's frame
       row.cpuMs = base.cpuMs + median(cpu);
       row.ratio = row.cpuMs / std::max(base.cpuMs, 1e-9);
-      row.paperLo = std::min({kPaper[si][0][n - 1], kPaper[si][1][n - 1], kPaper[si][2][n - 1]});
-      row.paperHi = std::max({kPaper[si][0][n - 1], kPaper[si][1][n - 1], kPaper[si][2][n - 1]});
+      row.paperLo = std::min({kVisibilityPaper[si][0][n - 1], kVisibilityPaper[si][1][n - 1],
+                              kVisibilityPaper[si][2][n - 1]});
+      row.paperHi = std::max({kVisibilityPaper[si][0][n - 1], kVisibilityPaper[si][1][n - 1],
+                              kVisibilityPaper[si][2][n - 1]});
       row.visibility = last->iterations.back().visibility;
       row.contextKept = last->iterations.back().contextKept;
       row.rmse = err->rmse;
