@@ -2,6 +2,17 @@
 
 add_library(depthcue_warnings INTERFACE)
 target_compile_options(depthcue_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC takes a source that a unity batch includes for a header, where a class with a member of a
+# file-local type is worth a warning; in a source file it is not (the one-file build agrees).
+target_compile_options(
+  depthcue_warnings
+  INTERFACE $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:$<TARGET_PROPERTY:UNITY_BUILD>>>:-Wno-subobject-linkage>)
+
+# Unity builds (CMAKE_UNITY_BUILD, on in the release and asan presets; -DCMAKE_UNITY_BUILD=OFF
+# for one object per source) parse the heavy headers once per batch instead of once per file.
+# A source with flags or properties of its own stays alone (SKIP_UNITY_BUILD_INCLUSION).
+set(DEPTHCUE_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per unity translation unit")
+set(CMAKE_UNITY_BUILD_BATCH_SIZE ${DEPTHCUE_UNITY_BATCH_SIZE})
 
 if(DEPTHCUE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer

@@ -11,6 +11,8 @@ if(integration_tests)
   dc_module_include_root(integration_tests tests_include_root)
   target_include_directories(integration_tests PRIVATE ${tests_include_root})
   add_dependencies(integration_tests depthcue)
+  # Its files share helper names (kExe, tmp, kVolumes...): one object per file.
+  set_target_properties(integration_tests PROPERTIES UNITY_BUILD OFF)
   gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 

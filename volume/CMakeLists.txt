@@ -9,4 +9,6 @@ target_compile_definitions(dc_volume PRIVATE DC_MODULE_DIR="${DEPTHCUE_MODULE_DI
 add_dependencies(dc_volume dc_image_oiio)
 # The packet ray march gives the scalar march's bits: no FMA contraction where the scalar
 # code multiplies and adds (its AVX2+FMA target comes from a pragma, never from the flags).
-set_source_files_properties(ray_packet_avx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Alone in a unity build as well: its target pragma must not reach other sources.
+set_source_files_properties(ray_packet_avx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+                                                           SKIP_UNITY_BUILD_INCLUSION ON)
