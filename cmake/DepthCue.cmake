@@ -77,7 +77,22 @@ function(dc_add_module name)
     target_compile_definitions(${name}_tests
                                PRIVATE DEPTHCUE_SHARED_DIR="${DEPTHCUE_SHARED_DIR}"
                                        DEPTHCUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    if(DEPTHCUE_SANITIZE)
+      # A sanitized test binary takes up to seconds to start, so rather than one process per
+      # test, GoogleTest's own sharding runs it as a few processes, one per three test files
+      # (ctest -j2 stays balanced). A failing test is named in its shard's output.
+      list(LENGTH tests test_files)
+      math(EXPR shards "(${test_files} + 2) / 3")
+      math(EXPR last "${shards} - 1")
+      foreach(shard RANGE ${last})
+        add_test(NAME ${name}_tests.shard${shard}of${shards} COMMAND ${name}_tests)
+        set_tests_properties(
+          ${name}_tests.shard${shard}of${shards}
+          PROPERTIES LABELS unit ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${shard}")
+      endforeach()
+    else()
+      gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    endif()
     set_property(GLOBAL APPEND PROPERTY DEPTHCUE_UNIT_TEST_TARGETS ${name}_tests)
   endif()
 endfunction()
