@@ -2,6 +2,17 @@
 
 add_library(depthcue_warnings INTERFACE)
 target_compile_options(depthcue_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC takes a source that a unity batch includes for a header, where a class with a member of a
+# file-local type is worth a warning; in a source file it is not (the one-file build agrees).
+target_compile_options(
+  depthcue_warnings
+  INTERFACE $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:$<TARGET_PROPERTY:UNITY_BUILD>>>:-Wno-subobject-linkage>)
+
+# Unity builds (CMAKE_UNITY_BUILD, on in the release and asan presets; -DCMAKE_UNITY_BUILD=OFF
+# for one object per source) parse the heavy headers once per batch instead of once per file.
+# A source with flags or properties of its own stays alone (SKIP_UNITY_BUILD_INCLUSION).
+set(DEPTHCUE_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per unity translation unit")
+set(CMAKE_UNITY_BUILD_BATCH_SIZE ${DEPTHCUE_UNITY_BATCH_SIZE})
 
 if(DEPTHCUE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
@@ -66,7 +77,22 @@ function(dc_add_module name)
     target_compile_definitions(${name}_tests
                                PRIVATE DEPTHCUE_SHARED_DIR="${DEPTHCUE_SHARED_DIR}"
                                        DEPTHCUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    if(DEPTHCUE_SANITIZE)
+      # A sanitized test binary takes up to seconds to start, so rather than one process per
+      # test, GoogleTest's own sharding runs it as a few processes, one per three test files
+      # (ctest -j2 stays balanced). A failing test is named in its shard's output.
+      list(LENGTH tests test_files)
+      math(EXPR shards "(${test_files} + 2) / 3")
+      math(EXPR last "${shards} - 1")
+      foreach(shard RANGE ${last})
+        add_test(NAME ${name}_tests.shard${shard}of${shards} COMMAND ${name}_tests)
+        set_tests_properties(
+          ${name}_tests.shard${shard}of${shards}
+          PROPERTIES LABELS unit ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${shard}")
+      endforeach()
+    else()
+      gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    endif()
     set_property(GLOBAL APPEND PROPERTY DEPTHCUE_UNIT_TEST_TARGETS ${name}_tests)
   endif()
 endfunction()
