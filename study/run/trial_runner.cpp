@@ -39,8 +39,13 @@ Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus&
   std::array<double, 3> cursor = stimulus.cursorStart;
   clock::time_point first, last;
   bool confirmPending = false;
-  // Guards against a presenter whose clock does not advance.
-  const double maxFrames = timeLimitS * std::max(presenter.refreshHz(), 1.0) * 8.0 + 1000.0;
+  // Guards against a presenter whose clock does not advance: 10^5 frames in a row at one time,
+  // or more frames than 100 kHz would show in the time limit. A window without vsync presents
+  // far faster than its refresh rate (llvmpipe under Xvfb: ~900 Hz), and a trial timing out
+  // there must end as timed out, not as an error.
+  constexpr std::int64_t kMaxStalled = 100000;
+  const double maxFrames = timeLimitS * 1e5 + 1e5;
+  std::int64_t stalled = 0;
   for (std::int64_t frame = 0;; ++frame) {
     auto shown = presenter.presentFrame(cursor);
     if (!shown) {
@@ -50,6 +55,7 @@ Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus&
     if (frame == 0) {
       first = *shown;
     } else {
+      stalled = *shown > last ? 0 : stalled + 1;
       const double dt = std::chrono::duration<double>(*shown - last).count();
       out.timing.intervalsMs.push_back(static_cast<float>(dt * 1000.0));
       out.timing.droppedFrames += droppedFrames(dt, out.timing.refreshHz);
@@ -79,7 +85,7 @@ Result<TrialOutcome> runTrial(StimulusPresenter& presenter, const TrialStimulus&
       out.timeS = elapsed;
       break;
     }
-    if (static_cast<double>(frame) > maxFrames) {
+    if (stalled > kMaxStalled || static_cast<double>(frame) > maxFrames) {
       presenter.endTrial();
       return makeError(ErrorCode::kInternal, "the presenter's clock does not advance");
     }

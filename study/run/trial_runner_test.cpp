@@ -47,6 +47,7 @@ class FakePresenter final : public StimulusPresenter {
   std::vector<std::pair<std::size_t, CursorAction>> actions;  // delivered after frame i
   std::vector<std::array<double, 3>> cursorsShown;
   std::size_t frame = 0;
+  double step = 0.01;  // seconds between frames after frameTimes
 
   std::string source() const override { return "scripted"; }
   std::string observer() const override { return "fake"; }
@@ -57,9 +58,10 @@ class FakePresenter final : public StimulusPresenter {
   }
   Result<clock::time_point> presentFrame(const std::array<double, 3>& c) override {
     cursorsShown.push_back(c);
-    const double t = frame < frameTimes.size()
-                         ? frameTimes[frame]
-                         : frameTimes.back() + 0.01 * (frame - frameTimes.size() + 1);
+    const double t =
+        frame < frameTimes.size()
+            ? frameTimes[frame]
+            : frameTimes.back() + step * static_cast<double>(frame - frameTimes.size() + 1);
     ++frame;
     return origin + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(t));
   }
@@ -115,6 +117,29 @@ TEST(TrialRunner, TimeLimitEndsTheTrialWhereTheCursorIs) {
   EXPECT_GE(out->timeS, 1.0);
   EXPECT_LT(out->timeS, 1.02);
   EXPECT_EQ(out->placedUnit, (std::array<double, 3>{0.3, 0.3, 0.3}));
+}
+
+// A presenter without vsync (here 100 kHz against a 100 Hz profile) times the trial out as
+// usual; one whose clock stands still is an error, never a hang.
+TEST(TrialRunner, UnsyncedPresentationTimesOutAndAFrozenClockIsAnError) {
+  const Protocol p = testProtocol(1);
+  PlannedTrial t{0, StudySystem::kVolume, Cue::kMotion, false, "d", "f1", {0.1, 0.2, 0.3}};
+  TrialStimulus stim{p, p.systems[1], p.datasets[0], t, {0.5, 0.5, 0.5}, 1, 1};
+  FakePresenter fast;
+  fast.frameTimes = {0.0};
+  fast.step = 1e-5;
+  auto out = runTrial(fast, stim, 2.0);
+  ASSERT_TRUE(out) << out.error().str();
+  EXPECT_TRUE(out->timedOut);
+  EXPECT_GE(out->timeS, 2.0);
+  EXPECT_GT(fast.frame, 190000u);
+  FakePresenter frozen;
+  frozen.frameTimes = {0.0};
+  frozen.step = 0.0;
+  auto stuck = runTrial(frozen, stim, 2.0);
+  ASSERT_FALSE(stuck);
+  EXPECT_NE(stuck.error().str().find("clock does not advance"), std::string::npos);
+  EXPECT_LT(frozen.frame, 200000u);
 }
 
 TEST(TrialRunner, ConfirmWithTheFirstFrameCountsAtTheNext) {
