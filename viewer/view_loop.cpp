@@ -203,17 +203,20 @@ Result<void> loop(RenderContext& ctx, LoopScene& scene, const glm::dvec3& cursor
     const bool last = o.quitAfterFrames > 0 && presented + 1 >= o.quitAfterFrames;
     // The screenshot shows the rested state: live updates finished for the cursor.
     const bool screenshot = last && !o.screenshotPath.empty();
-    auto waitStart = Clock::now();
+    const auto since = [](Clock::time_point t) {
+      return std::chrono::duration<double>(Clock::now() - t).count();
+    };
     if (screenshot) {
+      const auto t0 = Clock::now();
       if (auto ok = scene.settle(60.0); !ok) return ok;
+      screenshotSeconds += since(t0);
     }
-    screenshotSeconds += std::chrono::duration<double>(Clock::now() - waitStart).count();
     if (auto ok = drawFrame(scene, *presenter, ctx, s.frame, s.cursor, scratch); !ok) return ok;
     if (screenshot) {
-      waitStart = Clock::now();
+      const auto t0 = Clock::now();
       if (auto ok = writeImage(o.screenshotPath, ctx.readPixels()); !ok) return ok;
       std::fprintf(o.log, "[view] wrote %s\n", o.screenshotPath.c_str());
-      screenshotSeconds += std::chrono::duration<double>(Clock::now() - waitStart).count();
+      screenshotSeconds += since(t0);
     }
     if (auto ok = ctx.present(); !ok) return ok;
     if (!firstShown) firstShown = Clock::now();

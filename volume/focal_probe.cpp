@@ -32,13 +32,6 @@ Superquadric shapeFor(const Volume& v, const ProbeParams& p) {
                       p.p, p.q);
 }
 
-// eq. 2 in float, with a ≥ b a step at a.
-float smoothstepF(float t, float a, float b) {
-  if (!(b > a)) return t >= a ? 1.0f : 0.0f;
-  const float x = std::clamp((t - a) / (b - a), 0.0f, 1.0f);
-  return x * x * (3.0f - 2.0f * x);
-}
-
 // 1 − (1 − α)^f: an opacity factor on extinction, so that it composes with the step.
 float scaleOpacity(float a, float f) {
   if (!(a > 0.0f)) return 0.0f;
@@ -201,10 +194,11 @@ glm::vec4 shadeProbeSample(const ProbeStyle& st, const glm::vec4& rgba, const gl
     spec = st.spec[i] + (st.spec[i + 1] - st.spec[i]) * (x - static_cast<float>(i));
     diffuse = ka + kd * ndl;
     lambda = diffuse + spec;  // eq. 5 with the headlight
-    const float w = st.gradientMax > 0.0f
-                        ? smoothstepF(len / st.gradientMax, st.gradientLow, st.gradientHigh)
-                        : 0.0f;                                            // eq. 1
-    s = w * smoothstepF(1.0f - ndl, st.silhouetteLow, st.silhouetteHigh);  // eq. 11
+    const double w = st.gradientMax > 0.0f
+                         ? smoothstep(len / st.gradientMax, st.gradientLow, st.gradientHigh)
+                         : 0.0;  // eq. 1
+    s = static_cast<float>(w *
+                           smoothstep(1.0 - ndl, st.silhouetteLow, st.silhouetteHigh));  // eq. 11
     // eq. 13–14: the light turned perpendicular to the smoothed normal; two-sided, so the
     // gradient faces the eye.
     const glm::vec3 gf = gl < 0.0f ? -g : g;

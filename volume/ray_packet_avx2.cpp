@@ -175,7 +175,7 @@ inline V logTransparencyV(V a) {
   return log1pV(_mm256_sub_ps(_mm256_setzero_ps(), usable));
 }
 
-// eq. 2 in lanes, a ≥ b a step at a (focal_probe.cpp's smoothstepF).
+// eq. 2 in lanes, a ≥ b a step at a (focal_probe.h's smoothstep).
 inline V smoothstepV(V t, float a, float b) {
   if (!(b > a)) return _mm256_and_ps(set1(1.0f), _mm256_cmp_ps(t, set1(a), _CMP_GE_OQ));
   const V x = clampV(_mm256_div_ps(_mm256_sub_ps(t, set1(a)), set1(b - a)), _mm256_setzero_ps(),
